@@ -1,0 +1,38 @@
+import { defineConfig } from 'vitest/config';
+import { lessonsPlugin } from './src/build/vite-plugin-lessons.ts';
+
+export default defineConfig({
+  // Relative asset paths, so dist/ works from any sub-path a course website hosts it under.
+  base: './',
+  plugins: [lessonsPlugin({ dir: 'lessons' })],
+  build: {
+    target: 'es2022',
+    chunkSizeWarningLimit: 900,
+  },
+  worker: { format: 'es' },
+  test: {
+    projects: [
+      {
+        extends: true,
+        test: {
+          name: 'unit',
+          include: ['tests/unit/**/*.test.ts'],
+          environment: 'node',
+        },
+      },
+      {
+        extends: true,
+        test: {
+          name: 'e2e',
+          include: ['tests/e2e/**/*.test.ts'],
+          environment: 'node',
+          globalSetup: ['tests/e2e/global-setup.ts'],
+          // One Chromium at a time: this machine has two cores.
+          fileParallelism: false,
+          testTimeout: 60_000,
+          hookTimeout: 180_000,
+        },
+      },
+    ],
+  },
+});
