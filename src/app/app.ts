@@ -1,0 +1,331 @@
+/**
+ * The lesson shell: table of contents, step text, the figure panel, navigation by buttons, keys
+ * and links. Lessons arrive compiled (virtual:lessons); figures load lazily by name.
+ */
+import type { CompiledLesson, CompiledStep } from './lesson-types.ts';
+import { formatParams, parseParams, type ParamValues } from './params.ts';
+import { formatRoute, parseRoute, type Route } from './route.ts';
+import { navigationForKey, type NavigationAction } from './keys.ts';
+import { createStage, type Stage } from './stage.ts';
+import { FIGURE_CATALOG } from '../figures/catalog.ts';
+import { FIGURE_LOADERS } from '../figures/registry.ts';
+import type { FigureContext, FigureInstance } from '../figures/figure.ts';
+
+interface MountedFigure {
+  name: string;
+  lessonIndex: number;
+  instance: FigureInstance;
+  controller: AbortController;
+}
+
+/** What the browser tests read; a stable, small surface instead of poking at internals. */
+export interface TessLabDebug {
+  webgl: boolean;
+  ready: boolean;
+  figure: string | null;
+  lessonIndex: number;
+  stepIndex: number;
+  memory(): { geometries: number; textures: number } | null;
+  loseContext(): boolean;
+  restoreContext(): boolean;
+}
+
+declare global {
+  interface Window {
+    __tessLab?: TessLabDebug;
+  }
+}
+
+function byId<T extends HTMLElement>(id: string): T {
+  const element = document.getElementById(id);
+  if (!element) throw new Error(`index.html is missing #${id}`);
+  return element as T;
+}
+
+export function startApp(lessons: readonly CompiledLesson[]): void {
+  if (lessons.length === 0) throw new Error('no lessons were compiled');
+  const elements = {
+    toc: byId<HTMLElement>('toc'),
+    tocToggle: document.querySelector<HTMLButtonElement>('.toc-toggle') as HTMLButtonElement,
+    layout: document.querySelector<HTMLElement>('.layout') as HTMLElement,
+    lessonTitle: byId<HTMLElement>('lesson-title'),
+    counter: byId<HTMLElement>('step-counter'),
+    notice: byId<HTMLElement>('notice'),
+    text: byId<HTMLElement>('step-text'),
+    canvas: byId<HTMLCanvasElement>('figure-canvas'),
+    overlay: byId<HTMLElement>('figure-overlay'),
+    message: byId<HTMLElement>('figure-message'),
+    controls: byId<HTMLElement>('figure-controls'),
+    prev: byId<HTMLButtonElement>('prev-step'),
+    next: byId<HTMLButtonElement>('next-step'),
+  };
+  const reducedMotion = window.matchMedia('(prefers-reduced-motion: reduce)').matches;
+  const stage: Stage | null = createStage(elements.canvas);
+  const lessonIndex = lessons.map((l) => ({ slug: l.slug, stepCount: l.steps.length }));
+
+  let current: Route = { lessonIndex: 0, stepIndex: 0, query: [] };
+  let currentParams: ParamValues = {};
+  let mounted: MountedFigure | null = null;
+  /** Bumps on every navigation so a figure that finishes loading late is not mounted over a newer step. */
+  let showToken = 0;
+  let contextLost = false;
+
+  const debug: TessLabDebug = {
+    webgl: stage !== null,
+    ready: false,
+    figure: null,
+    lessonIndex: 0,
+    stepIndex: 0,
+    memory: () => (stage ? { ...stage.renderer.info.memory } : null),
+    loseContext: () => {
+      const ext = stage?.renderer.getContext().getExtension('WEBGL_lose_context');
+      ext?.loseContext();
+      return Boolean(ext);
+    },
+    restoreContext: () => {
+      const ext = stage?.renderer.getContext().getExtension('WEBGL_lose_context');
+      ext?.restoreContext();
+      return Boolean(ext);
+    },
+  };
+  window.__tessLab = debug;
+
+  // ---- table of contents -------------------------------------------------------------------
+  const stepLinks: HTMLAnchorElement[][] = [];
+  const tocList = document.createElement('ol');
+  lessons.forEach((lesson, li) => {
+    const item = document.createElement('li');
+    const heading = document.createElement('a');
+    heading.className = 'toc-lesson';
+    heading.href = formatRoute(lesson.slug, 0);
+    heading.textContent = `${li + 1}. ${lesson.title}`;
+    const steps = document.createElement('ol');
+    steps.className = 'toc-steps';
+    stepLinks[li] = lesson.steps.map((step, si) => {
+      const stepItem = document.createElement('li');
+      const link = document.createElement('a');
+      link.href = formatRoute(lesson.slug, si);
+      link.textContent = step.title;
+      stepItem.append(link);
+      steps.append(stepItem);
+      return link;
+    });
+    item.append(heading, steps);
+    tocList.append(item);
+  });
+  elements.toc.append(tocList);
+  elements.tocToggle.addEventListener('click', () => {
+    const narrow = window.matchMedia('(max-width: 1000px)').matches;
+    const cls = narrow ? 'toc-open' : 'toc-hidden';
+    elements.layout.classList.toggle(cls);
+    const visible = narrow ? elements.layout.classList.contains('toc-open') : !elements.layout.classList.contains('toc-hidden');
+    elements.tocToggle.setAttribute('aria-expanded', String(visible));
+  });
+
+  // ---- figure life cycle -------------------------------------------------------------------
+  function showMessage(text: string | null): void {
+    elements.message.hidden = text === null;
+    elements.message.textContent = text ?? '';
+  }
+
+  function disposeFigure(): void {
+    if (!mounted) return;
+    mounted.controller.abort();
+    try {
+      mounted.instance.dispose();
+    } catch (error) {
+      console.error('figure dispose failed', error);
+    }
+    mounted = null;
+    stage?.setClient(null);
+    elements.overlay.replaceChildren();
+    elements.controls.replaceChildren();
+    debug.figure = null;
+  }
+
+  function replaceParams(values: Readonly<Record<string, ParamValues[string]>>): void {
+    const step = stepAt(current);
+    const schema = FIGURE_CATALOG[step.figure]?.params ?? {};
+    currentParams = { ...currentParams, ...values };
+    const query = formatParams(schema, currentParams, step.params);
+    const hash = formatRoute(lessons[current.lessonIndex]!.slug, current.stepIndex, query);
+    history.replaceState(history.state, '', hash);
+  }
+
+  async function showFigure(step: CompiledStep, params: ParamValues, token: number): Promise<void> {
+    const entry = FIGURE_CATALOG[step.figure];
+    const title = entry?.title ?? step.figure;
+    if (!stage) {
+      disposeFigure();
+      showMessage(
+        `"${title}" cannot draw here: this browser has WebGL turned off or does not support it. ` +
+          'The lesson text still reads. To see the figure, enable hardware acceleration or WebGL in ' +
+          'the browser settings, or try another browser.',
+      );
+      debug.ready = true;
+      return;
+    }
+    if (mounted && mounted.name === step.figure && mounted.lessonIndex === current.lessonIndex) {
+      mounted.instance.update(params);
+      stage.requestRender();
+      debug.ready = true;
+      return;
+    }
+    disposeFigure();
+    debug.ready = false;
+    const loader = FIGURE_LOADERS[step.figure];
+    if (!loader) {
+      showMessage(`This step names a figure, "${step.figure}", that this build does not have.`);
+      return;
+    }
+    const module = await loader();
+    if (token !== showToken) return; // the student moved on while the figure loaded
+    const controller = new AbortController();
+    const ctx: FigureContext = {
+      renderer: stage.renderer,
+      canvas: stage.canvas,
+      overlay: elements.overlay,
+      controls: elements.controls,
+      signal: controller.signal,
+      reducedMotion,
+      size: () => stage.size(),
+      requestRender: () => stage.requestRender(),
+      animate: () => stage.animate(),
+      setParams: (values) => {
+        if (!controller.signal.aborted) replaceParams(values);
+      },
+    };
+    const instance = module.mount(ctx, params);
+    mounted = { name: step.figure, lessonIndex: current.lessonIndex, instance, controller };
+    stage.setClient(instance);
+    showMessage(contextLost ? contextLostText : null);
+    debug.figure = step.figure;
+    debug.ready = true;
+  }
+
+  const contextLostText =
+    'The graphics context was lost (the GPU was reset or is busy). The figure comes back as soon as the browser restores it.';
+  stage?.onContextChange((lost) => {
+    contextLost = lost;
+    if (lost) {
+      showMessage(contextLostText);
+      return;
+    }
+    // Every GPU resource died with the context: the simplest correct recovery is a fresh mount.
+    const step = stepAt(current);
+    disposeFigure();
+    showMessage(null);
+    void showFigure(step, currentParams, ++showToken);
+  });
+
+  // ---- steps -------------------------------------------------------------------------------
+  function stepAt(route: Route): CompiledStep {
+    return lessons[route.lessonIndex]!.steps[route.stepIndex]!;
+  }
+
+  function showNotice(lines: string[]): void {
+    elements.notice.hidden = lines.length === 0;
+    elements.notice.textContent = lines.join(' ');
+  }
+
+  function show(route: Route): void {
+    const previous = current;
+    current = route;
+    const lesson = lessons[route.lessonIndex]!;
+    const step = stepAt(route);
+    const schema = FIGURE_CATALOG[step.figure]?.params ?? {};
+    const parsed = parseParams(schema, route.query, step.params);
+    currentParams = parsed.values;
+    const notices: string[] = [];
+    if (route.notice) notices.push(route.notice);
+    if (parsed.problems.length > 0) notices.push(`Some figure settings in the link were changed: ${parsed.problems.join('; ')}.`);
+    showNotice(notices);
+
+    elements.lessonTitle.textContent = lesson.title;
+    elements.counter.textContent = `Step ${route.stepIndex + 1} of ${lesson.steps.length}`;
+    document.title = `${step.title} · ${lesson.title} · Tessellation Lab`;
+    const heading = document.createElement('h2');
+    heading.textContent = step.title;
+    // Trusted: built from our own markdown with raw HTML turned off.
+    elements.text.innerHTML = step.html;
+    elements.text.prepend(heading);
+
+    stepLinks[previous.lessonIndex]?.[previous.stepIndex]?.removeAttribute('aria-current');
+    const link = stepLinks[route.lessonIndex]?.[route.stepIndex];
+    link?.setAttribute('aria-current', 'step');
+    link?.scrollIntoView({ block: 'nearest' });
+
+    const flat = flatIndex(route);
+    elements.prev.disabled = flat === 0;
+    elements.next.disabled = flat === totalSteps - 1;
+    debug.lessonIndex = route.lessonIndex;
+    debug.stepIndex = route.stepIndex;
+    debug.ready = false;
+    void showFigure(step, currentParams, ++showToken).catch((error: unknown) => {
+      console.error(error);
+      showMessage(`This figure failed to start: ${error instanceof Error ? error.message : String(error)}`);
+      debug.ready = true;
+    });
+  }
+
+  const totalSteps = lessons.reduce((n, l) => n + l.steps.length, 0);
+  function flatIndex(route: Route): number {
+    let n = 0;
+    for (let i = 0; i < route.lessonIndex; i++) n += lessons[i]!.steps.length;
+    return n + route.stepIndex;
+  }
+  function routeAtFlat(index: number): Route {
+    let rest = Math.max(0, Math.min(totalSteps - 1, index));
+    for (let li = 0; li < lessons.length; li++) {
+      const count = lessons[li]!.steps.length;
+      if (rest < count) return { lessonIndex: li, stepIndex: rest, query: [] };
+      rest -= count;
+    }
+    return { lessonIndex: 0, stepIndex: 0, query: [] };
+  }
+
+  function go(route: Route): void {
+    const hash = formatRoute(lessons[route.lessonIndex]!.slug, route.stepIndex, route.query);
+    if (location.hash === hash) return;
+    location.hash = hash; // a history entry per step: back/forward walk the steps
+  }
+
+  function navigate(action: NavigationAction): void {
+    const flat = flatIndex(current);
+    const lesson = lessons[current.lessonIndex]!;
+    switch (action) {
+      case 'next':
+        if (flat < totalSteps - 1) go(routeAtFlat(flat + 1));
+        break;
+      case 'previous':
+        if (flat > 0) go(routeAtFlat(flat - 1));
+        break;
+      case 'first':
+        go({ lessonIndex: current.lessonIndex, stepIndex: 0, query: [] });
+        break;
+      case 'last':
+        go({ lessonIndex: current.lessonIndex, stepIndex: lesson.steps.length - 1, query: [] });
+        break;
+    }
+  }
+
+  elements.prev.addEventListener('click', () => navigate('previous'));
+  elements.next.addEventListener('click', () => navigate('next'));
+  window.addEventListener('keydown', (event) => {
+    const action = navigationForKey(event, event.target instanceof HTMLElement ? event.target : null);
+    if (!action) return;
+    event.preventDefault();
+    navigate(action);
+  });
+
+  function onHashChange(): void {
+    const route = parseRoute(location.hash, lessonIndex);
+    if (route.notice) {
+      // Keep the notice, but put a real address in the bar so reload and sharing work.
+      history.replaceState(history.state, '', formatRoute(lessons[route.lessonIndex]!.slug, route.stepIndex));
+    }
+    show(route);
+  }
+  window.addEventListener('hashchange', onHashChange);
+  onHashChange();
+}

@@ -1,0 +1,109 @@
+/**
+ * Step addresses: `#/<lesson-slug>/<step>` (1-based) with optional figure parameters after `?`,
+ * e.g. `#/parametric-surfaces/2?resolution=8`. Pure, so the rules are unit-tested in Node.
+ *
+ * Parsing never throws: an unknown or malformed hash resolves to the first step with a notice
+ * that says what was wrong, so a mistyped link on a course page never shows a blank page.
+ */
+
+export interface LessonIndexEntry {
+  slug: string;
+  stepCount: number;
+}
+
+export interface Route {
+  lessonIndex: number;
+  /** 0-based here; 1-based in the URL. */
+  stepIndex: number;
+  /** Raw figure parameters from the query, validated later against the step's figure schema. */
+  query: [string, string][];
+  /** Set when the hash could not be honoured as written. */
+  notice?: string;
+}
+
+export const MAX_HASH_LENGTH = 2000;
+const MAX_QUERY_PAIRS = 32;
+const SLUG_PATTERN = /^[a-z0-9]+(-[a-z0-9]+)*$/;
+
+function safeDecode(text: string): string | undefined {
+  try {
+    return decodeURIComponent(text.replace(/\+/g, ' '));
+  } catch {
+    return undefined;
+  }
+}
+
+function firstStep(notice?: string): Route {
+  return notice === undefined
+    ? { lessonIndex: 0, stepIndex: 0, query: [] }
+    : { lessonIndex: 0, stepIndex: 0, query: [], notice };
+}
+
+function parseQuery(text: string): { pairs: [string, string][]; problem?: string } {
+  const pairs: [string, string][] = [];
+  if (text === '') return { pairs };
+  const parts = text.split('&');
+  if (parts.length > MAX_QUERY_PAIRS) return { pairs, problem: 'too many parameters in the link' };
+  for (const part of parts) {
+    if (part === '') continue;
+    const eq = part.indexOf('=');
+    const key = safeDecode(eq < 0 ? part : part.slice(0, eq));
+    const value = safeDecode(eq < 0 ? '' : part.slice(eq + 1));
+    if (key === undefined || value === undefined) {
+      return { pairs: [], problem: 'the link has a malformed %-escape' };
+    }
+    pairs.push([key, value]);
+  }
+  return { pairs };
+}
+
+export function parseRoute(hash: string, lessons: readonly LessonIndexEntry[]): Route {
+  if (hash === '' || hash === '#' || hash === '#/') return firstStep();
+  if (hash.length > MAX_HASH_LENGTH) return firstStep('That link is too long to be a step address.');
+  const body = hash.startsWith('#') ? hash.slice(1) : hash;
+  const qIndex = body.indexOf('?');
+  const path = qIndex < 0 ? body : body.slice(0, qIndex);
+  const queryText = qIndex < 0 ? '' : body.slice(qIndex + 1);
+
+  const segments = path.split('/');
+  // Expect ["", slug] or ["", slug, step] (a trailing slash is forgiven).
+  if (segments[0] !== '' || segments.length < 2 || segments.length > 4) {
+    return firstStep(`"${hash.slice(0, 80)}" is not a step address; showing the first step.`);
+  }
+  const slug = safeDecode(segments[1] ?? '') ?? '';
+  const lessonIndex = SLUG_PATTERN.test(slug) ? lessons.findIndex((l) => l.slug === slug) : -1;
+  if (lessonIndex < 0) {
+    return firstStep(`There is no lesson called "${slug.slice(0, 60)}"; showing the first step.`);
+  }
+  const lesson = lessons[lessonIndex] as LessonIndexEntry;
+
+  const stepText = segments[2] ?? '';
+  let stepIndex = 0;
+  let notice: string | undefined;
+  if (stepText !== '') {
+    if (!/^\d{1,4}$/.test(stepText)) {
+      return { lessonIndex, stepIndex: 0, query: [], notice: `"${stepText.slice(0, 20)}" is not a step number; showing step 1.` };
+    }
+    const stepNumber = Number(stepText);
+    if (stepNumber < 1 || stepNumber > lesson.stepCount) {
+      return {
+        lessonIndex,
+        stepIndex: 0,
+        query: [],
+        notice: `This lesson has steps 1 to ${lesson.stepCount}, not ${stepNumber}; showing step 1.`,
+      };
+    }
+    stepIndex = stepNumber - 1;
+  }
+
+  const { pairs, problem } = parseQuery(queryText);
+  if (problem) notice = `Figure settings ignored: ${problem}.`;
+  return notice === undefined ? { lessonIndex, stepIndex, query: pairs } : { lessonIndex, stepIndex, query: pairs, notice };
+}
+
+export function formatRoute(slug: string, stepIndex: number, query: readonly (readonly [string, string])[] = []): string {
+  const base = `#/${slug}/${stepIndex + 1}`;
+  if (query.length === 0) return base;
+  const text = query.map(([k, v]) => `${encodeURIComponent(k)}=${encodeURIComponent(v)}`).join('&');
+  return `${base}?${text}`;
+}

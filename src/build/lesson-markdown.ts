@@ -1,0 +1,175 @@
+/**
+ * Build-time lesson compiler: lessons/NN-slug.md -> { slug, title, steps[] } with each step's prose
+ * rendered to HTML (markdown-it, raw HTML off, math by KaTeX) and its figure block parsed.
+ *
+ * A lesson file looks like
+ *
+ *     # Parametric surfaces
+ *
+ *     ## A surface is a function of two numbers
+ *
+ *     ```figure
+ *     parametric-surface resolution=4
+ *     ```
+ *
+ *     Prose with $x = f(s, t)$ ...
+ *
+ * One `#` title, then one `##` per step, each with exactly one ```figure block whose first word is a
+ * registered figure and whose other words are key=value parameters (the same syntax as a link).
+ * Runs in Node (Vite plugin, unit tests), never in the browser.
+ */
+import MarkdownIt from 'markdown-it';
+import katex from 'katex';
+import markdownItKatex from '@vscode/markdown-it-katex';
+import { parseParams, type ParamValue } from '../app/params.ts';
+import { FIGURE_CATALOG } from '../figures/catalog.ts';
+import type { CompiledLesson } from '../app/lesson-types.ts';
+
+export type { CompiledLesson, CompiledStep } from '../app/lesson-types.ts';
+
+export class LessonError extends Error {
+  override readonly name = 'LessonError';
+}
+
+const FILE_PATTERN = /^(\d{2})-([a-z0-9]+(?:-[a-z0-9]+)*)\.md$/;
+
+export function lessonSlugFromFile(fileName: string): { order: number; slug: string } {
+  const match = FILE_PATTERN.exec(fileName);
+  if (!match) {
+    throw new LessonError(`${fileName}: lesson files are named NN-slug.md (two digits, lowercase words joined by -)`);
+  }
+  return { order: Number(match[1]), slug: match[2] as string };
+}
+
+function createMarkdown(): MarkdownIt {
+  const md = new MarkdownIt({ html: false, linkify: false, typographer: true });
+  md.use(markdownItKatex, { katex, throwOnError: false, output: 'html' });
+  return md;
+}
+
+let sharedMarkdown: MarkdownIt | undefined;
+
+function parseFigureBlock(source: string, where: string): { figure: string; params: Record<string, ParamValue> } {
+  const words = source.trim().split(/\s+/).filter((w) => w !== '');
+  const figure = words[0];
+  if (figure === undefined) throw new LessonError(`${where}: the figure block is empty; name a figure`);
+  const entry = FIGURE_CATALOG[figure];
+  if (!entry) {
+    throw new LessonError(
+      `${where}: unknown figure "${figure}"; registered figures are ${Object.keys(FIGURE_CATALOG).join(', ')}`,
+    );
+  }
+  const pairs: [string, string][] = [];
+  for (const word of words.slice(1)) {
+    const eq = word.indexOf('=');
+    if (eq <= 0) throw new LessonError(`${where}: "${word}" should be key=value`);
+    pairs.push([word.slice(0, eq), word.slice(eq + 1)]);
+  }
+  const { values, problems } = parseParams(entry.params, pairs);
+  if (problems.length > 0) throw new LessonError(`${where}: figure ${figure}: ${problems.join('; ')}`);
+  return { figure, params: values };
+}
+
+/** Compiles one lesson's markdown. Throws LessonError with file and line for anything malformed. */
+export function compileLesson(fileName: string, markdown: string): CompiledLesson {
+  const { slug } = lessonSlugFromFile(fileName);
+  const md = (sharedMarkdown ??= createMarkdown());
+  const lines = markdown.split(/\r?\n/);
+
+  let title: string | undefined;
+  interface RawStep {
+    title: string;
+    line: number;
+    body: string[];
+    figure?: { figure: string; params: Record<string, ParamValue> };
+  }
+  const steps: RawStep[] = [];
+  let inFence = false;
+  let fenceIsFigure = false;
+  let fenceStart = 0;
+  let figureLines: string[] = [];
+
+  lines.forEach((line, i) => {
+    const lineNo = i + 1;
+    const where = `${fileName}:${lineNo}`;
+    const fence = /^(```|~~~)\s*(\S*)/.exec(line);
+    if (fence) {
+      if (!inFence) {
+        inFence = true;
+        fenceIsFigure = fence[2] === 'figure';
+        fenceStart = lineNo;
+        figureLines = [];
+        if (!fenceIsFigure) steps.at(-1)?.body.push(line);
+        return;
+      }
+      inFence = false;
+      if (fenceIsFigure) {
+        const step = steps.at(-1);
+        if (!step) throw new LessonError(`${fileName}:${fenceStart}: a figure block must sit inside a ## step`);
+        if (step.figure) throw new LessonError(`${fileName}:${fenceStart}: step "${step.title}" already has a figure`);
+        step.figure = parseFigureBlock(figureLines.join(' '), `${fileName}:${fenceStart}`);
+      } else {
+        steps.at(-1)?.body.push(line);
+      }
+      return;
+    }
+    if (inFence) {
+      if (fenceIsFigure) figureLines.push(line);
+      else steps.at(-1)?.body.push(line);
+      return;
+    }
+    const heading = /^(#{1,6})\s+(.*?)\s*#*\s*$/.exec(line);
+    if (heading && heading[1] === '#') {
+      if (title !== undefined) throw new LessonError(`${where}: a lesson has one # title; use ## for steps`);
+      title = heading[2] as string;
+      return;
+    }
+    if (heading && heading[1] === '##') {
+      if (title === undefined) throw new LessonError(`${where}: the # title comes before the first ## step`);
+      steps.push({ title: heading[2] as string, line: lineNo, body: [] });
+      return;
+    }
+    const step = steps.at(-1);
+    if (!step) {
+      if (line.trim() !== '') throw new LessonError(`${where}: text before the first ## step has no step to belong to`);
+      return;
+    }
+    step.body.push(line);
+  });
+
+  if (inFence) throw new LessonError(`${fileName}:${fenceStart}: this code block is never closed`);
+  if (title === undefined || title === '') throw new LessonError(`${fileName}: the lesson needs a # title`);
+  if (steps.length === 0) throw new LessonError(`${fileName}: the lesson needs at least one ## step`);
+
+  return {
+    slug,
+    title,
+    steps: steps.map((step) => {
+      if (!step.figure) {
+        throw new LessonError(`${fileName}:${step.line}: step "${step.title}" needs a \`\`\`figure block`);
+      }
+      const html = md.render(step.body.join('\n'));
+      if (html.includes('katex-error')) {
+        const detail = /title="([^"]*)"/.exec(html.slice(html.indexOf('katex-error')))?.[1] ?? '';
+        throw new LessonError(`${fileName}:${step.line}: step "${step.title}" has math KaTeX cannot render: ${detail}`);
+      }
+      return { title: step.title, html, figure: step.figure.figure, params: step.figure.params };
+    }),
+  };
+}
+
+/** Compiles a set of lesson files, ordered by their NN prefix; slugs and orders must be unique. */
+export function compileLessons(files: readonly { name: string; text: string }[]): CompiledLesson[] {
+  const seen = new Map<string, string>();
+  const ordered = files
+    .map((f) => ({ ...f, ...lessonSlugFromFile(f.name) }))
+    .sort((a, b) => a.order - b.order);
+  for (const f of ordered) {
+    for (const key of [`order ${f.order}`, `slug ${f.slug}`]) {
+      const other = seen.get(key);
+      if (other) throw new LessonError(`${f.name} and ${other} share the same ${key}`);
+      seen.set(key, f.name);
+    }
+  }
+  return ordered.map((f) => compileLesson(f.name, f.text));
+}

@@ -1,0 +1,50 @@
+/**
+ * The contract between the app shell and a figure module.
+ *
+ * A figure module exports `mount(ctx, params)`; the shell calls it when a step shows the figure,
+ * `update(params)` when the next step of the lesson shows the same figure with other parameters
+ * (so the figure can animate to the new state instead of starting over), and `dispose()` when the
+ * step is left. The shell owns the one WebGLRenderer; figures own scenes, cameras and DOM inside
+ * `ctx.overlay` and `ctx.controls`.
+ */
+import type { WebGLRenderer } from 'three';
+import type { ParamValues } from '../app/params.ts';
+
+export interface FigureContext {
+  readonly renderer: WebGLRenderer;
+  readonly canvas: HTMLCanvasElement;
+  /** Positioned exactly over the canvas; pointer-events are off unless a child turns them on. */
+  readonly overlay: HTMLElement;
+  /** Below the canvas: buttons, sliders and live numbers. */
+  readonly controls: HTMLElement;
+  /** Aborted on dispose: pass it to addEventListener so listeners go with the figure. */
+  readonly signal: AbortSignal;
+  /** prefers-reduced-motion: animations jump to their end state. */
+  readonly reducedMotion: boolean;
+  /** The canvas size in CSS pixels. */
+  size(): { width: number; height: number };
+  /** Draw once on the next frame (figures render on demand, not every frame). */
+  requestRender(): void;
+  /** Call `tick` every frame until it returns false. */
+  animate(): void;
+  /** Mirror figure state into the link (history.replaceState), so a copied URL reproduces it. */
+  setParams(values: Readonly<Record<string, ParamValues[string]>>): void;
+}
+
+export interface FigureInstance {
+  /** The same figure, new step parameters. */
+  update(params: ParamValues): void;
+  /** Draw every view of the figure with ctx.renderer. */
+  render(): void;
+  /** Advance an animation by dtMs; return true while more frames are wanted. */
+  tick?(dtMs: number): boolean;
+  resize?(width: number, height: number): void;
+  /** Free geometries, materials, textures, render targets, workers and timers. */
+  dispose(): void;
+}
+
+export type MountFigure = (ctx: FigureContext, params: ParamValues) => FigureInstance;
+
+export interface FigureModule {
+  mount: MountFigure;
+}

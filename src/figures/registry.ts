@@ -1,0 +1,10 @@
+/**
+ * Figure name -> module loader. Names match catalog.ts (a unit test checks both lists are equal).
+ * Modules load lazily, so each figure's code (and three.js addons it needs) is its own chunk.
+ */
+import type { FigureModule } from './figure.ts';
+
+export const FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>>> = {
+  tiling: () => import('./tiling.ts'),
+  'parametric-surface': () => import('./parametric-surface.ts'),
+};
