@@ -1,0 +1,184 @@
+/**
+ * Uniform tessellation (lecture, "Uniform Tessellation"): an nS × nT grid per patch.
+ *
+ * Layout of the output, per patch (patches in model order, each with its own vertices):
+ *   vertex (a, b), a = 0..nS along s, b = 0..nT along t, is vertex base + b·(nS+1) + a,
+ *   at (s, t) = (a/nS, b/nT);
+ *   each cell gives two triangles (v00, v10, v11) and (v00, v11, v01), diagonal from (s0,t0) to
+ *   (s1,t1), counter-clockwise seen from the front (the side ∂x/∂s × ∂x/∂t points to).
+ * The same layout as tessellateParametricGrid in parametric-surfaces.ts.
+ *
+ * Speed: Bernstein weights and their derivatives for the grid's s and t values are computed once
+ * per resolution and degree; per grid line of constant t the t-curves are contracted once
+ * (R_i = Σ_j B_j(t) P_ij), so each vertex costs (m+1) multiply-adds per coordinate for the point and
+ * each tangent. Nothing is allocated per vertex. Border vertices come from patch-borders.ts so that
+ * neighbouring patches' border vertices are bit-identical (weld by position joins them).
+ */
+import { type BezierPatch, MAX_PATCH_DEGREE, patchExtent, patchNormal } from './bezier-patch.ts';
+import { TessInputError, requireIntegerIn } from './errors.ts';
+import type { Mesh } from './mesh.ts';
+import { borderPoint } from './patch-borders.ts';
+
+/** Largest grid per patch direction. */
+export const MAX_UNIFORM_SEGMENTS = 1024;
+/** Output size cap: total vertices of one uniform tessellation. */
+export const MAX_UNIFORM_VERTICES = 1 << 25;
+
+/** Bernstein weights B_i(u_a) and B'_i(u_a) for u_a = a/N, a = 0..N, i = 0..degree. */
+interface BasisTable {
+  values: Float64Array;
+  derivatives: Float64Array;
+}
+
+const basisCache = new Map<string, BasisTable>();
+
+function binomial(n: number, k: number): number {
+  let r = 1;
+  for (let q = 1; q <= k; q++) r = (r * (n - k + q)) / q;
+  return r;
+}
+
+/** Weights for one degree and resolution, cached (a few distinct pairs per session). */
+function basisTable(degree: number, segments: number): BasisTable {
+  const key = `${degree}:${segments}`;
+  const hit = basisCache.get(key);
+  if (hit) return hit;
+  const count = degree + 1;
+  const values = new Float64Array((segments + 1) * count);
+  const derivatives = new Float64Array((segments + 1) * count);
+  for (let a = 0; a <= segments; a++) {
+    const u = a / segments;
+    const v = 1 - u;
+    for (let i = 0; i <= degree; i++) {
+      values[a * count + i] = binomial(degree, i) * u ** i * v ** (degree - i);
+      // d/du B_i^d = d (B_{i-1}^{d-1} − B_i^{d-1})
+      const left = i > 0 ? binomial(degree - 1, i - 1) * u ** (i - 1) * v ** (degree - i) : 0;
+      const right = i < degree ? binomial(degree - 1, i) * u ** i * v ** (degree - 1 - i) : 0;
+      derivatives[a * count + i] = degree * (left - right);
+    }
+  }
+  const table = { values, derivatives };
+  if (basisCache.size > 64) basisCache.clear();
+  basisCache.set(key, table);
+  return table;
+}
+
+const R = new Float64Array((MAX_PATCH_DEGREE + 1) * 3);
+const dR = new Float64Array((MAX_PATCH_DEGREE + 1) * 3);
+const fallbackNormal = new Float64Array(3);
+const borderScratch = new Float64Array(3);
+
+/** Uniform N×M tessellation of every patch (segmentsT defaults to segmentsS). */
+export function tessellateUniform(patches: readonly BezierPatch[], segmentsS: number, segmentsT = segmentsS): Mesh {
+  requireIntegerIn('segments in s', segmentsS, 1, MAX_UNIFORM_SEGMENTS);
+  requireIntegerIn('segments in t', segmentsT, 1, MAX_UNIFORM_SEGMENTS);
+  const nS = segmentsS;
+  const nT = segmentsT;
+  const perPatch = (nS + 1) * (nT + 1);
+  const vertexTotal = perPatch * patches.length;
+  if (vertexTotal > MAX_UNIFORM_VERTICES) {
+    throw new TessInputError(
+      `uniform tessellation would make ${vertexTotal} vertices, more than the cap ${MAX_UNIFORM_VERTICES}; use fewer segments`,
+    );
+  }
+  const positions = new Float32Array(vertexTotal * 3);
+  const normals = new Float32Array(vertexTotal * 3);
+  const params = new Float32Array(vertexTotal * 2);
+  const patchIds = new Uint32Array(vertexTotal);
+  const indices = new Uint32Array(patches.length * nS * nT * 6);
+
+  // (s, t) of the grid, shared by all patches.
+  for (let b = 0; b <= nT; b++) {
+    for (let a = 0; a <= nS; a++) {
+      const v = b * (nS + 1) + a;
+      params[v * 2] = a / nS;
+      params[v * 2 + 1] = b / nT;
+    }
+  }
+  for (let p = 1; p < patches.length; p++) params.copyWithin(p * perPatch * 2, 0, perPatch * 2);
+
+  let o = 0;
+  for (let p = 0; p < patches.length; p++) {
+    const patch = patches[p]!;
+    const base = p * perPatch;
+    patchIds.fill(p, base, base + perPatch);
+    writePatchGrid(patch, nS, nT, positions, normals, base);
+    for (let b = 0; b < nT; b++) {
+      for (let a = 0; a < nS; a++) {
+        const v00 = base + b * (nS + 1) + a;
+        const v10 = v00 + 1;
+        const v01 = v00 + nS + 1;
+        const v11 = v01 + 1;
+        indices[o++] = v00; indices[o++] = v10; indices[o++] = v11;
+        indices[o++] = v00; indices[o++] = v11; indices[o++] = v01;
+      }
+    }
+  }
+  return { positions, normals, params, patchIds, indices };
+}
+
+/** Points and normals of one patch's grid into positions/normals from vertex `base` on. */
+function writePatchGrid(
+  patch: BezierPatch,
+  nS: number,
+  nT: number,
+  positions: Float32Array,
+  normals: Float32Array,
+  base: number,
+): void {
+  const { degreeS: m, degreeT: n, points: P } = patch;
+  const bs = basisTable(m, nS);
+  const bt = basisTable(n, nT);
+  const cs = m + 1;
+  const ct = n + 1;
+  const extent = patchExtent(patch);
+  const tiny = 1e-20 * extent * extent * extent * extent; // |ds × dt|² below this: a pole, use the fallback
+  for (let b = 0; b <= nT; b++) {
+    // Contract the t-curves at t_b: R_i = Σ_j B_j(t) P_ij and dR_i = Σ_j B'_j(t) P_ij.
+    for (let i = 0; i < cs; i++) {
+      let x = 0, y = 0, z = 0, dx = 0, dy = 0, dz = 0;
+      for (let j = 0; j < ct; j++) {
+        const w = bt.values[b * ct + j]!;
+        const dw = bt.derivatives[b * ct + j]!;
+        const q = (j * cs + i) * 3;
+        const px = P[q]!, py = P[q + 1]!, pz = P[q + 2]!;
+        x += w * px; y += w * py; z += w * pz;
+        dx += dw * px; dy += dw * py; dz += dw * pz;
+      }
+      R[i * 3] = x; R[i * 3 + 1] = y; R[i * 3 + 2] = z;
+      dR[i * 3] = dx; dR[i * 3 + 1] = dy; dR[i * 3 + 2] = dz;
+    }
+    const rowBase = base + b * (nS + 1);
+    for (let a = 0; a <= nS; a++) {
+      let x = 0, y = 0, z = 0, sx = 0, sy = 0, sz = 0, tx = 0, ty = 0, tz = 0;
+      for (let i = 0; i < cs; i++) {
+        const w = bs.values[a * cs + i]!;
+        const dw = bs.derivatives[a * cs + i]!;
+        const rx = R[i * 3]!, ry = R[i * 3 + 1]!, rz = R[i * 3 + 2]!;
+        x += w * rx; y += w * ry; z += w * rz;
+        sx += dw * rx; sy += dw * ry; sz += dw * rz;
+        tx += w * dR[i * 3]!; ty += w * dR[i * 3 + 1]!; tz += w * dR[i * 3 + 2]!;
+      }
+      const v = rowBase + a;
+      const vo = v * 3;
+      if (a === 0 || a === nS || b === 0 || b === nT) {
+        // Border: bit-identical with the neighbour's border (see patch-borders.ts).
+        if (a === 0 || a === nS) borderPoint(patch, a === 0 ? 's0' : 's1', b / nT, (nT - b) / nT, borderScratch);
+        else borderPoint(patch, b === 0 ? 't0' : 't1', a / nS, (nS - a) / nS, borderScratch);
+        x = borderScratch[0]!; y = borderScratch[1]!; z = borderScratch[2]!;
+      }
+      positions[vo] = x; positions[vo + 1] = y; positions[vo + 2] = z;
+      const nx = sy * tz - sz * ty;
+      const ny = sz * tx - sx * tz;
+      const nz = sx * ty - sy * tx;
+      const len2 = nx * nx + ny * ny + nz * nz;
+      if (len2 > tiny) {
+        const k = 1 / Math.sqrt(len2);
+        normals[vo] = nx * k; normals[vo + 1] = ny * k; normals[vo + 2] = nz * k;
+      } else {
+        patchNormal(patch, (a / nS), (b / nT), fallbackNormal, extent);
+        normals[vo] = fallbackNormal[0]!; normals[vo + 1] = fallbackNormal[1]!; normals[vo + 2] = fallbackNormal[2]!;
+      }
+    }
+  }
+}
