@@ -77,15 +77,14 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     lessonIndex: 0,
     stepIndex: 0,
     memory: () => (stage ? { ...stage.renderer.info.memory } : null),
+    // three.js keeps the WEBGL_lose_context extension it got before the loss; a fresh lookup after it returns null.
     loseContext: () => {
-      const ext = stage?.renderer.getContext().getExtension('WEBGL_lose_context');
-      ext?.loseContext();
-      return Boolean(ext);
+      stage?.renderer.forceContextLoss();
+      return stage !== null;
     },
     restoreContext: () => {
-      const ext = stage?.renderer.getContext().getExtension('WEBGL_lose_context');
-      ext?.restoreContext();
-      return Boolean(ext);
+      stage?.renderer.forceContextRestore();
+      return stage !== null;
     },
   };
   window.__tessLab = debug;
@@ -143,13 +142,18 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     debug.figure = null;
   }
 
+  let pendingUrl: ReturnType<typeof setTimeout> | undefined;
   function replaceParams(values: Readonly<Record<string, ParamValues[string]>>): void {
+    currentParams = { ...currentParams, ...values };
+    // Dragging fires many changes a second; browsers throttle replaceState, so write the link once it settles.
+    clearTimeout(pendingUrl);
+    pendingUrl = setTimeout(writeParamsToUrl, 150);
+  }
+  function writeParamsToUrl(): void {
     const step = stepAt(current);
     const schema = FIGURE_CATALOG[step.figure]?.params ?? {};
-    currentParams = { ...currentParams, ...values };
     const query = formatParams(schema, currentParams, step.params);
-    const hash = formatRoute(lessons[current.lessonIndex]!.slug, current.stepIndex, query);
-    history.replaceState(history.state, '', hash);
+    history.replaceState(history.state, '', formatRoute(lessons[current.lessonIndex]!.slug, current.stepIndex, query));
   }
 
   async function showFigure(step: CompiledStep, params: ParamValues, token: number): Promise<void> {
@@ -229,6 +233,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
   }
 
   function show(route: Route): void {
+    clearTimeout(pendingUrl);
     const previous = current;
     current = route;
     const lesson = lessons[route.lessonIndex]!;
@@ -320,7 +325,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
 
   function onHashChange(): void {
     const route = parseRoute(location.hash, lessonIndex);
-    if (route.notice) {
+    if (route.notice || location.hash === '' || location.hash === '#' || location.hash === '#/') {
       // Keep the notice, but put a real address in the bar so reload and sharing work.
       history.replaceState(history.state, '', formatRoute(lessons[route.lessonIndex]!.slug, route.stepIndex));
     }

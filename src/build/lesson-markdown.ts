@@ -41,13 +41,21 @@ export function lessonSlugFromFile(fileName: string): { order: number; slug: str
   return { order: Number(match[1]), slug: match[2] as string };
 }
 
-function createMarkdown(): MarkdownIt {
+type Markdown = InstanceType<typeof MarkdownIt>;
+type KatexPluginOptions = NonNullable<Parameters<typeof markdownItKatex>[1]>;
+
+function createMarkdown(): Markdown {
   const md = new MarkdownIt({ html: false, linkify: false, typographer: true });
-  md.use(markdownItKatex, { katex, throwOnError: false, output: 'html' });
+  // The plugin bundles an older KaTeX; hand it ours (0.19), whose option types only add error codes.
+  md.use(katexPlugin, { katex: katex as unknown as KatexPluginOptions['katex'], throwOnError: false, output: 'html' });
   return md;
 }
 
-let sharedMarkdown: MarkdownIt | undefined;
+let sharedMarkdown: Markdown | undefined;
+
+// The package is CommonJS with `exports.default`: Node's ESM loader hands us the exports object.
+const katexPlugin: typeof markdownItKatex =
+  (markdownItKatex as unknown as { default?: typeof markdownItKatex }).default ?? markdownItKatex;
 
 function parseFigureBlock(source: string, where: string): { figure: string; params: Record<string, ParamValue> } {
   const words = source.trim().split(/\s+/).filter((w) => w !== '');
@@ -163,7 +171,7 @@ export function compileLessons(files: readonly { name: string; text: string }[])
   const seen = new Map<string, string>();
   const ordered = files
     .map((f) => ({ ...f, ...lessonSlugFromFile(f.name) }))
-    .sort((a, b) => a.order - b.order);
+    .toSorted((a, b) => a.order - b.order);
   for (const f of ordered) {
     for (const key of [`order ${f.order}`, `slug ${f.slug}`]) {
       const other = seen.get(key);

@@ -1,0 +1,228 @@
+/**
+ * The lesson shell in real Chromium, against the production build served from a sub-path.
+ */
+import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import type { Browser, BrowserContext, Page } from 'playwright-core';
+import AxeBuilder from '@axe-core/playwright';
+import { compileLessons } from '../../src/build/lesson-markdown.ts';
+import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
+import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
+
+const chromiumPath = inject('chromiumPath');
+const baseUrl = inject('baseUrl');
+const lessons = compileLessons(readLessonFiles('lessons'));
+const totalSteps = lessons.reduce((n, l) => n + l.steps.length, 0);
+
+async function stepOf(page: Page): Promise<{ lesson: number; step: number }> {
+  return page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }));
+}
+
+describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
+  let browser: Browser;
+  let context: BrowserContext;
+
+  beforeAll(async () => {
+    browser = await launchChromium(chromiumPath);
+  });
+  afterAll(async () => {
+    await browser?.close();
+  });
+
+  async function openPage(hash = ''): Promise<{ page: Page; errors: string[] }> {
+    context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+    const page = await context.newPage();
+    const errors = collectErrors(page);
+    await page.goto(`${baseUrl}${hash}`);
+    await waitForFigure(page);
+    return { page, errors };
+  }
+
+  it('walks every step of every lesson with the keyboard, drawing each figure without errors', async () => {
+    const { page, errors } = await openPage();
+    const keys = ['ArrowRight', 'PageDown', ' '];
+    for (let i = 0; i < totalSteps; i++) {
+      const where = await stepOf(page);
+      const lesson = lessons[where.lesson]!;
+      expect(page.url()).toContain(`#/${lesson.slug}/${where.step + 1}`);
+      await expect(page.locator('#step-text h2').textContent()).resolves.toBe(lesson.steps[where.step]!.title);
+      const ink = countInkPixels(await stageShot(page));
+      expect(ink, `figure of ${lesson.slug} step ${where.step + 1} is blank`).toBeGreaterThan(2000);
+      expect(await page.locator('[aria-current="step"]').textContent()).toBe(lesson.steps[where.step]!.title);
+      if (i < totalSteps - 1) {
+        await page.keyboard.press(keys[i % keys.length]!);
+        await waitForFigure(page);
+      }
+    }
+    // PageUp and ArrowLeft go back; Home and End stay within the lesson.
+    await page.keyboard.press('PageUp');
+    await waitForFigure(page);
+    await page.keyboard.press('ArrowLeft');
+    await waitForFigure(page);
+    const back = await stepOf(page);
+    expect(back.lesson * 100 + back.step).toBe((lessons.length - 1) * 100 + lessons.at(-1)!.steps.length - 3);
+    await page.keyboard.press('Home');
+    await waitForFigure(page);
+    expect((await stepOf(page)).step).toBe(0);
+    await page.keyboard.press('End');
+    await waitForFigure(page);
+    expect((await stepOf(page)).step).toBe(lessons.at(-1)!.steps.length - 1);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('lands on the same step after a deep link and a reload, and back/forward walk the steps', async () => {
+    const slug = lessons[1]!.slug;
+    const { page, errors } = await openPage(`#/${slug}/3`);
+    expect(await stepOf(page)).toEqual({ lesson: 1, step: 2 });
+    await page.reload();
+    await waitForFigure(page);
+    expect(await stepOf(page)).toEqual({ lesson: 1, step: 2 });
+    await page.getByRole('button', { name: 'Next step' }).click();
+    await waitForFigure(page);
+    expect(await stepOf(page)).toEqual({ lesson: 1, step: 3 });
+    await page.goBack();
+    await waitForFigure(page);
+    expect(await stepOf(page)).toEqual({ lesson: 1, step: 2 });
+    await page.goForward();
+    await waitForFigure(page);
+    expect(await stepOf(page)).toEqual({ lesson: 1, step: 3 });
+    await page.getByRole('button', { name: 'Previous step' }).click();
+    await waitForFigure(page);
+    expect(await stepOf(page)).toEqual({ lesson: 1, step: 2 });
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('applies figure parameters from the link, and keeps the link in step with the figure', async () => {
+    const slug = lessons[1]!.slug;
+    const { page, errors } = await openPage(`#/${slug}/5?resolution=9`);
+    await expect(page.locator('[data-stat="triangles"]').textContent()).resolves.toMatch(/^162 /);
+    await page.getByLabel('Grid n').fill('3');
+    await expect.poll(() => page.locator('[data-stat="triangles"]').textContent()).toMatch(/^18 /);
+    await expect.poll(() => page.url()).toContain('resolution=3');
+    await page.reload();
+    await waitForFigure(page);
+    await expect(page.locator('[data-stat="triangles"]').textContent()).resolves.toMatch(/^18 /);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  for (const hash of ['#/no-such-lesson/2', '#/parametric-surfaces/99', '#/%E0%A4%A/1', '#garbage?x=%ZZ', `#/${'a'.repeat(3000)}`, '#/parametric-surfaces/2?resolution=1e9&__proto__=1']) {
+    it(`shows a notice and a real step for the malformed hash ${hash.slice(0, 40)}`, async () => {
+      const { page, errors } = await openPage(hash);
+      expect(await page.locator('#notice').isVisible()).toBe(true);
+      expect((await page.locator('#notice').textContent())?.length).toBeGreaterThan(10);
+      expect(await page.locator('#step-text h2').textContent()).toBeTruthy();
+      expect(countInkPixels(await stageShot(page))).toBeGreaterThan(2000);
+      expect(errors).toEqual([]);
+      await context.close();
+    });
+  }
+
+  it('keys typed into a form control do not change the step', async () => {
+    const { page } = await openPage(`#/${lessons[1]!.slug}/5`);
+    const slider = page.getByLabel('Grid n');
+    await slider.focus();
+    const before = await page.locator('[data-stat="triangles"]').textContent();
+    await page.keyboard.press('ArrowRight');
+    await page.keyboard.press('PageDown');
+    await page.keyboard.press(' ');
+    expect(await stepOf(page)).toEqual({ lesson: 1, step: 4 });
+    expect(await page.locator('[data-stat="triangles"]').textContent()).not.toBe(before);
+    await page.getByLabel('Show').focus();
+    await page.keyboard.press('ArrowLeft');
+    expect(await stepOf(page)).toEqual({ lesson: 1, step: 4 });
+    await context.close();
+  });
+
+  it('has no serious or critical accessibility violations on any step', async () => {
+    const { page } = await openPage();
+    for (const [li, lesson] of lessons.entries()) {
+      for (let si = 0; si < lesson.steps.length; si++) {
+        await page.goto(`${baseUrl}#/${lesson.slug}/${si + 1}`);
+        await waitForFigure(page);
+        const results = await new AxeBuilder({ page }).analyze();
+        const bad = results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+        expect(bad.map((v) => `${lesson.slug}/${si + 1}: ${v.id}: ${v.help}`), `lesson ${li}`).toEqual([]);
+      }
+    }
+    await context.close();
+  });
+
+  it('returns renderer memory to its baseline after 100 step changes', async () => {
+    const { page, errors } = await openPage();
+    const baseline = await page.evaluate(() => window.__tessLab!.memory());
+    for (let i = 0; i < 100; i++) {
+      await page.keyboard.press(i % 10 < 5 ? 'ArrowRight' : 'ArrowLeft');
+      await waitForFigure(page);
+    }
+    // After an even walk we are back on step 1.
+    expect(await stepOf(page)).toEqual({ lesson: 0, step: 0 });
+    const after = await page.evaluate(() => window.__tessLab!.memory());
+    expect(after).toEqual(baseline);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('shows a message on WebGL context loss and draws again once it is restored', async () => {
+    const { page } = await openPage(`#/${lessons[1]!.slug}/2`);
+    expect(await page.evaluate(() => window.__tessLab!.loseContext())).toBe(true);
+    await page.waitForFunction(() => !document.getElementById('figure-message')!.hidden);
+    expect(await page.locator('#figure-message').textContent()).toContain('graphics context was lost');
+    await page.evaluate(() => window.__tessLab!.restoreContext());
+    await page.waitForFunction(() => document.getElementById('figure-message')!.hidden);
+    await waitForFigure(page);
+    expect(countInkPixels(await stageShot(page))).toBeGreaterThan(2000);
+    await context.close();
+  });
+
+  it('the parametric-surface point moves with the arrow keys and the pixels change', async () => {
+    const { page, errors } = await openPage(`#/${lessons[1]!.slug}/1`);
+    const before = await page.locator('[data-stat="point"]').textContent();
+    const shotBefore = await stageShot(page);
+    await page.locator('.point-handle').focus();
+    await page.keyboard.press('ArrowRight');
+    await page.keyboard.press('ArrowUp');
+    await waitForFigure(page);
+    const after = await page.locator('[data-stat="point"]').textContent();
+    expect(after).not.toBe(before);
+    expect(after).toContain('(s, t) = (0.33, 0.63)');
+    expect(await stepOf(page)).toEqual({ lesson: 1, step: 0 });
+    expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(50);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('the parametric-surface point follows a drag in the square', async () => {
+    const { page } = await openPage(`#/${lessons[1]!.slug}/1`);
+    const box = (await page.locator('#figure-canvas').boundingBox())!;
+    const before = await page.locator('[data-stat="point"]').textContent();
+    await page.mouse.move(box.x + box.width * 0.2, box.y + box.height * 0.5);
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width * 0.25, box.y + box.height * 0.4, { steps: 4 });
+    await page.mouse.up();
+    expect(await page.locator('[data-stat="point"]').textContent()).not.toBe(before);
+    await context.close();
+  });
+});
+
+describe.skipIf(!chromiumPath)('without WebGL', () => {
+  it('still reads the lesson text and says why the figure cannot draw', async () => {
+    const browser = await launchChromium(chromiumPath, ['--disable-webgl', '--disable-webgl2']);
+    const context = await browser.newContext();
+    const page = await context.newPage();
+    const errors = collectErrors(page);
+    await page.goto(`${baseUrl}#/${lessons[1]!.slug}/2`);
+    await waitForFigure(page);
+    expect(await page.evaluate(() => window.__tessLab!.webgl)).toBe(false);
+    const message = await page.locator('#figure-message').textContent();
+    expect(message).toContain('cannot draw here');
+    expect(message).toContain('WebGL');
+    expect(await page.locator('#step-text').textContent()).toContain('constant');
+    await page.keyboard.press('ArrowRight');
+    await waitForFigure(page);
+    expect(await page.locator('#figure-message').isVisible()).toBe(true);
+    expect(errors).toEqual([]);
+    await browser.close();
+  });
+});
