@@ -1,0 +1,83 @@
+/**
+ * `npm run tess -- curve --control "x,y[,z] x,y[,z] ..." (--tolerance T | --pixels P --camera "...")
+ *  [--rules ...] [--min-depth N] [--max-depth N]`
+ *
+ * Prints JSON: { "params": [...], "points": [[...], ...], "segments": n, "maxError": e,
+ * "maxDepthReached": bool, "capped": bool, "errorUnit": "world" | "pixels" }.
+ * maxError is the measured error (curve-error.ts) in the tolerance's unit; it is null when part of
+ * the curve lies at or behind the camera's near plane (an infinite pixel error).
+ */
+import { type BezierCurve, MAX_BEZIER_DEGREE, bezierCurveFromPoints } from '../tess/bezier-curve.ts';
+import { measurePolylineError } from '../tess/curve-error.ts';
+import { tessellateCurve } from '../tess/curve-tessellate.ts';
+import { TessInputError } from '../tess/errors.ts';
+import {
+  type CliCommand,
+  CliUsageError,
+  SUBDIVISION_FLAGS,
+  SUBDIVISION_USAGE,
+  parseFlags,
+  subdivisionOptionsFromFlags,
+} from './args.ts';
+
+const USAGE = `curve --control "x,y[,z] x,y[,z] ..." ${SUBDIVISION_USAGE}`;
+
+/** Parses "x,y x,y ..." or "x,y,z x,y,z ..." (points separated by spaces or semicolons). */
+export function parseControlPoints(text: string): BezierCurve {
+  const tokens = text
+    .trim()
+    .split(/[\s;]+/)
+    .filter((s) => s !== '');
+  if (tokens.length < 2) {
+    throw new CliUsageError(`--control needs at least 2 points "x,y x,y ..." (at most ${MAX_BEZIER_DEGREE + 1}), got ${tokens.length}`);
+  }
+  const points = tokens.map((token, i) => {
+    const parts = token.split(',');
+    const coords = parts.map((s) => (s.trim() === '' ? NaN : Number(s)));
+    if ((parts.length !== 2 && parts.length !== 3) || coords.some((c) => !Number.isFinite(c))) {
+      throw new CliUsageError(`--control: point ${i} "${token}" must be x,y or x,y,z with finite numbers`);
+    }
+    return coords;
+  });
+  try {
+    return bezierCurveFromPoints(points);
+  } catch (error) {
+    if (error instanceof TessInputError) throw new CliUsageError(`--control: ${error.message}`);
+    throw error;
+  }
+}
+
+export const curveCommand: CliCommand = {
+  summary: 'tessellate a Bezier curve (degree 1-7, 2D or 3D) and print the polyline as JSON',
+  usage: USAGE,
+  run(argv, io) {
+    const args = parseFlags(argv, { control: 'value', ...SUBDIVISION_FLAGS });
+    if (args.positionals.length > 0) {
+      throw new CliUsageError(`unexpected argument "${args.positionals[0] ?? ''}" (usage: ${USAGE})`);
+    }
+    const controlText = args.flags.get('control');
+    if (controlText === undefined) throw new CliUsageError(`give --control "x,y x,y ..." (usage: ${USAGE})`);
+    const curve = parseControlPoints(controlText);
+    const options = subdivisionOptionsFromFlags(args);
+    if (args.flags.has('camera') && options.camera === undefined) {
+      throw new CliUsageError('--camera is used only with --pixels (a --tolerance is in world units)');
+    }
+
+    const result = tessellateCurve(curve, options);
+    const error = measurePolylineError(curve, result.params, result.points, options.camera ? { camera: options.camera } : {});
+
+    const d = result.dimension;
+    const points: number[][] = [];
+    for (let i = 0; i < result.params.length; i++) points.push(Array.from(result.points.subarray(i * d, (i + 1) * d)));
+    const output = {
+      params: Array.from(result.params),
+      points,
+      segments: result.segments,
+      maxError: Number.isFinite(error.maxError) ? error.maxError : null,
+      maxDepthReached: result.maxDepthReached,
+      capped: result.capped,
+      errorUnit: error.unit,
+    };
+    io.stdout(`${JSON.stringify(output)}\n`);
+  },
+};
