@@ -29,6 +29,7 @@ import {
   type ResolvedSubdivision,
   type SubdivisionOptions,
   type SubdivisionRule,
+  SUBDIVISION_RULES,
   bezierChordDeviationBound,
   chordDeviationAt,
   chordPointAt,
@@ -103,6 +104,14 @@ function copyPoint(p: Float64Array, dim: number): TracePoint {
   return Array.from(p.subarray(0, dim));
 }
 
+/** A set of rules as bits (bit i is SUBDIVISION_RULES[i]): a number, so deciding allocates nothing. */
+type RuleSet = number;
+const RULE_BIT = Object.fromEntries(SUBDIVISION_RULES.map((rule, i) => [rule, 1 << i])) as Record<SubdivisionRule, number>;
+
+function ruleNames(rules: RuleSet): SubdivisionRule[] {
+  return SUBDIVISION_RULES.filter((rule) => (rules & RULE_BIT[rule]) !== 0);
+}
+
 /**
  * Tessellates a Bezier curve into a polyline by recursive midpoint subdivision. Throws
  * TessInputError for an invalid curve or options ("tolerance must be > 0, got 0").
@@ -173,19 +182,19 @@ export function tessellateCurve(
 
     // Should the chord p0-p1 be split? (minDepth forces it; otherwise any rule that fires)
     const forcedByMinDepth = depth < settings.minDepth;
-    const fired = forcedByMinDepth ? [] : rulesThatFire(t0, t1, t05, p0, p1, c05, depth, id);
-    if (forcedByMinDepth || fired.length > 0) {
+    const fired = forcedByMinDepth ? 0 : rulesThatFire(t0, t1, t05, p0, p1, c05, depth, id);
+    if (forcedByMinDepth || fired !== 0) {
       if (depth >= settings.maxDepth) {
         maxDepthReached = true;
-        trace?.({ kind: 'max-depth', spanId: id, depth, rules: fired });
+        trace?.({ kind: 'max-depth', spanId: id, depth, rules: ruleNames(fired) });
       } else if (leafCount >= settings.maxSegments) {
         capped = true;
-        trace?.({ kind: 'max-segments', spanId: id, depth, rules: fired });
+        trace?.({ kind: 'max-segments', spanId: id, depth, rules: ruleNames(fired) });
       } else {
         leafCount++;
         const left = nextId++;
         const right = nextId++;
-        trace?.({ kind: 'split', spanId: id, depth, tMid: t05, pMid: copyPoint(c05, dim), rules: fired, forcedByMinDepth, childIds: [left, right] });
+        trace?.({ kind: 'split', spanId: id, depth, tMid: t05, pMid: copyPoint(c05, dim), rules: ruleNames(fired), forcedByMinDepth, childIds: [left, right] });
         tessellateSpan(t0, t05, p0, c05, depth + 1, left, id);
         tessellateSpan(t05, t1, c05, p1, depth + 1, right, id);
         return;
@@ -199,7 +208,7 @@ export function tessellateCurve(
   }
 
   /**
-   * Asks each enabled rule whether the span must split and returns those that fired. Rules are
+   * Asks each enabled rule whether the span must split and returns the set that fired. Rules are
    * OR-combined, so without a trace the first one that fires ends the questioning; with a trace
    * every rule is asked, so a figure can label each split with all of its reasons.
    */
@@ -212,13 +221,13 @@ export function tessellateCurve(
     c05: Float64Array,
     depth: number,
     spanId: number,
-  ): SubdivisionRule[] {
-    const fired: SubdivisionRule[] = [];
+  ): RuleSet {
+    let fired: RuleSet = 0;
     for (const rule of settings.rules) {
       const value = measureRule(rule, t0, t1, t05, p0, p1, c05);
       const threshold = rule === 'angle' ? settings.maxAngleDeg : rule === 'ratio' ? settings.maxRatio : settings.tolerance;
-      const isFired = value > threshold;
-      if (isFired) fired.push(rule);
+      const isFired = !(value <= threshold); // a NaN would also split (still bounded by maxDepth)
+      if (isFired) fired |= RULE_BIT[rule];
       if (trace !== null) traceTest(rule, value, threshold, isFired, depth, spanId, trace);
       else if (isFired) break;
     }

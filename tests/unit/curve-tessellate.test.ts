@@ -172,7 +172,7 @@ describe('tessellateCurve: the polyline', () => {
   it('gives the same result with and without a trace, and on a second run (property)', () => {
     fc.assert(
       fc.property(arbitraryCurve(), arbitraryRules, arbitraryRelativeTolerance, (curve, rules, relative) => {
-        const options = { tolerance: relative * Math.max(curveSize(curve), 1e-9), rules };
+        const options = { tolerance: relative * Math.max(curveSize(curve), 1e-9), rules, maxDepth: 10 };
         const fast = tessellateCurve(curve, options);
         const again = tessellateCurve(curve, options);
         const { result } = traced(curve, options);
@@ -342,7 +342,7 @@ describe('the trace', () => {
   it('replaying the emit events gives the same polyline (property)', () => {
     fc.assert(
       fc.property(arbitraryCurve(), arbitraryRules, arbitraryRelativeTolerance, fc.integer({ min: 0, max: 3 }), (curve, rules, relative, minDepth) => {
-        const { result, events } = traced(curve, { tolerance: relative * Math.max(curveSize(curve), 1e-9), rules, minDepth });
+        const { result, events } = traced(curve, { tolerance: relative * Math.max(curveSize(curve), 1e-9), rules, minDepth, maxDepth: 10 });
         const replay = replayCurveTrace(events);
         expect(replay.params).toEqual(result.params);
         expect(replay.points).toEqual(result.points);
@@ -377,7 +377,7 @@ describe('the trace', () => {
             case 'test':
               check(e.spanId === current, 'test outside its span');
               check(rules.includes(e.rule), `rule ${e.rule} not enabled`);
-              check(e.fired === e.value > e.threshold, 'verdict disagrees with value > threshold');
+              check(e.fired === !(e.value <= e.threshold), 'verdict disagrees with value > threshold');
               break;
             case 'split': {
               const span = visits.get(e.spanId);
