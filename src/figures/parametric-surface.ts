@@ -13,6 +13,7 @@ import {
   MeshLambertMaterial,
   OrthographicCamera,
   PerspectiveCamera,
+  Vector3,
   Scene,
   SphereGeometry,
   CircleGeometry,
@@ -95,7 +96,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ['s →', 0.5, -0.08],
     ['t ↑', -0.09, 0.5],
     ['(0, 0)', -0.04, -0.06],
-    ['(1, 1)', 1.04, 1.06],
+    ['(1, 1)', 0.94, 1.07],
   ] as const;
   for (const [text, x, y] of axisLabels) {
     const label = createLabel(text);
@@ -110,7 +111,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   sun.position.set(2, 4, 3);
   surfaceScene.add(sun);
   const surfaceCamera = new PerspectiveCamera(40, 1.4, 0.05, 50);
-  surfaceCamera.position.set(1.7, 1.9, 2.6);
+  const viewDirection = new Vector3(0.5, 0.55, 0.8).normalize();
+  let fittedSurface = '';
   const surfaceMaterial = new MeshLambertMaterial({
     color: ROLE.surface,
     side: DoubleSide,
@@ -263,6 +265,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const mesh = tessellateParametricGrid(fn, n, n);
     surfaceMesh.geometry.dispose();
     surfaceMesh.geometry = meshToGeometry(mesh);
+    if (fittedSurface !== state.surface) fitSurfaceCamera();
     const grid = Array.from({ length: n + 1 }, (_, i) => i / n);
     const showLines = state.show === 'lines';
     const showTriangles = state.show === 'triangles';
@@ -347,6 +350,20 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.requestRender();
   }
 
+  /** Frame the whole surface (a new surface, or a new view shape), seen from the same direction. */
+  function fitSurfaceCamera(): void {
+    const sphere = surfaceMesh.geometry.boundingSphere;
+    if (!sphere) return;
+    fittedSurface = state.surface;
+    const halfFov = (surfaceCamera.fov * Math.PI) / 360;
+    const fit = Math.min(halfFov, Math.atan(Math.tan(halfFov) * surfaceCamera.aspect));
+    const distance = (sphere.radius * 1.08) / Math.sin(fit);
+    orbit.target.copy(sphere.center);
+    surfaceCamera.position.copy(sphere.center).addScaledVector(viewDirection, distance);
+    surfaceCamera.updateProjectionMatrix();
+    orbit.update();
+  }
+
   function fitCameras(width: number, height: number): void {
     views = splitSideBySide(width, height, 0.42, 8);
     const [square, surface] = views;
@@ -364,6 +381,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     squareCamera.updateProjectionMatrix();
     surfaceCamera.aspect = surface.width / surface.height;
     surfaceCamera.updateProjectionMatrix();
+    fitSurfaceCamera();
     placeHandle();
   }
 
