@@ -85,7 +85,7 @@ export function normalize(out: Vec3, a: ReadonlyVec3): Vec3 | null {
     set(out, 0, 0, 0);
     return null;
   }
-  return scale(out, a, 1 / len);
+  return set(out, at(a, 0) / len, at(a, 1) / len, at(a, 2) / len);
 }
 
 export function isFiniteVec3(a: ReadonlyVec3): boolean {
