@@ -48,7 +48,7 @@ import type { CurveTraceListener, TracePoint } from './curve-trace.ts';
 // The trace's event types live in curve-trace.ts, so that each event kind is written in this file
 // exactly once, on the line that emits it (the lesson's source panel finds the line by that text).
 export type * from './curve-trace.ts';
-export { replayCurveTrace } from './curve-trace.ts';
+export { curveSpanTree, replayCurveTrace, spanIdOf } from './curve-trace.ts';
 
 export interface CurveTessellation {
   /** Parameters of the polyline's vertices, strictly increasing from exactly 0 to exactly 1. */

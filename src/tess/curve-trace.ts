@@ -125,3 +125,60 @@ export function replayCurveTrace(events: readonly CurveTraceEvent[]): {
   });
   return { params, points, dimension, segments: emits.length };
 }
+
+/** The span an event belongs to (a visit's own id, every other event's spanId). */
+export function spanIdOf(event: CurveTraceEvent): number {
+  return event.kind === 'visit' ? event.id : event.spanId;
+}
+
+/** One node of the recursion tree, for a tree panel. */
+export interface CurveSpanNode {
+  id: number;
+  parentId: number | null;
+  depth: number;
+  t0: number;
+  t1: number;
+  /** [left, right] after a split, else null. */
+  childIds: [number, number] | null;
+  /** How the span ended: split, emitted as a segment, emitted because a cap stopped it. */
+  outcome: 'split' | 'emit' | 'max-depth' | 'max-segments';
+  /** The rules that fired (empty for a span that was good enough, or split by minDepth). */
+  rules: SubdivisionRule[];
+  /** Index in the event list of the span's visit event and of its last event. */
+  firstEvent: number;
+  lastEvent: number;
+}
+
+/** The recursion tree of a trace, indexed by span id (ids are 0..count-1). */
+export function curveSpanTree(events: readonly CurveTraceEvent[]): CurveSpanNode[] {
+  const nodes: CurveSpanNode[] = [];
+  events.forEach((e, index) => {
+    if (e.kind === 'visit') {
+      nodes[e.id] = {
+        id: e.id,
+        parentId: e.parentId,
+        depth: e.depth,
+        t0: e.t0,
+        t1: e.t1,
+        childIds: null,
+        outcome: 'emit',
+        rules: [],
+        firstEvent: index,
+        lastEvent: index,
+      };
+      return;
+    }
+    const node = nodes[e.spanId];
+    if (node === undefined) throw new Error(`curveSpanTree: event ${index} refers to span ${e.spanId} before its visit`);
+    node.lastEvent = index;
+    if (e.kind === 'split') {
+      node.outcome = 'split';
+      node.childIds = e.childIds;
+      node.rules = e.rules;
+    } else if (e.kind === 'max-depth' || e.kind === 'max-segments') {
+      node.outcome = e.kind;
+      node.rules = e.rules;
+    }
+  });
+  return nodes;
+}

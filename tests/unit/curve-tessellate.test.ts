@@ -14,7 +14,9 @@ import { FOOLED_MIDPOINT_CURVE, FOOLED_MIDPOINT_TOLERANCE, LESSON_CUBICS } from 
 import {
   type CurveTestEvent,
   type CurveTraceEvent,
+  curveSpanTree,
   replayCurveTrace,
+  spanIdOf,
   tessellateCurve,
 } from '../../src/tess/curve-tessellate.ts';
 import { TessInputError } from '../../src/tess/errors.ts';
@@ -407,6 +409,31 @@ describe('the trace', () => {
       }),
       { ...FC_PARAMS, numRuns: 100 },
     );
+  });
+
+  it('curveSpanTree rebuilds the recursion tree: leaves are the segments, in order', () => {
+    const { result, events } = traced(FOOLED_MIDPOINT_CURVE, { tolerance: 0.1, rules: ['midpoint', 'quarter'], maxDepth: 2 });
+    const tree = curveSpanTree(events);
+    expect(tree).toHaveLength(2 * result.segments - 1);
+    const root = tree[0];
+    expect(root).toMatchObject({ id: 0, parentId: null, depth: 0, t0: 0, t1: 1, outcome: 'split', rules: ['quarter'], childIds: [1, 2] });
+    // walk the leaves left to right: they are the output segments
+    const leaves: [number, number][] = [];
+    const walk = (id: number): void => {
+      const node = tree[id];
+      if (node === undefined) throw new Error(`missing node ${id}`);
+      if (node.childIds === null) leaves.push([node.t0, node.t1]);
+      else node.childIds.forEach(walk);
+    };
+    walk(0);
+    expect(leaves.map(([t0]) => t0).concat([1])).toEqual(Array.from(result.params));
+    // at maxDepth 2 the quarter rule still fires on the leaves
+    expect(tree.filter((n) => n.outcome === 'max-depth').length).toBeGreaterThan(0);
+    for (const node of tree) {
+      expect(events[node.firstEvent]?.kind).toBe('visit');
+      expect(spanIdOf(events[node.firstEvent]!)).toBe(node.id);
+      expect(spanIdOf(events[node.lastEvent]!)).toBe(node.id);
+    }
   });
 
   it('a listener may run a tessellation itself without disturbing the outer one', () => {
