@@ -8,7 +8,7 @@
  * the curve lies at or behind the camera's near plane (an infinite pixel error).
  */
 import { type BezierCurve, MAX_BEZIER_DEGREE, bezierCurveFromPoints } from '../tess/bezier-curve.ts';
-import { measurePolylineError } from '../tess/curve-error.ts';
+import { DEFAULT_ERROR_SAMPLES_PER_SEGMENT, MAX_ERROR_SAMPLES, measurePolylineError } from '../tess/curve-error.ts';
 import { tessellateCurve } from '../tess/curve-tessellate.ts';
 import { TessInputError } from '../tess/errors.ts';
 import {
@@ -64,7 +64,12 @@ export const curveCommand: CliCommand = {
     }
 
     const result = tessellateCurve(curve, options);
-    const error = measurePolylineError(curve, result.params, result.points, options.camera ? { camera: options.camera } : {});
+    // 64 samples per segment, fewer for huge outputs so the measurement stays within its cap
+    const samplesPerSegment = Math.max(2, Math.min(DEFAULT_ERROR_SAMPLES_PER_SEGMENT, Math.floor(MAX_ERROR_SAMPLES / result.segments)));
+    const error = measurePolylineError(curve, result.params, result.points, {
+      samplesPerSegment,
+      ...(options.camera ? { camera: options.camera } : {}),
+    });
 
     const d = result.dimension;
     const points: number[][] = [];

@@ -124,6 +124,20 @@ describe('npm run tess -- curve (spawned)', () => {
 });
 
 describe('runTess in-process', () => {
+  it('reads 2D points as z = 0 with --pixels', async () => {
+    let out = '';
+    const camera = 'eye=0,0,10 target=0,0,0 fov=60 height=600';
+    const status = await runTess(['curve', '--control', '-2,0 -1,3 1,3 2,0', '--pixels', '1', '--camera', camera], { stdout: (t) => (out += t) }, () => {});
+    expect(status).toBe(0);
+    const flat = JSON.parse(out) as CurveJson;
+    out = '';
+    await runTess(['curve', '--control', '-2,0,0 -1,3,0 1,3,0 2,0,0', '--pixels', '1', '--camera', camera], { stdout: (t) => (out += t) }, () => {});
+    const spatial = JSON.parse(out) as CurveJson;
+    expect(flat.params).toEqual(spatial.params);
+    expect(flat.maxError).toBeCloseTo(spatial.maxError ?? NaN, 12);
+    expect(flat.points[0]).toEqual([-2, 0]);
+  });
+
   it('exits 1 with a stack (not 2) for an unexpected failure', async () => {
     // an io that fails stands in for a bug: a plain Error, not a usage error
     const err: string[] = [];
