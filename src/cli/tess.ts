@@ -8,10 +8,12 @@ import { pathToFileURL } from 'node:url';
 import { TessInputError } from '../tess/errors.ts';
 import { type CliCommand, type CliIo, CliUsageError, EXIT_USAGE } from './args.ts';
 import { curveCommand } from './curve-command.ts';
+import { surfaceCommand } from './surface-command.ts';
 
 /** The dispatch table: command name -> command. */
 export const COMMANDS: Readonly<Record<string, CliCommand>> = {
   curve: curveCommand,
+  surface: surfaceCommand,
 };
 
 function helpText(): string {

@@ -1,0 +1,214 @@
+/**
+ * `npm run tess -- surface --model teapot|teacup|teaspoon|<preset>|FILE --mode uniform|adaptive|mixed
+ *   [--segments N] [--tolerance T | --pixels P --camera "..."] [--rules ...] [--min-depth N] [--max-depth N]
+ *   [--subpatch-pixels P | --subpatch-size W] [--dice K] [--no-stitch] [--max-leaves N] [--repeat N]
+ *   [--out mesh.obj]`
+ *
+ * Writes a Wavefront OBJ (one `g patch-<index>` per patch, 0-based in file order; `vt` = the
+ * patch's (s, t); `vn` normals) and prints JSON stats:
+ *   { "triangles", "vertices", "maxError", "meanError", "ms", "errorUnit", ...mode details }
+ * ms is the tessellation alone (not reading, measuring or writing); with --repeat N it is the
+ * median of N runs in this process. maxError / meanError are measured (surface-error.ts), in pixels
+ * when --pixels is given, else world units.
+ * Flags mean what they mean for `curve` (args.ts). Mixed mode: --subpatch-pixels with --camera, or
+ * --subpatch-size in world units; --tolerance there is an optional certified bound on the cells.
+ */
+import { readFileSync, writeFileSync } from 'node:fs';
+import { type AdaptiveSurfaceOptions, MAX_LEAVES_HARD_CAP, tessellateAdaptive } from '../tess/adaptive-tessellate.ts';
+import type { BezierPatch } from '../tess/bezier-patch.ts';
+import type { Mesh } from '../tess/mesh.ts';
+import { tessellateMixed, MAX_DICE, type MixedSurfaceOptions } from '../tess/mixed-tessellate.ts';
+import { MODEL_NAMES, isModelName, getModel } from '../tess/models/index.ts';
+import { parsePatchFile } from '../tess/models/patch-formats.ts';
+import { measureSurfaceError } from '../tess/surface-error.ts';
+import { MAX_UNIFORM_SEGMENTS, tessellateUniform } from '../tess/uniform-tessellate.ts';
+import {
+  type CliCommand,
+  CliUsageError,
+  SUBDIVISION_FLAGS,
+  cameraFromFlags,
+  parseFlags,
+  parseIntegerFlag,
+  parseNumberFlag,
+  subdivisionOptionsFromFlags,
+} from './args.ts';
+
+const USAGE =
+  'surface --model teapot|teacup|teaspoon|FILE --mode uniform|adaptive|mixed [--segments N] ' +
+  '[--tolerance T | --pixels P --camera "eye=x,y,z target=x,y,z fov=DEG height=PX"] [--rules midpoint,quarter,angle,ratio,bound] ' +
+  '[--subpatch-pixels P | --subpatch-size W] [--dice K] [--no-stitch] [--max-leaves N] [--repeat N] [--out mesh.obj]';
+
+const FLAGS = {
+  ...SUBDIVISION_FLAGS,
+  model: 'value',
+  mode: 'value',
+  segments: 'value',
+  'subpatch-pixels': 'value',
+  'subpatch-size': 'value',
+  dice: 'value',
+  'no-stitch': 'boolean',
+  'max-leaves': 'value',
+  repeat: 'value',
+  out: 'value',
+  'error-samples': 'value',
+} as const;
+
+/** The patches of --model: a registered name or a teaset / .bpt file. */
+export function loadModelPatches(model: string): readonly BezierPatch[] {
+  if (isModelName(model)) return getModel(model).patches;
+  let text: string;
+  try {
+    text = readFileSync(model, 'utf8');
+  } catch (error) {
+    const code = (error as { code?: string }).code ?? 'unreadable';
+    throw new CliUsageError(`--model "${model}" is neither a model (${MODEL_NAMES.join(', ')}) nor a readable file (${code})`);
+  }
+  try {
+    return parsePatchFile(text);
+  } catch (error) {
+    if (error instanceof Error) throw new CliUsageError(`${model}: ${error.message}`);
+    throw error;
+  }
+}
+
+/** Wavefront OBJ of a surface mesh: one group per patch, v/vt/vn with the same index per corner. */
+export function meshToObj(mesh: Mesh, patchCount: number, header = 'Tessellation Lab surface'): string {
+  const out: string[] = [`# ${header}`, `# ${mesh.positions.length / 3} vertices, ${mesh.indices.length / 3} triangles`];
+  const P = mesh.positions, N = mesh.normals, ST = mesh.params;
+  // The shortest decimal that reads back as the same float32 (1.4, not 1.399999976158142).
+  const f = (x: number): string => {
+    for (let digits = 6; digits < 9; digits++) {
+      const short = Number(x.toPrecision(digits));
+      if (Math.fround(short) === x) return String(short);
+    }
+    return String(Number(x.toPrecision(9)));
+  };
+  for (let v = 0; v < P.length / 3; v++) out.push(`v ${f(P[v * 3]!)} ${f(P[v * 3 + 1]!)} ${f(P[v * 3 + 2]!)}`);
+  for (let v = 0; v < ST.length / 2; v++) out.push(`vt ${f(ST[v * 2]!)} ${f(ST[v * 2 + 1]!)}`);
+  for (let v = 0; v < N.length / 3; v++) out.push(`vn ${f(N[v * 3]!)} ${f(N[v * 3 + 1]!)} ${f(N[v * 3 + 2]!)}`);
+  // Faces grouped by patch (a triangle's patch is its first corner's).
+  const byPatch: number[][] = Array.from({ length: patchCount }, () => []);
+  const I = mesh.indices;
+  for (let k = 0; k < I.length; k += 3) byPatch[mesh.patchIds[I[k]!]!]!.push(k);
+  byPatch.forEach((tris, p) => {
+    out.push(`g patch-${p}`);
+    for (const k of tris) {
+      const a = I[k]! + 1, b = I[k + 1]! + 1, c = I[k + 2]! + 1;
+      out.push(`f ${a}/${a}/${a} ${b}/${b}/${b} ${c}/${c}/${c}`);
+    }
+  });
+  return `${out.join('\n')}\n`;
+}
+
+function median(values: number[]): number {
+  const sorted = values.toSorted((a, b) => a - b);
+  const mid = sorted.length >> 1;
+  return sorted.length % 2 === 1 ? sorted[mid]! : (sorted[mid - 1]! + sorted[mid]!) / 2;
+}
+
+export const surfaceCommand: CliCommand = {
+  summary: 'tessellate Bezier patches (teaset, presets or a file) uniform, adaptive or mixed; write OBJ, print stats',
+  usage: USAGE,
+  run(argv, io) {
+    const args = parseFlags(argv, FLAGS);
+    const f = args.flags;
+    if (args.positionals.length > 0) throw new CliUsageError(`unexpected argument "${args.positionals[0] ?? ''}" (usage: ${USAGE})`);
+    const model = f.get('model');
+    if (model === undefined) throw new CliUsageError(`give --model (${MODEL_NAMES.join(', ')} or a file)`);
+    const mode = f.get('mode') ?? 'uniform';
+    if (mode !== 'uniform' && mode !== 'adaptive' && mode !== 'mixed') {
+      throw new CliUsageError(`--mode must be uniform, adaptive or mixed, got "${mode}"`);
+    }
+    if (f.has('max-segments')) throw new CliUsageError('--max-segments caps curves; for surfaces use --max-leaves');
+    const only = (flags: string[], modes: string): void => {
+      for (const name of flags) if (f.has(name)) throw new CliUsageError(`--${name} is used only with --mode ${modes}`);
+    };
+    const repeat = parseIntegerFlag('repeat', f.get('repeat') ?? '1', 1, 1000);
+    const errorSamples = parseIntegerFlag('error-samples', f.get('error-samples') ?? '4', 1, 64);
+    const stitch = !f.has('no-stitch');
+    const patches = loadModelPatches(model);
+
+    let run: () => Mesh;
+    let errorCamera = undefined as ReturnType<typeof cameraFromFlags> | undefined;
+    const details: Record<string, unknown> = { mode };
+    if (mode === 'uniform') {
+      only(['tolerance', 'pixels', 'rules', 'min-depth', 'max-depth', 'max-angle', 'max-ratio', 'max-leaves', 'no-stitch', 'camera'], 'adaptive or mixed');
+      only(['subpatch-pixels', 'subpatch-size', 'dice'], 'mixed');
+      const segments = parseIntegerFlag('segments', f.get('segments') ?? '16', 1, MAX_UNIFORM_SEGMENTS);
+      details.segments = segments;
+      run = () => tessellateUniform(patches, segments);
+    } else if (mode === 'adaptive') {
+      only(['segments'], 'uniform');
+      only(['subpatch-pixels', 'subpatch-size', 'dice'], 'mixed');
+      const options: AdaptiveSurfaceOptions = { ...subdivisionOptionsFromFlags(args), stitch };
+      const maxLeaves = f.get('max-leaves');
+      if (maxLeaves !== undefined) options.maxLeaves = parseIntegerFlag('max-leaves', maxLeaves, 1, MAX_LEAVES_HARD_CAP);
+      errorCamera = options.camera;
+      run = () => {
+        const result = tessellateAdaptive(patches, options);
+        details.leaves = result.report.leaves;
+        details.depthCapHits = result.report.depthCapHits;
+        details.sizeCapHits = result.report.sizeCapHits;
+        return result.mesh;
+      };
+    } else {
+      only(['segments'], 'uniform');
+      only(['pixels', 'rules', 'min-depth', 'max-angle', 'max-ratio', 'max-leaves'], 'adaptive');
+      const options: MixedSurfaceOptions = { stitch };
+      const camera = cameraFromFlags(args);
+      if (camera) options.camera = camera;
+      const px = f.get('subpatch-pixels');
+      const size = f.get('subpatch-size');
+      if (px !== undefined) {
+        if (!camera) throw new CliUsageError('--subpatch-pixels needs --camera "eye=x,y,z target=x,y,z fov=DEG height=PX"');
+        options.subpatchPixels = parseNumberFlag('subpatch-pixels', px);
+      } else if (size !== undefined) {
+        if (camera) throw new CliUsageError('--subpatch-size is in world units; with --camera give --subpatch-pixels');
+        options.subpatchSize = parseNumberFlag('subpatch-size', size);
+      } else if (!camera) {
+        throw new CliUsageError('mixed mode needs --subpatch-pixels P with --camera, or --subpatch-size W (world units)');
+      }
+      const dice = f.get('dice');
+      if (dice !== undefined) options.dice = parseIntegerFlag('dice', dice, 1, MAX_DICE);
+      const tolerance = f.get('tolerance');
+      if (tolerance !== undefined) options.tolerance = parseNumberFlag('tolerance', tolerance);
+      const maxDepth = f.get('max-depth');
+      if (maxDepth !== undefined) options.maxDepth = parseIntegerFlag('max-depth', maxDepth, 0, 24);
+      run = () => {
+        const result = tessellateMixed(patches, options);
+        details.subpatches = result.report.subpatches;
+        details.depthCapHits = result.report.depthCapHits;
+        details.sizeCapHits = result.report.sizeCapHits;
+        return result.mesh;
+      };
+    }
+
+    const times: number[] = [];
+    let mesh: Mesh | undefined;
+    for (let k = 0; k < repeat; k++) {
+      const t0 = performance.now();
+      mesh = run();
+      times.push(performance.now() - t0);
+    }
+    if (!mesh) throw new Error('no run');
+    const measured = measureSurfaceError(patches, mesh, errorCamera ? { camera: errorCamera, samplesPerEdge: errorSamples } : { samplesPerEdge: errorSamples });
+    const out = f.get('out');
+    if (out !== undefined) {
+      try {
+        writeFileSync(out, meshToObj(mesh, patches.length, `${model} ${mode}`));
+      } catch (error) {
+        throw new CliUsageError(`--out "${out}" cannot be written (${(error as { code?: string }).code ?? 'error'})`);
+      }
+    }
+    const stats = {
+      triangles: measured.triangles,
+      vertices: measured.vertices,
+      maxError: Number.isFinite(measured.maxError) ? measured.maxError : null,
+      meanError: Number.isFinite(measured.meanError) ? measured.meanError : null,
+      ms: Math.round(median(times) * 1000) / 1000,
+      errorUnit: errorCamera ? 'pixels' : 'world',
+      ...details,
+    };
+    io.stdout(`${JSON.stringify(stats)}\n`);
+  },
+};
