@@ -171,7 +171,7 @@ describe('derivatives', () => {
     expect(derivativeCurve(line).degree).toBe(0);
   });
 
-  it('regression: a repeated end control point (zero C\') still gives a tangent direction', () => {
+  it('a repeated end control point (zero C\') still gives a tangent direction', () => {
     const c = bezierCurveFromPoints([
       [0, 0],
       [0, 0],

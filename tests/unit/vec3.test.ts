@@ -30,7 +30,7 @@ describe('vec3', () => {
     expect(c).toEqual([9, 8, 7]);
   });
 
-  it('normalize returns null (not NaN) for a zero vector', () => {
+  it('normalize returns null (not NaN) for a zero vector; regression: it divides, so (0, 3, 4) gives exactly 0.6 (not 3 * (1 / 5))', () => {
     const out = vec3(9, 9, 9);
     expect(normalize(out, [0, 0, 0])).toBeNull();
     expect(out).toEqual([0, 0, 0]);
