@@ -157,6 +157,25 @@ export function projectToPixels(camera: Camera, p: ArrayLike<number>, out: [numb
   return true;
 }
 
+/**
+ * The four corners of the frustum's cross-section at view depth `depth`, for an image of the given
+ * aspect (width / height): bottom-left, bottom-right, top-right, top-left. Figures draw the
+ * frustum from the near-plane and a far cross-section.
+ */
+export function frustumCorners(camera: Camera, aspect: number, depth: number): [Point3, Point3, Point3, Point3] {
+  requirePositive('aspect', aspect);
+  requirePositive('depth', depth);
+  const halfHeight = depth * Math.tan((camera.fovYDeg * Math.PI) / 360);
+  const halfWidth = halfHeight * aspect;
+  const { eye, forward: f, right: r, screenUp: u } = camera;
+  const corner = (sx: number, sy: number): Point3 => [
+    eye[0] + f[0] * depth + r[0] * sx * halfWidth + u[0] * sy * halfHeight,
+    eye[1] + f[1] * depth + r[1] * sx * halfWidth + u[1] * sy * halfHeight,
+    eye[2] + f[2] * depth + r[2] * sx * halfWidth + u[2] * sy * halfHeight,
+  ];
+  return [corner(-1, -1), corner(1, -1), corner(1, 1), corner(-1, 1)];
+}
+
 const CAMERA_SPEC_USAGE = 'eye=x,y,z target=x,y,z fov=DEG height=PX [up=x,y,z] [near=N]';
 
 function parseNumberList(key: string, text: string, count: number): number[] {

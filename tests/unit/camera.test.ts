@@ -1,5 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import {
+  frustumCorners,
   makeCamera,
   parseCameraSpec,
   pixelsToWorld,
@@ -80,6 +81,24 @@ describe('viewDepth and worldToPixels', () => {
     expect(out[0]).toBeCloseTo(40, 10);
     expect(out[1]).toBeCloseTo(80, 10);
     expect(projectToPixels(cam, [1, 2, 12], out)).toBe(false);
+  });
+});
+
+describe('frustumCorners', () => {
+  it('spans the field of view at the given depth; each corner projects to the image corner', () => {
+    const cam = makeCamera({ eye: [0, 0, 10], target: [0, 0, 0], fovYDeg: 90, heightPx: 400 });
+    const corners = frustumCorners(cam, 1.5, 4);
+    // tan(45 deg) = 1: half height 4, half width 6, at z = 10 - 4
+    expect(corners[0][0]).toBeCloseTo(-6, 12);
+    expect(corners[0][1]).toBeCloseTo(-4, 12);
+    expect(corners[2][0]).toBeCloseTo(6, 12);
+    expect(corners[2][1]).toBeCloseTo(4, 12);
+    expect(corners.every((c) => Math.abs(c[2] - 6) < 1e-12)).toBe(true);
+    const px: [number, number] = [0, 0];
+    projectToPixels(cam, corners[2], px);
+    expect(px[0]).toBeCloseTo(300, 9); // half width in pixels = 1.5 * 200
+    expect(px[1]).toBeCloseTo(200, 9);
+    expect(() => frustumCorners(cam, 0, 1)).toThrow(/aspect must be a finite number > 0/);
   });
 });
 
