@@ -4,6 +4,7 @@
  * (registry.ts) maps the same names to the modules that draw them.
  */
 import type { ParamSchema } from '../app/params.ts';
+import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
 
 export interface FigureCatalogEntry {
   /** Shown in messages, e.g. when WebGL is missing. */
@@ -38,6 +39,7 @@ export const FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
       },
     },
   },
+  ...SURFACE_FIGURE_CATALOG,
 };
 
 export function figureNames(): string[] {

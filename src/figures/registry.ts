@@ -3,8 +3,10 @@
  * Modules load lazily, so each figure's code (and three.js addons it needs) is its own chunk.
  */
 import type { FigureModule } from './figure.ts';
+import { SURFACE_FIGURE_LOADERS } from './surface-registry.ts';
 
 export const FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>>> = {
   tiling: () => import('./tiling.ts'),
   'parametric-surface': () => import('./parametric-surface.ts'),
+  ...SURFACE_FIGURE_LOADERS,
 };

@@ -1,0 +1,42 @@
+/**
+ * Catalog entries of the surface lessons' figures (lessons 10–17), spread into FIGURE_CATALOG.
+ * Pure data like catalog.ts: no three.js, no DOM. Kept in its own file so the surface lessons add
+ * figures without touching the shared list each time.
+ */
+import type { ParamSchema, ParamSpec } from '../app/params.ts';
+import type { FigureCatalogEntry } from './catalog.ts';
+
+/**
+ * The single-patch presets of src/tess/models (PRESET_MODEL_NAMES), written out so the catalog
+ * does not pull the teaset data into the main bundle; the figures check each name against the core.
+ */
+const PRESET_NAMES = ['saddle', 'wave', 'bump', 'flat', 'collapsed-edge', 'four-outcomes'] as const;
+
+/** Which single patch a figure shows: a preset, or 16 control points (48 numbers) from a link. */
+function patchParams(defaultPreset: (typeof PRESET_NAMES)[number]): Record<'preset' | 'points', ParamSpec> {
+  return {
+    preset: { type: 'enum', default: defaultPreset, values: PRESET_NAMES, label: 'Patch' },
+    points: {
+      type: 'numbers',
+      default: [],
+      minLength: 0,
+      maxLength: 48,
+      min: -10,
+      max: 10,
+      label: 'Control points x,y,z of P00, P10, …, P33 (all 48, or none for the preset)',
+    },
+  };
+}
+
+const selected: ParamSpec = { type: 'int', default: 5, min: 0, max: 15, label: 'Selected control point (0–15, teaset order)' };
+
+export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
+  'surface-control-mesh': {
+    title: 'A Bézier patch and its 4 × 4 control mesh',
+    params: {
+      ...patchParams('bump'),
+      surface: { type: 'bool', default: true, label: 'Show the surface' },
+      selected,
+    } satisfies ParamSchema,
+  },
+};

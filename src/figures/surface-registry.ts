@@ -1,0 +1,6 @@
+/** Loaders of the surface lessons' figures (lessons 10–17), spread into FIGURE_LOADERS; names match surface-catalog.ts. */
+import type { FigureModule } from './figure.ts';
+
+export const SURFACE_FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>>> = {
+  'surface-control-mesh': () => import('./surface-control-mesh.ts'),
+};
