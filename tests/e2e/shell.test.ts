@@ -206,6 +206,49 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
   });
 });
 
+describe.skipIf(!chromiumPath)('rendering details', () => {
+  let browser: Browser;
+  beforeAll(async () => {
+    browser = await launchChromium(chromiumPath);
+  });
+  afterAll(async () => {
+    await browser?.close();
+  });
+
+  it('follows a resize, with the drawing buffer at the capped device pixel ratio', async () => {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, deviceScaleFactor: 3 });
+    const page = await context.newPage();
+    await page.goto(`${baseUrl}#/${lessons[1]!.slug}/2`);
+    await waitForFigure(page);
+    const buffer = () =>
+      page.evaluate(() => {
+        const canvas = document.getElementById('figure-canvas') as HTMLCanvasElement;
+        return { width: canvas.width, css: canvas.clientWidth };
+      });
+    const wide = await buffer();
+    expect(wide.width).toBe(wide.css * 2); // dpr 3 capped at 2
+    await page.setViewportSize({ width: 900, height: 800 });
+    await page.waitForFunction((before) => (document.getElementById('figure-canvas') as HTMLCanvasElement).width !== before, wide.width);
+    await waitForFigure(page);
+    const narrow = await buffer();
+    expect(narrow.width).toBe(narrow.css * 2);
+    expect(narrow.css).not.toBe(wide.css);
+    expect(countInkPixels(await stageShot(page))).toBeGreaterThan(2000);
+    await context.close();
+  });
+
+  it('with reduced motion, a new step shows its end state at once', async () => {
+    const context = await browser.newContext({ viewport: { width: 1280, height: 800 }, reducedMotion: 'reduce' });
+    const page = await context.newPage();
+    await page.goto(`${baseUrl}#/${lessons[1]!.slug}/1`);
+    await waitForFigure(page);
+    await page.keyboard.press('ArrowRight'); // step 2 moves the point to (0.50, 0.25)
+    await page.waitForFunction(() => window.__tessLab?.ready === true);
+    expect(await page.locator('[data-stat="point"]').textContent()).toContain('(s, t) = (0.50, 0.25)');
+    await context.close();
+  });
+});
+
 describe.skipIf(!chromiumPath)('without WebGL', () => {
   it('still reads the lesson text and says why the figure cannot draw', async () => {
     const browser = await launchChromium(chromiumPath, ['--disable-webgl', '--disable-webgl2']);
