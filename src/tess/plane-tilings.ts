@@ -48,11 +48,14 @@ export function makeTiling(kind: TilingKind, half = 1, edge = 0.5): Tiling {
       for (let x = -reach + (row & 1) * (w / 2); x < reach; x += w) tiles.push(regularPolygon(x, row * v, r, 6, Math.PI / 6));
     }
   } else {
-    // Regular octagons edge to edge: the square holes between them are gaps.
-    const r = edge / (2 * Math.sin(Math.PI / 8));
-    const pitch = edge * (1 + Math.SQRT2);
-    for (let y = -reach; y < reach; y += pitch)
-      for (let x = -reach; x < reach; x += pitch) tiles.push(regularPolygon(x, y, r, 8, Math.PI / 8));
+    // Regular octagons edge to edge: the square holes between them are gaps. The pitch divides the
+    // square exactly (centres on a lattice through 0), so the measured share is the true one.
+    const pitch = (2 * half) / Math.max(1, Math.round((2 * half) / (edge * (1 + Math.SQRT2))));
+    const octagonEdge = pitch / (1 + Math.SQRT2);
+    const r = octagonEdge / (2 * Math.sin(Math.PI / 8));
+    const first = -Math.ceil(reach / pitch) * pitch;
+    for (let y = first; y < reach; y += pitch)
+      for (let x = first; x < reach; x += pitch) tiles.push(regularPolygon(x, y, r, 8, Math.PI / 8));
   }
   return { kind, tiles, half };
 }

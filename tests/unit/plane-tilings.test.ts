@@ -12,7 +12,7 @@ describe('plane tilings', () => {
   it('octagons alone leave gaps of the expected area, without overlaps', () => {
     const coverage = measureCoverage(makeTiling('gaps'), 200);
     // Per period cell (side a(1+√2))²: one square hole of side a. Its share: 1 / (1+√2)² ≈ 0.1716.
-    expect(coverage.gapFraction).toBeCloseTo(1 / (1 + Math.SQRT2) ** 2, 1);
+    expect(coverage.gapFraction).toBeCloseTo(1 / (1 + Math.SQRT2) ** 2, 2);
     expect(coverage.overlapFraction).toBe(0);
   });
   it('enlarged hexagons overlap and leave no gaps', () => {
