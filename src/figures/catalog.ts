@@ -5,6 +5,7 @@
  */
 import type { ParamSchema } from '../app/params.ts';
 import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
+import { CURVE_FIGURE_CATALOG } from './curve-catalog.ts';
 
 export interface FigureCatalogEntry {
   /** Shown in messages, e.g. when WebGL is missing. */
@@ -39,6 +40,7 @@ export const FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
       },
     },
   },
+  ...CURVE_FIGURE_CATALOG,
   ...SURFACE_FIGURE_CATALOG,
 };
 

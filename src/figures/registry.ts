@@ -4,9 +4,11 @@
  */
 import type { FigureModule } from './figure.ts';
 import { SURFACE_FIGURE_LOADERS } from './surface-registry.ts';
+import { CURVE_FIGURE_LOADERS } from './curve-registry.ts';
 
 export const FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>>> = {
   tiling: () => import('./tiling.ts'),
   'parametric-surface': () => import('./parametric-surface.ts'),
+  ...CURVE_FIGURE_LOADERS,
   ...SURFACE_FIGURE_LOADERS,
 };

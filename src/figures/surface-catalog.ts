@@ -39,4 +39,14 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       selected,
     } satisfies ParamSchema,
   },
+  'surface-evaluation': {
+    title: 'Evaluating a Bézier patch: four curves, then one',
+    params: {
+      ...patchParams('bump'),
+      s: { type: 'number', default: 0.35, min: 0, max: 1, label: 's' },
+      t: { type: 'number', default: 0.6, min: 0, max: 1, label: 't' },
+      order: { type: 'enum', default: 's-first', values: ['s-first', 't-first', 'both'], label: 'Order' },
+      frame: { type: 'int', default: 0, min: 0, max: 12, label: 'Construction step (0 = the mesh)' },
+    } satisfies ParamSchema,
+  },
 };
