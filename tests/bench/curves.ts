@@ -106,6 +106,7 @@ export default async function runCurveBenchmarks(): Promise<void> {
   // 2. certified recursive halving vs Wang, per curve
   const ratios: Record<string, Record<string, string>> = {};
   const allRatios: number[] = [];
+  const ratiosByDegree = new Map<number, number[]>();
   for (const { name, curve } of curves) {
     const row: Record<string, string> = {};
     for (const relative of RELATIVE_TOLERANCES) {
@@ -113,6 +114,7 @@ export default async function runCurveBenchmarks(): Promise<void> {
       const ours = tessellateCurve(curve, { tolerance, rules: ['bound'] }).segments;
       const wang = wangSegmentCount(curve, tolerance);
       allRatios.push(ours / wang);
+      ratiosByDegree.set(curve.degree, [...(ratiosByDegree.get(curve.degree) ?? []), ours / wang]);
       row[`${relative}`] = `${ours}/${wang} = ${fmt(ours / wang, 2)}`;
     }
     ratios[name] = row;
@@ -122,6 +124,10 @@ export default async function runCurveBenchmarks(): Promise<void> {
   console.log(
     `bound / Wang: geometric mean ${fmt(geometricMean(allRatios))}, range ${fmt(Math.min(...allRatios))} .. ${fmt(Math.max(...allRatios))} (literature: recursive halving near 0.7x)`,
   );
+  const byDegree = [...ratiosByDegree.entries()]
+    .sort(([a], [b]) => a - b)
+    .map(([degree, values]) => `degree ${degree}: ${fmt(geometricMean(values))}`);
+  console.log(`bound / Wang by degree (geometric mean): ${byDegree.join(', ')}`);
 
   // 3. throughput
   const throughput: Record<string, Record<string, string>> = {};
