@@ -1,0 +1,32 @@
+/**
+ * The curve lessons' figures (lessons 3–5) and their parameters, spread into FIGURE_CATALOG; the
+ * names match curve-registry.ts. Every state a step or a link needs is a parameter: the control
+ * points, the tolerance, the rules, the trace event, the preset, the distance.
+ */
+import type { FigureCatalogEntry } from './catalog.ts';
+import { DEFAULT_CUBIC } from '../tess/curve-presets.ts';
+
+/** The curve lessons' default cubic as a flat x0,y0,...,x3,y3 param default. */
+const CUBIC_POINTS: readonly number[] = Array.from(DEFAULT_CUBIC.points);
+
+const POINTS = {
+  type: 'numbers',
+  default: CUBIC_POINTS,
+  minLength: 8,
+  maxLength: 8,
+  min: -3.5,
+  max: 3.5,
+  label: 'Control points x0,y0,...,x3,y3 (|y| <= 2.5)',
+} as const;
+
+export const CURVE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
+  'curve-subdivision': {
+    title: 'Recursive tessellation of a curve, one decision at a time',
+    params: {
+      points: POINTS,
+      tolerance: { type: 'number', default: 0.1, min: 0.02, max: 1, label: 'Tolerance' },
+      event: { type: 'int', default: 0, min: 0, max: 9999, label: 'Trace event (0 = first; past the end = last)' },
+      speed: { type: 'number', default: 2, min: 0.5, max: 12, label: 'Events per second' },
+    },
+  },
+};
