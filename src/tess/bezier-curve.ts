@@ -238,10 +238,13 @@ export function evaluateCurveBernstein(curve: BezierCurve, t: number, out: Float
  * triangle; they share the point C(t).
  */
 export function splitCurveInto(curve: BezierCurve, t: number, left: Float64Array, right: Float64Array): void {
-  const d = curve.dimension;
-  const n = curve.degree;
+  splitPointsInto(curve.points, curve.dimension, curve.degree, t, left, right);
+}
+
+/** splitCurveInto on flat control points (`points` may be `left` or `right`: it is copied first). */
+function splitPointsInto(points: Float64Array, d: number, n: number, t: number, left: Float64Array, right: Float64Array): void {
   const s = 1 - t;
-  for (let k = 0; k < (n + 1) * d; k++) scratchSplit[k] = curve.points[k]!;
+  for (let k = 0; k < (n + 1) * d; k++) scratchSplit[k] = points[k]!;
   for (let r = 0; r <= n; r++) {
     // scratchSplit holds n + 1 - r points; its first is left[r], its last is right[n - r].
     for (let k = 0; k < d; k++) {
@@ -282,8 +285,7 @@ export function subCurvePointsInto(curve: BezierCurve, t0: number, t1: number, o
     for (let k = 0; k < curve.points.length; k++) out[k] = subScratch[k]!;
     return out;
   }
-  const left: BezierCurve = { dimension: curve.dimension, degree: curve.degree, points: subScratch };
-  splitCurveInto(left, t0 / t1, subScratchUnused, out);
+  splitPointsInto(subScratch, curve.dimension, curve.degree, t0 / t1, subScratchUnused, out);
   return out;
 }
 

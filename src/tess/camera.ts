@@ -112,10 +112,14 @@ export function makeCamera(spec: CameraSpec): Camera {
  * the z that perspective divides by. A 2D point (2 coordinates) is read with z = 0.
  */
 export function viewDepth(camera: Camera, p: ArrayLike<number>): number {
+  return viewDepthXYZ(camera, p[0] ?? 0, p[1] ?? 0, p.length > 2 ? (p[2] ?? 0) : 0);
+}
+
+/** viewDepth of the point (x, y, z), for loops over flat coordinate arrays. */
+export function viewDepthXYZ(camera: Camera, x: number, y: number, z: number): number {
   const f = camera.forward;
   const e = camera.eye;
-  const z = p.length > 2 ? (p[2] ?? 0) : 0;
-  return ((p[0] ?? 0) - e[0]) * f[0] + ((p[1] ?? 0) - e[1]) * f[1] + (z - e[2]) * f[2];
+  return (x - e[0]) * f[0] + (y - e[1]) * f[1] + (z - e[2]) * f[2];
 }
 
 /**

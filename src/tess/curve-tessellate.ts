@@ -42,7 +42,7 @@ import {
   tangentAngleDeg,
   toleranceRadiusAt,
 } from './subdivision-rules.ts';
-import { viewDepth } from './camera.ts';
+import { viewDepthXYZ } from './camera.ts';
 import type { CurveTraceListener, TracePoint } from './curve-trace.ts';
 
 // The trace's event types live in curve-trace.ts, so that each event kind is written in this file
@@ -95,7 +95,8 @@ class PolylineBuilder {
       this.points = points;
     }
     this.params[this.count] = t;
-    this.points.set(p.subarray(0, this.dimension), this.count * this.dimension);
+    const base = this.count * this.dimension;
+    for (let k = 0; k < this.dimension; k++) this.points[base + k] = p[k]!;
     this.count++;
   }
 }
@@ -248,9 +249,12 @@ export function tessellateCurve(
     p1: Float64Array,
     c05: Float64Array,
   ): number {
-    const [cA, cB] = probe.curvePoints as [Float64Array, Float64Array];
-    const [hA, hB] = probe.chordPoints as [Float64Array, Float64Array];
-    const [vA, vB] = probe.vectors as [Float64Array, Float64Array];
+    const cA = probe.curvePoints[0]!;
+    const cB = probe.curvePoints[1]!;
+    const hA = probe.chordPoints[0]!;
+    const hB = probe.chordPoints[1]!;
+    const vA = probe.vectors[0]!;
+    const vB = probe.vectors[1]!;
     switch (rule) {
       case 'midpoint': {
         // |C(tm) - (p0 + p1) / 2|, the lecture's test
@@ -328,8 +332,9 @@ export function tessellateCurve(
     let best = 0;
     if (camera !== null) {
       let bestDepth = Infinity;
+      const hull = probe.hull;
       for (let i = 0; i <= n; i++) {
-        const depth = viewDepth(camera, probe.hull.subarray(i * dim, (i + 1) * dim));
+        const depth = viewDepthXYZ(camera, hull[i * dim]!, hull[i * dim + 1]!, dim === 3 ? hull[i * dim + 2]! : 0);
         if (depth < bestDepth) {
           bestDepth = depth;
           best = i;
