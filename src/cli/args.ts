@@ -105,7 +105,8 @@ export const SUBDIVISION_FLAGS: FlagSpec = {
 
 export const SUBDIVISION_USAGE =
   '(--tolerance T | --pixels P --camera "eye=x,y,z target=x,y,z fov=DEG height=PX") ' +
-  '[--rules midpoint,quarter,angle,curvature,ratio,bound] [--min-depth N] [--max-depth N]';
+  '[--rules midpoint,quarter,angle,curvature,ratio,bound] [--min-depth N] [--max-depth N] ' +
+  '[--max-angle DEG] [--max-ratio R] [--max-segments N]';
 
 /** Re-throws the core's TessInputError as a usage error naming the flag. */
 function asFlagError<T>(name: string, parse: () => T): T {
