@@ -49,4 +49,14 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       frame: { type: 'int', default: 0, min: 0, max: 12, label: 'Construction step (0 = the mesh)' },
     } satisfies ParamSchema,
   },
+  'surface-normals': {
+    title: 'Tangents and the normal of a Bézier patch, poles included',
+    params: {
+      model: { type: 'enum', default: 'patch', values: ['patch', 'teapot'], label: 'Surface' },
+      ...patchParams('bump'),
+      patch: { type: 'int', default: 20, min: 0, max: 31, label: 'Teapot patch (0–31)' },
+      s: { type: 'number', default: 0.3, min: 0, max: 1, label: 's' },
+      t: { type: 'number', default: 0.4, min: 0, max: 1, label: 't' },
+    } satisfies ParamSchema,
+  },
 };

@@ -4,4 +4,5 @@ import type { FigureModule } from './figure.ts';
 export const SURFACE_FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>>> = {
   'surface-control-mesh': () => import('./surface-control-mesh.ts'),
   'surface-evaluation': () => import('./surface-evaluation.ts'),
+  'surface-normals': () => import('./surface-normals.ts'),
 };
