@@ -125,7 +125,7 @@ export default async function runCurveBenchmarks(): Promise<void> {
     `bound / Wang: geometric mean ${fmt(geometricMean(allRatios))}, range ${fmt(Math.min(...allRatios))} .. ${fmt(Math.max(...allRatios))} (literature: recursive halving near 0.7x)`,
   );
   const byDegree = [...ratiosByDegree.entries()]
-    .sort(([a], [b]) => a - b)
+    .toSorted(([a], [b]) => a - b)
     .map(([degree, values]) => `degree ${degree}: ${fmt(geometricMean(values))}`);
   console.log(`bound / Wang by degree (geometric mean): ${byDegree.join(', ')}`);
 
