@@ -171,6 +171,19 @@ describe('tessellateCurve: the polyline', () => {
     }
   });
 
+  it('rules combine with OR: adding rules only adds vertices (property)', () => {
+    fc.assert(
+      fc.property(arbitraryCurve(), arbitraryRules, arbitraryRules, arbitraryRelativeTolerance, (curve, a, b, relative) => {
+        const tolerance = relative * Math.max(curveSize(curve), 1e-9);
+        const fewer = tessellateCurve(curve, { tolerance, rules: a, maxDepth: 10 });
+        const more = tessellateCurve(curve, { tolerance, rules: [...new Set([...a, ...b])], maxDepth: 10 });
+        const moreParams = new Set(more.params);
+        expect(Array.from(fewer.params).every((t) => moreParams.has(t))).toBe(true);
+      }),
+      { ...FC_PARAMS, numRuns: 100 },
+    );
+  });
+
   it('gives the same result with and without a trace, and on a second run (property)', () => {
     fc.assert(
       fc.property(arbitraryCurve(), arbitraryRules, arbitraryRelativeTolerance, (curve, rules, relative) => {
