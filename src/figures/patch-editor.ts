@@ -7,6 +7,7 @@
  */
 import { Group, Mesh, MeshBasicMaterial, Plane, Raycaster, SphereGeometry, Vector2, Vector3, type Camera } from 'three';
 import type { FigureContext } from './figure.ts';
+import type { PatchStage } from './patch-stage.ts';
 import { bicubicPatch, createPatch, type BezierPatch } from '../tess/bezier-patch.ts';
 import { getModel, PRESET_MODEL_NAMES } from '../tess/models/index.ts';
 import { createThickSegments, setThickSegments } from '../view/thick-lines.ts';
@@ -250,4 +251,116 @@ export function createPointHandles(
 /** Coordinates a student moves stay short in links and labels. */
 function round(value: number): number {
   return Math.round(value * 1000) / 1000;
+}
+
+// ---- the editable patch, as one layer -------------------------------------------------------
+
+export interface EditablePatch {
+  readonly patch: BezierPatch;
+  readonly selected: number;
+  /** A new step: its preset / points / selection (re-frames the camera when the patch changes). */
+  update(preset: string, points: readonly number[], selected: number): void;
+  /** Call from the figure's render(): keeps the handles over their points. */
+  place(): void;
+  dispose(): void;
+}
+
+/**
+ * The control net, the handles, a preset picker and a "selected point" readout on a patch stage.
+ * `onChange` runs after every change (drag, key, preset) with the new patch, so the figure can
+ * redraw what it derives from it (surface, hull, ...). Changes are mirrored into the link.
+ */
+export function createEditablePatch(
+  ctx: FigureContext,
+  stage: PatchStage,
+  initial: { preset: string; points: readonly number[]; selected: number },
+  onChange: (patch: BezierPatch) => void,
+  view: () => ViewRect,
+): EditablePatch {
+  let preset = initial.preset;
+  let points = initial.points;
+  let selected = initial.selected;
+  let patch = patchFromParams(preset, points);
+  const net = createControlNet();
+  stage.scene.add(net.group);
+  const handles = createPointHandles(ctx, {
+    onMove(k, xyz) {
+      patch = withControlPoint(patch, k, xyz);
+      selected = k;
+      points = pointsForLink(patch);
+      ctx.setParams({ points, selected: k });
+      changed();
+    },
+    onSelect(k) {
+      if (selected === k) return;
+      selected = k;
+      ctx.setParams({ selected: k });
+      changed();
+    },
+  });
+  const presetSelect = document.createElement('select');
+  for (const name of PRESET_MODEL_NAMES) presetSelect.add(new Option(PRESET_TITLES[name], name));
+  const presetLabel = document.createElement('label');
+  presetLabel.append('Patch ', presetSelect);
+  ctx.controls.append(presetLabel);
+  presetSelect.addEventListener(
+    'change',
+    () => {
+      preset = presetSelect.value;
+      points = [];
+      patch = patchFromParams(preset, points);
+      ctx.setParams({ preset, points });
+      stage.frame(patch.points, 1.08);
+      changed();
+    },
+    { signal: ctx.signal },
+  );
+  const readout = document.createElement('span');
+  const name = document.createElement('span');
+  name.className = 'stat-label';
+  name.textContent = 'Selected point: ';
+  const value = document.createElement('span');
+  value.className = 'stat';
+  value.dataset.stat = 'point';
+  readout.append(name, value);
+  ctx.controls.append(readout);
+
+  function changed(): void {
+    net.update(patch, selected);
+    handles.update(patch);
+    presetSelect.value = preset;
+    const p = patch.points;
+    const k = selected;
+    value.textContent = `${controlPointName(k)} = (${p[k * 3]!.toFixed(2)}, ${p[k * 3 + 1]!.toFixed(2)}, ${p[k * 3 + 2]!.toFixed(2)})`;
+    onChange(patch);
+    ctx.requestRender();
+  }
+  stage.frame(patch.points, 1.08);
+  changed();
+
+  return {
+    get patch() {
+      return patch;
+    },
+    get selected() {
+      return selected;
+    },
+    update(nextPreset, nextPoints, nextSelected) {
+      const newPatch = nextPreset !== preset || nextPoints.join() !== points.join();
+      preset = nextPreset;
+      points = nextPoints;
+      selected = nextSelected;
+      if (newPatch) {
+        patch = patchFromParams(preset, points);
+        stage.frame(patch.points, 1.08);
+      }
+      changed();
+    },
+    place() {
+      handles.place(stage.camera, view());
+    },
+    dispose() {
+      handles.dispose();
+    },
+  };
 }

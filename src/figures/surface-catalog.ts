@@ -59,4 +59,12 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       t: { type: 'number', default: 0.4, min: 0, max: 1, label: 't' },
     } satisfies ParamSchema,
   },
+  'surface-hull': {
+    title: 'The convex hull of a patch’s control points',
+    params: {
+      ...patchParams('bump'),
+      hull: { type: 'bool', default: true, label: 'Show the hull' },
+      selected,
+    } satisfies ParamSchema,
+  },
 };

@@ -8,99 +8,17 @@ import type { ParamValues } from '../app/params.ts';
 import { evaluatePatch, type BezierPatch } from '../tess/bezier-patch.ts';
 import { tessellateUniform } from '../tess/uniform-tessellate.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
-import {
-  controlPointName,
-  createControlNet,
-  createPointHandles,
-  patchFromParams,
-  pointsForLink,
-  PATCH_PRESETS,
-  PRESET_TITLES,
-  withControlPoint,
-} from './patch-editor.ts';
-import { addCheckbox, addSelect, addStat } from './controls.ts';
+import { createEditablePatch } from './patch-editor.ts';
+import { addCheckbox, addStat } from './controls.ts';
 
 /** Fine enough that the surface looks smooth; this lesson is not about the triangles. */
 const DISPLAY_SEGMENTS = 32;
 
-interface State {
-  preset: string;
-  points: readonly number[];
-  surface: boolean;
-  selected: number;
-}
-
-function stateFrom(params: ParamValues): State {
-  return {
-    preset: String(params.preset),
-    points: params.points as readonly number[],
-    surface: Boolean(params.surface),
-    selected: Number(params.selected),
-  };
-}
-
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let state = stateFrom(initial);
-  let patch: BezierPatch = patchFromParams(state.preset, state.points);
-
+  let showSurface = Boolean(initial.surface);
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
-  const net = createControlNet();
-  stage.scene.add(surface, net.group);
-
-  const handles = createPointHandles(ctx, {
-    onMove(k, xyz) {
-      patch = withControlPoint(patch, k, xyz);
-      state = { ...state, selected: k, points: pointsForLink(patch) };
-      ctx.setParams({ points: state.points, selected: k });
-      redraw();
-    },
-    onSelect(k) {
-      if (state.selected === k) return;
-      state = { ...state, selected: k };
-      ctx.setParams({ selected: k });
-      redraw();
-    },
-  });
-
-  const presetSelect = addSelect(
-    ctx.controls,
-    'Patch',
-    PATCH_PRESETS.map((name) => ({ value: name, text: PRESET_TITLES[name] })),
-    state.preset,
-    (value) => {
-      state = { ...state, preset: value, points: [] };
-      patch = patchFromParams(state.preset, state.points);
-      ctx.setParams({ preset: value, points: [] });
-      stage.frame(patch.points);
-      redraw();
-    },
-    ctx.signal,
-  );
-  const surfaceBox = addCheckbox(ctx.controls, 'Show the surface', state.surface, (on) => {
-    state = { ...state, surface: on };
-    ctx.setParams({ surface: on });
-    redraw();
-  }, ctx.signal);
-  const setPoint = addStat(ctx.controls, 'Selected point', 'point');
-  const setCentre = addStat(ctx.controls, 'Surface at (½, ½)', 'centre');
-
-  const centre = new Float64Array(3);
-  function redraw(): void {
-    setSurfaceGeometry(surface, tessellateUniform([patch], DISPLAY_SEGMENTS));
-    surface.visible = state.surface;
-    net.update(patch, state.selected);
-    handles.update(patch);
-    const k = state.selected;
-    const p = patch.points;
-    setPoint(`${controlPointName(k)} = (${fmt(p[k * 3]!)}, ${fmt(p[k * 3 + 1]!)}, ${fmt(p[k * 3 + 2]!)})`);
-    evaluatePatch(patch, 0.5, 0.5, centre);
-    setCentre(`(${fmt(centre[0]!)}, ${fmt(centre[1]!)}, ${fmt(centre[2]!)})`);
-    presetSelect.value = state.preset;
-    surfaceBox.checked = state.surface;
-    ctx.requestRender();
-  }
-
+  stage.scene.add(surface);
   let view = { x: 0, y: 0, width: 1, height: 1 };
   function resize(width: number, height: number): void {
     view = { x: 0, y: 0, width, height };
@@ -108,32 +26,44 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
   const size = ctx.size();
   resize(size.width, size.height);
-  stage.frame(patch.points);
-  redraw();
+
+  const surfaceBox = addCheckbox(ctx.controls, 'Show the surface', showSurface, (on) => {
+    showSurface = on;
+    ctx.setParams({ surface: on });
+    surface.visible = on;
+    ctx.requestRender();
+  }, ctx.signal);
+  const setCentre = addStat(ctx.controls, 'Surface at (½, ½)', 'centre');
+  const centre = new Float64Array(3);
+  const onPatch = (patch: BezierPatch): void => {
+    setSurfaceGeometry(surface, tessellateUniform([patch], DISPLAY_SEGMENTS));
+    evaluatePatch(patch, 0.5, 0.5, centre);
+    setCentre(`(${centre[0]!.toFixed(2)}, ${centre[1]!.toFixed(2)}, ${centre[2]!.toFixed(2)})`);
+  };
+  const editor = createEditablePatch(
+    ctx,
+    stage,
+    { preset: String(initial.preset), points: initial.points as readonly number[], selected: Number(initial.selected) },
+    onPatch,
+    () => view,
+  );
+  surface.visible = showSurface;
 
   return {
     update(params) {
-      const next = stateFrom(params);
-      const newPatch = next.preset !== state.preset || next.points.join() !== state.points.join();
-      state = next;
-      if (newPatch) {
-        patch = patchFromParams(state.preset, state.points);
-        stage.frame(patch.points);
-      }
-      redraw();
+      showSurface = Boolean(params.surface);
+      surfaceBox.checked = showSurface;
+      surface.visible = showSurface;
+      editor.update(String(params.preset), params.points as readonly number[], Number(params.selected));
     },
     resize,
     render() {
       stage.render(view, ctx.size().height);
-      handles.place(stage.camera, view);
+      editor.place();
     },
     dispose() {
-      handles.dispose();
+      editor.dispose();
       stage.dispose();
     },
   };
-}
-
-function fmt(value: number): string {
-  return value.toFixed(2);
 }

@@ -5,4 +5,5 @@ export const SURFACE_FIGURE_LOADERS: Readonly<Record<string, () => Promise<Figur
   'surface-control-mesh': () => import('./surface-control-mesh.ts'),
   'surface-evaluation': () => import('./surface-evaluation.ts'),
   'surface-normals': () => import('./surface-normals.ts'),
+  'surface-hull': () => import('./surface-hull.ts'),
 };
