@@ -29,4 +29,19 @@ export const CURVE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> 
       speed: { type: 'number', default: 2, min: 0.5, max: 12, label: 'Events per second' },
     },
   },
+  'curve-rules': {
+    title: 'Subdivision rules, alone and combined',
+    params: {
+      // LESSON_CUBICS names, or custom (then `points` holds the curve).
+      preset: { type: 'enum', default: 'arch', values: ['arch', 's-curve', 'loop', 'cusp', 'gentle', 'custom'], label: 'Curve' },
+      points: POINTS,
+      tolerance: { type: 'number', default: 0.1, min: 0.02, max: 1, label: 'Tolerance' },
+      midpoint: { type: 'bool', default: true, label: 'Rule M: midpoint distance' },
+      quarter: { type: 'bool', default: false, label: 'Rule Q: distance at 1/4 and 3/4' },
+      angle: { type: 'bool', default: false, label: 'Rule A: angle between end tangents' },
+      curvature: { type: 'bool', default: false, label: 'Rule C: curvature at the midpoint' },
+      ratio: { type: 'bool', default: false, label: 'Rule R: midpoint distance / chord length' },
+      bound: { type: 'bool', default: false, label: 'Rule B: certified second-difference bound' },
+    },
+  },
 };
