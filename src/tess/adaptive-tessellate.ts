@@ -151,28 +151,11 @@ function resolveSurfaceOptions(options: AdaptiveSurfaceOptions): Settings {
   return { sub, midpoint: has('midpoint'), quarter: has('quarter'), angle: has('angle'), ratio: has('ratio'), bound: has('bound'), maxLeaves };
 }
 
-/** A queued sub-rectangle with its corner points (so children reuse them). */
-interface Node {
-  id: number;
-  parentId: number | null;
-  patch: number;
-  depth: number;
-  depthS: number;
-  depthT: number;
-  s0: number;
-  s1: number;
-  t0: number;
-  t1: number;
-  /** c00, c10, c01, c11: x, y, z each */
-  corners: Float64Array;
-}
-
 /** Surface point at (s, t), border-aware so border points match the mesher's exactly. */
-function surfacePoint(patch: BezierPatch, s: number, t: number, out: Float64Array, offset = 0): void {
+function surfacePoint(patch: BezierPatch, s: number, t: number, out: Float64Array, offset: number): void {
   const border = borderOf(s, t);
   if (border === 's0' || border === 's1') borderPoint(patch, border, t, 1 - t, out, offset);
   else if (border) borderPoint(patch, border, s, 1 - s, out, offset);
-  else if (offset === 0) evaluatePatch(patch, s, t, out);
   else {
     evaluatePatch(patch, s, t, scratchPoint);
     out[offset] = scratchPoint[0]!;
@@ -184,7 +167,9 @@ function surfacePoint(patch: BezierPatch, s: number, t: number, out: Float64Arra
 const scratchPoint = new Float64Array(3);
 const testPoint = new Float64Array(3);
 const approxPoint = new Float64Array(3);
-const mids = new Float64Array(15); // bottom, top, left, right, centre surface points
+/** Points of the current sub-rectangle: c00 c10 c01 c11, then the midpoints bottom top left right, then the centre. */
+const pts = new Float64Array(27);
+const P_BOTTOM = 12, P_TOP = 15, P_LEFT = 18, P_RIGHT = 21, P_CENTRE = 24;
 const subNet = new Float64Array(16 * 16 * 3);
 const boundDirections = new Float64Array(2);
 const derivA = createPatchDerivatives();
@@ -192,200 +177,258 @@ const derivB = createPatchDerivatives();
 const normalA = new Float64Array(3);
 const normalB = new Float64Array(3);
 
-/** Tessellates the patches adaptively; see the module comment for the rules, caps and output. */
-export function tessellateAdaptive(patches: readonly BezierPatch[], options: AdaptiveSurfaceOptions): AdaptiveResult {
-  const settings = resolveSurfaceOptions(options);
-  const { sub } = settings;
-  const trace = options.onEvent;
-  const leaves = new LeafList();
-  const report: AdaptiveReport = { leaves: 0, visits: 0, depthCapHits: 0, sizeCapHits: 0, deepest: 0 };
+/**
+ * Queue record of a sub-rectangle, flat in a Float64Array (no object per node):
+ * id, parentId (−1: none), patch, depth, depthS, depthT, s0, s1, t0, t1, then its 4 corner points.
+ */
+const RECORD = 22;
 
-  const queue: Node[] = [];
-  let nextId = 0;
-  patches.forEach((patch, p) => {
-    const corners = new Float64Array(12);
-    surfacePoint(patch, 0, 0, corners, 0);
-    surfacePoint(patch, 1, 0, corners, 3);
-    surfacePoint(patch, 0, 1, corners, 6);
-    surfacePoint(patch, 1, 1, corners, 9);
-    queue.push({ id: nextId++, parentId: null, patch: p, depth: 0, depthS: 0, depthT: 0, s0: 0, s1: 1, t0: 0, t1: 1, corners });
-  });
+function distance3(a: Float64Array, b: Float64Array): number {
+  const dx = a[0]! - b[0]!, dy = a[1]! - b[1]!, dz = a[2]! - b[2]!;
+  return Math.sqrt(dx * dx + dy * dy + dz * dz);
+}
 
-  // One test: record it in the trace and return whether it failed.
-  let current: Node;
-  const judge = (which: TestPointName, rule: SurfaceRule, s: number, t: number, distance: number, tolerance: number): boolean => {
-    const pass = distance <= tolerance;
-    if (trace) trace({ kind: 'test', id: current.id, which, rule, s, t, surface: [testPoint[0]!, testPoint[1]!, testPoint[2]!], approximation: [approxPoint[0]!, approxPoint[1]!, approxPoint[2]!], distance, tolerance, pass });
-    return !pass;
-  };
+/** One run of the algorithm: the queue, the counters and the tests (methods, so no closures per node). */
+class AdaptiveSplitter {
+  queue = new Float64Array(RECORD * 64);
+  queued = 0;
+  nextId = 0;
+  readonly leaves = new LeafList();
+  readonly report: AdaptiveReport = { leaves: 0, visits: 0, depthCapHits: 0, sizeCapHits: 0, deepest: 0 };
+  private id = 0;
+  private readonly sub: ResolvedSubdivision;
 
-  /** Distance test of the surface at (s, t) against the point a + u(b − a) of a chord. */
-  const chordTest = (which: TestPointName, rule: 'midpoint' | 'quarter', patch: BezierPatch, s: number, t: number, a: Float64Array, ao: number, b: Float64Array, bo: number, u: number, surfaceOut?: number): boolean => {
-    surfacePoint(patch, s, t, testPoint);
-    if (surfaceOut !== undefined) {
-      mids[surfaceOut] = testPoint[0]!;
-      mids[surfaceOut + 1] = testPoint[1]!;
-      mids[surfaceOut + 2] = testPoint[2]!;
-      // The midpoints are needed for the children even when the midpoint rule is off.
-      if (!settings.midpoint) return false;
-    }
-    for (let c = 0; c < 3; c++) approxPoint[c] = a[ao + c]! + u * (b[bo + c]! - a[ao + c]!);
-    const d = Math.hypot(testPoint[0]! - approxPoint[0]!, testPoint[1]! - approxPoint[1]!, testPoint[2]! - approxPoint[2]!);
-    return judge(which, rule, s, t, inToleranceUnits(sub, d, testPoint), sub.tolerance);
-  };
+  constructor(
+    private readonly patches: readonly BezierPatch[],
+    private readonly settings: Settings,
+    private readonly trace: ((event: AdaptiveEvent) => void) | undefined,
+  ) {
+    this.sub = settings.sub;
+  }
 
-  // Breadth first: a moving head instead of shifting the array (bounded by the leaf cap).
-  for (let head = 0; head < queue.length; head++) {
-    const node = queue[head]!;
-    report.visits++;
-    current = node;
-    const patch = patches[node.patch]!;
-    const { s0, s1, t0, t1, corners: C } = node;
-    const sm = snapParam((s0 + s1) / 2);
-    const tm = snapParam((t0 + t1) / 2);
-    report.deepest = Math.max(report.deepest, node.depth);
-    if (trace) trace({ kind: 'visit', id: node.id, parentId: node.parentId, patchIndex: node.patch, depth: node.depth, s0, s1, t0, t1 });
+  private push(parentId: number, patch: number, depth: number, depthS: number, depthT: number, s0: number, s1: number, t0: number, t1: number): number {
+    if ((this.queued + 1) * RECORD > this.queue.length) {
+      const grown = new Float64Array(this.queue.length * 2);
+      grown.set(this.queue);
+      this.queue = grown;
+    }
+    const q = this.queue;
+    const o = this.queued * RECORD;
+    q[o] = this.nextId++;
+    q[o + 1] = parentId;
+    q[o + 2] = patch;
+    q[o + 3] = depth;
+    q[o + 4] = depthS;
+    q[o + 5] = depthT;
+    q[o + 6] = s0;
+    q[o + 7] = s1;
+    q[o + 8] = t0;
+    q[o + 9] = t1;
+    this.queued++;
+    return o + 10;
+  }
 
-    // The lecture's five tests (their surface points are needed for the children in any case).
-    // Corner offsets in C: c00 = 0, c10 = 3, c01 = 6, c11 = 9.
-    const bottomFail = chordTest('s-edge-bottom', 'midpoint', patch, sm, t0, C, 0, C, 3, 0.5, 0);
-    const topFail = chordTest('s-edge-top', 'midpoint', patch, sm, t1, C, 6, C, 9, 0.5, 3);
-    const leftFail = chordTest('t-edge-left', 'midpoint', patch, s0, tm, C, 0, C, 6, 0.5, 6);
-    const rightFail = chordTest('t-edge-right', 'midpoint', patch, s1, tm, C, 3, C, 9, 0.5, 9);
-    let centreFail = chordTest('centre', 'midpoint', patch, sm, tm, C, 0, C, 9, 0.5, 12);
-    let sFail = bottomFail || topFail;
-    let tFail = leftFail || rightFail;
-    if (settings.quarter) {
-      for (const u of [0.25, 0.75]) {
-        const s = snapParam(s0 + (s1 - s0) * u);
-        const t = snapParam(t0 + (t1 - t0) * u);
-        sFail = chordTest('s-edge-bottom', 'quarter', patch, s, t0, C, 0, C, 3, u) || sFail;
-        sFail = chordTest('s-edge-top', 'quarter', patch, s, t1, C, 6, C, 9, u) || sFail;
-        tFail = chordTest('t-edge-left', 'quarter', patch, s0, t, C, 0, C, 6, u) || tFail;
-        tFail = chordTest('t-edge-right', 'quarter', patch, s1, t, C, 3, C, 9, u) || tFail;
-        centreFail = chordTest('centre', 'quarter', patch, s, t, C, 0, C, 9, u) || centreFail;
-      }
-    }
-    if (settings.ratio) {
-      const ratioTest = (which: TestPointName, s: number, t: number, mo: number, ao: number, bo: number): boolean => {
-        for (let c = 0; c < 3; c++) {
-          testPoint[c] = mids[mo + c]!;
-          approxPoint[c] = (C[ao + c]! + C[bo + c]!) / 2;
-        }
-        const d = Math.hypot(testPoint[0]! - approxPoint[0]!, testPoint[1]! - approxPoint[1]!, testPoint[2]! - approxPoint[2]!);
-        const chord = Math.hypot(C[bo]! - C[ao]!, C[bo + 1]! - C[ao + 1]!, C[bo + 2]! - C[ao + 2]!);
-        const ratio = chord === 0 ? (d === 0 ? 0 : Infinity) : d / chord;
-        return judge(which, 'ratio', s, t, ratio, sub.maxRatio);
-      };
-      sFail = ratioTest('s-edge-bottom', sm, t0, 0, 0, 3) || sFail;
-      sFail = ratioTest('s-edge-top', sm, t1, 3, 6, 9) || sFail;
-      tFail = ratioTest('t-edge-left', s0, tm, 6, 0, 6) || tFail;
-      tFail = ratioTest('t-edge-right', s1, tm, 9, 3, 9) || tFail;
-      centreFail = ratioTest('centre', sm, tm, 12, 0, 9) || centreFail;
-    }
-    if (settings.angle) {
-      // Edge tangents along the edge direction at both ends; centre: normals at the diagonal's ends.
-      const tangentTest = (which: TestPointName, alongS: boolean, sa: number, ta: number, sb: number, tb: number, mo: number): boolean => {
-        evaluatePatchDerivatives(patch, sa, ta, derivA);
-        evaluatePatchDerivatives(patch, sb, tb, derivB);
-        const a = alongS ? derivA.ds : derivA.dt;
-        const b = alongS ? derivB.ds : derivB.dt;
-        for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = mids[mo + c]!;
-        return judge(which, 'angle', (sa + sb) / 2, (ta + tb) / 2, tangentAngleDeg(a, b, 3), sub.maxAngleDeg);
-      };
-      sFail = tangentTest('s-edge-bottom', true, s0, t0, s1, t0, 0) || sFail;
-      sFail = tangentTest('s-edge-top', true, s0, t1, s1, t1, 3) || sFail;
-      tFail = tangentTest('t-edge-left', false, s0, t0, s0, t1, 6) || tFail;
-      tFail = tangentTest('t-edge-right', false, s1, t0, s1, t1, 9) || tFail;
-      patchNormal(patch, s0, t0, normalA);
-      patchNormal(patch, s1, t1, normalB);
-      for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = mids[12 + c]!;
-      centreFail = judge('centre', 'angle', sm, tm, tangentAngleDeg(normalA, normalB, 3), sub.maxAngleDeg) || centreFail;
-    }
-    if (settings.bound) {
-      const { degreeS: m, degreeT: n } = patch;
-      subPatchControlPoints(patch, s0, s1, t0, t1, subNet);
-      let bound = certifiedDeviationBound(subNet, m, n, boundDirections);
-      if (sub.camera) {
-        // Pixels: divide by the smallest depth of the sub-patch's control net (its hull contains the
-        // sub-patch); a net reaching the near plane counts Infinity.
-        let minDepth = Infinity;
-        for (let k = 0; k < (m + 1) * (n + 1); k++) minDepth = Math.min(minDepth, viewDepth(sub.camera, subNet.subarray(k * 3, k * 3 + 3)));
-        bound = minDepth > sub.camera.near ? (bound / minDepth) * sub.camera.focalPx : Infinity;
-      }
-      for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = mids[12 + c]!;
-      if (judge('whole', 'bound', sm, tm, bound, sub.tolerance)) {
-        const [es, et] = [boundDirections[0]!, boundDirections[1]!];
-        if (es >= 2 * et) sFail = true;
-        else if (et >= 2 * es) tFail = true;
-        else sFail = tFail = true;
-      }
-    }
-
-    // Decision (the lecture's table), then the caps.
-    let wanted: SplitDecision = sFail && tFail ? 'split-both' : sFail ? 'split-s' : tFail ? 'split-t' : centreFail ? 'split-both' : 'accept';
-    let reason: 'rules' | 'min-depth' | 'depth-cap' | 'size-cap' = 'rules';
-    if (node.depth < sub.minDepth) {
-      wanted = 'split-both';
-      reason = 'min-depth';
-    }
-    let decision = wanted;
-    const canS = node.depthS < sub.maxDepth;
-    const canT = node.depthT < sub.maxDepth;
-    if (decision === 'split-both' && !(canS && canT)) decision = canS ? 'split-s' : canT ? 'split-t' : 'accept';
-    if ((decision === 'split-s' && !canS) || (decision === 'split-t' && !canT)) decision = 'accept';
-    if (decision !== wanted) {
-      report.depthCapHits++;
-      reason = 'depth-cap';
-      if (trace) trace({ kind: 'depth-cap', id: node.id, depth: node.depth, wanted });
-    }
-    if (decision !== 'accept') {
-      const extra = decision === 'split-both' ? 3 : 1;
-      const pending = queue.length - head - 1;
-      if (report.leaves + pending + 1 + extra > settings.maxLeaves) {
-        // Accepting here keeps leaves + pending + this one within maxLeaves.
-        decision = 'accept';
-        reason = 'size-cap';
-        report.sizeCapHits++;
-        if (trace) trace({ kind: 'size-cap', id: node.id, leaves: report.leaves, maxLeaves: settings.maxLeaves });
-      }
-    }
-    if (trace) trace({ kind: 'decision', id: node.id, decision, sFailed: sFail, tFailed: tFail, centreFailed: centreFail, reason });
-
-    if (decision === 'accept') {
-      leaves.push(node.patch, s0, s1, t0, t1);
-      report.leaves++;
-      continue;
-    }
-    // Children reuse the corner, edge-midpoint and centre points computed above.
-    // Point table: corners c00 c10 c01 c11, mids bottom top left right centre.
-    const child = (cs0: number, cs1: number, ct0: number, ct1: number, dS: number, dT: number, pts: readonly number[]): void => {
-      const corners = new Float64Array(12);
-      for (let k = 0; k < 4; k++) {
-        const src = pts[k]!;
-        const from = src < 4 ? C : mids;
-        const o = src < 4 ? src * 3 : (src - 4) * 3;
-        corners[k * 3] = from[o]!;
-        corners[k * 3 + 1] = from[o + 1]!;
-        corners[k * 3 + 2] = from[o + 2]!;
-      }
-      queue.push({ id: nextId++, parentId: node.id, patch: node.patch, depth: node.depth + 1, depthS: node.depthS + dS, depthT: node.depthT + dT, s0: cs0, s1: cs1, t0: ct0, t1: ct1, corners });
-    };
-    // Indices: 0 c00, 1 c10, 2 c01, 3 c11, 4 bottom, 5 top, 6 left, 7 right, 8 centre.
-    if (decision === 'split-s') {
-      child(s0, sm, t0, t1, 1, 0, [0, 4, 2, 5]);
-      child(sm, s1, t0, t1, 1, 0, [4, 1, 5, 3]);
-    } else if (decision === 'split-t') {
-      child(s0, s1, t0, tm, 0, 1, [0, 1, 6, 7]);
-      child(s0, s1, tm, t1, 0, 1, [6, 7, 2, 3]);
-    } else {
-      child(s0, sm, t0, tm, 1, 1, [0, 4, 6, 8]);
-      child(sm, s1, t0, tm, 1, 1, [4, 1, 8, 7]);
-      child(s0, sm, tm, t1, 1, 1, [6, 8, 2, 5]);
-      child(sm, s1, tm, t1, 1, 1, [8, 7, 5, 3]);
+  /** Queues a child whose corners are the points a, b, c, d of `pts` (offsets). */
+  private pushChild(parentId: number, patch: number, depth: number, depthS: number, depthT: number, s0: number, s1: number, t0: number, t1: number, a: number, b: number, c: number, d: number): void {
+    const o = this.push(parentId, patch, depth, depthS, depthT, s0, s1, t0, t1);
+    const q = this.queue;
+    for (let k = 0; k < 3; k++) {
+      q[o + k] = pts[a + k]!;
+      q[o + 3 + k] = pts[b + k]!;
+      q[o + 6 + k] = pts[c + k]!;
+      q[o + 9 + k] = pts[d + k]!;
     }
   }
 
-  const mesh = meshLeaves(patches, leaves, options.stitch ?? true);
-  return { mesh, leaves, report };
+  /** Records one test in the trace and returns whether it failed. */
+  private judge(which: TestPointName, rule: SurfaceRule, s: number, t: number, distance: number, tolerance: number): boolean {
+    const pass = distance <= tolerance;
+    if (this.trace) this.trace({ kind: 'test', id: this.id, which, rule, s, t, surface: [testPoint[0]!, testPoint[1]!, testPoint[2]!], approximation: [approxPoint[0]!, approxPoint[1]!, approxPoint[2]!], distance, tolerance, pass });
+    return !pass;
+  }
+
+  /** The surface at (s, t) against the chord point a + u(b − a) (a, b: offsets in pts). */
+  private chordTest(which: TestPointName, rule: SurfaceRule, patch: BezierPatch, s: number, t: number, a: number, b: number, u: number): boolean {
+    surfacePoint(patch, s, t, testPoint, 0);
+    for (let c = 0; c < 3; c++) approxPoint[c] = pts[a + c]! + u * (pts[b + c]! - pts[a + c]!);
+    return this.judge(which, rule, s, t, inToleranceUnits(this.sub, distance3(testPoint, approxPoint), testPoint), this.sub.tolerance);
+  }
+
+  /** The lecture's midpoint test on a point already in pts (offset m) against the chord a–b. */
+  private midpointTest(which: TestPointName, s: number, t: number, m: number, a: number, b: number): boolean {
+    for (let c = 0; c < 3; c++) {
+      testPoint[c] = pts[m + c]!;
+      approxPoint[c] = (pts[a + c]! + pts[b + c]!) / 2;
+    }
+    return this.judge(which, 'midpoint', s, t, inToleranceUnits(this.sub, distance3(testPoint, approxPoint), testPoint), this.sub.tolerance);
+  }
+
+  private ratioTest(which: TestPointName, s: number, t: number, m: number, a: number, b: number): boolean {
+    for (let c = 0; c < 3; c++) {
+      testPoint[c] = pts[m + c]!;
+      approxPoint[c] = (pts[a + c]! + pts[b + c]!) / 2;
+    }
+    const d = distance3(testPoint, approxPoint);
+    const chord = Math.sqrt((pts[b]! - pts[a]!) ** 2 + (pts[b + 1]! - pts[a + 1]!) ** 2 + (pts[b + 2]! - pts[a + 2]!) ** 2);
+    return this.judge(which, 'ratio', s, t, chord === 0 ? (d === 0 ? 0 : Infinity) : d / chord, this.sub.maxRatio);
+  }
+
+  /** Angle between the tangents along an edge at its two ends (the point at offset m is shown). */
+  private tangentTest(which: TestPointName, patch: BezierPatch, alongS: boolean, sa: number, ta: number, sb: number, tb: number, m: number): boolean {
+    evaluatePatchDerivatives(patch, sa, ta, derivA);
+    evaluatePatchDerivatives(patch, sb, tb, derivB);
+    for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = pts[m + c]!;
+    const angle = tangentAngleDeg(alongS ? derivA.ds : derivA.dt, alongS ? derivB.ds : derivB.dt, 3);
+    return this.judge(which, 'angle', (sa + sb) / 2, (ta + tb) / 2, angle, this.sub.maxAngleDeg);
+  }
+
+  run(): void {
+    const { patches, settings, sub, trace, report } = this;
+    for (let p = 0; p < patches.length; p++) {
+      const o = this.push(-1, p, 0, 0, 0, 0, 1, 0, 1);
+      surfacePoint(patches[p]!, 0, 0, this.queue, o);
+      surfacePoint(patches[p]!, 1, 0, this.queue, o + 3);
+      surfacePoint(patches[p]!, 0, 1, this.queue, o + 6);
+      surfacePoint(patches[p]!, 1, 1, this.queue, o + 9);
+    }
+    // Breadth first: a moving head over the queue (bounded by the leaf cap).
+    for (let head = 0; head < this.queued; head++) {
+      const q = this.queue;
+      const o = head * RECORD;
+      const id = q[o]!, parent = q[o + 1]!, p = q[o + 2]!, depth = q[o + 3]!, depthS = q[o + 4]!, depthT = q[o + 5]!;
+      const s0 = q[o + 6]!, s1 = q[o + 7]!, t0 = q[o + 8]!, t1 = q[o + 9]!;
+      for (let k = 0; k < 12; k++) pts[k] = q[o + 10 + k]!;
+      this.id = id;
+      report.visits++;
+      const patch = patches[p]!;
+      const sm = snapParam((s0 + s1) / 2);
+      const tm = snapParam((t0 + t1) / 2);
+      report.deepest = Math.max(report.deepest, depth);
+      if (trace) trace({ kind: 'visit', id, parentId: parent < 0 ? null : parent, patchIndex: p, depth, s0, s1, t0, t1 });
+
+      // The 4 edge midpoints and the centre: needed for the children whatever the rules.
+      // Corners in pts: c00 = 0, c10 = 3, c01 = 6, c11 = 9.
+      surfacePoint(patch, sm, t0, pts, P_BOTTOM);
+      surfacePoint(patch, sm, t1, pts, P_TOP);
+      surfacePoint(patch, s0, tm, pts, P_LEFT);
+      surfacePoint(patch, s1, tm, pts, P_RIGHT);
+      surfacePoint(patch, sm, tm, pts, P_CENTRE);
+      let sFail = false, tFail = false, centreFail = false;
+      if (settings.midpoint) {
+        // The lecture's five tests: edge midpoints against chord midpoints, the centre against the diagonal's.
+        sFail = this.midpointTest('s-edge-bottom', sm, t0, P_BOTTOM, 0, 3) || sFail;
+        sFail = this.midpointTest('s-edge-top', sm, t1, P_TOP, 6, 9) || sFail;
+        tFail = this.midpointTest('t-edge-left', s0, tm, P_LEFT, 0, 6) || tFail;
+        tFail = this.midpointTest('t-edge-right', s1, tm, P_RIGHT, 3, 9) || tFail;
+        centreFail = this.midpointTest('centre', sm, tm, P_CENTRE, 0, 9) || centreFail;
+      }
+      if (settings.quarter) {
+        for (let k = 1; k <= 3; k += 2) {
+          const u = k / 4;
+          const s = snapParam(s0 + (s1 - s0) * u);
+          const t = snapParam(t0 + (t1 - t0) * u);
+          sFail = this.chordTest('s-edge-bottom', 'quarter', patch, s, t0, 0, 3, u) || sFail;
+          sFail = this.chordTest('s-edge-top', 'quarter', patch, s, t1, 6, 9, u) || sFail;
+          tFail = this.chordTest('t-edge-left', 'quarter', patch, s0, t, 0, 6, u) || tFail;
+          tFail = this.chordTest('t-edge-right', 'quarter', patch, s1, t, 3, 9, u) || tFail;
+          centreFail = this.chordTest('centre', 'quarter', patch, s, t, 0, 9, u) || centreFail;
+        }
+      }
+      if (settings.ratio) {
+        sFail = this.ratioTest('s-edge-bottom', sm, t0, P_BOTTOM, 0, 3) || sFail;
+        sFail = this.ratioTest('s-edge-top', sm, t1, P_TOP, 6, 9) || sFail;
+        tFail = this.ratioTest('t-edge-left', s0, tm, P_LEFT, 0, 6) || tFail;
+        tFail = this.ratioTest('t-edge-right', s1, tm, P_RIGHT, 3, 9) || tFail;
+        centreFail = this.ratioTest('centre', sm, tm, P_CENTRE, 0, 9) || centreFail;
+      }
+      if (settings.angle) {
+        // Edge tangents along the edge at both ends; the centre: the normals at the diagonal's ends.
+        sFail = this.tangentTest('s-edge-bottom', patch, true, s0, t0, s1, t0, P_BOTTOM) || sFail;
+        sFail = this.tangentTest('s-edge-top', patch, true, s0, t1, s1, t1, P_TOP) || sFail;
+        tFail = this.tangentTest('t-edge-left', patch, false, s0, t0, s0, t1, P_LEFT) || tFail;
+        tFail = this.tangentTest('t-edge-right', patch, false, s1, t0, s1, t1, P_RIGHT) || tFail;
+        patchNormal(patch, s0, t0, normalA);
+        patchNormal(patch, s1, t1, normalB);
+        for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = pts[P_CENTRE + c]!;
+        centreFail = this.judge('centre', 'angle', sm, tm, tangentAngleDeg(normalA, normalB, 3), sub.maxAngleDeg) || centreFail;
+      }
+      if (settings.bound) {
+        const { degreeS: m, degreeT: n } = patch;
+        subPatchControlPoints(patch, s0, s1, t0, t1, subNet);
+        let bound = certifiedDeviationBound(subNet, m, n, boundDirections);
+        if (sub.camera) {
+          // Pixels: divide by the smallest depth of the sub-patch's control net (its hull contains
+          // the sub-patch); a net reaching the near plane counts Infinity.
+          let minDepth = Infinity;
+          for (let k = 0; k < (m + 1) * (n + 1); k++) minDepth = Math.min(minDepth, viewDepth(sub.camera, subNet.subarray(k * 3, k * 3 + 3)));
+          bound = minDepth > sub.camera.near ? (bound / minDepth) * sub.camera.focalPx : Infinity;
+        }
+        for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = pts[P_CENTRE + c]!;
+        if (this.judge('whole', 'bound', sm, tm, bound, sub.tolerance)) {
+          const es = boundDirections[0]!, et = boundDirections[1]!;
+          if (es >= 2 * et) sFail = true;
+          else if (et >= 2 * es) tFail = true;
+          else sFail = tFail = true;
+        }
+      }
+
+      // Decision (the lecture's table), then the caps.
+      let wanted: SplitDecision = sFail && tFail ? 'split-both' : sFail ? 'split-s' : tFail ? 'split-t' : centreFail ? 'split-both' : 'accept';
+      let reason: 'rules' | 'min-depth' | 'depth-cap' | 'size-cap' = 'rules';
+      if (depth < sub.minDepth) {
+        wanted = 'split-both';
+        reason = 'min-depth';
+      }
+      let decision = wanted;
+      const canS = depthS < sub.maxDepth;
+      const canT = depthT < sub.maxDepth;
+      if (decision === 'split-both' && !(canS && canT)) decision = canS ? 'split-s' : canT ? 'split-t' : 'accept';
+      if ((decision === 'split-s' && !canS) || (decision === 'split-t' && !canT)) decision = 'accept';
+      if (decision !== wanted) {
+        report.depthCapHits++;
+        reason = 'depth-cap';
+        if (trace) trace({ kind: 'depth-cap', id, depth, wanted });
+      }
+      if (decision !== 'accept') {
+        const extra = decision === 'split-both' ? 3 : 1;
+        const pending = this.queued - head - 1;
+        // Accepting here keeps leaves + pending + this one within maxLeaves.
+        if (report.leaves + pending + 1 + extra > settings.maxLeaves) {
+          decision = 'accept';
+          reason = 'size-cap';
+          report.sizeCapHits++;
+          if (trace) trace({ kind: 'size-cap', id, leaves: report.leaves, maxLeaves: settings.maxLeaves });
+        }
+      }
+      if (trace) trace({ kind: 'decision', id, decision, sFailed: sFail, tFailed: tFail, centreFailed: centreFail, reason });
+
+      if (decision === 'accept') {
+        this.leaves.push(p, s0, s1, t0, t1);
+        report.leaves++;
+        continue;
+      }
+      // Children reuse the corners, edge midpoints and centre computed above.
+      const d1 = depth + 1;
+      if (decision === 'split-s') {
+        this.pushChild(id, p, d1, depthS + 1, depthT, s0, sm, t0, t1, 0, P_BOTTOM, 6, P_TOP);
+        this.pushChild(id, p, d1, depthS + 1, depthT, sm, s1, t0, t1, P_BOTTOM, 3, P_TOP, 9);
+      } else if (decision === 'split-t') {
+        this.pushChild(id, p, d1, depthS, depthT + 1, s0, s1, t0, tm, 0, 3, P_LEFT, P_RIGHT);
+        this.pushChild(id, p, d1, depthS, depthT + 1, s0, s1, tm, t1, P_LEFT, P_RIGHT, 6, 9);
+      } else {
+        this.pushChild(id, p, d1, depthS + 1, depthT + 1, s0, sm, t0, tm, 0, P_BOTTOM, P_LEFT, P_CENTRE);
+        this.pushChild(id, p, d1, depthS + 1, depthT + 1, sm, s1, t0, tm, P_BOTTOM, 3, P_CENTRE, P_RIGHT);
+        this.pushChild(id, p, d1, depthS + 1, depthT + 1, s0, sm, tm, t1, P_LEFT, P_CENTRE, 6, P_TOP);
+        this.pushChild(id, p, d1, depthS + 1, depthT + 1, sm, s1, tm, t1, P_CENTRE, P_RIGHT, P_TOP, 9);
+      }
+    }
+  }
+}
+
+/** Tessellates the patches adaptively; see the module comment for the rules, caps and output. */
+export function tessellateAdaptive(patches: readonly BezierPatch[], options: AdaptiveSurfaceOptions): AdaptiveResult {
+  const splitter = new AdaptiveSplitter(patches, resolveSurfaceOptions(options), options.onEvent);
+  splitter.run();
+  const mesh = meshLeaves(patches, splitter.leaves, options.stitch ?? true);
+  return { mesh, leaves: splitter.leaves, report: splitter.report };
 }

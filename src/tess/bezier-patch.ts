@@ -363,3 +363,27 @@ function leftPolygon(d: number, u: number): void {
   }
   for (let k = 0; k <= d * 3 + 2; k++) work[k] = left[k]!;
 }
+
+const pointNormalScratch = createPatchDerivatives();
+
+/**
+ * Point and unit normal at (s, t) from one derivative evaluation (the mesher's per-vertex call);
+ * the same normal as patchNormal, whose fallbacks run only where the tangents' cross product vanishes.
+ */
+export function evaluatePatchPointAndNormal(
+  patch: BezierPatch,
+  s: number,
+  t: number,
+  outPoint: Float64Array,
+  outNormal: Float64Array,
+  extent: number,
+): void {
+  const d = evaluatePatchDerivatives(patch, s, t, pointNormalScratch);
+  outPoint[0] = d.point[0]!;
+  outPoint[1] = d.point[1]!;
+  outPoint[2] = d.point[2]!;
+  const tiny = 1e-10 * extent * extent;
+  const { ds, dt } = d;
+  if (crossNormalised(ds[0]!, ds[1]!, ds[2]!, dt[0]!, dt[1]!, dt[2]!, outNormal, 1) > tiny) return;
+  patchNormal(patch, s, t, outNormal, extent);
+}

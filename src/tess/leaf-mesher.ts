@@ -18,7 +18,7 @@
  * triangles: the cracks the lessons show.
  * Triangles whose corners coincide in space (at a pole) are dropped.
  */
-import { type BezierPatch, evaluatePatch, patchExtent, patchNormal } from './bezier-patch.ts';
+import { type BezierPatch, evaluatePatchPointAndNormal, patchExtent } from './bezier-patch.ts';
 import type { Mesh } from './mesh.ts';
 import { type PatchBorder, borderOf, borderPoint, findSharedBorders } from './patch-borders.ts';
 
@@ -49,25 +49,6 @@ export class LeafList {
   }
 }
 
-class GrowableF32 {
-  data: Float32Array;
-  length = 0;
-  constructor(capacity: number) {
-    this.data = new Float32Array(Math.max(capacity, 16));
-  }
-  ensure(extra: number): void {
-    if (this.length + extra <= this.data.length) return;
-    let size = this.data.length * 2;
-    while (size < this.length + extra) size *= 2;
-    const grown = new Float32Array(size);
-    grown.set(this.data.subarray(0, this.length));
-    this.data = grown;
-  }
-  result(): Float32Array {
-    return this.data.slice(0, this.length);
-  }
-}
-
 class GrowableU32 {
   data: Uint32Array;
   length = 0;
@@ -87,12 +68,19 @@ class GrowableU32 {
   }
 }
 
-/** Grid lines of one patch: for each t value the s values of vertices on it, and vice versa. */
+/**
+ * Grid lines of one patch: for each t the s values of the vertices on the line t = const (h), and
+ * for each s the t values on s = const (v). Built as plain arrays, then sorted into Float64Arrays
+ * (native numeric sort). Every vertex is on exactly one h-line, which gives it its index:
+ * the line's first index + its position in the line.
+ */
 interface PatchLines {
-  /** t → s values on the line t = const */
   h: Map<number, number[]>;
-  /** s → t values on the line s = const */
   v: Map<number, number[]>;
+  hSorted: Map<number, Float64Array>;
+  vSorted: Map<number, Float64Array>;
+  /** h-line t → index of its first vertex in the mesh */
+  hBase: Map<number, number>;
 }
 
 function addTo(map: Map<number, number[]>, key: number, value: number): void {
@@ -101,25 +89,29 @@ function addTo(map: Map<number, number[]>, key: number, value: number): void {
   else map.set(key, [value]);
 }
 
-function sortUnique(list: number[]): number[] {
-  list.sort((a, b) => a - b);
+function sortedUnique(list: number[]): Float64Array {
+  const sorted = new Float64Array(list).sort();
   let w = 0;
-  for (let r = 0; r < list.length; r++) if (r === 0 || list[r] !== list[w - 1]) list[w++] = list[r]!;
-  list.length = w;
-  return list;
+  for (let r = 0; r < sorted.length; r++) if (r === 0 || sorted[r] !== sorted[w - 1]) sorted[w++] = sorted[r]!;
+  return sorted.subarray(0, w);
 }
 
-/** Values of a sorted list strictly between lo and hi, in order (binary search for lo). */
-function between(list: number[] | undefined, lo: number, hi: number, out: number[]): void {
-  out.length = 0;
-  if (!list) return;
+/** First index in the sorted list with list[k] >= value. */
+function lowerBound(list: Float64Array, value: number): number {
   let a = 0, b = list.length;
   while (a < b) {
     const mid = (a + b) >> 1;
-    if (list[mid]! <= lo) a = mid + 1;
+    if (list[mid]! < value) a = mid + 1;
     else b = mid;
   }
-  for (let k = a; k < list.length && list[k]! < hi; k++) out.push(list[k]!);
+  return a;
+}
+
+/** Values of a sorted list strictly between lo and hi, in order. */
+function between(list: Float64Array | undefined, lo: number, hi: number, out: number[]): void {
+  out.length = 0;
+  if (!list) return;
+  for (let k = lowerBound(list, lo); k < list.length && list[k]! < hi; k++) if (list[k]! > lo) out.push(list[k]!);
 }
 
 function borderLine(lines: PatchLines, border: PatchBorder): number[] {
@@ -137,94 +129,98 @@ const normal = new Float64Array(3);
 
 /** Builds the mesh of the leaves (see the module comment). */
 export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, stitch: boolean): Mesh {
-  const lines: PatchLines[] = patches.map(() => ({ h: new Map(), v: new Map() }));
+  const lines: PatchLines[] = patches.map(() => ({ h: new Map(), v: new Map(), hSorted: new Map(), vSorted: new Map(), hBase: new Map() }));
   const L = leaves.data;
-  if (stitch) {
-    for (let k = 0; k < leaves.count; k++) {
-      const o = k * 5;
-      const pl = lines[L[o]!]!;
-      const s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
-      addTo(pl.h, t0, s0); addTo(pl.h, t0, s1); addTo(pl.h, t1, s0); addTo(pl.h, t1, s1);
+  // 1. Every leaf corner on its two lines.
+  for (let k = 0; k < leaves.count; k++) {
+    const o = k * 5;
+    const pl = lines[L[o]!]!;
+    const s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
+    addTo(pl.h, t0, s0); addTo(pl.h, t0, s1); addTo(pl.h, t1, s0); addTo(pl.h, t1, s1);
+    if (stitch) {
       addTo(pl.v, s0, t0); addTo(pl.v, s0, t1); addTo(pl.v, s1, t0); addTo(pl.v, s1, t1);
     }
-    // Shared borders: each side gets the other's vertices (u → 1 − u when opposite).
+  }
+  if (stitch) {
+    // 2. Shared borders: each side gets the other's vertices (u → 1 − u when opposite).
     for (const sb of findSharedBorders(patches)) {
-      const a = borderLine(lines[sb.patchA]!, sb.borderA);
-      const b = borderLine(lines[sb.patchB]!, sb.borderB);
+      const la = lines[sb.patchA]!, lb = lines[sb.patchB]!;
+      const a = borderLine(la, sb.borderA);
+      const b = borderLine(lb, sb.borderB);
       const fromA = a.map((u) => (sb.opposite ? 1 - u : u));
       const fromB = b.map((u) => (sb.opposite ? 1 - u : u));
       a.push(...fromB);
       b.push(...fromA);
-    }
-    for (const pl of lines) {
-      for (const list of pl.h.values()) sortUnique(list);
-      for (const list of pl.v.values()) sortUnique(list);
+      // Vertices on an s-border are also on their h-line (that line numbers them).
+      if (sb.borderA === 's0' || sb.borderA === 's1') for (const t of fromB) addTo(la.h, t, sb.borderA === 's0' ? 0 : 1);
+      if (sb.borderB === 's0' || sb.borderB === 's1') for (const t of fromA) addTo(lb.h, t, sb.borderB === 's0' ? 0 : 1);
     }
   }
 
-  const positions = new GrowableF32(leaves.count * 12);
-  const normals = new GrowableF32(leaves.count * 12);
-  const params = new GrowableF32(leaves.count * 8);
-  const patchIds = new GrowableU32(leaves.count * 4);
-  const indices = new GrowableU32(leaves.count * 6);
-  const extents = patches.map((p) => patchExtent(p));
-  // Vertex cache per patch: s → (t → index).
-  const caches: Map<number, Map<number, number>>[] = patches.map(() => new Map());
-
-  const vertexAt = (p: number, s: number, t: number): number => {
-    const cache = caches[p]!;
-    let row = cache.get(s);
-    if (!row) {
-      row = new Map();
-      cache.set(s, row);
+  // 3. Sort the lines and number the vertices: h-line by h-line, patch by patch.
+  let vertexTotal = 0;
+  lines.forEach((pl) => {
+    for (const [t, list] of pl.h) {
+      const sorted = sortedUnique(list);
+      pl.hSorted.set(t, sorted);
+      pl.hBase.set(t, vertexTotal);
+      vertexTotal += sorted.length;
     }
-    const hit = row.get(t);
-    if (hit !== undefined) return hit;
+    for (const [s, list] of pl.v) pl.vSorted.set(s, sortedUnique(list));
+  });
+  // Fans add one centre vertex per stitched leaf, at most one per leaf.
+  const capacity = vertexTotal + (stitch ? leaves.count : 0);
+  const positions = new Float32Array(capacity * 3);
+  const normals = new Float32Array(capacity * 3);
+  const params = new Float32Array(capacity * 2);
+  const patchIds = new Uint32Array(capacity);
+  const extents = patches.map((p) => patchExtent(p));
+
+  /** Evaluates vertex `index` at (s, t) of patch p (border points from patch-borders.ts). */
+  const writeVertex = (index: number, p: number, s: number, t: number): void => {
     const patch = patches[p]!;
+    evaluatePatchPointAndNormal(patch, s, t, point, normal, extents[p]!);
     const border = borderOf(s, t);
     if (border === 's0' || border === 's1') borderPoint(patch, border, t, 1 - t, point);
     else if (border) borderPoint(patch, border, s, 1 - s, point);
-    else evaluatePatch(patch, s, t, point);
-    patchNormal(patch, s, t, normal, extents[p]);
-    const index = patchIds.length;
-    positions.ensure(3);
-    normals.ensure(3);
-    params.ensure(2);
-    const po = positions.length;
-    positions.data[po] = point[0]!; positions.data[po + 1] = point[1]!; positions.data[po + 2] = point[2]!;
-    normals.data[po] = normal[0]!; normals.data[po + 1] = normal[1]!; normals.data[po + 2] = normal[2]!;
-    positions.length += 3;
-    normals.length += 3;
-    params.data[params.length] = s;
-    params.data[params.length + 1] = t;
-    params.length += 2;
-    patchIds.push(p);
-    row.set(t, index);
-    return index;
+    const o = index * 3;
+    positions[o] = point[0]!; positions[o + 1] = point[1]!; positions[o + 2] = point[2]!;
+    normals[o] = normal[0]!; normals[o + 1] = normal[1]!; normals[o + 2] = normal[2]!;
+    params[index * 2] = s;
+    params[index * 2 + 1] = t;
+    patchIds[index] = p;
   };
+  lines.forEach((pl, p) => {
+    for (const [t, sorted] of pl.hSorted) {
+      const base = pl.hBase.get(t)!;
+      for (let k = 0; k < sorted.length; k++) writeVertex(base + k, p, sorted[k]!, t);
+    }
+  });
+  let vertexCount = vertexTotal;
 
-  const samePosition = (a: number, b: number): boolean => {
-    const P = positions.data;
-    return P[a * 3] === P[b * 3] && P[a * 3 + 1] === P[b * 3 + 1] && P[a * 3 + 2] === P[b * 3 + 2];
-  };
+  const indexOf = (pl: PatchLines, s: number, t: number): number => pl.hBase.get(t)! + lowerBound(pl.hSorted.get(t)!, s);
+  const indices = new GrowableU32(leaves.count * 6);
+  const samePosition = (a: number, b: number): boolean =>
+    positions[a * 3] === positions[b * 3] && positions[a * 3 + 1] === positions[b * 3 + 1] && positions[a * 3 + 2] === positions[b * 3 + 2];
   const triangle = (a: number, b: number, c: number): void => {
     if (samePosition(a, b) || samePosition(b, c) || samePosition(c, a)) return;
     indices.push(a); indices.push(b); indices.push(c);
   };
 
+  // 4. Triangulate: two triangles, or a centre fan where neighbours put vertices on the edges.
   const bottom: number[] = [], right: number[] = [], top: number[] = [], left: number[] = [];
   const ring: number[] = [];
   for (let k = 0; k < leaves.count; k++) {
     const o = k * 5;
     const p = L[o]!;
+    const pl = lines[p]!;
     const s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
-    const v00 = vertexAt(p, s0, t0), v10 = vertexAt(p, s1, t0), v11 = vertexAt(p, s1, t1), v01 = vertexAt(p, s0, t1);
+    const v00 = indexOf(pl, s0, t0), v10 = indexOf(pl, s1, t0), v11 = indexOf(pl, s1, t1), v01 = indexOf(pl, s0, t1);
     if (stitch) {
-      const pl = lines[p]!;
-      between(pl.h.get(t0), s0, s1, bottom);
-      between(pl.v.get(s1), t0, t1, right);
-      between(pl.h.get(t1), s0, s1, top);
-      between(pl.v.get(s0), t0, t1, left);
+      between(pl.hSorted.get(t0), s0, s1, bottom);
+      between(pl.vSorted.get(s1), t0, t1, right);
+      between(pl.hSorted.get(t1), s0, s1, top);
+      between(pl.vSorted.get(s0), t0, t1, left);
     }
     if (!stitch || bottom.length + right.length + top.length + left.length === 0) {
       triangle(v00, v10, v11);
@@ -234,22 +230,23 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
     // Boundary polygon, counter-clockwise in (s, t): bottom →, right ↑, top ←, left ↓.
     ring.length = 0;
     ring.push(v00);
-    for (const s of bottom) ring.push(vertexAt(p, s, t0));
+    for (const s of bottom) ring.push(indexOf(pl, s, t0));
     ring.push(v10);
-    for (const t of right) ring.push(vertexAt(p, s1, t));
+    for (const t of right) ring.push(indexOf(pl, s1, t));
     ring.push(v11);
-    for (let q = top.length - 1; q >= 0; q--) ring.push(vertexAt(p, top[q]!, t1));
+    for (let q = top.length - 1; q >= 0; q--) ring.push(indexOf(pl, top[q]!, t1));
     ring.push(v01);
-    for (let q = left.length - 1; q >= 0; q--) ring.push(vertexAt(p, s0, left[q]!));
-    const centre = vertexAt(p, snapParam((s0 + s1) / 2), snapParam((t0 + t1) / 2));
+    for (let q = left.length - 1; q >= 0; q--) ring.push(indexOf(pl, s0, left[q]!));
+    const centre = vertexCount++;
+    writeVertex(centre, p, snapParam((s0 + s1) / 2), snapParam((t0 + t1) / 2));
     for (let q = 0; q < ring.length; q++) triangle(centre, ring[q]!, ring[(q + 1) % ring.length]!);
   }
 
   return {
-    positions: positions.result(),
-    normals: normals.result(),
-    params: params.result(),
-    patchIds: patchIds.result(),
+    positions: positions.slice(0, vertexCount * 3),
+    normals: normals.slice(0, vertexCount * 3),
+    params: params.slice(0, vertexCount * 2),
+    patchIds: patchIds.slice(0, vertexCount),
     indices: indices.result(),
   };
 }

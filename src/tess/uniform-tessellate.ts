@@ -97,21 +97,28 @@ export function tessellateUniform(patches: readonly BezierPatch[], segmentsS: nu
   }
   for (let p = 1; p < patches.length; p++) params.copyWithin(p * perPatch * 2, 0, perPatch * 2);
 
+  // One patch's triangle list, then shifted by each patch's first vertex.
+  const perPatchIndices = nS * nT * 6;
   let o = 0;
+  for (let b = 0; b < nT; b++) {
+    for (let a = 0; a < nS; a++) {
+      const v00 = b * (nS + 1) + a;
+      const v10 = v00 + 1;
+      const v01 = v00 + nS + 1;
+      const v11 = v01 + 1;
+      indices[o++] = v00; indices[o++] = v10; indices[o++] = v11;
+      indices[o++] = v00; indices[o++] = v11; indices[o++] = v01;
+    }
+  }
   for (let p = 0; p < patches.length; p++) {
     const patch = patches[p]!;
     const base = p * perPatch;
     patchIds.fill(p, base, base + perPatch);
-    writePatchGrid(patch, nS, nT, positions, normals, base);
-    for (let b = 0; b < nT; b++) {
-      for (let a = 0; a < nS; a++) {
-        const v00 = base + b * (nS + 1) + a;
-        const v10 = v00 + 1;
-        const v01 = v00 + nS + 1;
-        const v11 = v01 + 1;
-        indices[o++] = v00; indices[o++] = v10; indices[o++] = v11;
-        indices[o++] = v00; indices[o++] = v11; indices[o++] = v01;
-      }
+    if (patch.degreeS === 3 && patch.degreeT === 3) writeBicubicGrid(patch, nS, nT, positions, normals, base);
+    else writePatchGrid(patch, nS, nT, positions, normals, base);
+    if (p > 0) {
+      const first = p * perPatchIndices;
+      for (let k = 0; k < perPatchIndices; k++) indices[first + k] = indices[k]! + base;
     }
   }
   return { positions, normals, params, patchIds, indices };
@@ -181,4 +188,80 @@ function writePatchGrid(
       }
     }
   }
+}
+
+/** Border vertices of a patch grid: overwrite positions with the canonical border points. */
+function writeBorders(patch: BezierPatch, nS: number, nT: number, positions: Float32Array, base: number): void {
+  for (let b = 0; b <= nT; b++) {
+    for (const a of [0, nS]) {
+      borderPoint(patch, a === 0 ? 's0' : 's1', b / nT, (nT - b) / nT, positions, (base + b * (nS + 1) + a) * 3);
+    }
+  }
+  for (const b of [0, nT]) {
+    for (let a = 1; a < nS; a++) {
+      borderPoint(patch, b === 0 ? 't0' : 't1', a / nS, (nS - a) / nS, positions, (base + b * (nS + 1) + a) * 3);
+    }
+  }
+}
+
+/**
+ * The bicubic case of writePatchGrid, unrolled: the four contracted t-curve points and their
+ * t-derivatives live in locals for a whole grid row, the s-weights are read per column.
+ */
+function writeBicubicGrid(
+  patch: BezierPatch,
+  nS: number,
+  nT: number,
+  positions: Float32Array,
+  normals: Float32Array,
+  base: number,
+): void {
+  const P = patch.points;
+  const bs = basisTable(3, nS);
+  const bt = basisTable(3, nT);
+  const sv = bs.values, sd = bs.derivatives, tv = bt.values, td = bt.derivatives;
+  const extent = patchExtent(patch);
+  const tiny = 1e-20 * extent * extent * extent * extent;
+  for (let b = 0; b <= nT; b++) {
+    const w0 = tv[b * 4]!, w1 = tv[b * 4 + 1]!, w2 = tv[b * 4 + 2]!, w3 = tv[b * 4 + 3]!;
+    const d0 = td[b * 4]!, d1 = td[b * 4 + 1]!, d2 = td[b * 4 + 2]!, d3 = td[b * 4 + 3]!;
+    // R_i = Σ_j B_j(t) P_ij (P_ij at (4j + i)·3) and dR_i = Σ_j B'_j(t) P_ij.
+    for (let i = 0; i < 4; i++) {
+      for (let c = 0; c < 3; c++) {
+        const p0 = P[i * 3 + c]!, p1 = P[12 + i * 3 + c]!, p2 = P[24 + i * 3 + c]!, p3 = P[36 + i * 3 + c]!;
+        R[i * 3 + c] = w0 * p0 + w1 * p1 + w2 * p2 + w3 * p3;
+        dR[i * 3 + c] = d0 * p0 + d1 * p1 + d2 * p2 + d3 * p3;
+      }
+    }
+    const r0x = R[0]!, r0y = R[1]!, r0z = R[2]!, r1x = R[3]!, r1y = R[4]!, r1z = R[5]!;
+    const r2x = R[6]!, r2y = R[7]!, r2z = R[8]!, r3x = R[9]!, r3y = R[10]!, r3z = R[11]!;
+    const q0x = dR[0]!, q0y = dR[1]!, q0z = dR[2]!, q1x = dR[3]!, q1y = dR[4]!, q1z = dR[5]!;
+    const q2x = dR[6]!, q2y = dR[7]!, q2z = dR[8]!, q3x = dR[9]!, q3y = dR[10]!, q3z = dR[11]!;
+    let vo = (base + b * (nS + 1)) * 3;
+    for (let a = 0; a <= nS; a++, vo += 3) {
+      const u0 = sv[a * 4]!, u1 = sv[a * 4 + 1]!, u2 = sv[a * 4 + 2]!, u3 = sv[a * 4 + 3]!;
+      const e0 = sd[a * 4]!, e1 = sd[a * 4 + 1]!, e2 = sd[a * 4 + 2]!, e3 = sd[a * 4 + 3]!;
+      positions[vo] = u0 * r0x + u1 * r1x + u2 * r2x + u3 * r3x;
+      positions[vo + 1] = u0 * r0y + u1 * r1y + u2 * r2y + u3 * r3y;
+      positions[vo + 2] = u0 * r0z + u1 * r1z + u2 * r2z + u3 * r3z;
+      const sx = e0 * r0x + e1 * r1x + e2 * r2x + e3 * r3x;
+      const sy = e0 * r0y + e1 * r1y + e2 * r2y + e3 * r3y;
+      const sz = e0 * r0z + e1 * r1z + e2 * r2z + e3 * r3z;
+      const tx = u0 * q0x + u1 * q1x + u2 * q2x + u3 * q3x;
+      const ty = u0 * q0y + u1 * q1y + u2 * q2y + u3 * q3y;
+      const tz = u0 * q0z + u1 * q1z + u2 * q2z + u3 * q3z;
+      const nx = sy * tz - sz * ty;
+      const ny = sz * tx - sx * tz;
+      const nz = sx * ty - sy * tx;
+      const len2 = nx * nx + ny * ny + nz * nz;
+      if (len2 > tiny) {
+        const k = 1 / Math.sqrt(len2);
+        normals[vo] = nx * k; normals[vo + 1] = ny * k; normals[vo + 2] = nz * k;
+      } else {
+        patchNormal(patch, a / nS, b / nT, fallbackNormal, extent);
+        normals[vo] = fallbackNormal[0]!; normals[vo + 1] = fallbackNormal[1]!; normals[vo + 2] = fallbackNormal[2]!;
+      }
+    }
+  }
+  writeBorders(patch, nS, nT, positions, base);
 }

@@ -1,0 +1,152 @@
+/**
+ * Surface tessellation benchmark (printed side by side, never asserted: machines are noisy).
+ *
+ * 1. Uniform dicing of the teapot against three.js TeapotGeometry at the same segments per patch
+ *    (10, 32, 64, 128), in vertices per second, and the ratio (target: ≥ 10× at 64).
+ * 2. Adaptive against uniform at equal measured maximum error on the teapot (1e-2, 1e-3, 1e-4 of
+ *    the bounding-box diagonal): the triangles each needs so that the measured maximum error is
+ *    within the target (target: adaptive ≤ half of uniform). Uniform's segment count is the
+ *    smallest that meets the target; adaptive's tolerance is the target itself for the certified
+ *    rule, and the largest of target·0.8^k that meets it for the midpoint rule.
+ * 3. Interactive figures: one dragged patch adaptively, and the whole teapot in pixel mode at 1 px
+ *    and 1280×720, in milliseconds.
+ */
+import { TeapotGeometry } from 'three/addons/geometries/TeapotGeometry.js';
+import { tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
+import type { BezierPatch } from '../../src/tess/bezier-patch.ts';
+import { makeCamera } from '../../src/tess/camera.ts';
+import type { Mesh } from '../../src/tess/mesh.ts';
+import { tessellateMixed } from '../../src/tess/mixed-tessellate.ts';
+import { getModel } from '../../src/tess/models/index.ts';
+import type { SubdivisionRule } from '../../src/tess/subdivision-rules.ts';
+import { measureSurfaceError } from '../../src/tess/surface-error.ts';
+import { tessellateUniform } from '../../src/tess/uniform-tessellate.ts';
+
+/** Median wall time of fn over repeated runs (at least `minRuns`, and at least ~`minMs` in all). */
+function timeMedian(fn: () => void, minRuns = 5, minMs = 300): number {
+  fn(); // warm up
+  const times: number[] = [];
+  const start = performance.now();
+  while (times.length < minRuns || performance.now() - start < minMs) {
+    const t0 = performance.now();
+    fn();
+    times.push(performance.now() - t0);
+    if (times.length >= 200) break;
+  }
+  times.sort((a, b) => a - b);
+  return times[times.length >> 1]!;
+}
+
+function pad(text: string | number, width: number): string {
+  return String(text).padStart(width);
+}
+
+function bboxDiagonal(patches: readonly BezierPatch[]): number {
+  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  for (const p of patches) {
+    for (let k = 0; k < p.points.length; k++) {
+      lo[k % 3] = Math.min(lo[k % 3]!, p.points[k]!);
+      hi[k % 3] = Math.max(hi[k % 3]!, p.points[k]!);
+    }
+  }
+  return Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!);
+}
+
+function triangles(mesh: Mesh): number {
+  return mesh.indices.length / 3;
+}
+
+function uniformVersusThree(teapot: readonly BezierPatch[]): void {
+  console.log('\nUniform dicing of the teapot vs three.js TeapotGeometry (same segments per patch)');
+  console.log(`${pad('segments', 9)} ${pad('ours Mvert/s', 13)} ${pad('three Mvert/s', 14)} ${pad('ratio', 7)} ${pad('ours ms', 9)} ${pad('three ms', 9)}`);
+  for (const n of [10, 32, 64, 128]) {
+    let ourVertices = 0;
+    const ours = timeMedian(() => {
+      ourVertices = tessellateUniform(teapot, n).positions.length / 3;
+    });
+    let threeVertices = 0;
+    const three = timeMedian(() => {
+      const g = new TeapotGeometry(1, n);
+      threeVertices = g.getAttribute('position').count;
+      g.dispose();
+    });
+    const ourRate = ourVertices / ours / 1000;
+    const threeRate = threeVertices / three / 1000;
+    console.log(
+      `${pad(n, 9)} ${pad(ourRate.toFixed(2), 13)} ${pad(threeRate.toFixed(2), 14)} ${pad((ourRate / threeRate).toFixed(1) + '×', 7)} ${pad(ours.toFixed(2), 9)} ${pad(three.toFixed(2), 9)}`,
+    );
+  }
+}
+
+function maxErrorOf(patches: readonly BezierPatch[], mesh: Mesh): number {
+  return measureSurfaceError(patches, mesh, { samplesPerEdge: 4 }).maxError;
+}
+
+/** Smallest uniform segment count whose measured max error is ≤ target (binary search). */
+function uniformForError(patches: readonly BezierPatch[], target: number): { n: number; mesh: Mesh; error: number } {
+  let lo = 1, hi = 2;
+  while (maxErrorOf(patches, tessellateUniform(patches, hi)) > target && hi < 1024) {
+    lo = hi;
+    hi = Math.min(1024, hi * 2);
+  }
+  while (hi - lo > 1) {
+    const mid = (lo + hi) >> 1;
+    if (maxErrorOf(patches, tessellateUniform(patches, mid)) > target) lo = mid;
+    else hi = mid;
+  }
+  const mesh = tessellateUniform(patches, hi);
+  return { n: hi, mesh, error: maxErrorOf(patches, mesh) };
+}
+
+function adaptiveForError(patches: readonly BezierPatch[], target: number, rules: readonly SubdivisionRule[]): { tolerance: number; mesh: Mesh; error: number } {
+  let tolerance = target;
+  for (let k = 0; k < 20; k++) {
+    const mesh = tessellateAdaptive(patches, { tolerance, rules }).mesh;
+    const error = maxErrorOf(patches, mesh);
+    if (error <= target) return { tolerance, mesh, error };
+    tolerance *= 0.8;
+  }
+  throw new Error('no tolerance met the target');
+}
+
+function adaptiveVersusUniform(teapot: readonly BezierPatch[]): void {
+  const diagonal = bboxDiagonal(teapot);
+  console.log(`\nAdaptive vs uniform at equal measured max error on the teapot (bbox diagonal ${diagonal.toFixed(3)})`);
+  console.log(
+    `${pad('target', 10)} ${pad('uniform n', 10)} ${pad('uniform tris', 13)} ${pad('bound tris', 11)} ${pad('ratio', 6)} ${pad('midpoint tris', 14)} ${pad('ratio', 6)} ${pad('midpoint tol', 13)}`,
+  );
+  for (const relative of [1e-2, 1e-3, 1e-4]) {
+    const target = relative * diagonal;
+    const u = uniformForError(teapot, target);
+    const b = adaptiveForError(teapot, target, ['bound']);
+    const m = adaptiveForError(teapot, target, ['midpoint']);
+    const ut = triangles(u.mesh);
+    console.log(
+      `${pad(target.toExponential(2), 10)} ${pad(u.n, 10)} ${pad(ut, 13)} ${pad(triangles(b.mesh), 11)} ${pad((triangles(b.mesh) / ut).toFixed(2), 6)} ${pad(triangles(m.mesh), 14)} ${pad((triangles(m.mesh) / ut).toFixed(2), 6)} ${pad((m.tolerance / target).toFixed(2) + '·target', 13)}`,
+    );
+  }
+}
+
+function interactive(teapot: readonly BezierPatch[]): void {
+  console.log('\nInteractive figures (median ms)');
+  const patch = [teapot[0]!];
+  const single = timeMedian(() => tessellateAdaptive(patch, { tolerance: 0.005 }));
+  console.log(`  one teapot patch, adaptive at 0.005:          ${single.toFixed(3)} ms  (target ≤ 1 ms)`);
+  const camera = makeCamera({ eye: [6, -6, 4], target: [0, 0, 1.5], up: [0, 0, 1], fovYDeg: 45, heightPx: 720 });
+  let tris = 0;
+  const pixel = timeMedian(() => {
+    tris = triangles(tessellateAdaptive(teapot, { pixelTolerance: 1, camera }).mesh);
+  }, 3, 200);
+  console.log(`  whole teapot, adaptive at 1 px, 1280×720:     ${pixel.toFixed(1)} ms, ${tris} triangles  (target ≤ 16 ms)`);
+  const mixed = timeMedian(() => {
+    tris = triangles(tessellateMixed(teapot, { camera, subpatchPixels: 10, dice: 4 }).mesh);
+  }, 3, 200);
+  console.log(`  whole teapot, mixed 10 px subpatches, dice 4: ${mixed.toFixed(1)} ms, ${tris} triangles`);
+}
+
+export default async function runSurfaceBenchmarks(): Promise<void> {
+  const teapot = getModel('teapot').patches;
+  uniformVersusThree(teapot);
+  adaptiveVersusUniform(teapot);
+  interactive(teapot);
+}
