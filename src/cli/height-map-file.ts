@@ -1,0 +1,121 @@
+/**
+ * Height maps from PNG files, for the CLI (Node only: the browser decodes with createImageBitmap in
+ * the UI layer, and src/tess never touches files).
+ *
+ * Decoding: any PNG that pngjs reads (grey, grey+alpha, RGB, RGBA, palette; 1–16 bits). The height
+ * of a pixel is its luminance (Rec. 709: 0.2126 R + 0.7152 G + 0.0722 B; exactly the grey value for
+ * grey images) times its alpha, divided by the largest sample value, so it is in [0, 1] and a
+ * transparent pixel means "no height". 16-bit files keep their 16 bits.
+ *
+ * Rows: a PNG stores its top row first; height-map.ts wants row 0 at t = 0, so rows are flipped and
+ * the image looks upright on a patch whose s runs right and t runs up.
+ *
+ * Sizes are checked from the PNG header before anything is inflated, so a huge (or hostile) file
+ * fails fast with a message instead of taking the memory first.
+ */
+import { readFileSync, statSync } from 'node:fs';
+import { PNG } from 'pngjs';
+import { TessInputError } from '../tess/errors.ts';
+import { type HeightField, type HeightMap, createHeightMap, requireHeightMapSize } from '../tess/height-map.ts';
+import { heightFieldFromMap } from '../tess/minmax-mipmap.ts';
+import { createProceduralField, parseHeightSourceSpec } from '../tess/procedural-maps.ts';
+
+/** Largest height-map file read (bytes). */
+export const MAX_HEIGHT_MAP_FILE_BYTES = 64 * 1024 * 1024;
+
+const PNG_SIGNATURE = [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a] as const;
+
+export function hasPngSignature(bytes: Uint8Array): boolean {
+  return bytes.length >= 8 && PNG_SIGNATURE.every((b, k) => bytes[k] === b);
+}
+
+/** Width and height from the IHDR chunk (the first chunk of every PNG), or null if it is not there. */
+export function pngHeaderSize(bytes: Uint8Array): { width: number; height: number } | null {
+  // signature (8) + chunk length (4) + "IHDR" (4) + width (4) + height (4)
+  if (!hasPngSignature(bytes) || bytes.length < 24) return null;
+  if (String.fromCharCode(bytes[12]!, bytes[13]!, bytes[14]!, bytes[15]!) !== 'IHDR') return null;
+  const view = new DataView(bytes.buffer, bytes.byteOffset, bytes.byteLength);
+  return { width: view.getUint32(16), height: view.getUint32(20) };
+}
+
+/** Decodes PNG bytes into a height map (see the header). `label` names the source in messages. */
+export function decodeHeightMapPng(bytes: Uint8Array, label = 'the image'): HeightMap {
+  if (!hasPngSignature(bytes)) {
+    throw new TessInputError(`${label} is not a PNG image (it does not start with the PNG signature); give a .png height map or procedural:NAME`);
+  }
+  const size = pngHeaderSize(bytes);
+  if (!size) throw new TessInputError(`${label} is a damaged PNG: its header (IHDR) is missing`);
+  try {
+    requireHeightMapSize(size.width, size.height);
+  } catch (error) {
+    if (error instanceof TessInputError) throw new TessInputError(`${label}: ${error.message}`);
+    throw error;
+  }
+  let png: { width: number; height: number; depth: number; colorType: number; data: ArrayLike<number> };
+  try {
+    png = PNG.sync.read(Buffer.from(bytes.buffer, bytes.byteOffset, bytes.byteLength), { skipRescale: true }) as unknown as typeof png;
+  } catch (error) {
+    throw new TessInputError(`${label} could not be decoded as a PNG (${error instanceof Error ? error.message : String(error)})`);
+  }
+  const { width, height, data } = png;
+  // Palette images come out as 8-bit RGBA; others keep their own bit depth with skipRescale.
+  const maxSample = png.colorType === 3 ? 255 : 2 ** png.depth - 1;
+  const heights = new Float32Array(width * height);
+  const scale = 1 / (maxSample * maxSample);
+  for (let row = 0; row < height; row++) {
+    const j = height - 1 - row; // top row of the image is t = 1
+    for (let i = 0; i < width; i++) {
+      const k = (row * width + i) * 4;
+      const luma = 0.2126 * data[k]! + 0.7152 * data[k + 1]! + 0.0722 * data[k + 2]!;
+      const h = luma * data[k + 3]! * scale;
+      heights[j * width + i] = h > 1 ? 1 : h;
+    }
+  }
+  return createHeightMap(width, height, heights);
+}
+
+/** Reads and decodes a PNG height-map file; every failure is a TessInputError naming the file. */
+export function readHeightMapFile(path: string): HeightMap {
+  let bytes: Buffer;
+  try {
+    const stat = statSync(path);
+    if (!stat.isFile()) throw new TessInputError(`height map "${path}" is not a file`);
+    if (stat.size > MAX_HEIGHT_MAP_FILE_BYTES) {
+      throw new TessInputError(`height map "${path}" is ${stat.size} bytes, more than the ${MAX_HEIGHT_MAP_FILE_BYTES} allowed; scale the image down`);
+    }
+    bytes = readFileSync(path);
+  } catch (error) {
+    if (error instanceof TessInputError) throw error;
+    const code = (error as NodeJS.ErrnoException).code;
+    throw new TessInputError(`cannot read height map "${path}"${code === 'ENOENT' ? ': no such file' : code ? ` (${code})` : ''}`);
+  }
+  return decodeHeightMapPng(bytes, `height map "${path}"`);
+}
+
+/**
+ * The CLI's `--displace` value as a HeightField: `procedural:NAME[:SEED]` (the analytic field, with
+ * its exact range bounds) or a PNG file path (bilinear map with its min/max mipmap).
+ */
+export function loadHeightField(spec: string): HeightField {
+  const source = parseHeightSourceSpec(spec);
+  if (source.kind === 'procedural') return createProceduralField(source.name, { seed: source.seed });
+  return heightFieldFromMap(readHeightMapFile(source.path), source.path);
+}
+
+/**
+ * A grey PNG (8 or 16 bits) of the map, top row = t = 1, rounding each height to the nearest level:
+ * decodeHeightMapPng(encodeHeightMapPng(m)) gives m back to within half a level.
+ */
+export function encodeHeightMapPng(map: HeightMap, bitDepth: 8 | 16 = 8): Buffer {
+  const { width, height, data } = map;
+  const max = 2 ** bitDepth - 1;
+  const png = new PNG({ width, height, colorType: 0, inputColorType: 0, bitDepth, inputHasAlpha: false });
+  // pngjs reads grey input as one sample per pixel: bytes for 8 bits, native-endian uint16 for 16.
+  const samples = bitDepth === 8 ? new Uint8Array(width * height) : new Uint16Array(width * height);
+  for (let row = 0; row < height; row++) {
+    const j = height - 1 - row;
+    for (let i = 0; i < width; i++) samples[row * width + i] = Math.round(data[j * width + i]! * max);
+  }
+  png.data = Buffer.from(samples.buffer);
+  return PNG.sync.write(png, { colorType: 0, inputColorType: 0, bitDepth, inputHasAlpha: false });
+}
