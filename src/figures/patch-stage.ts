@@ -29,8 +29,8 @@ export interface PatchStage {
   readonly camera: PerspectiveCamera;
   readonly orbit: OrbitControls;
   readonly labels: LabelLayer;
-  /** Frames the camera on these points (x, y, z triples), keeping the current viewing direction. */
-  frame(points: ArrayLike<number>, margin?: number): void;
+  /** Frames the camera on these points (x, y, z triples), keeping the viewing direction unless one is given. */
+  frame(points: ArrayLike<number>, margin?: number, direction?: readonly [number, number, number]): void;
   setAspect(width: number, height: number): void;
   render(rect: ViewRect, canvasHeight: number): void;
   dispose(): void;
@@ -61,14 +61,14 @@ export function createPatchStage(ctx: FigureContext): PatchStage {
     camera,
     orbit,
     labels,
-    frame(points, margin = 1.15) {
+    frame(points, margin = 1.15, viewFrom) {
       box.makeEmpty();
       for (let k = 0; k + 2 < points.length; k += 3) box.expandByPoint(point.set(points[k]!, points[k + 1]!, points[k + 2]!));
       box.getBoundingSphere(sphere);
       const fov = (camera.fov * Math.PI) / 180;
       const fit = Math.min(fov, 2 * Math.atan(Math.tan(fov / 2) * camera.aspect));
       const distance = (Math.max(sphere.radius, 1e-3) * margin) / Math.sin(fit / 2);
-      const direction = camera.position.clone().sub(orbit.target).normalize();
+      const direction = viewFrom ? new Vector3(...viewFrom).normalize() : camera.position.clone().sub(orbit.target).normalize();
       if (!Number.isFinite(direction.x) || direction.lengthSq() === 0) direction.copy(VIEW_DIRECTION);
       orbit.target.copy(sphere.center);
       camera.position.copy(sphere.center).addScaledVector(direction, distance);

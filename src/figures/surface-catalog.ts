@@ -67,4 +67,13 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       selected,
     } satisfies ParamSchema,
   },
+  'surface-uniform': {
+    title: 'Uniform tessellation of a patch, coloured by measured error',
+    params: {
+      ...patchParams('bump'),
+      n: { type: 'int', default: 6, min: 1, max: 48, label: 'Grid n' },
+      tolerance: { type: 'number', default: 0.02, min: 0.002, max: 0.2, label: 'Tolerance' },
+      colour: { type: 'bool', default: true, label: 'Colour by error' },
+    } satisfies ParamSchema,
+  },
 };

@@ -6,4 +6,5 @@ export const SURFACE_FIGURE_LOADERS: Readonly<Record<string, () => Promise<Figur
   'surface-evaluation': () => import('./surface-evaluation.ts'),
   'surface-normals': () => import('./surface-normals.ts'),
   'surface-hull': () => import('./surface-hull.ts'),
+  'surface-uniform': () => import('./surface-uniform.ts'),
 };
