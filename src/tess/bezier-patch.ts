@@ -144,6 +144,7 @@ function loadStrip(src: Float64Array, count: number): void {
  */
 export function evaluatePatch(patch: BezierPatch, s: number, t: number, out: Float64Array): Float64Array {
   const { degreeS: m, degreeT: n } = patch;
+  if (m === 3 && n === 3) return evaluateBicubic(patch.points, s, t, out);
   for (let j = 0; j <= n; j++) {
     loadSCurve(patch, j);
     deCasteljau(work, m + 1, s, curveQ, j * 3);
@@ -191,6 +192,7 @@ export function evaluatePatchDerivatives(
   out: PatchDerivatives,
 ): PatchDerivatives {
   const { degreeS: m, degreeT: n } = patch;
+  if (m === 3 && n === 3) return evaluateBicubicDerivatives(patch.points, s, t, out);
   for (let j = 0; j <= n; j++) {
     loadSCurve(patch, j);
     deCasteljau(work, m + 1, s, curveQ, j * 3, curveDQ, j * 3);
@@ -386,4 +388,49 @@ export function evaluatePatchPointAndNormal(
   const { ds, dt } = d;
   if (crossNormalised(ds[0]!, ds[1]!, ds[2]!, dt[0]!, dt[1]!, dt[2]!, outNormal, 1) > tiny) return;
   patchNormal(patch, s, t, outNormal, extent);
+}
+
+/**
+ * Bicubic fast path of evaluatePatch, in the same order: each of the four s-curves (stored rows)
+ * is solved at s with the cubic Bernstein weights, then the t-curve through the four points at t.
+ */
+function evaluateBicubic(P: Float64Array, s: number, t: number, out: Float64Array): Float64Array {
+  const a = 1 - s, b = 1 - t;
+  const s0 = a * a * a, s1 = 3 * s * a * a, s2 = 3 * s * s * a, s3 = s * s * s;
+  const t0 = b * b * b, t1 = 3 * t * b * b, t2 = 3 * t * t * b, t3 = t * t * t;
+  for (let c = 0; c < 3; c++) {
+    const q0 = s0 * P[c]! + s1 * P[3 + c]! + s2 * P[6 + c]! + s3 * P[9 + c]!;
+    const q1 = s0 * P[12 + c]! + s1 * P[15 + c]! + s2 * P[18 + c]! + s3 * P[21 + c]!;
+    const q2 = s0 * P[24 + c]! + s1 * P[27 + c]! + s2 * P[30 + c]! + s3 * P[33 + c]!;
+    const q3 = s0 * P[36 + c]! + s1 * P[39 + c]! + s2 * P[42 + c]! + s3 * P[45 + c]!;
+    out[c] = t0 * q0 + t1 * q1 + t2 * q2 + t3 * q3;
+  }
+  return out;
+}
+
+/** Bicubic fast path of evaluatePatchDerivatives (Bernstein weights and their derivatives). */
+function evaluateBicubicDerivatives(P: Float64Array, s: number, t: number, out: PatchDerivatives): PatchDerivatives {
+  const a = 1 - s, b = 1 - t;
+  const s0 = a * a * a, s1 = 3 * s * a * a, s2 = 3 * s * s * a, s3 = s * s * s;
+  const t0 = b * b * b, t1 = 3 * t * b * b, t2 = 3 * t * t * b, t3 = t * t * t;
+  // d/du of the cubic Bernstein basis: 3(B²_{i−1} − B²_i)
+  const e0 = -3 * a * a, e1 = 3 * a * a - 6 * s * a, e2 = 6 * s * a - 3 * s * s, e3 = 3 * s * s;
+  const f0 = -3 * b * b, f1 = 3 * b * b - 6 * t * b, f2 = 6 * t * b - 3 * t * t, f3 = 3 * t * t;
+  const { point, ds, dt, dst } = out;
+  for (let c = 0; c < 3; c++) {
+    const r0 = 0, r1 = 12, r2 = 24, r3 = 36;
+    const q0 = s0 * P[r0 + c]! + s1 * P[r0 + 3 + c]! + s2 * P[r0 + 6 + c]! + s3 * P[r0 + 9 + c]!;
+    const q1 = s0 * P[r1 + c]! + s1 * P[r1 + 3 + c]! + s2 * P[r1 + 6 + c]! + s3 * P[r1 + 9 + c]!;
+    const q2 = s0 * P[r2 + c]! + s1 * P[r2 + 3 + c]! + s2 * P[r2 + 6 + c]! + s3 * P[r2 + 9 + c]!;
+    const q3 = s0 * P[r3 + c]! + s1 * P[r3 + 3 + c]! + s2 * P[r3 + 6 + c]! + s3 * P[r3 + 9 + c]!;
+    const g0 = e0 * P[r0 + c]! + e1 * P[r0 + 3 + c]! + e2 * P[r0 + 6 + c]! + e3 * P[r0 + 9 + c]!;
+    const g1 = e0 * P[r1 + c]! + e1 * P[r1 + 3 + c]! + e2 * P[r1 + 6 + c]! + e3 * P[r1 + 9 + c]!;
+    const g2 = e0 * P[r2 + c]! + e1 * P[r2 + 3 + c]! + e2 * P[r2 + 6 + c]! + e3 * P[r2 + 9 + c]!;
+    const g3 = e0 * P[r3 + c]! + e1 * P[r3 + 3 + c]! + e2 * P[r3 + 6 + c]! + e3 * P[r3 + 9 + c]!;
+    point[c] = t0 * q0 + t1 * q1 + t2 * q2 + t3 * q3;
+    dt[c] = f0 * q0 + f1 * q1 + f2 * q2 + f3 * q3;
+    ds[c] = t0 * g0 + t1 * g1 + t2 * g2 + t3 * g3;
+    dst[c] = f0 * g0 + f1 * g1 + f2 * g2 + f3 * g3;
+  }
+  return out;
 }

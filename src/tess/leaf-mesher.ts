@@ -90,7 +90,7 @@ function addTo(map: Map<number, number[]>, key: number, value: number): void {
 }
 
 function sortedUnique(list: number[]): Float64Array {
-  const sorted = new Float64Array(list).sort();
+  const sorted = new Float64Array(list).toSorted();
   let w = 0;
   for (let r = 0; r < sorted.length; r++) if (r === 0 || sorted[r] !== sorted[w - 1]) sorted[w++] = sorted[r]!;
   return sorted.subarray(0, w);

@@ -22,19 +22,25 @@ import type { SubdivisionRule } from '../../src/tess/subdivision-rules.ts';
 import { measureSurfaceError } from '../../src/tess/surface-error.ts';
 import { tessellateUniform } from '../../src/tess/uniform-tessellate.ts';
 
-/** Median wall time of fn over repeated runs (at least `minRuns`, and at least ~`minMs` in all). */
-function timeMedian(fn: () => void, minRuns = 5, minMs = 300): number {
-  fn(); // warm up
+/**
+ * Median CPU time (user + system, ms) of fn over repeated runs, after a warm-up so the JIT has
+ * compiled the hot loops. CPU time rather than wall time: this machine is shared, and wall time
+ * under load measures the neighbours.
+ */
+function timeMedian(fn: () => void, minRuns = 7, minMs = 300): number {
+  const warm = performance.now();
+  for (let k = 0; k < 5 || performance.now() - warm < 150; k++) fn();
   const times: number[] = [];
   const start = performance.now();
   while (times.length < minRuns || performance.now() - start < minMs) {
-    const t0 = performance.now();
+    const c = process.cpuUsage();
     fn();
-    times.push(performance.now() - t0);
+    const d = process.cpuUsage(c);
+    times.push((d.user + d.system) / 1000);
     if (times.length >= 200) break;
   }
-  times.sort((a, b) => a - b);
-  return times[times.length >> 1]!;
+  const sorted = times.toSorted((a, b) => a - b);
+  return sorted[sorted.length >> 1]!;
 }
 
 function pad(text: string | number, width: number): string {
@@ -128,7 +134,7 @@ function adaptiveVersusUniform(teapot: readonly BezierPatch[]): void {
 }
 
 function interactive(teapot: readonly BezierPatch[]): void {
-  console.log('\nInteractive figures (median ms)');
+  console.log('\nInteractive figures (median CPU ms)');
   const patch = [teapot[0]!];
   const single = timeMedian(() => tessellateAdaptive(patch, { tolerance: 0.005 }));
   console.log(`  one teapot patch, adaptive at 0.005:          ${single.toFixed(3)} ms  (target ≤ 1 ms)`);
