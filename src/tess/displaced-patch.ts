@@ -2,15 +2,19 @@
  * Bezier patches as base surfaces for displacement: the adapter between bezier-patch.ts and
  * displacement.ts. The patch code gives point, ∂/∂s, ∂/∂t and the twist; ∂²/∂s² and ∂²/∂t² come
  * from frame differences in displacement.ts (hasSecondDerivatives = false).
+ *
+ * Also the certified base terms of the mipmap rule on a curved patch (baseSpreadOfSubPatch): how
+ * much the normal and the tangents can vary over a sub-rectangle, from its control points.
  */
 import {
   type BezierPatch,
+  MAX_PATCH_DEGREE,
   createPatchDerivatives,
   evaluatePatchDerivatives,
   patchExtent,
   patchNormal,
 } from './bezier-patch.ts';
-import { type BaseSurface, type DisplacedSurface, type DisplacementOptions, createDisplacedSurface } from './displacement.ts';
+import { type BaseSpreadOverRect, type BaseSurface, type DisplacedSurface, type DisplacementOptions, createDisplacedSurface } from './displacement.ts';
 import type { HeightField } from './height-map.ts';
 
 /** The patch as a BaseSurface; its normal is the plain cross product, or patchNormal's pole fallback. */
@@ -45,4 +49,124 @@ export function baseSurfaceFromPatch(patch: BezierPatch): BaseSurface {
 /** One displaced surface per patch, in model order (index them by a mesh's patchIds). */
 export function displacedPatches(patches: readonly BezierPatch[], field: HeightField, options: DisplacementOptions): DisplacedSurface[] {
   return patches.map((p) => createDisplacedSurface(baseSurfaceFromPatch(p), field, options));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Certified spreads over a sub-patch.
+
+const MAX_HODOGRAPH = MAX_PATCH_DEGREE * (MAX_PATCH_DEGREE + 1) * 3;
+const hodoS = new Float64Array(MAX_HODOGRAPH);
+const hodoT = new Float64Array(MAX_HODOGRAPH);
+const crossNet = new Float64Array(4 * MAX_PATCH_DEGREE * MAX_PATCH_DEGREE * 3);
+const binomialRows: Float64Array[] = [];
+for (let k = 0; k <= 2 * MAX_PATCH_DEGREE; k++) {
+  const row = new Float64Array(k + 1);
+  row[0] = 1;
+  for (let r = 1; r <= k; r++) row[r] = (row[r - 1]! * (k - r + 1)) / r;
+  binomialRows.push(row);
+}
+function binomial(k: number, r: number): number {
+  return binomialRows[k]![r]!;
+}
+
+/** Largest |a − b| over pairs of the first `count` vectors of `net` (≥ the diameter of its hull). */
+function netDiameter(net: Float64Array, count: number): number {
+  let d2 = 0;
+  for (let a = 0; a < count; a++) {
+    for (let b = a + 1; b < count; b++) {
+      const x = net[a * 3]! - net[b * 3]!, y = net[a * 3 + 1]! - net[b * 3 + 1]!, z = net[a * 3 + 2]! - net[b * 3 + 2]!;
+      d2 = Math.max(d2, x * x + y * y + z * z);
+    }
+  }
+  return Math.sqrt(d2);
+}
+
+function netMaxLength(net: Float64Array, count: number): number {
+  let l2 = 0;
+  for (let a = 0; a < count; a++) l2 = Math.max(l2, net[a * 3]! ** 2 + net[a * 3 + 1]! ** 2 + net[a * 3 + 2]! ** 2);
+  return Math.sqrt(l2);
+}
+
+/**
+ * Certified BaseSpreadOverRect of a sub-patch (control points q of degree m×n over a rectangle of
+ * size spanS × spanT in the patch's own (s, t), from subPatchControlPoints), for
+ * DisplacedSurface.displacementBoundOver:
+ *  - tangents: ∂P/∂s over the rectangle is the Bezier patch of the hodograph net
+ *    m·(q_{i+1,j} − q_{i,j}) / spanS (degree m−1 × n), so it lies in that net's convex hull: its
+ *    longest vector bounds |∂P/∂s| and its diameter bounds the spread (same for t);
+ *  - normal: n = ∂P/∂s × ∂P/∂t is a Bezier patch of degree (2m−1) × (2n−1) whose control vectors
+ *    are the Bernstein products c_ab = Σ_{i+k=a, j+l=b} [C(m−1,i)C(m,k)/C(2m−1,a)]·[C(n,j)C(n−1,l)/C(2n−1,b)]·(S_ij × T_kl).
+ *    Every n(s, t) is a non-negative combination of them, so if they all lie within angle θ < 90°
+ *    of an axis, every unit normal does, and |N(p) − N(q)| ≤ 2·sin θ. Otherwise the spread is 2.
+ * Allocates nothing; O(m²n²) cross products (144 for bicubic).
+ */
+export function baseSpreadOfSubPatch(
+  q: Float64Array,
+  m: number,
+  n: number,
+  spanS: number,
+  spanT: number,
+  out: BaseSpreadOverRect,
+): BaseSpreadOverRect {
+  const cs = m + 1;
+  // Hodographs in the patch's parameters: S is m × (n+1), T is (m+1) × n, row-major in t.
+  for (let j = 0; j <= n; j++) {
+    for (let i = 0; i < m; i++) {
+      for (let c = 0; c < 3; c++) hodoS[(j * m + i) * 3 + c] = (m * (q[(j * cs + i + 1) * 3 + c]! - q[(j * cs + i) * 3 + c]!)) / spanS;
+    }
+  }
+  for (let j = 0; j < n; j++) {
+    for (let i = 0; i <= m; i++) {
+      for (let c = 0; c < 3; c++) hodoT[(j * cs + i) * 3 + c] = (n * (q[((j + 1) * cs + i) * 3 + c]! - q[(j * cs + i) * 3 + c]!)) / spanT;
+    }
+  }
+  const countS = m * (n + 1), countT = (m + 1) * n;
+  out.maxTangentS = netMaxLength(hodoS, countS);
+  out.maxTangentT = netMaxLength(hodoT, countT);
+  out.tangentSSpread = netDiameter(hodoS, countS);
+  out.tangentTSpread = netDiameter(hodoT, countT);
+
+  // Control net of S × T: degree (2m−1) in s, (2n−1) in t.
+  const da = 2 * m - 1, db = 2 * n - 1;
+  crossNet.fill(0, 0, (da + 1) * (db + 1) * 3);
+  for (let j = 0; j <= n; j++) {
+    for (let i = 0; i < m; i++) {
+      const so = (j * m + i) * 3;
+      const sx = hodoS[so]!, sy = hodoS[so + 1]!, sz = hodoS[so + 2]!;
+      for (let l = 0; l < n; l++) {
+        for (let k = 0; k <= m; k++) {
+          const to = (l * cs + k) * 3;
+          const tx = hodoT[to]!, ty = hodoT[to + 1]!, tz = hodoT[to + 2]!;
+          const a = i + k, b = j + l;
+          const w = ((binomial(m - 1, i) * binomial(m, k)) / binomial(da, a)) * ((binomial(n, j) * binomial(n - 1, l)) / binomial(db, b));
+          const o = (b * (da + 1) + a) * 3;
+          crossNet[o] = crossNet[o]! + w * (sy * tz - sz * ty);
+          crossNet[o + 1] = crossNet[o + 1]! + w * (sz * tx - sx * tz);
+          crossNet[o + 2] = crossNet[o + 2]! + w * (sx * ty - sy * tx);
+        }
+      }
+    }
+  }
+  // Axis: the sum of the unit control vectors; zero vectors (poles) add nothing to any combination.
+  const count = (da + 1) * (db + 1);
+  let ax = 0, ay = 0, az = 0;
+  for (let k = 0; k < count; k++) {
+    const x = crossNet[k * 3]!, y = crossNet[k * 3 + 1]!, z = crossNet[k * 3 + 2]!;
+    const len = Math.hypot(x, y, z);
+    if (len > 0) { ax += x / len; ay += y / len; az += z / len; }
+  }
+  const axisLen = Math.hypot(ax, ay, az);
+  let cosMin = axisLen > 0 ? 1 : -1;
+  for (let k = 0; k < count && cosMin > 0; k++) {
+    const x = crossNet[k * 3]!, y = crossNet[k * 3 + 1]!, z = crossNet[k * 3 + 2]!;
+    const len = Math.hypot(x, y, z);
+    if (len > 0) cosMin = Math.min(cosMin, (x * ax + y * ay + z * az) / (len * axisLen));
+  }
+  // Unit vectors within θ of one axis are at most 2θ apart: chord 2·sin θ (θ < 90°).
+  out.normalSpread = cosMin > 0 ? Math.min(2, 2 * Math.sqrt(Math.max(0, 1 - cosMin * cosMin)) * (1 + 1e-12)) : 2;
+  return out;
+}
+
+export function createBaseSpread(): BaseSpreadOverRect {
+  return { normalSpread: 0, maxTangentS: 0, maxTangentT: 0, tangentSSpread: 0, tangentTSpread: 0 };
 }

@@ -1,11 +1,12 @@
 import { describe, expect, it } from 'vitest';
 import * as fc from 'fast-check';
-import { createPatch } from '../../src/tess/bezier-patch.ts';
-import { baseSurfaceFromPatch, displacedPatches } from '../../src/tess/displaced-patch.ts';
+import { createPatch, createPatchDerivatives, evaluatePatchDerivatives, patchNormal, subPatchControlPoints } from '../../src/tess/bezier-patch.ts';
+import { baseSpreadOfSubPatch, baseSurfaceFromPatch, createBaseSpread, displacedPatches } from '../../src/tess/displaced-patch.ts';
 import {
   type BaseSurface,
   type SurfaceFrame,
   createDisplacedSurface,
+  createSurfaceFrame,
   displacementBound,
   measureDisplacedError,
   resolveDisplacementOptions,
@@ -268,5 +269,108 @@ describe('displacementBoundOver', () => {
     mesh.patchIds[0] = 3;
     expect(() => measureDisplacedError([surface], mesh)).toThrow(/names patch 3, but only 1 surfaces/);
     expect(() => measureDisplacedError([surface], mesh, { maxParamSpacing: 0 })).toThrow(/maxParamSpacing must be > 0/);
+  });
+});
+
+describe('baseSpreadOfSubPatch (certified base terms for curved patches)', () => {
+  const coord = fc.double({ min: -1, max: 1, noNaN: true });
+  /** A patch of degree m×n: a grid plus random offsets (amount sets how curved it gets). */
+  const arbPatch = (amount: number) =>
+    fc.record({ m: fc.integer({ min: 1, max: 4 }), n: fc.integer({ min: 1, max: 4 }) }).chain(({ m, n }) =>
+      fc.array(fc.tuple(coord, coord, coord), { minLength: (m + 1) * (n + 1), maxLength: (m + 1) * (n + 1) }).map((off) =>
+        createPatch(m, n, off.flatMap(([x, y, z], k) => [(k % (m + 1)) / m + amount * x, Math.floor(k / (m + 1)) / n + amount * y, amount * z])),
+      ),
+    );
+  const arbRect = fc
+    .record({ s: fc.double({ min: 0, max: 0.9, noNaN: true }), t: fc.double({ min: 0, max: 0.9, noNaN: true }), w: fc.double({ min: 0.01, max: 1, noNaN: true }), h: fc.double({ min: 0.01, max: 1, noNaN: true }) })
+    .map(({ s, t, w, h }) => ({ s0: s, s1: Math.min(1, s + w), t0: t, t1: Math.min(1, t + h) }));
+
+  it('bounds the spread of normals and tangents and the tangent lengths sampled over the sub-rectangle', () => {
+    const d = createPatchDerivatives();
+    const q = new Float64Array(16 * 16 * 3);
+    const spread = createBaseSpread();
+    fc.assert(
+      fc.property(fc.oneof(arbPatch(0.1), arbPatch(0.6)), arbRect, (patch, r) => {
+        subPatchControlPoints(patch, r.s0, r.s1, r.t0, r.t1, q);
+        baseSpreadOfSubPatch(q, patch.degreeS, patch.degreeT, r.s1 - r.s0, r.t1 - r.t0, spread);
+        const N: number[][] = [], S: number[][] = [], T: number[][] = [];
+        const k = 8;
+        for (let b = 0; b <= k; b++) {
+          for (let a = 0; a <= k; a++) {
+            const s = r.s0 + ((r.s1 - r.s0) * a) / k, t = r.t0 + ((r.t1 - r.t0) * b) / k;
+            evaluatePatchDerivatives(patch, s, t, d);
+            S.push([...d.ds]);
+            T.push([...d.dt]);
+            N.push([...patchNormal(patch, s, t, new Float64Array(3))]);
+          }
+        }
+        const diam = (vs: number[][]) => {
+          let m = 0;
+          for (const a of vs) for (const b of vs) m = Math.max(m, Math.hypot(a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!));
+          return m;
+        };
+        const longest = (vs: number[][]) => Math.max(...vs.map((v) => Math.hypot(v[0]!, v[1]!, v[2]!)));
+        const tol = 1e-9 * (1 + spread.maxTangentS + spread.maxTangentT);
+        expect(diam(N)).toBeLessThanOrEqual(spread.normalSpread + 1e-9);
+        expect(longest(S)).toBeLessThanOrEqual(spread.maxTangentS + tol);
+        expect(longest(T)).toBeLessThanOrEqual(spread.maxTangentT + tol);
+        expect(diam(S)).toBeLessThanOrEqual(spread.tangentSSpread + tol);
+        expect(diam(T)).toBeLessThanOrEqual(spread.tangentTSpread + tol);
+      }),
+      { seed: SEED, numRuns: 150 },
+    );
+  });
+
+  it('is tight where it should be: a plane has no normal spread, and spreads shrink with the rectangle', () => {
+    const flat = createPatch(3, 3, Array.from({ length: 16 }, (_, k) => [(k % 4) / 3, Math.floor(k / 4) / 3, 0]).flat());
+    const q = new Float64Array(48);
+    const spread = createBaseSpread();
+    baseSpreadOfSubPatch(subPatchControlPoints(flat, 0.2, 0.7, 0.1, 0.4, q), 3, 3, 0.5, 0.3, spread);
+    expect(spread.normalSpread).toBeLessThan(1e-9);
+    expect(spread.maxTangentS).toBeCloseTo(1, 9);
+    expect(spread.tangentSSpread).toBeLessThan(1e-9);
+    const bowl = createPatch(2, 2, [0, 0, 0, 0.5, 0, 0.5, 1, 0, 0, 0, 0.5, 0.5, 0.5, 0.5, 1, 1, 0.5, 0.5, 0, 1, 0, 0.5, 1, 0.5, 1, 1, 0]);
+    const q2 = new Float64Array(27);
+    const sizes = [0.5, 0.25, 0.125, 0.0625].map((w) => baseSpreadOfSubPatch(subPatchControlPoints(bowl, 0.5 - w / 2, 0.5 + w / 2, 0.5 - w / 2, 0.5 + w / 2, q2), 2, 2, w, w, createBaseSpread()).normalSpread);
+    for (let k = 1; k < sizes.length; k++) expect(sizes[k]!).toBeLessThan(0.6 * sizes[k - 1]!);
+  });
+
+  it('with it, the displacement bound covers the extra deviation that displacement adds on curved patches', () => {
+    const q = new Float64Array(16 * 16 * 3);
+    const spread = createBaseSpread();
+    const fields = [createProceduralField('waves'), heightFieldFromMap(proceduralHeightMap('noise', 32, 32, { seed: 4 }))];
+    const pb = new Float64Array(3), pd = new Float64Array(3);
+    fc.assert(
+      fc.property(arbPatch(0.3), arbRect, fc.constantFrom(0, 1), fc.boolean(), (patch, r, fi, shift) => {
+        const base = baseSurfaceFromPatch(patch);
+        const surface = createDisplacedSurface(base, fields[fi]!, shift ? { amplitude: 0.2, offset: 0.5, tangentS: 0.05, tangentT: -0.04 } : { amplitude: 0.2 });
+        subPatchControlPoints(patch, r.s0, r.s1, r.t0, r.t1, q);
+        baseSpreadOfSubPatch(q, patch.degreeS, patch.degreeT, r.s1 - r.s0, r.t1 - r.t0, spread);
+        const bound = surface.displacementBoundOver(r.s0, r.s1, r.t0, r.t1, spread);
+        // Corners of the rectangle on P and on D; the two triangles share the diagonal (s0,t0)-(s1,t1).
+        const cs = [[r.s0, r.t0], [r.s1, r.t0], [r.s1, r.t1], [r.s0, r.t1]] as const;
+        const frame = createSurfaceFrame();
+        const P = cs.map(([s, t]) => [...base.frameAt(s, t, frame).point]);
+        const D = cs.map(([s, t]) => [...surface.pointAt(s, t, new Float64Array(3))]);
+        let worstExtra = -Infinity;
+        const k = 12;
+        for (let b = 0; b <= k; b++) {
+          for (let a = 0; a <= k; a++) {
+            const u = a / k, v = b / k;
+            // triangle (0,1,2) below the diagonal (u ≥ v), (0,2,3) above
+            const w = u >= v ? [1 - u, u - v, v, 0] : [1 - v, 0, u, v - u];
+            const s = r.s0 + (r.s1 - r.s0) * u, t = r.t0 + (r.t1 - r.t0) * v;
+            pb.set(base.frameAt(s, t, frame).point);
+            surface.pointAt(s, t, pd);
+            const lerp = (X: number[][], c: number) => w.reduce((acc, wi, i) => acc + wi * X[i]![c]!, 0);
+            const eBase = Math.hypot(pb[0]! - lerp(P, 0), pb[1]! - lerp(P, 1), pb[2]! - lerp(P, 2));
+            const eDisp = Math.hypot(pd[0]! - lerp(D, 0), pd[1]! - lerp(D, 1), pd[2]! - lerp(D, 2));
+            worstExtra = Math.max(worstExtra, eDisp - eBase);
+          }
+        }
+        expect(worstExtra).toBeLessThanOrEqual(bound + 1e-9);
+      }),
+      { seed: SEED, numRuns: 150 },
+    );
   });
 });
