@@ -44,4 +44,11 @@ export const CURVE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> 
       bound: { type: 'bool', default: false, label: 'Rule B: certified second-difference bound' },
     },
   },
+  'curve-pixels': {
+    title: 'Pixel-based error: a curve in front of a camera',
+    params: {
+      distance: { type: 'number', default: 8, min: 2.5, max: 30, label: 'Distance from the camera' },
+      pixels: { type: 'number', default: 1, min: 0.25, max: 8, label: 'Tolerance in pixels' },
+    },
+  },
 };

@@ -4,4 +4,5 @@ import type { FigureModule } from './figure.ts';
 export const CURVE_FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>>> = {
   'curve-subdivision': () => import('./curve-subdivision.ts'),
   'curve-rules': () => import('./curve-rules.ts'),
+  'curve-pixels': () => import('./curve-pixels.ts'),
 };

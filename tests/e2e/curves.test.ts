@@ -1,0 +1,212 @@
+/**
+ * The curve lessons (3–5) in real Chromium: the recursion animation replays real trace events,
+ * stepping is exactly reversible, the keyboard moves control points, every rule toggle changes the
+ * drawing, the fooled preset fails and is fixed by the quarter rule, and distance changes the
+ * pixel-based segment count.
+ */
+import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import type { Browser, BrowserContext, Page } from 'playwright-core';
+import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
+
+const chromiumPath = inject('chromiumPath');
+const baseUrl = inject('baseUrl');
+
+const RECURSION = 'recursive-curve-tessellation';
+const RULES = 'subdivision-rules';
+const PIXELS = 'pixel-based-error';
+const RULE_NAMES = ['midpoint', 'quarter', 'angle', 'curvature', 'ratio', 'bound'] as const;
+
+/** "0.693 = 6.93 × tolerance (✗ over)" -> [0.693, 6.93]. */
+function parseError(text: string): [number, number] {
+  const match = /^([\d.]+) = ([\d.]+) × tolerance/.exec(text);
+  if (!match) throw new Error(`unexpected error text "${text}"`);
+  return [Number(match[1]), Number(match[2])];
+}
+
+describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
+  let browser: Browser;
+  let context: BrowserContext;
+
+  beforeAll(async () => {
+    browser = await launchChromium(chromiumPath);
+  });
+  afterAll(async () => {
+    await browser?.close();
+  });
+
+  async function openPage(hash: string): Promise<{ page: Page; errors: string[] }> {
+    context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+    const page = await context.newPage();
+    const errors = collectErrors(page);
+    await page.goto(`${baseUrl}${hash}`);
+    await waitForFigure(page);
+    return { page, errors };
+  }
+
+  async function stat(page: Page, name: string): Promise<string> {
+    return (await page.locator(`[data-stat="${name}"]`).textContent()) ?? '';
+  }
+
+  /** Everything the recursion figure shows in words, for comparing two states. */
+  async function recursionText(page: Page): Promise<string[]> {
+    return [
+      await stat(page, 'verdict'),
+      await stat(page, 'event'),
+      await stat(page, 'segments'),
+      (await page.locator('.curve-source figcaption').textContent()) ?? '',
+      (await page.locator('.curve-tree').getAttribute('aria-label')) ?? '',
+    ];
+  }
+
+  async function stepForward(page: Page): Promise<void> {
+    await page.getByRole('button', { name: 'Step forward' }).click();
+    await waitForFigure(page);
+  }
+
+  it('the recursion animation moves: every event changes the pixels, and Play advances the trace', async () => {
+    const { page, errors } = await openPage(`#/${RECURSION}/3`);
+    expect(await stat(page, 'event')).toMatch(/^1 of \d+, visit$/);
+    let previous = await stageShot(page);
+    expect(countInkPixels(previous)).toBeGreaterThan(2000);
+    const kinds: string[] = [];
+    for (let i = 0; i < 6; i++) {
+      await stepForward(page);
+      const shot = await stageShot(page);
+      kinds.push((await stat(page, 'event')).split(', ')[1]!);
+      expect(countChangedPixels(previous, shot), `event ${i + 2} looks like event ${i + 1}`).toBeGreaterThan(50);
+      previous = shot;
+    }
+    // The real algorithm's order: visit, test, split, then the left child.
+    expect(kinds.slice(0, 3)).toEqual(['test', 'split', 'visit']);
+    // The source panel follows: the highlighted line is the one that emits the event.
+    expect(await page.locator('.source-line.current').textContent()).toContain(`kind: '${kinds.at(-1)}'`);
+
+    const before = await stat(page, 'event');
+    const shotBefore = await stageShot(page);
+    await page.getByRole('button', { name: 'Play' }).click();
+    await expect.poll(() => stat(page, 'event'), { timeout: 5000 }).not.toBe(before);
+    await page.getByRole('button', { name: 'Pause' }).click();
+    await waitForFigure(page);
+    expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(50);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('a step forward then back returns exactly the same pixels and text', async () => {
+    const { page, errors } = await openPage(`#/${RECURSION}/4`);
+    for (const _ of [1, 2, 3]) {
+      const shot = await stageShot(page);
+      const text = await recursionText(page);
+      await stepForward(page);
+      expect(await recursionText(page)).not.toEqual(text);
+      await page.getByRole('button', { name: 'Step back' }).click();
+      await waitForFigure(page);
+      expect(await recursionText(page)).toEqual(text);
+      expect(countChangedPixels(shot, await stageShot(page))).toBe(0);
+      await stepForward(page);
+    }
+    // The link names the event, so an instructor can share this exact moment.
+    await expect.poll(() => page.url()).toMatch(/event=\d+/);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('moving a control point with the keyboard updates the segment count and keeps the step', async () => {
+    const { page, errors } = await openPage(`#/${RECURSION}/1`);
+    const before = await stat(page, 'segments');
+    const shotBefore = await stageShot(page);
+    // Lowering P1 flattens the arch; about ten steps of 0.1 take one split away (8 -> 7 segments).
+    const handle = page.locator('.curve-handle[data-point="1"]');
+    await handle.focus();
+    let after = before;
+    for (let i = 0; i < 15 && after.split(' ')[0] === before.split(' ')[0]; i++) {
+      await page.keyboard.press('ArrowDown');
+      after = await stat(page, 'segments');
+    }
+    expect(after.split(' ')[0]).not.toBe(before.split(' ')[0]);
+    expect(await page.evaluate(() => window.__tessLab!.stepIndex)).toBe(0);
+    expect(await handle.getAttribute('aria-label')).toMatch(/^Control point P1 at x -1\.50, y 1\.\d0\./);
+    await waitForFigure(page);
+    expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(50);
+    await expect.poll(() => page.url()).toContain('points=');
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('every rule toggle changes what is drawn, and the split labels name the rules that fired', async () => {
+    const { page, errors } = await openPage(`#/${RULES}/1`);
+    for (const rule of RULE_NAMES) {
+      const box = page.locator(`input[data-rule="${rule}"]`);
+      const before = await stageShot(page);
+      const labelsBefore = await page.locator('.curve-split-label').allTextContents();
+      await box.click();
+      await waitForFigure(page);
+      const after = await stageShot(page);
+      const labelsAfter = await page.locator('.curve-split-label').allTextContents();
+      expect(countChangedPixels(before, after), `turning ${rule} ${rule === 'midpoint' ? 'off' : 'on'} changed nothing`).toBeGreaterThan(50);
+      expect(labelsAfter, rule).not.toEqual(labelsBefore);
+      await box.click();
+      await waitForFigure(page);
+      expect(countChangedPixels(before, await stageShot(page)), `${rule} toggled back`).toBe(0);
+    }
+    // With M alone every split label is "M"; the count of splits matches the segments (n - 1).
+    const labels = await page.locator('.curve-split-label').allTextContents();
+    expect(new Set(labels)).toEqual(new Set(['M']));
+    expect(labels.length).toBe(Number(await stat(page, 'segments')) - 1);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('the fooled preset: over the tolerance with the midpoint rule alone, within it once the quarter rule is on', async () => {
+    const { page, errors } = await openPage(`#/${RULES}/2`);
+    expect(await page.getByLabel('Curve').inputValue()).toBe('s-curve');
+    expect(await stat(page, 'segments')).toBe('1');
+    const [fooledError, fooledRatio] = parseError(await stat(page, 'error'));
+    expect(fooledRatio).toBeGreaterThan(1);
+    expect(fooledError).toBeGreaterThan(0.1);
+    expect(await stat(page, 'error')).toContain('over');
+
+    await page.locator('input[data-rule="quarter"]').check();
+    await waitForFigure(page);
+    const [fixedError, fixedRatio] = parseError(await stat(page, 'error'));
+    expect(fixedRatio).toBeLessThanOrEqual(1);
+    expect(fixedError).toBeLessThanOrEqual(0.1);
+    expect(await stat(page, 'error')).toContain('within');
+    expect(await page.locator('.curve-split-label').allTextContents()).toContain('Q');
+    expect(Number(await stat(page, 'segments'))).toBeGreaterThan(1);
+    // The certified rule states its guarantee beside its cost.
+    expect(await stat(page, 'certified')).toMatch(/^every span within tolerance, guaranteed: \d+ segments vs 1 for M alone$/);
+    await expect.poll(() => page.url()).toContain('quarter=1');
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('the pixel tolerance: moving the curve closer adds segments, moving it away removes them', async () => {
+    const { page, errors } = await openPage(`#/${PIXELS}/1`);
+    const segmentsAt = async (distance: number): Promise<number> => {
+      await page.getByLabel('Distance').fill(String(distance));
+      await waitForFigure(page);
+      return Number(await stat(page, 'segments'));
+    };
+    const middle = await segmentsAt(8);
+    const shotMiddle = await stageShot(page);
+    const near = await segmentsAt(3);
+    expect(near).toBeGreaterThan(middle);
+    const far = await segmentsAt(28);
+    expect(far).toBeLessThan(middle);
+    expect(countChangedPixels(shotMiddle, await stageShot(page))).toBeGreaterThan(200);
+    // Measured in pixels, the error respects the pixel tolerance at every distance tried here.
+    expect(Number((await stat(page, 'pixel-error')).split(' ')[0])).toBeLessThanOrEqual(1);
+    // Dragging in the overhead view (the lower strip) moves the curve too: to the left is nearer.
+    const box = (await page.locator('#figure-canvas').boundingBox())!;
+    await page.mouse.move(box.x + box.width * 0.7, box.y + box.height * 0.8);
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width * 0.2, box.y + box.height * 0.8, { steps: 4 });
+    await page.mouse.up();
+    await waitForFigure(page);
+    expect(Number(await page.getByLabel('Distance').inputValue())).toBeLessThan(10);
+    expect(Number(await stat(page, 'segments'))).toBeGreaterThan(far);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+});
