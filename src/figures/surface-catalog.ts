@@ -76,4 +76,13 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       colour: { type: 'bool', default: true, label: 'Colour by error' },
     } satisfies ParamSchema,
   },
+  'surface-adaptive': {
+    title: 'Adaptive tessellation of a patch, one test and one decision at a time',
+    params: {
+      ...patchParams('four-outcomes'),
+      tolerance: { type: 'number', default: 0.05, min: 0.005, max: 0.5, label: 'Tolerance' },
+      event: { type: 'int', default: 0, min: 0, max: 99999, label: 'Trace event (0 = first; past the end = last)' },
+      speed: { type: 'number', default: 3, min: 0.5, max: 12, label: 'Events per second' },
+    } satisfies ParamSchema,
+  },
 };

@@ -7,4 +7,5 @@ export const SURFACE_FIGURE_LOADERS: Readonly<Record<string, () => Promise<Figur
   'surface-normals': () => import('./surface-normals.ts'),
   'surface-hull': () => import('./surface-hull.ts'),
   'surface-uniform': () => import('./surface-uniform.ts'),
+  'surface-adaptive': () => import('./surface-adaptive.ts'),
 };
