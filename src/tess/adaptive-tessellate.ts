@@ -31,7 +31,7 @@
  */
 import type { AdaptiveEvent, SplitDecision, SurfaceRule, TestPointName } from './adaptive-events.ts';
 import { type BezierPatch, createPatchDerivatives, evaluatePatch, evaluatePatchDerivatives, patchNormal, subPatchControlPoints } from './bezier-patch.ts';
-import { viewDepth } from './camera.ts';
+import type { Camera } from './camera.ts';
 import { TessInputError, requireIntegerIn } from './errors.ts';
 import { LeafList, meshLeaves, snapParam } from './leaf-mesher.ts';
 import type { Mesh } from './mesh.ts';
@@ -124,6 +124,15 @@ export function certifiedDeviationBound(q: Float64Array, m: number, n: number, d
     directions[1] = Math.sqrt(epsT);
   }
   return Math.max(eps + w / 4, 2 * eps + w / 16);
+}
+
+/** Smallest view depth (camera.ts viewDepth) of the first `count` points of a net. */
+export function minNetDepth(camera: Camera, net: Float64Array, count: number): number {
+  const [ex, ey, ez] = camera.eye;
+  const [fx, fy, fz] = camera.forward;
+  let min = Infinity;
+  for (let k = 0; k < count * 3; k += 3) min = Math.min(min, (net[k]! - ex) * fx + (net[k + 1]! - ey) * fy + (net[k + 2]! - ez) * fz);
+  return min;
 }
 
 interface Settings {
@@ -359,8 +368,7 @@ class AdaptiveSplitter {
         if (sub.camera) {
           // Pixels: divide by the smallest depth of the sub-patch's control net (its hull contains
           // the sub-patch); a net reaching the near plane counts Infinity.
-          let minDepth = Infinity;
-          for (let k = 0; k < (m + 1) * (n + 1); k++) minDepth = Math.min(minDepth, viewDepth(sub.camera, subNet.subarray(k * 3, k * 3 + 3)));
+          const minDepth = minNetDepth(sub.camera, subNet, (m + 1) * (n + 1));
           bound = minDepth > sub.camera.near ? (bound / minDepth) * sub.camera.focalPx : Infinity;
         }
         for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = pts[P_CENTRE + c]!;

@@ -17,6 +17,11 @@
  * point reached from two leaves is the same float. With stitch = false step 3 always makes two
  * triangles: the cracks the lessons show.
  * Triangles whose corners coincide in space (at a pole) are dropped.
+ *
+ * Dicing (mixed mode): with dice = K > 1 every leaf is a K × K grid of cells. Only the leaf's
+ * boundary points (K + 1 per edge) go on the lines; its inner grid vertices are private, and only
+ * its boundary cells can receive a neighbour's vertices (a point strictly inside the leaf cannot
+ * belong to another leaf). With K = 1 a leaf is one cell, the adaptive case.
  */
 import { type BezierPatch, evaluatePatchPointAndNormal, patchExtent } from './bezier-patch.ts';
 import type { Mesh } from './mesh.ts';
@@ -26,6 +31,11 @@ const SNAP = 2 ** 44;
 /** Rounds a parameter to a multiple of 2^-44 (exact for dyadic splits; makes 1 − u exact). */
 export function snapParam(u: number): number {
   return Math.round(u * SNAP) / SNAP;
+}
+
+/** The a-th of K dicing parameters of [lo, hi]: the ends exact, the inner ones snapped. */
+export function diceParam(lo: number, hi: number, a: number, K: number): number {
+  return a === 0 ? lo : a === K ? hi : snapParam(lo + ((hi - lo) * a) / K);
 }
 
 /** Leaf rectangles of all patches: 5 numbers each (patchIndex, s0, s1, t0, t1). */
@@ -107,11 +117,19 @@ function lowerBound(list: Float64Array, value: number): number {
   return a;
 }
 
-/** Values of a sorted list strictly between lo and hi, in order. */
-function between(list: Float64Array | undefined, lo: number, hi: number, out: number[]): void {
-  out.length = 0;
-  if (!list) return;
-  for (let k = lowerBound(list, lo); k < list.length && list[k]! < hi; k++) if (list[k]! > lo) out.push(list[k]!);
+/** Writes [first, end) of the sorted list's values strictly between lo and hi into range; returns the count. */
+function betweenRange(list: Float64Array | undefined, lo: number, hi: number, range: Int32Array): number {
+  if (!list) {
+    range[0] = range[1] = 0;
+    return 0;
+  }
+  let first = lowerBound(list, lo);
+  if (first < list.length && list[first] === lo) first++;
+  let end = first;
+  while (end < list.length && list[end]! < hi) end++;
+  range[0] = first;
+  range[1] = end;
+  return end - first;
 }
 
 function borderLine(lines: PatchLines, border: PatchBorder): number[] {
@@ -127,18 +145,41 @@ function borderLine(lines: PatchLines, border: PatchBorder): number[] {
 const point = new Float64Array(3);
 const normal = new Float64Array(3);
 
-/** Builds the mesh of the leaves (see the module comment). */
-export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, stitch: boolean): Mesh {
+/** Builds the mesh of the leaves, each diced into dice × dice cells (see the module comment). */
+export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, stitch: boolean, dice = 1): Mesh {
+  const K = dice;
   const lines: PatchLines[] = patches.map(() => ({ h: new Map(), v: new Map(), hSorted: new Map(), vSorted: new Map(), hBase: new Map() }));
   const L = leaves.data;
-  // 1. Every leaf corner on its two lines.
+  const sa = new Float64Array(K + 1);
+  const tb = new Float64Array(K + 1);
+  const diceInto = (out: Float64Array, lo: number, hi: number): void => {
+    for (let a = 0; a <= K; a++) out[a] = diceParam(lo, hi, a, K);
+  };
+  // 1. Every leaf's boundary points on their lines (each point on its h-line; on v-lines where
+  //    stitching needs them).
   for (let k = 0; k < leaves.count; k++) {
     const o = k * 5;
     const pl = lines[L[o]!]!;
     const s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
-    addTo(pl.h, t0, s0); addTo(pl.h, t0, s1); addTo(pl.h, t1, s0); addTo(pl.h, t1, s1);
+    diceInto(sa, s0, s1);
+    diceInto(tb, t0, t1);
+    for (let a = 0; a <= K; a++) {
+      addTo(pl.h, t0, sa[a]!);
+      addTo(pl.h, t1, sa[a]!);
+    }
+    for (let b = 1; b < K; b++) {
+      addTo(pl.h, tb[b]!, s0);
+      addTo(pl.h, tb[b]!, s1);
+    }
     if (stitch) {
-      addTo(pl.v, s0, t0); addTo(pl.v, s0, t1); addTo(pl.v, s1, t0); addTo(pl.v, s1, t1);
+      for (let b = 0; b <= K; b++) {
+        addTo(pl.v, s0, tb[b]!);
+        addTo(pl.v, s1, tb[b]!);
+      }
+      for (let a = 1; a < K; a++) {
+        addTo(pl.v, sa[a]!, t0);
+        addTo(pl.v, sa[a]!, t1);
+      }
     }
   }
   if (stitch) {
@@ -157,19 +198,19 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
     }
   }
 
-  // 3. Sort the lines and number the vertices: h-line by h-line, patch by patch.
-  let vertexTotal = 0;
+  // 3. Sort the lines and number their vertices: h-line by h-line, patch by patch.
+  let lineVertices = 0;
   lines.forEach((pl) => {
     for (const [t, list] of pl.h) {
       const sorted = sortedUnique(list);
       pl.hSorted.set(t, sorted);
-      pl.hBase.set(t, vertexTotal);
-      vertexTotal += sorted.length;
+      pl.hBase.set(t, lineVertices);
+      lineVertices += sorted.length;
     }
     for (const [s, list] of pl.v) pl.vSorted.set(s, sortedUnique(list));
   });
-  // Fans add one centre vertex per stitched leaf, at most one per leaf.
-  const capacity = vertexTotal + (stitch ? leaves.count : 0);
+  // Private inner grid vertices per leaf, and at most one fan centre per stitched boundary cell.
+  const capacity = lineVertices + leaves.count * ((K - 1) * (K - 1) + (stitch ? Math.max(1, 4 * K - 4) : 0));
   const positions = new Float32Array(capacity * 3);
   const normals = new Float32Array(capacity * 3);
   const params = new Float32Array(capacity * 2);
@@ -196,10 +237,10 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
       for (let k = 0; k < sorted.length; k++) writeVertex(base + k, p, sorted[k]!, t);
     }
   });
-  let vertexCount = vertexTotal;
+  let vertexCount = lineVertices;
 
   const indexOf = (pl: PatchLines, s: number, t: number): number => pl.hBase.get(t)! + lowerBound(pl.hSorted.get(t)!, s);
-  const indices = new GrowableU32(leaves.count * 6);
+  const indices = new GrowableU32(leaves.count * 6 * K * K);
   const samePosition = (a: number, b: number): boolean =>
     positions[a * 3] === positions[b * 3] && positions[a * 3 + 1] === positions[b * 3 + 1] && positions[a * 3 + 2] === positions[b * 3 + 2];
   const triangle = (a: number, b: number, c: number): void => {
@@ -207,39 +248,67 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
     indices.push(a); indices.push(b); indices.push(c);
   };
 
-  // 4. Triangulate: two triangles, or a centre fan where neighbours put vertices on the edges.
-  const bottom: number[] = [], right: number[] = [], top: number[] = [], left: number[] = [];
-  const ring: number[] = [];
+  // 4. Triangulate each cell: two triangles, or a centre fan where neighbours put vertices on the
+  //    cell's outer edges.
+  const rb = new Int32Array(2), rr = new Int32Array(2), rt = new Int32Array(2), rl = new Int32Array(2);
+  let ring = new Uint32Array(64);
+  const grid = new Uint32Array((K + 1) * (K + 1));
   for (let k = 0; k < leaves.count; k++) {
     const o = k * 5;
     const p = L[o]!;
     const pl = lines[p]!;
     const s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
-    const v00 = indexOf(pl, s0, t0), v10 = indexOf(pl, s1, t0), v11 = indexOf(pl, s1, t1), v01 = indexOf(pl, s0, t1);
-    if (stitch) {
-      between(pl.hSorted.get(t0), s0, s1, bottom);
-      between(pl.vSorted.get(s1), t0, t1, right);
-      between(pl.hSorted.get(t1), s0, s1, top);
-      between(pl.vSorted.get(s0), t0, t1, left);
+    diceInto(sa, s0, s1);
+    diceInto(tb, t0, t1);
+    // Vertex ids of the leaf's (K+1)² grid: boundary from the lines, inner ones new.
+    for (let b = 0; b <= K; b++) {
+      for (let a = 0; a <= K; a++) {
+        const onBoundary = a === 0 || a === K || b === 0 || b === K;
+        let id: number;
+        if (onBoundary) id = indexOf(pl, sa[a]!, tb[b]!);
+        else {
+          id = vertexCount++;
+          writeVertex(id, p, sa[a]!, tb[b]!);
+        }
+        grid[b * (K + 1) + a] = id;
+      }
     }
-    if (!stitch || bottom.length + right.length + top.length + left.length === 0) {
-      triangle(v00, v10, v11);
-      triangle(v00, v11, v01);
-      continue;
+    const hBottom = pl.hSorted.get(t0), hTop = pl.hSorted.get(t1);
+    const vLeft = pl.vSorted.get(s0), vRight = pl.vSorted.get(s1);
+    for (let b = 0; b < K; b++) {
+      for (let a = 0; a < K; a++) {
+        const cs0 = sa[a]!, cs1 = sa[a + 1]!, ct0 = tb[b]!, ct1 = tb[b + 1]!;
+        const v00 = grid[b * (K + 1) + a]!, v10 = grid[b * (K + 1) + a + 1]!;
+        const v01 = grid[(b + 1) * (K + 1) + a]!, v11 = grid[(b + 1) * (K + 1) + a + 1]!;
+        let extras = 0;
+        rb[0] = rb[1] = rr[0] = rr[1] = rt[0] = rt[1] = rl[0] = rl[1] = 0;
+        if (stitch) {
+          if (b === 0) extras += betweenRange(hBottom, cs0, cs1, rb);
+          if (a === K - 1) extras += betweenRange(vRight, ct0, ct1, rr);
+          if (b === K - 1) extras += betweenRange(hTop, cs0, cs1, rt);
+          if (a === 0) extras += betweenRange(vLeft, ct0, ct1, rl);
+        }
+        if (extras === 0) {
+          triangle(v00, v10, v11);
+          triangle(v00, v11, v01);
+          continue;
+        }
+        // Boundary polygon, counter-clockwise in (s, t): bottom →, right ↑, top ←, left ↓.
+        if (ring.length < extras + 4) ring = new Uint32Array(2 * (extras + 4));
+        let n = 0;
+        ring[n++] = v00;
+        for (let q = rb[0]!; q < rb[1]!; q++) ring[n++] = indexOf(pl, hBottom![q]!, ct0);
+        ring[n++] = v10;
+        for (let q = rr[0]!; q < rr[1]!; q++) ring[n++] = indexOf(pl, cs1, vRight![q]!);
+        ring[n++] = v11;
+        for (let q = rt[1]! - 1; q >= rt[0]!; q--) ring[n++] = indexOf(pl, hTop![q]!, ct1);
+        ring[n++] = v01;
+        for (let q = rl[1]! - 1; q >= rl[0]!; q--) ring[n++] = indexOf(pl, cs0, vLeft![q]!);
+        const centre = vertexCount++;
+        writeVertex(centre, p, snapParam((cs0 + cs1) / 2), snapParam((ct0 + ct1) / 2));
+        for (let q = 0; q < n; q++) triangle(centre, ring[q]!, ring[(q + 1) % n]!);
+      }
     }
-    // Boundary polygon, counter-clockwise in (s, t): bottom →, right ↑, top ←, left ↓.
-    ring.length = 0;
-    ring.push(v00);
-    for (const s of bottom) ring.push(indexOf(pl, s, t0));
-    ring.push(v10);
-    for (const t of right) ring.push(indexOf(pl, s1, t));
-    ring.push(v11);
-    for (let q = top.length - 1; q >= 0; q--) ring.push(indexOf(pl, top[q]!, t1));
-    ring.push(v01);
-    for (let q = left.length - 1; q >= 0; q--) ring.push(indexOf(pl, s0, left[q]!));
-    const centre = vertexCount++;
-    writeVertex(centre, p, snapParam((s0 + s1) / 2), snapParam((t0 + t1) / 2));
-    for (let q = 0; q < ring.length; q++) triangle(centre, ring[q]!, ring[(q + 1) % ring.length]!);
   }
 
   return {

@@ -16,10 +16,10 @@
  * Caps: maxDepth splits per direction, maxTriangles (subpatches × 2K² ≤ it); both are reported.
  */
 import { type BezierPatch, subPatchControlPoints } from './bezier-patch.ts';
-import { certifiedDeviationBound, MAX_SURFACE_DEPTH } from './adaptive-tessellate.ts';
-import { type Camera, viewDepth } from './camera.ts';
+import { certifiedDeviationBound, MAX_SURFACE_DEPTH, minNetDepth } from './adaptive-tessellate.ts';
+import type { Camera } from './camera.ts';
 import { TessInputError, requireIntegerIn, requirePositive } from './errors.ts';
-import { LeafList, meshLeaves, snapParam } from './leaf-mesher.ts';
+import { LeafList, diceParam, meshLeaves, snapParam } from './leaf-mesher.ts';
 import type { Mesh } from './mesh.ts';
 
 export const DEFAULT_SUBPATCH_PIXELS = 10;
@@ -91,11 +91,6 @@ function netExtents(q: Float64Array, m: number, n: number, out: Float64Array): v
 
 const extents = new Float64Array(2);
 
-/** The a-th of K dicing parameters of [lo, hi]: ends exact, inner ones snapped (leaf-mesher.ts). */
-function diceParam(lo: number, hi: number, a: number, K: number): number {
-  return a === 0 ? lo : a === K ? hi : snapParam(lo + ((hi - lo) * a) / K);
-}
-
 /** Tessellates the patches in the mixed (REYES) way; see the module comment. */
 export function tessellateMixed(patches: readonly BezierPatch[], options: MixedSurfaceOptions): MixedResult {
   const camera = options.camera ?? null;
@@ -129,8 +124,7 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
     netExtents(net, m, n, extents);
     let scale = 1;
     if (camera) {
-      let minDepth = Infinity;
-      for (let k = 0; k < (m + 1) * (n + 1); k++) minDepth = Math.min(minDepth, viewDepth(camera, net.subarray(k * 3, k * 3 + 3)));
+      const minDepth = minNetDepth(camera, net, (m + 1) * (n + 1));
       scale = minDepth > camera.near ? camera.focalPx / minDepth : Infinity;
     }
     const sizeS = extents[0]! * scale, sizeT = extents[1]! * scale;
@@ -177,16 +171,7 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
     }
   }
 
-  // Dice: K × K cells per subpatch, parameters snapped so neighbours meet exactly.
-  const cells = new LeafList();
-  const D = subpatches.data;
-  for (let k = 0; k < subpatches.count; k++) {
-    const o = k * 5;
-    const p = D[o]!, s0 = D[o + 1]!, s1 = D[o + 2]!, t0 = D[o + 3]!, t1 = D[o + 4]!;
-    for (let b = 0; b < K; b++) {
-      for (let a = 0; a < K; a++) cells.push(p, diceParam(s0, s1, a, K), diceParam(s0, s1, a + 1, K), diceParam(t0, t1, b, K), diceParam(t0, t1, b + 1, K));
-    }
-  }
-  const mesh = meshLeaves(patches, cells, options.stitch ?? true);
+  // Dice: K × K cells per subpatch, meshed crack-free (boundary cells stitched to neighbours).
+  const mesh = meshLeaves(patches, subpatches, options.stitch ?? true, K);
   return { mesh, subpatches, report };
 }
