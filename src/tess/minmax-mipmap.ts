@@ -10,8 +10,18 @@
  * The query bounds the BILINEARLY sampled map (height-map.ts), not just the texels under the
  * rectangle: the height at s mixes the texels ⌊u⌋ and ⌊u⌋+1 with u = s·w − ½, so over [s0, s1] the
  * texels [⌊u0⌋, ⌊u1⌋ + 1] (clamped) take part, and any convex combination of them lies within their
- * min and max. That makes the bound hold for rectangles far smaller than one texel, which is what
- * lets a mipmap-driven splitter reach a one-texel spike instead of stopping at texel size.
+ * min and max. So the bound holds for rectangles far smaller than one texel.
+ *
+ * Holding is not enough: a splitter must also see the bound SHRINK as it splits, or it would split
+ * a rectangle near a one-texel spike forever (its filter footprint always holds the spike texel
+ * and a zero neighbour, so the texel range stays [0, 1]). So at the bottom of the pyramid (a
+ * footprint of ≤ MAX_QUERY_TEXELS_PER_AXIS texels per axis) the query is exact instead: the
+ * interpolant is bilinear on each cell between neighbouring texel centres, and a bilinear function
+ * a + b·u + c·v + d·u·v is linear along every axis-parallel line, so on a rectangle it takes its
+ * extremes at the corners. Evaluating it at the grid {s0, centres inside, s1} × {t0, centres
+ * inside, t1} (≤ 5 × 5 points) gives the exact min and max, which tend to the height at a point as
+ * the rectangle shrinks. Above that size the texel min/max of the pyramid is used (looser by at most
+ * the texels the filter reaches around the rectangle).
  */
 import { TessInputError } from './errors.ts';
 import { type HeightField, type HeightMap, sampleHeight, sampleHeightAndGradient } from './height-map.ts';
@@ -36,6 +46,8 @@ export interface MinMaxMipmap {
 export interface HeightRangeQuery {
   min: number;
   max: number;
+  /** true: the exact range of the bilinear map (level 0, corner evaluation); false: texel min/max of `level` */
+  exact: boolean;
   level: number;
   i0: number;
   i1: number;
@@ -44,7 +56,7 @@ export interface HeightRangeQuery {
 }
 
 export function createHeightRangeQuery(): HeightRangeQuery {
-  return { min: 0, max: 0, level: 0, i0: 0, i1: 0, j0: 0, j1: 0 };
+  return { min: 0, max: 0, exact: false, level: 0, i0: 0, i1: 0, j0: 0, j1: 0 };
 }
 
 /** At most this many texels per axis are read per query (so ≤ 16 reads), from the finest level that allows it. */
@@ -84,9 +96,10 @@ function clampIndex(k: number, size: number): number {
 /**
  * The height range of the bilinearly sampled map over [s0, s1] × [t0, t1], with the level and
  * texels it read (see HeightRangeQuery). Conservative: every sampleHeight(map, s, t) with (s, t) in
- * the rectangle lies in [out.min, out.max]. It equals the exact min/max of the level-0 texels
- * covered by the texels read. Cost: O(levels) to pick the level, then ≤ 16 texel reads; no
- * allocation.
+ * the rectangle lies in [out.min, out.max]. Small rectangles (level 0) get the exact range of the
+ * interpolant (out.exact); larger ones the exact min/max of the level-0 texels covered by the
+ * texels read. Cost: O(levels) to pick the level, then ≤ 16 texel reads or ≤ 25 bilinear samples;
+ * no allocation.
  *
  * The rectangle may reach outside [0, 1]² (the map clamps to its edge there); s0 ≤ s1 and t0 ≤ t1.
  */
@@ -120,6 +133,15 @@ export function queryHeightRange(
     j0 >>= 1;
     j1 >>= 1;
   }
+  out.level = level;
+  out.i0 = i0;
+  out.i1 = i1;
+  out.j0 = j0;
+  out.j1 = j1;
+  if (level === 0) {
+    exactBilinearRange(mipmap.map, s0, s1, t0, t1, i0, i1, j0, j1, out);
+    return out;
+  }
   const lv = levels[level]!;
   let lo = Infinity;
   let hi = -Infinity;
@@ -134,12 +156,43 @@ export function queryHeightRange(
   }
   out.min = lo;
   out.max = hi;
-  out.level = level;
-  out.i0 = i0;
-  out.i1 = i1;
-  out.j0 = j0;
-  out.j1 = j1;
+  out.exact = false;
   return out;
+}
+
+const breaksS = new Float64Array(MAX_QUERY_TEXELS_PER_AXIS + 2);
+const breaksT = new Float64Array(MAX_QUERY_TEXELS_PER_AXIS + 2);
+
+/** [u0, centres of texels i0..i1 strictly inside (u0, u1), u1] into out; returns the count. */
+function breakpoints(u0: number, u1: number, i0: number, i1: number, size: number, out: Float64Array): number {
+  let n = 0;
+  out[n++] = u0;
+  for (let i = i0; i <= i1; i++) {
+    const c = (i + 0.5) / size;
+    if (c > u0 && c < u1) out[n++] = c;
+  }
+  if (u1 > u0) out[n++] = u1;
+  return n;
+}
+
+/** Exact range of the piecewise-bilinear map over the rectangle: its values at the cell-corner grid (header). */
+function exactBilinearRange(
+  map: HeightMap, s0: number, s1: number, t0: number, t1: number, i0: number, i1: number, j0: number, j1: number, out: HeightRangeQuery,
+): void {
+  const ns = breakpoints(s0, s1, i0, i1, map.width, breaksS);
+  const nt = breakpoints(t0, t1, j0, j1, map.height, breaksT);
+  let lo = Infinity;
+  let hi = -Infinity;
+  for (let b = 0; b < nt; b++) {
+    for (let a = 0; a < ns; a++) {
+      const h = sampleHeight(map, breaksS[a]!, breaksT[b]!);
+      if (h < lo) lo = h;
+      if (h > hi) hi = h;
+    }
+  }
+  out.min = lo;
+  out.max = hi;
+  out.exact = true;
 }
 
 const scratchQuery = createHeightRangeQuery();

@@ -228,62 +228,72 @@ function fadeSlope(x: number): number {
 }
 
 function noiseField(seed: number): HeightField {
-  const sample = (s: number, t: number, out: Float64Array | null): number => {
-    let h = 0, hs = 0, ht = 0;
-    for (let o = 0; o < NOISE_OCTAVES; o++) {
-      const cells = NOISE_BASE_CELLS << o;
-      const weight = 2 ** -o / NOISE_WEIGHT_SUM;
-      const x = s * cells, y = t * cells;
-      const i = Math.floor(x), j = Math.floor(y);
-      const fx = x - i, fy = y - j;
-      const v00 = latticeValue(seed, o, i, j), v10 = latticeValue(seed, o, i + 1, j);
-      const v01 = latticeValue(seed, o, i, j + 1), v11 = latticeValue(seed, o, i + 1, j + 1);
-      const u = fade(fx), v = fade(fy);
-      h += weight * ((1 - v) * ((1 - u) * v00 + u * v10) + v * ((1 - u) * v01 + u * v11));
-      if (out) {
-        hs += weight * cells * fadeSlope(fx) * ((1 - v) * (v10 - v00) + v * (v11 - v01));
-        ht += weight * cells * fadeSlope(fy) * ((1 - u) * (v01 - v00) + u * (v11 - v10));
-      }
-    }
+  /** Octave o's weighted term at (s, t); with `out`, also adds its gradient into out[1..2]. */
+  const octave = (o: number, s: number, t: number, out: Float64Array | null): number => {
+    const cells = NOISE_BASE_CELLS << o;
+    const weight = 2 ** -o / NOISE_WEIGHT_SUM;
+    const x = s * cells, y = t * cells;
+    const i = Math.floor(x), j = Math.floor(y);
+    const fx = x - i, fy = y - j;
+    const v00 = latticeValue(seed, o, i, j), v10 = latticeValue(seed, o, i + 1, j);
+    const v01 = latticeValue(seed, o, i, j + 1), v11 = latticeValue(seed, o, i + 1, j + 1);
+    const u = fade(fx), v = fade(fy);
     if (out) {
-      out[0] = h;
-      out[1] = hs;
-      out[2] = ht;
+      out[1] = out[1]! + weight * cells * fadeSlope(fx) * ((1 - v) * (v10 - v00) + v * (v11 - v01));
+      out[2] = out[2]! + weight * cells * fadeSlope(fy) * ((1 - u) * (v01 - v00) + u * (v11 - v10));
     }
-    return h;
+    return weight * ((1 - v) * ((1 - u) * v00 + u * v10) + v * ((1 - u) * v01 + u * v11));
   };
   return {
     name: 'noise',
-    heightAt: (s, t) => sample(s, t, null),
+    heightAt(s, t) {
+      let h = 0;
+      for (let o = 0; o < NOISE_OCTAVES; o++) h += octave(o, s, t, null);
+      return h;
+    },
     heightAndGradientAt(s, t, out) {
-      sample(s, t, out);
+      out[1] = 0;
+      out[2] = 0;
+      let h = 0;
+      for (let o = 0; o < NOISE_OCTAVES; o++) h += octave(o, s, t, out);
+      out[0] = h;
       return out;
     },
     heightRangeOver(s0, s1, t0, t1, out) {
-      // Fade weights are in [0, 1], so each octave is a convex combination of the lattice values at
-      // the corners of the cells the rectangle touches: lattice points ⌊x0⌋ … ⌊x1⌋ + 1.
+      // Two bounds per octave, intersected:
+      //  - hull: fade weights are in [0, 1], so the octave is a convex combination of the lattice
+      //    values at the corners of the cells the rectangle touches (lattice points ⌊x0⌋ … ⌊x1⌋ + 1);
+      //  - Lipschitz: |∂/∂s| ≤ weight·cells·max φ' (= 15/8) since lattice values differ by ≤ 1, so
+      //    within the rectangle the octave is within L·(half width + half height) of its centre value.
+      // The hull is tight for large rectangles; the Lipschitz bound makes the range shrink to a point
+      // value as a rectangle shrinks, so a splitter driven by it terminates.
+      const sc = 0.5 * (s0 + s1), tc = 0.5 * (t0 + t1);
+      const reach = 0.5 * (s1 - s0) + 0.5 * (t1 - t0);
       let lo = 0, hi = 0;
       for (let o = 0; o < NOISE_OCTAVES; o++) {
         const cells = NOISE_BASE_CELLS << o;
         const weight = 2 ** -o / NOISE_WEIGHT_SUM;
+        const centre = octave(o, sc, tc, null);
+        const lip = weight * cells * 1.875 * reach;
+        let olo = 0, ohi = weight;
         const i0 = Math.floor(s0 * cells), i1 = Math.floor(s1 * cells) + 1;
         const j0 = Math.floor(t0 * cells), j1 = Math.floor(t1 * cells) + 1;
-        if (i1 - i0 > NOISE_RANGE_SCAN || j1 - j0 > NOISE_RANGE_SCAN) {
-          hi += weight;
-          continue;
-        }
-        let olo = 1, ohi = 0;
-        for (let j = j0; j <= j1; j++) {
-          for (let i = i0; i <= i1; i++) {
-            const v = latticeValue(seed, o, i, j);
-            olo = Math.min(olo, v);
-            ohi = Math.max(ohi, v);
+        if (i1 - i0 <= NOISE_RANGE_SCAN && j1 - j0 <= NOISE_RANGE_SCAN) {
+          let vlo = 1, vhi = 0;
+          for (let j = j0; j <= j1; j++) {
+            for (let i = i0; i <= i1; i++) {
+              const v = latticeValue(seed, o, i, j);
+              vlo = Math.min(vlo, v);
+              vhi = Math.max(vhi, v);
+            }
           }
+          olo = weight * vlo;
+          ohi = weight * vhi;
         }
-        lo += weight * olo;
-        hi += weight * ohi;
+        lo += Math.max(olo, centre - lip);
+        hi += Math.min(ohi, centre + lip);
       }
-      out[0] = lo;
+      out[0] = Math.max(0, lo);
       out[1] = Math.min(1, hi);
       return out;
     },

@@ -82,6 +82,42 @@ describe('queryHeightRange', () => {
     );
   });
 
+  it('is exact on small rectangles (≤ 4 texels of footprint) and tends to a point value as the rectangle shrinks', () => {
+    const q = createHeightRangeQuery();
+    fc.assert(
+      fc.property(arbHeightMap(37), arbRect, (map, r) => {
+        const mip = buildMinMaxMipmap(map);
+        queryHeightRange(mip, r.s0, r.s1, r.t0, r.t1, q);
+        if (!q.exact) return;
+        // Very dense sampling gets within a Lipschitz step of the exact range: |∇h| ≤ (w + h)·1 per unit.
+        const n = 160;
+        let lo = Infinity, hi = -Infinity;
+        for (let b = 0; b <= n; b++) {
+          for (let a = 0; a <= n; a++) {
+            const h = sampleHeight(map, r.s0 + ((r.s1 - r.s0) * a) / n, r.t0 + ((r.t1 - r.t0) * b) / n);
+            lo = Math.min(lo, h);
+            hi = Math.max(hi, h);
+          }
+        }
+        const slack = (map.width * (r.s1 - r.s0) + map.height * (r.t1 - r.t0)) / n + 1e-6;
+        expect(q.max - hi).toBeLessThanOrEqual(slack);
+        expect(lo - q.min).toBeLessThanOrEqual(slack);
+      }),
+      { seed: SEED, numRuns: 150 },
+    );
+    // Shrinking squares around a point: the range width falls with the size (Lipschitz), not stuck at texel range.
+    const map = createHeightMap(8, 8, Float32Array.from({ length: 64 }, (_, k) => (k * 37 % 11) / 10));
+    const mip = buildMinMaxMipmap(map);
+    for (let k = 4; k <= 20; k++) {
+      const half = 2 ** -k;
+      queryHeightRange(mip, 0.37 - half, 0.37 + half, 0.61 - half, 0.61 + half, q);
+      expect(q.exact).toBe(true);
+      expect(q.max - q.min).toBeLessThanOrEqual(2 * 2 * half * 8 * 2);
+      expect(q.min).toBeLessThanOrEqual(sampleHeight(map, 0.37, 0.61));
+      expect(q.max).toBeGreaterThanOrEqual(sampleHeight(map, 0.37, 0.61));
+    }
+  });
+
   it('equals brute force over the level-0 texels its texels cover, which include every texel the filter reaches', () => {
     const q = createHeightRangeQuery();
     fc.assert(
@@ -96,8 +132,14 @@ describe('queryHeightRange', () => {
             hi = Math.max(hi, texelAt(map, x, y));
           }
         }
-        expect(q.min).toBe(lo);
-        expect(q.max).toBe(hi);
+        if (q.exact) {
+          // the exact range lies inside the texel range
+          expect(q.min).toBeGreaterThanOrEqual(lo - 1e-7);
+          expect(q.max).toBeLessThanOrEqual(hi + 1e-7);
+        } else {
+          expect(q.min).toBe(lo);
+          expect(q.max).toBe(hi);
+        }
         // Reads a few texels per axis, and the cover contains the filter footprint [⌊u0⌋, ⌊u1⌋+1].
         expect(q.i1 - q.i0).toBeLessThan(MAX_QUERY_TEXELS_PER_AXIS);
         expect(q.j1 - q.j0).toBeLessThan(MAX_QUERY_TEXELS_PER_AXIS);
@@ -112,11 +154,15 @@ describe('queryHeightRange', () => {
     );
   });
 
-  it('is tight for small rectangles: reads level 0, so the answer is exactly the 2×2 texels the filter uses', () => {
+  it('is tight for small rectangles: inside one bilinear cell the range is that of the 4 corner values', () => {
     const map = createHeightMap(4, 4, Float32Array.from([0, 0, 0, 0, 0, 0.2, 0.9, 0, 0, 0.4, 0.1, 0, 0, 0, 0, 0]));
     const q = queryHeightRange(buildMinMaxMipmap(map), 0.45, 0.46, 0.45, 0.46, createHeightRangeQuery());
-    // u, v ∈ [1.3, 1.34]: texels 1..2 on both axes
-    expect(q).toEqual({ min: Math.fround(0.1), max: Math.fround(0.9), level: 0, i0: 1, i1: 2, j0: 1, j1: 2 });
+    // u, v ∈ [1.3, 1.34]: the cell between texel centres 1 and 2 on both axes
+    const corners = [[0.45, 0.45], [0.46, 0.45], [0.45, 0.46], [0.46, 0.46]].map(([s, t]) => sampleHeight(map, s!, t!));
+    expect(q).toMatchObject({ exact: true, level: 0, i0: 1, i1: 2, j0: 1, j1: 2 });
+    expect(q.min).toBe(Math.min(...corners));
+    expect(q.max).toBe(Math.max(...corners));
+    expect(q.max - q.min).toBeLessThan(0.05);
   });
 
   it('bounds a one-texel spike inside a rectangle much smaller than one texel', () => {
@@ -125,11 +171,14 @@ describe('queryHeightRange', () => {
     data[20 * w + 37] = 1; // texel (37, 20), centre at (37.5/64, 20.5/64)
     const mip = buildMinMaxMipmap(createHeightMap(w, w, data));
     const out = new Float64Array(2);
-    // a rectangle of 1/100 texel, a third of a texel from the centre: bilinear height there ≈ 0.66·0.66
+    // a rectangle of 1/100 texel, a third of a texel from the centre: bilinear height there ≈ 0.67·0.67
     const s = (37.5 + 0.33) / w, t = (20.5 + 0.33) / w;
     heightRangeOver(mip, s, s + 0.01 / w, t, t + 0.01 / w, out);
+    expect(out[1]).toBeCloseTo(0.67 * 0.67, 6);
+    expect(out[0]).toBeCloseTo(0.66 * 0.66, 6);
+    // a rectangle with the peak inside it (not on a corner): the peak is found
+    heightRangeOver(mip, 37.2 / w, 37.9 / w, 20.1 / w, 20.7 / w, out);
     expect(out[1]).toBe(1);
-    expect(out[0]).toBe(0);
     // the whole map: the top level
     const q = queryHeightRange(mip, 0, 1, 0, 1, createHeightRangeQuery());
     expect(q.max).toBe(1);

@@ -64,6 +64,22 @@ describe('procedural fields', () => {
       );
     });
 
+    it(`${name}: the range shrinks to the point value as the rectangle shrinks (so a splitter driven by it terminates)`, () => {
+      const field = createProceduralField(name, { seed: 5 });
+      const out = new Float64Array(2);
+      fc.assert(
+        fc.property(fc.oneof(fc.tuple(unit, unit), fc.constant([SPIKE_CENTER_S + 1e-4, SPIKE_CENTER_T] as [number, number])), ([s, t]) => {
+          const half = 1e-7;
+          field.heightRangeOver(s - half, s + half, t - half, t + half, out);
+          expect(out[1]! - out[0]!).toBeLessThan(1e-3);
+          const h = field.heightAt(s, t);
+          expect(h).toBeGreaterThanOrEqual(out[0]! - 1e-12);
+          expect(h).toBeLessThanOrEqual(out[1]! + 1e-12);
+        }),
+        { seed: SEED, numRuns: 100 },
+      );
+    });
+
     it(`${name}: the gradient agrees with central differences`, () => {
       const field = createProceduralField(name, { seed: 5 });
       const g = new Float64Array(3);
