@@ -44,6 +44,9 @@ import {
   tangentAngleDeg,
 } from './subdivision-rules.ts';
 
+/** The preset on which all four decisions occur (split s, split t, split both, accept), and its tolerance. */
+export { FOUR_OUTCOMES_TOLERANCE, fourOutcomesPatch } from './models/index.ts';
+
 /** Deepest split per direction for surfaces: 2^-24 of a patch, and parameters stay exact. */
 export const MAX_SURFACE_DEPTH = 24;
 export const DEFAULT_MAX_LEAVES = 1 << 19;

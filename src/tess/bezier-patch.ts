@@ -247,22 +247,31 @@ function crossNormalised(
  * `extent` (optional) is the net's size; pass patchExtent(patch) when calling in a loop.
  */
 export function patchNormal(patch: BezierPatch, s: number, t: number, out: Float64Array, extent?: number): Float64Array {
+  patchNormalMethod(patch, s, t, out, extent);
+  return out;
+}
+
+/** Which way patchNormal found the normal (for the lesson on poles). */
+export type NormalMethod = 'cross' | 'twist' | 'limit' | 'default';
+
+/** patchNormal that also says which rule produced the normal: plain cross product or a fallback. */
+export function patchNormalMethod(patch: BezierPatch, s: number, t: number, out: Float64Array, extent?: number): NormalMethod {
   const scale = extent ?? patchExtent(patch);
   // |ds × dt| below this is treated as a vanished tangent (scale² relative; exact poles give ~0).
   const tiny = 1e-10 * scale * scale;
   const d = evaluatePatchDerivatives(patch, s, t, normalScratch);
   const { ds, dt, dst } = d;
-  if (crossNormalised(ds[0]!, ds[1]!, ds[2]!, dt[0]!, dt[1]!, dt[2]!, out, 1) > tiny) return out;
+  if (crossNormalised(ds[0]!, ds[1]!, ds[2]!, dt[0]!, dt[1]!, dt[2]!, out, 1) > tiny) return 'cross';
 
   // 1. Replace the vanished tangent by the twist, pointing into the domain.
   const lenS = Math.hypot(ds[0]!, ds[1]!, ds[2]!);
   const lenT = Math.hypot(dt[0]!, dt[1]!, dt[2]!);
   if (lenT <= lenS) {
     const sign = s < 0.5 ? 1 : -1;
-    if (crossNormalised(ds[0]!, ds[1]!, ds[2]!, dst[0]!, dst[1]!, dst[2]!, out, sign) > tiny) return out;
+    if (crossNormalised(ds[0]!, ds[1]!, ds[2]!, dst[0]!, dst[1]!, dst[2]!, out, sign) > tiny) return 'twist';
   } else {
     const sign = t < 0.5 ? 1 : -1;
-    if (crossNormalised(dst[0]!, dst[1]!, dst[2]!, dt[0]!, dt[1]!, dt[2]!, out, sign) > tiny) return out;
+    if (crossNormalised(dst[0]!, dst[1]!, dst[2]!, dt[0]!, dt[1]!, dt[2]!, out, sign) > tiny) return 'twist';
   }
 
   // 2. Limit from inside: step towards the patch centre until the plain normal is defined.
@@ -270,13 +279,37 @@ export function patchNormal(patch: BezierPatch, s: number, t: number, out: Float
     const s2 = s + (0.5 - s) * f;
     const t2 = t + (0.5 - t) * f;
     evaluatePatchDerivatives(patch, s2, t2, normalScratch);
-    if (crossNormalised(ds[0]!, ds[1]!, ds[2]!, dt[0]!, dt[1]!, dt[2]!, out, 1) > tiny * f * f) return out;
+    if (crossNormalised(ds[0]!, ds[1]!, ds[2]!, dt[0]!, dt[1]!, dt[2]!, out, 1) > tiny * f * f) return 'limit';
   }
 
   // 3. Nothing to go on.
   out[0] = 0;
   out[1] = 0;
   out[2] = 1;
+  return 'default';
+}
+
+/**
+ * The lecture's evaluation, step by step (for the animated lesson): the n+1 points Q_j where the
+ * s-curves (stored rows) meet s, written into out (3 numbers each). evaluatePatch then evaluates
+ * the t-curve through them at t. Returns out.
+ */
+export function sCurvePointsAt(patch: BezierPatch, s: number, out: Float64Array): Float64Array {
+  const { degreeS: m, degreeT: n } = patch;
+  for (let j = 0; j <= n; j++) {
+    loadSCurve(patch, j);
+    deCasteljau(work, m + 1, s, out, j * 3);
+  }
+  return out;
+}
+
+/** The other order: the m+1 points where the t-curves (stored columns) meet t. Returns out. */
+export function tCurvePointsAt(patch: BezierPatch, t: number, out: Float64Array): Float64Array {
+  const { degreeS: m, degreeT: n } = patch;
+  for (let i = 0; i <= m; i++) {
+    loadTCurve(patch, i);
+    deCasteljau(work, n + 1, t, out, i * 3);
+  }
   return out;
 }
 

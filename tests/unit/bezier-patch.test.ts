@@ -8,7 +8,10 @@ import {
   evaluatePatchDerivatives,
   evaluatePatchTThenS,
   patchNormal,
+  patchNormalMethod,
+  sCurvePointsAt,
   subPatchControlPoints,
+  tCurvePointsAt,
   type BezierPatch,
 } from '../../src/tess/bezier-patch.ts';
 import { convexHull, isInsideHull } from '../../src/tess/convex-hull.ts';
@@ -63,6 +66,17 @@ describe('evaluatePatch', () => {
       }),
       { seed: SEED, numRuns: 500 },
     );
+  });
+
+  it('the step-by-step points (s-curves at s, or t-curves at t) lead to the same surface point', () => {
+    const patch = getModel('teacup').patches[3]!;
+    const Q = sCurvePointsAt(patch, 0.3, new Float64Array(12));
+    const R = tCurvePointsAt(patch, 0.7, new Float64Array(12));
+    const viaQ = evaluatePatch(createPatch(3, 1, [...Q, ...Q]), 0.7, 0, new Float64Array(3)); // the t-curve through Q
+    const viaR = evaluatePatch(createPatch(3, 1, [...R, ...R]), 0.3, 0, new Float64Array(3)); // the s-curve through R
+    const direct = evaluatePatch(patch, 0.3, 0.7, new Float64Array(3));
+    expect(dist(viaQ, direct)).toBeLessThan(1e-12);
+    expect(dist(viaR, direct)).toBeLessThan(1e-12);
   });
 
   it('matches the Bernstein sum Σ B_i(s) B_j(t) P_ij', () => {
@@ -191,6 +205,14 @@ describe('patchNormal', () => {
     expect(cross).toBe(0);
     const n = patchNormal(patch, 0, 0.5, new Float64Array(3));
     expect(n[2]).toBeCloseTo(1, 9);
+  });
+
+  it('reports which rule found the normal: cross product inside, twist at the lid pole', () => {
+    const lid = getModel('teapot').patches[20]!;
+    const n = new Float64Array(3);
+    expect(patchNormalMethod(lid, 0.5, 0.5, n)).toBe('cross');
+    expect(patchNormalMethod(lid, 0.5, 0, n)).toBe('twist');
+    expect(patchNormalMethod(createPatch(1, 1, new Float64Array(12).fill(2)), 0.5, 0.5, n)).toBe('default');
   });
 
   it('gives +z for a fully degenerate net instead of NaN', () => {
