@@ -16,6 +16,8 @@ import { tessellateAdaptive } from '../tess/adaptive-tessellate.ts';
 import type { AdaptiveEvent, DecisionEvent, SplitDecision, TestEvent, TestPointName, VisitEvent } from '../tess/adaptive-events.ts';
 import { evaluatePatch, type BezierPatch } from '../tess/bezier-patch.ts';
 import { tessellateUniform } from '../tess/uniform-tessellate.ts';
+// Vite turns `?raw` into a module whose default export is the file's text; the linter cannot see it.
+// oxlint-disable-next-line import/default
 import adaptiveSource from '../tess/adaptive-tessellate.ts?raw';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { patchFromParams, PATCH_PRESETS, PRESET_TITLES } from './patch-editor.ts';

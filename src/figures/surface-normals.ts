@@ -191,9 +191,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     at(labelN, normal, nLength);
 
     setTangents(`|∂x/∂s| = ${lenS.toFixed(3)}, |∂x/∂t| = ${lenT.toFixed(3)}`);
-    setCross(crossLength.toPrecision(3));
-    setNormal(`(${normal[0]!.toFixed(3)}, ${normal[1]!.toFixed(3)}, ${normal[2]!.toFixed(3)}), length ${Math.hypot(normal[0]!, normal[1]!, normal[2]!).toFixed(3)}`);
     const pole = crossLength <= 1e-10 * extent * extent;
+    setCross(pole ? `${crossLength.toExponential(1)} (zero up to rounding)` : crossLength.toFixed(3));
+    setNormal(`(${normal[0]!.toFixed(3)}, ${normal[1]!.toFixed(3)}, ${normal[2]!.toFixed(3)}), length ${Math.hypot(normal[0]!, normal[1]!, normal[2]!).toFixed(3)}`);
     const vanished = lenT <= lenS ? '∂x/∂t' : '∂x/∂s';
     rule.dataset.pole = String(pole);
     rule.textContent = pole

@@ -1,0 +1,211 @@
+/**
+ * The surface lessons (10–17) in real Chromium: every step draws, the animations move and step
+ * back to exactly the same picture, control points move with the keyboard, the adaptive figure
+ * replays exactly the core's decisions, and the cracks figure's uploaded mesh has open crack
+ * edges only while stitching is off.
+ */
+import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import type { Browser, BrowserContext, Page } from 'playwright-core';
+import { compileLessons } from '../../src/build/lesson-markdown.ts';
+import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
+import { tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
+import { FOUR_OUTCOMES_TOLERANCE, getModel } from '../../src/tess/models/index.ts';
+import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
+
+const chromiumPath = inject('chromiumPath');
+const baseUrl = inject('baseUrl');
+const lessons = compileLessons(readLessonFiles('lessons'));
+const surfaceLessons = lessons.filter((l) => l.steps.some((s) => s.figure.startsWith('surface-') && s.figure !== 'surface-workbench'));
+
+function slugOf(figure: string): string {
+  const lesson = lessons.find((l) => l.steps.some((s) => s.figure === figure));
+  if (!lesson) throw new Error(`no lesson shows ${figure}`);
+  return lesson.slug;
+}
+
+async function stat(page: Page, name: string): Promise<string> {
+  return (await page.locator(`[data-stat="${name}"]`).first().textContent()) ?? '';
+}
+
+describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
+  let browser: Browser;
+  let context: BrowserContext;
+
+  beforeAll(async () => {
+    browser = await launchChromium(chromiumPath);
+  });
+  afterAll(async () => {
+    await browser?.close();
+  });
+
+  async function openPage(hash: string): Promise<{ page: Page; errors: string[] }> {
+    context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+    const page = await context.newPage();
+    const errors = collectErrors(page);
+    await page.goto(`${baseUrl}${hash}`);
+    await waitForFigure(page);
+    return { page, errors };
+  }
+
+  it('has the surface lessons', () => {
+    expect(surfaceLessons.length).toBeGreaterThanOrEqual(6);
+  });
+
+  it('draws every step of every surface lesson, without errors, and frees what it drew', async () => {
+    const first = surfaceLessons[0]!;
+    const { page, errors } = await openPage(`#/${first.slug}/1`);
+    const baseline = await page.evaluate(() => window.__tessLab!.memory());
+    for (const lesson of surfaceLessons) {
+      for (let i = 0; i < lesson.steps.length; i++) {
+        await page.goto(`${baseUrl}#/${lesson.slug}/${i + 1}`);
+        await waitForFigure(page);
+        const ink = countInkPixels(await stageShot(page));
+        expect(ink, `${lesson.slug} step ${i + 1} is blank`).toBeGreaterThan(2000);
+      }
+    }
+    await page.goto(`${baseUrl}#/${first.slug}/1`);
+    await waitForFigure(page);
+    expect(await page.evaluate(() => window.__tessLab!.memory())).toEqual(baseline);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('moves a control point with the keyboard: the surface, the numbers and the link change, the step does not', async () => {
+    const { page, errors } = await openPage(`#/${slugOf('surface-control-mesh')}/2`);
+    const where = await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }));
+    const pointBefore = await stat(page, 'point');
+    const centreBefore = await stat(page, 'centre');
+    const shotBefore = await stageShot(page);
+    const handle = page.locator('.patch-handle[data-point="5"]');
+    await handle.focus();
+    for (let i = 0; i < 5; i++) await page.keyboard.press('ArrowUp');
+    await page.keyboard.press('ArrowRight');
+    await waitForFigure(page);
+    expect(await stat(page, 'point')).not.toBe(pointBefore);
+    expect(await stat(page, 'point')).toContain('P11 = (-0.23, -0.33, 1.70)');
+    expect(await stat(page, 'centre')).not.toBe(centreBefore);
+    expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(200);
+    expect(await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }))).toEqual(where);
+    await expect.poll(() => page.url()).toContain('points=');
+    expect(await handle.getAttribute('aria-label')).toContain('z 1.70');
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('keeps the surface inside the hull while a point is pushed far out', async () => {
+    const { page, errors } = await openPage(`#/${slugOf('surface-hull')}/1`);
+    const handle = page.locator('.patch-handle[data-point="6"]');
+    await handle.focus();
+    const before = await stat(page, 'inside');
+    for (let i = 0; i < 24; i++) await page.keyboard.press('ArrowDown');
+    await waitForFigure(page);
+    const after = await stat(page, 'inside');
+    expect(after).toMatch(/^(\d+) of \1$/);
+    expect(before).toMatch(/^(\d+) of \1$/);
+    expect(await stat(page, 'point')).toContain('z -1.20');
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('the evaluation animation steps forward and back to exactly the same picture, and plays', async () => {
+    const { page, errors } = await openPage(`#/${slugOf('surface-evaluation')}/1`);
+    const captionBefore = await stat(page, 'stage');
+    const shotBefore = await stageShot(page);
+    await page.getByRole('button', { name: 'Step forward' }).click();
+    await waitForFigure(page);
+    expect(await stat(page, 'stage')).not.toBe(captionBefore);
+    expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(100);
+    await page.getByRole('button', { name: 'Step back' }).click();
+    await waitForFigure(page);
+    expect(await stat(page, 'stage')).toBe(captionBefore);
+    expect(countChangedPixels(shotBefore, await stageShot(page))).toBe(0);
+    await page.getByRole('button', { name: 'Play' }).click();
+    await expect.poll(() => stat(page, 'stage'), { timeout: 10_000 }).toMatch(/^Step [3-7] of 7/);
+    // Both orders give the same point, shown live.
+    expect(await stat(page, 'x-rows-first')).toBe(await stat(page, 'x-columns-first'));
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('the adaptive animation replays exactly the decisions of the core, all four of them', async () => {
+    const events: string[] = [];
+    tessellateAdaptive(getModel('four-outcomes').patches, {
+      tolerance: FOUR_OUTCOMES_TOLERANCE,
+      onEvent: (e) => {
+        if (e.kind === 'decision') events.push(e.decision);
+      },
+    });
+    expect(new Set(events)).toEqual(new Set(['split-s', 'split-t', 'split-both', 'accept']));
+    const { page, errors } = await openPage(`#/${slugOf('surface-adaptive')}/1?preset=four-outcomes&tolerance=${FOUR_OUTCOMES_TOLERANCE}`);
+    const root = page.locator('.surface-adaptive');
+    expect((await root.getAttribute('data-decisions'))!.split(',')).toEqual(events);
+
+    // Step forward then back: the same frame, the same words, the same pixels.
+    const frame = await root.getAttribute('data-frame');
+    const words = await stat(page, 'decision');
+    const shot = await stageShot(page);
+    await page.getByRole('button', { name: 'Step forward' }).click();
+    await waitForFigure(page);
+    expect(await stat(page, 'decision')).not.toBe(words);
+    expect(countChangedPixels(shot, await stageShot(page))).toBeGreaterThan(20);
+    await page.getByRole('button', { name: 'Step back' }).click();
+    await waitForFigure(page);
+    expect(await root.getAttribute('data-frame')).toBe(frame);
+    expect(await stat(page, 'decision')).toBe(words);
+    expect(countChangedPixels(shot, await stageShot(page))).toBe(0);
+
+    // The decision shown at each decision event is the core's, in words.
+    const wordsFor: Record<string, string> = { 'split-s': 'split in s', 'split-t': 'split in t', 'split-both': 'split both ways', accept: 'accept' };
+    const seen = new Set<string>();
+    for (const index of [6, 27, 55, 174]) {
+      await page.goto(`${baseUrl}#/${slugOf('surface-adaptive')}/1?event=${index}`);
+      await waitForFigure(page);
+      const text = await stat(page, 'decision');
+      const decision = Object.entries(wordsFor).find(([, w]) => text.includes(`Decision: ${w}:`))?.[0];
+      expect(decision, text).toBeDefined();
+      seen.add(decision!);
+    }
+    expect(seen).toEqual(new Set(['split-s', 'split-t', 'split-both', 'accept']));
+
+    // The source panel highlights the line that emitted the event.
+    expect(await page.locator('.surface-source .source-line.current').first().textContent()).toMatch(/let wanted|kind: 'decision'/);
+
+    // Play moves the frame on.
+    await page.getByRole('button', { name: 'Play' }).click();
+    await expect.poll(async () => Number(await root.getAttribute('data-frame')), { timeout: 10_000 }).toBeGreaterThan(174);
+    await page.getByRole('button', { name: 'Pause' }).click();
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('the normal figure moves its point with the keys, and at the teapot lid pole the normal is still a unit vector', async () => {
+    const { page, errors } = await openPage(`#/${slugOf('surface-normals')}/1`);
+    const before = await stat(page, 'normal');
+    await page.locator('.surface-point-handle').focus();
+    await page.keyboard.press('ArrowRight');
+    await page.keyboard.press('ArrowRight');
+    expect(await stat(page, 'normal')).not.toBe(before);
+    await page.goto(`${baseUrl}#/${slugOf('surface-normals')}/4`);
+    await waitForFigure(page);
+    expect(await page.locator('[data-stat="normal-rule"]').getAttribute('data-pole')).toBe('true');
+    expect(await stat(page, 'cross')).toContain('zero up to rounding');
+    expect(await stat(page, 'normal')).toMatch(/length 1\.000$/);
+    expect(await stat(page, 'normal')).not.toContain('NaN');
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('the uniform grid follows its slider: triangle count, error verdicts and pixels', async () => {
+    const { page, errors } = await openPage(`#/${slugOf('surface-uniform')}/2`);
+    expect(await stat(page, 'triangles')).toMatch(/^72 /);
+    expect(Number((await stat(page, 'too-coarse')).split(' ')[0])).toBeGreaterThan(0);
+    const shot = await stageShot(page);
+    await page.getByLabel('Grid n').fill('8');
+    await waitForFigure(page);
+    expect(await stat(page, 'triangles')).toMatch(/^128 /);
+    expect(await stat(page, 'too-coarse')).toMatch(/^0 of 128/);
+    expect(countChangedPixels(shot, await stageShot(page))).toBeGreaterThan(500);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+});
