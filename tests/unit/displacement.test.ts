@@ -1,14 +1,16 @@
 import { describe, expect, it } from 'vitest';
 import * as fc from 'fast-check';
-import { createPatch, createPatchDerivatives, evaluatePatchDerivatives, patchNormal, subPatchControlPoints } from '../../src/tess/bezier-patch.ts';
+import { type BezierPatch, createPatch, createPatchDerivatives, evaluatePatch, evaluatePatchDerivatives, patchNormal, subPatchControlPoints } from '../../src/tess/bezier-patch.ts';
 import { baseSpreadOfSubPatch, baseSurfaceFromPatch, createBaseSpread, displacedPatches } from '../../src/tess/displaced-patch.ts';
 import {
   type BaseSurface,
   type SurfaceFrame,
   createDisplacedSurface,
   createSurfaceFrame,
+  displaceMesh,
   displacementBound,
   measureDisplacedError,
+  parseDisplacementRule,
   resolveDisplacementOptions,
 } from '../../src/tess/displacement.ts';
 import { TessInputError } from '../../src/tess/errors.ts';
@@ -372,5 +374,70 @@ describe('baseSpreadOfSubPatch (certified base terms for curved patches)', () =>
       }),
       { seed: SEED, numRuns: 150 },
     );
+  });
+});
+
+/** An (n+1)² grid per patch, positions from evaluatePatch (the base mesh a uniform mode makes). */
+function gridMesh(patches: readonly BezierPatch[], n: number): Mesh {
+  const per = (n + 1) * (n + 1);
+  const positions = new Float32Array(patches.length * per * 3), params = new Float32Array(patches.length * per * 2);
+  const patchIds = new Uint32Array(patches.length * per), indices: number[] = [];
+  const q = new Float64Array(3);
+  patches.forEach((patch, p) => {
+    for (let b = 0; b <= n; b++) {
+      for (let a = 0; a <= n; a++) {
+        const v = p * per + b * (n + 1) + a;
+        positions.set(evaluatePatch(patch, a / n, b / n, q), v * 3);
+        params.set([a / n, b / n], v * 2);
+        patchIds[v] = p;
+        if (a < n && b < n) indices.push(v, v + 1, v + n + 2, v, v + n + 2, v + n + 1);
+      }
+    }
+  });
+  return { positions, normals: new Float32Array(positions.length), params, patchIds, indices: Uint32Array.from(indices) };
+}
+
+describe('displaceMesh', () => {
+  // Two gently curved bicubic patches side by side, sharing the edge x = 1 (same control points).
+  const row = (x0: number) => Array.from({ length: 16 }, (_, k) => {
+    const i = k % 4, j = Math.floor(k / 4);
+    const x = x0 + i / 3, y = j / 3;
+    return [x, y, 0.2 * Math.sin(x) * Math.cos(y)];
+  }).flat();
+  const patches = [createPatch(3, 3, row(0)), createPatch(3, 3, row(1))];
+  const field = createProceduralField('noise', { seed: 12 });
+
+  it('moves every vertex to D(s, t) with the recomputed normal of its patch', () => {
+    const base = gridMesh(patches, 6);
+    const surfaces = displacedPatches(patches, field, { amplitude: 0.1 });
+    const out = displaceMesh(base, surfaces, { weldBorders: false });
+    const p = new Float64Array(3), n = new Float64Array(3);
+    for (let v = 0; v < base.patchIds.length; v++) {
+      surfaces[base.patchIds[v]!]!.pointAndNormalAt(base.params[v * 2]!, base.params[v * 2 + 1]!, p, n);
+      for (let c = 0; c < 3; c++) {
+        expect(out.positions[v * 3 + c]).toBeCloseTo(p[c]!, 6);
+        expect(out.normals[v * 3 + c]).toBeCloseTo(n[c]!, 6);
+      }
+    }
+    expect(out.indices).toBe(base.indices);
+    expect(out.params).toBe(base.params);
+  });
+
+  it('opens the shared border without welding (each patch samples its own (s, t)) and closes it with welding', () => {
+    const base = gridMesh(patches, 6);
+    const surfaces = displacedPatches(patches, field, { amplitude: 0.1 });
+    // vertex (6, b) of patch 0 and (0, b) of patch 1 share a base position
+    const pairs = Array.from({ length: 7 }, (_, b) => [b * 7 + 6, 49 + b * 7] as const);
+    for (const [a, b] of pairs) for (let c = 0; c < 3; c++) expect(base.positions[a * 3 + c]).toBe(base.positions[b * 3 + c]);
+    const gap = (m: Mesh) => Math.max(...pairs.map(([a, b]) => Math.hypot(m.positions[a * 3]! - m.positions[b * 3]!, m.positions[a * 3 + 1]! - m.positions[b * 3 + 1]!, m.positions[a * 3 + 2]! - m.positions[b * 3 + 2]!)));
+    expect(gap(displaceMesh(base, surfaces, { weldBorders: false }))).toBeGreaterThan(1e-3);
+    const welded = displaceMesh(base, surfaces);
+    expect(gap(welded)).toBe(0);
+    for (const [a] of pairs) expect(Math.hypot(welded.normals[a * 3]!, welded.normals[a * 3 + 1]!, welded.normals[a * 3 + 2]!)).toBeCloseTo(1, 6);
+  });
+
+  it('names the rules', () => {
+    expect(parseDisplacementRule(' mipmap')).toBe('mipmap');
+    expect(() => parseDisplacementRule('bound')).toThrow(/unknown displacement rule "bound"; choose one of midpoint, mipmap, subpixel/);
   });
 });
