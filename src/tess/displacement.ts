@@ -25,23 +25,30 @@
  * ## How the three subdivision choices plug into adaptive tessellation (design note, not wired in)
  *
  * The splitter keeps its structure (visit a sub-rectangle, test, split s / t / both, or accept); only
- * the surface it evaluates and the acceptance test change. Vertices are displaced points
- * (`pointAndNormalAt`), so every mode — uniform, adaptive, mixed — emits D and N', never P and N.
+ * the surface its tests evaluate and the acceptance test change. Output for every mode — uniform,
+ * adaptive, mixed — is the base mesh passed through displaceMesh, which moves each vertex to D(s, t)
+ * with N' and welds shared patch borders (each patch samples the map in its own (s, t), so without
+ * the weld a crack-free base mesh would open along every shared border).
  *
- * 1. midpoint (as is, allowed to miss): test the 4 edge midpoints and the centre of D against the
- *    flat approximation. Cheap, and blind to anything narrower than the sample spacing: on the spike
- *    map every tested point has h = 0, so the mesh stays flat (the lecture's first claim).
+ * 1. midpoint (as is, allowed to miss): test the 4 edge midpoints and the centre of D (pointAt)
+ *    against the flat approximation. Cheap, and blind to anything narrower than the sample spacing:
+ *    on the spike map every tested point has h = 0, so the mesh stays flat (the lecture's first claim).
  * 2. subpixel dicing (the lecture's brute force): ignore the map; split until every edge of the
- *    rectangle projects to < 1 pixel through the camera (in world mode: < tolerance), bounded by the
- *    depth and leaf caps. Catches everything, at a triangle count proportional to screen area.
+ *    rectangle projects to < 1 pixel through the camera (world mode: < tolerance), bounded by the
+ *    depth and leaf caps. Catches what a pixel can show, at a triangle count proportional to
+ *    screen area.
  * 3. mipmap-driven (the lecture's alternative): accept a rectangle R only when
- *        baseError(R) + displacementBoundOver(R) ≤ tolerance,
- *    where baseError is the base surface's own certified deviation bound (the existing certified
- *    rule) and displacementBoundOver is ≈ |A|·(max h − min h over R) from the min/max mipmap (plus
- *    terms that vanish on flat bases; see there). The range query is conservative for the bilinear
- *    map even inside one texel, so the splitter keeps going until the spike's rectangle is small
- *    enough, and stops at once where the map is flat. In pixel mode, convert the bound with
- *    worldToPixels at the rectangle's nearest depth, as the certified rule does.
+ *        baseBound(R) + displacementBoundOver(R, baseSpreadOfSubPatch(R)) ≤ tolerance,
+ *    baseBound being the base surface's own certified deviation bound (the certified rule) and the
+ *    second term ≈ |A|·(max h − min h over R) from the min/max mipmap plus terms in the base's normal
+ *    and tangent variation (displaced-patch.ts computes them from the sub-patch's control points).
+ *    The range is conservative for the bilinear map at any size and exact below a few texels, so it
+ *    shrinks as R does: the splitter descends to the spike until its triangles follow it within the
+ *    tolerance, and stops at once where the map is flat. In pixel mode, convert the bound with
+ *    worldToPixels at R's nearest depth, as the certified rule does. Split direction: the height
+ *    range alone does not say; split both ways, or the longer side in world units.
+ *
+ * tests/unit/displacement-rules.test.ts runs all three on a reference splitter over the spike map.
  */
 import type { Camera } from './camera.ts';
 import { worldToPixels } from './camera.ts';
