@@ -42,6 +42,32 @@ export const FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
   },
   ...CURVE_FIGURE_CATALOG,
   ...SURFACE_FIGURE_CATALOG,
+  'surface-workbench': {
+    title: 'Surface workbench: uniform, adaptive and mixed tessellation compared',
+    params: {
+      // The names of src/tess/models (MODEL_NAMES), written out so the catalog stays free of the teaset data.
+      model: {
+        type: 'enum',
+        default: 'teapot',
+        values: ['teapot', 'teacup', 'teaspoon', 'saddle', 'wave', 'bump', 'flat', 'collapsed-edge', 'four-outcomes'],
+        label: 'Model',
+      },
+      mode: { type: 'enum', default: 'adaptive', values: ['uniform', 'adaptive', 'mixed'], label: 'Mode' },
+      segments: { type: 'int', default: 8, min: 1, max: 64, label: 'Uniform segments N per patch side' },
+      pixels: { type: 'bool', default: false, label: 'Tolerance and error in pixels' },
+      tolerance: { type: 'number', default: 0.01, min: 0.0001, max: 1, label: 'Adaptive tolerance (world units)' },
+      pixelTolerance: { type: 'number', default: 1, min: 0.1, max: 20, label: 'Adaptive tolerance (pixels)' },
+      rules: { type: 'enum', default: 'midpoint', values: ['midpoint', 'quarter', 'angle', 'ratio', 'bound'], label: 'Adaptive rules' },
+      subpatch: { type: 'number', default: 16, min: 2, max: 64, label: 'Mixed sub-patch size (pixels)' },
+      dice: { type: 'int', default: 4, min: 1, max: 16, label: 'Mixed dice K' },
+      stitch: { type: 'bool', default: true, label: 'Crack-free stitching' },
+      colour: { type: 'enum', default: 'patch', values: ['plain', 'patch', 'depth', 'error'], label: 'Colour' },
+      wireframe: { type: 'bool', default: true, label: 'Wireframe' },
+      azimuth: { type: 'number', default: 35, min: -180, max: 180, label: 'View azimuth (degrees)' },
+      elevation: { type: 'number', default: 22, min: -85, max: 85, label: 'View elevation (degrees)' },
+      zoom: { type: 'number', default: 1, min: 0.25, max: 4, label: 'View zoom' },
+    },
+  },
 };
 
 export function figureNames(): string[] {

@@ -11,4 +11,5 @@ export const FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>
   'parametric-surface': () => import('./parametric-surface.ts'),
   ...CURVE_FIGURE_LOADERS,
   ...SURFACE_FIGURE_LOADERS,
+  'surface-workbench': () => import('./surface-workbench.ts'),
 };

@@ -1,0 +1,137 @@
+/**
+ * The messages between the surface workbench (surface-workbench.ts) and its tessellation worker
+ * (workbench-worker.ts). Plain data only: everything here survives structured cloning, and the big
+ * typed arrays travel as transferables (moved, not copied).
+ *
+ * A request carries everything the worker needs (the model or its patches, the mode and its
+ * parameters, the camera in the model's own coordinates), so the worker keeps no state and can be
+ * terminated at any moment: that is how a newer request cancels an older one.
+ */
+import type { SurfaceRule } from '../tess/adaptive-events.ts';
+import type { BezierPatch } from '../tess/bezier-patch.ts';
+import type { CameraSpec } from '../tess/camera.ts';
+import type { Mesh } from '../tess/mesh.ts';
+import type { ModelName } from '../tess/models/index.ts';
+
+export type WorkbenchMode = 'uniform' | 'adaptive' | 'mixed';
+export const WORKBENCH_MODES: readonly WorkbenchMode[] = ['uniform', 'adaptive', 'mixed'];
+
+/** A model by name (the worker has the data), or a user's patches (parsed from their file). */
+export type ModelSource = { kind: 'named'; name: ModelName } | { kind: 'patches'; patches: readonly BezierPatch[] };
+
+export interface TessellationSettings {
+  mode: WorkbenchMode;
+  /** Uniform: an N×N grid per patch. */
+  segments: number;
+  /** Adaptive: measure the tolerance (and every reported error) in pixels through the camera. */
+  pixels: boolean;
+  /** Adaptive tolerance in world units (when pixels is off). */
+  tolerance: number;
+  /** Adaptive tolerance in pixels (when pixels is on). */
+  pixelTolerance: number;
+  rules: readonly SurfaceRule[];
+  /** Mixed: target sub-patch size in pixels, then a K×K dice of each. */
+  subpatchPixels: number;
+  dice: number;
+  /** Adaptive and mixed: stitch T-junctions (crack-free) or not (shows the cracks). */
+  stitch: boolean;
+}
+
+export interface MeshRequest {
+  kind: 'mesh';
+  id: number;
+  model: ModelSource;
+  settings: TessellationSettings;
+  camera: CameraSpec;
+}
+
+export interface ChartRequest {
+  kind: 'chart';
+  id: number;
+  model: ModelSource;
+  settings: TessellationSettings;
+  camera: CameraSpec;
+}
+
+export interface ParseRequest {
+  kind: 'parse';
+  id: number;
+  text: string;
+}
+
+export type WorkbenchRequest = MeshRequest | ChartRequest | ParseRequest;
+
+export interface MeshStats {
+  triangles: number;
+  vertices: number;
+  /** Time of the tessellation alone. */
+  ms: number;
+  /** A cap that stopped the refinement ("size cap reached ..."), or null. */
+  capNote: string | null;
+}
+
+/** First answer to a MeshRequest: the mesh, as soon as it exists. */
+export interface MeshResponse {
+  kind: 'mesh';
+  id: number;
+  final: false;
+  mesh: Mesh;
+  /** Per triangle: how often the (s, t) square was halved to make it (from its size in s and t). */
+  triangleDepth: Uint8Array;
+  stats: MeshStats;
+}
+
+export type ErrorUnit = 'world units' | 'pixels';
+
+/** Second answer: the measured error of that mesh (sampled densely, so it comes later). */
+export interface MeasureResponse {
+  kind: 'measure';
+  id: number;
+  final: true;
+  maxError: number;
+  meanError: number;
+  unit: ErrorUnit;
+  /** Per triangle: its largest sampled deviation. */
+  triangleError: Float32Array;
+}
+
+export interface ChartPoint {
+  /** The parameter value that made this point (segments, tolerance, sub-patch pixels). */
+  parameter: number;
+  triangles: number;
+  maxError: number;
+}
+
+export interface ChartSeries {
+  mode: WorkbenchMode;
+  /** What was swept, e.g. "segments". */
+  parameterName: string;
+  points: ChartPoint[];
+  /** Why a series has no points (e.g. the mode is not in this build). */
+  note: string | null;
+}
+
+export interface ChartResponse {
+  kind: 'chart';
+  id: number;
+  final: true;
+  unit: ErrorUnit;
+  series: ChartSeries[];
+}
+
+export interface ParsedResponse {
+  kind: 'parsed';
+  id: number;
+  final: true;
+  patches: BezierPatch[];
+}
+
+/** Bad input (a TessInputError's message, shown as is) or an unexpected failure. */
+export interface FailedResponse {
+  kind: 'failed';
+  id: number;
+  final: true;
+  message: string;
+}
+
+export type WorkbenchResponse = MeshResponse | MeasureResponse | ChartResponse | ParsedResponse | FailedResponse;

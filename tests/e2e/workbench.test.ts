@@ -1,0 +1,147 @@
+/**
+ * The surface workbench in real Chromium, against the production build served from a sub-path
+ * (so the tessellation worker must load from there too). The figure marks its state on the
+ * controls: data-workbench-state is busy while the worker runs and done once the mesh and its
+ * measured error are shown; the chart has data-chart-state the same way.
+ */
+import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
+import type { Browser, BrowserContext, Page } from 'playwright-core';
+import { compileLessons } from '../../src/build/lesson-markdown.ts';
+import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
+import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
+
+const chromiumPath = inject('chromiumPath');
+const baseUrl = inject('baseUrl');
+const lessons = compileLessons(readLessonFiles('lessons'));
+const workbenchSlug = lessons.find((lesson) => lesson.steps.some((step) => step.figure === 'surface-workbench'))?.slug;
+
+const WORKBENCH = '.workbench';
+const TRIANGLES = '[data-stat="triangles"]';
+
+/** Waits until the worker's answer (mesh and measured error) is on screen, then for a drawn frame. */
+async function waitForResult(page: Page): Promise<void> {
+  await page.waitForSelector(`${WORKBENCH}[data-workbench-state="done"]`, { timeout: 30_000 });
+  await page.evaluate(() => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))));
+}
+
+async function trianglesShown(page: Page): Promise<number> {
+  const text = (await page.locator(TRIANGLES).textContent()) ?? '';
+  return Number(text.replaceAll(',', ''));
+}
+
+describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium', () => {
+  let browser: Browser;
+  let context: BrowserContext;
+
+  beforeAll(async () => {
+    browser = await launchChromium(chromiumPath);
+  });
+  afterAll(async () => {
+    await browser?.close();
+  });
+
+  async function openWorkbench(query = ''): Promise<{ page: Page; errors: string[] }> {
+    context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+    const page = await context.newPage();
+    const errors = collectErrors(page);
+    await page.goto(`${baseUrl}#/${workbenchSlug}/1${query}`);
+    await waitForFigure(page);
+    await waitForResult(page);
+    return { page, errors };
+  }
+
+  it('the mode switch changes the triangle count shown and the pixels', async () => {
+    const { page, errors } = await openWorkbench('?mode=uniform&segments=4&colour=plain');
+    expect(await trianglesShown(page)).toBe(32 * 4 * 4 * 2);
+    const uniformShot = await stageShot(page);
+    expect(countInkPixels(uniformShot)).toBeGreaterThan(5000);
+
+    await page.getByRole('combobox', { name: /^Mode\b/ }).selectOption('adaptive');
+    await waitForResult(page);
+    const adaptive = await trianglesShown(page);
+    expect(adaptive).not.toBe(32 * 4 * 4 * 2);
+    expect(adaptive).toBeGreaterThan(0);
+    expect(countChangedPixels(uniformShot, await stageShot(page))).toBeGreaterThan(500);
+    // The link follows (adaptive is this step's default, so the uniform override leaves it).
+    await expect.poll(() => page.url()).not.toContain('mode=uniform');
+
+    await page.getByRole('combobox', { name: /^Mode\b/ }).selectOption('mixed');
+    await waitForResult(page);
+    expect(await trianglesShown(page)).not.toBe(adaptive);
+    expect(await page.locator('[data-stat="max-error"]').textContent()).toMatch(/^\d/);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('the chart plots error against triangles for all three modes', async () => {
+    const { page, errors } = await openWorkbench();
+    await page.waitForSelector('[data-chart-state="done"]', { timeout: 60_000 });
+    for (const mode of ['uniform', 'adaptive', 'mixed']) {
+      const markers = page.locator(`.error-chart-plot g[data-series="${mode}"] > :is(circle, rect, polygon)`);
+      expect(await markers.count(), `${mode} points`).toBeGreaterThanOrEqual(3);
+    }
+    // The ring marks the mesh in the 3D view.
+    expect(await page.locator('.error-chart-plot [data-current="adaptive"]').count()).toBe(1);
+    expect(await page.getByRole('img', { name: /^Chart of max error/ }).getAttribute('aria-label')).toMatch(/Uniform: 6 points.*Adaptive: \d points.*Mixed: \d points/);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('orbiting and zooming in pixel mode re-tessellates: the triangle count follows the view', async () => {
+    const { page, errors } = await openWorkbench('?pixels=1&pixelTolerance=1');
+    const before = await trianglesShown(page);
+    const box = (await page.locator('#figure-canvas').boundingBox())!;
+    const x = box.x + box.width / 2;
+    const y = box.y + box.height * 0.3;
+    await page.mouse.move(x, y);
+    await page.mouse.down();
+    await page.mouse.move(x + 120, y + 40, { steps: 6 });
+    await page.mouse.up();
+    // Come closer too: nearer surface covers more pixels, so it needs more triangles.
+    await page.mouse.wheel(0, -400);
+    await expect.poll(() => trianglesShown(page), { timeout: 30_000 }).not.toBe(before);
+    await waitForResult(page);
+    expect(await trianglesShown(page)).toBeGreaterThan(before);
+    await expect.poll(() => page.url()).toContain('azimuth=');
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('a bad patch file shows the parser message with its line number and changes nothing else', async () => {
+    const { page, errors } = await openWorkbench();
+    const statsBefore = await page.locator('.workbench-stats').textContent();
+    const shotBefore = await stageShot(page);
+    await page.getByLabel('Load a patch file').setInputFiles({
+      name: 'broken.bpt',
+      mimeType: 'text/plain',
+      buffer: Buffer.from('1\n3 3\n0 0 0\n1 2\n'),
+    });
+    await page.waitForSelector(`${WORKBENCH}[data-file-state="error"]`, { timeout: 20_000 });
+    const message = await page.locator('.workbench-message').textContent();
+    expect(message).toContain('broken.bpt');
+    expect(message).toMatch(/line 4/);
+    expect(await page.locator('.workbench-stats').textContent()).toBe(statsBefore);
+    expect(await page.getByRole('combobox', { name: /^Model\b/ }).inputValue()).toBe('teapot');
+    expect(countChangedPixels(shotBefore, await stageShot(page))).toBeLessThan(50);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('a good .bpt file becomes the model', async () => {
+    const { page, errors } = await openWorkbench('?mode=uniform&segments=3');
+    // One bilinear patch (degrees 1 1): a twisted quad.
+    await page.getByLabel('Load a patch file').setInputFiles({
+      name: 'quad.bpt',
+      mimeType: 'text/plain',
+      buffer: Buffer.from('1\n1 1\n0 0 0\n1 0 0\n0 1 0\n1 1 1\n'),
+    });
+    await page.waitForSelector(`${WORKBENCH}[data-file-state="loaded"]`, { timeout: 20_000 });
+    await waitForResult(page);
+    expect(await trianglesShown(page)).toBe(3 * 3 * 2);
+    expect(await page.getByRole('combobox', { name: /^Model\b/ }).inputValue()).toBe('file');
+    expect(await page.locator('.workbench-message').isVisible()).toBe(false);
+    expect(countInkPixels(await stageShot(page))).toBeGreaterThan(2000);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+});
