@@ -99,8 +99,14 @@ export function borderPoint(
   offset = 0,
 ): void {
   const cb = canonicalBorders(patch);
-  const pts = cb.points[border];
-  const v = cb.reversed[border] ? uFlipped : u;
+  canonicalCurvePoint(cb.points[border], cb.reversed[border] ? uFlipped : u, out, offset);
+}
+
+/**
+ * The point at canonical parameter v of a border curve given in canonical order (see
+ * canonicalBorders): exact end points at v = 0 and 1, de Casteljau in between.
+ */
+export function canonicalCurvePoint(pts: Float64Array, v: number, out: Float64Array | Float32Array, offset = 0): void {
   const count = pts.length / 3;
   if (v === 0 || v === 1) {
     const o = v === 0 ? 0 : (count - 1) * 3;

@@ -17,7 +17,7 @@
 import { type BezierPatch, MAX_PATCH_DEGREE, patchExtent, patchNormal } from './bezier-patch.ts';
 import { TessInputError, requireIntegerIn } from './errors.ts';
 import type { Mesh } from './mesh.ts';
-import { borderPoint } from './patch-borders.ts';
+import { type PatchBorder, borderPoint, canonicalBorders, canonicalCurvePoint } from './patch-borders.ts';
 
 /** Largest grid per patch direction. */
 export const MAX_UNIFORM_SEGMENTS = 1024;
@@ -192,16 +192,20 @@ function writePatchGrid(
 
 /** Border vertices of a patch grid: overwrite positions with the canonical border points. */
 function writeBorders(patch: BezierPatch, nS: number, nT: number, positions: Float32Array, base: number): void {
-  for (let b = 0; b <= nT; b++) {
-    for (const a of [0, nS]) {
-      borderPoint(patch, a === 0 ? 's0' : 's1', b / nT, (nT - b) / nT, positions, (base + b * (nS + 1) + a) * 3);
+  const cb = canonicalBorders(patch);
+  const rowStride = nS + 1;
+  const along = (border: PatchBorder, n: number, first: number, step: number, from: number, to: number): void => {
+    const pts = cb.points[border];
+    const reversed = cb.reversed[border];
+    for (let k = from; k <= to; k++) {
+      // The exact flip: (n − k)/n, never 1 − k/n.
+      canonicalCurvePoint(pts, reversed ? (n - k) / n : k / n, positions, (base + first + k * step) * 3);
     }
-  }
-  for (const b of [0, nT]) {
-    for (let a = 1; a < nS; a++) {
-      borderPoint(patch, b === 0 ? 't0' : 't1', a / nS, (nS - a) / nS, positions, (base + b * (nS + 1) + a) * 3);
-    }
-  }
+  };
+  along('s0', nT, 0, rowStride, 0, nT);
+  along('s1', nT, nS, rowStride, 0, nT);
+  along('t0', nS, 0, 1, 1, nS - 1);
+  along('t1', nS, nT * rowStride, 1, 1, nS - 1);
 }
 
 /**
