@@ -7,6 +7,7 @@
  *
  *   spike   one narrow peak, 1/256 wide, at a non-dyadic spot: the lecture's "localized area of high
  *           displacement" that a midpoint test misses
+ *   spikes  seven such peaks of different heights, sparse over the square (for benchmarks)
  *   bumps   four round bumps of different sizes and heights that do not overlap
  *   ridges  parallel smooth ridges at 30°
  *   noise   seeded value noise, 4 octaves (deterministic: same seed, same heights)
@@ -28,11 +29,12 @@ export const SPIKE_CENTER_T = 95.5 / 256;
 /** The spike's radius (its support is a disc of this radius; at the centre h = 1). */
 export const SPIKE_RADIUS = 1 / 256;
 
-export const PROCEDURAL_HEIGHT_NAMES = ['spike', 'bumps', 'ridges', 'noise', 'text', 'waves'] as const;
+export const PROCEDURAL_HEIGHT_NAMES = ['spike', 'spikes', 'bumps', 'ridges', 'noise', 'text', 'waves'] as const;
 export type ProceduralHeightName = (typeof PROCEDURAL_HEIGHT_NAMES)[number];
 
 export const PROCEDURAL_HEIGHT_DESCRIPTIONS: Readonly<Record<ProceduralHeightName, string>> = {
   spike: 'one narrow peak (1/256 wide) at a non-dyadic spot, which a midpoint test misses',
+  spikes: 'seven narrow peaks of different heights, sparse',
   bumps: 'four round bumps of different sizes and heights',
   ridges: 'parallel smooth ridges at 30°',
   noise: 'seeded value noise, 4 octaves',
@@ -64,6 +66,12 @@ const BUMPS: readonly Bump[] = [
 ];
 
 const SPIKE: readonly Bump[] = [{ cs: SPIKE_CENTER_S, ct: SPIKE_CENTER_T, radius: SPIKE_RADIUS, peak: 1 }];
+
+/** Texel centres (i, j) and heights of a 256² map: on one axis at least, no multiple of 4 texels lies within one texel (so no point k/64 is on a spike). */
+const SPIKE_TEXELS: ReadonlyArray<readonly [number, number, number]> = [
+  [150, 95, 1], [37, 201, 0.8], [213, 30, 0.6], [91, 157, 0.9], [198, 222, 0.7], [62, 45, 0.5], [121, 118, 1],
+];
+const SPIKES: readonly Bump[] = SPIKE_TEXELS.map(([i, j, peak]) => ({ cs: (i + 0.5) / 256, ct: (j + 0.5) / 256, radius: SPIKE_RADIUS, peak }));
 
 function bumpProfile(r2: number, radius: number): number {
   const q = r2 / (radius * radius);
@@ -399,6 +407,8 @@ export function createProceduralField(name: string, options: ProceduralOptions =
   switch (requireName(name)) {
     case 'spike':
       return bumpsField('spike', SPIKE);
+    case 'spikes':
+      return bumpsField('spikes', SPIKES);
     case 'bumps':
       return bumpsField('bumps', BUMPS);
     case 'ridges':
@@ -413,16 +423,19 @@ export function createProceduralField(name: string, options: ProceduralOptions =
 }
 
 /**
- * The raster form of a procedural field: heights at texel centres, except the spike, which is put
+ * The raster form of a procedural field: heights at texel centres, except the spikes, each put
  * whole into the one texel that contains its centre (point sampling at a coarser size would miss
  * it, which is the very effect the spike exists to show on the tessellation, not in the image).
  */
 export function proceduralHeightMap(name: string, width = 256, height = width, options: ProceduralOptions = {}): HeightMap {
   const kind = requireName(name);
   const texels = requireHeightMapSize(width, height);
-  if (kind === 'spike') {
+  if (kind === 'spike' || kind === 'spikes') {
     const data = new Float32Array(texels);
-    data[Math.floor(SPIKE_CENTER_T * height) * width + Math.floor(SPIKE_CENTER_S * width)] = 1;
+    for (const b of kind === 'spike' ? SPIKE : SPIKES) {
+      const k = Math.floor(b.ct * height) * width + Math.floor(b.cs * width);
+      data[k] = Math.max(data[k]!, b.peak);
+    }
     return createHeightMap(width, height, data);
   }
   if (kind === 'text' && width === height) return embossedTextMap(EMBOSSED_TEXT, width);

@@ -35,7 +35,7 @@ describe('procedural fields', () => {
       expect(PROCEDURAL_HEIGHT_DESCRIPTIONS[name].length).toBeGreaterThan(5);
       expect(createProceduralField(name).name).toBe(name);
     }
-    expect(() => createProceduralField('bumpz')).toThrow(/unknown procedural height "bumpz"; choose one of spike, bumps/);
+    expect(() => createProceduralField('bumpz')).toThrow(/unknown procedural height "bumpz"; choose one of spike, spikes, bumps/);
   });
 
   for (const name of PROCEDURAL_HEIGHT_NAMES) {
@@ -155,6 +155,27 @@ describe('the spike: a midpoint test misses it, the min/max mipmap does not (the
     }
   });
 
+  it('spikes: all seven are missed by the 1/64 grid too, and each is found by the range of its texel', () => {
+    const field = createProceduralField('spikes');
+    const map = proceduralHeightMap('spikes', 256);
+    let missed = 0;
+    for (let b = 0; b <= 64; b++) for (let a = 0; a <= 64; a++) missed = Math.max(missed, field.heightAt(a / 64, b / 64), sampleHeight(map, a / 64, b / 64));
+    expect(missed).toBe(0);
+    const mip = buildMinMaxMipmap(map);
+    const out = new Float64Array(2);
+    const peaks: number[] = [];
+    map.data.forEach((v, k) => {
+      if (v === 0) return;
+      peaks.push(v);
+      const i = k % 256, j = Math.floor(k / 256);
+      expect(sampleHeight(map, (i + 0.5) / 256, (j + 0.5) / 256)).toBe(v);
+      expect(field.heightAt((i + 0.5) / 256, (j + 0.5) / 256)).toBeCloseTo(v, 6);
+      heightRangeOver(mip, i / 256, (i + 1) / 256, j / 256, (j + 1) / 256, out);
+      expect(out[1]).toBe(v);
+    });
+    expect(peaks.length).toBe(7);
+  });
+
   it('the raster puts the whole peak in one texel at any size', () => {
     for (const size of [16, 64, 100, 256]) {
       const map = proceduralHeightMap('spike', size);
@@ -188,7 +209,7 @@ describe('parseHeightSourceSpec', () => {
     expect(parseHeightSourceSpec('procedural:spike')).toEqual({ kind: 'procedural', name: 'spike', seed: 1 });
     expect(parseHeightSourceSpec('procedural:noise:42')).toEqual({ kind: 'procedural', name: 'noise', seed: 42 });
     expect(parseHeightSourceSpec('maps/hill.png')).toEqual({ kind: 'file', path: 'maps/hill.png' });
-    expect(() => parseHeightSourceSpec('procedural:spiky')).toThrow(/choose one of spike, bumps, ridges, noise, text, waves/);
+    expect(() => parseHeightSourceSpec('procedural:spiky')).toThrow(/choose one of spike, spikes, bumps, ridges, noise, text, waves/);
     expect(() => parseHeightSourceSpec('procedural:noise:x')).toThrow(/seed must be a whole number, got "x"/);
     expect(() => parseHeightSourceSpec('procedural:spike:3')).toThrow(/too many parts/);
     expect(() => parseHeightSourceSpec('  ')).toThrow(TessInputError);
