@@ -121,7 +121,7 @@ export interface ResolvedDisplacement {
 export function resolveDisplacementOptions(options: DisplacementOptions): ResolvedDisplacement {
   const pick = (name: string, v: number | undefined, fallback: number): number => {
     const x = v ?? fallback;
-    if (!Number.isFinite(x)) throw new TessInputError(`displacement ${name} must be a finite number, got ${String(x)}`);
+    if (!Number.isFinite(x)) throw new TessInputError(`displacement ${name} must be a finite number, got ${String(v)}`);
     return x;
   };
   return {

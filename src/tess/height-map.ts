@@ -86,13 +86,12 @@ export function createHeightMap(width: number, height: number, data?: Float32Arr
   return { width, height, data: values };
 }
 
-/** The lower texel index and the fraction towards the next one, for one axis (clamp-to-edge). */
+/** u (in texel-centre units, u = s·size − ½) clamped to [0, size − 1]: clamp-to-edge. */
 function clampAxis(u: number, size: number): number {
-  // u in texel-centre units; returns it clamped to [0, size − 1].
   return u < 0 ? 0 : u > size - 1 ? size - 1 : u;
 }
 
-/** h(s, t), bilinear with clamp-to-edge. Allocates nothing. */
+/** h(s, t), bilinear with clamp-to-edge; s and t must be finite (a hot path: not checked). Allocates nothing. */
 export function sampleHeight(map: HeightMap, s: number, t: number): number {
   const { width: w, height: hgt, data } = map;
   const u = clampAxis(s * w - 0.5, w);
