@@ -2,13 +2,9 @@
  * Height maps from PNG files, for the CLI (Node only: the browser decodes with createImageBitmap in
  * the UI layer, and src/tess never touches files).
  *
- * Decoding: any PNG that pngjs reads (grey, grey+alpha, RGB, RGBA, palette; 1–16 bits). The height
- * of a pixel is its luminance (Rec. 709: 0.2126 R + 0.7152 G + 0.0722 B; exactly the grey value for
- * grey images) times its alpha, divided by the largest sample value, so it is in [0, 1] and a
- * transparent pixel means "no height". 16-bit files keep their 16 bits.
- *
- * Rows: a PNG stores its top row first; height-map.ts wants row 0 at t = 0, so rows are flipped and
- * the image looks upright on a patch whose s runs right and t runs up.
+ * Decoding: any PNG that pngjs reads (grey, grey+alpha, RGB, RGBA, palette; 1–16 bits), turned into
+ * heights by heightMapFromRgba (height-map.ts; the browser uses the same rule): luminance times
+ * alpha, so a transparent pixel means "no height". 16-bit files keep their 16 bits.
  *
  * Sizes are checked from the PNG header before anything is inflated, so a huge (or hostile) file
  * fails fast with a message instead of taking the memory first.
@@ -16,7 +12,7 @@
 import { readFileSync, statSync } from 'node:fs';
 import { PNG } from 'pngjs';
 import { TessInputError } from '../tess/errors.ts';
-import { type HeightField, type HeightMap, createHeightMap, requireHeightMapSize } from '../tess/height-map.ts';
+import { type HeightField, type HeightMap, heightMapFromRgba, requireHeightMapSize } from '../tess/height-map.ts';
 import { heightFieldFromMap } from '../tess/minmax-mipmap.ts';
 import { createProceduralField, parseHeightSourceSpec } from '../tess/procedural-maps.ts';
 
@@ -57,21 +53,8 @@ export function decodeHeightMapPng(bytes: Uint8Array, label = 'the image'): Heig
   } catch (error) {
     throw new TessInputError(`${label} could not be decoded as a PNG (${error instanceof Error ? error.message : String(error)})`);
   }
-  const { width, height, data } = png;
   // Palette images come out as 8-bit RGBA; others keep their own bit depth with skipRescale.
-  const maxSample = png.colorType === 3 ? 255 : 2 ** png.depth - 1;
-  const heights = new Float32Array(width * height);
-  const scale = 1 / (maxSample * maxSample);
-  for (let row = 0; row < height; row++) {
-    const j = height - 1 - row; // top row of the image is t = 1
-    for (let i = 0; i < width; i++) {
-      const k = (row * width + i) * 4;
-      const luma = 0.2126 * data[k]! + 0.7152 * data[k + 1]! + 0.0722 * data[k + 2]!;
-      const h = luma * data[k + 3]! * scale;
-      heights[j * width + i] = h > 1 ? 1 : h;
-    }
-  }
-  return createHeightMap(width, height, heights);
+  return heightMapFromRgba(png.data, png.width, png.height, png.colorType === 3 ? 255 : 2 ** png.depth - 1);
 }
 
 /** Reads and decodes a PNG height-map file; every failure is a TessInputError naming the file. */

@@ -167,3 +167,29 @@ export function rasteriseHeights(
   }
   return { width, height, data };
 }
+
+/**
+ * A height map from RGBA pixels stored top row first (canvas ImageData, or a decoded PNG): height =
+ * Rec. 709 luminance (0.2126 R + 0.7152 G + 0.0722 B; the grey value for grey pixels) × alpha, over
+ * maxSample² (255 for 8-bit data), with rows flipped so the image's top row is t = 1. The browser
+ * (createImageBitmap → ImageData) and the CLI (pngjs) share this rule. Checks the size first.
+ */
+export function heightMapFromRgba(rgba: ArrayLike<number>, width: number, height: number, maxSample = 255): HeightMap {
+  const texels = requireHeightMapSize(width, height);
+  if (rgba.length !== texels * 4) {
+    throw new TessInputError(`a ${width}×${height} RGBA image has ${texels * 4} samples, got ${rgba.length}`);
+  }
+  if (!(maxSample > 0 && Number.isFinite(maxSample))) throw new TessInputError(`maxSample must be > 0, got ${String(maxSample)}`);
+  const heights = new Float32Array(texels);
+  const scale = 1 / (maxSample * maxSample);
+  for (let row = 0; row < height; row++) {
+    const j = height - 1 - row;
+    for (let i = 0; i < width; i++) {
+      const k = (row * width + i) * 4;
+      const h = (0.2126 * rgba[k]! + 0.7152 * rgba[k + 1]! + 0.0722 * rgba[k + 2]!) * rgba[k + 3]! * scale;
+      // NaN and out-of-range samples fall to the validation in createHeightMap; rounding above 1 is clamped.
+      heights[j * width + i] = h > 1 && h < 1 + 1e-6 ? 1 : h;
+    }
+  }
+  return createHeightMap(width, height, heights);
+}

@@ -4,6 +4,7 @@ import { TessInputError } from '../../src/tess/errors.ts';
 import {
   MAX_HEIGHT_MAP_SIDE,
   createHeightMap,
+  heightMapFromRgba,
   rasteriseHeights,
   sampleHeight,
   sampleHeightAndGradient,
@@ -109,5 +110,21 @@ describe('rasteriseHeights', () => {
     expect(rasteriseHeights(4, 1, (s) => s).data).toEqual(Float32Array.from([0.125, 0.375, 0.625, 0.875]));
     expect(rasteriseHeights(2, 1, (s) => s - 1).data).toEqual(new Float32Array(2));
     expect(() => rasteriseHeights(3, 3, (s, t) => (s > 0.5 && t > 0.5 ? NaN : 0))).toThrow(/texel \(2, 2\).*finite/);
+  });
+});
+
+describe('heightMapFromRgba (the browser\'s ImageData and the CLI\'s PNGs)', () => {
+  it('takes luminance × alpha, flips rows so the top row is t = 1, and checks sizes and sample ranges', () => {
+    // 2×2, top row first: white, half-transparent white / black, pure green
+    const rgba = Uint8ClampedArray.from([255, 255, 255, 255, 255, 255, 255, 128, 0, 0, 0, 255, 0, 255, 0, 255]);
+    const map = heightMapFromRgba(rgba, 2, 2);
+    expect(map.data[2]).toBe(1); // image top-left → texel (0, 1)
+    expect(map.data[3]).toBeCloseTo(128 / 255, 6);
+    expect(map.data[0]).toBe(0);
+    expect(map.data[1]).toBeCloseTo(0.7152, 6);
+    expect(heightMapFromRgba([65535, 65535, 65535, 65535], 1, 1, 65535).data[0]).toBe(1);
+    expect(() => heightMapFromRgba(rgba, 3, 2)).toThrow(/has 24 samples, got 16/);
+    expect(() => heightMapFromRgba([300, 300, 300, 255], 1, 1)).toThrow(/texel \(0, 0\).*in \[0, 1\]/);
+    expect(() => heightMapFromRgba([], 0, 1)).toThrow(/width must be a whole number/);
   });
 });
