@@ -85,4 +85,13 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       speed: { type: 'number', default: 3, min: 0.5, max: 12, label: 'Events per second' },
     } satisfies ParamSchema,
   },
+  'surface-cracks': {
+    title: 'Cracks between neighbours of different sizes, and stitching them closed',
+    params: {
+      model: { type: 'enum', default: 'bump', values: ['bump', 'teapot'], label: 'Model' },
+      tolerance: { type: 'number', default: 0.05, min: 0.01, max: 0.3, label: 'Tolerance' },
+      stitch: { type: 'bool', default: false, label: 'Stitch T-junctions' },
+      zoom: { type: 'int', default: 8, min: 2, max: 40, label: 'Magnification of the right view' },
+    } satisfies ParamSchema,
+  },
 };

@@ -8,4 +8,5 @@ export const SURFACE_FIGURE_LOADERS: Readonly<Record<string, () => Promise<Figur
   'surface-hull': () => import('./surface-hull.ts'),
   'surface-uniform': () => import('./surface-uniform.ts'),
   'surface-adaptive': () => import('./surface-adaptive.ts'),
+  'surface-cracks': () => import('./surface-cracks.ts'),
 };

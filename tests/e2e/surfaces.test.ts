@@ -208,4 +208,31 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(errors).toEqual([]);
     await context.close();
   });
+
+  it('the cracks figure uploads a mesh with open crack edges while stitching is off, and none once it is on', async () => {
+    const { page, errors } = await openPage(`#/${slugOf('surface-cracks')}/1`);
+    const root = page.locator('.surface-cracks');
+    expect(await root.getAttribute('data-stitch')).toBe('false');
+    const cracksOff = Number(await root.getAttribute('data-crack-edges'));
+    expect(cracksOff).toBeGreaterThan(0);
+    const openOff = Number(await root.getAttribute('data-open-edges'));
+    const shot = await stageShot(page);
+    await page.getByLabel('Stitch T-junctions').check();
+    await waitForFigure(page);
+    expect(await root.getAttribute('data-stitch')).toBe('true');
+    expect(Number(await root.getAttribute('data-crack-edges'))).toBe(0);
+    // Only the patch's own border is left open: the edges that were cracks are gone.
+    expect(Number(await root.getAttribute('data-open-edges'))).toBe(openOff - cracksOff);
+    expect(countChangedPixels(shot, await stageShot(page))).toBeGreaterThan(50);
+    // The teapot: cracks across patch borders too, and none after stitching.
+    await page.getByLabel('Model').selectOption('teapot');
+    await page.getByLabel('Stitch T-junctions').uncheck();
+    await waitForFigure(page);
+    expect(Number(await root.getAttribute('data-crack-edges'))).toBeGreaterThan(0);
+    await page.getByLabel('Stitch T-junctions').check();
+    await waitForFigure(page);
+    expect(Number(await root.getAttribute('data-crack-edges'))).toBe(0);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
 });
