@@ -94,4 +94,12 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       zoom: { type: 'int', default: 8, min: 2, max: 40, label: 'Magnification of the right view' },
     } satisfies ParamSchema,
   },
+  'surface-mixed': {
+    title: 'Mixed tessellation: subpatches of a size on screen, each diced uniformly',
+    params: {
+      model: { type: 'enum', default: 'bump', values: ['bump', 'teapot'], label: 'Model' },
+      pixels: { type: 'number', default: 60, min: 10, max: 200, label: 'Subpatch size in pixels' },
+      dice: { type: 'int', default: 4, min: 1, max: 16, label: 'Dice rate K (K × K per subpatch)' },
+    } satisfies ParamSchema,
+  },
 };

@@ -9,4 +9,5 @@ export const SURFACE_FIGURE_LOADERS: Readonly<Record<string, () => Promise<Figur
   'surface-uniform': () => import('./surface-uniform.ts'),
   'surface-adaptive': () => import('./surface-adaptive.ts'),
   'surface-cracks': () => import('./surface-cracks.ts'),
+  'surface-mixed': () => import('./surface-mixed.ts'),
 };

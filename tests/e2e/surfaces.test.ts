@@ -235,4 +235,23 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(errors).toEqual([]);
     await context.close();
   });
+
+  it('the mixed figure splits to a size on screen: the dice rate and zooming change the counts', async () => {
+    const { page, errors } = await openPage(`#/${slugOf('surface-mixed')}/3`);
+    const root = page.locator('.surface-mixed');
+    const subpatches = Number(await root.getAttribute('data-subpatches'));
+    const triangles = Number(await root.getAttribute('data-triangles'));
+    expect(subpatches).toBeGreaterThan(1);
+    await page.getByLabel('Dice rate K').fill('8');
+    await waitForFigure(page);
+    expect(Number(await root.getAttribute('data-subpatches'))).toBe(subpatches);
+    expect(Number(await root.getAttribute('data-triangles'))).toBeGreaterThan(triangles * 3);
+    // Zoom in with the wheel: once the camera rests, the bigger on-screen teapot needs more subpatches.
+    const box = (await page.locator('#figure-canvas').boundingBox())!;
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    for (let i = 0; i < 5; i++) await page.mouse.wheel(0, -200);
+    await expect.poll(async () => Number(await root.getAttribute('data-subpatches')), { timeout: 5000 }).toBeGreaterThan(subpatches);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
 });
