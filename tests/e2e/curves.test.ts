@@ -6,6 +6,9 @@
  */
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
+import AxeBuilder from '@axe-core/playwright';
+import { compileLessons } from '../../src/build/lesson-markdown.ts';
+import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
 import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
 
 const chromiumPath = inject('chromiumPath');
@@ -14,6 +17,8 @@ const baseUrl = inject('baseUrl');
 const RECURSION = 'recursive-curve-tessellation';
 const RULES = 'subdivision-rules';
 const PIXELS = 'pixel-based-error';
+const CURVE_LESSONS = compileLessons(readLessonFiles('lessons')).filter((l) => [RECURSION, RULES, PIXELS].includes(l.slug));
+if (CURVE_LESSONS.length !== 3) throw new Error(`expected the three curve lessons, found ${CURVE_LESSONS.map((l) => l.slug).join(', ')}`);
 const RULE_NAMES = ['midpoint', 'quarter', 'angle', 'curvature', 'ratio', 'bound'] as const;
 
 /** "0.693 = 6.93 × tolerance (✗ over)" -> [0.693, 6.93]. */
@@ -206,6 +211,41 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     await waitForFigure(page);
     expect(Number(await page.getByLabel('Distance').inputValue())).toBeLessThan(10);
     expect(Number(await stat(page, 'segments'))).toBeGreaterThan(far);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  for (const lesson of CURVE_LESSONS) {
+    it(`every step of ${lesson.slug} draws, passes axe, and logs no errors`, async () => {
+      const { page, errors } = await openPage(`#/${lesson.slug}/1`);
+      for (let si = 0; si < lesson.steps.length; si++) {
+        await page.goto(`${baseUrl}#/${lesson.slug}/${si + 1}`);
+        await waitForFigure(page);
+        expect(countInkPixels(await stageShot(page)), `${lesson.slug}/${si + 1} is blank`).toBeGreaterThan(2000);
+        const results = await new AxeBuilder({ page }).analyze();
+        const bad = results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+        expect(bad.map((v) => `${lesson.slug}/${si + 1}: ${v.id}: ${v.help}`)).toEqual([]);
+      }
+      expect(errors).toEqual([]);
+      await context.close();
+    }, 150_000); // axe takes seconds per page on a busy two-core machine
+  }
+
+  it('returns renderer memory to its baseline after walking the curve steps back and forth', async () => {
+    const { page, errors } = await openPage(`#/${RECURSION}/1`);
+    const baseline = await page.evaluate(() => window.__tessLab!.memory());
+    const steps = CURVE_LESSONS.reduce((n, l) => n + l.steps.length, 0);
+    for (const key of ['ArrowRight', 'ArrowLeft']) {
+      for (let i = 0; i < steps - 1; i++) {
+        await page.keyboard.press(key);
+        await waitForFigure(page);
+      }
+    }
+    expect(await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }))).toEqual({
+      lesson: 2,
+      step: 0,
+    });
+    expect(await page.evaluate(() => window.__tessLab!.memory())).toEqual(baseline);
     expect(errors).toEqual([]);
     await context.close();
   });
