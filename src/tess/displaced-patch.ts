@@ -1,7 +1,10 @@
 /**
  * Bezier patches as base surfaces for displacement: the adapter between bezier-patch.ts and
- * displacement.ts. The patch code gives point, ∂/∂s, ∂/∂t and the twist; ∂²/∂s² and ∂²/∂t² come
- * from frame differences in displacement.ts (hasSecondDerivatives = false).
+ * displacement.ts. The frame (point, first and second derivatives) is the tensor-product Bernstein
+ * sum x = Σ B_i^m(s) B_j^n(t) q_ij with the basis derivatives
+ *     B_i^m' = m (B_{i−1}^{m−1} − B_i^{m−1}),   B_i^m'' = m(m−1) (B_{i−2}^{m−2} − 2B_{i−1}^{m−2} + B_i^{m−2}),
+ * one pass over the net per (s, t), so the displaced normal's ∂N/∂s, ∂N/∂t are exact (no frame
+ * differences). The normal is the plain cross product, or patchNormal's pole fallback.
  *
  * Also the certified base terms of the mipmap rule on a curved patch (baseSpreadOfSubPatch): how
  * much the normal and the tangents can vary over a sub-rectangle, from its control points.
@@ -9,30 +12,80 @@
 import {
   type BezierPatch,
   MAX_PATCH_DEGREE,
-  createPatchDerivatives,
-  evaluatePatchDerivatives,
   patchExtent,
   patchNormal,
 } from './bezier-patch.ts';
 import { type BaseSpreadOverRect, type BaseSurface, type DisplacedSurface, type DisplacementOptions, createDisplacedSurface } from './displacement.ts';
 import type { HeightField } from './height-map.ts';
 
-/** The patch as a BaseSurface; its normal is the plain cross product, or patchNormal's pole fallback. */
+const basisRow = new Float64Array(MAX_PATCH_DEGREE + 1);
+const basisRow1 = new Float64Array(MAX_PATCH_DEGREE + 1);
+const basisRow2 = new Float64Array(MAX_PATCH_DEGREE + 1);
+
+/**
+ * Bernstein basis of degree m at u with first and second derivatives, into b, d1, d2 (m+1 each):
+ * the rows of degree m−2 and m−1 are kept on the way up the triangle B^{k+1}_i = (1−u)B^k_i + u B^k_{i−1}.
+ */
+function bernsteinWithDerivatives(m: number, u: number, b: Float64Array, d1: Float64Array, d2: Float64Array): void {
+  basisRow[0] = 1;
+  for (let k = 0; k <= m; k++) {
+    if (k > 0) {
+      // Row of degree k from the row of degree k−1 (entry k−1 is the last one set).
+      basisRow[k] = u * basisRow[k - 1]!;
+      for (let i = k - 1; i >= 1; i--) basisRow[i] = (1 - u) * basisRow[i]! + u * basisRow[i - 1]!;
+      basisRow[0] = (1 - u) * basisRow[0]!;
+    }
+    if (k === m - 2) for (let i = 0; i <= k; i++) basisRow2[i] = basisRow[i]!;
+    if (k === m - 1) for (let i = 0; i <= k; i++) basisRow1[i] = basisRow[i]!;
+  }
+  // Entries beyond a row's degree are read as 0 below (never from the arrays).
+  for (let i = 0; i <= m; i++) {
+    b[i] = basisRow[i]!;
+    const a1 = i >= 1 ? basisRow1[i - 1]! : 0;
+    d1[i] = m * (a1 - (i <= m - 1 ? basisRow1[i]! : 0));
+    if (m >= 2) {
+      const c2 = i >= 2 ? basisRow2[i - 2]! : 0;
+      const c1 = i >= 1 && i - 1 <= m - 2 ? basisRow2[i - 1]! : 0;
+      const c0 = i <= m - 2 ? basisRow2[i]! : 0;
+      d2[i] = m * (m - 1) * (c2 - 2 * c1 + c0);
+    } else {
+      d2[i] = 0;
+    }
+  }
+}
+
+/** The patch as a BaseSurface with exact second derivatives (hasSecondDerivatives = true). */
 export function baseSurfaceFromPatch(patch: BezierPatch): BaseSurface {
+  const { degreeS: m, degreeT: n, points: q } = patch;
   const extent = patchExtent(patch);
   // Same threshold as patchNormal: |∂s × ∂t| below 1e-10·extent² is a vanished tangent.
   const tiny = 1e-10 * extent * extent;
-  const d = createPatchDerivatives();
+  const bs = new Float64Array(m + 1), ds1 = new Float64Array(m + 1), ds2 = new Float64Array(m + 1);
+  const bt = new Float64Array(n + 1), dt1 = new Float64Array(n + 1), dt2 = new Float64Array(n + 1);
   return {
     frameAt(s, t, out) {
-      evaluatePatchDerivatives(patch, s, t, d);
-      out.point.set(d.point);
-      out.ds.set(d.ds);
-      out.dt.set(d.dt);
-      out.dst.set(d.dst);
-      out.hasSecondDerivatives = false;
-      const a = d.ds, b = d.dt;
-      const nx = a[1]! * b[2]! - a[2]! * b[1]!, ny = a[2]! * b[0]! - a[0]! * b[2]!, nz = a[0]! * b[1]! - a[1]! * b[0]!;
+      bernsteinWithDerivatives(m, s, bs, ds1, ds2);
+      bernsteinWithDerivatives(n, t, bt, dt1, dt2);
+      const { point, ds, dt, dss, dst, dtt } = out;
+      for (let c = 0; c < 3; c++) {
+        // One coordinate at a time in scalar accumulators: 6 sums over the (m+1)(n+1) net.
+        let p = 0, ps = 0, pt = 0, pss = 0, pst = 0, ptt = 0;
+        for (let j = 0; j <= n; j++) {
+          const b = bt[j]!, b1 = dt1[j]!, b2 = dt2[j]!;
+          // The s-curve of row j and its first two s-derivatives, then weighted by the t-basis.
+          let r = 0, r1 = 0, r2 = 0;
+          for (let i = 0; i <= m; i++) {
+            const x = q[(j * (m + 1) + i) * 3 + c]!;
+            r += bs[i]! * x;
+            r1 += ds1[i]! * x;
+            r2 += ds2[i]! * x;
+          }
+          p += b * r; ps += b * r1; pss += b * r2; pt += b1 * r; pst += b1 * r1; ptt += b2 * r;
+        }
+        point[c] = p; ds[c] = ps; dt[c] = pt; dss[c] = pss; dst[c] = pst; dtt[c] = ptt;
+      }
+      out.hasSecondDerivatives = true;
+      const nx = ds[1]! * dt[2]! - ds[2]! * dt[1]!, ny = ds[2]! * dt[0]! - ds[0]! * dt[2]!, nz = ds[0]! * dt[1]! - ds[1]! * dt[0]!;
       const len = Math.hypot(nx, ny, nz);
       if (len > tiny && Number.isFinite(len)) {
         out.normal[0] = nx / len;

@@ -189,6 +189,37 @@ describe('recomputed normals on curved bases agree with differences of displaced
     );
   });
 
+  it('the patch adapter gives the patch code\'s point and first derivatives, and second derivatives equal to differences of them', () => {
+    const coord = fc.double({ min: -2, max: 2, noNaN: true });
+    const arb = fc.record({ m: fc.integer({ min: 1, max: 5 }), n: fc.integer({ min: 1, max: 5 }) }).chain(({ m, n }) =>
+      fc.array(coord, { minLength: (m + 1) * (n + 1) * 3, maxLength: (m + 1) * (n + 1) * 3 }).map((pts) => createPatch(m, n, pts)));
+    const d = createPatchDerivatives(), d1 = createPatchDerivatives(), d2 = createPatchDerivatives();
+    const f = createSurfaceFrame();
+    fc.assert(
+      fc.property(arb, fc.double({ min: 0.01, max: 0.99, noNaN: true }), fc.double({ min: 0.01, max: 0.99, noNaN: true }), (patch, s, t) => {
+        baseSurfaceFromPatch(patch).frameAt(s, t, f);
+        evaluatePatchDerivatives(patch, s, t, d);
+        const h = 1e-5;
+        evaluatePatchDerivatives(patch, s + h, t, d1);
+        evaluatePatchDerivatives(patch, s - h, t, d2);
+        const fdSS = [0, 1, 2].map((c) => (d1.ds[c]! - d2.ds[c]!) / (2 * h));
+        evaluatePatchDerivatives(patch, s, t + h, d1);
+        evaluatePatchDerivatives(patch, s, t - h, d2);
+        const fdTT = [0, 1, 2].map((c) => (d1.dt[c]! - d2.dt[c]!) / (2 * h));
+        for (let c = 0; c < 3; c++) {
+          expect(f.point[c]).toBeCloseTo(d.point[c]!, 10);
+          expect(f.ds[c]).toBeCloseTo(d.ds[c]!, 9);
+          expect(f.dt[c]).toBeCloseTo(d.dt[c]!, 9);
+          expect(f.dst[c]).toBeCloseTo(d.dst[c]!, 8);
+          expect(Math.abs(f.dss[c]! - fdSS[c]!)).toBeLessThan(1e-4 * (1 + Math.abs(fdSS[c]!)));
+          expect(Math.abs(f.dtt[c]! - fdTT[c]!)).toBeLessThan(1e-4 * (1 + Math.abs(fdTT[c]!)));
+        }
+        expect(f.hasSecondDerivatives).toBe(true);
+      }),
+      { seed: SEED, numRuns: 200 },
+    );
+  });
+
   it('a pole (collapsed edge) still gives a finite unit normal', () => {
     // t = 1 row collapsed to one point: ∂P/∂s vanishes there.
     const pts: number[] = [];
