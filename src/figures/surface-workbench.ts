@@ -70,9 +70,9 @@ const MODEL_TEXT: Readonly<Record<string, string>> = {
 };
 const FILE_MODEL = 'file';
 
-/** The view: the model scaled to radius 1 and seen from this far at zoom 1. */
-const BASE_DISTANCE = 1.95;
 const FOV_DEG = 35;
+/** At zoom 1 the model's box fills this fraction of the view. */
+const FRAME_FILL = 1.05;
 /** Orbiting re-tessellates once the camera rests this long (pixel tolerances depend on the view). */
 const RETESSELLATE_DELAY_MS = 160;
 const CHART_DELAY_MS = 450;
@@ -172,12 +172,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const surface = new ThreeMesh(new BufferGeometry(), surfaceMaterial);
   const wireMaterial = new LineMaterial({ color: ROLE.wire, linewidth: 1, worldUnits: false, transparent: true, opacity: WIRE_OPACITY });
   const wire = new LineSegments2(new LineSegmentsGeometry(), wireMaterial);
-  modelGroup.add(surface, wire);
+  // Edges only one triangle uses: with stitching off these are the cracks, drawn thick so a
+  // sub-pixel gap shows; the model's own openings (the teapot's lid rim, the spout's mouth) too.
+  const openEdgeLines = new LineSegments2(new LineSegmentsGeometry(), new LineMaterial({ color: ROLE.fail, linewidth: 3, worldUnits: false }));
+  openEdgeLines.visible = false;
+  modelGroup.add(surface, wire, openEdgeLines);
 
   const orbit = new OrbitControls(camera, ctx.canvas);
   orbit.enableDamping = false;
-  orbit.minDistance = 0.6;
-  orbit.maxDistance = 14;
 
   // ---- overlay: busy badge and colour legend ------------------------------------------------
   const badge = document.createElement('p');
@@ -256,6 +258,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const setMaxError = addStat(stats, 'Max error', 'max-error');
   const setMeanError = addStat(stats, 'Mean error', 'mean-error');
   const setUnit = addStat(stats, 'Errors in', 'unit');
+  const setOpenEdges = addStat(stats, 'Open edges', 'open-edges');
   const setTime = addStat(stats, 'Worker time', 'ms');
   const note = document.createElement('p');
   note.className = 'workbench-note';
@@ -363,14 +366,45 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     modelGroup.scale.setScalar(1 / radius);
     modelGroup.position.set(0, 0, 0);
     modelGroup.updateMatrix();
-    modelGroup.position.copy(centre.applyMatrix4(modelGroup.matrix).negate());
+    modelGroup.position.copy(centre.clone().applyMatrix4(modelGroup.matrix).negate());
     modelGroup.updateMatrixWorld(true);
+    boxCorners = [];
+    for (let k = 0; k < 8; k++) {
+      const corner = new Vector3(k & 1 ? hi[0]! : lo[0]!, k & 2 ? hi[1]! : lo[1]!, k & 4 ? hi[2]! : lo[2]!);
+      boxCorners.push(corner.applyMatrix4(modelGroup.matrixWorld));
+    }
+  }
+
+  /** The model's bounding box corners in the view's coordinates (the model centred at the origin). */
+  let boxCorners: Vector3[] = [];
+
+  /**
+   * The distance at which the model's box just fits the view from this direction: each corner p
+   * must satisfy |p·up| ≤ tan(fovY/2)·depth and |p·right| ≤ tan(fovX/2)·depth, depth = d + p·forward.
+   */
+  function framedDistance(azimuth: number, elevation: number): number {
+    const toEye = new Vector3(Math.cos(elevation) * Math.sin(azimuth), Math.sin(elevation), Math.cos(elevation) * Math.cos(azimuth));
+    const forward = toEye.clone().negate();
+    const right = new Vector3().crossVectors(forward, new Vector3(0, 1, 0)).normalize();
+    const up = new Vector3().crossVectors(right, forward);
+    const tanY = Math.tan((camera.fov * Math.PI) / 360) * FRAME_FILL;
+    const tanX = tanY * camera.aspect;
+    let distance = 0.5;
+    for (const p of boxCorners) {
+      const along = p.dot(forward);
+      distance = Math.max(distance, Math.abs(p.dot(up)) / tanY - along, Math.abs(p.dot(right)) / tanX - along);
+    }
+    return distance;
   }
 
   function placeCamera(): void {
     const azimuth = (state.azimuth * Math.PI) / 180;
     const elevation = (state.elevation * Math.PI) / 180;
-    const distance = BASE_DISTANCE / state.zoom;
+    const framed = framedDistance(azimuth, elevation);
+    const distance = framed / state.zoom;
+    // The zoom parameter's range (0.25 to 4), so a link can say where the student scrolled to.
+    orbit.minDistance = framed / 4;
+    orbit.maxDistance = framed * 4;
     orbit.target.set(0, 0, 0);
     camera.position.set(distance * Math.cos(elevation) * Math.sin(azimuth), distance * Math.sin(elevation), distance * Math.cos(elevation) * Math.cos(azimuth));
     camera.lookAt(orbit.target);
@@ -445,6 +479,21 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     paint();
   }
 
+  function setOpenEdgeLines(pairs: Float32Array): void {
+    const geometry = new LineSegmentsGeometry();
+    if (pairs.length >= 6) geometry.setPositions(pairs);
+    openEdgeLines.geometry.dispose();
+    openEdgeLines.geometry = geometry;
+    openEdgePairCount = pairs.length / 6;
+    paint();
+  }
+  let openEdgePairCount = 0;
+
+  /** The cracks are shown when they can exist: adaptive or mixed with stitching off. */
+  function showsCracks(): boolean {
+    return state.mode !== 'uniform' && !state.stitch && openEdgePairCount > 0;
+  }
+
   /** Colours and wireframe for the current display settings (no new geometry). */
   function paint(): void {
     if (!shown) return;
@@ -476,6 +525,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     }
     colours.needsUpdate = true;
     wire.visible = state.wireframe;
+    openEdgeLines.visible = showsCracks();
     // Many small triangles would paint the surface in the wire's colour: fade the wire as they multiply.
     wireMaterial.opacity = Math.min(WIRE_OPACITY, Math.max(0.12, WIRE_OPACITY * Math.sqrt(WIRE_FULL_TRIANGLES / Math.max(1, triangles))));
     drawLegend(colouring, deepest);
@@ -535,6 +585,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     }
     if (state.colour === 'error' && !shown.triangleError) title.textContent = 'Colour by error: measuring…';
     legend.append(title, swatches);
+    if (showsCracks()) {
+      const cracks = document.createElement('p');
+      cracks.className = 'workbench-crack-key';
+      cracks.textContent = 'Thick red lines: edges only one triangle uses (cracks, and the model’s own openings)';
+      legend.append(cracks);
+    }
   }
 
   // ---- jobs ---------------------------------------------------------------------------------
@@ -590,6 +646,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         setTime(`${ms < 10 ? ms.toFixed(1) : Math.round(ms)} ms`);
         setMaxError('measuring…');
         setMeanError('measuring…');
+        setOpenEdges('counting…');
+        setOpenEdgeLines(new Float32Array(0));
         setStatus('measuring the error…');
         note.textContent = capNote ?? '';
         return;
@@ -604,6 +662,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         setMaxError(formatError(response.maxError));
         setMeanError(formatError(response.meanError));
         setUnit(response.unit);
+        setOpenEdges(response.openEdgeCount === null ? 'too many to check' : response.openEdgeCount.toLocaleString('en-US'));
+        setOpenEdgeLines(response.openEdgePairs);
         setStatus('done');
         setBusy(false);
         current = { mode, triangles: shown ? triangleCount(shown.mesh) : 0, maxError: response.maxError };
@@ -698,7 +758,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const distance = offset.length();
     state.azimuth = Number(((Math.atan2(offset.x, offset.z) * 180) / Math.PI).toFixed(1));
     state.elevation = Number(((Math.asin(offset.y / distance) * 180) / Math.PI).toFixed(1));
-    state.zoom = Number((BASE_DISTANCE / distance).toFixed(3));
+    state.zoom = Number((framedDistance((state.azimuth * Math.PI) / 180, (state.elevation * Math.PI) / 180) / distance).toFixed(3));
     ctx.setParams({ azimuth: state.azimuth, elevation: state.elevation, zoom: state.zoom });
   });
 
@@ -737,10 +797,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   loadModel();
-  placeCamera();
-  syncControls();
   const size = ctx.size();
   fitCamera(size.width, size.height);
+  placeCamera();
+  syncControls();
   requestMesh(true);
   requestChart();
 
@@ -756,6 +816,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     resize(width, height) {
       fitCamera(width, height);
+      placeCamera();
       if (meshDependsOnView()) scheduleMesh(RETESSELLATE_DELAY_MS);
     },
     dispose() {

@@ -93,6 +93,13 @@ export interface MeasureResponse {
   unit: ErrorUnit;
   /** Per triangle: its largest sampled deviation. */
   triangleError: Float32Array;
+  /**
+   * Edges used by one triangle only after welding by position: cracks, and the model's own
+   * openings. Null when the mesh is too big to check quickly.
+   */
+  openEdgeCount: number | null;
+  /** Those edges as segment pairs (x0,y0,z0, x1,y1,z1, ...), for drawing. */
+  openEdgePairs: Float32Array;
 }
 
 export interface ChartPoint {

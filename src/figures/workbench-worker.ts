@@ -8,12 +8,14 @@
 import { type BezierPatch } from '../tess/bezier-patch.ts';
 import { makeCamera, type Camera } from '../tess/camera.ts';
 import { TessInputError } from '../tess/errors.ts';
+import { openEdges } from '../tess/mesh-topology.ts';
 import { meshTransferables, triangleCount, vertexCount, type Mesh } from '../tess/mesh.ts';
 import { getModel } from '../tess/models/index.ts';
 import { parsePatchFile } from '../tess/models/patch-formats.ts';
 import { measureSurfaceError } from '../tess/surface-error.ts';
 import { tessellateUniform } from '../tess/uniform-tessellate.ts';
-import { tessellateAdaptive } from '../tess/adaptive-tessellate.ts';
+import { MAX_SURFACE_DEPTH, tessellateAdaptive } from '../tess/adaptive-tessellate.ts';
+import type { LeafList } from '../tess/leaf-mesher.ts';
 import { tessellateMixed } from '../tess/mixed-tessellate.ts';
 import type {
   ChartSeries,
@@ -27,6 +29,8 @@ import type {
 /** Accepted sub-rectangles at most: keeps one result within what a laptop's GPU draws smoothly. */
 const MAX_LEAVES = 1 << 17;
 const MAX_MIXED_TRIANGLES = 1 << 19;
+/** Above this many triangles the open-edge check (a hash map over all edges) is skipped. */
+const OPEN_EDGE_TRIANGLE_LIMIT = 200_000;
 /** A sweep for the chart stops once a point has this many triangles (finer points cost seconds). */
 const CHART_TRIANGLE_LIMIT = 250_000;
 
@@ -34,6 +38,10 @@ interface Tessellation {
   mesh: Mesh;
   ms: number;
   capNote: string | null;
+  /** The accepted rectangles (adaptive leaves, mixed sub-patches); null for a uniform grid. */
+  leaves: LeafList | null;
+  /** Uniform: the grid size, for the depth of its cells. */
+  segments: number;
 }
 
 function patchesOf(model: ModelSource): readonly BezierPatch[] {
@@ -53,17 +61,17 @@ function tessellate(patches: readonly BezierPatch[], settings: TessellationSetti
   switch (settings.mode) {
     case 'uniform': {
       const mesh = tessellateUniform(patches, settings.segments);
-      return { mesh, ms: performance.now() - start, capNote: null };
+      return { mesh, ms: performance.now() - start, capNote: null, leaves: null, segments: settings.segments };
     }
     case 'adaptive': {
       const tolerance = settings.pixels ? { pixelTolerance: settings.pixelTolerance, camera } : { tolerance: settings.tolerance };
-      const { mesh, report } = tessellateAdaptive(patches, { ...tolerance, rules: settings.rules, stitch: settings.stitch, maxLeaves: MAX_LEAVES });
+      const { mesh, report, leaves } = tessellateAdaptive(patches, { ...tolerance, rules: settings.rules, stitch: settings.stitch, maxLeaves: MAX_LEAVES });
       const ms = performance.now() - start;
-      return { mesh, ms, capNote: capNoteOf(report, `${MAX_LEAVES} sub-rectangles`, 'sub-rectangles') };
+      return { mesh, ms, capNote: capNoteOf(report, `${MAX_LEAVES} sub-rectangles`, 'sub-rectangles'), leaves, segments: 0 };
     }
     case 'mixed': {
       // Mixed sizes its sub-patches on screen, so it always works through the camera.
-      const { mesh, report } = tessellateMixed(patches, {
+      const { mesh, report, subpatches } = tessellateMixed(patches, {
         camera,
         subpatchPixels: settings.subpatchPixels,
         dice: settings.dice,
@@ -71,7 +79,7 @@ function tessellate(patches: readonly BezierPatch[], settings: TessellationSetti
         maxTriangles: MAX_MIXED_TRIANGLES,
       });
       const ms = performance.now() - start;
-      return { mesh, ms, capNote: capNoteOf(report, `${MAX_MIXED_TRIANGLES} triangles`, 'sub-patches') };
+      return { mesh, ms, capNote: capNoteOf(report, `${MAX_MIXED_TRIANGLES} triangles`, 'sub-patches'), leaves: subpatches, segments: 0 };
     }
   }
 }
@@ -88,15 +96,32 @@ function measure(patches: readonly BezierPatch[], mesh: Mesh, settings: Tessella
   });
 }
 
+/** Halvings that make an interval of this length (exact for the dyadic splits of the tessellators). */
+function halvings(length: number): number {
+  return Math.max(0, Math.round(-Math.log2(length)));
+}
+
 /**
- * How often the (s, t) square was halved to make each triangle: −log2 of its larger extent in s
- * or t, rounded (exact for two-triangle cells; fan triangles of a stitched cell read about one more).
+ * How often the (s, t) square was halved, in the finer direction, to make the rectangle each
+ * triangle lies in: the adaptive leaf or mixed sub-patch that contains the triangle's centroid
+ * (so the fan triangles of a stitched leaf read the same as its two plain ones); for a uniform
+ * grid, log2 N for every triangle.
  */
-function triangleDepths(mesh: Mesh): Uint8Array {
-  const { params, indices } = mesh;
+function triangleDepths(mesh: Mesh, tessellation: Tessellation): Uint8Array {
+  const { params, indices, patchIds } = mesh;
   const depths = new Uint8Array(indices.length / 3);
+  const { leaves } = tessellation;
+  if (!leaves) return depths.fill(Math.round(Math.log2(Math.max(1, tessellation.segments))));
+  // Leaves are dyadic rectangles: key each by patch, halvings in s and t, and cell index.
+  const keys = new Set<string>();
+  const L = leaves.data;
+  for (let o = 0; o < leaves.count * 5; o += 5) {
+    const p = L[o]!, s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
+    const ds = halvings(s1 - s0), dt = halvings(t1 - t0);
+    keys.add(`${p},${ds},${dt},${Math.round(s0 * 2 ** ds)},${Math.round(t0 * 2 ** dt)}`);
+  }
   for (let tri = 0; tri < depths.length; tri++) {
-    let sMin = Infinity, sMax = -Infinity, tMin = Infinity, tMax = -Infinity;
+    let sMin = Infinity, sMax = -Infinity, tMin = Infinity, tMax = -Infinity, sSum = 0, tSum = 0;
     for (let c = 0; c < 3; c++) {
       const v = indices[tri * 3 + c]!;
       const s = params[v * 2]!, t = params[v * 2 + 1]!;
@@ -104,9 +129,22 @@ function triangleDepths(mesh: Mesh): Uint8Array {
       sMax = Math.max(sMax, s);
       tMin = Math.min(tMin, t);
       tMax = Math.max(tMax, t);
+      sSum += s;
+      tSum += t;
     }
-    const extent = Math.max(sMax - sMin, tMax - tMin, 2 ** -24);
-    depths[tri] = Math.min(24, Math.max(0, Math.round(-Math.log2(extent))));
+    const patch = patchIds[indices[tri * 3]!]!;
+    const sc = sSum / 3, tc = tSum / 3;
+    // The leaf is at least as large as the triangle: start at the triangle's own size, go coarser.
+    const ds0 = Math.min(MAX_SURFACE_DEPTH, Math.ceil(-Math.log2(Math.max(sMax - sMin, 2 ** -MAX_SURFACE_DEPTH))));
+    const dt0 = Math.min(MAX_SURFACE_DEPTH, Math.ceil(-Math.log2(Math.max(tMax - tMin, 2 ** -MAX_SURFACE_DEPTH))));
+    let found = -1;
+    for (let back = 0; back <= ds0 + dt0 && found < 0; back++) {
+      for (let a = Math.max(0, back - dt0); a <= Math.min(back, ds0) && found < 0; a++) {
+        const ds = ds0 - a, dt = dt0 - (back - a);
+        if (keys.has(`${patch},${ds},${dt},${Math.floor(sc * 2 ** ds)},${Math.floor(tc * 2 ** dt)}`)) found = Math.max(ds, dt);
+      }
+    }
+    depths[tri] = Math.max(0, found);
   }
   return depths;
 }
@@ -158,6 +196,19 @@ function chartSeries(patches: readonly BezierPatch[], settings: TessellationSett
   });
 }
 
+/** The edges only one triangle uses (after welding by position), as segment pairs. */
+function openEdgePairs(mesh: Mesh): Float32Array {
+  const edges = openEdges(mesh);
+  const pairs = new Float32Array(edges.length * 6);
+  edges.forEach(({ a, b }, k) => {
+    for (let c = 0; c < 3; c++) {
+      pairs[k * 6 + c] = mesh.positions[a * 3 + c]!;
+      pairs[k * 6 + 3 + c] = mesh.positions[b * 3 + c]!;
+    }
+  });
+  return pairs;
+}
+
 function messageOf(error: unknown): string {
   if (error instanceof TessInputError) return error.message;
   return `unexpected failure: ${error instanceof Error ? error.message : String(error)}`;
@@ -179,8 +230,9 @@ function handle(request: WorkbenchRequest): void {
       case 'mesh': {
         const patches = patchesOf(request.model);
         const camera = makeCamera(request.camera);
-        const { mesh, ms, capNote } = tessellate(patches, request.settings, camera);
-        const triangleDepth = triangleDepths(mesh);
+        const tessellation = tessellate(patches, request.settings, camera);
+        const { mesh, ms, capNote } = tessellation;
+        const triangleDepth = triangleDepths(mesh, tessellation);
         const stats = { triangles: triangleCount(mesh), vertices: vertexCount(mesh), ms, capNote };
         // The mesh goes to the page at once; measuring takes longer and works on a copy, because
         // transferred arrays are gone from this side.
@@ -188,9 +240,21 @@ function handle(request: WorkbenchRequest): void {
         post({ kind: 'mesh', id, final: false, mesh, triangleDepth, stats }, [...meshTransferables(mesh), triangleDepth.buffer]);
         const error = measure(patches, kept, request.settings, camera);
         const unit: ErrorUnit = request.settings.pixels ? 'pixels' : 'world units';
+        const open = triangleCount(kept) <= OPEN_EDGE_TRIANGLE_LIMIT ? openEdgePairs(kept) : null;
+        const openEdgePairsArray = open ?? new Float32Array(0);
         post(
-          { kind: 'measure', id, final: true, maxError: error.maxError, meanError: error.meanError, unit, triangleError: error.triangleMax },
-          [error.triangleMax.buffer as ArrayBuffer],
+          {
+            kind: 'measure',
+            id,
+            final: true,
+            maxError: error.maxError,
+            meanError: error.meanError,
+            unit,
+            triangleError: error.triangleMax,
+            openEdgeCount: open ? open.length / 6 : null,
+            openEdgePairs: openEdgePairsArray,
+          },
+          [error.triangleMax.buffer as ArrayBuffer, openEdgePairsArray.buffer as ArrayBuffer],
         );
         return;
       }
