@@ -11,10 +11,17 @@
  */
 import { readFileSync, statSync } from 'node:fs';
 import { PNG } from 'pngjs';
+import {
+  type DisplacementOptions,
+  type DisplacementRule,
+  parseDisplacementRule,
+  resolveDisplacementOptions,
+} from '../tess/displacement.ts';
 import { TessInputError } from '../tess/errors.ts';
 import { type HeightField, type HeightMap, heightMapFromRgba, requireHeightMapSize } from '../tess/height-map.ts';
 import { heightFieldFromMap } from '../tess/minmax-mipmap.ts';
 import { createProceduralField, parseHeightSourceSpec } from '../tess/procedural-maps.ts';
+import { CliUsageError, type FlagSpec, type ParsedArgs, parseNumberFlag } from './args.ts';
 
 /** Largest height-map file read (bytes). */
 export const MAX_HEIGHT_MAP_FILE_BYTES = 64 * 1024 * 1024;
@@ -101,4 +108,55 @@ export function encodeHeightMapPng(map: HeightMap, bitDepth: 8 | 16 = 8): Buffer
   }
   png.data = Buffer.from(samples.buffer);
   return PNG.sync.write(png, { colorType: 0, inputColorType: 0, bitDepth, inputHasAlpha: false });
+}
+
+// ---------------------------------------------------------------------------------------------
+// The displacement flags of `surface`, ready to merge into its FlagSpec.
+
+export const DISPLACEMENT_FLAGS: FlagSpec = {
+  displace: 'value',
+  amplitude: 'value',
+  'displace-offset': 'value',
+  'displace-tangents': 'value',
+  'displace-rule': 'value',
+};
+
+export const DISPLACEMENT_USAGE =
+  '[--displace FILE.png|procedural:NAME --amplitude A [--displace-offset C] [--displace-tangents AS,AT] [--displace-rule midpoint|mipmap|subpixel]]';
+
+export interface DisplacementFromFlags {
+  field: HeightField;
+  options: DisplacementOptions;
+  rule: DisplacementRule;
+}
+
+/**
+ * The displacement a command line asks for, or null without --displace. --amplitude is required
+ * with --displace; the other displacement flags need --displace. Default rule: mipmap. Bad values
+ * throw CliUsageError / TessInputError (both exit 2 with one line).
+ */
+export function displacementFromFlags(args: ParsedArgs): DisplacementFromFlags | null {
+  const flags = args.flags;
+  const spec = flags.get('displace');
+  if (spec === undefined) {
+    for (const name of ['amplitude', 'displace-offset', 'displace-tangents', 'displace-rule']) {
+      if (flags.has(name)) throw new CliUsageError(`--${name} needs --displace FILE.png|procedural:NAME`);
+    }
+    return null;
+  }
+  const amplitudeText = flags.get('amplitude');
+  if (amplitudeText === undefined) throw new CliUsageError('--displace needs --amplitude A (world units per unit of height)');
+  const options: DisplacementOptions = { amplitude: parseNumberFlag('amplitude', amplitudeText) };
+  const offset = flags.get('displace-offset');
+  if (offset !== undefined) options.offset = parseNumberFlag('displace-offset', offset);
+  const tangents = flags.get('displace-tangents');
+  if (tangents !== undefined) {
+    const parts = tangents.split(',');
+    if (parts.length !== 2) throw new CliUsageError(`--displace-tangents takes AS,AT (two numbers), got "${tangents}"`);
+    options.tangentS = parseNumberFlag('displace-tangents', parts[0]!);
+    options.tangentT = parseNumberFlag('displace-tangents', parts[1]!);
+  }
+  resolveDisplacementOptions(options);
+  const rule = parseDisplacementRule(flags.get('displace-rule') ?? 'mipmap');
+  return { field: loadHeightField(spec), options, rule };
 }

@@ -4,8 +4,11 @@ import { join } from 'node:path';
 import { afterAll, describe, expect, it } from 'vitest';
 import * as fc from 'fast-check';
 import { PNG } from 'pngjs';
+import { CliUsageError, parseFlags } from '../../src/cli/args.ts';
 import {
+  DISPLACEMENT_FLAGS,
   MAX_HEIGHT_MAP_FILE_BYTES,
+  displacementFromFlags,
   decodeHeightMapPng,
   encodeHeightMapPng,
   loadHeightField,
@@ -93,5 +96,26 @@ describe('public/heightmaps', () => {
       for (let k = 0; k < map.data.length; k++) worst = Math.max(worst, Math.abs(committed.data[k]! - map.data[k]!));
       expect(worst, file).toBeLessThanOrEqual(0.5 / 255 + 1e-7);
     }
+  });
+});
+
+describe('displacementFromFlags', () => {
+  const parse = (argv: string[]) => displacementFromFlags(parseFlags(argv, DISPLACEMENT_FLAGS));
+  it('reads the field, amplitude, offset, tangents and rule; null without --displace', () => {
+    expect(parse([])).toBeNull();
+    const d = parse(['--displace', 'procedural:spike', '--amplitude', '0.5', '--displace-offset=0.25', '--displace-tangents', '0.1,-0.2', '--displace-rule', 'subpixel'])!;
+    expect(d.field.name).toBe('spike');
+    expect(d.options).toEqual({ amplitude: 0.5, offset: 0.25, tangentS: 0.1, tangentT: -0.2 });
+    expect(d.rule).toBe('subpixel');
+    expect(parse(['--displace', 'public/heightmaps/bumps.png', '--amplitude', '1'])!.rule).toBe('mipmap');
+  });
+  it('says what is missing or wrong, in one line', () => {
+    expect(() => parse(['--amplitude', '1'])).toThrow(CliUsageError);
+    expect(() => parse(['--amplitude', '1'])).toThrow(/--amplitude needs --displace/);
+    expect(() => parse(['--displace', 'procedural:bumps'])).toThrow(/--displace needs --amplitude A/);
+    expect(() => parse(['--displace', 'procedural:bumps', '--amplitude', 'x'])).toThrow(/--amplitude must be a number, got "x"/);
+    expect(() => parse(['--displace', 'procedural:bumps', '--amplitude', '1', '--displace-tangents', '1'])).toThrow(/AS,AT/);
+    expect(() => parse(['--displace', 'procedural:bumps', '--amplitude', '1', '--displace-rule', 'fast'])).toThrow(/choose one of midpoint, mipmap, subpixel/);
+    expect(() => parse(['--displace', join(dir, 'missing.png'), '--amplitude', '1'])).toThrow(/no such file/);
   });
 });
