@@ -155,6 +155,25 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   verdict.dataset.stat = 'verdict';
   ctx.overlay.append(verdict);
   const tree = createRecursionTree(ctx.overlay);
+  // What each mark means, by shape and by name (colour is a third cue, never the only one).
+  const legend = document.createElement('p');
+  legend.className = 'curve-legend';
+  for (const [symbol, cls, text] of [
+    ['●', 'curve', 'curve midpoint'],
+    ['□', 'chord', 'chord midpoint'],
+    ['◯', 'tolerance', 'tolerance'],
+    ['┅', 'chord', 'chord'],
+    ['━', 'segment', 'accepted'],
+  ] as const) {
+    const item = document.createElement('span');
+    const mark = document.createElement('span');
+    mark.className = `legend-mark legend-${cls}`;
+    mark.textContent = symbol;
+    mark.setAttribute('aria-hidden', 'true');
+    item.append(mark, ` ${text}`);
+    legend.append(item);
+  }
+  ctx.overlay.append(legend);
 
   // ---- controls ------------------------------------------------------------------------------------
   const player = createTracePlayer(ctx, {
@@ -212,8 +231,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const h = test?.chordPoints[0];
     curveMidDot.geometry.dispose();
     curveMidDot.geometry = discsGeometry(c ? c : [], 0.08);
-    curveMidLabel.visible = c !== undefined;
-    chordMidLabel.visible = h !== undefined;
+    // Named on the figure while the two points are well apart; close together, the legend names them.
+    const apart = c !== undefined && h !== undefined && Math.hypot(c[0]! - h[0]!, c[1]! - h[1]!) > 0.45;
+    curveMidLabel.visible = apart;
+    chordMidLabel.visible = apart;
     if (c && h) {
       const r = test!.toleranceRadii[0] ?? tolerance;
       setThickSegments(toleranceCircle, circlePairs(h[0]!, h[1]!, r, 64, 0.15));
@@ -248,6 +269,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ];
     editor.setView(views[0]);
     tree.setRect(views[1]);
+    legend.style.top = `${treeTop - 28}px`;
   }
 
   const size = ctx.size();
@@ -284,6 +306,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       source.dispose();
       editor.dispose();
       verdict.remove();
+      legend.remove();
       disposeObject(scene);
     },
   };
