@@ -15,11 +15,11 @@
  * Holding is not enough: a splitter must also see the bound SHRINK as it splits, or it would split
  * a rectangle near a one-texel spike forever (its filter footprint always holds the spike texel
  * and a zero neighbour, so the texel range stays [0, 1]). So at the bottom of the pyramid (a
- * footprint of ≤ MAX_QUERY_TEXELS_PER_AXIS texels per axis) the query is exact instead: the
+ * footprint of ≤ MAX_QUERY_TEXELS texels) the query is exact instead: the
  * interpolant is bilinear on each cell between neighbouring texel centres, and a bilinear function
  * a + b·u + c·v + d·u·v is linear along every axis-parallel line, so on a rectangle it takes its
  * extremes at the corners. Evaluating it at the grid {s0, centres inside, s1} × {t0, centres
- * inside, t1} (≤ 5 × 5 points) gives the exact min and max, which tend to the height at a point as
+ * inside, t1} (≤ (ni + 1)(nj + 1) ≤ 34 points) gives the exact min and max, which tend to the height at a point as
  * the rectangle shrinks. Above that size the texel min/max of the pyramid is used (looser by at most
  * the texels the filter reaches around the rectangle).
  */
@@ -59,8 +59,11 @@ export function createHeightRangeQuery(): HeightRangeQuery {
   return { min: 0, max: 0, exact: false, level: 0, i0: 0, i1: 0, j0: 0, j1: 0 };
 }
 
-/** At most this many texels per axis are read per query (so ≤ 16 reads), from the finest level that allows it. */
-export const MAX_QUERY_TEXELS_PER_AXIS = 4;
+/**
+ * At most this many texels are read per query, from the finest level that allows it. A count (not a
+ * square) so long thin rectangles, which splitting in s or t alone makes, stay on fine levels.
+ */
+export const MAX_QUERY_TEXELS = 16;
 
 /** Builds the pyramid: O(texels) time, about 4/3 · 2 floats per texel of memory. */
 export function buildMinMaxMipmap(map: HeightMap): MinMaxMipmap {
@@ -98,7 +101,7 @@ function clampIndex(k: number, size: number): number {
  * texels it read (see HeightRangeQuery). Conservative: every sampleHeight(map, s, t) with (s, t) in
  * the rectangle lies in [out.min, out.max]. Small rectangles (level 0) get the exact range of the
  * interpolant (out.exact); larger ones the exact min/max of the level-0 texels covered by the
- * texels read. Cost: O(levels) to pick the level, then ≤ 16 texel reads or ≤ 25 bilinear samples;
+ * texels read. Cost: O(levels) to pick the level, then ≤ 16 texel reads or ≤ 34 bilinear samples;
  * no allocation.
  *
  * The rectangle may reach outside [0, 1]² (the map clamps to its edge there); s0 ≤ s1 and t0 ≤ t1.
@@ -126,7 +129,7 @@ export function queryHeightRange(
   // the texel ranges on level k are [i0 >> k, i1 >> k].
   const levels = mipmap.levels;
   let level = 0;
-  while (level < levels.length - 1 && (i1 - i0 >= MAX_QUERY_TEXELS_PER_AXIS || j1 - j0 >= MAX_QUERY_TEXELS_PER_AXIS)) {
+  while (level < levels.length - 1 && (i1 - i0 + 1) * (j1 - j0 + 1) > MAX_QUERY_TEXELS) {
     level++;
     i0 >>= 1;
     i1 >>= 1;
@@ -160,8 +163,8 @@ export function queryHeightRange(
   return out;
 }
 
-const breaksS = new Float64Array(MAX_QUERY_TEXELS_PER_AXIS + 2);
-const breaksT = new Float64Array(MAX_QUERY_TEXELS_PER_AXIS + 2);
+const breaksS = new Float64Array(MAX_QUERY_TEXELS + 2);
+const breaksT = new Float64Array(MAX_QUERY_TEXELS + 2);
 
 /** [u0, centres of texels i0..i1 strictly inside (u0, u1), u1] into out; returns the count. */
 function breakpoints(u0: number, u1: number, i0: number, i1: number, size: number, out: Float64Array): number {

@@ -3,7 +3,7 @@ import * as fc from 'fast-check';
 import { TessInputError } from '../../src/tess/errors.ts';
 import { createHeightMap, sampleHeight, texelAt } from '../../src/tess/height-map.ts';
 import {
-  MAX_QUERY_TEXELS_PER_AXIS,
+  MAX_QUERY_TEXELS,
   buildMinMaxMipmap,
   createHeightRangeQuery,
   heightFieldFromMap,
@@ -82,7 +82,7 @@ describe('queryHeightRange', () => {
     );
   });
 
-  it('is exact on small rectangles (≤ 4 texels of footprint) and tends to a point value as the rectangle shrinks', () => {
+  it('is exact on small rectangles (≤ 16 texels of footprint) and tends to a point value as the rectangle shrinks', () => {
     const q = createHeightRangeQuery();
     fc.assert(
       fc.property(arbHeightMap(37), arbRect, (map, r) => {
@@ -141,8 +141,7 @@ describe('queryHeightRange', () => {
           expect(q.max).toBe(hi);
         }
         // Reads a few texels per axis, and the cover contains the filter footprint [⌊u0⌋, ⌊u1⌋+1].
-        expect(q.i1 - q.i0).toBeLessThan(MAX_QUERY_TEXELS_PER_AXIS);
-        expect(q.j1 - q.j0).toBeLessThan(MAX_QUERY_TEXELS_PER_AXIS);
+        expect((q.i1 - q.i0 + 1) * (q.j1 - q.j0 + 1)).toBeLessThanOrEqual(MAX_QUERY_TEXELS);
         const clampI = (k: number) => Math.max(0, Math.min(map.width - 1, k));
         const clampJ = (k: number) => Math.max(0, Math.min(map.height - 1, k));
         expect(cover.i0).toBeLessThanOrEqual(clampI(Math.floor(r.s0 * map.width - 0.5)));
@@ -152,6 +151,14 @@ describe('queryHeightRange', () => {
       }),
       { seed: SEED, numRuns: 300 },
     );
+  });
+
+  it('stays on fine levels for long thin rectangles (the splitter makes them splitting s or t alone)', () => {
+    const map = createHeightMap(256, 256, Float32Array.from({ length: 256 * 256 }, (_, k) => ((k * 7919) % 1000) / 1000));
+    const q = queryHeightRange(buildMinMaxMipmap(map), 0.1, 0.15, 0.5, 0.5 + 1 / 1024, createHeightRangeQuery());
+    // footprint 14 × 2 texels at level 0 exceeds 16; level 1 covers it with 8 × 1 or 8 × 2
+    expect(q.level).toBe(1);
+    expect(q.j1 - q.j0).toBeLessThanOrEqual(1);
   });
 
   it('is tight for small rectangles: inside one bilinear cell the range is that of the 4 corner values', () => {
