@@ -79,35 +79,53 @@ class GrowableU32 {
 }
 
 /**
- * Grid lines of one patch: for each t the s values of the vertices on the line t = const (h), and
- * for each s the t values on s = const (v). Built as plain arrays, then sorted into Float64Arrays
- * (native numeric sort). Every vertex is on exactly one h-line, which gives it its index:
- * the line's first index + its position in the line.
+ * A grid line of one patch: the line t = key (an h-line, values are s) or s = key (a v-line, values
+ * are t). Values are collected, then sorted in place. Every vertex is on exactly one h-line, which
+ * numbers it: its index is the line's base + its position in the line.
  */
+interface Line {
+  values: number[];
+  base: number;
+}
+
 interface PatchLines {
-  h: Map<number, number[]>;
-  v: Map<number, number[]>;
-  hSorted: Map<number, Float64Array>;
-  vSorted: Map<number, Float64Array>;
-  /** h-line t → index of its first vertex in the mesh */
-  hBase: Map<number, number>;
+  h: Map<number, Line>;
+  v: Map<number, Line>;
 }
 
-function addTo(map: Map<number, number[]>, key: number, value: number): void {
-  const list = map.get(key);
-  if (list) list.push(value);
-  else map.set(key, [value]);
+/** The line for key, created on first use (float keys: looked up per leaf once, not per cell). */
+function lineOf(map: Map<number, Line>, key: number): Line {
+  let line = map.get(key);
+  if (!line) {
+    line = { values: [], base: 0 };
+    map.set(key, line);
+  }
+  return line;
 }
 
-function sortedUnique(list: number[]): Float64Array {
-  const sorted = new Float64Array(list).toSorted();
+/** Sorts a line's values in place and drops repeats (insertion sort for the many short lines). */
+function sortUnique(list: number[]): void {
+  const n = list.length;
+  if (n < 48) {
+    for (let i = 1; i < n; i++) {
+      const v = list[i]!;
+      let j = i - 1;
+      while (j >= 0 && list[j]! > v) {
+        list[j + 1] = list[j]!;
+        j--;
+      }
+      list[j + 1] = v;
+    }
+  } else {
+    list.sort((a, b) => a - b);
+  }
   let w = 0;
-  for (let r = 0; r < sorted.length; r++) if (r === 0 || sorted[r] !== sorted[w - 1]) sorted[w++] = sorted[r]!;
-  return sorted.subarray(0, w);
+  for (let r = 0; r < n; r++) if (r === 0 || list[r] !== list[w - 1]) list[w++] = list[r]!;
+  list.length = w;
 }
 
 /** First index in the sorted list with list[k] >= value. */
-function lowerBound(list: Float64Array, value: number): number {
+function lowerBound(list: readonly number[], value: number): number {
   let a = 0, b = list.length;
   while (a < b) {
     const mid = (a + b) >> 1;
@@ -117,12 +135,8 @@ function lowerBound(list: Float64Array, value: number): number {
   return a;
 }
 
-/** Writes [first, end) of the sorted list's values strictly between lo and hi into range; returns the count. */
-function betweenRange(list: Float64Array | undefined, lo: number, hi: number, range: Int32Array): number {
-  if (!list) {
-    range[0] = range[1] = 0;
-    return 0;
-  }
+/** Writes [first, end) of the sorted values strictly between lo and hi into range; returns the count. */
+function betweenRange(list: readonly number[], lo: number, hi: number, range: Int32Array): number {
   let first = lowerBound(list, lo);
   if (first < list.length && list[first] === lo) first++;
   let end = first;
@@ -132,14 +146,8 @@ function betweenRange(list: Float64Array | undefined, lo: number, hi: number, ra
   return end - first;
 }
 
-function borderLine(lines: PatchLines, border: PatchBorder): number[] {
-  const [map, key] = border === 't0' ? [lines.h, 0] : border === 't1' ? [lines.h, 1] : border === 's0' ? [lines.v, 0] : [lines.v, 1];
-  let list = map.get(key);
-  if (!list) {
-    list = [];
-    map.set(key, list);
-  }
-  return list;
+function borderLine(lines: PatchLines, border: PatchBorder): Line {
+  return border === 't0' ? lineOf(lines.h, 0) : border === 't1' ? lineOf(lines.h, 1) : border === 's0' ? lineOf(lines.v, 0) : lineOf(lines.v, 1);
 }
 
 const point = new Float64Array(3);
@@ -148,13 +156,17 @@ const normal = new Float64Array(3);
 /** Builds the mesh of the leaves, each diced into dice × dice cells (see the module comment). */
 export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, stitch: boolean, dice = 1): Mesh {
   const K = dice;
-  const lines: PatchLines[] = patches.map(() => ({ h: new Map(), v: new Map(), hSorted: new Map(), vSorted: new Map(), hBase: new Map() }));
+  const lines: PatchLines[] = patches.map(() => ({ h: new Map(), v: new Map() }));
   const L = leaves.data;
   const sa = new Float64Array(K + 1);
   const tb = new Float64Array(K + 1);
   const diceInto = (out: Float64Array, lo: number, hi: number): void => {
     for (let a = 0; a <= K; a++) out[a] = diceParam(lo, hi, a, K);
   };
+  // Per leaf, its lines: h-lines of rows b = 0..K (t0 … t1), then the v-lines of s0 and s1.
+  const perLeaf = K + 3;
+  const leafLines: Line[] = new Array<Line>(leaves.count * perLeaf);
+
   // 1. Every leaf's boundary points on their lines (each point on its h-line; on v-lines where
   //    stitching needs them).
   for (let k = 0; k < leaves.count; k++) {
@@ -163,52 +175,51 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
     const s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
     diceInto(sa, s0, s1);
     diceInto(tb, t0, t1);
+    const base = k * perLeaf;
+    for (let b = 0; b <= K; b++) leafLines[base + b] = lineOf(pl.h, tb[b]!);
+    const left = (leafLines[base + K + 1] = lineOf(pl.v, s0));
+    const right = (leafLines[base + K + 2] = lineOf(pl.v, s1));
+    const bottom = leafLines[base]!.values, top = leafLines[base + K]!.values;
     for (let a = 0; a <= K; a++) {
-      addTo(pl.h, t0, sa[a]!);
-      addTo(pl.h, t1, sa[a]!);
+      bottom.push(sa[a]!);
+      top.push(sa[a]!);
     }
-    for (let b = 1; b < K; b++) {
-      addTo(pl.h, tb[b]!, s0);
-      addTo(pl.h, tb[b]!, s1);
-    }
+    for (let b = 1; b < K; b++) leafLines[base + b]!.values.push(s0, s1);
     if (stitch) {
       for (let b = 0; b <= K; b++) {
-        addTo(pl.v, s0, tb[b]!);
-        addTo(pl.v, s1, tb[b]!);
+        left.values.push(tb[b]!);
+        right.values.push(tb[b]!);
       }
-      for (let a = 1; a < K; a++) {
-        addTo(pl.v, sa[a]!, t0);
-        addTo(pl.v, sa[a]!, t1);
-      }
+      // Inner points of the bottom and top edges lie on v-lines that only a neighbour's left or
+      // right edge could query, at t0 or t1, which are that edge's ends: they never count there.
     }
   }
   if (stitch) {
     // 2. Shared borders: each side gets the other's vertices (u → 1 − u when opposite).
     for (const sb of findSharedBorders(patches)) {
       const la = lines[sb.patchA]!, lb = lines[sb.patchB]!;
-      const a = borderLine(la, sb.borderA);
-      const b = borderLine(lb, sb.borderB);
+      const a = borderLine(la, sb.borderA).values;
+      const b = borderLine(lb, sb.borderB).values;
       const fromA = a.map((u) => (sb.opposite ? 1 - u : u));
       const fromB = b.map((u) => (sb.opposite ? 1 - u : u));
       a.push(...fromB);
       b.push(...fromA);
       // Vertices on an s-border are also on their h-line (that line numbers them).
-      if (sb.borderA === 's0' || sb.borderA === 's1') for (const t of fromB) addTo(la.h, t, sb.borderA === 's0' ? 0 : 1);
-      if (sb.borderB === 's0' || sb.borderB === 's1') for (const t of fromA) addTo(lb.h, t, sb.borderB === 's0' ? 0 : 1);
+      if (sb.borderA === 's0' || sb.borderA === 's1') for (const t of fromB) lineOf(la.h, t).values.push(sb.borderA === 's0' ? 0 : 1);
+      if (sb.borderB === 's0' || sb.borderB === 's1') for (const t of fromA) lineOf(lb.h, t).values.push(sb.borderB === 's0' ? 0 : 1);
     }
   }
 
   // 3. Sort the lines and number their vertices: h-line by h-line, patch by patch.
   let lineVertices = 0;
-  lines.forEach((pl) => {
-    for (const [t, list] of pl.h) {
-      const sorted = sortedUnique(list);
-      pl.hSorted.set(t, sorted);
-      pl.hBase.set(t, lineVertices);
-      lineVertices += sorted.length;
+  for (const pl of lines) {
+    for (const line of pl.h.values()) {
+      sortUnique(line.values);
+      line.base = lineVertices;
+      lineVertices += line.values.length;
     }
-    for (const [s, list] of pl.v) pl.vSorted.set(s, sortedUnique(list));
-  });
+    for (const line of pl.v.values()) sortUnique(line.values);
+  }
   // Private inner grid vertices per leaf, and at most one fan centre per stitched boundary cell.
   const capacity = lineVertices + leaves.count * ((K - 1) * (K - 1) + (stitch ? Math.max(1, 4 * K - 4) : 0));
   const positions = new Float32Array(capacity * 3);
@@ -232,14 +243,14 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
     patchIds[index] = p;
   };
   lines.forEach((pl, p) => {
-    for (const [t, sorted] of pl.hSorted) {
-      const base = pl.hBase.get(t)!;
-      for (let k = 0; k < sorted.length; k++) writeVertex(base + k, p, sorted[k]!, t);
+    for (const [t, line] of pl.h) {
+      const values = line.values;
+      for (let k = 0; k < values.length; k++) writeVertex(line.base + k, p, values[k]!, t);
     }
   });
   let vertexCount = lineVertices;
 
-  const indexOf = (pl: PatchLines, s: number, t: number): number => pl.hBase.get(t)! + lowerBound(pl.hSorted.get(t)!, s);
+  const indexOn = (line: Line, value: number): number => line.base + lowerBound(line.values, value);
   const indices = new GrowableU32(leaves.count * 6 * K * K);
   const samePosition = (a: number, b: number): boolean =>
     positions[a * 3] === positions[b * 3] && positions[a * 3 + 1] === positions[b * 3 + 1] && positions[a * 3 + 2] === positions[b * 3 + 2];
@@ -260,12 +271,15 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
     const s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
     diceInto(sa, s0, s1);
     diceInto(tb, t0, t1);
+    const base = k * perLeaf;
+    const hBottom = leafLines[base]!, hTop = leafLines[base + K]!;
+    const vLeft = leafLines[base + K + 1]!, vRight = leafLines[base + K + 2]!;
     // Vertex ids of the leaf's (K+1)² grid: boundary from the lines, inner ones new.
     for (let b = 0; b <= K; b++) {
+      const row = leafLines[base + b]!;
       for (let a = 0; a <= K; a++) {
-        const onBoundary = a === 0 || a === K || b === 0 || b === K;
         let id: number;
-        if (onBoundary) id = indexOf(pl, sa[a]!, tb[b]!);
+        if (a === 0 || a === K || b === 0 || b === K) id = indexOn(row, sa[a]!);
         else {
           id = vertexCount++;
           writeVertex(id, p, sa[a]!, tb[b]!);
@@ -273,8 +287,6 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
         grid[b * (K + 1) + a] = id;
       }
     }
-    const hBottom = pl.hSorted.get(t0), hTop = pl.hSorted.get(t1);
-    const vLeft = pl.vSorted.get(s0), vRight = pl.vSorted.get(s1);
     for (let b = 0; b < K; b++) {
       for (let a = 0; a < K; a++) {
         const cs0 = sa[a]!, cs1 = sa[a + 1]!, ct0 = tb[b]!, ct1 = tb[b + 1]!;
@@ -283,10 +295,10 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
         let extras = 0;
         rb[0] = rb[1] = rr[0] = rr[1] = rt[0] = rt[1] = rl[0] = rl[1] = 0;
         if (stitch) {
-          if (b === 0) extras += betweenRange(hBottom, cs0, cs1, rb);
-          if (a === K - 1) extras += betweenRange(vRight, ct0, ct1, rr);
-          if (b === K - 1) extras += betweenRange(hTop, cs0, cs1, rt);
-          if (a === 0) extras += betweenRange(vLeft, ct0, ct1, rl);
+          if (b === 0) extras += betweenRange(hBottom.values, cs0, cs1, rb);
+          if (a === K - 1) extras += betweenRange(vRight.values, ct0, ct1, rr);
+          if (b === K - 1) extras += betweenRange(hTop.values, cs0, cs1, rt);
+          if (a === 0) extras += betweenRange(vLeft.values, ct0, ct1, rl);
         }
         if (extras === 0) {
           triangle(v00, v10, v11);
@@ -294,16 +306,17 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
           continue;
         }
         // Boundary polygon, counter-clockwise in (s, t): bottom →, right ↑, top ←, left ↓.
+        // (Extras on the left and right edges are numbered by their own h-lines.)
         if (ring.length < extras + 4) ring = new Uint32Array(2 * (extras + 4));
         let n = 0;
         ring[n++] = v00;
-        for (let q = rb[0]!; q < rb[1]!; q++) ring[n++] = indexOf(pl, hBottom![q]!, ct0);
+        for (let q = rb[0]!; q < rb[1]!; q++) ring[n++] = hBottom.base + q;
         ring[n++] = v10;
-        for (let q = rr[0]!; q < rr[1]!; q++) ring[n++] = indexOf(pl, cs1, vRight![q]!);
+        for (let q = rr[0]!; q < rr[1]!; q++) ring[n++] = indexOn(pl.h.get(vRight.values[q]!)!, cs1);
         ring[n++] = v11;
-        for (let q = rt[1]! - 1; q >= rt[0]!; q--) ring[n++] = indexOf(pl, hTop![q]!, ct1);
+        for (let q = rt[1]! - 1; q >= rt[0]!; q--) ring[n++] = hTop.base + q;
         ring[n++] = v01;
-        for (let q = rl[1]! - 1; q >= rl[0]!; q--) ring[n++] = indexOf(pl, cs0, vLeft![q]!);
+        for (let q = rl[1]! - 1; q >= rl[0]!; q--) ring[n++] = indexOn(pl.h.get(vLeft.values[q]!)!, cs0);
         const centre = vertexCount++;
         writeVertex(centre, p, snapParam((cs0 + cs1) / 2), snapParam((ct0 + ct1) / 2));
         for (let q = 0; q < n; q++) triangle(centre, ring[q]!, ring[(q + 1) % n]!);

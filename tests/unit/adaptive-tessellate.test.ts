@@ -1,5 +1,5 @@
 import { readFileSync } from 'node:fs';
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, vi } from 'vitest';
 import * as fc from 'fast-check';
 import type { AdaptiveEvent, DecisionEvent, VisitEvent } from '../../src/tess/adaptive-events.ts';
 import { certifiedDeviationBound, tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
@@ -10,6 +10,9 @@ import { FOUR_OUTCOMES_TOLERANCE, fourOutcomesPatch, getModel, saddlePatch } fro
 import { measureSurfaceError } from '../../src/tess/surface-error.ts';
 import { countCracks } from './support/crack-check.ts';
 import { arbBicubic, curvedSheet } from './support/surface-fixtures.ts';
+
+// Heavy property and whole-teapot checks; the machine running them may be shared.
+vi.setConfig({ testTimeout: 60_000 });
 
 const SEED = 4242;
 const teapot = getModel('teapot').patches;

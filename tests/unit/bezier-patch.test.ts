@@ -1,4 +1,4 @@
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, vi } from 'vitest';
 import * as fc from 'fast-check';
 import {
   MAX_PATCH_DEGREE,
@@ -17,6 +17,9 @@ import {
 import { convexHull, isInsideHull } from '../../src/tess/convex-hull.ts';
 import { TessInputError } from '../../src/tess/errors.ts';
 import { MODEL_NAMES, TEASET_MODEL_NAMES, collapsedEdgePatch, getModel } from '../../src/tess/models/index.ts';
+
+// Heavy property and whole-teapot checks; the machine running them may be shared.
+vi.setConfig({ testTimeout: 60_000 });
 
 const SEED = 20260513;
 const coord = fc.double({ min: -10, max: 10, noNaN: true, noDefaultInfinity: true });

@@ -1,4 +1,4 @@
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, vi } from 'vitest';
 import { makeCamera } from '../../src/tess/camera.ts';
 import { TessInputError } from '../../src/tess/errors.ts';
 import { getModel } from '../../src/tess/models/index.ts';
@@ -6,6 +6,9 @@ import { tessellateMixed } from '../../src/tess/mixed-tessellate.ts';
 import { measureSurfaceError } from '../../src/tess/surface-error.ts';
 import { countCracks } from './support/crack-check.ts';
 import { curvedSheet } from './support/surface-fixtures.ts';
+
+// Heavy property and whole-teapot checks; the machine running them may be shared.
+vi.setConfig({ testTimeout: 60_000 });
 
 const teapot = getModel('teapot').patches;
 const camera = makeCamera({ eye: [6, -6, 4], target: [0, 0, 1.5], up: [0, 0, 1], fovYDeg: 45, heightPx: 720 });

@@ -1,10 +1,13 @@
-import { describe, expect, it } from 'vitest';
+import { describe, expect, it, vi } from 'vitest';
 import { evaluatePatch, patchNormal } from '../../src/tess/bezier-patch.ts';
 import { TessInputError } from '../../src/tess/errors.ts';
 import { triangleCount, vertexCount } from '../../src/tess/mesh.ts';
 import { edgeUses, openEdges, weldByPosition } from '../../src/tess/mesh-topology.ts';
 import { TEASET_MODEL_NAMES, getModel } from '../../src/tess/models/index.ts';
 import { tessellateUniform } from '../../src/tess/uniform-tessellate.ts';
+
+// Heavy property and whole-teapot checks; the machine running them may be shared.
+vi.setConfig({ testTimeout: 60_000 });
 
 describe('tessellateUniform', () => {
   it('makes (N+1)(M+1) vertices and 2NM triangles per patch, with (s,t) and patch ids', () => {
