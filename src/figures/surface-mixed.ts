@@ -21,6 +21,10 @@ type ModelChoice = 'bump' | 'teapot';
 /** Neighbouring subpatches get different colours; their borders are what matters, not the hue. */
 const BORDER_COLOURS = [PALETTE.vermillion, PALETTE.blue, PALETTE.green, PALETTE.purple];
 const BORDER_SAMPLES = 8;
+/** Keeps the main thread responsive when the camera comes close (the split is capped, and says so). */
+const MAX_TRIANGLES = 120_000;
+/** Thin grid lines stop being readable (and cheap) beyond this many triangles. */
+const MAX_GRID_TRIANGLES = 40_000;
 
 interface State {
   model: ModelChoice;
@@ -72,6 +76,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       const all: number[] = [];
       for (const patch of model.patches) all.push(...patch.points);
       stage.frame(all, state.model === 'teapot' ? 0.8 : 1.0);
+      // Never into the model: a camera inside it would ask for endless splits at the near plane.
+      stage.orbit.minDistance = stage.camera.position.distanceTo(stage.orbit.target) * 0.35;
       framed = state.model;
     }
     const cam = stage.camera;
@@ -89,6 +95,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       camera,
       subpatchPixels: state.pixels,
       dice: state.dice,
+      maxTriangles: MAX_TRIANGLES,
       onSubpatch(sp) {
         const pairs = bordersBySlot[subpatchCount++ % BORDER_COLOURS.length]!;
         const patch = model.patches[sp.patchIndex]!;
@@ -111,13 +118,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       },
     });
     setSurfaceGeometry(surface, result.mesh);
-    setThickSegments(grid, meshEdgePairs(result.mesh));
+    setThickSegments(grid, result.mesh.indices.length / 3 <= MAX_GRID_TRIANGLES ? meshEdgePairs(result.mesh) : []);
     borders.forEach((line, k) => setThickSegments(line, bordersBySlot[k]!));
     const triangles = result.mesh.indices.length / 3;
     root.dataset.subpatches = String(result.report.subpatches);
     root.dataset.triangles = String(triangles);
     setSubpatches(String(result.report.subpatches));
-    setTriangles(`${triangles} (${result.report.subpatches} × ${state.dice} × ${state.dice} × 2, plus stitching)`);
+    const capped = result.report.sizeCapHits > 0 ? `; capped at ${MAX_TRIANGLES} here, so some subpatches stay bigger` : '';
+    setTriangles(`${triangles} (${result.report.subpatches} × ${state.dice} × ${state.dice} × 2, plus stitching${capped})`);
     setTriangleSize(`about ${(state.pixels / state.dice).toFixed(1)} px or less`);
     modelSelect.value = state.model;
     pixelsRange.input.value = String(state.pixels);
@@ -127,8 +135,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.requestRender();
   }
 
-  // Re-split for the new view once the camera comes to rest (not on every drag event).
-  stage.orbit.addEventListener('end', () => rebuild(false));
+  // Re-split for the new view once the camera comes to rest (not on every drag or wheel event).
+  let pending: ReturnType<typeof setTimeout> | undefined;
+  stage.orbit.addEventListener('end', () => {
+    clearTimeout(pending);
+    pending = setTimeout(() => rebuild(false), 150);
+  });
 
   function resize(width: number, height: number): void {
     view = { x: 0, y: 0, width, height };
@@ -153,6 +165,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       stage.render(view, ctx.size().height);
     },
     dispose() {
+      clearTimeout(pending);
       stage.dispose();
     },
   };

@@ -102,7 +102,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     const after = await stat(page, 'inside');
     expect(after).toMatch(/^(\d+) of \1$/);
     expect(before).toMatch(/^(\d+) of \1$/);
-    expect(await stat(page, 'point')).toContain('z -1.20');
+    expect(await stat(page, 'point')).toContain('-0.33, -1.20)');
     expect(errors).toEqual([]);
     await context.close();
   });
