@@ -6,6 +6,7 @@
  */
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
+import AxeBuilder from '@axe-core/playwright';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
 import { tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
@@ -254,4 +255,19 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(errors).toEqual([]);
     await context.close();
   });
+
+  it('has no serious or critical accessibility violations on any surface step', async () => {
+    const { page } = await openPage(`#/${surfaceLessons[0]!.slug}/1`);
+    const bad: string[] = [];
+    for (const lesson of surfaceLessons) {
+      for (let i = 0; i < lesson.steps.length; i++) {
+        await page.goto(`${baseUrl}#/${lesson.slug}/${i + 1}`);
+        await waitForFigure(page);
+        const results = await new AxeBuilder({ page }).analyze();
+        for (const v of results.violations) if (v.impact === 'serious' || v.impact === 'critical') bad.push(`${lesson.slug}/${i + 1}: ${v.id}: ${v.help}`);
+      }
+    }
+    expect(bad).toEqual([]);
+    await context.close();
+  }, 180_000);
 });
