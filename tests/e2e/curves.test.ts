@@ -116,6 +116,26 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     await context.close();
   });
 
+  it('with reduced motion, Play jumps to the end state; a link with event=N opens that exact event', async () => {
+    context = await browser.newContext({ viewport: { width: 1280, height: 800 }, reducedMotion: 'reduce' });
+    const page = await context.newPage();
+    const errors = collectErrors(page);
+    await page.goto(`${baseUrl}#/${RECURSION}/3`);
+    await waitForFigure(page);
+    await page.getByRole('button', { name: 'Play' }).click();
+    await waitForFigure(page);
+    const [shown, total] = /^(\d+) of (\d+), emit$/.exec(await stat(page, 'event'))!.slice(1).map(Number);
+    expect(shown).toBe(total);
+    expect(await stat(page, 'segments')).toMatch(/^(\d+) in the end \(\1 so far\)$/);
+    await context.close();
+
+    const linked = await openPage(`#/${RECURSION}/3?event=12`);
+    expect(await stat(linked.page, 'event')).toMatch(/^13 of \d+, /);
+    expect(errors).toEqual([]);
+    expect(linked.errors).toEqual([]);
+    await context.close();
+  });
+
   it('moving a control point with the keyboard updates the segment count and keeps the step', async () => {
     const { page, errors } = await openPage(`#/${RECURSION}/1`);
     const before = await stat(page, 'segments');
