@@ -18,6 +18,8 @@ export default defineConfig({
           name: 'unit',
           include: ['tests/unit/**/*.test.ts'],
           environment: 'node',
+          // A few tests spawn the CLI (node + tsx); on a loaded 2-core machine that takes seconds.
+          testTimeout: 30_000,
         },
       },
       {
