@@ -4,7 +4,8 @@
  * A leaf is a rectangle [s0,s1]×[t0,t1] of one patch that was accepted as flat enough. Leaves of
  * different sizes meet in T-junctions; triangulating each leaf from its own four corners leaves gaps
  * there (cracks). The design here is "stitching" (see GUIDE.md, crack-free designs):
- *  1. Every leaf corner is registered on the two grid lines it lies on (t = t0 line, s = s0 line, …).
+ *  1. Every leaf corner is registered on the grid lines it lies on (the line t = t0, the line
+ *     s = s0, …): its h-line numbers it, its v-line is where a neighbour's edge looks for it.
  *  2. Across patches, the corners on a shared border (found by identical control points,
  *     patch-borders.ts) are copied onto the neighbour's border line, with u → 1 − u if it runs the
  *     other way.
@@ -190,8 +191,8 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
         left.values.push(tb[b]!);
         right.values.push(tb[b]!);
       }
-      // Inner points of the bottom and top edges lie on v-lines that only a neighbour's left or
-      // right edge could query, at t0 or t1, which are that edge's ends: they never count there.
+      // Inner points of the bottom and top edges need no v-line: a leaf whose left or right edge
+      // lay on the same s with such a point strictly inside it would overlap this leaf.
     }
   }
   if (stitch) {
