@@ -98,7 +98,8 @@ export function parseParam(
       };
     }
     case 'numbers': {
-      const parts = raw.split(',');
+      // An empty list formats as "" and must read back as [] (not as one empty number).
+      const parts = raw.trim() === '' ? [] : raw.split(',');
       if (parts.length < spec.minLength || parts.length > spec.maxLength) {
         return {
           value: spec.default,

@@ -63,6 +63,15 @@ describe('figure parameters', () => {
     expect(parseParams(schema, [['x', '0x10']]).problems[0]).toMatch(/not a number/);
   });
 
+  it('regression: an empty numbers list round-trips (it used to read back as one bad number)', () => {
+    const listSchema: ParamSchema = {
+      points: { type: 'numbers', default: [1, 2], minLength: 0, maxLength: 4, min: -9, max: 9, label: 'points' },
+    };
+    const pairs = formatParams(listSchema, { points: [] });
+    expect(pairs).toEqual([['points', '']]);
+    expect(parseParams(listSchema, pairs)).toEqual({ values: { points: [] }, problems: [] });
+  });
+
   it('formats only what differs from the base', () => {
     expect(formatParams(schema, { ...defaultParams(schema), n: 9 })).toEqual([['n', '9']]);
     expect(formatParams(schema, defaultParams(schema))).toEqual([]);
