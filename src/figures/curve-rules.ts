@@ -9,7 +9,7 @@
 import { Mesh, MeshBasicMaterial } from 'three';
 import type { FigureContext, FigureInstance } from './figure.ts';
 import type { ParamValues } from '../app/params.ts';
-import { type BezierCurve, evaluateCurve } from '../tess/bezier-curve.ts';
+import { type BezierCurve, curveDerivativeAt, evaluateCurve } from '../tess/bezier-curve.ts';
 import { tessellateCurve, type CurveSplitEvent } from '../tess/curve-tessellate.ts';
 import { measurePolylineError } from '../tess/curve-error.ts';
 import { LESSON_CUBICS } from '../tess/curve-presets.ts';
@@ -170,11 +170,18 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       scene.remove(label);
       label.element.remove();
     }
+    // Each label sits a little way off the curve along its left-hand normal, so labels fan out
+    // around a bend instead of piling onto the polyline; many splits get a smaller style.
+    const worldPerPixel = (editor.camera.top - editor.camera.bottom) / Math.max(1, view.height);
+    const offset = (outcome.splits.length > 12 ? 13 : 17) * worldPerPixel;
+    const dense = outcome.splits.length > 12 ? ' dense' : '';
+    const tangent = new Float64Array(2);
     splitLabels = outcome.splits.map((split) => {
       const text = split.forcedByMinDepth ? 'min' : split.rules.map((r) => RULE_LETTERS[r]).join('');
-      const label = createLabel(text, 'label curve-split-label');
-      label.position.set(split.pMid[0]!, split.pMid[1]!, 0.5);
-      label.center.set(0.5, 1.25); // just above the vertex, so the dot stays visible
+      const label = createLabel(text, `label curve-split-label${dense}`);
+      curveDerivativeAt(curve, split.tMid, tangent);
+      const length = Math.hypot(tangent[0]!, tangent[1]!) || 1;
+      label.position.set(split.pMid[0]! - (tangent[1]! / length) * offset, split.pMid[1]! + (tangent[0]! / length) * offset, 0.5);
       scene.add(label);
       return label;
     });
