@@ -67,8 +67,13 @@ export function formatError(value: number): string {
   return value >= 0.01 && value < 1000 ? value.toPrecision(3) : value.toExponential(2);
 }
 
-function powerLabel(exponent: number): string {
-  if (exponent >= 0 && exponent <= 6) return formatCount(10 ** exponent);
+/** Tick labels at powers of ten: counts as 1, 10, 100, 1k … 1M; errors as 0.01 … 100 or 1e-5. */
+function countLabel(exponent: number): string {
+  return ['1', '10', '100', '1k', '10k', '100k', '1M', '10M'][exponent] ?? `1e${exponent}`;
+}
+
+function errorLabel(exponent: number): string {
+  if (exponent >= 0 && exponent <= 3) return String(10 ** exponent);
   if (exponent < 0 && exponent >= -3) return String(10 ** exponent);
   return `1e${exponent}`;
 }
@@ -152,14 +157,14 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
       const x = px(10 ** e);
       axes.append(svgElement('line', { x1: x, x2: x, y1: MARGIN.top, y2: MARGIN.top + plotH, stroke: '#ddd' }));
       const label = svgElement('text', { x, y: MARGIN.top + plotH + 16, 'text-anchor': 'middle' });
-      label.textContent = powerLabel(e);
+      label.textContent = countLabel(e);
       axes.append(label);
     }
     for (let e = y0; e <= y1; e++) {
       const y = py(10 ** e);
       axes.append(svgElement('line', { x1: MARGIN.left, x2: MARGIN.left + plotW, y1: y, y2: y, stroke: '#ddd' }));
       const label = svgElement('text', { x: MARGIN.left - 6, y: y + 4, 'text-anchor': 'end' });
-      label.textContent = powerLabel(e);
+      label.textContent = errorLabel(e);
       axes.append(label);
     }
     const xTitle = svgElement('text', { x: MARGIN.left + plotW / 2, y: chartHeight - 6, 'text-anchor': 'middle', class: 'axis-title' });

@@ -35,7 +35,6 @@ import type { CameraSpec } from '../tess/camera.ts';
 import { triangleCount, type Mesh } from '../tess/mesh.ts';
 import { getModel, isModelName, MODEL_NAMES, type UpAxis } from '../tess/models/index.ts';
 import { tessellateUniform } from '../tess/uniform-tessellate.ts';
-import { meshEdgePairs } from '../view/mesh-geometry.ts';
 import { disposeObject } from '../view/dispose.ts';
 import type { ViewRect } from '../view/viewports.ts';
 import { ROLE, cssColor } from '../view/palette.ts';
@@ -43,6 +42,7 @@ import { CATEGORY_HEX, categoryColour, sequentialColour, sequentialCss } from '.
 import { addCheckbox, addRange, addSelect, addStat } from './controls.ts';
 import { createErrorChart, formatError, type CurrentPoint } from './error-chart.ts';
 import { WorkerChannel } from './workbench-client.ts';
+import { displayArrays, type DisplayArrays } from './workbench-display.ts';
 import type { ErrorUnit, ModelSource, TessellationSettings, WorkbenchMode, WorkbenchResponse } from './workbench-protocol.ts';
 
 type Colouring = 'plain' | 'patch' | 'depth' | 'error';
@@ -252,14 +252,20 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   stats.className = 'workbench-stats';
   stats.setAttribute('aria-label', 'Result');
   stats.setAttribute('role', 'group');
-  const setStatus = addStat(stats, 'Status', 'status');
   const setTriangles = addStat(stats, 'Triangles', 'triangles');
   const setVertices = addStat(stats, 'Vertices', 'vertices');
   const setMaxError = addStat(stats, 'Max error', 'max-error');
   const setMeanError = addStat(stats, 'Mean error', 'mean-error');
-  const setUnit = addStat(stats, 'Errors in', 'unit');
   const setOpenEdges = addStat(stats, 'Open edges', 'open-edges');
   const setTime = addStat(stats, 'Worker time', 'ms');
+  const statusLine = document.createElement('p');
+  statusLine.className = 'workbench-status';
+  statusLine.dataset.stat = 'status';
+  statusLine.setAttribute('role', 'status');
+  stats.append(statusLine);
+  const setStatus = (text: string): void => {
+    if (statusLine.textContent !== text) statusLine.textContent = text;
+  };
   const note = document.createElement('p');
   note.className = 'workbench-note';
   note.setAttribute('role', 'status');
@@ -451,29 +457,17 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   // ---- the mesh in the view -----------------------------------------------------------------
   let shown: ShownMesh | null = null;
 
-  function showMesh(next: ShownMesh): void {
+  function showMesh(next: ShownMesh, display: DisplayArrays): void {
     shown = next;
-    const { mesh } = next;
-    const triangles = triangleCount(mesh);
-    const positions = new Float32Array(triangles * 9);
-    const normals = new Float32Array(triangles * 9);
-    for (let k = 0; k < triangles * 3; k++) {
-      const v = mesh.indices[k]!;
-      for (let c = 0; c < 3; c++) {
-        positions[k * 3 + c] = mesh.positions[v * 3 + c]!;
-        normals[k * 3 + c] = mesh.normals[v * 3 + c]!;
-      }
-    }
     const geometry = new BufferGeometry();
-    geometry.setAttribute('position', new BufferAttribute(positions, 3));
-    geometry.setAttribute('normal', new BufferAttribute(normals, 3));
-    geometry.setAttribute('color', new BufferAttribute(new Float32Array(triangles * 9), 3));
+    geometry.setAttribute('position', new BufferAttribute(display.positions, 3));
+    geometry.setAttribute('normal', new BufferAttribute(display.normals, 3));
+    geometry.setAttribute('color', new BufferAttribute(new Float32Array(display.positions.length), 3));
     geometry.computeBoundingSphere();
     surface.geometry.dispose();
     surface.geometry = geometry;
     const wireGeometry = new LineSegmentsGeometry();
-    const pairs = meshEdgePairs(mesh);
-    if (pairs.length >= 6) wireGeometry.setPositions(pairs);
+    if (display.edgePairs.length >= 6) wireGeometry.setPositions(display.edgePairs);
     wire.geometry.dispose();
     wire.geometry = wireGeometry;
     paint();
@@ -618,7 +612,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     root.dataset.workbenchState = busy ? 'busy' : message.hidden ? 'done' : 'error';
     badge.textContent = busy ? 'tessellating…' : '';
     badge.hidden = !busy;
-    if (busy) setStatus('tessellating…');
+    if (busy) setStatus('Tessellating…');
   }
 
   function showError(text: string | null): void {
@@ -639,7 +633,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     switch (response.kind) {
       case 'mesh': {
         showError(null);
-        showMesh({ mesh: response.mesh, triangleDepth: response.triangleDepth, triangleError: null, maxError: 0, unit: state.pixels ? 'pixels' : 'world units', mode, preview: false });
+        showMesh({ mesh: response.mesh, triangleDepth: response.triangleDepth, triangleError: null, maxError: 0, unit: state.pixels ? 'pixels' : 'world units', mode, preview: false }, response.display);
         const { triangles, vertices, ms, capNote } = response.stats;
         setTriangles(triangles.toLocaleString('en-US'));
         setVertices(vertices.toLocaleString('en-US'));
@@ -648,7 +642,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         setMeanError('measuring…');
         setOpenEdges('counting…');
         setOpenEdgeLines(new Float32Array(0));
-        setStatus('measuring the error…');
+        setStatus('Measuring the error…');
         note.textContent = capNote ?? '';
         return;
       }
@@ -661,10 +655,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         }
         setMaxError(formatError(response.maxError));
         setMeanError(formatError(response.meanError));
-        setUnit(response.unit);
-        setOpenEdges(response.openEdgeCount === null ? 'too many to check' : response.openEdgeCount.toLocaleString('en-US'));
+        setOpenEdges(response.openEdgeCount === null ? 'not counted (too many)' : response.openEdgeCount.toLocaleString('en-US'));
         setOpenEdgeLines(response.openEdgePairs);
-        setStatus('done');
+        setStatus(`Done. Errors in ${response.unit}.`);
         setBusy(false);
         current = { mode, triangles: shown ? triangleCount(shown.mesh) : 0, maxError: response.maxError };
         chart.setCurrent(current);
@@ -673,7 +666,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       case 'failed':
         // The previous mesh stays; the message says what to change.
         showError(`Could not tessellate: ${response.message}`);
-        setStatus('failed (the previous mesh is still shown)');
+        setStatus('Failed: the previous mesh is still shown.');
         setBusy(false);
         return;
       default:
@@ -710,7 +703,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function showPreview(): void {
     if (model.patches.length > PREVIEW_MAX_PATCHES) return;
     const mesh = tessellateUniform(model.patches, PREVIEW_SEGMENTS);
-    showMesh({ mesh, triangleDepth: new Uint8Array(triangleCount(mesh)), triangleError: null, maxError: 0, unit: 'world units', mode: 'uniform', preview: true });
+    showMesh({ mesh, triangleDepth: new Uint8Array(triangleCount(mesh)), triangleError: null, maxError: 0, unit: 'world units', mode: 'uniform', preview: true }, displayArrays(mesh));
   }
 
   function loadModel(): void {

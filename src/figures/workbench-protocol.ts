@@ -12,6 +12,7 @@ import type { BezierPatch } from '../tess/bezier-patch.ts';
 import type { CameraSpec } from '../tess/camera.ts';
 import type { Mesh } from '../tess/mesh.ts';
 import type { ModelName } from '../tess/models/index.ts';
+import type { DisplayArrays } from './workbench-display.ts';
 
 export type WorkbenchMode = 'uniform' | 'adaptive' | 'mixed';
 export const WORKBENCH_MODES: readonly WorkbenchMode[] = ['uniform', 'adaptive', 'mixed'];
@@ -76,6 +77,8 @@ export interface MeshResponse {
   id: number;
   final: false;
   mesh: Mesh;
+  /** The same triangles ready to draw (expanded per corner, wireframe pairs). */
+  display: DisplayArrays;
   /** Per triangle: how often the (s, t) square was halved to make it (from its size in s and t). */
   triangleDepth: Uint8Array;
   stats: MeshStats;

@@ -25,6 +25,7 @@ import type {
   WorkbenchRequest,
   WorkbenchResponse,
 } from './workbench-protocol.ts';
+import { displayArrays, displayTransferables } from './workbench-display.ts';
 
 /** Accepted sub-rectangles at most: keeps one result within what a laptop's GPU draws smoothly. */
 const MAX_LEAVES = 1 << 17;
@@ -237,7 +238,8 @@ function handle(request: WorkbenchRequest): void {
         // The mesh goes to the page at once; measuring takes longer and works on a copy, because
         // transferred arrays are gone from this side.
         const kept: Mesh = { normals: new Float32Array(0), positions: mesh.positions.slice(), params: mesh.params.slice(), patchIds: mesh.patchIds.slice(), indices: mesh.indices.slice() };
-        post({ kind: 'mesh', id, final: false, mesh, triangleDepth, stats }, [...meshTransferables(mesh), triangleDepth.buffer]);
+        const display = displayArrays(mesh);
+        post({ kind: 'mesh', id, final: false, mesh, display, triangleDepth, stats }, [...meshTransferables(mesh), ...displayTransferables(display), triangleDepth.buffer]);
         const error = measure(patches, kept, request.settings, camera);
         const unit: ErrorUnit = request.settings.pixels ? 'pixels' : 'world units';
         const open = triangleCount(kept) <= OPEN_EDGE_TRIANGLE_LIMIT ? openEdgePairs(kept) : null;

@@ -73,6 +73,38 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     await context.close();
   });
 
+  it('a newer request supersedes an older one: the last setting wins', async () => {
+    const { page, errors } = await openWorkbench('?mode=uniform&segments=4&wireframe=0');
+    const slider = page.getByLabel('Segments N');
+    for (const value of ['60', '48', '2', '3']) await slider.fill(value);
+    await waitForResult(page);
+    expect(await trianglesShown(page)).toBe(32 * 3 * 3 * 2);
+    expect(await page.locator('[data-stat="status"]').textContent()).toContain('Done');
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('leaving the workbench frees its GPU memory', async () => {
+    context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+    const page = await context.newPage();
+    const errors = collectErrors(page);
+    await page.goto(`${baseUrl}#/${lessons[0]!.slug}/1`);
+    await waitForFigure(page);
+    const baseline = await page.evaluate(() => window.__tessLab!.memory());
+    for (let step = 1; step <= 3; step++) {
+      await page.goto(`${baseUrl}#/${workbenchSlug}/${step}`);
+      await waitForFigure(page);
+      await waitForResult(page);
+    }
+    await page.getByRole('combobox', { name: /^Mode\b/ }).selectOption('mixed');
+    await waitForResult(page);
+    await page.goto(`${baseUrl}#/${lessons[0]!.slug}/1`);
+    await waitForFigure(page);
+    expect(await page.evaluate(() => window.__tessLab!.memory())).toEqual(baseline);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
   it('the chart plots error against triangles for all three modes', async () => {
     const { page, errors } = await openWorkbench();
     await page.waitForSelector('[data-chart-state="done"]', { timeout: 60_000 });
