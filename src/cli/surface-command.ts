@@ -1,7 +1,8 @@
 /**
  * `npm run tess -- surface --model teapot|teacup|teaspoon|<preset>|FILE --mode uniform|adaptive|mixed
  *   [--segments N] [--tolerance T | --pixels P --camera "..."] [--rules ...] [--min-depth N] [--max-depth N]
- *   [--subpatch-pixels P | --subpatch-size W] [--dice K] [--no-stitch] [--max-leaves N] [--repeat N]
+ *   [--centre-only both|larger-edge] [--subpatch-pixels P | --subpatch-size W] [--dice K] [--no-stitch]
+ *   [--max-leaves N] [--repeat N]
  *   [--out mesh.obj]`
  *
  * Writes a Wavefront OBJ (one `g patch-<index>` per patch, 0-based in file order; `vt` = the
@@ -36,7 +37,7 @@ import {
 const USAGE =
   'surface --model teapot|teacup|teaspoon|FILE --mode uniform|adaptive|mixed [--segments N] ' +
   '[--tolerance T | --pixels P --camera "eye=x,y,z target=x,y,z fov=DEG height=PX"] [--rules midpoint,quarter,angle,ratio,bound] ' +
-  '[--subpatch-pixels P | --subpatch-size W] [--dice K] [--no-stitch] [--max-leaves N] [--repeat N] [--out mesh.obj]';
+  '[--centre-only both|larger-edge] [--subpatch-pixels P | --subpatch-size W] [--dice K] [--no-stitch] [--max-leaves N] [--repeat N] [--out mesh.obj]';
 
 const FLAGS = {
   ...SUBDIVISION_FLAGS,
@@ -48,6 +49,7 @@ const FLAGS = {
   dice: 'value',
   'no-stitch': 'boolean',
   'max-leaves': 'value',
+  'centre-only': 'value',
   repeat: 'value',
   out: 'value',
   'error-samples': 'value',
@@ -132,7 +134,7 @@ export const surfaceCommand: CliCommand = {
     let errorCamera = undefined as ReturnType<typeof cameraFromFlags> | undefined;
     const details: Record<string, unknown> = { mode };
     if (mode === 'uniform') {
-      only(['tolerance', 'pixels', 'rules', 'min-depth', 'max-depth', 'max-angle', 'max-ratio', 'max-leaves', 'no-stitch', 'camera'], 'adaptive or mixed');
+      only(['tolerance', 'pixels', 'rules', 'min-depth', 'max-depth', 'max-angle', 'max-ratio', 'max-leaves', 'centre-only', 'no-stitch', 'camera'], 'adaptive or mixed');
       only(['subpatch-pixels', 'subpatch-size', 'dice'], 'mixed');
       const segments = parseIntegerFlag('segments', f.get('segments') ?? '16', 1, MAX_UNIFORM_SEGMENTS);
       details.segments = segments;
@@ -143,6 +145,11 @@ export const surfaceCommand: CliCommand = {
       const options: AdaptiveSurfaceOptions = { ...subdivisionOptionsFromFlags(args), stitch };
       const maxLeaves = f.get('max-leaves');
       if (maxLeaves !== undefined) options.maxLeaves = parseIntegerFlag('max-leaves', maxLeaves, 1, MAX_LEAVES_HARD_CAP);
+      const centreOnly = f.get('centre-only');
+      if (centreOnly !== undefined) {
+        if (centreOnly !== 'both' && centreOnly !== 'larger-edge') throw new CliUsageError(`--centre-only must be both or larger-edge, got "${centreOnly}"`);
+        options.centreOnly = centreOnly;
+      }
       errorCamera = options.camera;
       run = () => {
         const result = tessellateAdaptive(patches, options);
@@ -153,7 +160,7 @@ export const surfaceCommand: CliCommand = {
       };
     } else {
       only(['segments'], 'uniform');
-      only(['pixels', 'rules', 'min-depth', 'max-angle', 'max-ratio', 'max-leaves'], 'adaptive');
+      only(['pixels', 'rules', 'min-depth', 'max-angle', 'max-ratio', 'max-leaves', 'centre-only'], 'adaptive');
       const options: MixedSurfaceOptions = { stitch };
       const camera = cameraFromFlags(args);
       if (camera) options.camera = camera;

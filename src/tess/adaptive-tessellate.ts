@@ -59,6 +59,12 @@ export interface AdaptiveSurfaceOptions extends SubdivisionOptions {
   maxLeaves?: number;
   /** Receives the trace; omit for the fast path. */
   onEvent?: (event: AdaptiveEvent) => void;
+  /**
+   * When only the centre fails: 'both' (default, the lecture) splits both ways; 'larger-edge'
+   * splits only across the direction whose edge midpoints deviate more (a surface curved both ways
+   * fails its centre with the sum of the two edge deviations, and one split may be enough).
+   */
+  centreOnly?: 'both' | 'larger-edge';
 }
 
 export interface AdaptiveReport {
@@ -146,6 +152,7 @@ interface Settings {
   ratio: boolean;
   bound: boolean;
   maxLeaves: number;
+  centreOnly: 'both' | 'larger-edge';
 }
 
 function resolveSurfaceOptions(options: AdaptiveSurfaceOptions): Settings {
@@ -159,8 +166,12 @@ function resolveSurfaceOptions(options: AdaptiveSurfaceOptions): Settings {
     throw new TessInputError(`maxDepth for surfaces must be at most ${MAX_SURFACE_DEPTH}, got ${sub.maxDepth}`);
   }
   const maxLeaves = requireIntegerIn('maxLeaves', options.maxLeaves ?? DEFAULT_MAX_LEAVES, 1, MAX_LEAVES_HARD_CAP);
+  const centreOnly = options.centreOnly ?? 'both';
+  if (centreOnly !== 'both' && centreOnly !== 'larger-edge') {
+    throw new TessInputError(`centreOnly must be "both" or "larger-edge", got "${String(centreOnly)}"`);
+  }
   const has = (r: SurfaceRule): boolean => sub.rules.includes(r);
-  return { sub, midpoint: has('midpoint'), quarter: has('quarter'), angle: has('angle'), ratio: has('ratio'), bound: has('bound'), maxLeaves };
+  return { sub, midpoint: has('midpoint'), quarter: has('quarter'), angle: has('angle'), ratio: has('ratio'), bound: has('bound'), maxLeaves, centreOnly };
 }
 
 /** Surface point at (s, t), border-aware so border points match the mesher's exactly. */
@@ -209,6 +220,9 @@ class AdaptiveSplitter {
   readonly report: AdaptiveReport = { leaves: 0, visits: 0, depthCapHits: 0, sizeCapHits: 0, deepest: 0 };
   private id = 0;
   private readonly sub: ResolvedSubdivision;
+  /** Largest edge-midpoint distance along s and along t of the current sub-rectangle. */
+  private edgeS = 0;
+  private edgeT = 0;
 
   constructor(
     private readonly patches: readonly BezierPatch[],
@@ -272,7 +286,10 @@ class AdaptiveSplitter {
       testPoint[c] = pts[m + c]!;
       approxPoint[c] = (pts[a + c]! + pts[b + c]!) / 2;
     }
-    return this.judge(which, 'midpoint', s, t, inToleranceUnits(this.sub, distance3(testPoint, approxPoint), testPoint), this.sub.tolerance);
+    const d = inToleranceUnits(this.sub, distance3(testPoint, approxPoint), testPoint);
+    if (which === 's-edge-bottom' || which === 's-edge-top') this.edgeS = Math.max(this.edgeS, d);
+    else if (which === 't-edge-left' || which === 't-edge-right') this.edgeT = Math.max(this.edgeT, d);
+    return this.judge(which, 'midpoint', s, t, d, this.sub.tolerance);
   }
 
   private ratioTest(which: TestPointName, s: number, t: number, m: number, a: number, b: number): boolean {
@@ -311,6 +328,7 @@ class AdaptiveSplitter {
       const s0 = q[o + 6]!, s1 = q[o + 7]!, t0 = q[o + 8]!, t1 = q[o + 9]!;
       for (let k = 0; k < 12; k++) pts[k] = q[o + 10 + k]!;
       this.id = id;
+      this.edgeS = this.edgeT = 0;
       report.visits++;
       const patch = patches[p]!;
       const sm = snapParam((s0 + s1) / 2);
@@ -385,6 +403,9 @@ class AdaptiveSplitter {
 
       // Decision (the lecture's table), then the caps.
       let wanted: SplitDecision = sFail && tFail ? 'split-both' : sFail ? 'split-s' : tFail ? 'split-t' : centreFail ? 'split-both' : 'accept';
+      if (wanted === 'split-both' && !sFail && !tFail && settings.centreOnly === 'larger-edge' && this.edgeS !== this.edgeT) {
+        wanted = this.edgeS > this.edgeT ? 'split-s' : 'split-t';
+      }
       let reason: 'rules' | 'min-depth' | 'depth-cap' | 'size-cap' = 'rules';
       if (depth < sub.minDepth) {
         wanted = 'split-both';

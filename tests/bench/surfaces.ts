@@ -104,10 +104,15 @@ function uniformForError(patches: readonly BezierPatch[], target: number): { n: 
   return { n: hi, mesh, error: maxErrorOf(patches, mesh) };
 }
 
-function adaptiveForError(patches: readonly BezierPatch[], target: number, rules: readonly SubdivisionRule[]): { tolerance: number; mesh: Mesh; error: number } {
+function adaptiveForError(
+  patches: readonly BezierPatch[],
+  target: number,
+  rules: readonly SubdivisionRule[],
+  centreOnly: 'both' | 'larger-edge' = 'both',
+): { tolerance: number; mesh: Mesh; error: number } {
   let tolerance = target;
   for (let k = 0; k < 20; k++) {
-    const mesh = tessellateAdaptive(patches, { tolerance, rules }).mesh;
+    const mesh = tessellateAdaptive(patches, { tolerance, rules, centreOnly }).mesh;
     const error = maxErrorOf(patches, mesh);
     if (error <= target) return { tolerance, mesh, error };
     tolerance *= 0.8;
@@ -118,18 +123,19 @@ function adaptiveForError(patches: readonly BezierPatch[], target: number, rules
 function adaptiveVersusUniform(teapot: readonly BezierPatch[]): void {
   const diagonal = bboxDiagonal(teapot);
   console.log(`\nAdaptive vs uniform at equal measured max error on the teapot (bbox diagonal ${diagonal.toFixed(3)})`);
+  console.log('  (midpoint: the lecture\'s rule and table; larger-edge: centreOnly "larger-edge", one split when only the centre fails)');
   console.log(
-    `${pad('target', 10)} ${pad('uniform n', 10)} ${pad('uniform tris', 13)} ${pad('bound tris', 11)} ${pad('ratio', 6)} ${pad('midpoint tris', 14)} ${pad('ratio', 6)} ${pad('midpoint tol', 13)}`,
+    `${pad('target', 10)} ${pad('uniform n', 10)} ${pad('uniform tris', 13)} ${pad('bound tris', 11)} ${pad('ratio', 6)} ${pad('midpoint tris', 14)} ${pad('ratio', 6)} ${pad('larger-edge tris', 17)} ${pad('ratio', 6)}`,
   );
   for (const relative of [1e-2, 1e-3, 1e-4]) {
     const target = relative * diagonal;
     const u = uniformForError(teapot, target);
     const b = adaptiveForError(teapot, target, ['bound']);
     const m = adaptiveForError(teapot, target, ['midpoint']);
+    const e = adaptiveForError(teapot, target, ['midpoint'], 'larger-edge');
     const ut = triangles(u.mesh);
-    console.log(
-      `${pad(target.toExponential(2), 10)} ${pad(u.n, 10)} ${pad(ut, 13)} ${pad(triangles(b.mesh), 11)} ${pad((triangles(b.mesh) / ut).toFixed(2), 6)} ${pad(triangles(m.mesh), 14)} ${pad((triangles(m.mesh) / ut).toFixed(2), 6)} ${pad((m.tolerance / target).toFixed(2) + '·target', 13)}`,
-    );
+    const cell = (mesh: Mesh, width: number): string => `${pad(triangles(mesh), width)} ${pad((triangles(mesh) / ut).toFixed(2), 6)}`;
+    console.log(`${pad(target.toExponential(2), 10)} ${pad(u.n, 10)} ${pad(ut, 13)} ${cell(b.mesh, 11)} ${cell(m.mesh, 14)} ${cell(e.mesh, 17)}`);
   }
 }
 

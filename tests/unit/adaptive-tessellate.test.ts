@@ -174,6 +174,25 @@ describe('crack-free output', () => {
   });
 });
 
+describe('centreOnly option', () => {
+  it("'larger-edge' splits one way when only the centre fails: fewer triangles, still crack-free", () => {
+    const lecture = tessellateAdaptive(teapot, { tolerance: 0.01 });
+    const events: AdaptiveEvent[] = [];
+    const oneWay = tessellateAdaptive(teapot, { tolerance: 0.01, centreOnly: 'larger-edge', onEvent: (e) => events.push(e) });
+    expect(oneWay.mesh.indices.length).toBeLessThan(0.8 * lecture.mesh.indices.length);
+    expect(countCracks(teapot, oneWay.mesh).cracks).toBe(0);
+    // No decision splits both ways on a centre-only failure (unless the edges tie).
+    const centreOnlyBoth = events.filter((e) => e.kind === 'decision' && e.decision === 'split-both' && !e.sFailed && !e.tFailed);
+    expect(centreOnlyBoth.length).toBeLessThan(5);
+    expect(() => tessellateAdaptive(teapot, { tolerance: 0.01, centreOnly: 'sideways' as 'both' })).toThrow(/centreOnly must be/);
+  });
+
+  it("the saddle (equal edge deviations) still splits both ways with 'larger-edge'", () => {
+    const events = collect([saddlePatch()], { tolerance: 0.1, centreOnly: 'larger-edge' });
+    expect(events.find((e) => e.kind === 'decision' && e.id === 0)).toMatchObject({ decision: 'split-both' });
+  });
+});
+
 describe('caps and bad input', () => {
   it('tolerance 1e-12 terminates: the depth and size caps are hit and reported', () => {
     const events: AdaptiveEvent[] = [];
