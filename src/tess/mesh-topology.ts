@@ -3,7 +3,9 @@
  * triangle. A crack (T-junction gap) shows up as such an edge inside the surface; the natural
  * openings of a model (the teapot's lid gap, the spout's mouth) are the others.
  */
+import type { BezierPatch } from './bezier-patch.ts';
 import type { Mesh } from './mesh.ts';
+import { type PatchBorder, findSharedBorders } from './patch-borders.ts';
 
 export interface Welding {
   /** For each mesh vertex, the id of its welded vertex (0..uniqueCount-1). */
@@ -68,4 +70,46 @@ export function edgeUses(mesh: Mesh, welding: Welding = weldByPosition(mesh)): E
 /** Edges used by exactly one triangle after welding by position (openings and cracks). */
 export function openEdges(mesh: Mesh, welding?: Welding): EdgeUse[] {
   return edgeUses(mesh, welding).filter((e) => e.uses === 1);
+}
+
+function bordersAt(s: number, t: number): PatchBorder[] {
+  const out: PatchBorder[] = [];
+  if (s === 0) out.push('s0');
+  if (s === 1) out.push('s1');
+  if (t === 0) out.push('t0');
+  if (t === 1) out.push('t1');
+  return out;
+}
+
+export interface CrackReport {
+  /** Edges used once after welding by position. */
+  open: number;
+  /** Of those, the cracks: not along a patch border that no other patch shares. */
+  cracks: number;
+  /** The crack edges (mesh vertex indices), e.g. to draw them magnified. */
+  crackEdges: EdgeUse[];
+}
+
+/**
+ * Cracks of a surface mesh made from `patches` (mesh.patchIds and mesh.params (s, t) say where each
+ * vertex is): after welding by position, an edge used by one triangle is a natural opening when both
+ * its ends lie on the same border of one patch and no other patch shares that border (the teapot's
+ * lid gap, the spout's mouth); every other such edge is a crack.
+ */
+export function findCracks(patches: readonly BezierPatch[], mesh: Mesh): CrackReport {
+  const shared = new Set<string>();
+  for (const sb of findSharedBorders(patches)) {
+    shared.add(`${sb.patchA}:${sb.borderA}`);
+    shared.add(`${sb.patchB}:${sb.borderB}`);
+  }
+  const open = openEdges(mesh);
+  const crackEdges: EdgeUse[] = [];
+  for (const e of open) {
+    const pa = mesh.patchIds[e.a]!, pb = mesh.patchIds[e.b]!;
+    const ba = bordersAt(mesh.params[e.a * 2]!, mesh.params[e.a * 2 + 1]!);
+    const bb = bordersAt(mesh.params[e.b * 2]!, mesh.params[e.b * 2 + 1]!);
+    const common = pa === pb ? ba.filter((b) => bb.includes(b)) : [];
+    if (!common.some((b) => !shared.has(`${pa}:${b}`))) crackEdges.push(e);
+  }
+  return { open: open.length, cracks: crackEdges.length, crackEdges };
 }

@@ -2,7 +2,8 @@ import { describe, expect, it, vi } from 'vitest';
 import { evaluatePatch, patchNormal } from '../../src/tess/bezier-patch.ts';
 import { TessInputError } from '../../src/tess/errors.ts';
 import { triangleCount, vertexCount } from '../../src/tess/mesh.ts';
-import { edgeUses, openEdges, weldByPosition } from '../../src/tess/mesh-topology.ts';
+import { edgeUses, findCracks, openEdges, weldByPosition } from '../../src/tess/mesh-topology.ts';
+import type { Mesh } from '../../src/tess/mesh.ts';
 import { TEASET_MODEL_NAMES, getModel } from '../../src/tess/models/index.ts';
 import { tessellateUniform } from '../../src/tess/uniform-tessellate.ts';
 
@@ -72,6 +73,33 @@ describe('tessellateUniform', () => {
     // The measurement quoted in the design guide: 128 at n = 8.
     expect(openEdges(tessellateUniform(teapot, 8)).length).toBe(128);
     expect(weldByPosition(tessellateUniform(teapot, 8)).uniqueCount).toBeLessThan(32 * 81);
+  });
+
+  it('findCracks: one resolution everywhere has none; neighbours at 8 and 4 segments crack (T-junctions)', () => {
+    const teapot = getModel('teapot').patches;
+    expect(findCracks(teapot, tessellateUniform(teapot, 8)).cracks).toBe(0);
+    // Each patch on its own at 8 (even patches) or 4 (odd) segments, joined into one mesh.
+    const parts = teapot.map((p, k) => tessellateUniform([p], k % 2 === 0 ? 8 : 4));
+    const nv = parts.reduce((a, m) => a + m.positions.length / 3, 0);
+    const mixed: Mesh = {
+      positions: new Float32Array(nv * 3),
+      normals: new Float32Array(nv * 3),
+      params: new Float32Array(nv * 2),
+      patchIds: new Uint32Array(nv),
+      indices: new Uint32Array(parts.reduce((a, m) => a + m.indices.length, 0)),
+    };
+    let v = 0, i = 0;
+    parts.forEach((m, p) => {
+      mixed.positions.set(m.positions, v * 3);
+      mixed.params.set(m.params, v * 2);
+      mixed.patchIds.fill(p, v, v + m.positions.length / 3);
+      for (let k = 0; k < m.indices.length; k++) mixed.indices[i + k] = m.indices[k]! + v;
+      v += m.positions.length / 3;
+      i += m.indices.length;
+    });
+    const report = findCracks(teapot, mixed);
+    expect(report.cracks).toBe(432);
+    expect(report.crackEdges.length).toBe(report.cracks);
   });
 
   it('rejects bad resolutions and oversized output with a TessInputError', () => {
