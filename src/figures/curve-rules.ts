@@ -15,7 +15,7 @@ import { measurePolylineError } from '../tess/curve-error.ts';
 import { LESSON_CUBICS } from '../tess/curve-presets.ts';
 import { RULE_DESCRIPTIONS, SUBDIVISION_RULES, type SubdivisionRule } from '../tess/subdivision-rules.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../view/thick-lines.ts';
-import { circlePairs, discsGeometry } from '../view/curve-markers.ts';
+import { circlePairs, discsGeometry, squarePairs } from '../view/curve-markers.ts';
 import { createLabel, createLabelLayer } from '../view/labels.ts';
 import { renderView, type ViewRect } from '../view/viewports.ts';
 import { disposeObject } from '../view/dispose.ts';
@@ -101,7 +101,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   vertexDots.position.z = 0.3;
   vertexDots.renderOrder = 4;
   const worstLabel = createLabel('', 'label curve-worst');
-  scene.add(polyline, worstGap, worstRing, vertexDots, worstLabel);
+  // What the midpoint test saw on the worst span: the curve midpoint (disc) and chord midpoint (square).
+  const midpointDot = new Mesh(discsGeometry([], 0.07), new MeshBasicMaterial({ color: ROLE.curve }));
+  midpointDot.position.z = 0.45;
+  midpointDot.renderOrder = 5;
+  const chordMidSquare = createThickSegments([], { color: PALETTE.black, width: 2.5 });
+  chordMidSquare.renderOrder = 5;
+  const midpointLabel = createLabel('', 'label curve-label-small');
+  scene.add(polyline, worstGap, worstRing, vertexDots, worstLabel, midpointDot, chordMidSquare, midpointLabel);
   let splitLabels: CSS2DObject[] = [];
   const labels = createLabelLayer(ctx.overlay);
 
@@ -201,6 +208,23 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     // Put the label on the far side of the curve from the polyline, off both lines.
     worstLabel.center.set(0.5, worst[1]! >= nearest[1] ? 1.4 : -0.4);
     worstLabel.element.textContent = `worst: ${ratio.toFixed(2)} × tolerance ${within ? '✓' : '✗'}`;
+
+    // On the worst span, show where the midpoint test looked and how far apart it found the two points.
+    const t0 = outcome.params[error.worstSegment]!;
+    const t1 = outcome.params[error.worstSegment + 1]!;
+    const curveMid = evaluateCurve(curve, (t0 + t1) / 2, new Float64Array(2));
+    const chordMid: [number, number] = [
+      (outcome.points[error.worstSegment * 2]! + outcome.points[error.worstSegment * 2 + 2]!) / 2,
+      (outcome.points[error.worstSegment * 2 + 1]! + outcome.points[error.worstSegment * 2 + 3]!) / 2,
+    ];
+    const midGap = Math.hypot(curveMid[0]! - chordMid[0], curveMid[1]! - chordMid[1]);
+    midpointDot.geometry.dispose();
+    midpointDot.geometry = discsGeometry(!within ? curveMid : [], 0.07);
+    setThickSegments(chordMidSquare, !within ? squarePairs(chordMid[0], chordMid[1], 0.1, 0.45) : []);
+    midpointLabel.visible = !within;
+    midpointLabel.position.set(chordMid[0], chordMid[1], 0.5);
+    midpointLabel.center.set(0.5, -0.7);
+    midpointLabel.element.textContent = `midpoints of this span: ${midGap.toFixed(3)} apart`;
 
     setSegments(String(outcome.segments));
     setError(`${error.maxError.toFixed(3)} = ${ratio.toFixed(2)} × tolerance (${within ? '✓ within' : '✗ over'})`);

@@ -212,6 +212,8 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     expect(fooledRatio).toBeGreaterThan(1);
     expect(fooledError).toBeGreaterThan(0.1);
     expect(await stat(page, 'error')).toContain('over');
+    // The figure shows why: on that one span, the two points the midpoint test compares coincide.
+    expect(await page.locator('.curve-label-small').textContent()).toBe('midpoints of this span: 0.000 apart');
 
     await page.locator('input[data-rule="quarter"]').check();
     await waitForFigure(page);
