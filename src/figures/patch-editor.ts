@@ -26,6 +26,9 @@ export const PRESET_TITLES: Record<PatchPreset, string> = {
   'four-outcomes': 'wave and bend',
 };
 
+/** The `points` value that means "use the preset" (see surface-catalog.ts). */
+export const PRESET_POINTS: readonly number[] = [0];
+
 /** The patch a step shows: its own 16 points if it gives all 48 numbers, else the preset. */
 export function patchFromParams(preset: string, points: readonly number[]): BezierPatch {
   if (points.length === 48) return createPatch(3, 3, points);
@@ -307,7 +310,7 @@ export function createEditablePatch(
     'change',
     () => {
       preset = presetSelect.value;
-      points = [];
+      points = PRESET_POINTS;
       patch = patchFromParams(preset, points);
       ctx.setParams({ preset, points });
       stage.frame(patch.points, 1.08);

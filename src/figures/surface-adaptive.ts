@@ -20,7 +20,7 @@ import { tessellateUniform } from '../tess/uniform-tessellate.ts';
 // oxlint-disable-next-line import/default
 import adaptiveSource from '../tess/adaptive-tessellate.ts?raw';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
-import { patchFromParams, PATCH_PRESETS, PRESET_TITLES } from './patch-editor.ts';
+import { patchFromParams, PATCH_PRESETS, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts';
 import { createTracePlayer } from './curve-trace-player.ts';
 import { createSourceView, lineContaining } from './surface-source-panel.ts';
 import { addRange, addSelect } from './controls.ts';
@@ -209,8 +209,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   });
   ctx.controls.append(root);
   const presetSelect = addSelect(ctx.controls, 'Patch', PATCH_PRESETS.map((name) => ({ value: name, text: PRESET_TITLES[name] })), state.preset, (value) => {
-    state = { ...state, preset: value, points: [] };
-    ctx.setParams({ preset: value, points: [] });
+    state = { ...state, preset: value, points: PRESET_POINTS };
+    ctx.setParams({ preset: value, points: PRESET_POINTS });
     retrace(true);
   }, ctx.signal);
   const toleranceRange = addRange(ctx.controls, 'Tolerance', { min: 0.005, max: 0.5, step: 0.005 }, state.tolerance, (value) => {

@@ -18,12 +18,13 @@ function patchParams(defaultPreset: (typeof PRESET_NAMES)[number]): Record<'pres
     preset: { type: 'enum', default: defaultPreset, values: PRESET_NAMES, label: 'Patch' },
     points: {
       type: 'numbers',
-      default: [],
-      minLength: 0,
+      // A single 0 (not an empty list, which a link cannot spell) means "the preset's points".
+      default: [0],
+      minLength: 1,
       maxLength: 48,
       min: -10,
       max: 10,
-      label: 'Control points x,y,z of P00, P10, …, P33 (all 48, or none for the preset)',
+      label: 'Control points x,y,z of P00, P10, …, P33 (all 48, or 0 for the preset’s)',
     },
   };
 }

@@ -13,7 +13,7 @@ import { tessellateUniform } from '../tess/uniform-tessellate.ts';
 import { measureSurfaceError } from '../tess/surface-error.ts';
 import type { Mesh as CoreMesh } from '../tess/mesh.ts';
 import { createPatchStage } from './patch-stage.ts';
-import { patchFromParams, PATCH_PRESETS, PRESET_TITLES } from './patch-editor.ts';
+import { patchFromParams, PATCH_PRESETS, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts';
 import { addCheckbox, addRange, addSelect, addStat } from './controls.ts';
 import { createThickSegments, setThickSegments } from '../view/thick-lines.ts';
 import { meshEdgePairs } from '../view/mesh-geometry.ts';
@@ -122,7 +122,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     [...PATCH_PRESETS.map((name) => ({ value: name, text: PRESET_TITLES[name] })), { value: CUSTOM, text: 'the lesson’s own control points' }],
     state.preset,
     (value) => {
-      if (value !== CUSTOM) commit({ preset: value, points: [] }, true);
+      if (value !== CUSTOM) commit({ preset: value, points: PRESET_POINTS }, true);
     },
     ctx.signal,
   );
