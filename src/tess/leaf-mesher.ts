@@ -166,7 +166,7 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
   };
   // Per leaf, its lines: h-lines of rows b = 0..K (t0 … t1), then the v-lines of s0 and s1.
   const perLeaf = K + 3;
-  const leafLines: Line[] = new Array<Line>(leaves.count * perLeaf);
+  const leafLines: Line[] = []; // filled in order: leaf k at k·perLeaf
 
   // 1. Every leaf's boundary points on their lines (each point on its h-line; on v-lines where
   //    stitching needs them).
