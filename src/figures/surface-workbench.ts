@@ -73,6 +73,9 @@ const FILE_MODEL = 'file';
 const FOV_DEG = 35;
 /** At zoom 1 the model's box fills this fraction of the view. */
 const FRAME_FILL = 1.05;
+/** One press of a view button turns this far, or zooms by this factor. */
+const VIEW_TURN_DEG = 15;
+const VIEW_ZOOM_STEP = 1.25;
 /** Orbiting re-tessellates once the camera rests this long (pixel tolerances depend on the view). */
 const RETESSELLATE_DELAY_MS = 160;
 const CHART_DELAY_MS = 450;
@@ -247,6 +250,28 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.signal,
   );
   const wireBox = addCheckbox(rowDisplay, 'Wireframe', state.wireframe, (checked) => commit({ wireframe: checked }), ctx.signal);
+
+  // The view by buttons too (keyboard, presentation clicker); dragging and scrolling do the same.
+  const rowView = row('View: drag the figure to turn it, scroll to zoom, or');
+  let stepView = { azimuth: state.azimuth, elevation: state.elevation, zoom: state.zoom };
+  const wrapDegrees = (a: number): number => ((((a + 180) % 360) + 360) % 360) - 180;
+  const clampTo = (v: number, lo: number, hi: number): number => Math.min(hi, Math.max(lo, v));
+  const viewButtons: [string, () => Partial<State>][] = [
+    ['Turn left', () => ({ azimuth: wrapDegrees(state.azimuth - VIEW_TURN_DEG) })],
+    ['Turn right', () => ({ azimuth: wrapDegrees(state.azimuth + VIEW_TURN_DEG) })],
+    ['Look from higher', () => ({ elevation: clampTo(state.elevation + VIEW_TURN_DEG, -85, 85) })],
+    ['Look from lower', () => ({ elevation: clampTo(state.elevation - VIEW_TURN_DEG, -85, 85) })],
+    ['Closer', () => ({ zoom: clampTo(Number((state.zoom * VIEW_ZOOM_STEP).toFixed(3)), 0.25, 4) })],
+    ['Farther', () => ({ zoom: clampTo(Number((state.zoom / VIEW_ZOOM_STEP).toFixed(3)), 0.25, 4) })],
+    ['Reset view', () => ({ ...stepView })],
+  ];
+  for (const [text, change] of viewButtons) {
+    const button = document.createElement('button');
+    button.type = 'button';
+    button.textContent = text;
+    button.addEventListener('click', () => commit(change()), { signal: ctx.signal });
+    rowView.append(button);
+  }
 
   const stats = document.createElement('div');
   stats.className = 'workbench-stats';
@@ -566,7 +591,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         break;
       }
       case 'depth': {
-        title.textContent = 'Colour = depth (halvings of the (s, t) square)';
+        title.textContent = 'Colour = subdivision depth';
         const present = sampleDepths(shown.triangleDepth).toSorted((a, b) => a - b);
         for (const d of present.slice(0, 10)) swatch(sequentialCss(d / deepest), String(d));
         break;
@@ -801,7 +826,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     update(params) {
       const previous = state;
       state = stateFrom(params);
-      if (state.model === FILE_MODEL && !file) state.model = 'teapot';
+      stepView = { azimuth: state.azimuth, elevation: state.elevation, zoom: state.zoom };
       apply(previous);
     },
     render() {

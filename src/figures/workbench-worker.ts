@@ -33,7 +33,7 @@ const MAX_MIXED_TRIANGLES = 1 << 19;
 /** Above this many triangles the open-edge check (a hash map over all edges) is skipped. */
 const OPEN_EDGE_TRIANGLE_LIMIT = 200_000;
 /** A sweep for the chart stops once a point has this many triangles (finer points cost seconds). */
-const CHART_TRIANGLE_LIMIT = 250_000;
+const CHART_TRIANGLE_LIMIT = 100_000;
 
 interface Tessellation {
   mesh: Mesh;
