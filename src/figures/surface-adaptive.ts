@@ -22,6 +22,7 @@ import adaptiveSource from '../tess/adaptive-tessellate.ts?raw';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { patchFromParams, PATCH_PRESETS, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts';
 import { createTracePlayer } from './curve-trace-player.ts';
+import { createFrameGlide } from './surface-frame-glide.ts';
 import { createSourceView, lineContaining } from './surface-source-panel.ts';
 import { addRange, addSelect } from './controls.ts';
 import { createThickSegments, setThickSegments } from '../view/thick-lines.ts';
@@ -193,11 +194,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const tableBody = testTable.createTBody();
   root.append(decisionLine, testTable);
 
+  const glide = createFrameGlide(2000, 12);
   const player = createTracePlayer(ctx, {
     count: trace.events.length,
     index: Math.min(state.event, trace.events.length - 1),
     speed: state.speed,
     onIndex(index) {
+      glide.stop();
       state = { ...state, event: index };
       ctx.setParams({ event: index });
       draw();
@@ -378,12 +381,31 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       const next = stateFrom(params);
       const again = next.preset !== state.preset || next.points.join() !== state.points.join() || next.tolerance !== state.tolerance;
       const reframe = next.preset !== state.preset || next.points.join() !== state.points.join();
+      const from = Math.min(state.event, trace.events.length - 1);
       state = next;
       player.setSpeed(state.speed);
-      if (again) retrace(reframe);
-      else draw();
+      if (again) {
+        glide.stop();
+        retrace(reframe);
+        return;
+      }
+      // The same trace further along: run through the events in between (reduced motion: jump).
+      const to = Math.min(next.event, trace.events.length - 1);
+      if (!ctx.reducedMotion && to > from && glide.start(from, to)) {
+        state = { ...state, event: from };
+        ctx.animate();
+      } else {
+        glide.stop();
+      }
+      draw();
     },
-    tick: (dt) => player.tick(dt),
+    tick(dt) {
+      const gliding = glide.tick(dt, (frame) => {
+        state = { ...state, event: frame };
+        draw();
+      });
+      return player.tick(dt) || gliding;
+    },
     resize,
     render() {
       const height = ctx.size().height;

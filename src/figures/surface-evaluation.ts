@@ -16,6 +16,7 @@ import { tessellateUniform } from '../tess/uniform-tessellate.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { createControlNet, patchFromParams } from './patch-editor.ts';
 import { createTracePlayer } from './curve-trace-player.ts';
+import { createFrameGlide } from './surface-frame-glide.ts';
 import { addRange, addSelect, addStat } from './controls.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../view/thick-lines.ts';
 import { createDot } from '../view/surface-markers.ts';
@@ -128,11 +129,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   caption.dataset.stat = 'stage';
   caption.setAttribute('aria-live', 'polite');
   ctx.controls.append(caption);
+  const glide = createFrameGlide(2500, 3);
   const player = createTracePlayer(ctx, {
     count: stages.length,
     index: state.frame,
     speed: 1,
     onIndex(index) {
+      glide.stop();
       state = { ...state, frame: index };
       ctx.setParams({ frame: index });
       draw();
@@ -300,7 +303,16 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     update(params) {
       const next = stateFrom(params);
       const newPatch = next.preset !== state.preset || next.points.join() !== state.points.join();
+      // Same construction further along: play the steps in between (reduced motion: jump).
+      const sameConstruction = !newPatch && next.order === state.order && next.s === state.s && next.t === state.t;
+      const from = state.frame;
       state = next;
+      if (sameConstruction && !ctx.reducedMotion && next.frame > from && glide.start(from, next.frame)) {
+        state = { ...state, frame: from };
+        ctx.animate();
+      } else {
+        glide.stop();
+      }
       stages = stagesFor(state.order);
       player.setCount(stages.length);
       if (newPatch) {
@@ -310,7 +322,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       }
       draw();
     },
-    tick: (dt) => player.tick(dt),
+    tick(dt) {
+      const gliding = glide.tick(dt, (frame) => {
+        state = { ...state, frame };
+        draw();
+      });
+      return player.tick(dt) || gliding;
+    },
     resize,
     render() {
       stage.render(view, ctx.size().height);
