@@ -26,6 +26,7 @@ import { containsPoint, renderView, type ViewRect } from '../view/viewports.ts';
 import { disposeObject } from '../view/dispose.ts';
 import { PALETTE, ROLE } from '../view/palette.ts';
 import { addRange, addStat } from './controls.ts';
+import { glideToward } from './curve-glide.ts';
 
 /** The pinhole camera: at the origin, looking down -z, a 720-pixel-tall image. */
 const CAMERA: Camera = makeCamera({ eye: [0, 0, 0], target: [0, 0, -1], up: [0, 1, 0], fovYDeg: 45, heightPx: 720, near: 0.1 });
@@ -55,6 +56,10 @@ function sampleCurve3D(curve: BezierCurve): Float32Array {
     out.set(p, i * 3);
   }
   return out;
+}
+
+function formatDistance(d: number): string {
+  return String(Math.round(d * 10) / 10);
 }
 
 function pointsGeometry(points: ArrayLike<number>): BufferGeometry {
@@ -131,8 +136,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const setError = addStat(stats, 'Max error (measured)', 'pixel-error');
   const setWorld = addStat(stats, 'One pixel at the curve', 'pixel-size');
 
+  /** Where a lesson step wants the curve; `distance` glides to it. */
+  const target = [distance];
   function setDistance(value: number): void {
     distance = Math.min(MAX_DISTANCE, Math.max(MIN_DISTANCE, Math.round(value * 2) / 2));
+    target[0] = distance;
     redraw();
     ctx.setParams({ distance });
   }
@@ -184,7 +192,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     // Above the curve (screen-up is -x), clear of the camera's label below the eye.
     distanceLabel.position.set(-2.6, 1, -distance);
     distanceLabel.center.set(0.5, 1);
-    distanceLabel.element.textContent = `distance ${distance}`;
+    distanceLabel.element.textContent = `distance ${formatDistance(distance)}`;
 
     const error = measurePolylineError(curve, result.params, result.points, { camera: CAMERA, samplesPerSegment: 64 });
     setSegments(String(result.segments) + (result.maxDepthReached ? ' (depth cap reached)' : ''));
@@ -192,7 +200,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const centre = [0, 0, -distance];
     setWorld(`${pixelsToWorld(CAMERA, 1, centre).toPrecision(2)} world units (image 720 px tall)`);
     distanceRange.input.value = String(distance);
-    distanceRange.output.textContent = String(distance);
+    distanceRange.output.textContent = formatDistance(distance);
     pixelRange.input.value = String(pixels);
     pixelRange.output.textContent = String(pixels);
     ctx.requestRender();
@@ -245,9 +253,22 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   return {
     update(params) {
-      distance = Number(params.distance);
       pixels = Number(params.pixels);
+      target[0] = Number(params.distance);
+      if (ctx.reducedMotion) {
+        distance = target[0];
+        redraw();
+      } else {
+        ctx.animate();
+      }
+    },
+    tick(dt) {
+      // A new step moved the curve: slide it there, re-tessellating on the way.
+      const shown = [distance];
+      const moving = glideToward(shown, target, dt, 110, 0.02);
+      distance = shown[0]!;
       redraw();
+      return moving;
     },
     resize(width, height) {
       layout(width, height);

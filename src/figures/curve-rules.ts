@@ -22,6 +22,7 @@ import { disposeObject } from '../view/dispose.ts';
 import { PALETTE, ROLE } from '../view/palette.ts';
 import { addCheckbox, addRange, addSelect, addStat } from './controls.ts';
 import { createCurveEditor } from './curve-editor.ts';
+import { glideToward } from './curve-glide.ts';
 import type { CSS2DObject } from 'three/addons/renderers/CSS2DRenderer.js';
 
 /** The letter each rule writes on the splits it caused. */
@@ -84,6 +85,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   const editor = createCurveEditor(ctx, presetPoints(preset) ?? (initial.points as readonly number[]), {
     onChange(points) {
+      targetPoints = points;
+      shownPoints = [...points];
       preset = CUSTOM_PRESET;
       presetSelect.value = preset;
       redraw();
@@ -91,6 +94,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
   });
   const scene = editor.scene;
+  /**
+   * The control points a lesson step asked for, and the ones shown while gliding there (kept
+   * here unrounded: the editor rounds to 3 decimals, which would stall a slow approach).
+   */
+  let targetPoints = editor.points();
+  let shownPoints = editor.points();
   editor.setCurveStyle({ width: 2.5, opacity: 1 });
 
   const polyline = createThickSegments([], { color: ROLE.approximation, width: 4 });
@@ -124,7 +133,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     (value) => {
       preset = value;
       const points = presetPoints(value);
-      if (points) editor.setPoints(points);
+      if (points) {
+        targetPoints = points;
+        shownPoints = [...points];
+        editor.setPoints(points);
+      }
       redraw();
       ctx.setParams(points ? { preset } : { preset, points: editor.points() });
     },
@@ -262,9 +275,23 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       tolerance = Number(params.tolerance);
       enabled.clear();
       for (const rule of SUBDIVISION_RULES) if (params[rule] === true) enabled.add(rule);
-      editor.setPoints(presetPoints(preset) ?? (params.points as readonly number[]));
+      targetPoints = presetPoints(preset) ?? [...(params.points as readonly number[])];
       syncControls();
+      if (ctx.reducedMotion) {
+        shownPoints = [...targetPoints];
+        editor.setPoints(targetPoints);
+        redraw();
+      } else {
+        redraw();
+        ctx.animate();
+      }
+    },
+    tick(dt) {
+      // A new step changed the curve: morph the control points there, re-tessellating each frame.
+      const moving = glideToward(shownPoints, targetPoints, dt);
+      editor.setPoints(shownPoints);
       redraw();
+      return moving;
     },
     resize(width, height) {
       layout(width, height);

@@ -179,6 +179,19 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     await context.close();
   });
 
+  it('the next step glides the curve to its new shape and settles exactly there', async () => {
+    const { page, errors } = await openPage(`#/${RULES}/1`);
+    await page.getByRole('button', { name: 'Next step' }).click();
+    await waitForFigure(page);
+    // P1 of the S-curve is (-0.8, 2.4); the arch's is (-1.5, 2). The glide ends on the target exactly.
+    await expect
+      .poll(() => page.locator('.curve-handle[data-point="1"]').getAttribute('aria-label'), { timeout: 5000 })
+      .toMatch(/^Control point P1 at x -0\.80, y 2\.40\./);
+    await expect.poll(() => stat(page, 'segments'), { timeout: 5000 }).toBe('1');
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
   it('every rule toggle changes what is drawn, and the split labels name the rules that fired', async () => {
     const { page, errors } = await openPage(`#/${RULES}/1`);
     for (const rule of RULE_NAMES) {
