@@ -235,11 +235,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setThickSegments(eyeMarker, [-0.8, 1, 1.2, 0, 1, 0, 0, 1, 0, 0.8, 1, 1.2, 0.8, 1, 1.2, -0.8, 1, 1.2]);
     eyeLabel.position.set(0, 1, 0);
     eyeLabel.center.set(0.5, -0.6); // below the eye marker
-    // On the upper edge of the frustum (screen-up is -x), a little way from the eye.
-    const labelDepth = 6;
-    frustumLabel.position.set(-labelDepth * Math.tan((CAMERA.fovYDeg * Math.PI) / 360) * viewCamera.aspect, 1, -labelDepth);
-    frustumLabel.center.set(-0.15, 0.5);
-    frustumLabel.element.textContent = 'frustum edge';
+    // Inside the wedge near its far end: the strip is too short to show the edges far out.
+    frustumLabel.position.set(-0.6, 1, -(OVERHEAD_FAR - 1));
+    frustumLabel.center.set(1, 1);
+    frustumLabel.element.textContent = 'frustum: what the camera can see';
     divider.style.top = `${split}px`;
     captions.forEach((caption, i) => {
       caption.style.left = `${views[i]!.x + 8}px`;
