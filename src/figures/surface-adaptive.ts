@@ -24,7 +24,7 @@ import { patchFromParams, PATCH_PRESETS, PRESET_POINTS, PRESET_TITLES } from './
 import { createTracePlayer } from './curve-trace-player.ts';
 import { createFrameGlide } from './surface-frame-glide.ts';
 import { createSourceView, lineContaining } from './surface-source-panel.ts';
-import { addRange, addSelect } from './controls.ts';
+import { addCheckbox, addRange, addSelect } from './controls.ts';
 import { createThickSegments, setThickSegments } from '../view/thick-lines.ts';
 import { createCrossMarker, createRingMarker, faceCamera } from '../view/surface-markers.ts';
 import { createLabel, createLabelLayer, setLabelText } from '../view/labels.ts';
@@ -33,6 +33,8 @@ import { disposeObject } from '../view/dispose.ts';
 import { PALETTE, ROLE } from '../view/palette.ts';
 
 const SOURCE_PATH = 'src/tess/adaptive-tessellate.ts';
+/** Marker radius per unit of distance from the camera (about 9 px in this view). */
+const MARKER_SCREEN_SIZE = 0.013;
 const SOURCE_LINES = adaptiveSource.split('\n');
 
 const TEST_WORDS: Record<TestPointName, string> = {
@@ -117,6 +119,7 @@ interface State {
   tolerance: number;
   event: number;
   speed: number;
+  follow: boolean;
 }
 
 function stateFrom(params: ParamValues): State {
@@ -126,6 +129,7 @@ function stateFrom(params: ParamValues): State {
     tolerance: Number(params.tolerance),
     event: Number(params.event),
     speed: Number(params.speed),
+    follow: Boolean(params.follow),
   };
 }
 
@@ -221,11 +225,19 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.setParams({ tolerance: value });
     retrace(false);
   }, ctx.signal);
+  const followBox = addCheckbox(ctx.controls, 'Follow the current rectangle', state.follow, (on) => {
+    state = { ...state, follow: on };
+    ctx.setParams({ follow: on });
+    framedVisit = -1;
+    if (!on) stage.frame(patch.points, 0.85);
+    draw();
+  }, ctx.signal);
   const source = createSourceView(ctx.controls, SOURCE_PATH, adaptiveSource);
+  /** The rectangle the camera was last framed on (follow mode re-frames once per rectangle). */
+  let framedVisit = -1;
 
   // ---- drawing ---------------------------------------------------------------------------------
   const p00 = new Float64Array(3), p10 = new Float64Array(3), p01 = new Float64Array(3), p11 = new Float64Array(3);
-  let markerSize = 0.05;
 
   function twoTriangles(v: VisitEvent, out: number[]): void {
     evaluatePatch(patch, v.s0, v.t0, p00);
@@ -242,11 +254,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     root.dataset.events = String(trace.events.length);
     player.setCount(trace.events.length);
     setSurfaceGeometry(surface, tessellateUniform([patch], 32));
-    let size = 0;
-    for (const v of patch.points) size = Math.max(size, Math.abs(v));
-    markerSize = 0.045 * Math.max(1, size);
     if (reframe) stage.frame(patch.points, 0.85);
+    framedVisit = -1;
     presetSelect.value = state.preset;
+    followBox.checked = state.follow;
     toleranceRange.input.value = String(state.tolerance);
     toleranceRange.output.textContent = state.tolerance.toFixed(3);
     draw();
@@ -291,6 +302,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const current: number[] = [];
     twoTriangles(c, current);
     setThickSegments(currentWire, current);
+    if (state.follow && framedVisit !== c.id) {
+      // Keep the viewing direction, move in on this rectangle (its corners and test points).
+      const around = [...current];
+      for (const test of f.tests) around.push(...test.surface);
+      stage.frame(around, 1.5);
+      framedVisit = c.id;
+    }
     const gapPairs: number[] = [];
     const midpointTests = f.tests.filter((t) => t.rule === 'midpoint');
     markers.forEach((m, k) => {
@@ -301,15 +319,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       m.label.visible = shown;
       if (!test) return;
       const [x, y, z] = test.surface;
-      for (const marker of [m.pass, m.fail]) {
-        marker.position.set(x, y, z);
-        marker.scale.setScalar(markerSize);
-      }
+      for (const marker of [m.pass, m.fail]) marker.position.set(x, y, z);
       for (const marker of [m.inSquarePass, m.inSquareFail]) {
         marker.position.set(test.s, test.t, 0.05);
         marker.scale.setScalar(0.022);
       }
-      m.label.position.set(x, y, z + markerSize * 3);
+      m.label.position.set(x, y, z);
       setLabelText(m.label, `${test.pass ? '✓' : '✗'} ${test.distance.toFixed(3)}`);
       gapPairs.push(x, y, z, ...test.approximation);
     });
@@ -409,9 +424,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     resize,
     render() {
       const height = ctx.size().height;
+      // Markers keep one size on screen however close the camera follows.
       for (const m of markers) {
-        faceCamera(m.pass, stage.camera);
-        faceCamera(m.fail, stage.camera);
+        for (const marker of [m.pass, m.fail]) {
+          faceCamera(marker, stage.camera);
+          marker.scale.setScalar(stage.camera.position.distanceTo(marker.position) * MARKER_SCREEN_SIZE);
+        }
       }
       renderView(ctx.renderer, squareScene, squareCamera, views[0], height);
       squareLabels.render(squareScene, squareCamera, views[0]);

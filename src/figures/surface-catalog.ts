@@ -84,6 +84,7 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       tolerance: { type: 'number', default: 0.05, min: 0.005, max: 0.5, label: 'Tolerance' },
       event: { type: 'int', default: 0, min: 0, max: 99999, label: 'Trace event (0 = first; past the end = last)' },
       speed: { type: 'number', default: 3, min: 0.5, max: 12, label: 'Events per second' },
+      follow: { type: 'bool', default: true, label: 'Follow the current rectangle' },
     } satisfies ParamSchema,
   },
   'surface-cracks': {
