@@ -29,6 +29,8 @@ export interface CurrentPoint {
   mode: WorkbenchMode;
   triangles: number;
   maxError: number;
+  /** The ring is drawn only when this matches the chart's unit (both change when pixels toggles). */
+  unit: ErrorUnit;
 }
 
 export interface ErrorChart {
@@ -116,7 +118,7 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
 
   let lastSeries: readonly ChartSeries[] = [];
   let lastUnit: ErrorUnit = 'world units';
-  let current: CurrentPoint | null = null;
+  let ringed: CurrentPoint | null = null;
   let chartWidth = 0;
   let chartHeight = 0;
   figure.dataset.chartState = 'busy';
@@ -133,6 +135,7 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
 
   function draw(): void {
     svg.replaceChildren();
+    const current = ringed && ringed.unit === lastUnit ? ringed : null;
     if (chartWidth === 0) return;
     const points = lastSeries.flatMap((s) => s.points).concat(current ? [{ parameter: 0, ...current }] : []);
     const positive = points.filter((p) => p.maxError > 0 && Number.isFinite(p.maxError));
@@ -209,13 +212,13 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
     setData(series, unit, now) {
       lastSeries = series;
       lastUnit = unit;
-      current = now;
+      ringed = now;
       const notes = series.filter((s) => s.note).map((s) => `${SERIES_STYLE[s.mode].name}: ${s.note}`);
       status.textContent = notes.join(' ');
       draw();
     },
     setCurrent(now) {
-      current = now;
+      ringed = now;
       draw();
     },
     setBusy(busy) {

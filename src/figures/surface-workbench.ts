@@ -160,6 +160,9 @@ function roundTo2Significant(value: number): number {
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
   let state = stateFrom(initial);
   let file: LoadedFile | null = null;
+  /** Counts uploads, so a second file (even of the same name) replaces the first. */
+  let fileVersion = 0;
+  let shownFileVersion = 0;
 
   // ---- scene --------------------------------------------------------------------------------
   const scene = new Scene();
@@ -183,6 +186,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   const orbit = new OrbitControls(camera, ctx.canvas);
   orbit.enableDamping = false;
+  // The elevation parameter's range (±85°): straight down, "up" would be parallel to the view.
+  orbit.minPolarAngle = (5 * Math.PI) / 180;
+  orbit.maxPolarAngle = (175 * Math.PI) / 180;
 
   // ---- overlay: busy badge and colour legend ------------------------------------------------
   const badge = document.createElement('p');
@@ -190,7 +196,6 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   badge.setAttribute('aria-hidden', 'true');
   const legend = document.createElement('div');
   legend.className = 'workbench-legend';
-  legend.setAttribute('aria-hidden', 'true');
   // Below the 3D view, inside the figure (so it stays in sight): live numbers and the chart.
   const panel = document.createElement('div');
   panel.className = 'workbench-panel';
@@ -624,13 +629,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   function meshKey(): string {
     const view = meshDependsOnView() ? JSON.stringify(cameraSpec()) : '';
-    return JSON.stringify([state.model, file?.name ?? '', settings(), view]);
+    return JSON.stringify([state.model, fileVersion, settings(), view]);
   }
 
   function chartKey(): string {
     // The mixed sweep always depends on the view.
     const s = settings();
-    return JSON.stringify([state.model, file?.name ?? '', s.pixels, s.rules, s.dice, s.stitch, cameraSpec()]);
+    return JSON.stringify([state.model, fileVersion, s.pixels, s.rules, s.dice, s.stitch, cameraSpec()]);
   }
 
   function setBusy(busy: boolean): void {
@@ -684,7 +689,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         setOpenEdgeLines(response.openEdgePairs);
         setStatus(`Done. Errors in ${response.unit}.`);
         setBusy(false);
-        current = { mode, triangles: shown ? triangleCount(shown.mesh) : 0, maxError: response.maxError };
+        current = { mode, triangles: shown ? triangleCount(shown.mesh) : 0, maxError: response.maxError, unit: response.unit };
         chart.setCurrent(current);
         return;
       }
@@ -732,6 +737,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   function loadModel(): void {
+    shownFileVersion = fileVersion;
     model = modelInfo();
     placeModel();
     current = null;
@@ -750,6 +756,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         parseChannel.send({ kind: 'parse', text }, (response) => {
           if (response.kind === 'parsed') {
             file = { name: chosen.name, patches: response.patches };
+            fileVersion++;
             showError(null);
             root.dataset.fileState = 'loaded';
             commit({ model: FILE_MODEL });
@@ -782,7 +789,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   // ---- state changes ------------------------------------------------------------------------
   function apply(previous: State): void {
-    if (state.model !== previous.model) {
+    if (state.model !== previous.model || (state.model === FILE_MODEL && shownFileVersion !== fileVersion)) {
       loadModel();
       placeCamera();
     } else if (state.azimuth !== previous.azimuth || state.elevation !== previous.elevation || state.zoom !== previous.zoom) {

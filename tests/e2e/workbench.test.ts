@@ -173,6 +173,14 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     expect(await page.getByRole('combobox', { name: /^Model\b/ }).inputValue()).toBe('file');
     expect(await page.locator('.workbench-message').isVisible()).toBe(false);
     expect(countInkPixels(await stageShot(page))).toBeGreaterThan(2000);
+
+    // A second upload, even under the same name, replaces the first: here two quads.
+    await page.getByLabel('Load a patch file').setInputFiles({
+      name: 'quad.bpt',
+      mimeType: 'text/plain',
+      buffer: Buffer.from('2\n1 1\n0 0 0\n1 0 0\n0 1 0\n1 1 1\n1 1\n1 0 0\n2 0 0\n1 1 1\n2 1 0\n'),
+    });
+    await expect.poll(() => trianglesShown(page), { timeout: 20_000 }).toBe(2 * 3 * 3 * 2);
     expect(errors).toEqual([]);
     await context.close();
   });
