@@ -41,7 +41,9 @@ const OVERHEAD_FAR = 34;
 const CURVE_SAMPLES = 160;
 /** The camera view's share of the canvas height; the overhead strip takes the rest. */
 const CAMERA_VIEW_SHARE = 0.6;
-const MIN_DISTANCE = 2.5;
+/** Below about 1.6 the curve's near end reaches the camera's plane: allowed, to show what that costs. */
+const MIN_DISTANCE = 1;
+const NEAR_PLANE_TROUBLE = 2;
 const MAX_DISTANCE = 30;
 
 function curveAt(distance: number): BezierCurve {
@@ -196,7 +198,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
     const error = measurePolylineError(curve, result.params, result.points, { camera: CAMERA, samplesPerSegment: 64 });
     setSegments(String(result.segments) + (result.maxDepthReached ? ' (depth cap reached)' : ''));
-    setError(`${error.maxError.toFixed(2)} px, tolerance ${pixels} px`);
+    setError(
+      Number.isFinite(error.maxError)
+        ? `${error.maxError.toFixed(2)} px, tolerance ${pixels} px`
+        : 'infinite: part of the curve is at or behind the camera',
+    );
     const centre = [0, 0, -distance];
     setWorld(`${pixelsToWorld(CAMERA, 1, centre).toPrecision(2)} world units (image 720 px tall)`);
     distanceRange.input.value = String(distance);
@@ -254,7 +260,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     update(params) {
       pixels = Number(params.pixels);
       target[0] = Number(params.distance);
-      if (ctx.reducedMotion) {
+      // Near the camera each frame may cost thousands of segments: jump there instead of gliding.
+      if (ctx.reducedMotion || Math.min(target[0], distance) < NEAR_PLANE_TROUBLE) {
         distance = target[0];
         redraw();
       } else {

@@ -268,6 +268,11 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     await waitForFigure(page);
     expect(Number(await page.getByLabel('Distance').inputValue())).toBeLessThan(10);
     expect(Number(await stat(page, 'segments'))).toBeGreaterThan(far);
+    // Past the near plane the pixel error is infinite: splits stop only at the depth cap, and say so.
+    await page.getByLabel('Distance').fill('1');
+    await waitForFigure(page);
+    expect(await stat(page, 'segments')).toMatch(/^\d{4,} \(depth cap reached\)$/);
+    expect(await stat(page, 'pixel-error')).toContain('behind the camera');
     expect(errors).toEqual([]);
     await context.close();
   });
