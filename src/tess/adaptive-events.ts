@@ -18,6 +18,8 @@ export type TestPointName = 's-edge-bottom' | 's-edge-top' | 't-edge-left' | 't-
 export const TEST_POINT_NAMES: readonly TestPointName[] = ['s-edge-bottom', 's-edge-top', 't-edge-left', 't-edge-right', 'centre', 'whole'];
 
 export type SurfaceRule = 'midpoint' | 'quarter' | 'angle' | 'ratio' | 'bound';
+/** What a test event was judged by: a configured rule, or displacement's own tests (displaced-tessellation.ts). */
+export type TestRule = SurfaceRule | 'mipmap' | 'subpixel';
 export type SplitDecision = 'split-s' | 'split-t' | 'split-both' | 'accept';
 
 export interface VisitEvent {
@@ -39,7 +41,7 @@ export interface TestEvent {
   /** The visited sub-rectangle. */
   id: number;
   which: TestPointName;
-  rule: SurfaceRule;
+  rule: TestRule;
   /** Where on the patch the test point is (for 'whole': the centre). */
   s: number;
   t: number;
@@ -80,4 +82,33 @@ export interface SizeCapEvent {
   maxLeaves: number;
 }
 
-export type AdaptiveEvent = VisitEvent | TestEvent | DecisionEvent | DepthCapEvent | SizeCapEvent;
+/**
+ * Displacement's mipmap rule on one visited sub-rectangle (before its 'whole' test event): which
+ * level and texels of the min/max mipmap the height range came from, and the bound they give.
+ */
+export interface MipmapQueryEvent {
+  kind: 'mipmap-query';
+  id: number;
+  s0: number;
+  s1: number;
+  t0: number;
+  t1: number;
+  /** Mipmap level read (0 = the map), and its inclusive texel rectangle; level −1: a formula field (no pyramid). */
+  level: number;
+  i0: number;
+  i1: number;
+  j0: number;
+  j1: number;
+  /** true: the exact range of the bilinear map (level 0); false: texel min/max of the level. */
+  exact: boolean;
+  minHeight: number;
+  maxHeight: number;
+  /** World units: the base's certified deviation and the displacement's share. */
+  baseBound: number;
+  displacementBound: number;
+  /** Their sum in the tolerance's unit, against the tolerance. */
+  bound: number;
+  tolerance: number;
+}
+
+export type AdaptiveEvent = VisitEvent | TestEvent | DecisionEvent | DepthCapEvent | SizeCapEvent | MipmapQueryEvent;

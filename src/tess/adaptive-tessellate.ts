@@ -28,13 +28,28 @@
  * (reported as size-cap). Sub-rectangles are visited breadth first over all patches, so a size cap
  * stops the finest levels everywhere rather than starving the last patches.
  *
+ * Displacement (option displacement, displaced-tessellation.ts): the tests judge the displaced
+ * surface D. Rule 'midpoint' runs the rules above on displaced points; 'subpixel' and 'mipmap'
+ * replace them by a projected-size test and by the certified base + mipmap bound ('whole' tests,
+ * the mipmap one preceded by a 'mipmap-query' event). The output is the base mesh displaced, with
+ * normals recomputed from D. Without the option nothing of this runs.
+ *
  * Output: crack-free by stitching (leaf-mesher.ts), or with cracks when stitch is false.
  * Trace: pass onEvent to receive the events of adaptive-events.ts; without it no event objects are
  * built. Each event kind's literal occurs once in this file, on the line that emits it.
  */
-import type { AdaptiveEvent, SplitDecision, SurfaceRule, TestPointName } from './adaptive-events.ts';
+import type { AdaptiveEvent, SplitDecision, SurfaceRule, TestPointName, TestRule } from './adaptive-events.ts';
 import { type BezierPatch, createPatchDerivatives, evaluatePatch, evaluatePatchDerivatives, patchNormal, subPatchControlPoints } from './bezier-patch.ts';
-import type { Camera } from './camera.ts';
+import { type Camera, worldToPixels } from './camera.ts';
+import {
+  type DisplacedBoundReport,
+  type ResolvedSurfaceDisplacement,
+  type SurfaceDisplacement,
+  createDisplacedBoundReport,
+  displacedMeshOf,
+  displacedRectBound,
+  resolveSurfaceDisplacement,
+} from './displaced-tessellation.ts';
 import { TessInputError, requireIntegerIn } from './errors.ts';
 import { LeafList, meshLeaves, snapParam } from './leaf-mesher.ts';
 import type { Mesh } from './mesh.ts';
@@ -68,6 +83,8 @@ export interface AdaptiveSurfaceOptions extends SubdivisionOptions {
    * fails its centre with the sum of the two edge deviations, and one split may be enough).
    */
   centreOnly?: 'both' | 'larger-edge';
+  /** Displace the surface by a height field while tessellating (module comment); omit for none. */
+  displacement?: SurfaceDisplacement;
 }
 
 export interface AdaptiveReport {
@@ -202,12 +219,22 @@ const derivA = createPatchDerivatives();
 const derivB = createPatchDerivatives();
 const normalA = new Float64Array(3);
 const normalB = new Float64Array(3);
+const boundReport: DisplacedBoundReport = createDisplacedBoundReport();
 
 /**
  * Queue record of a sub-rectangle, flat in a Float64Array (no object per node):
  * id, parentId (−1: none), patch, depth, depthS, depthT, s0, s1, t0, t1, then its 4 corner points.
  */
 const RECORD = 22;
+
+/** Corner pairs of pts whose projected length the subpixel test bounds: 4 edges and the diagonal. */
+const SIZE_EDGES: ReadonlyArray<readonly [number, number]> = [[0, 3], [6, 9], [0, 6], [3, 9], [0, 9]];
+
+/** Distance between two points of pts (offsets). */
+function distanceAt(a: number, b: number): number {
+  const dx = pts[a]! - pts[b]!, dy = pts[a + 1]! - pts[b + 1]!, dz = pts[a + 2]! - pts[b + 2]!;
+  return Math.sqrt(dx * dx + dy * dy + dz * dz);
+}
 
 function distance3(a: Float64Array, b: Float64Array): number {
   const dx = a[0]! - b[0]!, dy = a[1]! - b[1]!, dz = a[2]! - b[2]!;
@@ -231,6 +258,8 @@ class AdaptiveSplitter {
     private readonly patches: readonly BezierPatch[],
     private readonly settings: Settings,
     private readonly trace: ((event: AdaptiveEvent) => void) | undefined,
+    /** null: no displacement, the fast path. */
+    private readonly disp: ResolvedSurfaceDisplacement | null,
   ) {
     this.sub = settings.sub;
   }
@@ -269,16 +298,72 @@ class AdaptiveSplitter {
     }
   }
 
+  /** The tested surface at (s, t) into out at offset: D with displacement, else P (border-aware). */
+  private pointAt(p: number, s: number, t: number, out: Float64Array, offset: number): void {
+    const disp = this.disp;
+    if (!disp) {
+      surfacePoint(this.patches[p]!, s, t, out, offset);
+      return;
+    }
+    disp.surfaces[p]!.pointAt(s, t, scratchPoint);
+    out[offset] = scratchPoint[0]!;
+    out[offset + 1] = scratchPoint[1]!;
+    out[offset + 2] = scratchPoint[2]!;
+  }
+
+  /**
+   * Displacement's subpixel and mipmap tests (module comment) on the current sub-rectangle; sets
+   * the split directions through the returned bits (1: s, 2: t), 0 when it passes.
+   */
+  private displacementTest(disp: ResolvedSurfaceDisplacement, p: number, s0: number, s1: number, t0: number, t1: number, sm: number, tm: number): number {
+    const patch = this.patches[p]!;
+    const camera = this.sub.camera ?? null;
+    // Displaced corners c00 c10 c01 c11 (pts 0, 3, 6, 9): the longer side in world units decides
+    // the direction when the base's own error does not.
+    const lenS = Math.max(distanceAt(0, 3), distanceAt(6, 9));
+    const lenT = Math.max(distanceAt(0, 6), distanceAt(3, 9));
+    const longerSide = (): number => (lenS >= 2 * lenT ? 1 : lenT >= 2 * lenS ? 2 : 3);
+    for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = pts[P_CENTRE + c]!;
+    if (disp.rule === 'subpixel') {
+      // Projected length of each edge and of the diagonal, at the depth of its midpoint.
+      let size = 0;
+      for (const [a, b] of SIZE_EDGES) {
+        const len = distanceAt(a, b);
+        if (camera) {
+          for (let c = 0; c < 3; c++) scratchPoint[c] = (pts[a + c]! + pts[b + c]!) / 2;
+          size = Math.max(size, worldToPixels(camera, len, scratchPoint));
+        } else {
+          size = Math.max(size, len);
+        }
+      }
+      return this.judge('whole', 'subpixel', sm, tm, size, disp.subpixelSize) ? longerSide() : 0;
+    }
+    const { degreeS: m, degreeT: n } = patch;
+    subPatchControlPoints(patch, s0, s1, t0, t1, subNet);
+    const baseBound = certifiedDeviationBound(subNet, m, n, boundDirections);
+    const r = displacedRectBound(disp, subNet, m, n, s0, s1, t0, t1, baseBound, camera, boundReport);
+    if (this.trace) {
+      const q = r.query;
+      this.trace({ kind: 'mipmap-query', id: this.id, s0, s1, t0, t1, level: disp.mipmap ? q.level : -1, i0: q.i0, i1: q.i1, j0: q.j0, j1: q.j1, exact: disp.mipmap ? q.exact : false, minHeight: r.minHeight, maxHeight: r.maxHeight, baseBound: r.baseBound, displacementBound: r.displacementBound, bound: r.bound, tolerance: this.sub.tolerance });
+    }
+    if (!this.judge('whole', 'mipmap', sm, tm, r.bound, this.sub.tolerance)) return 0;
+    if (r.baseBound > r.displacementBound) {
+      const es = boundDirections[0]!, et = boundDirections[1]!;
+      return es >= 2 * et ? 1 : et >= 2 * es ? 2 : 3;
+    }
+    return longerSide();
+  }
+
   /** Records one test in the trace and returns whether it failed. */
-  private judge(which: TestPointName, rule: SurfaceRule, s: number, t: number, distance: number, tolerance: number): boolean {
+  private judge(which: TestPointName, rule: TestRule, s: number, t: number, distance: number, tolerance: number): boolean {
     const pass = distance <= tolerance;
     if (this.trace) this.trace({ kind: 'test', id: this.id, which, rule, s, t, surface: [testPoint[0]!, testPoint[1]!, testPoint[2]!], approximation: [approxPoint[0]!, approxPoint[1]!, approxPoint[2]!], distance, tolerance, pass });
     return !pass;
   }
 
   /** The surface at (s, t) against the chord point a + u(b − a) (a, b: offsets in pts). */
-  private chordTest(which: TestPointName, rule: SurfaceRule, patch: BezierPatch, s: number, t: number, a: number, b: number, u: number): boolean {
-    surfacePoint(patch, s, t, testPoint, 0);
+  private chordTest(which: TestPointName, rule: SurfaceRule, p: number, s: number, t: number, a: number, b: number, u: number): boolean {
+    this.pointAt(p, s, t, testPoint, 0);
     for (let c = 0; c < 3; c++) approxPoint[c] = pts[a + c]! + u * (pts[b + c]! - pts[a + c]!);
     return this.judge(which, rule, s, t, inToleranceUnits(this.sub, distance3(testPoint, approxPoint), testPoint), this.sub.tolerance);
   }
@@ -318,10 +403,10 @@ class AdaptiveSplitter {
     const { patches, settings, sub, trace, report } = this;
     for (let p = 0; p < patches.length; p++) {
       const o = this.push(-1, p, 0, 0, 0, 0, 1, 0, 1);
-      surfacePoint(patches[p]!, 0, 0, this.queue, o);
-      surfacePoint(patches[p]!, 1, 0, this.queue, o + 3);
-      surfacePoint(patches[p]!, 0, 1, this.queue, o + 6);
-      surfacePoint(patches[p]!, 1, 1, this.queue, o + 9);
+      this.pointAt(p, 0, 0, this.queue, o);
+      this.pointAt(p, 1, 0, this.queue, o + 3);
+      this.pointAt(p, 0, 1, this.queue, o + 6);
+      this.pointAt(p, 1, 1, this.queue, o + 9);
     }
     // Breadth first: a moving head over the queue (bounded by the leaf cap).
     for (let head = 0; head < this.queued; head++) {
@@ -341,13 +426,20 @@ class AdaptiveSplitter {
 
       // The 4 edge midpoints and the centre: needed for the children whatever the rules.
       // Corners in pts: c00 = 0, c10 = 3, c01 = 6, c11 = 9.
-      surfacePoint(patch, sm, t0, pts, P_BOTTOM);
-      surfacePoint(patch, sm, t1, pts, P_TOP);
-      surfacePoint(patch, s0, tm, pts, P_LEFT);
-      surfacePoint(patch, s1, tm, pts, P_RIGHT);
-      surfacePoint(patch, sm, tm, pts, P_CENTRE);
+      this.pointAt(p, sm, t0, pts, P_BOTTOM);
+      this.pointAt(p, sm, t1, pts, P_TOP);
+      this.pointAt(p, s0, tm, pts, P_LEFT);
+      this.pointAt(p, s1, tm, pts, P_RIGHT);
+      this.pointAt(p, sm, tm, pts, P_CENTRE);
       let sFail = false, tFail = false, centreFail = false;
-      if (settings.midpoint) {
+      // subpixel and mipmap replace the configured rules (displaced-tessellation.ts).
+      const replaced = this.disp !== null && this.disp.rule !== 'midpoint';
+      if (replaced) {
+        const split = this.displacementTest(this.disp!, p, s0, s1, t0, t1, sm, tm);
+        sFail = (split & 1) !== 0;
+        tFail = (split & 2) !== 0;
+      }
+      if (settings.midpoint && !replaced) {
         // The lecture's five tests: edge midpoints against chord midpoints, the centre against the diagonal's.
         sFail = this.midpointTest('s-edge-bottom', sm, t0, P_BOTTOM, 0, 3) || sFail;
         sFail = this.midpointTest('s-edge-top', sm, t1, P_TOP, 6, 9) || sFail;
@@ -355,26 +447,26 @@ class AdaptiveSplitter {
         tFail = this.midpointTest('t-edge-right', s1, tm, P_RIGHT, 3, 9) || tFail;
         centreFail = this.midpointTest('centre', sm, tm, P_CENTRE, 0, 9) || centreFail;
       }
-      if (settings.quarter) {
+      if (settings.quarter && !replaced) {
         for (let k = 1; k <= 3; k += 2) {
           const u = k / 4;
           const s = snapParam(s0 + (s1 - s0) * u);
           const t = snapParam(t0 + (t1 - t0) * u);
-          sFail = this.chordTest('s-edge-bottom', 'quarter', patch, s, t0, 0, 3, u) || sFail;
-          sFail = this.chordTest('s-edge-top', 'quarter', patch, s, t1, 6, 9, u) || sFail;
-          tFail = this.chordTest('t-edge-left', 'quarter', patch, s0, t, 0, 6, u) || tFail;
-          tFail = this.chordTest('t-edge-right', 'quarter', patch, s1, t, 3, 9, u) || tFail;
-          centreFail = this.chordTest('centre', 'quarter', patch, s, t, 0, 9, u) || centreFail;
+          sFail = this.chordTest('s-edge-bottom', 'quarter', p, s, t0, 0, 3, u) || sFail;
+          sFail = this.chordTest('s-edge-top', 'quarter', p, s, t1, 6, 9, u) || sFail;
+          tFail = this.chordTest('t-edge-left', 'quarter', p, s0, t, 0, 6, u) || tFail;
+          tFail = this.chordTest('t-edge-right', 'quarter', p, s1, t, 3, 9, u) || tFail;
+          centreFail = this.chordTest('centre', 'quarter', p, s, t, 0, 9, u) || centreFail;
         }
       }
-      if (settings.ratio) {
+      if (settings.ratio && !replaced) {
         sFail = this.ratioTest('s-edge-bottom', sm, t0, P_BOTTOM, 0, 3) || sFail;
         sFail = this.ratioTest('s-edge-top', sm, t1, P_TOP, 6, 9) || sFail;
         tFail = this.ratioTest('t-edge-left', s0, tm, P_LEFT, 0, 6) || tFail;
         tFail = this.ratioTest('t-edge-right', s1, tm, P_RIGHT, 3, 9) || tFail;
         centreFail = this.ratioTest('centre', sm, tm, P_CENTRE, 0, 9) || centreFail;
       }
-      if (settings.angle) {
+      if (settings.angle && !replaced) {
         // Edge tangents along the edge at both ends; the centre: the normals at the diagonal's ends.
         sFail = this.tangentTest('s-edge-bottom', patch, true, s0, t0, s1, t0, P_BOTTOM) || sFail;
         sFail = this.tangentTest('s-edge-top', patch, true, s0, t1, s1, t1, P_TOP) || sFail;
@@ -385,7 +477,7 @@ class AdaptiveSplitter {
         for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = pts[P_CENTRE + c]!;
         centreFail = this.judge('centre', 'angle', sm, tm, tangentAngleDeg(normalA, normalB, 3), sub.maxAngleDeg) || centreFail;
       }
-      if (settings.bound) {
+      if (settings.bound && !replaced) {
         const { degreeS: m, degreeT: n } = patch;
         subPatchControlPoints(patch, s0, s1, t0, t1, subNet);
         let bound = certifiedDeviationBound(subNet, m, n, boundDirections);
@@ -462,8 +554,13 @@ class AdaptiveSplitter {
 
 /** Tessellates the patches adaptively; see the module comment for the rules, caps and output. */
 export function tessellateAdaptive(patches: readonly BezierPatch[], options: AdaptiveSurfaceOptions): AdaptiveResult {
-  const splitter = new AdaptiveSplitter(patches, resolveSurfaceOptions(options), options.onEvent);
+  const settings = resolveSurfaceOptions(options);
+  const disp = options.displacement
+    ? resolveSurfaceDisplacement(patches, options.displacement, settings.sub.camera ?? null, settings.sub.camera ? null : settings.sub.tolerance)
+    : null;
+  const splitter = new AdaptiveSplitter(patches, settings, options.onEvent, disp);
   splitter.run();
-  const mesh = meshLeaves(patches, splitter.leaves, options.stitch ?? true);
+  const base = meshLeaves(patches, splitter.leaves, options.stitch ?? true);
+  const mesh = disp ? displacedMeshOf(base, disp) : base;
   return { mesh, leaves: splitter.leaves, report: splitter.report };
 }

@@ -22,7 +22,7 @@
  * gradients are always analytic: differencing the displaced surface itself would smear the kinks of a
  * bilinear map.
  *
- * ## How the three subdivision choices plug into adaptive tessellation (design note, not wired in)
+ * ## How the three subdivision choices plug into adaptive tessellation (design note)
  *
  * The splitter keeps its structure (visit a sub-rectangle, test, split s / t / both, or accept); only
  * the surface its tests evaluate and the acceptance test change. Output for every mode — uniform,
@@ -48,7 +48,8 @@
  *    worldToPixels at R's nearest depth, as the certified rule does. Split direction: the height
  *    range alone does not say; split both ways, or the longer side in world units.
  *
- * tests/unit/displacement-rules.test.ts runs all three on a reference splitter over the spike map.
+ * Wired in by displaced-tessellation.ts; tests/unit/displacement-tessellate.test.ts checks the three
+ * rules through the real tessellators on the spike map.
  */
 import type { Camera } from './camera.ts';
 import { worldToPixels } from './camera.ts';

@@ -14,10 +14,24 @@
  * Optional `tolerance` (world units): a subpatch also splits until every one of its K × K cells
  * passes the certified bound of adaptive-tessellate.ts, so the measured error is ≤ tolerance.
  * Caps: maxDepth splits per direction, maxTriangles (subpatches × 2K² ≤ it); both are reported.
+ *
+ * Displacement (option displacement, displaced-tessellation.ts), by its rule:
+ *   midpoint  no extra split: the dice samples D at its grid only, and may miss what lies between;
+ *   subpixel  a subpatch also splits until its cells are at most subpixelSize (pixels through the
+ *             camera, else world units; judged by the base net's extent / K);
+ *   mipmap    needs tolerance: every cell must pass base bound + mipmap displacement bound.
+ * The diced mesh is then displaced with recomputed normals.
  */
 import { type BezierPatch, subPatchControlPoints } from './bezier-patch.ts';
 import { certifiedDeviationBound, MAX_SURFACE_DEPTH, minNetDepth } from './adaptive-tessellate.ts';
 import type { Camera } from './camera.ts';
+import {
+  type SurfaceDisplacement,
+  createDisplacedBoundReport,
+  displacedMeshOf,
+  displacedRectBound,
+  resolveSurfaceDisplacement,
+} from './displaced-tessellation.ts';
 import { TessInputError, requireIntegerIn, requirePositive } from './errors.ts';
 import { LeafList, diceParam, meshLeaves, snapParam } from './leaf-mesher.ts';
 import type { Mesh } from './mesh.ts';
@@ -45,6 +59,8 @@ export interface MixedSurfaceOptions {
   /** Output size cap, default 2^21 triangles. */
   maxTriangles?: number;
   /** Receives each accepted subpatch (for figures that colour subpatch borders). */
+  /** Displace the surface by a height field (module comment); omit for none. */
+  displacement?: SurfaceDisplacement;
   onSubpatch?: (subpatch: { patchIndex: number; s0: number; s1: number; t0: number; t1: number; depth: number; size: number }) => void;
 }
 
@@ -90,6 +106,7 @@ function netExtents(q: Float64Array, m: number, n: number, out: Float64Array): v
 }
 
 const extents = new Float64Array(2);
+const cellBound = createDisplacedBoundReport();
 
 /** Tessellates the patches in the mixed (REYES) way; see the module comment. */
 export function tessellateMixed(patches: readonly BezierPatch[], options: MixedSurfaceOptions): MixedResult {
@@ -108,6 +125,12 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
   const maxDepth = requireIntegerIn('maxDepth', options.maxDepth ?? 16, 0, MAX_SURFACE_DEPTH);
   const maxTriangles = requireIntegerIn('maxTriangles', options.maxTriangles ?? DEFAULT_MIXED_MAX_TRIANGLES, 2 * K * K, 1 << 24);
   const maxSubpatches = Math.floor(maxTriangles / (2 * K * K));
+  const disp = options.displacement ? resolveSurfaceDisplacement(patches, options.displacement, camera, tolerance) : null;
+  if (disp?.rule === 'mipmap' && tolerance === null) {
+    throw new TessInputError('the mipmap displacement rule in mixed mode needs a tolerance (world units) for its certified cells');
+  }
+  // subpixel: a subpatch of K cells per side is small enough once its size is K cell targets.
+  const cellTarget = disp?.rule === 'subpixel' ? disp.subpixelSize * K : Infinity;
 
   const report: MixedReport = { subpatches: 0, depthCapHits: 0, sizeCapHits: 0, deepest: 0 };
   const subpatches = new LeafList();
@@ -128,17 +151,20 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
       scale = minDepth > camera.near ? camera.focalPx / minDepth : Infinity;
     }
     const sizeS = extents[0]! * scale, sizeT = extents[1]! * scale;
-    let splitS = sizeS > target;
-    let splitT = sizeT > target;
+    let splitS = sizeS > target || sizeS > cellTarget;
+    let splitT = sizeT > target || sizeT > cellTarget;
     if (!splitS && !splitT && tolerance !== null) {
       // Certified: every diced cell must pass; a failing cell splits the subpatch both ways.
+      const withMipmap = disp?.rule === 'mipmap';
       let worst = 0;
       for (let b = 0; b < K && worst <= tolerance; b++) {
         for (let a = 0; a < K && worst <= tolerance; a++) {
           const cs0 = diceParam(s0, s1, a, K), cs1 = diceParam(s0, s1, a + 1, K);
           const ct0 = diceParam(t0, t1, b, K), ct1 = diceParam(t0, t1, b + 1, K);
           subPatchControlPoints(patch, cs0, cs1, ct0, ct1, cellNet);
-          worst = Math.max(worst, certifiedDeviationBound(cellNet, m, n));
+          const baseBound = certifiedDeviationBound(cellNet, m, n);
+          const cell = withMipmap ? displacedRectBound(disp!, cellNet, m, n, cs0, cs1, ct0, ct1, baseBound, null, cellBound).bound : baseBound;
+          worst = Math.max(worst, cell);
         }
       }
       if (worst > tolerance) splitS = splitT = true;
@@ -172,6 +198,7 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
   }
 
   // Dice: K × K cells per subpatch, meshed crack-free (boundary cells stitched to neighbours).
-  const mesh = meshLeaves(patches, subpatches, options.stitch ?? true, K);
+  const base = meshLeaves(patches, subpatches, options.stitch ?? true, K);
+  const mesh = disp ? displacedMeshOf(base, disp) : base;
   return { mesh, subpatches, report };
 }

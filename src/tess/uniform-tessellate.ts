@@ -13,8 +13,13 @@
  * (R_i = Σ_j B_j(t) P_ij), so each vertex costs (m+1) multiply-adds per coordinate for the point and
  * each tangent. Nothing is allocated per vertex. Border vertices come from patch-borders.ts so that
  * neighbouring patches' border vertices are bit-identical (weld by position joins them).
+ *
+ * Displacement (option displacement): the grid is made as above, then moved onto the displaced
+ * surfaces with recomputed normals (displaced-tessellation.ts); the rule is irrelevant here, since a
+ * uniform grid samples the map where it falls.
  */
 import { type BezierPatch, MAX_PATCH_DEGREE, patchExtent, patchNormal } from './bezier-patch.ts';
+import { type SurfaceDisplacement, displacedMeshOf, resolveSurfaceDisplacement } from './displaced-tessellation.ts';
 import { TessInputError, requireIntegerIn } from './errors.ts';
 import type { Mesh } from './mesh.ts';
 import { type PatchBorder, borderPoint, canonicalBorders, canonicalCurvePoint } from './patch-borders.ts';
@@ -68,8 +73,19 @@ const dR = new Float64Array((MAX_PATCH_DEGREE + 1) * 3);
 const fallbackNormal = new Float64Array(3);
 const borderScratch = new Float64Array(3);
 
+export interface UniformSurfaceOptions {
+  /** Displace the grid by a height field (module comment); omit for none. */
+  displacement?: SurfaceDisplacement;
+}
+
 /** Uniform N×M tessellation of every patch (segmentsT defaults to segmentsS). */
-export function tessellateUniform(patches: readonly BezierPatch[], segmentsS: number, segmentsT = segmentsS): Mesh {
+export function tessellateUniform(patches: readonly BezierPatch[], segmentsS: number, segmentsT = segmentsS, options: UniformSurfaceOptions = {}): Mesh {
+  const base = tessellateUniformBase(patches, segmentsS, segmentsT);
+  if (!options.displacement) return base;
+  return displacedMeshOf(base, resolveSurfaceDisplacement(patches, options.displacement, null, null));
+}
+
+function tessellateUniformBase(patches: readonly BezierPatch[], segmentsS: number, segmentsT: number): Mesh {
   requireIntegerIn('segments in s', segmentsS, 1, MAX_UNIFORM_SEGMENTS);
   requireIntegerIn('segments in t', segmentsT, 1, MAX_UNIFORM_SEGMENTS);
   const nS = segmentsS;
