@@ -1,9 +1,8 @@
 /**
- * The surface workbench's Web Worker: tessellates, measures and sweeps off the main thread, so the
- * page never stalls however big the job. Stateless (see workbench-protocol.ts): the page cancels a
- * job by terminating the worker.
- *
- * Loaded with `new Worker(new URL('./workbench-worker.ts', import.meta.url), { type: 'module' })`.
+ * The jobs of the surface workbench's Web Worker (workbench-worker.ts): tessellate and measure a
+ * model, sweep the three modes for the chart, parse a user's patch file. Stateless: every request
+ * carries all it needs, so the page can cancel a job by terminating the worker. No DOM here, so
+ * the unit tests run the same code in Node.
  */
 import { type BezierPatch } from '../tess/bezier-patch.ts';
 import { makeCamera, type Camera } from '../tess/camera.ts';
@@ -97,6 +96,9 @@ function measure(patches: readonly BezierPatch[], mesh: Mesh, settings: Tessella
   });
 }
 
+/** Marks a triangle whose rectangle was not found (a bug: every triangle lies in one leaf). */
+export const DEPTH_NOT_FOUND = 255;
+
 /** Halvings that make an interval of this length (exact for the dyadic splits of the tessellators). */
 function halvings(length: number): number {
   return Math.max(0, Math.round(-Math.log2(length)));
@@ -145,7 +147,7 @@ function triangleDepths(mesh: Mesh, tessellation: Tessellation): Uint8Array {
         if (keys.has(`${patch},${ds},${dt},${Math.floor(sc * 2 ** ds)},${Math.floor(tc * 2 ** dt)}`)) found = Math.max(ds, dt);
       }
     }
-    depths[tri] = Math.max(0, found);
+    depths[tri] = found < 0 ? DEPTH_NOT_FOUND : found;
   }
   return depths;
 }
@@ -215,11 +217,10 @@ function messageOf(error: unknown): string {
   return `unexpected failure: ${error instanceof Error ? error.message : String(error)}`;
 }
 
-function post(message: WorkbenchResponse, transfer: Transferable[] = []): void {
-  self.postMessage(message, { transfer });
-}
+export type PostResponse = (message: WorkbenchResponse, transfer?: Transferable[]) => void;
 
-function handle(request: WorkbenchRequest): void {
+/** Runs one request, posting its answers in order (the last one has final: true). */
+export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): void {
   const { id } = request;
   try {
     switch (request.kind) {
@@ -271,5 +272,3 @@ function handle(request: WorkbenchRequest): void {
     post({ kind: 'failed', id, final: true, message: messageOf(error) });
   }
 }
-
-self.addEventListener('message', (event: MessageEvent<WorkbenchRequest>) => handle(event.data));

@@ -131,7 +131,8 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     await page.mouse.up();
     // Come closer too: nearer surface covers more pixels, so it needs more triangles.
     await page.mouse.wheel(0, -400);
-    await expect.poll(() => trianglesShown(page), { timeout: 30_000 }).not.toBe(before);
+    // The figure waits for the camera to rest (a short debounce), then asks the worker again.
+    await page.waitForTimeout(600);
     await waitForResult(page);
     expect(await trianglesShown(page)).toBeGreaterThan(before);
     await expect.poll(() => page.url()).toContain('azimuth=');
