@@ -7,9 +7,11 @@
  * an edge used by one triangle is either a natural opening (on a patch border no other patch
  * shares) or a crack. The counts are shown and exposed as data attributes; crack edges are drawn
  * thick and dashed; the right view magnifies the widest crack, over a dark backdrop so the gap
- * shows as a dark sliver.
+ * shows as a dark sliver. The hole lies in the plane through the long edge and the vertex that
+ * misses it, nearly along the surface normal, so from above it is seen edge-on; the magnified view
+ * looks at it face-on instead.
  */
-import { PerspectiveCamera, Vector3 } from 'three';
+import { BufferAttribute, BufferGeometry, DoubleSide, FrontSide, Mesh, MeshBasicMaterial, MeshLambertMaterial, PerspectiveCamera, Vector3, type Material } from 'three';
 import type { FigureContext, FigureInstance } from './figure.ts';
 import type { ParamValues } from '../app/params.ts';
 import { tessellateAdaptive } from '../tess/adaptive-tessellate.ts';
@@ -65,11 +67,20 @@ function classifyOpenEdges(mesh: CoreMesh, shared: ReadonlySet<string>): { open:
  * The widest T-junction gap: for each crack edge inside one patch, the vertices of other crack
  * edges on the same parameter line strictly between its ends, and their distance to the edge.
  */
-function widestGap(mesh: CoreMesh, cracks: readonly EdgeUse[]): { centre: [number, number, number]; length: number; width: number } | null {
+interface Gap {
+  centre: [number, number, number];
+  length: number;
+  width: number;
+  /** The hole: the long edge's ends and the vertex that misses it (9 numbers). */
+  triangle: number[];
+}
+
+/** T-junction holes inside patches: each vertex of a finer side on a longer crack edge. */
+function gapsOf(mesh: CoreMesh, cracks: readonly EdgeUse[]): Gap[] {
   const P = mesh.positions, ST = mesh.params, id = mesh.patchIds;
   const ends = new Set<number>();
   for (const e of cracks) ends.add(e.a).add(e.b);
-  let best: { centre: [number, number, number]; length: number; width: number } | null = null;
+  const found: Gap[] = [];
   for (const e of cracks) {
     const pa = id[e.a]!;
     if (id[e.b] !== pa) continue;
@@ -90,10 +101,34 @@ function widestGap(mesh: CoreMesh, cracks: readonly EdgeUse[]): { centre: [numbe
       const vx = P[v * 3]! - ax, vy = P[v * 3 + 1]! - ay, vz = P[v * 3 + 2]! - az;
       const u = Math.min(1, Math.max(0, (vx * dx + vy * dy + vz * dz) / length2));
       const width = Math.hypot(vx - u * dx, vy - u * dy, vz - u * dz);
-      if (!best || width > best.width) best = { centre: [ax + vx / 2 + (u * dx) / 2, ay + vy / 2 + (u * dy) / 2, az + vz / 2 + (u * dz) / 2], length: Math.sqrt(length2), width };
+      found.push({
+        centre: [ax + vx / 2 + (u * dx) / 2, ay + vy / 2 + (u * dy) / 2, az + vz / 2 + (u * dz) / 2],
+        length: Math.sqrt(length2),
+        width,
+        triangle: [ax, ay, az, P[v * 3]!, P[v * 3 + 1]!, P[v * 3 + 2]!, ax + dx, ay + dy, az + dz],
+      });
     }
   }
-  return best;
+  return found;
+}
+
+/**
+ * The gap the magnified view shows: of the (nearly) widest, the one whose hole faces the eye most
+ * (a hole is a thin triangle; seen edge-on, or from the side where the surface covers it, it hides).
+ */
+function widestGap(gaps: readonly Gap[], eye: Vector3): Gap | null {
+  const widest = Math.max(0, ...gaps.map((g) => g.width));
+  const a = new Vector3(), b = new Vector3(), c = new Vector3(), n = new Vector3(), toEye = new Vector3();
+  const facing = (g: Gap): number => {
+    const t = g.triangle;
+    a.set(t[0]!, t[1]!, t[2]!);
+    b.set(t[3]!, t[4]!, t[5]!).sub(a);
+    c.set(t[6]!, t[7]!, t[8]!).sub(a);
+    n.crossVectors(b, c).normalize();
+    toEye.copy(eye).sub(a).normalize();
+    return Math.abs(n.dot(toEye));
+  };
+  return gaps.filter((g) => g.width >= widest * 0.8).sort((x, y) => facing(y) - facing(x))[0] ?? null;
 }
 
 function edgePairs(mesh: CoreMesh, edges: readonly EdgeUse[]): number[] {
@@ -110,7 +145,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const surface = createSurfaceMesh();
   const wire = createThickSegments([], { color: ROLE.wire, width: 1 });
   const crackLines = createThickSegments([], { color: PALETTE.vermillion, width: 3, dashed: true });
-  stage.scene.add(surface, wire, crackLines);
+  // The holes themselves, filled, so that a gap thinner than a pixel still shows.
+  const holes = new Mesh(new BufferGeometry(), new MeshBasicMaterial({ color: PALETTE.vermillion, side: DoubleSide }));
+  stage.scene.add(surface, wire, crackLines, holes);
+  // The magnified view draws front faces only: through a crack it then shows the dark backdrop,
+  // not the back of the surface behind it, so every hole is unmistakable.
+  const frontOnly = new MeshLambertMaterial({ color: ROLE.surface, side: FrontSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 });
+  const doubleSided = surface.material as Material;
   const inset = new PerspectiveCamera(30, 1, 0.001, 100);
   inset.up.set(0, 0, 1);
   const focus = new Vector3();
@@ -152,6 +193,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setSurfaceGeometry(surface, mesh);
     setThickSegments(wire, meshEdgePairs(mesh));
     setThickSegments(crackLines, edgePairs(mesh, cracks));
+    const holeGaps = gapsOf(mesh, cracks);
+    holes.geometry.dispose();
+    holes.geometry = new BufferGeometry();
+    holes.geometry.setAttribute('position', new BufferAttribute(Float32Array.from(holeGaps.flatMap((g) => g.triangle)), 3));
     root.dataset.stitch = String(state.stitch);
     root.dataset.triangles = String(mesh.indices.length / 3);
     root.dataset.openEdges = String(open.length);
@@ -161,7 +206,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setCracks(cracks.length === 0 ? '0: no gaps' : `${cracks.length}: gaps inside the surface`);
     legend.textContent = state.stitch
       ? 'Stitched: each big triangle next to smaller ones is fanned to their vertices, so every inner edge is shared by two triangles.'
-      : 'Not stitched: red dashed edges belong to one triangle only; the dark slivers between them in the magnified view are holes.';
+      : 'Not stitched: red dashed edges belong to one triangle only, and the holes between them are filled in red so that even the thinnest shows.';
 
     if (refocus || framedModel !== state.model) {
       if (framedModel !== state.model) stage.frame(mesh.positions, 1.0);
@@ -170,7 +215,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       // switching stitching on shows the same place closed.
       const unstitched = state.stitch ? tessellateAdaptive(model.patches, { tolerance: state.tolerance, stitch: false }).mesh : mesh;
       const gaps = state.stitch ? classifyOpenEdges(unstitched, shared).cracks : cracks;
-      const widest = widestGap(unstitched, gaps);
+      const widest = widestGap(gapsOf(unstitched, gaps), stage.camera.position);
       if (widest) {
         focus.set(...widest.centre);
         focusSize = widest.length;
@@ -220,10 +265,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       inset.updateProjectionMatrix();
       inset.lookAt(focus);
       ctx.renderer.setClearColor(INSET_BACKDROP, 1);
+      surface.material = frontOnly;
       renderView(ctx.renderer, stage.scene, inset, views[1], height);
+      surface.material = doubleSided;
       ctx.renderer.setClearColor(0xffffff, 1);
     },
     dispose() {
+      frontOnly.dispose();
       stage.dispose();
     },
   };
