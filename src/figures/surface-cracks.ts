@@ -209,7 +209,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       : 'Not stitched: red dashed edges belong to one triangle only, and the holes between them are filled in red so that even the thinnest shows.';
 
     if (refocus || framedModel !== state.model) {
-      if (framedModel !== state.model) stage.frame(mesh.positions, 1.0);
+      if (framedModel !== state.model) stage.frame(mesh.positions, state.model === 'teapot' ? 0.8 : 1.0);
       framedModel = state.model;
       // Focus the inset on the longest crack edge of the unstitched mesh (the widest gap), so
       // switching stitching on shows the same place closed.

@@ -93,6 +93,23 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await context.close();
   });
 
+  it('drags a control point with the pointer', async () => {
+    const { page, errors } = await openPage(`#/${slugOf('surface-control-mesh')}/2`);
+    const before = await stat(page, 'point');
+    const shot = await stageShot(page);
+    const box = (await page.locator('.patch-handle[data-point="5"]').boundingBox())!;
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width / 2 + 10, box.y + box.height / 2 - 40, { steps: 5 });
+    await page.mouse.up();
+    await waitForFigure(page);
+    expect(await stat(page, 'point')).not.toBe(before);
+    expect(await stat(page, 'point')).toMatch(/^P11 = /);
+    expect(countChangedPixels(shot, await stageShot(page))).toBeGreaterThan(200);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
   it('keeps the surface inside the hull while a point is pushed far out', async () => {
     const { page, errors } = await openPage(`#/${slugOf('surface-hull')}/1`);
     const handle = page.locator('.patch-handle[data-point="6"]');
