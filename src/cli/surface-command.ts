@@ -3,6 +3,8 @@
  *   [--segments N] [--tolerance T | --pixels P --camera "..."] [--rules ...] [--min-depth N] [--max-depth N]
  *   [--centre-only both|larger-edge] [--subpatch-pixels P | --subpatch-size W] [--dice K] [--no-stitch]
  *   [--max-leaves N] [--repeat N]
+ *   [--displace FILE.png|procedural:NAME --amplitude A [--displace-offset C] [--displace-tangents AS,AT]
+ *    [--displace-rule midpoint|mipmap|subpixel]]
  *   [--out mesh.obj]`
  *
  * Writes a Wavefront OBJ (one `g patch-<index>` per patch, 0-based in file order; `vt` = the
@@ -13,10 +15,20 @@
  * when --pixels is given, else world units.
  * Flags mean what they mean for `curve` (args.ts). Mixed mode: --subpatch-pixels with --camera, or
  * --subpatch-size in world units; --tolerance there is an optional certified bound on the cells.
+ *
+ * Displacement (displaced-tessellation.ts): --displace moves the surface along its normal by the map
+ * times --amplitude, in every mode, with normals recomputed. --displace-rule (adaptive and mixed;
+ * default mipmap) says how splitting sees it; subpixel needs --camera (triangles under one pixel).
+ * maxError is then measured against the displaced surface, with samples at most half a texel apart
+ * (meanError is null: the displaced measure has none), and the stats add a "displacement" entry.
  */
 import { readFileSync, writeFileSync } from 'node:fs';
 import { type AdaptiveSurfaceOptions, MAX_LEAVES_HARD_CAP, tessellateAdaptive } from '../tess/adaptive-tessellate.ts';
 import type { BezierPatch } from '../tess/bezier-patch.ts';
+import { displacedPatches } from '../tess/displaced-patch.ts';
+import type { SurfaceDisplacement } from '../tess/displaced-tessellation.ts';
+import { measureDisplacedError } from '../tess/displacement.ts';
+import type { MinMaxMipmap } from '../tess/minmax-mipmap.ts';
 import type { Mesh } from '../tess/mesh.ts';
 import { tessellateMixed, MAX_DICE, type MixedSurfaceOptions } from '../tess/mixed-tessellate.ts';
 import { MODEL_NAMES, isModelName, getModel } from '../tess/models/index.ts';
@@ -33,14 +45,17 @@ import {
   parseNumberFlag,
   subdivisionOptionsFromFlags,
 } from './args.ts';
+import { DISPLACEMENT_FLAGS, DISPLACEMENT_USAGE, displacementFromFlags } from './height-map-file.ts';
 
 const USAGE =
   'surface --model teapot|teacup|teaspoon|FILE --mode uniform|adaptive|mixed [--segments N] ' +
   '[--tolerance T | --pixels P --camera "eye=x,y,z target=x,y,z fov=DEG height=PX"] [--rules midpoint,quarter,angle,ratio,bound] ' +
-  '[--centre-only both|larger-edge] [--subpatch-pixels P | --subpatch-size W] [--dice K] [--no-stitch] [--max-leaves N] [--repeat N] [--out mesh.obj]';
+  '[--centre-only both|larger-edge] [--subpatch-pixels P | --subpatch-size W] [--dice K] [--no-stitch] [--max-leaves N] [--repeat N] ' +
+  `${DISPLACEMENT_USAGE} [--out mesh.obj]`;
 
 const FLAGS = {
   ...SUBDIVISION_FLAGS,
+  ...DISPLACEMENT_FLAGS,
   model: 'value',
   mode: 'value',
   segments: 'value',
@@ -108,6 +123,25 @@ function median(values: number[]): number {
   return sorted.length % 2 === 1 ? sorted[mid]! : (sorted[mid - 1]! + sorted[mid]!) / 2;
 }
 
+/**
+ * The stats' error under displacement: measured against the displaced surfaces, with samples at
+ * most half a texel apart (a map's texel, or 1/256 for a formula: the spike's width), so a peak
+ * inside a large triangle is measured rather than stepped over.
+ */
+function measureDisplaced(
+  patches: readonly BezierPatch[],
+  displacement: SurfaceDisplacement,
+  mesh: Mesh,
+  samplesPerEdge: number,
+  camera: ReturnType<typeof cameraFromFlags> | undefined,
+): { maxError: number; meanError: number; triangles: number; vertices: number } {
+  const map = (displacement.field as { mipmap?: MinMaxMipmap }).mipmap?.map;
+  const spacing = 0.5 / (map ? Math.max(map.width, map.height) : 256);
+  const surfaces = displacedPatches(patches, displacement.field, displacement);
+  const report = measureDisplacedError(surfaces, mesh, { maxParamSpacing: spacing, samplesPerEdge, ...(camera ? { camera } : {}) });
+  return { maxError: report.maxError, meanError: NaN, triangles: mesh.indices.length / 3, vertices: mesh.positions.length / 3 };
+}
+
 export const surfaceCommand: CliCommand = {
   summary: 'tessellate Bezier patches (teaset, presets or a file) uniform, adaptive or mixed; write OBJ, print stats',
   usage: USAGE,
@@ -129,20 +163,32 @@ export const surfaceCommand: CliCommand = {
     const errorSamples = parseIntegerFlag('error-samples', f.get('error-samples') ?? '4', 1, 64);
     const stitch = !f.has('no-stitch');
     const patches = loadModelPatches(model);
+    const displaceFlags = displacementFromFlags(args);
+    let displacement: SurfaceDisplacement | undefined;
+    if (displaceFlags) {
+      displacement = { field: displaceFlags.field, ...displaceFlags.options, rule: displaceFlags.rule };
+      if (mode === 'uniform' && f.has('displace-rule')) throw new CliUsageError('--displace-rule is used only with --mode adaptive or mixed (uniform samples the map where its grid falls)');
+      if (displaceFlags.rule === 'subpixel') {
+        const camera = cameraFromFlags(args);
+        if (!camera) throw new CliUsageError('--displace-rule subpixel needs --camera "eye=x,y,z target=x,y,z fov=DEG height=PX" (it dices to triangles under one pixel)');
+        displacement.camera = camera;
+      }
+    }
 
     let run: () => Mesh;
     let errorCamera = undefined as ReturnType<typeof cameraFromFlags> | undefined;
     const details: Record<string, unknown> = { mode };
     if (mode === 'uniform') {
-      only(['tolerance', 'pixels', 'rules', 'min-depth', 'max-depth', 'max-angle', 'max-ratio', 'max-leaves', 'centre-only', 'no-stitch', 'camera'], 'adaptive or mixed');
+      only(['tolerance', 'pixels', 'rules', 'min-depth', 'max-depth', 'max-angle', 'max-ratio', 'max-leaves', 'centre-only', 'no-stitch', 'camera', 'displace-rule'], 'adaptive or mixed');
       only(['subpatch-pixels', 'subpatch-size', 'dice'], 'mixed');
       const segments = parseIntegerFlag('segments', f.get('segments') ?? '16', 1, MAX_UNIFORM_SEGMENTS);
       details.segments = segments;
-      run = () => tessellateUniform(patches, segments);
+      run = () => tessellateUniform(patches, segments, segments, displacement ? { displacement } : {});
     } else if (mode === 'adaptive') {
       only(['segments'], 'uniform');
       only(['subpatch-pixels', 'subpatch-size', 'dice'], 'mixed');
       const options: AdaptiveSurfaceOptions = { ...subdivisionOptionsFromFlags(args), stitch };
+      if (displacement) options.displacement = displacement;
       const maxLeaves = f.get('max-leaves');
       if (maxLeaves !== undefined) options.maxLeaves = parseIntegerFlag('max-leaves', maxLeaves, 1, MAX_LEAVES_HARD_CAP);
       const centreOnly = f.get('centre-only');
@@ -164,6 +210,11 @@ export const surfaceCommand: CliCommand = {
       const options: MixedSurfaceOptions = { stitch };
       const camera = cameraFromFlags(args);
       if (camera) options.camera = camera;
+      if (displacement) {
+        // Mixed measures pixels through its own camera (the same one --camera gave).
+        const { camera: _subpixelCamera, ...rest } = displacement;
+        options.displacement = rest;
+      }
       const px = f.get('subpatch-pixels');
       const size = f.get('subpatch-size');
       if (px !== undefined) {
@@ -198,7 +249,10 @@ export const surfaceCommand: CliCommand = {
       times.push(performance.now() - t0);
     }
     if (!mesh) throw new Error('no run');
-    const measured = measureSurfaceError(patches, mesh, errorCamera ? { camera: errorCamera, samplesPerEdge: errorSamples } : { samplesPerEdge: errorSamples });
+    const measured = displacement
+      ? measureDisplaced(patches, displacement, mesh, errorSamples, errorCamera)
+      : measureSurfaceError(patches, mesh, errorCamera ? { camera: errorCamera, samplesPerEdge: errorSamples } : { samplesPerEdge: errorSamples });
+    if (displaceFlags) details.displacement = { source: f.get('displace'), amplitude: displaceFlags.options.amplitude, rule: displaceFlags.rule };
     const out = f.get('out');
     if (out !== undefined) {
       try {

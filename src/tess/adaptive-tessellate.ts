@@ -317,7 +317,7 @@ class AdaptiveSplitter {
    */
   private displacementTest(disp: ResolvedSurfaceDisplacement, p: number, s0: number, s1: number, t0: number, t1: number, sm: number, tm: number): number {
     const patch = this.patches[p]!;
-    const camera = this.sub.camera ?? null;
+    const camera = disp.rule === 'subpixel' ? disp.camera : this.sub.camera;
     // Displaced corners c00 c10 c01 c11 (pts 0, 3, 6, 9): the longer side in world units decides
     // the direction when the base's own error does not.
     const lenS = Math.max(distanceAt(0, 3), distanceAt(6, 9));

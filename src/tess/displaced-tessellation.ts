@@ -20,6 +20,13 @@
  *             from the height range over R (min/max mipmap, exact below a few texels) and the base's
  *             normal and tangent spread over R (displaced-patch.ts). In pixels it divides by the net's
  *             nearest depth minus how far the displacement can reach towards the eye.
+ *             Inside one bilinear cell of a map the range is replaced by a tighter term: there
+ *             h = a + b·u + c·v + d·u·v (u, v in texels), and the mesh interpolates h at points q_i
+ *             with weights w_i whose mean (s, t) is p's, so the linear part cancels and
+ *                 |h(p) − Σ w_i h(q_i)| = |d|·|Σ w_i (u_i − u)(v_i − v)| ≤ |d|·Δu·Δv,
+ *             the cell's twist times the rectangle's area in texels. A sloped flank of a peak then
+ *             needs no splitting beyond the kinks of the bilinear map (the lines through texel
+ *             centres), where the range still applies.
  */
 import type { Camera } from './camera.ts';
 import { type BezierPatch } from './bezier-patch.ts';
@@ -47,6 +54,8 @@ export interface SurfaceDisplacement extends DisplacementOptions {
   rule?: DisplacementRule;
   /** subpixel: largest projected triangle edge, in pixels with a camera (default 1), else world units (default: the tolerance). */
   subpixelSize?: number;
+  /** subpixel: the camera that measures pixels; default the tessellation's own (pixelTolerance's, or mixed's). */
+  camera?: Camera;
 }
 
 export interface ResolvedSurfaceDisplacement {
@@ -59,6 +68,8 @@ export interface ResolvedSurfaceDisplacement {
   readonly mipmap: MinMaxMipmap | null;
   /** subpixel's size target (pixels with a camera, else world units); NaN for the other rules. */
   readonly subpixelSize: number;
+  /** subpixel's camera (null: sizes in world units). */
+  readonly camera: Camera | null;
 }
 
 /**
@@ -80,6 +91,7 @@ export function resolveSurfaceDisplacement(
     throw new TessInputError(`unknown displacement rule "${String(rule)}"; choose one of ${DISPLACEMENT_RULES.join(', ')}`);
   }
   const displacement = resolveDisplacementOptions(option);
+  camera = option.camera ?? camera;
   let subpixelSize = NaN;
   if (rule === 'subpixel') {
     if (option.subpixelSize !== undefined) subpixelSize = requirePositive('subpixelSize', option.subpixelSize);
@@ -95,6 +107,7 @@ export function resolveSurfaceDisplacement(
     surfaces: displacedPatches(patches, field, option),
     mipmap: withMipmap.mipmap ?? null,
     subpixelSize,
+    camera,
   };
 }
 
@@ -124,6 +137,21 @@ export function createDisplacedBoundReport(): DisplacedBoundReport {
 }
 
 const spread = createBaseSpread();
+
+/**
+ * |d|·Δu·Δv (header) when [s0, s1] × [t0, t1] lies inside one cell between texel centres of the map
+ * (not in the clamped border band), else Infinity: a bound on how far the map's bilinear heights
+ * can be from any interpolation of them at points of the rectangle with the same (s, t).
+ */
+export function withinCellDeviation(mipmap: MinMaxMipmap, s0: number, s1: number, t0: number, t1: number): number {
+  const { width: w, height: h, data } = mipmap.map;
+  const u0 = s0 * w - 0.5, u1 = s1 * w - 0.5, v0 = t0 * h - 0.5, v1 = t1 * h - 0.5;
+  const i = Math.floor(u0), j = Math.floor(v0);
+  if (!(i >= 0 && j >= 0 && u1 <= i + 1 && v1 <= j + 1 && i + 1 < w && j + 1 < h)) return Infinity;
+  const r0 = j * w, r1 = r0 + w;
+  const twist = data[r0 + i]! - data[r0 + i + 1]! - data[r1 + i]! + data[r1 + i + 1]!;
+  return Math.abs(twist) * (u1 - u0) * (v1 - v0);
+}
 const range = new Float64Array(2);
 
 /**
@@ -159,6 +187,15 @@ export function displacedRectBound(
   const disp = d.displacement;
   out.baseBound = baseBound;
   out.displacementBound = displacementBound(out.minHeight, out.maxHeight, disp, spread);
+  if (d.mipmap) {
+    // Within one cell the height's share (range·max|W| in displacementBound) shrinks to twist·area·max|W|.
+    const within = withinCellDeviation(d.mipmap, s0, s1, t0, t1);
+    const range = out.maxHeight - out.minHeight;
+    if (within < range) {
+      const wMax = Math.abs(disp.amplitude) + Math.abs(disp.tangentS) * spread.maxTangentS + Math.abs(disp.tangentT) * spread.maxTangentT;
+      out.displacementBound -= (range - within) * wMax;
+    }
+  }
   let bound = baseBound + out.displacementBound;
   if (camera) {
     const reach =

@@ -131,6 +131,9 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
   }
   // subpixel: a subpatch of K cells per side is small enough once its size is K cell targets.
   const cellTarget = disp?.rule === 'subpixel' ? disp.subpixelSize * K : Infinity;
+  if (disp?.rule === 'subpixel' && disp.camera !== camera) {
+    throw new TessInputError('in mixed mode the subpixel rule measures pixels through the mixed camera; give the camera once, as options.camera');
+  }
 
   const report: MixedReport = { subpatches: 0, depthCapHits: 0, sizeCapHits: 0, deepest: 0 };
   const subpatches = new LeafList();

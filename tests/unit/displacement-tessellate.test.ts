@@ -8,15 +8,16 @@
  * texel apart so that a peak inside a large triangle is measured, not skipped.
  */
 import { describe, expect, it } from 'vitest';
+import * as fc from 'fast-check';
 import type { AdaptiveEvent, MipmapQueryEvent } from '../../src/tess/adaptive-events.ts';
 import { tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
 import type { BezierPatch } from '../../src/tess/bezier-patch.ts';
 import { makeCamera } from '../../src/tess/camera.ts';
 import { displacedPatches } from '../../src/tess/displaced-patch.ts';
-import type { SurfaceDisplacement } from '../../src/tess/displaced-tessellation.ts';
+import { type SurfaceDisplacement, withinCellDeviation } from '../../src/tess/displaced-tessellation.ts';
 import { displaceMesh, measureDisplacedError } from '../../src/tess/displacement.ts';
 import { TessInputError } from '../../src/tess/errors.ts';
-import type { HeightField } from '../../src/tess/height-map.ts';
+import { type HeightField, createHeightMap } from '../../src/tess/height-map.ts';
 import type { Mesh } from '../../src/tess/mesh.ts';
 import { findCracks } from '../../src/tess/mesh-topology.ts';
 import { heightFieldFromMap } from '../../src/tess/minmax-mipmap.ts';
@@ -225,5 +226,38 @@ describe('displacement option checks', () => {
     const a = tessellateAdaptive(flat, { tolerance: 0.01 }).mesh;
     expect(a.indices.length).toBe(6);
     expect(maxZ(tessellateUniform(flat, 4))).toBe(0);
+  });
+});
+
+describe('withinCellDeviation (the mipmap rule inside one bilinear cell)', () => {
+  it('bounds |h(p) − Σ w_i h(q_i)| for random maps, rectangles inside a cell and interpolation weights (seeded)', () => {
+    fc.assert(
+      fc.property(
+        fc.array(fc.double({ min: 0, max: 1, noNaN: true }), { minLength: 16, maxLength: 16 }),
+        fc.tuple(fc.integer({ min: 0, max: 2 }), fc.integer({ min: 0, max: 2 })),
+        fc.array(fc.double({ min: 0, max: 1, noNaN: true }), { minLength: 10, maxLength: 10 }),
+        (heights, [ci, cj], r) => {
+          const field = heightFieldFromMap(createHeightMap(4, 4, Float32Array.from(heights)));
+          // A rectangle inside the cell between texel centres ci, ci + 1 (and cj, cj + 1).
+          const ua = ci + r[0]!, ub = ci + r[0]! + (1 - r[0]!) * r[1]!, va = cj + r[2]!, vb = cj + r[2]! + (1 - r[2]!) * r[3]!;
+          const s0 = (ua + 0.5) / 4, s1 = (ub + 0.5) / 4, t0 = (va + 0.5) / 4, t1 = (vb + 0.5) / 4;
+          const bound = withinCellDeviation(field.mipmap, s0, s1, t0, t1);
+          // Three points of the rectangle and convex weights; p is their weighted (s, t).
+          const q = [[r[4]!, r[5]!], [r[6]!, r[7]!], [r[8]!, r[9]!]].map(([a, b]) => [s0 + (s1 - s0) * a!, t0 + (t1 - t0) * b!] as const);
+          const w = [r[1]! + 0.1, r[5]! + 0.1, r[9]! + 0.1];
+          const sum = w[0]! + w[1]! + w[2]!;
+          let ps = 0, pt = 0, hi = 0;
+          q.forEach(([s, t], k) => { ps += (w[k]! / sum) * s; pt += (w[k]! / sum) * t; hi += (w[k]! / sum) * field.heightAt(s, t); });
+          expect(Math.abs(field.heightAt(ps, pt) - hi)).toBeLessThanOrEqual(bound + 1e-6);
+        },
+      ),
+      { seed: 9002, numRuns: 500 },
+    );
+  });
+
+  it('is Infinity for a rectangle that crosses a line of texel centres (the kink), where the range applies', () => {
+    const field = heightFieldFromMap(proceduralHeightMap('spike', 256));
+    expect(withinCellDeviation(field.mipmap, 0.5, 0.6, 0.3, 0.31)).toBe(Infinity);
+    expect(withinCellDeviation(field.mipmap, 150.6 / 256, 150.9 / 256, 95.6 / 256, 95.9 / 256)).toBeGreaterThan(0);
   });
 });
