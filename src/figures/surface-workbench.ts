@@ -71,8 +71,9 @@ const MODEL_TEXT: Readonly<Record<string, string>> = {
 const FILE_MODEL = 'file';
 
 const FOV_DEG = 35;
-/** At zoom 1 the model's box fills this fraction of the view. */
-const FRAME_FILL = 1.05;
+/** At zoom 1 the model's control points fill this fraction of the view. */
+const FRAME_FILL = 0.94;
+const MAX_FRAME_POINTS = 4096;
 /** One press of a view button turns this far, or zooms by this factor. */
 const VIEW_TURN_DEG = 15;
 const VIEW_ZOOM_STEP = 1.25;
@@ -404,18 +405,25 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     modelGroup.updateMatrix();
     modelGroup.position.copy(centre.clone().applyMatrix4(modelGroup.matrix).negate());
     modelGroup.updateMatrixWorld(true);
-    boxCorners = [];
-    for (let k = 0; k < 8; k++) {
-      const corner = new Vector3(k & 1 ? hi[0]! : lo[0]!, k & 2 ? hi[1]! : lo[1]!, k & 4 ? hi[2]! : lo[2]!);
-      boxCorners.push(corner.applyMatrix4(modelGroup.matrixWorld));
+    // The control points hold the surface (convex hull property) and hug it far closer than the
+    // bounding box, so framing them fits the model snugly; a big file is sampled, not read whole.
+    framePoints = [];
+    const total = model.patches.reduce((n, p) => n + p.points.length / 3, 0);
+    const stride = Math.max(1, Math.ceil(total / MAX_FRAME_POINTS));
+    let k = 0;
+    for (const patch of model.patches) {
+      for (let i = 0; i < patch.points.length; i += 3, k++) {
+        if (k % stride !== 0) continue;
+        framePoints.push(new Vector3(patch.points[i]!, patch.points[i + 1]!, patch.points[i + 2]!).applyMatrix4(modelGroup.matrixWorld));
+      }
     }
   }
 
-  /** The model's bounding box corners in the view's coordinates (the model centred at the origin). */
-  let boxCorners: Vector3[] = [];
+  /** Control points of the model in the view's coordinates (the model centred at the origin). */
+  let framePoints: Vector3[] = [];
 
   /**
-   * The distance at which the model's box just fits the view from this direction: each corner p
+   * The distance at which the model just fits the view from this direction: each control point p
    * must satisfy |p·up| ≤ tan(fovY/2)·depth and |p·right| ≤ tan(fovX/2)·depth, depth = d + p·forward.
    */
   function framedDistance(azimuth: number, elevation: number): number {
@@ -426,7 +434,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const tanY = Math.tan((camera.fov * Math.PI) / 360) * FRAME_FILL;
     const tanX = tanY * camera.aspect;
     let distance = 0.5;
-    for (const p of boxCorners) {
+    for (const p of framePoints) {
       const along = p.dot(forward);
       distance = Math.max(distance, Math.abs(p.dot(up)) / tanY - along, Math.abs(p.dot(right)) / tanX - along);
     }

@@ -12,12 +12,18 @@ import { PALETTE } from './palette.ts';
 export const SEQUENTIAL_HEX = [0x440154, 0x414487, 0x2a788e, 0x22a884, 0x7ad151, 0xfde725] as const;
 export const CATEGORY_HEX = [PALETTE.skyBlue, PALETTE.orange, PALETTE.green, PALETTE.yellow, PALETTE.blue, PALETTE.vermillion, PALETTE.purple, PALETTE.grey] as const;
 
+/** How much of viridis the ramp spans, from its yellow end. */
+const RAMP_SPAN = 0.8;
 const sequential = SEQUENTIAL_HEX.map((hex) => new Color(hex));
 const categories = CATEGORY_HEX.map((hex) => new Color(hex));
 
-/** The ramp at u in [0, 1] (clamped) into out[offset..offset+2]. */
+/**
+ * The ramp for an amount u in [0, 1] (clamped) into out[offset..offset+2]: light for little, dark
+ * for much (viridis from yellow down to its blue; the darkest purple would turn black under shading).
+ */
 export function sequentialColour(u: number, out: Float32Array, offset: number): void {
-  const x = Math.min(1, Math.max(0, Number.isFinite(u) ? u : 1)) * (sequential.length - 1);
+  const amount = Math.min(1, Math.max(0, Number.isFinite(u) ? u : 1));
+  const x = (1 - RAMP_SPAN * amount) * (sequential.length - 1);
   const k = Math.min(sequential.length - 2, Math.floor(x));
   const f = x - k;
   const a = sequential[k]!, b = sequential[k + 1]!;
