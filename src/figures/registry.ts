@@ -5,11 +5,13 @@
 import type { FigureModule } from './figure.ts';
 import { SURFACE_FIGURE_LOADERS } from './surface-registry.ts';
 import { CURVE_FIGURE_LOADERS } from './curve-registry.ts';
+import { DISPLACEMENT_FIGURE_LOADERS } from './displacement-registry.ts';
 
 export const FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>>> = {
   tiling: () => import('./tiling.ts'),
   'parametric-surface': () => import('./parametric-surface.ts'),
   ...CURVE_FIGURE_LOADERS,
   ...SURFACE_FIGURE_LOADERS,
+  ...DISPLACEMENT_FIGURE_LOADERS,
   'surface-workbench': () => import('./surface-workbench.ts'),
 };
