@@ -21,7 +21,8 @@ const VIEW_HALF_HEIGHT = Y_LIMIT + 0.3;
 const VIEW_MIN_HALF_WIDTH = X_LIMIT + 0.3;
 const KEY_STEP = 0.1;
 const FINE_KEY_STEP = 0.02;
-const CURVE_SAMPLES = 160;
+/** Dense enough that a close-up of a 1/64 span still looks smooth. */
+const CURVE_SAMPLES = 1024;
 
 export interface CurveEditor {
   readonly scene: Scene;
@@ -33,6 +34,13 @@ export interface CurveEditor {
   setPoints(points: readonly number[]): void;
   /** Where the view sits in the canvas; fits the camera to it. */
   setView(rect: ViewRect): void;
+  /**
+   * Shows a smaller part of the plane (a close-up centred on (cx, cy), halfHeight world units
+   * above and below), or the whole box again with null.
+   */
+  setWindow(window: { cx: number; cy: number; halfHeight: number } | null): void;
+  /** World units per CSS pixel at the current zoom (markers use it to keep one size on screen). */
+  worldPerPixel(): number;
   /** World (x, y) to CSS pixels from the canvas's top-left. */
   toCanvas(x: number, y: number): [number, number];
   /** Draw the curve fainter (when a figure's own layers should stand out). */
@@ -68,6 +76,7 @@ export function createCurveEditor(ctx: FigureContext, initial: readonly number[]
   let coords = [...initial];
   let curve = makeBezierCurve(2, coords);
   let view: ViewRect = { x: 0, y: 0, width: 1, height: 1 };
+  let closeUp: { cx: number; cy: number; halfHeight: number } | null = null;
 
   const scene = new Scene();
   const camera = new OrthographicCamera(-3, 3, 3, -3, -10, 10);
@@ -150,6 +159,8 @@ export function createCurveEditor(ctx: FigureContext, initial: readonly number[]
       const [cx, cy] = toCanvas(x, y);
       handle.style.left = `${cx}px`;
       handle.style.top = `${cy}px`;
+      // A close-up can leave a point outside the view: hide its handle rather than cover other panels.
+      handle.hidden = !containsPoint(view, cx, cy);
       handle.setAttribute(
         'aria-label',
         `Control point P${i} at x ${x.toFixed(2)}, y ${y.toFixed(2)}. Drag it, or use the arrow keys; Shift moves it less.`,
@@ -166,6 +177,26 @@ export function createCurveEditor(ctx: FigureContext, initial: readonly number[]
     ctx.requestRender();
   }
 
+  function fitCamera(): void {
+    const aspect = view.width / Math.max(1, view.height);
+    let cx = 0;
+    let cy = 0;
+    let halfWidth = Math.max(VIEW_MIN_HALF_WIDTH, VIEW_HALF_HEIGHT * aspect);
+    let halfHeight = halfWidth / aspect;
+    if (closeUp !== null) {
+      cx = closeUp.cx;
+      cy = closeUp.cy;
+      halfHeight = closeUp.halfHeight;
+      halfWidth = halfHeight * aspect;
+    }
+    camera.left = cx - halfWidth;
+    camera.right = cx + halfWidth;
+    camera.top = cy + halfHeight;
+    camera.bottom = cy - halfHeight;
+    camera.updateProjectionMatrix();
+    placeHandles();
+  }
+
   apply(coords);
 
   return {
@@ -179,16 +210,13 @@ export function createCurveEditor(ctx: FigureContext, initial: readonly number[]
     },
     setView(rect) {
       view = rect;
-      const aspect = rect.width / Math.max(1, rect.height);
-      const halfWidth = Math.max(VIEW_MIN_HALF_WIDTH, VIEW_HALF_HEIGHT * aspect);
-      const halfHeight = halfWidth / aspect;
-      camera.left = -halfWidth;
-      camera.right = halfWidth;
-      camera.top = halfHeight;
-      camera.bottom = -halfHeight;
-      camera.updateProjectionMatrix();
-      placeHandles();
+      fitCamera();
     },
+    setWindow(next) {
+      closeUp = next;
+      fitCamera();
+    },
+    worldPerPixel: () => (camera.top - camera.bottom) / Math.max(1, view.height),
     toCanvas,
     setCurveStyle({ width, opacity }) {
       const material = curveLine.material;

@@ -21,7 +21,7 @@ import { createLabel, createLabelLayer } from '../view/labels.ts';
 import { renderView, type ViewRect } from '../view/viewports.ts';
 import { disposeObject } from '../view/dispose.ts';
 import { PALETTE, ROLE } from '../view/palette.ts';
-import { addRange, addStat } from './controls.ts';
+import { addCheckbox, addRange, addStat } from './controls.ts';
 import { createCurveEditor, sampleCurve2D } from './curve-editor.ts';
 import { createTracePlayer } from './curve-trace-player.ts';
 import { createRecursionTree, type TreeSpan } from './curve-recursion-tree.ts';
@@ -118,6 +118,7 @@ export function describeEvent(state: TraceState, segments: number): [string, 'ne
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
   let tolerance = Number(initial.tolerance);
   let index = Number(initial.event);
+  let closeUp = initial.zoom === true;
   let events: CurveTraceEvent[] = [];
   let result: CurveTessellation;
 
@@ -136,8 +137,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const gapLine = createThickSegments([], { color: PALETTE.black, width: 1.5 });
   const toleranceCircle = createThickSegments([], { color: ROLE.pass, width: 2.5 });
   const chordMidMarker = createThickSegments([], { color: PALETTE.black, width: 2.5 });
-  const vertexDots = new Mesh(discsGeometry([], 0.05), new MeshBasicMaterial({ color: PALETTE.black }));
-  const curveMidDot = new Mesh(discsGeometry([], 0.08), new MeshBasicMaterial({ color: ROLE.curve }));
+  const vertexDots = new Mesh(discsGeometry([], 1), new MeshBasicMaterial({ color: PALETTE.black }));
+  const curveMidDot = new Mesh(discsGeometry([], 1), new MeshBasicMaterial({ color: ROLE.curve }));
   spanHalo.renderOrder = 0;
   emittedLines.renderOrder = 2;
   chordLine.renderOrder = 3;
@@ -194,6 +195,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     retrace();
     ctx.setParams({ tolerance: value, event: index });
   }, ctx.signal);
+  const zoomBox = addCheckbox(player.settingsRow, 'Close-up of the span', closeUp, (on) => {
+    closeUp = on;
+    drawState();
+    ctx.setParams({ zoom: on });
+  }, ctx.signal);
   const stats = document.createElement('div');
   stats.className = 'curve-stats';
   ctx.controls.append(stats);
@@ -215,8 +221,40 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     drawState();
   }
 
+  /** In a close-up, the view frames the current span, its test points and its tolerance circle. */
+  function frameSpan(state: TraceState): void {
+    const span = state.current;
+    if (!closeUp || span === null) {
+      editor.setWindow(null);
+      return;
+    }
+    const xs = [span.p0[0]!, span.p1[0]!];
+    const ys = [span.p0[1]!, span.p1[1]!];
+    const samples = sampleCurve2D(editor.curve(), span.t0, span.t1, 16);
+    for (let i = 0; i < samples.length; i += 3) {
+      xs.push(samples[i]!);
+      ys.push(samples[i + 1]!);
+    }
+    const h = state.test?.chordPoints[0];
+    if (h) {
+      xs.push(h[0]! - tolerance, h[0]! + tolerance);
+      ys.push(h[1]! - tolerance, h[1]! + tolerance);
+    }
+    const aspect = views[0].width / Math.max(1, views[0].height);
+    const halfWidth = (Math.max(...xs) - Math.min(...xs)) / 2;
+    const halfHeight = (Math.max(...ys) - Math.min(...ys)) / 2;
+    editor.setWindow({
+      cx: (Math.max(...xs) + Math.min(...xs)) / 2,
+      cy: (Math.max(...ys) + Math.min(...ys)) / 2,
+      halfHeight: Math.max(0.25, halfHeight, halfWidth / aspect) * 1.7, // room for the legend and labels
+    });
+  }
+
   function drawState(): void {
     const state = traceStateAt(events, index);
+    frameSpan(state);
+    // Marker sizes are set in CSS pixels, so they stay the same size in a close-up.
+    const px = editor.worldPerPixel();
     const span = state.current;
     const curve = editor.curve();
     setThickSegments(spanHalo, span ? polylineToPairs(sampleCurve2D(curve, span.t0, span.t1, 64, -0.1)) : []);
@@ -224,26 +262,26 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setThickSegments(emittedLines, state.emitted.flatMap(([a, b]) => [a[0]!, a[1]!, 0.1, b[0]!, b[1]!, 0.1]));
     const vertices = state.emitted.flatMap(([a, b], i) => (i === 0 ? [a[0]!, a[1]!, b[0]!, b[1]!] : [b[0]!, b[1]!]));
     vertexDots.geometry.dispose();
-    vertexDots.geometry = discsGeometry(vertices, 0.05);
+    vertexDots.geometry = discsGeometry(vertices, 2.5 * px);
 
     const test = state.test;
     const c = test?.curvePoints[0];
     const h = test?.chordPoints[0];
     curveMidDot.geometry.dispose();
-    curveMidDot.geometry = discsGeometry(c ? c : [], 0.08);
+    curveMidDot.geometry = discsGeometry(c ? c : [], 4 * px);
     // Named on the figure while the two points are well apart; close together, the legend names them.
-    const apart = c !== undefined && h !== undefined && Math.hypot(c[0]! - h[0]!, c[1]! - h[1]!) > 0.45;
+    const apart = c !== undefined && h !== undefined && Math.hypot(c[0]! - h[0]!, c[1]! - h[1]!) > 22 * px;
     curveMidLabel.visible = apart;
     chordMidLabel.visible = apart;
     if (c && h) {
       const r = test!.toleranceRadii[0] ?? tolerance;
       setThickSegments(toleranceCircle, circlePairs(h[0]!, h[1]!, r, 64, 0.15));
-      setThickSegments(chordMidMarker, squarePairs(h[0]!, h[1]!, 0.07, 0.25));
+      setThickSegments(chordMidMarker, squarePairs(h[0]!, h[1]!, 4 * px, 0.25));
       setThickSegments(gapLine, [h[0]!, h[1]!, 0.15, c[0]!, c[1]!, 0.15]);
       // Labels on the far sides of the two points, so they never sit on top of each other.
       const dy = c[1]! >= h[1]! ? 1 : -1;
-      curveMidLabel.position.set(c[0]!, c[1]! + dy * 0.3, 0.5);
-      chordMidLabel.position.set(h[0]!, h[1]! - dy * 0.3, 0.5);
+      curveMidLabel.position.set(c[0]!, c[1]! + dy * 14 * px, 0.5);
+      chordMidLabel.position.set(h[0]!, h[1]! - dy * 14 * px, 0.5);
     } else {
       setThickSegments(toleranceCircle, []);
       setThickSegments(chordMidMarker, []);
@@ -285,6 +323,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       player.setSpeed(Number(params.speed));
       player.pause();
       index = Number(params.event);
+      closeUp = params.zoom === true;
+      zoomBox.checked = closeUp;
       retrace();
     },
     tick(dt) {
