@@ -11,6 +11,7 @@ import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
 import { tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
 import { FOUR_OUTCOMES_TOLERANCE, getModel } from '../../src/tess/models/index.ts';
+import type { AdaptiveEvent } from '../../src/tess/adaptive-events.ts';
 import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
 
 const chromiumPath = inject('chromiumPath');
@@ -27,6 +28,27 @@ function slugOf(figure: string): string {
 async function stat(page: Page, name: string): Promise<string> {
   return (await page.locator(`[data-stat="${name}"]`).first().textContent()) ?? '';
 }
+
+/** The adaptive lesson's prose names the decision each step shows; keep it true to the core's trace. */
+describe('the adaptive lesson matches the core', () => {
+  const lesson = lessons.find((l) => l.steps.some((s) => s.figure === 'surface-adaptive'))!;
+  const eventAt = (stepIndex: number): AdaptiveEvent => {
+    const { params } = lesson.steps[stepIndex]!;
+    const events: AdaptiveEvent[] = [];
+    tessellateAdaptive(getModel(params.preset as 'four-outcomes').patches, { tolerance: Number(params.tolerance), onEvent: (e) => events.push(e) });
+    return events[Math.min(Number(params.event), events.length - 1)]!;
+  };
+  it('step 2 shows a split in t, step 3 a split both ways where only the centre failed', () => {
+    expect(eventAt(1)).toMatchObject({ kind: 'decision', decision: 'split-t', sFailed: false, tFailed: true });
+    expect(eventAt(2)).toMatchObject({ kind: 'decision', decision: 'split-both', sFailed: false, tFailed: false, centreFailed: true });
+  });
+  it('step 4 shows the first split in s, step 5 an accept, step 7 the fooled wave accepted at once', () => {
+    const step4 = eventAt(3);
+    expect(step4).toMatchObject({ kind: 'decision', decision: 'split-s' });
+    expect(eventAt(4)).toMatchObject({ kind: 'decision', decision: 'accept' });
+    expect(eventAt(6)).toMatchObject({ kind: 'decision', decision: 'accept', id: 0 });
+  });
+});
 
 describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
   let browser: Browser;
@@ -175,9 +197,20 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     // The decision shown at each decision event is the core's, in words.
     const wordsFor: Record<string, string> = { 'split-s': 'split in s', 'split-t': 'split in t', 'split-both': 'split both ways', accept: 'accept' };
     const seen = new Set<string>();
-    for (const index of [6, 27, 55, 174]) {
+    // The first event of each decision in the core's own trace (the figure glides there).
+    const firstOf = new Map<string, number>();
+    const all: string[] = [];
+    tessellateAdaptive(getModel('four-outcomes').patches, {
+      tolerance: FOUR_OUTCOMES_TOLERANCE,
+      onEvent: (e) => {
+        if (e.kind === 'decision' && !firstOf.has(e.decision)) firstOf.set(e.decision, all.length);
+        all.push(e.kind);
+      },
+    });
+    for (const index of firstOf.values()) {
       await page.goto(`${baseUrl}#/${slugOf('surface-adaptive')}/1?event=${index}`);
       await waitForFigure(page);
+      await expect.poll(() => root.getAttribute('data-frame'), { timeout: 10_000 }).toBe(String(index));
       const text = await stat(page, 'decision');
       const decision = Object.entries(wordsFor).find(([, w]) => text.includes(`Decision: ${w}:`))?.[0];
       expect(decision, text).toBeDefined();
