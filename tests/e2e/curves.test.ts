@@ -136,6 +136,19 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     await context.close();
   });
 
+  it('the close-up frames the current span and follows it; unticking it shows the whole curve', async () => {
+    const { page, errors } = await openPage(`#/${RECURSION}/2`);
+    const zoomed = await stageShot(page);
+    expect(await page.locator('.curve-handle[data-point="2"]').isHidden()).toBe(true);
+    await stepForward(page);
+    expect(countChangedPixels(zoomed, await stageShot(page))).toBeGreaterThan(200);
+    await page.getByLabel('Close-up of the span').uncheck();
+    await waitForFigure(page);
+    for (const i of [0, 1, 2, 3]) expect(await page.locator(`.curve-handle[data-point="${i}"]`).isVisible()).toBe(true);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
   it('moving a control point with the keyboard updates the segment count and keeps the step', async () => {
     const { page, errors } = await openPage(`#/${RECURSION}/1`);
     const before = await stat(page, 'segments');
