@@ -31,7 +31,9 @@ export async function heightMapFromImageFile(file: Blob & { name?: string }): Pr
   try {
     const { width, height } = bitmap;
     if (width > MAX_HEIGHT_MAP_SIDE || height > MAX_HEIGHT_MAP_SIDE || width * height > MAX_HEIGHT_MAP_TEXELS) {
-      throw new HeightImageError(`${label} is too large (${width} × ${height} pixels; at most 2048 × 2048). Scale the image down.`);
+      throw new HeightImageError(
+        `${label} is too large (${width} × ${height} pixels; at most ${MAX_HEIGHT_MAP_SIDE} a side and ${MAX_HEIGHT_MAP_TEXELS.toLocaleString('en')} = 2048 × 2048 in all). Scale the image down.`,
+      );
     }
     const canvas = document.createElement('canvas');
     canvas.width = width;

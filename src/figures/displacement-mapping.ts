@@ -21,7 +21,7 @@ import type { FigureContext, FigureInstance } from './figure.ts';
 import type { ParamValues } from '../app/params.ts';
 import type { AdaptiveEvent, DecisionEvent, MipmapQueryEvent, VisitEvent } from '../tess/adaptive-events.ts';
 import { type AdaptiveResult, tessellateAdaptive } from '../tess/adaptive-tessellate.ts';
-import { type BezierPatch, patchNormal } from '../tess/bezier-patch.ts';
+import { type BezierPatch, evaluatePatch, patchNormal } from '../tess/bezier-patch.ts';
 import { makeCamera } from '../tess/camera.ts';
 import { displacedPatches } from '../tess/displaced-patch.ts';
 import type { SurfaceDisplacement } from '../tess/displaced-tessellation.ts';
@@ -29,7 +29,7 @@ import { type DisplacedSurface, type DisplacementRule, measureDisplacedError } f
 import type { HeightMap } from '../tess/height-map.ts';
 import type { Mesh as CoreMesh } from '../tess/mesh.ts';
 import { heightFieldFromMap } from '../tess/minmax-mipmap.ts';
-import { PROCEDURAL_HEIGHT_DESCRIPTIONS, type ProceduralHeightName, proceduralHeightMap } from '../tess/procedural-maps.ts';
+import { PROCEDURAL_HEIGHT_DESCRIPTIONS, type ProceduralHeightName, SPIKE_CENTER_S, SPIKE_CENTER_T, proceduralHeightMap } from '../tess/procedural-maps.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { patchFromParams } from './patch-editor.ts';
 import { createTracePlayer } from './curve-trace-player.ts';
@@ -131,13 +131,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const pyramid = createPyramidView(ctx.renderer, ctx.overlay);
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
-  const wire = new Mesh(new BufferGeometry(), new MeshBasicMaterial({ color: ROLE.wire, wireframe: true, transparent: true, opacity: 0.55 }));
+  const wire = new Mesh(new BufferGeometry(), new MeshBasicMaterial({ color: ROLE.wire, wireframe: true, transparent: true, opacity: 0.4 }));
   const missBar = createThickSegments([], { color: PALETTE.vermillion, width: 4 });
   const missLabel = createLabel('', 'label');
   const currentOnSurface = createThickSegments([], { color: ROLE.highlight, width: 4 });
   stage.scene.add(surface, wire, missBar, missLabel, currentOnSurface);
   // Captions of the two normals views: plain overlay text at the top of each view.
-  const normalCaptions = ['Base normals, carried over', 'Normals recomputed from the displaced surface'].map((text) => {
+  const normalCaptions = ['Base normals, carried over', 'Recomputed normals'].map((text) => {
     const div = document.createElement('div');
     div.className = 'label';
     div.style.position = 'absolute';
@@ -159,12 +159,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   caption.className = 'surface-caption';
   caption.dataset.stat = 'caption';
   caption.setAttribute('aria-live', 'polite');
-  const stats = document.createElement('div');
-  stats.className = 'stats';
-  const setTriangles = addStat(stats, 'Triangles', 'triangles');
-  const setError = addStat(stats, 'Largest distance to the displaced surface', 'error');
-  const setRule = addStat(stats, 'Subdivision', 'rule');
-  ctx.controls.append(caption, stats);
+  ctx.controls.append(caption);
+  const setTriangles = addStat(ctx.controls, 'Triangles', 'triangles');
+  const setError = addStat(ctx.controls, 'Largest distance to the displaced surface', 'error');
   const mapSelect = addSelect(ctx.controls, 'Height map', MAP_NAMES.map((name) => ({ value: name, text: name })), state.map, (value) => {
     state = { ...state, map: value };
     if (value !== 'custom') ctx.setParams({ map: value });
@@ -186,7 +183,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     recompute(false);
   }, ctx.signal);
   const fileLabel = document.createElement('label');
-  fileLabel.append('Your own height map (an image) ');
+  fileLabel.append('Load your own image (bright = high) ');
   const fileInput = document.createElement('input');
   fileInput.type = 'file';
   fileInput.accept = 'image/*';
@@ -312,10 +309,31 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const old = meshToGeometry({ ...mesh, normals: carriedOverNormals(mesh, patchOf()) });
     oldSurface.geometry = old;
     pyramid.setMipmap(mapOf(state.map).field.mipmap);
-    if (reframe) stage.frame(patchOf().points, 0.95);
+    if (reframe) frameView();
     player.setCount(Math.max(1, run.visits.length));
     syncControls();
     draw();
+  }
+
+  /**
+   * The whole patch, except on the one-spike map outside the trace: a needle 1/128 of the patch
+   * wide is invisible from afar, so the camera moves in on it, lower, to see it from the side.
+   */
+  function frameView(): void {
+    const patch = patchOf();
+    if (state.map !== 'spike' || state.view === 'trace') {
+      stage.frame(patch.points, 0.95);
+      return;
+    }
+    const around: number[] = [];
+    const p = new Float64Array(3);
+    for (const [ds, dt] of [[-1, -1], [1, -1], [-1, 1], [1, 1]] as const) {
+      evaluatePatch(patch, SPIKE_CENTER_S + ds * 0.15, SPIKE_CENTER_T + dt * 0.15, p);
+      around.push(p[0]!, p[1]!, p[2]!);
+    }
+    evaluatePatch(patch, SPIKE_CENTER_S, SPIKE_CENTER_T, p);
+    around.push(p[0]!, p[1]!, p[2]! + state.amplitude);
+    stage.frame(around, 0.9, [0.9, -1.5, 0.7]);
   }
 
   function syncControls(): void {
@@ -334,7 +352,6 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const r = run;
     setTriangles(r.triangles.toLocaleString('en'));
     setError(`${r.error.toFixed(4)} (tolerance ${state.tolerance})`);
-    setRule(state.displace ? RULE_WORDS[state.rule] : 'no displacement (midpoint rule on the patch)');
     ctx.controls.dataset.triangles = String(r.triangles);
     wire.visible = state.view !== 'normals' && r.triangles <= 40_000;
     // The worst miss: a bar from the mesh's point to the surface's, when it breaks the tolerance.
@@ -363,8 +380,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       state.view === 'normals'
         ? `The same ${r.triangles.toLocaleString('en')} triangles, lit twice. Left: the flat patch's normals, carried over: the light cannot see the ${state.map === 'custom' ? 'image' : state.map}. Right: normals of the displaced surface.`
         : state.displace
-          ? `Map ${title}. ${RULE_WORDS[state.rule]}: ${r.triangles.toLocaleString('en')} triangles, largest distance to the displaced surface ${r.error.toFixed(4)} (tolerance ${state.tolerance}).`
-          : `Displacement off: the patch alone, ${r.triangles.toLocaleString('en')} triangles.`;
+          ? `Map ${title}. Subdivision: ${RULE_WORDS[state.rule]}.${r.error > state.tolerance ? ' The red bar is the largest miss.' : ' Within the tolerance everywhere.'}`
+          : 'Displacement off: the patch alone, split by the midpoint rule.';
     ctx.requestRender();
   }
 
@@ -445,7 +462,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       const again =
         mapChanged || next.patch !== state.patch || next.amplitude !== state.amplitude || next.displace !== state.displace ||
         next.rule !== state.rule || next.tolerance !== state.tolerance || (next.view === 'trace') !== (state.view === 'trace');
-      const reframe = next.patch !== state.patch;
+      const reframe = next.patch !== state.patch || next.view !== state.view || next.map !== state.map;
       const viewChanged = next.view !== state.view;
       state = next;
       player.setSpeed(state.speed);

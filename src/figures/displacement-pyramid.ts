@@ -10,7 +10,6 @@ import type { MinMaxMipmap } from '../tess/minmax-mipmap.ts';
 import { createLabel, createLabelLayer, setLabelText } from '../view/labels.ts';
 import { createThickSegments, setThickSegments } from '../view/thick-lines.ts';
 import { disposeObject } from '../view/dispose.ts';
-import { SEQUENTIAL_HEX } from '../view/colour-ramps.ts';
 import { PALETTE, ROLE } from '../view/palette.ts';
 import { renderView, type ViewRect } from '../view/viewports.ts';
 
@@ -47,7 +46,8 @@ function tileOf(level: number): [number, number, number] {
 /** Ramp from the palette's light end (low) to dark (high), 8-bit sRGB. */
 function rampBytes(): Uint8Array {
   const ramp = new Uint8Array(256 * 3);
-  const stops = SEQUENTIAL_HEX.toReversed().slice(0, 5); // yellow … blue: never black under the lines
+  // White (low) to the palette's blue (high): light enough that the outlines show on every height.
+  const stops = [PALETTE.background, PALETTE.skyBlue, PALETTE.blue];
   for (let k = 0; k < 256; k++) {
     const x = (k / 255) * (stops.length - 1);
     const a = Math.min(stops.length - 2, Math.floor(x)), f = x - a;
@@ -92,12 +92,12 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
   const tileLabels = Array.from({ length: TILE_LEVELS + 1 }, (_, level) => {
     const label = createLabel('', 'label');
     const [x, y, size] = tileOf(level);
-    label.position.set(x + size / 2, level === 0 ? 1.05 : y - 0.045, 0.1);
+    label.position.set(level === 1 ? x + size : x + size / 2, level === 0 ? 1.05 : y - 0.045, 0.1);
     scene.add(label);
     return label;
   });
   const frames = createThickSegments([], { color: PALETTE.grey, width: 1 });
-  const leaves = createThickSegments([], { color: ROLE.wire, width: 1 });
+  const leaves = createThickSegments([], { color: PALETTE.black, width: 1, opacity: 0.6 });
   const current = createThickSegments([], { color: ROLE.highlight, width: 4 });
   const texels = createThickSegments([], { color: PALETTE.vermillion, width: 3.5 });
   scene.add(frames, leaves, current, texels);
@@ -130,7 +130,7 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
         scene.add(tile);
         tiles.push(tile);
         outline(framePairs, x, x + size, y, y + size, 0.01);
-        setLabelText(label, level === 0 ? `level 0: the map, ${lv.width} × ${lv.height}` : `level ${level}: ${lv.width}×${lv.height}`);
+        setLabelText(label, level === 0 ? `level 0: the map, ${lv.width} × ${lv.height}` : level === 1 ? `level 1 (${lv.width}²)` : String(level));
       }
       setThickSegments(frames, framePairs);
     },
