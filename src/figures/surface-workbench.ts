@@ -305,7 +305,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   message.setAttribute('role', 'alert');
   message.hidden = true;
   stats.append(note);
-  root.append(message);
+  root.prepend(message); // right under the figure, where the student looks
   const chart = createErrorChart(panel);
   panel.append(stats);
 

@@ -6,6 +6,7 @@
  */
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
+import AxeBuilder from '@axe-core/playwright';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
 import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
@@ -16,6 +17,8 @@ const lessons = compileLessons(readLessonFiles('lessons'));
 const workbenchSlug = lessons.find((lesson) => lesson.steps.some((step) => step.figure === 'surface-workbench'))?.slug;
 
 const WORKBENCH = '.workbench';
+/** Walks over several steps, each waiting for the worker: SwiftShader on a busy machine needs time. */
+const SLOW_TEST_MS = 150_000;
 const TRIANGLES = '[data-stat="triangles"]';
 
 /** Waits until the worker's answer (mesh and measured error) is on screen, then for a drawn frame. */
@@ -49,6 +52,26 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     await waitForResult(page);
     return { page, errors };
   }
+
+  it('walks its lesson as the shell test does: drawn at once, clean for axe, no console errors', async () => {
+    context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+    const page = await context.newPage();
+    const errors = collectErrors(page);
+    const lesson = lessons.find((l) => l.slug === workbenchSlug)!;
+    await page.goto(`${baseUrl}#/${workbenchSlug}/1`);
+    for (let step = 0; step < lesson.steps.length; step++) {
+      await waitForFigure(page);
+      // Before the worker answers, the coarse preview is already on screen.
+      expect(countInkPixels(await stageShot(page)), `step ${step + 1} is blank`).toBeGreaterThan(2000);
+      await waitForResult(page);
+      const results = await new AxeBuilder({ page }).analyze();
+      const bad = results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+      expect(bad.map((v) => `step ${step + 1}: ${v.id}: ${v.help}`)).toEqual([]);
+      if (step < lesson.steps.length - 1) await page.keyboard.press('PageDown');
+    }
+    expect(errors).toEqual([]);
+    await context.close();
+  }, SLOW_TEST_MS);
 
   it('the mode switch changes the triangle count shown and the pixels', async () => {
     const { page, errors } = await openWorkbench('?mode=uniform&segments=4&colour=plain');
@@ -103,7 +126,7 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     expect(await page.evaluate(() => window.__tessLab!.memory())).toEqual(baseline);
     expect(errors).toEqual([]);
     await context.close();
-  });
+  }, SLOW_TEST_MS);
 
   it('the chart plots error against triangles for all three modes', async () => {
     const { page, errors } = await openWorkbench();
