@@ -27,6 +27,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const size = ctx.size();
   resize(size.width, size.height);
 
+  let onPatch: (patch: BezierPatch) => void = () => {};
+  const editor = createEditablePatch(
+    ctx,
+    stage,
+    { preset: String(initial.preset), points: initial.points as readonly number[], selected: Number(initial.selected) },
+    (patch) => onPatch(patch),
+    () => view,
+  );
   const surfaceBox = addCheckbox(ctx.controls, 'Show the surface', showSurface, (on) => {
     showSurface = on;
     ctx.setParams({ surface: on });
@@ -35,18 +43,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }, ctx.signal);
   const setCentre = addStat(ctx.controls, 'Surface at (½, ½)', 'centre');
   const centre = new Float64Array(3);
-  const onPatch = (patch: BezierPatch): void => {
+  onPatch = (patch: BezierPatch): void => {
     setSurfaceGeometry(surface, tessellateUniform([patch], DISPLAY_SEGMENTS));
     evaluatePatch(patch, 0.5, 0.5, centre);
     setCentre(`(${centre[0]!.toFixed(2)}, ${centre[1]!.toFixed(2)}, ${centre[2]!.toFixed(2)})`);
   };
-  const editor = createEditablePatch(
-    ctx,
-    stage,
-    { preset: String(initial.preset), points: initial.points as readonly number[], selected: Number(initial.selected) },
-    onPatch,
-    () => view,
-  );
+  onPatch(editor.patch);
   surface.visible = showSurface;
 
   return {

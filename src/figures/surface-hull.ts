@@ -37,6 +37,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const size = ctx.size();
   resize(size.width, size.height);
 
+  let onPatch: (patch: BezierPatch) => void = () => {};
+  const editor = createEditablePatch(
+    ctx,
+    stage,
+    { preset: String(initial.preset), points: initial.points as readonly number[], selected: Number(initial.selected) },
+    (patch) => onPatch(patch),
+    () => view,
+  );
   const hullBox = addCheckbox(ctx.controls, 'Show the hull', showHull, (on) => {
     showHull = on;
     ctx.setParams({ hull: on });
@@ -46,7 +54,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const setInside = addStat(ctx.controls, 'Surface points inside the hull', 'inside');
   const setHull = addStat(ctx.controls, 'Hull', 'hull');
 
-  const onPatch = (patch: BezierPatch): void => {
+  onPatch = (patch: BezierPatch): void => {
     const mesh = tessellateUniform([patch], CHECK_SEGMENTS);
     setSurfaceGeometry(surface, mesh);
     const hull = convexHull(patch.points);
@@ -83,13 +91,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setInside(`${inside} of ${total}`);
     setHull(hull.kind === 'solid' ? `a solid with ${hull.triangles.length / 3} triangular faces` : `${hull.kind} (the control points lie in a ${hull.kind === 'flat' ? 'plane' : 'line'})`);
   };
-  const editor = createEditablePatch(
-    ctx,
-    stage,
-    { preset: String(initial.preset), points: initial.points as readonly number[], selected: Number(initial.selected) },
-    onPatch,
-    () => view,
-  );
+
+  onPatch(editor.patch);
 
   return {
     update(params) {
