@@ -246,6 +246,21 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await context.close();
   });
 
+  it('the normal figure point follows a drag over the surface', async () => {
+    const { page, errors } = await openPage(`#/${slugOf('surface-normals')}/1`);
+    const before = await stat(page, 'normal');
+    const box = (await page.locator('.surface-point-handle').boundingBox())!;
+    await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(box.x + box.width / 2 + 50, box.y + box.height / 2 + 30, { steps: 5 });
+    await page.mouse.up();
+    await waitForFigure(page);
+    expect(await stat(page, 'normal')).not.toBe(before);
+    await expect.poll(() => page.url()).toMatch(/[?&]s=/);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
   it('the uniform grid follows its slider: triangle count, error verdicts and pixels', async () => {
     const { page, errors } = await openPage(`#/${slugOf('surface-uniform')}/2`);
     expect(await stat(page, 'triangles')).toMatch(/^72 /);
