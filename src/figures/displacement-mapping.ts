@@ -183,7 +183,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     recompute(false);
   }, ctx.signal);
   const fileLabel = document.createElement('label');
-  fileLabel.append('Load your own image (bright = high) ');
+  fileLabel.append('Load an image ');
   const fileInput = document.createElement('input');
   fileInput.type = 'file';
   fileInput.accept = 'image/*';

@@ -27,9 +27,9 @@ import { tessellateUniform } from '../../src/tess/uniform-tessellate.ts';
  * compiled the hot loops. CPU time rather than wall time: this machine is shared, and wall time
  * under load measures the neighbours.
  */
-function timeMedian(fn: () => void, minRuns = 7, minMs = 300): number {
+export function timeMedian(fn: () => void, minRuns = 7, minMs = 300, warmUps = 5): number {
   const warm = performance.now();
-  for (let k = 0; k < 5 || performance.now() - warm < 150; k++) fn();
+  for (let k = 0; k < warmUps || (warmUps > 0 && performance.now() - warm < 150); k++) fn();
   const times: number[] = [];
   const start = performance.now();
   while (times.length < minRuns || performance.now() - start < minMs) {
