@@ -29,6 +29,8 @@ import { displayArrays, displayTransferables } from './workbench-display.ts';
 /** Accepted sub-rectangles at most: keeps one result within what a laptop's GPU draws smoothly. */
 const MAX_LEAVES = 1 << 17;
 const MAX_MIXED_TRIANGLES = 1 << 19;
+/** The same limit for uniform grids, checked before tessellating (the core's own cap is far higher). */
+const MAX_UNIFORM_VERTICES_SHOWN = 1 << 21;
 /** Above this many triangles the open-edge check (a hash map over all edges) is skipped. */
 const OPEN_EDGE_TRIANGLE_LIMIT = 200_000;
 /** A sweep for the chart stops once a point has this many triangles (finer points cost seconds). */
@@ -60,6 +62,12 @@ function tessellate(patches: readonly BezierPatch[], settings: TessellationSetti
   const start = performance.now();
   switch (settings.mode) {
     case 'uniform': {
+      const vertices = patches.length * (settings.segments + 1) ** 2;
+      if (vertices > MAX_UNIFORM_VERTICES_SHOWN) {
+        throw new TessInputError(
+          `${settings.segments} × ${settings.segments} segments on ${patches.length} patches would make ${vertices.toLocaleString('en-US')} vertices; the workbench draws at most ${MAX_UNIFORM_VERTICES_SHOWN.toLocaleString('en-US')}: use fewer segments`,
+        );
+      }
       const mesh = tessellateUniform(patches, settings.segments);
       return { mesh, ms: performance.now() - start, capNote: null, leaves: null, segments: settings.segments };
     }
@@ -185,6 +193,8 @@ function chartSeries(patches: readonly BezierPatch[], settings: TessellationSett
   return sweeps.map(({ mode, parameterName, values, apply }) => {
     const series: ChartSeries = { mode, parameterName, points: [], note: null };
     for (const value of values) {
+      // A uniform grid's size is known in advance: skip points that would only cost time.
+      if (mode === 'uniform' && patches.length * 2 * value * value > CHART_TRIANGLE_LIMIT * 2) break;
       try {
         const { mesh } = tessellate(patches, { ...settings, ...apply(value), mode }, camera);
         const error = measure(patches, mesh, settings, camera);

@@ -27,6 +27,12 @@ async function waitForResult(page: Page): Promise<void> {
   await page.evaluate(() => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))));
 }
 
+/** The 3D view alone (the top of the stage; the numbers and the chart are below it). */
+async function viewShot(page: Page): Promise<Buffer> {
+  const box = (await page.locator('#figure-stage').boundingBox())!;
+  return page.screenshot({ clip: { x: box.x, y: box.y, width: box.width, height: box.height * 0.55 } });
+}
+
 async function trianglesShown(page: Page): Promise<number> {
   const text = (await page.locator(TRIANGLES).textContent()) ?? '';
   return Number(text.replaceAll(',', ''));
@@ -179,6 +185,24 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     expect(await page.locator('.workbench-stats').textContent()).toBe(statsBefore);
     expect(await page.getByRole('combobox', { name: /^Model\b/ }).inputValue()).toBe('teapot');
     expect(countChangedPixels(shotBefore, await stageShot(page))).toBeLessThan(50);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('a job the worker refuses shows its message and leaves the previous mesh', async () => {
+    const { page, errors } = await openWorkbench('?mode=uniform&segments=8&wireframe=0');
+    // 600 small flat quads: fine at 8 × 8, too many vertices at 64 × 64.
+    const quads = Array.from({ length: 600 }, (_, k) => `1 1\n${k} 0 0\n${k + 1} 0 0\n${k} 1 0\n${k + 1} 1 0`).join('\n');
+    await page.getByLabel('Load a patch file').setInputFiles({ name: 'many.bpt', mimeType: 'text/plain', buffer: Buffer.from(`600\n${quads}\n`) });
+    await page.waitForSelector(`${WORKBENCH}[data-file-state="loaded"]`, { timeout: 20_000 });
+    await waitForResult(page);
+    expect(await trianglesShown(page)).toBe(600 * 8 * 8 * 2);
+    const shotBefore = await viewShot(page);
+    await page.getByLabel('Segments N').fill('64');
+    await page.waitForSelector(`${WORKBENCH}[data-workbench-state="error"]`, { timeout: 20_000 });
+    expect(await page.locator('.workbench-message').textContent()).toMatch(/^Could not tessellate: 64 × 64 segments on 600 patches .*use fewer segments/);
+    expect(await trianglesShown(page)).toBe(600 * 8 * 8 * 2);
+    expect(countChangedPixels(shotBefore, await viewShot(page))).toBeLessThan(50);
     expect(errors).toEqual([]);
     await context.close();
   });
