@@ -3,7 +3,6 @@
  * (the 2D figures show roughly x, y in [-3, 3]).
  */
 import { type BezierCurve, bezierCurveFromPoints } from './bezier-curve.ts';
-import { type CameraSpec } from './camera.ts';
 
 /**
  * A cubic S whose midpoint fools the midpoint rule: C(1/2) = (P0 + 3 P1 + 3 P2 + P3) / 8 equals the
@@ -56,20 +55,3 @@ export const LESSON_CUBICS: Readonly<Record<string, BezierCurve>> = {
   ]),
 };
 
-/** A 3D cubic for the pixel-error lesson, running away from the camera of PIXEL_LESSON_CAMERA. */
-export const PIXEL_LESSON_CURVE: BezierCurve = bezierCurveFromPoints([
-  [-2, 0, 2],
-  [-1, 2, -2],
-  [1, -2, -6],
-  [2, 0, -10],
-]);
-
-/** The pixel lesson's camera: looking down -z from z = 6. */
-export const PIXEL_LESSON_CAMERA: CameraSpec = {
-  eye: [0, 0.5, 6],
-  target: [0, 0, -4],
-  up: [0, 1, 0],
-  fovYDeg: 45,
-  heightPx: 720,
-  near: 0.1,
-};

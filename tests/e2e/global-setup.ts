@@ -3,6 +3,7 @@
  * No browser on the machine: one line says how to get one and the browser tests skip; under
  * CI=true a missing browser is a failure, so CI can never pass without running them.
  */
+import { rmSync } from 'node:fs';
 import { build } from 'vite';
 import type { TestProject } from 'vitest/node';
 import { findChromium, INSTALL_HINT, startStaticServer } from './support.ts';
@@ -23,10 +24,14 @@ export default async function setup(project: TestProject): Promise<(() => Promis
     project.provide('baseUrl', '');
     return undefined;
   }
-  const outDir = 'test-output/dist';
+  // A folder per run: two runs at once (or a screenshot run) must not rebuild under each other.
+  const outDir = `test-output/e2e-dist-${process.pid}`;
   await build({ configFile: 'vite.config.ts', logLevel: 'warn', build: { outDir, emptyOutDir: true } });
   const server = await startStaticServer(outDir);
   project.provide('chromiumPath', chromiumPath);
   project.provide('baseUrl', server.url);
-  return () => server.close();
+  return async () => {
+    await server.close();
+    rmSync(outDir, { recursive: true, force: true });
+  };
 }

@@ -17,8 +17,8 @@ if (!chromiumPath) {
 }
 const outDir = 'test-output/screenshots';
 mkdirSync(outDir, { recursive: true });
-await build({ configFile: 'vite.config.ts', logLevel: 'warn', build: { outDir: 'test-output/dist', emptyOutDir: true } });
-const server = await startStaticServer('test-output/dist');
+await build({ configFile: 'vite.config.ts', logLevel: 'warn', build: { outDir: 'test-output/screenshots-dist', emptyOutDir: true } });
+const server = await startStaticServer('test-output/screenshots-dist');
 const browser = await launchChromium(chromiumPath);
 const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
 const page = await context.newPage();
