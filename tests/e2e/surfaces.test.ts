@@ -266,10 +266,12 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(await stat(page, 'triangles')).toMatch(/^72 /);
     expect(Number((await stat(page, 'too-coarse')).split(' ')[0])).toBeGreaterThan(0);
     const shot = await stageShot(page);
-    await page.getByLabel('Grid n').fill('8');
+    // The lesson's claims: n = 6 fails on the curled side, n = 7 passes with 28 of 98 finer than needed.
+    await page.getByLabel('Grid n').fill('7');
     await waitForFigure(page);
-    expect(await stat(page, 'triangles')).toMatch(/^128 /);
-    expect(await stat(page, 'too-coarse')).toMatch(/^0 of 128/);
+    expect(await stat(page, 'triangles')).toMatch(/^98 /);
+    expect(await stat(page, 'too-coarse')).toBe('0 of 98');
+    expect(await stat(page, 'wasted')).toBe('28 of 98');
     expect(countChangedPixels(shot, await stageShot(page))).toBeGreaterThan(500);
     expect(errors).toEqual([]);
     await context.close();
