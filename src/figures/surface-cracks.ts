@@ -128,7 +128,7 @@ function widestGap(gaps: readonly Gap[], eye: Vector3): Gap | null {
     toEye.copy(eye).sub(a).normalize();
     return Math.abs(n.dot(toEye));
   };
-  return gaps.filter((g) => g.width >= widest * 0.8).sort((x, y) => facing(y) - facing(x))[0] ?? null;
+  return gaps.filter((g) => g.width >= widest * 0.8).toSorted((x, y) => facing(y) - facing(x))[0] ?? null;
 }
 
 function edgePairs(mesh: CoreMesh, edges: readonly EdgeUse[]): number[] {
