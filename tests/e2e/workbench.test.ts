@@ -17,7 +17,7 @@ const lessons = compileLessons(readLessonFiles('lessons'));
 const workbenchSlug = lessons.find((lesson) => lesson.steps.some((step) => step.figure === 'surface-workbench'))?.slug;
 
 const WORKBENCH = '.workbench';
-/** Walks over several steps, each waiting for the worker: SwiftShader on a busy machine needs time. */
+/** Each test waits for the worker, some over several steps: SwiftShader on a busy machine needs time. */
 const SLOW_TEST_MS = 150_000;
 const TRIANGLES = '[data-stat="triangles"]';
 
@@ -38,7 +38,7 @@ async function trianglesShown(page: Page): Promise<number> {
   return Number(text.replaceAll(',', ''));
 }
 
-describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium', () => {
+describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium', { timeout: SLOW_TEST_MS }, () => {
   let browser: Browser;
   let context: BrowserContext;
 
@@ -77,7 +77,7 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     }
     expect(errors).toEqual([]);
     await context.close();
-  }, SLOW_TEST_MS);
+  });
 
   it('the mode switch changes the triangle count shown and the pixels', async () => {
     const { page, errors } = await openWorkbench('?mode=uniform&segments=4&colour=plain');
@@ -132,7 +132,7 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     expect(await page.evaluate(() => window.__tessLab!.memory())).toEqual(baseline);
     expect(errors).toEqual([]);
     await context.close();
-  }, SLOW_TEST_MS);
+  });
 
   it('the chart plots error against triangles for all three modes', async () => {
     const { page, errors } = await openWorkbench();
