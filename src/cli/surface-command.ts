@@ -210,11 +210,7 @@ export const surfaceCommand: CliCommand = {
       const options: MixedSurfaceOptions = { stitch };
       const camera = cameraFromFlags(args);
       if (camera) options.camera = camera;
-      if (displacement) {
-        // Mixed measures pixels through its own camera (the same one --camera gave).
-        const { camera: _subpixelCamera, ...rest } = displacement;
-        options.displacement = rest;
-      }
+      if (displacement) options.displacement = displacement;
       const px = f.get('subpatch-pixels');
       const size = f.get('subpatch-size');
       if (px !== undefined) {

@@ -375,6 +375,8 @@ export interface DisplacedErrorOptions {
    */
   maxParamSpacing?: number;
   camera?: Camera;
+  /** When given (one entry per triangle), receives each triangle's largest sampled error (for colour-by-error). */
+  triangleMax?: Float32Array;
 }
 
 export const MAX_SAMPLES_PER_EDGE = 1024;
@@ -405,7 +407,12 @@ export function measureDisplacedError(
   const { positions: P, params: ST, patchIds, indices } = mesh;
   const q = new Float64Array(3);
   const report: DisplacedErrorReport = { maxError: 0, worstS: 0, worstT: 0, worstPatch: 0, samples: 0 };
+  const perTriangle = options.triangleMax;
+  if (perTriangle && perTriangle.length < indices.length / 3) {
+    throw new TessInputError(`triangleMax needs one entry per triangle (${indices.length / 3}), got ${perTriangle.length}`);
+  }
   for (let tri = 0; tri < indices.length / 3; tri++) {
+    let triMax = 0;
     const ia = indices[tri * 3]!, ib = indices[tri * 3 + 1]!, ic = indices[tri * 3 + 2]!;
     const patch = patchIds[ia]!;
     const surface = surfaces[patch];
@@ -425,6 +432,7 @@ export function measureDisplacedError(
         );
         if (options.camera) e = worldToPixels(options.camera, e, q);
         report.samples++;
+        if (e > triMax) triMax = e;
         if (e > report.maxError) {
           report.maxError = e;
           report.worstS = s;
@@ -433,6 +441,7 @@ export function measureDisplacedError(
         }
       }
     }
+    if (perTriangle) perTriangle[tri] = triMax;
   }
   return report;
 }

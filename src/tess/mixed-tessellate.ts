@@ -18,7 +18,8 @@
  * Displacement (option displacement, displaced-tessellation.ts), by its rule:
  *   midpoint  no extra split: the dice samples D at its grid only, and may miss what lies between;
  *   subpixel  a subpatch also splits until its cells are at most subpixelSize (pixels through the
- *             camera, else world units; judged by the base net's extent / K);
+ *             mixed camera, which replaces displacement.camera; else world units; judged by the base
+ *             net's extent / K);
  *   mipmap    needs tolerance: every cell must pass base bound + mipmap displacement bound.
  * The diced mesh is then displaced with recomputed normals.
  */
@@ -125,15 +126,13 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
   const maxDepth = requireIntegerIn('maxDepth', options.maxDepth ?? 16, 0, MAX_SURFACE_DEPTH);
   const maxTriangles = requireIntegerIn('maxTriangles', options.maxTriangles ?? DEFAULT_MIXED_MAX_TRIANGLES, 2 * K * K, 1 << 24);
   const maxSubpatches = Math.floor(maxTriangles / (2 * K * K));
-  const disp = options.displacement ? resolveSurfaceDisplacement(patches, options.displacement, camera, tolerance) : null;
+  // Sub-pixel cells are measured through mixed's own camera, whatever displacement.camera says.
+  const disp = options.displacement ? resolveSurfaceDisplacement(patches, { ...options.displacement, camera: camera ?? undefined }, camera, tolerance) : null;
   if (disp?.rule === 'mipmap' && tolerance === null) {
     throw new TessInputError('the mipmap displacement rule in mixed mode needs a tolerance (world units) for its certified cells');
   }
   // subpixel: a subpatch of K cells per side is small enough once its size is K cell targets.
   const cellTarget = disp?.rule === 'subpixel' ? disp.subpixelSize * K : Infinity;
-  if (disp?.rule === 'subpixel' && disp.camera !== camera) {
-    throw new TessInputError('in mixed mode the subpixel rule measures pixels through the mixed camera; give the camera once, as options.camera');
-  }
 
   const report: MixedReport = { subpatches: 0, depthCapHits: 0, sizeCapHits: 0, deepest: 0 };
   const subpatches = new LeafList();

@@ -261,3 +261,22 @@ describe('withinCellDeviation (the mipmap rule inside one bilinear cell)', () =>
     expect(withinCellDeviation(field.mipmap, 150.6 / 256, 150.9 / 256, 95.6 / 256, 95.9 / 256)).toBeGreaterThan(0);
   });
 });
+
+describe('measureDisplacedError per triangle (for colour-by-error)', () => {
+  it('fills one largest error per triangle, whose maximum is the report’s', () => {
+    const d = { amplitude: 0.2 };
+    const { mesh } = tessellateAdaptive(flat, { tolerance: 0.02, displacement: { field: spikeField, ...d, rule: 'mipmap' } });
+    const triangleMax = new Float32Array(mesh.indices.length / 3);
+    const report = measureDisplacedError(displacedPatches(flat, spikeField, d), mesh, { samplesPerEdge: 3, triangleMax });
+    expect(Math.max(...triangleMax)).toBeCloseTo(report.maxError, 6);
+    expect(() => measureDisplacedError(displacedPatches(flat, spikeField, d), mesh, { triangleMax: new Float32Array(1) })).toThrow(/one entry per triangle/);
+  });
+
+  it('mixed ignores displacement.camera and measures sub-pixel cells through its own camera', () => {
+    const mixedCamera = makeCamera({ eye: [0, 0, 4], target: [0, 0, 0], fovYDeg: 30, heightPx: 80 });
+    const other = makeCamera({ eye: [0, 0, 4], target: [0, 0, 0], fovYDeg: 30, heightPx: 800 });
+    const a = tessellateMixed(flat, { camera: mixedCamera, subpatchPixels: 20, dice: 4, displacement: { field: spikeField, amplitude: 0.2, rule: 'subpixel', camera: other } });
+    const b = tessellateMixed(flat, { camera: mixedCamera, subpatchPixels: 20, dice: 4, displacement: { field: spikeField, amplitude: 0.2, rule: 'subpixel' } });
+    expect(a.mesh.indices.length).toBe(b.mesh.indices.length);
+  });
+});
