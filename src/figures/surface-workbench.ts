@@ -220,6 +220,26 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   fileInput.accept = '.bpt,.txt,.teaset,text/plain';
   fileLabel.append(fileInput);
   rowModel.append(fileLabel);
+  // A file does not say which way is up (the Newell teapot is z-up, its cup and spoon y-up).
+  let fileUpAxis: UpAxis = 'z';
+  const upSelect = addSelect(
+    rowModel,
+    'Your file’s up axis',
+    [
+      { value: 'z', text: 'z (like the teapot)' },
+      { value: 'y', text: 'y (like the teacup)' },
+    ],
+    fileUpAxis,
+    (value) => {
+      fileUpAxis = value as UpAxis;
+      model = modelInfo();
+      placeModel();
+      placeCamera();
+      if (meshDependsOnView()) requestMesh();
+      ctx.requestRender();
+    },
+    ctx.signal,
+  );
 
   const modeSelect = addSelect(
     rowMode,
@@ -373,13 +393,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     labelOf(subpatchRange.input).hidden = state.mode !== 'mixed';
     labelOf(diceRange.input).hidden = state.mode !== 'mixed';
     labelOf(stitchBox).hidden = state.mode === 'uniform';
+    labelOf(upSelect).hidden = state.model !== FILE_MODEL;
   }
 
   // ---- model and view -----------------------------------------------------------------------
   let model: ModelInfo = modelInfo();
 
   function modelInfo(): ModelInfo {
-    if (state.model === FILE_MODEL && file) return { source: { kind: 'patches', patches: file.patches }, patches: file.patches, upAxis: 'z' };
+    if (state.model === FILE_MODEL && file) return { source: { kind: 'patches', patches: file.patches }, patches: file.patches, upAxis: fileUpAxis };
     const name = isModelName(state.model) ? state.model : 'teapot';
     const named = getModel(name);
     return { source: { kind: 'named', name }, patches: named.patches, upAxis: named.upAxis };

@@ -221,6 +221,11 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     expect(await page.getByRole('combobox', { name: /^Model\b/ }).inputValue()).toBe('file');
     expect(await page.locator('.workbench-message').isVisible()).toBe(false);
     expect(countInkPixels(await stageShot(page))).toBeGreaterThan(2000);
+    // A file does not say which way is up: the student can stand it on another axis.
+    const upright = await viewShot(page);
+    await page.getByRole('combobox', { name: /up axis/ }).selectOption('y');
+    await page.evaluate(() => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))));
+    expect(countChangedPixels(upright, await viewShot(page))).toBeGreaterThan(500);
 
     // A second upload, even under the same name, replaces the first: here two quads.
     await page.getByLabel('Load a patch file').setInputFiles({
