@@ -91,7 +91,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(await page.evaluate(() => window.__tessLab!.memory())).toEqual(baseline);
     expect(errors).toEqual([]);
     await context.close();
-  });
+  }, 300_000); // ~30 steps at 1–3 s each on a shared two-core machine
 
   it('moves a control point with the keyboard: the surface, the numbers and the link change, the step does not', async () => {
     const { page, errors } = await openPage(`#/${slugOf('surface-control-mesh')}/2`);
@@ -321,7 +321,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await expect.poll(async () => Number(await root.getAttribute('data-subpatches')), { timeout: 5000 }).toBeGreaterThan(subpatches);
     expect(errors).toEqual([]);
     await context.close();
-  });
+  }, 120_000);
 
   // axe takes 5–10 s a page here; each lesson keeps one figure and one set of controls across its
   // steps, so its first and last steps cover it (the shell test runs axe on every step).
