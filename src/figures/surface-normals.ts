@@ -160,7 +160,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     }
     const material = surface.material as MeshLambertMaterial;
     material.color.setHex(state.model === 'teapot' ? PALETTE.skyBlue : ROLE.surface);
-    stage.frame(patch.points, state.model === 'teapot' ? 1.6 : 1.0);
+    stage.frame(patch.points, state.model === 'teapot' ? 1.15 : 1.0);
   }
 
   function draw(): void {
