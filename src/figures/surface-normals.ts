@@ -178,7 +178,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const head = 0.06 * extent;
     arrowS.set(p, [ds[0]! * scale, ds[1]! * scale, ds[2]! * scale], head);
     arrowT.set(p, [dt[0]! * scale, dt[1]! * scale, dt[2]! * scale], head);
-    const nLength = 0.3 * extent;
+    const nLength = 0.24 * extent;
     arrowN.set(p, [normal[0]! * nLength, normal[1]! * nLength, normal[2]! * nLength], head);
     dot.position.set(p[0]!, p[1]!, p[2]!);
     dot.scale.setScalar(0.025 * extent);
