@@ -28,8 +28,9 @@ import { tessellateUniform } from '../../src/tess/uniform-tessellate.ts';
  * under load measures the neighbours.
  */
 export function timeMedian(fn: () => void, minRuns = 7, minMs = 300, warmUps = 5): number {
-  const warm = performance.now();
-  for (let k = 0; k < warmUps || (warmUps > 0 && performance.now() - warm < 150); k++) fn();
+  // At least warmUps runs and 150 ms of them (none at all for warmUps = 0: runs too big to repeat).
+  const warmUntil = performance.now() + (warmUps > 0 ? 150 : 0);
+  for (let k = 0; k < warmUps || performance.now() < warmUntil; k++) fn();
   const times: number[] = [];
   const start = performance.now();
   while (times.length < minRuns || performance.now() - start < minMs) {
