@@ -205,6 +205,16 @@ describe('crack-free with displacement on the teapot (procedural bumps)', () => 
     }, 60_000);
   }
 
+  it('the mipmap rule keeps its promise on a curved base too: the teapot within the tolerance (border welds included)', () => {
+    const d = { amplitude: 0.15 };
+    const field = createProceduralField('bumps');
+    const { mesh, report } = tessellateAdaptive(teapot, { tolerance: 0.05, displacement: { field, ...d, rule: 'mipmap' } });
+    expect(report.depthCapHits + report.sizeCapHits).toBe(0);
+    const error = measured(teapot, field, d, mesh, 1 / 64);
+    expect(error).toBeLessThanOrEqual(0.05);
+    expect(error).toBeGreaterThan(0.005);
+  }, 60_000);
+
   it('without the weld the displaced borders would open (each patch samples the map in its own (s, t))', () => {
     const waves: SurfaceDisplacement = { field: createProceduralField('waves'), amplitude: 0.1 };
     const base = tessellateUniform(teapot, 6);
