@@ -52,6 +52,9 @@ const RULE_WORDS: Record<DisplacementRule, string> = {
   subpixel: 'sub-pixel dicing (80-pixel camera)',
   mipmap: 'min/max mipmap bound',
 };
+const MAX_WIRED_TRIANGLES = 12_000;
+/** Above this many accepted rectangles the map is shown without their outlines (a solid mesh of lines). */
+const MAX_OUTLINED_LEAVES = 8_000;
 /** Half a texel: samples this close cannot step over a one-texel peak. */
 const ERROR_SPACING = 0.5 / MAP_SIZE;
 
@@ -353,7 +356,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setTriangles(r.triangles.toLocaleString('en'));
     setError(`${r.error.toFixed(4)} (tolerance ${state.tolerance})`);
     ctx.controls.dataset.triangles = String(r.triangles);
-    wire.visible = state.view !== 'normals' && r.triangles <= 40_000;
+    // Wires on tens of thousands of triangles turn the surface dark (and cost a software rasteriser
+    // seconds); sub-pixel dicing keeps them, since its density is the point.
+    wire.visible = state.view !== 'normals' && (r.triangles <= MAX_WIRED_TRIANGLES || (state.displace && state.rule === 'subpixel'));
     // The worst miss: a bar from the mesh's point to the surface's, when it breaks the tolerance.
     const missPairs: number[] = [];
     missLabel.visible = false;
@@ -371,7 +376,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       drawTrace();
       return;
     }
-    pyramid.setLeaves(r.leafRects);
+    pyramid.setLeaves(r.leafRects.length / 4 <= MAX_OUTLINED_LEAVES ? r.leafRects : []);
     pyramid.setCurrent(null);
     pyramid.setQuery(null);
     setThickSegments(currentOnSurface, []);
@@ -403,7 +408,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       const w = visits[k]!;
       if (w.decision?.decision === 'accept') accepted.push(w.visit.s0, w.visit.s1, w.visit.t0, w.visit.t1);
     }
-    pyramid.setLeaves(accepted);
+    pyramid.setLeaves(accepted.length / 4 <= MAX_OUTLINED_LEAVES ? accepted : []);
     const { s0, s1, t0, t1 } = v.visit;
     pyramid.setCurrent([s0, s1, t0, t1]);
     pyramid.setQuery(v.query && v.query.level >= 0 ? v.query : null);
