@@ -54,7 +54,7 @@ const RULE_WORDS: Record<DisplacementRule, string> = {
 };
 const MAX_WIRED_TRIANGLES = 12_000;
 /** Above this many accepted rectangles the map is shown without their outlines (a solid mesh of lines). */
-const MAX_OUTLINED_LEAVES = 8_000;
+const MAX_OUTLINED_LEAVES = 2_500;
 /** Half a texel: samples this close cannot step over a one-texel peak. */
 const ERROR_SPACING = 0.5 / MAP_SIZE;
 
