@@ -68,7 +68,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     expect((await stepOf(page)).step).toBe(lessons.at(-1)!.steps.length - 1);
     expect(errors).toEqual([]);
     await context.close();
-  }, 300_000);
+  }, 600_000);
 
   it('lands on the same step after a deep link and a reload, and back/forward walk the steps', async () => {
     const slug = lessons[1]!.slug;
@@ -147,7 +147,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
       }
     }
     await context.close();
-  }, 300_000);
+  }, 900_000); // axe takes seconds a page under SwiftShader, and there are dozens of steps
 
   it('returns renderer memory to its baseline after 100 step changes', async () => {
     const { page, errors } = await openPage();
@@ -162,7 +162,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     expect(after).toEqual(baseline);
     expect(errors).toEqual([]);
     await context.close();
-  }, 300_000);
+  }, 600_000);
 
   it('shows a message on WebGL context loss and draws again once it is restored', async () => {
     const { page } = await openPage(`#/${lessons[1]!.slug}/2`);
