@@ -63,6 +63,10 @@ export const FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
       subpatch: { type: 'number', default: 16, min: 2, max: 64, label: 'Mixed sub-patch size (pixels)' },
       dice: { type: 'int', default: 4, min: 1, max: 16, label: 'Mixed dice K' },
       stitch: { type: 'bool', default: true, label: 'Crack-free stitching' },
+      // The procedural maps of src/tess/procedural-maps.ts (PROCEDURAL_HEIGHT_NAMES), or none.
+      displace: { type: 'enum', default: 'none', values: ['none', 'spike', 'spikes', 'bumps', 'ridges', 'noise', 'text', 'waves'], label: 'Displacement map' },
+      amplitude: { type: 'number', default: 0.1, min: 0, max: 1, label: 'Displacement amplitude (world units)' },
+      displaceRule: { type: 'enum', default: 'mipmap', values: ['mipmap', 'midpoint', 'subpixel'], label: 'Displacement rule' },
       colour: { type: 'enum', default: 'patch', values: ['plain', 'patch', 'depth', 'error'], label: 'Colour' },
       wireframe: { type: 'bool', default: true, label: 'Wireframe' },
       azimuth: { type: 'number', default: 35, min: -180, max: 180, label: 'View azimuth (degrees)' },

@@ -32,6 +32,8 @@ import type { ParamValues } from '../app/params.ts';
 import type { SurfaceRule } from '../tess/adaptive-events.ts';
 import type { BezierPatch } from '../tess/bezier-patch.ts';
 import type { CameraSpec } from '../tess/camera.ts';
+import { DISPLACEMENT_RULES, type DisplacementRule } from '../tess/displacement.ts';
+import { PROCEDURAL_HEIGHT_DESCRIPTIONS, PROCEDURAL_HEIGHT_NAMES, type ProceduralHeightName } from '../tess/procedural-maps.ts';
 import { triangleCount, type Mesh } from '../tess/mesh.ts';
 import { getModel, isModelName, MODEL_NAMES, type UpAxis } from '../tess/models/index.ts';
 import { tessellateUniform } from '../tess/uniform-tessellate.ts';
@@ -46,6 +48,15 @@ import { displayArrays, type DisplayArrays } from './workbench-display.ts';
 import type { ErrorUnit, ModelSource, TessellationSettings, WorkbenchMode, WorkbenchResponse } from './workbench-protocol.ts';
 
 type Colouring = 'plain' | 'patch' | 'depth' | 'error';
+type DisplaceChoice = 'none' | ProceduralHeightName;
+
+const DISPLACE_RULE_TEXT: Readonly<Record<DisplacementRule, string>> = {
+  mipmap: 'min/max mipmap (certified)',
+  midpoint: 'midpoint tests on the displaced surface',
+  subpixel: 'split to one pixel (brute force)',
+};
+/** The procedural maps' seed (only the noise map uses it). */
+const DISPLACE_SEED = 1;
 type RuleChoice = 'midpoint' | 'quarter' | 'angle' | 'ratio' | 'bound';
 
 /** The rule menu: the lecture's midpoint test alone, with one extra rule, or the certified bound. */
@@ -104,6 +115,9 @@ interface State {
   subpatch: number;
   dice: number;
   stitch: boolean;
+  displace: DisplaceChoice;
+  amplitude: number;
+  displaceRule: DisplacementRule;
   colour: Colouring;
   wireframe: boolean;
   azimuth: number;
@@ -123,6 +137,9 @@ function stateFrom(params: ParamValues): State {
     subpatch: Number(params.subpatch),
     dice: Number(params.dice),
     stitch: Boolean(params.stitch),
+    displace: params.displace as DisplaceChoice,
+    amplitude: Number(params.amplitude),
+    displaceRule: params.displaceRule as DisplacementRule,
     colour: params.colour as Colouring,
     wireframe: Boolean(params.wireframe),
     azimuth: Number(params.azimuth),
@@ -209,6 +226,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   ctx.controls.append(root);
   const rowModel = row('Which surface');
   const rowMode = row('How to tessellate');
+  const rowDisplace = row('Displacement');
   const rowDisplay = row('How to draw');
 
   const modelSelect = addSelect(rowModel, 'Model', MODEL_NAMES.map((name) => ({ value: name, text: MODEL_TEXT[name] ?? name })), state.model, (value) => commit({ model: value }), ctx.signal);
@@ -261,6 +279,24 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const subpatchRange = addRange(rowMode, 'Sub-patch size (pixels)', { min: 2, max: 64, step: 1 }, state.subpatch, (value) => commit({ subpatch: value }), ctx.signal);
   const diceRange = addRange(rowMode, 'Dice K', { min: 1, max: 16, step: 1 }, state.dice, (value) => commit({ dice: value }), ctx.signal);
   const stitchBox = addCheckbox(rowMode, 'Crack-free stitching', state.stitch, (checked) => commit({ stitch: checked }), ctx.signal);
+
+  const displaceSelect = addSelect(
+    rowDisplace,
+    'Displacement map',
+    [{ value: 'none', text: 'none' }, ...PROCEDURAL_HEIGHT_NAMES.map((name) => ({ value: name, text: `${name}: ${PROCEDURAL_HEIGHT_DESCRIPTIONS[name]}` }))],
+    state.displace,
+    (value) => commit({ displace: value as DisplaceChoice }),
+    ctx.signal,
+  );
+  const amplitudeRange = addRange(rowDisplace, 'Displacement amplitude (world units)', { min: 0, max: 1, step: 0.01 }, state.amplitude, (value) => commit({ amplitude: value }), ctx.signal);
+  const displaceRuleSelect = addSelect(
+    rowDisplace,
+    'Displacement rule',
+    DISPLACEMENT_RULES.map((rule) => ({ value: rule, text: DISPLACE_RULE_TEXT[rule] })),
+    state.displaceRule,
+    (value) => commit({ displaceRule: value as DisplacementRule }),
+    ctx.signal,
+  );
 
   const colourSelect = addSelect(
     rowDisplay,
@@ -325,6 +361,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   message.setAttribute('role', 'alert');
   message.hidden = true;
   stats.append(note);
+  const chartNote = document.createElement('p');
+  chartNote.className = 'workbench-note';
+  chartNote.dataset.stat = 'chart-note';
+  chartNote.hidden = true;
+  stats.append(chartNote);
   root.prepend(message); // right under the figure, where the student looks
   const chart = createErrorChart(panel);
   panel.append(stats);
@@ -383,6 +424,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     diceRange.input.value = String(state.dice);
     diceRange.output.textContent = String(state.dice);
     stitchBox.checked = state.stitch;
+    displaceSelect.value = state.displace;
+    amplitudeRange.input.value = String(state.amplitude);
+    amplitudeRange.output.textContent = String(state.amplitude);
+    displaceRuleSelect.value = state.displaceRule;
     colourSelect.value = state.colour;
     wireBox.checked = state.wireframe;
     // Each mode shows only its own parameters.
@@ -393,6 +438,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     labelOf(subpatchRange.input).hidden = state.mode !== 'mixed';
     labelOf(diceRange.input).hidden = state.mode !== 'mixed';
     labelOf(stitchBox).hidden = state.mode === 'uniform';
+    labelOf(amplitudeRange.input).hidden = state.displace === 'none';
+    // A uniform grid is only moved onto the displaced surface: the rule changes nothing there.
+    labelOf(displaceRuleSelect).hidden = state.displace === 'none' || state.mode === 'uniform';
+    chartNote.textContent = state.displace === 'none' ? '' : 'The chart is of the surface without displacement (measuring displaced meshes densely is too slow for a sweep).';
+    chartNote.hidden = state.displace === 'none';
     labelOf(upSelect).hidden = state.model !== FILE_MODEL;
   }
 
@@ -505,12 +555,17 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       subpatchPixels: state.subpatch,
       dice: state.dice,
       stitch: state.stitch,
+      displacement:
+        state.displace === 'none'
+          ? null
+          : { source: { kind: 'procedural', name: state.displace, seed: DISPLACE_SEED }, amplitude: state.amplitude, rule: state.displaceRule },
     };
   }
 
   /** Whether the mesh changes when only the camera moves (pixel tolerances, mixed sizing, pixel error). */
   function meshDependsOnView(): boolean {
-    return state.pixels || state.mode === 'mixed';
+    // The subpixel displacement rule sizes adaptive triangles in pixels through the camera too.
+    return state.pixels || state.mode === 'mixed' || (state.displace !== 'none' && state.mode === 'adaptive' && state.displaceRule === 'subpixel');
   }
 
   // ---- the mesh in the view -----------------------------------------------------------------
@@ -713,7 +768,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
           paint();
         }
         setMaxError(formatError(response.maxError));
-        setMeanError(formatError(response.meanError));
+        // Not measured under displacement (NaN): a dash, not "NaN".
+        setMeanError(Number.isNaN(response.meanError) ? '—' : formatError(response.meanError));
         setOpenEdges(response.openEdgeCount === null ? 'not counted (too many)' : response.openEdgeCount.toLocaleString('en-US'));
         setOpenEdgeLines(response.openEdgePairs);
         setStatus(`Done. Errors in ${response.unit}.`);

@@ -7,6 +7,12 @@
 import { type BezierPatch } from '../tess/bezier-patch.ts';
 import { makeCamera, type Camera } from '../tess/camera.ts';
 import { TessInputError } from '../tess/errors.ts';
+import { displacedPatches } from '../tess/displaced-patch.ts';
+import type { SurfaceDisplacement } from '../tess/displaced-tessellation.ts';
+import { measureDisplacedError } from '../tess/displacement.ts';
+import type { HeightField } from '../tess/height-map.ts';
+import { heightFieldFromMap } from '../tess/minmax-mipmap.ts';
+import { proceduralHeightMap } from '../tess/procedural-maps.ts';
 import { openEdges } from '../tess/mesh-topology.ts';
 import { meshTransferables, triangleCount, vertexCount, type Mesh } from '../tess/mesh.ts';
 import { getModel } from '../tess/models/index.ts';
@@ -18,6 +24,7 @@ import type { LeafList } from '../tess/leaf-mesher.ts';
 import { tessellateMixed } from '../tess/mixed-tessellate.ts';
 import type {
   ChartSeries,
+  DisplacementSettings,
   ErrorUnit,
   ModelSource,
   TessellationSettings,
@@ -46,6 +53,29 @@ interface Tessellation {
   segments: number;
 }
 
+/** The side of the rasterised procedural maps (the texel the measurement's sample spacing follows). */
+const DISPLACEMENT_MAP_SIZE = 256;
+
+/** Height fields by source: rasterising and building the mipmap is done once per map, not per job. */
+const fieldCache = new Map<string, HeightField>();
+
+function heightFieldOf(source: DisplacementSettings['source']): HeightField {
+  const key = `${source.kind}:${source.name}:${source.seed}`;
+  let field = fieldCache.get(key);
+  if (!field) {
+    field = heightFieldFromMap(proceduralHeightMap(source.name, DISPLACEMENT_MAP_SIZE, DISPLACEMENT_MAP_SIZE, { seed: source.seed }), source.name);
+    fieldCache.set(key, field);
+  }
+  return field;
+}
+
+/** The tessellators' displacement option for these settings (undefined: no displacement). */
+function surfaceDisplacementOf(settings: TessellationSettings, camera: Camera): SurfaceDisplacement | undefined {
+  const d = settings.displacement;
+  if (!d) return undefined;
+  return { field: heightFieldOf(d.source), amplitude: d.amplitude, rule: d.rule, camera };
+}
+
 function patchesOf(model: ModelSource): readonly BezierPatch[] {
   return model.kind === 'named' ? getModel(model.name).patches : model.patches;
 }
@@ -60,6 +90,7 @@ function capNoteOf(report: { sizeCapHits: number; depthCapHits: number }, sizeLi
 
 function tessellate(patches: readonly BezierPatch[], settings: TessellationSettings, camera: Camera): Tessellation {
   const start = performance.now();
+  const displacement = surfaceDisplacementOf(settings, camera);
   switch (settings.mode) {
     case 'uniform': {
       const vertices = patches.length * (settings.segments + 1) ** 2;
@@ -68,12 +99,18 @@ function tessellate(patches: readonly BezierPatch[], settings: TessellationSetti
           `${settings.segments} × ${settings.segments} segments on ${patches.length} patches would make ${vertices.toLocaleString('en-US')} vertices; the workbench draws at most ${MAX_UNIFORM_VERTICES_SHOWN.toLocaleString('en-US')}: use fewer segments`,
         );
       }
-      const mesh = tessellateUniform(patches, settings.segments);
+      const mesh = tessellateUniform(patches, settings.segments, settings.segments, { displacement });
       return { mesh, ms: performance.now() - start, capNote: null, leaves: null, segments: settings.segments };
     }
     case 'adaptive': {
       const tolerance = settings.pixels ? { pixelTolerance: settings.pixelTolerance, camera } : { tolerance: settings.tolerance };
-      const { mesh, report, leaves } = tessellateAdaptive(patches, { ...tolerance, rules: settings.rules, stitch: settings.stitch, maxLeaves: MAX_LEAVES });
+      const { mesh, report, leaves } = tessellateAdaptive(patches, {
+        ...tolerance,
+        rules: settings.rules,
+        stitch: settings.stitch,
+        maxLeaves: MAX_LEAVES,
+        ...(displacement ? { displacement } : {}),
+      });
       const ms = performance.now() - start;
       return { mesh, ms, capNote: capNoteOf(report, `${MAX_LEAVES} sub-rectangles`, 'sub-rectangles'), leaves, segments: 0 };
     }
@@ -85,6 +122,8 @@ function tessellate(patches: readonly BezierPatch[], settings: TessellationSetti
         dice: settings.dice,
         stitch: settings.stitch,
         maxTriangles: MAX_MIXED_TRIANGLES,
+        // The mipmap rule certifies every diced cell against a world tolerance: the adaptive one.
+        ...(displacement ? { displacement, ...(displacement.rule === 'mipmap' ? { tolerance: settings.tolerance } : {}) } : {}),
       });
       const ms = performance.now() - start;
       return { mesh, ms, capNote: capNoteOf(report, `${MAX_MIXED_TRIANGLES} triangles`, 'sub-patches'), leaves: subpatches, segments: 0 };
@@ -97,7 +136,27 @@ function samplesPerEdgeFor(triangles: number): number {
   return triangles <= 20_000 ? 4 : triangles <= 100_000 ? 3 : 2;
 }
 
-function measure(patches: readonly BezierPatch[], mesh: Mesh, settings: TessellationSettings, camera: Camera) {
+interface ErrorMeasure {
+  maxError: number;
+  /** NaN when not measured (under displacement). */
+  meanError: number;
+  triangleMax: Float32Array;
+}
+
+function measure(patches: readonly BezierPatch[], mesh: Mesh, settings: TessellationSettings, camera: Camera): ErrorMeasure {
+  const d = settings.displacement;
+  if (d) {
+    // Against the displaced surface, sampled at least every half texel so a one-texel spike is seen.
+    const field = heightFieldOf(d.source);
+    const triangleMax = new Float32Array(triangleCount(mesh));
+    const report = measureDisplacedError(displacedPatches(patches, field, { amplitude: d.amplitude }), mesh, {
+      maxParamSpacing: 0.5 / DISPLACEMENT_MAP_SIZE,
+      samplesPerEdge: samplesPerEdgeFor(triangleCount(mesh)),
+      ...(settings.pixels ? { camera } : {}),
+      triangleMax,
+    });
+    return { maxError: report.maxError, meanError: NaN, triangleMax };
+  }
   return measureSurfaceError(patches, mesh, {
     samplesPerEdge: samplesPerEdgeFor(triangleCount(mesh)),
     ...(settings.pixels ? { camera } : {}),
@@ -196,8 +255,9 @@ function chartSeries(patches: readonly BezierPatch[], settings: TessellationSett
       // A uniform grid's size is known in advance: skip points that would only cost time.
       if (mode === 'uniform' && patches.length * 2 * value * value > CHART_TRIANGLE_LIMIT * 2) break;
       try {
-        const { mesh } = tessellate(patches, { ...settings, ...apply(value), mode }, camera);
-        const error = measure(patches, mesh, settings, camera);
+        // Without displacement: measuring a displaced mesh samples every half texel (seconds per point).
+        const { mesh } = tessellate(patches, { ...settings, ...apply(value), mode, displacement: null }, camera);
+        const error = measure(patches, mesh, { ...settings, displacement: null }, camera);
         series.points.push({ parameter: value, triangles: triangleCount(mesh), maxError: error.maxError });
         if (triangleCount(mesh) > CHART_TRIANGLE_LIMIT) break;
       } catch (error) {

@@ -10,8 +10,10 @@
 import type { SurfaceRule } from '../tess/adaptive-events.ts';
 import type { BezierPatch } from '../tess/bezier-patch.ts';
 import type { CameraSpec } from '../tess/camera.ts';
+import type { DisplacementRule } from '../tess/displacement.ts';
 import type { Mesh } from '../tess/mesh.ts';
 import type { ModelName } from '../tess/models/index.ts';
+import type { ProceduralHeightName } from '../tess/procedural-maps.ts';
 import type { DisplayArrays } from './workbench-display.ts';
 
 export type WorkbenchMode = 'uniform' | 'adaptive' | 'mixed';
@@ -19,6 +21,17 @@ export const WORKBENCH_MODES: readonly WorkbenchMode[] = ['uniform', 'adaptive',
 
 /** A model by name (the worker has the data), or a user's patches (parsed from their file). */
 export type ModelSource = { kind: 'named'; name: ModelName } | { kind: 'patches'; patches: readonly BezierPatch[] };
+
+/** Where the heights come from: here one of the procedural maps (rasterised 256 × 256 in the worker). */
+export type DisplacementSource = { kind: 'procedural'; name: ProceduralHeightName; seed: number };
+
+/** Displace the surface along its normal by amplitude × height; the rule is how adaptive and mixed split for it. */
+export interface DisplacementSettings {
+  source: DisplacementSource;
+  /** World units per unit height (the maps' heights are in [0, 1]). */
+  amplitude: number;
+  rule: DisplacementRule;
+}
 
 export interface TessellationSettings {
   mode: WorkbenchMode;
@@ -36,6 +49,8 @@ export interface TessellationSettings {
   dice: number;
   /** Adaptive and mixed: stitch T-junctions (crack-free) or not (shows the cracks). */
   stitch: boolean;
+  /** All modes: a height map that displaces the surface, or null for the bare surface. */
+  displacement: DisplacementSettings | null;
 }
 
 export interface MeshRequest {

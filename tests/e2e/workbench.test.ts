@@ -237,4 +237,35 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     expect(errors).toEqual([]);
     await context.close();
   });
+  it('displacement changes the pixels in every mode, and the triangle count where the mode adapts to it', async () => {
+    const { page, errors } = await openWorkbench('?model=wave&mode=uniform&segments=16&colour=plain&wireframe=0');
+    const displaceMap = page.getByRole('combobox', { name: /^Displacement map\b/ });
+    const uniformCount = await trianglesShown(page);
+    const uniformShot = await viewShot(page);
+    await displaceMap.selectOption('bumps');
+    await waitForResult(page);
+    // A uniform grid is the same grid, moved onto the displaced surface.
+    expect(await trianglesShown(page)).toBe(uniformCount);
+    expect(countChangedPixels(uniformShot, await viewShot(page))).toBeGreaterThan(500);
+    expect(await page.locator('[data-stat="mean-error"]').textContent()).toBe('—');
+    expect(await page.locator('[data-stat="max-error"]').textContent()).toMatch(/^\d/);
+    await expect.poll(() => page.url()).toContain('displace=bumps');
+
+    await displaceMap.selectOption('none');
+    await page.getByRole('combobox', { name: /^Mode\b/ }).selectOption('adaptive');
+    await waitForResult(page);
+    const adaptiveCount = await trianglesShown(page);
+    const adaptiveShot = await viewShot(page);
+    await displaceMap.selectOption('bumps');
+    await waitForResult(page);
+    expect(await trianglesShown(page)).toBeGreaterThan(adaptiveCount);
+    expect(countChangedPixels(adaptiveShot, await viewShot(page))).toBeGreaterThan(500);
+    // The rule is a control of its own; switching it re-tessellates.
+    await page.getByRole('combobox', { name: /^Displacement rule\b/ }).selectOption('midpoint');
+    await waitForResult(page);
+    expect(await trianglesShown(page)).toBeGreaterThan(0);
+    expect(await page.locator('.workbench-message').isVisible()).toBe(false);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
 });

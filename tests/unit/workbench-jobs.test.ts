@@ -26,6 +26,7 @@ const SETTINGS: TessellationSettings = {
   subpatchPixels: 16,
   dice: 4,
   stitch: true,
+  displacement: null,
 };
 
 function run(request: WorkbenchRequest): { responses: WorkbenchResponse[]; transfers: Transferable[][] } {
@@ -128,5 +129,55 @@ describe('workbench jobs', () => {
     const patches = parsed.kind === 'parsed' ? parsed.patches : [];
     const { responses } = run({ kind: 'mesh', id: 2, model: { kind: 'patches', patches }, settings: { ...SETTINGS, mode: 'uniform', segments: 3 }, camera: CAMERA });
     expect((responses[0] as MeshResponse).stats.triangles).toBe(18);
+  });
+});
+
+describe('workbench jobs with displacement', () => {
+  const displaced = (name: 'spike' | 'bumps' | 'noise', rule: 'mipmap' | 'midpoint' | 'subpixel' = 'mipmap', amplitude = 0.1): TessellationSettings['displacement'] => ({
+    source: { kind: 'procedural', name, seed: 1 },
+    amplitude,
+    rule,
+  });
+
+  it('refines more where the map has detail: adaptive with the mipmap rule, spike and bumps', () => {
+    for (const name of ['spike', 'bumps'] as const) {
+      const bare = meshJob({ mode: 'adaptive' }, 'wave');
+      const { mesh, measure } = meshJob({ mode: 'adaptive', displacement: displaced(name) }, 'wave');
+      expect(mesh.stats.triangles, name).toBeGreaterThan(bare.mesh.stats.triangles);
+      expect(mesh.stats.capNote, name).toBeNull();
+      // Measured against the displaced surface: the certified rule keeps it within the tolerance.
+      expect(measure.maxError, name).toBeGreaterThan(0);
+      expect(measure.maxError, name).toBeLessThanOrEqual(SETTINGS.tolerance * 1.01);
+      expect(Number.isNaN(measure.meanError), name).toBe(true);
+      expect(measure.triangleError.length, name).toBe(mesh.stats.triangles);
+    }
+  });
+
+  it('is accepted by every mode with every rule, and moves the surface', () => {
+    const bare = meshJob({ mode: 'uniform' }, 'wave').mesh;
+    for (const mode of ['uniform', 'adaptive', 'mixed'] as const) {
+      for (const rule of ['mipmap', 'midpoint', 'subpixel'] as const) {
+        const { mesh, measure } = meshJob({ mode, displacement: displaced('bumps', rule) }, 'wave');
+        expect(mesh.stats.triangles, `${mode} ${rule}`).toBeGreaterThan(0);
+        expect(Number.isFinite(measure.maxError), `${mode} ${rule}`).toBe(true);
+        if (mode === 'uniform') {
+          // The same grid, moved onto the displaced surface.
+          expect(mesh.stats.triangles).toBe(bare.stats.triangles);
+          expect(mesh.mesh.positions).not.toEqual(bare.mesh.positions);
+        }
+      }
+    }
+  });
+
+  it('keeps the output cap: a one-pixel subpixel job on the teapot stops at it and says so', () => {
+    const { mesh } = meshJob({ mode: 'adaptive', pixels: true, displacement: displaced('noise', 'subpixel') });
+    expect(mesh.stats.capNote).toMatch(/size cap reached/);
+  }, 90_000);
+
+  it('leaves the chart without displacement (a sweep of dense measurements would take too long)', () => {
+    const settings = { ...SETTINGS, displacement: displaced('bumps') };
+    const chart = run({ kind: 'chart', id: 4, model: { kind: 'named', name: 'wave' }, settings, camera: CAMERA }).responses[0] as ChartResponse;
+    const bare = run({ kind: 'chart', id: 5, model: { kind: 'named', name: 'wave' }, settings: SETTINGS, camera: CAMERA }).responses[0] as ChartResponse;
+    expect(chart.series).toEqual(bare.series);
   });
 });
