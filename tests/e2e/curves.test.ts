@@ -4,12 +4,13 @@
  * drawing, the fooled preset fails and is fixed by the quarter rule, and distance changes the
  * pixel-based segment count.
  */
-import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
-import type { Browser, BrowserContext, Page } from 'playwright-core';
+import { useBrowserSession } from './browser-session.ts';
+import { describe, expect, inject, it } from 'vitest';
+import type { Page } from 'playwright-core';
 import AxeBuilder from '@axe-core/playwright';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
-import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
+import { countChangedPixels, countInkPixels, stageShot, waitForFigure } from './support.ts';
 
 const chromiumPath = inject('chromiumPath');
 const baseUrl = inject('baseUrl');
@@ -29,24 +30,7 @@ function parseError(text: string): [number, number] {
 }
 
 describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
-  let browser: Browser;
-  let context: BrowserContext;
-
-  beforeAll(async () => {
-    browser = await launchChromium(chromiumPath);
-  });
-  afterAll(async () => {
-    await browser?.close();
-  });
-
-  async function openPage(hash: string): Promise<{ page: Page; errors: string[] }> {
-    context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
-    const page = await context.newPage();
-    const errors = collectErrors(page);
-    await page.goto(`${baseUrl}${hash}`);
-    await waitForFigure(page);
-    return { page, errors };
-  }
+  const { openPage } = useBrowserSession(chromiumPath, baseUrl);
 
   async function stat(page: Page, name: string): Promise<string> {
     return (await page.locator(`[data-stat="${name}"]`).textContent()) ?? '';
@@ -94,7 +78,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     await waitForFigure(page);
     expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(50);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('a step forward then back returns exactly the same pixels and text', async () => {
@@ -113,27 +97,23 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     // The link names the event, so an instructor can share this exact moment.
     await expect.poll(() => page.url()).toMatch(/event=\d+/);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('with reduced motion, Play jumps to the end state; a link with event=N opens that exact event', async () => {
-    context = await browser.newContext({ viewport: { width: 1280, height: 800 }, reducedMotion: 'reduce' });
-    const page = await context.newPage();
-    const errors = collectErrors(page);
-    await page.goto(`${baseUrl}#/${RECURSION}/3`);
-    await waitForFigure(page);
+    const { page, errors } = await openPage(`#/${RECURSION}/3`, { reducedMotion: 'reduce' });
     await page.getByRole('button', { name: 'Play' }).click();
     await waitForFigure(page);
     const [shown, total] = /^(\d+) of (\d+), emit$/.exec(await stat(page, 'event'))!.slice(1).map(Number);
     expect(shown).toBe(total);
     expect(await stat(page, 'segments')).toMatch(/^(\d+) in the end \(\1 so far\)$/);
-    await context.close();
+    await page.context().close();
 
     const linked = await openPage(`#/${RECURSION}/3?event=12`);
     expect(await stat(linked.page, 'event')).toMatch(/^13 of \d+, /);
     expect(errors).toEqual([]);
     expect(linked.errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the close-up frames the current span and follows it; unticking it shows the whole curve', async () => {
@@ -146,7 +126,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     await waitForFigure(page);
     for (const i of [0, 1, 2, 3]) expect(await page.locator(`.curve-handle[data-point="${i}"]`).isVisible()).toBe(true);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('moving a control point with the keyboard updates the segment count and keeps the step', async () => {
@@ -168,7 +148,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(50);
     await expect.poll(() => page.url()).toContain('points=');
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('dragging a control point with the pointer reshapes the curve and switches the preset to custom', async () => {
@@ -189,7 +169,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(200);
     await expect.poll(() => page.url()).toContain('preset=custom');
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the next step glides the curve to its new shape and settles exactly there', async () => {
@@ -202,7 +182,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
       .toMatch(/^Control point P1 at x -0\.80, y 2\.40\./);
     await expect.poll(() => stat(page, 'segments'), { timeout: 5000 }).toBe('1');
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('every rule toggle changes what is drawn, and the split labels name the rules that fired', async () => {
@@ -227,7 +207,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     expect(new Set(labels)).toEqual(new Set(['M']));
     expect(labels.length).toBe(Number(await stat(page, 'segments')) - 1);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the fooled preset: over the tolerance with the midpoint rule alone, within it once the quarter rule is on', async () => {
@@ -253,7 +233,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     expect(await stat(page, 'certified')).toMatch(/^every span within tolerance, guaranteed: \d+ segments vs 1 for M alone$/);
     await expect.poll(() => page.url()).toContain('quarter=1');
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the pixel tolerance: moving the curve closer adds segments, moving it away removes them', async () => {
@@ -287,7 +267,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     expect(await stat(page, 'segments')).toMatch(/^\d{4,} \(depth cap reached\)$/);
     expect(await stat(page, 'pixel-error')).toContain('behind the camera');
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   for (const lesson of CURVE_LESSONS) {
@@ -302,7 +282,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
         expect(bad.map((v) => `${lesson.slug}/${si + 1}: ${v.id}: ${v.help}`)).toEqual([]);
       }
       expect(errors).toEqual([]);
-      await context.close();
+      await page.context().close();
     }, 150_000); // axe takes seconds per page on a busy two-core machine
   }
 
@@ -322,6 +302,6 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     });
     expect(await page.evaluate(() => window.__tessLab!.memory())).toEqual(baseline);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 });

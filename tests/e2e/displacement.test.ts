@@ -4,11 +4,12 @@
  * is too large, gets its message and leaves the figure exactly as it was; a real image loads; the
  * trace view steps through the splitter's rectangles; no console errors, no serious axe findings.
  */
-import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
-import type { Browser, BrowserContext, Page } from 'playwright-core';
+import { useBrowserSession } from './browser-session.ts';
+import { describe, expect, inject, it } from 'vitest';
+import type { Page } from 'playwright-core';
 import AxeBuilder from '@axe-core/playwright';
 import { PNG } from 'pngjs';
-import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
+import { countChangedPixels, countInkPixels, stageShot, waitForFigure } from './support.ts';
 
 const chromiumPath = inject('chromiumPath');
 const baseUrl = inject('baseUrl');
@@ -33,24 +34,7 @@ function squarePng(width: number, height: number): Buffer {
 }
 
 describe.skipIf(!chromiumPath)('displacement lesson in Chromium', () => {
-  let browser: Browser;
-  let context: BrowserContext;
-
-  beforeAll(async () => {
-    browser = await launchChromium(chromiumPath);
-  });
-  afterAll(async () => {
-    await browser?.close();
-  });
-
-  async function openPage(hash: string): Promise<{ page: Page; errors: string[] }> {
-    context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
-    const page = await context.newPage();
-    const errors = collectErrors(page);
-    await page.goto(`${baseUrl}${hash}`);
-    await waitForFigure(page);
-    return { page, errors };
-  }
+  const { openPage } = useBrowserSession(chromiumPath, baseUrl);
 
   it('the displacement toggle changes the pixels and the triangle count, and back', async () => {
     const { page, errors } = await openPage(`#/${SLUG}/1`);
@@ -68,7 +52,7 @@ describe.skipIf(!chromiumPath)('displacement lesson in Chromium', () => {
     await page.getByLabel('Displacement on').check();
     await expect.poll(() => stat(page, 'triangles')).toBe(on);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   }, 60_000);
 
   it('a file that is not an image, or an image too large, yields its message and leaves the state as it was', async () => {
@@ -98,7 +82,7 @@ describe.skipIf(!chromiumPath)('displacement lesson in Chromium', () => {
     expect(await stat(page, 'triangles')).not.toBe(triangles);
     expect(countChangedPixels(before, await stageShot(page))).toBeGreaterThan(1000);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   }, 60_000);
 
   it('the trace view steps through the real splitter: the caption and the highlighted rectangle move', async () => {
@@ -111,7 +95,7 @@ describe.skipIf(!chromiumPath)('displacement lesson in Chromium', () => {
     expect(countChangedPixels(first, await stageShot(page))).toBeGreaterThan(50);
     await expect.poll(() => page.url()).toContain('event=3');
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   }, 60_000);
 
   it('every step draws, and has no serious or critical accessibility violations', async () => {
@@ -126,6 +110,6 @@ describe.skipIf(!chromiumPath)('displacement lesson in Chromium', () => {
     }
     expect(bad).toEqual([]);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   }, 120_000);
 });

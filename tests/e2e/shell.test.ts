@@ -1,8 +1,9 @@
 /**
  * The lesson shell in real Chromium, against the production build served from a sub-path.
  */
+import { useBrowserSession } from './browser-session.ts';
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
-import type { Browser, BrowserContext, Page } from 'playwright-core';
+import type { Browser, Page } from 'playwright-core';
 import AxeBuilder from '@axe-core/playwright';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
@@ -18,24 +19,7 @@ async function stepOf(page: Page): Promise<{ lesson: number; step: number }> {
 }
 
 describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
-  let browser: Browser;
-  let context: BrowserContext;
-
-  beforeAll(async () => {
-    browser = await launchChromium(chromiumPath);
-  });
-  afterAll(async () => {
-    await browser?.close();
-  });
-
-  async function openPage(hash = ''): Promise<{ page: Page; errors: string[] }> {
-    context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
-    const page = await context.newPage();
-    const errors = collectErrors(page);
-    await page.goto(`${baseUrl}${hash}`);
-    await waitForFigure(page);
-    return { page, errors };
-  }
+  const { openPage } = useBrowserSession(chromiumPath, baseUrl);
 
   it('walks every step of every lesson with the keyboard, drawing each figure without errors', async () => {
     const { page, errors } = await openPage();
@@ -67,7 +51,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     await waitForFigure(page);
     expect((await stepOf(page)).step).toBe(lessons.at(-1)!.steps.length - 1);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   }, 600_000);
 
   it('lands on the same step after a deep link and a reload, and back/forward walk the steps', async () => {
@@ -90,7 +74,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     await waitForFigure(page);
     expect(await stepOf(page)).toEqual({ lesson: 1, step: 2 });
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('applies figure parameters from the link, and keeps the link in step with the figure', async () => {
@@ -104,7 +88,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     await waitForFigure(page);
     await expect(page.locator('[data-stat="triangles"]').textContent()).resolves.toMatch(/^18 /);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   for (const hash of ['#/no-such-lesson/2', '#/parametric-surfaces/99', '#/%E0%A4%A/1', '#garbage?x=%ZZ', `#/${'a'.repeat(3000)}`, '#/parametric-surfaces/2?resolution=1e9&__proto__=1']) {
@@ -115,7 +99,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
       expect(await page.locator('#step-text h2').textContent()).toBeTruthy();
       expect(countInkPixels(await stageShot(page))).toBeGreaterThan(2000);
       expect(errors).toEqual([]);
-      await context.close();
+      await page.context().close();
     });
   }
 
@@ -132,7 +116,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     await page.getByLabel('Show').focus();
     await page.keyboard.press('ArrowLeft');
     expect(await stepOf(page)).toEqual({ lesson: 1, step: 4 });
-    await context.close();
+    await page.context().close();
   });
 
   it('has no serious or critical accessibility violations on any step', async () => {
@@ -146,7 +130,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
         expect(bad.map((v) => `${lesson.slug}/${si + 1}: ${v.id}: ${v.help}`), `lesson ${li}`).toEqual([]);
       }
     }
-    await context.close();
+    await page.context().close();
   }, 900_000); // axe takes seconds a page under SwiftShader, and there are dozens of steps
 
   it('returns renderer memory to its baseline after 100 step changes', async () => {
@@ -161,7 +145,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     const after = await page.evaluate(() => window.__tessLab!.memory());
     expect(after).toEqual(baseline);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   }, 600_000);
 
   it('shows a message on WebGL context loss and draws again once it is restored', async () => {
@@ -173,7 +157,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     await page.waitForFunction(() => document.getElementById('figure-message')!.hidden);
     await waitForFigure(page);
     expect(countInkPixels(await stageShot(page))).toBeGreaterThan(2000);
-    await context.close();
+    await page.context().close();
   });
 
   it('the parametric-surface point moves with the arrow keys and the pixels change', async () => {
@@ -190,7 +174,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     expect(await stepOf(page)).toEqual({ lesson: 1, step: 0 });
     expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(50);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the parametric-surface point follows a drag in the square', async () => {
@@ -202,7 +186,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     await page.mouse.move(box.x + box.width * 0.25, box.y + box.height * 0.4, { steps: 4 });
     await page.mouse.up();
     expect(await page.locator('[data-stat="point"]').textContent()).not.toBe(before);
-    await context.close();
+    await page.context().close();
   });
 });
 
@@ -234,7 +218,7 @@ describe.skipIf(!chromiumPath)('rendering details', () => {
     expect(narrow.width).toBe(narrow.css * 2);
     expect(narrow.css).not.toBe(wide.css);
     expect(countInkPixels(await stageShot(page))).toBeGreaterThan(2000);
-    await context.close();
+    await page.context().close();
   });
 
   it('with reduced motion, a new step shows its end state at once', async () => {
@@ -245,7 +229,7 @@ describe.skipIf(!chromiumPath)('rendering details', () => {
     await page.keyboard.press('ArrowRight'); // step 2 moves the point to (0.50, 0.25)
     await page.waitForFunction(() => window.__tessLab?.ready === true);
     expect(await page.locator('[data-stat="point"]').textContent()).toContain('(s, t) = (0.50, 0.25)');
-    await context.close();
+    await page.context().close();
   });
 });
 

@@ -4,15 +4,16 @@
  * replays exactly the core's decisions, and the cracks figure's uploaded mesh has open crack
  * edges only while stitching is off.
  */
-import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
-import type { Browser, BrowserContext, Page } from 'playwright-core';
+import { useBrowserSession } from './browser-session.ts';
+import { describe, expect, inject, it } from 'vitest';
+import type { Page } from 'playwright-core';
 import AxeBuilder from '@axe-core/playwright';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
 import { tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
 import { FOUR_OUTCOMES_TOLERANCE, getModel } from '../../src/tess/models/index.ts';
 import type { AdaptiveEvent } from '../../src/tess/adaptive-events.ts';
-import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
+import { countChangedPixels, countInkPixels, stageShot, waitForFigure } from './support.ts';
 
 const chromiumPath = inject('chromiumPath');
 const baseUrl = inject('baseUrl');
@@ -51,24 +52,7 @@ describe('the adaptive lesson matches the core', () => {
 });
 
 describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
-  let browser: Browser;
-  let context: BrowserContext;
-
-  beforeAll(async () => {
-    browser = await launchChromium(chromiumPath);
-  });
-  afterAll(async () => {
-    await browser?.close();
-  });
-
-  async function openPage(hash: string): Promise<{ page: Page; errors: string[] }> {
-    context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
-    const page = await context.newPage();
-    const errors = collectErrors(page);
-    await page.goto(`${baseUrl}${hash}`);
-    await waitForFigure(page);
-    return { page, errors };
-  }
+  const { openPage } = useBrowserSession(chromiumPath, baseUrl);
 
   it('has the surface lessons', () => {
     expect(surfaceLessons.length).toBeGreaterThanOrEqual(6);
@@ -90,7 +74,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await waitForFigure(page);
     expect(await page.evaluate(() => window.__tessLab!.memory())).toEqual(baseline);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   }, 300_000); // ~30 steps at 1–3 s each on a shared two-core machine
 
   it('moves a control point with the keyboard: the surface, the numbers and the link change, the step does not', async () => {
@@ -112,7 +96,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await expect.poll(() => page.url()).toContain('points=');
     expect(await handle.getAttribute('aria-label')).toContain('z 1.70');
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('drags a control point with the pointer', async () => {
@@ -129,7 +113,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(await stat(page, 'point')).toMatch(/^P11 = /);
     expect(countChangedPixels(shot, await stageShot(page))).toBeGreaterThan(200);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('keeps the surface inside the hull while a point is pushed far out', async () => {
@@ -144,7 +128,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(before).toMatch(/^(\d+) of \1$/);
     expect(await stat(page, 'point')).toContain('-0.33, -1.20)');
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the evaluation animation steps forward and back to exactly the same picture, and plays', async () => {
@@ -164,7 +148,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     // Both orders give the same point, shown live.
     expect(await stat(page, 'x-rows-first')).toBe(await stat(page, 'x-columns-first'));
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the adaptive animation replays exactly the decisions of the core, all four of them', async () => {
@@ -226,7 +210,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await expect.poll(async () => Number(await root.getAttribute('data-frame')), { timeout: 10_000 }).toBeGreaterThan(174);
     await page.getByRole('button', { name: 'Pause' }).click();
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the normal figure moves its point with the keys, and at the teapot lid pole the normal is still a unit vector', async () => {
@@ -243,7 +227,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(await stat(page, 'normal')).toMatch(/length 1\.000$/);
     expect(await stat(page, 'normal')).not.toContain('NaN');
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the normal figure point follows a drag over the surface', async () => {
@@ -258,7 +242,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(await stat(page, 'normal')).not.toBe(before);
     await expect.poll(() => page.url()).toMatch(/[?&]s=/);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the uniform grid follows its slider: triangle count, error verdicts and pixels', async () => {
@@ -274,7 +258,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(await stat(page, 'wasted')).toBe('28 of 98');
     expect(countChangedPixels(shot, await stageShot(page))).toBeGreaterThan(500);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the cracks figure uploads a mesh with open crack edges while stitching is off, and none once it is on', async () => {
@@ -301,7 +285,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await waitForFigure(page);
     expect(Number(await root.getAttribute('data-crack-edges'))).toBe(0);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   });
 
   it('the mixed figure splits to a size on screen: the dice rate and zooming change the counts', async () => {
@@ -320,7 +304,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     for (let i = 0; i < 5; i++) await page.mouse.wheel(0, -200);
     await expect.poll(async () => Number(await root.getAttribute('data-subpatches')), { timeout: 5000 }).toBeGreaterThan(subpatches);
     expect(errors).toEqual([]);
-    await context.close();
+    await page.context().close();
   }, 120_000);
 
   // axe takes 5–10 s a page here; each lesson keeps one figure and one set of controls across its
@@ -337,6 +321,6 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
       }
     }
     expect(bad).toEqual([]);
-    await context.close();
+    await page.context().close();
   }, 300_000);
 });
