@@ -238,7 +238,7 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     await context.close();
   });
   it('displacement changes the pixels in every mode, and the triangle count where the mode adapts to it', async () => {
-    const { page, errors } = await openWorkbench('?model=wave&mode=uniform&segments=16&colour=plain&wireframe=0');
+    const { page, errors } = await openWorkbench('?model=wave&mode=uniform&segments=16&colour=plain&wireframe=0&amplitude=0.3');
     const displaceMap = page.getByRole('combobox', { name: /^Displacement map\b/ });
     const uniformCount = await trianglesShown(page);
     const uniformShot = await viewShot(page);
