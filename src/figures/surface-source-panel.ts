@@ -1,9 +1,16 @@
 /**
  * A panel with the real source of a core file (imported with Vite's ?raw, so it is the code that
  * ran) and some of its lines highlighted: the lines the current trace event came from. Scrolls
- * the panel, never the page. Styled like the curve lessons' panel (curve-source-panel.ts), which
- * is fixed to curve-tessellate.ts; this one takes any file and any set of lines.
+ * the panel, never the page. Any file and any set of lines: the curve lessons' panel
+ * (curve-source-panel.ts) is this view fixed to curve-tessellate.ts.
  */
+
+export interface SourceViewOptions {
+  /** Classes of the panel's <figure> (the CSS styles `.curve-source`). */
+  className?: string;
+  /** The caption while no line is highlighted; the path by default. */
+  idleCaption?: string;
+}
 
 export interface SourceView {
   /** Highlights these 0-based lines (first one centred) and says why in the caption. */
@@ -16,9 +23,14 @@ export function lineContaining(sourceLines: readonly string[], needle: string): 
   return sourceLines.findIndex((line) => line.includes(needle));
 }
 
-export function createSourceView(parent: HTMLElement, path: string, source: string): SourceView {
+export function createSourceView(
+  parent: HTMLElement,
+  path: string,
+  source: string,
+  options: SourceViewOptions = {},
+): SourceView {
   const figure = document.createElement('figure');
-  figure.className = 'curve-source surface-source';
+  figure.className = options.className ?? 'curve-source surface-source';
   const caption = document.createElement('figcaption');
   caption.setAttribute('aria-live', 'polite');
   const pre = document.createElement('pre');
@@ -50,7 +62,7 @@ export function createSourceView(parent: HTMLElement, path: string, source: stri
         lines[i]!.setAttribute('aria-current', 'true');
       }
       const first = current[0];
-      caption.textContent = first === undefined ? `${path}` : `${path}, line ${current.map((i) => i + 1).join(' and ')}: ${why}`;
+      caption.textContent = first === undefined ? (options.idleCaption ?? path) : `${path}, line ${current.map((i) => i + 1).join(' and ')}: ${why}`;
       if (first !== undefined) {
         const line = lines[first]!;
         pre.scrollTop = Math.max(0, line.offsetTop - pre.clientHeight / 2 + line.offsetHeight / 2);
