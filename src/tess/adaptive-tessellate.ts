@@ -34,7 +34,9 @@
  * the mipmap one preceded by a 'mipmap-query' event). The output is the base mesh displaced, with
  * normals recomputed from D. Without the option nothing of this runs.
  *
- * Output: crack-free by stitching (leaf-mesher.ts), or with cracks when stitch is false.
+ * Output: crack-free by stitching (leaf-mesher.ts), or with cracks when stitch is false. A leaf
+ * with neighbours' vertices on its edges is cut into ears (fewest triangles) unless a certified
+ * bound is in play, whose proof covers only a fan from the leaf's centre.
  * Trace: pass onEvent to receive the events of adaptive-events.ts; without it no event objects are
  * built. Each event kind's literal occurs once in this file, on the line that emits it.
  */
@@ -560,7 +562,9 @@ export function tessellateAdaptive(patches: readonly BezierPatch[], options: Ada
     : null;
   const splitter = new AdaptiveSplitter(patches, settings, options.onEvent, disp);
   splitter.run();
-  const base = meshLeaves(patches, splitter.leaves, options.stitch ?? true);
+  // The certified bound covers two triangles or a centre fan per leaf, not the clipped ears.
+  const certified = settings.bound || (disp !== null && disp.rule === 'mipmap');
+  const base = meshLeaves(patches, splitter.leaves, options.stitch ?? true, 1, certified ? 'centre-fan' : 'ears');
   const mesh = disp ? displacedMeshOf(base, disp) : base;
   return { mesh, leaves: splitter.leaves, report: splitter.report };
 }

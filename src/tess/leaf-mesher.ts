@@ -24,7 +24,7 @@
  * its boundary cells can receive a neighbour's vertices (a point strictly inside the leaf cannot
  * belong to another leaf). With K = 1 a leaf is one cell, the adaptive case.
  */
-import { type BezierPatch, evaluatePatchPointAndNormal, patchExtent } from './bezier-patch.ts';
+import { type BezierPatch, evaluatePatch, evaluatePatchPointAndNormal, patchExtent } from './bezier-patch.ts';
 import type { Mesh } from './mesh.ts';
 import { type PatchBorder, borderOf, borderPoint, findSharedBorders } from './patch-borders.ts';
 
@@ -154,8 +154,100 @@ function borderLine(lines: PatchLines, border: PatchBorder): Line {
 const point = new Float64Array(3);
 const normal = new Float64Array(3);
 
+/**
+ * How a cell with neighbours' vertices on its edges is triangulated: 'centre-fan' adds a surface
+ * point at its centre (V triangles for V boundary vertices; the certified bound covers it);
+ * 'ears' clips ears of the boundary polygon, V − 2 triangles and no new vertex.
+ */
+export type StitchStyle = 'centre-fan' | 'ears';
+
+const cellParams = new Float64Array(2);
+
+/**
+ * The boundary polygon of one stitched cell: vertex ids with their (s, t) scaled to the unit
+ * cell (so a point on a side has exactly 0 or 1 there). Reused for every cell.
+ */
+class CellRing {
+  ids = new Uint32Array(64);
+  s = new Float64Array(64);
+  t = new Float64Array(64);
+  n = 0;
+  private s0 = 0;
+  private ds = 1;
+  private t0 = 0;
+  private dt = 1;
+
+  start(s0: number, s1: number, t0: number, t1: number): void {
+    this.n = 0;
+    this.s0 = s0;
+    this.ds = s1 - s0;
+    this.t0 = t0;
+    this.dt = t1 - t0;
+  }
+
+  add(id: number, s: number, t: number): void {
+    if (this.n === this.ids.length) {
+      const grow = <T extends Uint32Array | Float64Array>(a: T, b: T): T => (b.set(a), b);
+      this.ids = grow(this.ids, new Uint32Array(this.n * 2));
+      this.s = grow(this.s, new Float64Array(this.n * 2));
+      this.t = grow(this.t, new Float64Array(this.n * 2));
+    }
+    this.ids[this.n] = id;
+    this.s[this.n] = (s - this.s0) / this.ds;
+    this.t[this.n++] = (t - this.t0) / this.dt;
+  }
+
+  /** The patch parameters of unit-cell point (u, v) into out. */
+  paramsAt(u: number, v: number, out: Float64Array): void {
+    out[0] = this.s0 + u * this.ds;
+    out[1] = this.t0 + v * this.dt;
+  }
+
+  /**
+   * Triangulates the polygon (convex, counter-clockwise, collinear points allowed) by clipping,
+   * each time, the strictly convex vertex whose new diagonal costs least. Flat vertices are never
+   * clipped and no diagonal runs along a side, so no triangle is flat in (s, t). Leaves n = 0, or
+   * the vertices still unclipped if no ear was allowed (the caller fans them from the centre).
+   */
+  clipEars(triangle: (a: number, b: number, c: number) => void, diagonalCost: (a: number, b: number) => number): void {
+    const { ids, s, t } = this;
+    let n = this.n;
+    while (n > 3) {
+      let best = -1, bestCost = Infinity;
+      for (let i = 0; i < n; i++) {
+        const a = i === 0 ? n - 1 : i - 1, b = i === n - 1 ? 0 : i + 1;
+        const turn = (s[i]! - s[a]!) * (t[b]! - t[i]!) - (t[i]! - t[a]!) * (s[b]! - s[i]!);
+        if (turn <= 0 || this.alongOneSide(a, b)) continue;
+        const cost = diagonalCost(a, b);
+        if (cost < bestCost) {
+          bestCost = cost;
+          best = i;
+        }
+      }
+      if (best < 0) break;
+      const a = best === 0 ? n - 1 : best - 1, b = best === n - 1 ? 0 : best + 1;
+      triangle(ids[a]!, ids[best]!, ids[b]!);
+      ids.copyWithin(best, best + 1, n);
+      s.copyWithin(best, best + 1, n);
+      t.copyWithin(best, best + 1, n);
+      n--;
+    }
+    if (n === 3) {
+      triangle(ids[0]!, ids[1]!, ids[2]!);
+      n = 0;
+    }
+    this.n = n;
+  }
+
+  /** Whether vertices a and b lie on one side of the cell (a diagonal between them is flat). */
+  private alongOneSide(a: number, b: number): boolean {
+    const sa = this.s[a]!, ta = this.t[a]!;
+    return (sa === this.s[b]! && (sa === 0 || sa === 1)) || (ta === this.t[b]! && (ta === 0 || ta === 1));
+  }
+}
+
 /** Builds the mesh of the leaves, each diced into dice × dice cells (see the module comment). */
-export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, stitch: boolean, dice = 1): Mesh {
+export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, stitch: boolean, dice = 1, stitchStyle: StitchStyle = 'centre-fan'): Mesh {
   const K = dice;
   const lines: PatchLines[] = patches.map(() => ({ h: new Map(), v: new Map() }));
   const L = leaves.data;
@@ -263,7 +355,17 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
   // 4. Triangulate each cell: two triangles, or a centre fan where neighbours put vertices on the
   //    cell's outer edges.
   const rb = new Int32Array(2), rr = new Int32Array(2), rt = new Int32Array(2), rl = new Int32Array(2);
-  let ring = new Uint32Array(64);
+  const ring = new CellRing();
+  // Ears are chosen by how far the surface lies from each candidate diagonal's midpoint.
+  let cellPatch = patches[0]!;
+  const diagonalDeviation = (a: number, b: number): number => {
+    ring.paramsAt((ring.s[a]! + ring.s[b]!) / 2, (ring.t[a]! + ring.t[b]!) / 2, cellParams);
+    evaluatePatch(cellPatch, cellParams[0]!, cellParams[1]!, point);
+    const ia = ring.ids[a]! * 3, ib = ring.ids[b]! * 3;
+    let d2 = 0;
+    for (let c = 0; c < 3; c++) d2 += (point[c]! - (positions[ia + c]! + positions[ib + c]!) / 2) ** 2;
+    return d2;
+  };
   const grid = new Uint32Array((K + 1) * (K + 1));
   for (let k = 0; k < leaves.count; k++) {
     const o = k * 5;
@@ -308,19 +410,24 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
         }
         // Boundary polygon, counter-clockwise in (s, t): bottom →, right ↑, top ←, left ↓.
         // (Extras on the left and right edges are numbered by their own h-lines.)
-        if (ring.length < extras + 4) ring = new Uint32Array(2 * (extras + 4));
-        let n = 0;
-        ring[n++] = v00;
-        for (let q = rb[0]!; q < rb[1]!; q++) ring[n++] = hBottom.base + q;
-        ring[n++] = v10;
-        for (let q = rr[0]!; q < rr[1]!; q++) ring[n++] = indexOn(pl.h.get(vRight.values[q]!)!, cs1);
-        ring[n++] = v11;
-        for (let q = rt[1]! - 1; q >= rt[0]!; q--) ring[n++] = hTop.base + q;
-        ring[n++] = v01;
-        for (let q = rl[1]! - 1; q >= rl[0]!; q--) ring[n++] = indexOn(pl.h.get(vLeft.values[q]!)!, cs0);
+        ring.start(cs0, cs1, ct0, ct1);
+        ring.add(v00, cs0, ct0);
+        for (let q = rb[0]!; q < rb[1]!; q++) ring.add(hBottom.base + q, hBottom.values[q]!, ct0);
+        ring.add(v10, cs1, ct0);
+        for (let q = rr[0]!; q < rr[1]!; q++) ring.add(indexOn(pl.h.get(vRight.values[q]!)!, cs1), cs1, vRight.values[q]!);
+        ring.add(v11, cs1, ct1);
+        for (let q = rt[1]! - 1; q >= rt[0]!; q--) ring.add(hTop.base + q, hTop.values[q]!, ct1);
+        ring.add(v01, cs0, ct1);
+        for (let q = rl[1]! - 1; q >= rl[0]!; q--) ring.add(indexOn(pl.h.get(vLeft.values[q]!)!, cs0), cs0, vLeft.values[q]!);
+        if (stitchStyle === 'ears') {
+          cellPatch = patches[p]!;
+          ring.clipEars(triangle, diagonalDeviation);
+          if (ring.n === 0) continue;
+        }
         const centre = vertexCount++;
         writeVertex(centre, p, snapParam((cs0 + cs1) / 2), snapParam((ct0 + ct1) / 2));
-        for (let q = 0; q < n; q++) triangle(centre, ring[q]!, ring[(q + 1) % n]!);
+        const { ids, n } = ring;
+        for (let q = 0; q < n; q++) triangle(centre, ids[q]!, ids[(q + 1) % n]!);
       }
     }
   }

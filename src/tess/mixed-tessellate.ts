@@ -59,9 +59,9 @@ export interface MixedSurfaceOptions {
   maxDepth?: number;
   /** Output size cap, default 2^21 triangles. */
   maxTriangles?: number;
-  /** Receives each accepted subpatch (for figures that colour subpatch borders). */
   /** Displace the surface by a height field (module comment); omit for none. */
   displacement?: SurfaceDisplacement;
+  /** Receives each accepted subpatch (for figures that colour subpatch borders). */
   onSubpatch?: (subpatch: { patchIndex: number; s0: number; s1: number; t0: number; t1: number; depth: number; size: number }) => void;
 }
 
@@ -200,7 +200,8 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
   }
 
   // Dice: K × K cells per subpatch, meshed crack-free (boundary cells stitched to neighbours).
-  const base = meshLeaves(patches, subpatches, options.stitch ?? true, K);
+  // A certified tolerance's proof covers a centre fan in stitched cells, not the clipped ears.
+  const base = meshLeaves(patches, subpatches, options.stitch ?? true, K, tolerance === null ? 'ears' : 'centre-fan');
   const mesh = disp ? displacedMeshOf(base, disp) : base;
   return { mesh, subpatches, report };
 }
