@@ -6,8 +6,8 @@
  * 2. Adaptive against uniform at equal measured maximum error on the teapot (1e-2, 1e-3, 1e-4 of
  *    the bounding-box diagonal): the triangles each needs so that the measured maximum error is
  *    within the target (target: adaptive ≤ half of uniform). Uniform's segment count is the
- *    smallest that meets the target; adaptive's tolerance is the target itself for the certified
- *    rule, and the largest of target·0.8^k that meets it for the midpoint rule.
+ *    smallest that meets the target; adaptive's tolerance is the largest (to 2%) that meets it
+ *    (the target itself for the certified rule).
  * 3. Interactive figures: one dragged patch adaptively, and the whole teapot in pixel mode at 1 px
  *    and 1280×720, in milliseconds.
  */
@@ -111,14 +111,26 @@ function adaptiveForError(
   rules: readonly SubdivisionRule[],
   centreOnly: 'both' | 'larger-edge' = 'both',
 ): { tolerance: number; mesh: Mesh; error: number } {
-  let tolerance = target;
-  for (let k = 0; k < 20; k++) {
+  const run = (tolerance: number): { tolerance: number; mesh: Mesh; error: number } => {
     const mesh = tessellateAdaptive(patches, { tolerance, rules, centreOnly }).mesh;
-    const error = maxErrorOf(patches, mesh);
-    if (error <= target) return { tolerance, mesh, error };
-    tolerance *= 0.8;
+    return { tolerance, mesh, error: maxErrorOf(patches, mesh) };
+  };
+  // The largest tolerance that meets the target, to within 2%: step down by 0.9, then bisect
+  // between the last failing and the first passing tolerance (as uniform gets its smallest n).
+  let pass = run(target);
+  if (pass.error <= target) return pass;
+  let fail = target;
+  for (let k = 0; pass.error > target; k++) {
+    if (k === 40) throw new Error('no tolerance met the target');
+    fail = pass.tolerance;
+    pass = run(pass.tolerance * 0.9);
   }
-  throw new Error('no tolerance met the target');
+  while (fail / pass.tolerance > 1.02) {
+    const mid = run(Math.sqrt(fail * pass.tolerance));
+    if (mid.error <= target) pass = mid;
+    else fail = mid.tolerance;
+  }
+  return pass;
 }
 
 function adaptiveVersusUniform(teapot: readonly BezierPatch[]): void {
