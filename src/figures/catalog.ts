@@ -60,6 +60,7 @@ export const FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
       tolerance: { type: 'number', default: 0.01, min: 0.0001, max: 1, label: 'Adaptive tolerance (world units)' },
       pixelTolerance: { type: 'number', default: 1, min: 0.1, max: 20, label: 'Adaptive tolerance (pixels)' },
       rules: { type: 'enum', default: 'midpoint', values: ['midpoint', 'quarter', 'angle', 'ratio', 'bound'], label: 'Adaptive rules' },
+      centreOnly: { type: 'enum', default: 'both', values: ['both', 'larger-edge'], label: 'Adaptive split when only the centre fails' },
       subpatch: { type: 'number', default: 16, min: 2, max: 64, label: 'Mixed sub-patch size (pixels)' },
       dice: { type: 'int', default: 4, min: 1, max: 16, label: 'Mixed dice K' },
       stitch: { type: 'bool', default: true, label: 'Crack-free stitching' },

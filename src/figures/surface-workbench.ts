@@ -112,6 +112,7 @@ interface State {
   tolerance: number;
   pixelTolerance: number;
   rules: RuleChoice;
+  centreOnly: 'both' | 'larger-edge';
   subpatch: number;
   dice: number;
   stitch: boolean;
@@ -134,6 +135,7 @@ function stateFrom(params: ParamValues): State {
     tolerance: Number(params.tolerance),
     pixelTolerance: Number(params.pixelTolerance),
     rules: params.rules as RuleChoice,
+    centreOnly: params.centreOnly as State['centreOnly'],
     subpatch: Number(params.subpatch),
     dice: Number(params.dice),
     stitch: Boolean(params.stitch),
@@ -276,6 +278,17 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const toleranceRange = addLogRange(rowMode, 'Tolerance (world units)', -4, 0, state.tolerance, (value) => commit({ tolerance: value }));
   const pixelRange = addLogRange(rowMode, 'Tolerance (pixels)', -1, Math.log10(20), state.pixelTolerance, (value) => commit({ pixelTolerance: value }));
   const rulesSelect = addSelect(rowMode, 'Rules', Object.entries(RULE_CHOICES).map(([value, c]) => ({ value, text: c.text })), state.rules, (value) => commit({ rules: value as RuleChoice }), ctx.signal);
+  const centreSelect = addSelect(
+    rowMode,
+    'Only the centre fails',
+    [
+      { value: 'both', text: 'split both ways (the lecture)' },
+      { value: 'larger-edge', text: 'split once, across the larger edge deviation' },
+    ],
+    state.centreOnly,
+    (value) => commit({ centreOnly: value as State['centreOnly'] }),
+    ctx.signal,
+  );
   const subpatchRange = addRange(rowMode, 'Sub-patch size (pixels)', { min: 2, max: 64, step: 1 }, state.subpatch, (value) => commit({ subpatch: value }), ctx.signal);
   const diceRange = addRange(rowMode, 'Dice K', { min: 1, max: 16, step: 1 }, state.dice, (value) => commit({ dice: value }), ctx.signal);
   const stitchBox = addCheckbox(rowMode, 'Crack-free stitching', state.stitch, (checked) => commit({ stitch: checked }), ctx.signal);
@@ -419,6 +432,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     toleranceRange.set(state.tolerance);
     pixelRange.set(state.pixelTolerance);
     rulesSelect.value = state.rules;
+    centreSelect.value = state.centreOnly;
     subpatchRange.input.value = String(state.subpatch);
     subpatchRange.output.textContent = String(state.subpatch);
     diceRange.input.value = String(state.dice);
@@ -435,6 +449,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     toleranceRange.label.hidden = state.mode !== 'adaptive' || state.pixels;
     pixelRange.label.hidden = state.mode !== 'adaptive' || !state.pixels;
     labelOf(rulesSelect).hidden = state.mode !== 'adaptive';
+    // The certified bound judges the whole sub-rectangle: it has no centre test.
+    labelOf(centreSelect).hidden = state.mode !== 'adaptive' || state.rules === 'bound';
     labelOf(subpatchRange.input).hidden = state.mode !== 'mixed';
     labelOf(diceRange.input).hidden = state.mode !== 'mixed';
     labelOf(stitchBox).hidden = state.mode === 'uniform';
@@ -552,6 +568,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       tolerance: state.tolerance,
       pixelTolerance: state.pixelTolerance,
       rules: RULE_CHOICES[state.rules]?.rules ?? ['midpoint'],
+      centreOnly: state.centreOnly,
       subpatchPixels: state.subpatch,
       dice: state.dice,
       stitch: state.stitch,
@@ -719,7 +736,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function chartKey(): string {
     // The mixed sweep always depends on the view.
     const s = settings();
-    return JSON.stringify([state.model, fileVersion, s.pixels, s.rules, s.dice, s.stitch, cameraSpec()]);
+    return JSON.stringify([state.model, fileVersion, s.pixels, s.rules, s.centreOnly, s.dice, s.stitch, cameraSpec()]);
   }
 
   function setBusy(busy: boolean): void {

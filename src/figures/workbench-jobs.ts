@@ -107,6 +107,7 @@ function tessellate(patches: readonly BezierPatch[], settings: TessellationSetti
       const { mesh, report, leaves } = tessellateAdaptive(patches, {
         ...tolerance,
         rules: settings.rules,
+        centreOnly: settings.centreOnly,
         stitch: settings.stitch,
         maxLeaves: MAX_LEAVES,
         ...(displacement ? { displacement } : {}),

@@ -44,6 +44,8 @@ export interface TessellationSettings {
   /** Adaptive tolerance in pixels (when pixels is on). */
   pixelTolerance: number;
   rules: readonly SurfaceRule[];
+  /** Adaptive, when only the centre test fails: split both ways (the lecture) or once, across the larger edge deviation. */
+  centreOnly: 'both' | 'larger-edge';
   /** Mixed: target sub-patch size in pixels, then a K×K dice of each. */
   subpatchPixels: number;
   dice: number;

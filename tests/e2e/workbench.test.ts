@@ -93,6 +93,13 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     expect(countChangedPixels(uniformShot, await stageShot(page))).toBeGreaterThan(500);
     // The link follows (adaptive is this step's default, so the uniform override leaves it).
     await expect.poll(() => page.url()).not.toContain('mode=uniform');
+    // The centre-only variant splits once where the lecture splits four ways: fewer triangles.
+    await page.getByRole('combobox', { name: /^Only the centre fails\b/ }).selectOption('larger-edge');
+    await waitForResult(page);
+    expect(await trianglesShown(page)).toBeLessThan(adaptive);
+    await page.getByRole('combobox', { name: /^Only the centre fails\b/ }).selectOption('both');
+    await waitForResult(page);
+    expect(await trianglesShown(page)).toBe(adaptive);
 
     await page.getByRole('combobox', { name: /^Mode\b/ }).selectOption('mixed');
     await waitForResult(page);

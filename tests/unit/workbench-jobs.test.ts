@@ -23,6 +23,7 @@ const SETTINGS: TessellationSettings = {
   tolerance: 0.02,
   pixelTolerance: 1,
   rules: ['midpoint'],
+  centreOnly: 'both',
   subpatchPixels: 16,
   dice: 4,
   stitch: true,
@@ -63,6 +64,12 @@ describe('workbench jobs', () => {
     expect(transfers[0]).toContain(mesh.mesh.positions.buffer);
     expect(transfers[0]).toContain(mesh.display.positions.buffer);
     expect(transfers[0]).toContain(mesh.triangleDepth.buffer);
+  });
+
+  it('passes the centre-only choice on: one split across the larger edge makes fewer triangles', () => {
+    const lecture = meshJob({ centreOnly: 'both' }).mesh.stats.triangles;
+    const oneWay = meshJob({ centreOnly: 'larger-edge' }).mesh.stats.triangles;
+    expect(oneWay).toBeLessThan(lecture * 0.85);
   });
 
   it('finds the leaf of every adaptive and mixed triangle, so each has a depth', () => {
