@@ -11,8 +11,6 @@ import { displacedPatches } from '../tess/displaced-patch.ts';
 import type { SurfaceDisplacement } from '../tess/displaced-tessellation.ts';
 import { measureDisplacedError } from '../tess/displacement.ts';
 import type { HeightField } from '../tess/height-map.ts';
-import { heightFieldFromMap } from '../tess/minmax-mipmap.ts';
-import { proceduralHeightMap } from '../tess/procedural-maps.ts';
 import { openEdges } from '../tess/mesh-topology.ts';
 import { meshTransferables, triangleCount, vertexCount, type Mesh } from '../tess/mesh.ts';
 import { getModel } from '../tess/models/index.ts';
@@ -32,6 +30,7 @@ import type {
   WorkbenchResponse,
 } from './workbench-protocol.ts';
 import { displayArrays, displayTransferables } from './workbench-display.ts';
+import { PROCEDURAL_MAP_SIZE, proceduralHeightField } from './procedural-fields.ts';
 
 /** Accepted sub-rectangles at most: keeps one result within what a laptop's GPU draws smoothly. */
 const MAX_LEAVES = 1 << 17;
@@ -53,20 +52,9 @@ interface Tessellation {
   segments: number;
 }
 
-/** The side of the rasterised procedural maps (the texel the measurement's sample spacing follows). */
-const DISPLACEMENT_MAP_SIZE = 256;
-
-/** Height fields by source: rasterising and building the mipmap is done once per map, not per job. */
-const fieldCache = new Map<string, HeightField>();
-
+/** The source's height field (procedural-fields.ts builds each map and its mipmap once per worker). */
 function heightFieldOf(source: DisplacementSettings['source']): HeightField {
-  const key = `${source.kind}:${source.name}:${source.seed}`;
-  let field = fieldCache.get(key);
-  if (!field) {
-    field = heightFieldFromMap(proceduralHeightMap(source.name, DISPLACEMENT_MAP_SIZE, DISPLACEMENT_MAP_SIZE, { seed: source.seed }), source.name);
-    fieldCache.set(key, field);
-  }
-  return field;
+  return proceduralHeightField(source.name, source.seed);
 }
 
 /** The tessellators' displacement option for these settings (undefined: no displacement). */
@@ -151,7 +139,7 @@ function measure(patches: readonly BezierPatch[], mesh: Mesh, settings: Tessella
     const field = heightFieldOf(d.source);
     const triangleMax = new Float32Array(triangleCount(mesh));
     const report = measureDisplacedError(displacedPatches(patches, field, { amplitude: d.amplitude }), mesh, {
-      maxParamSpacing: 0.5 / DISPLACEMENT_MAP_SIZE,
+      maxParamSpacing: 0.5 / PROCEDURAL_MAP_SIZE,
       samplesPerEdge: samplesPerEdgeFor(triangleCount(mesh)),
       ...(settings.pixels ? { camera } : {}),
       triangleMax,
