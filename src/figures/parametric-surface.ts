@@ -25,7 +25,7 @@ import { PARAMETRIC_SURFACES, sampleIsoLine, tessellateParametricGrid, type Surf
 import { triangleCount } from '../tess/mesh.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../view/thick-lines.ts';
 import { meshEdgePairs, meshToGeometry } from '../view/mesh-geometry.ts';
-import { containsPoint, renderView, splitSideBySide, type ViewRect } from '../view/viewports.ts';
+import { containsPoint, frameSquare, renderView, splitSideBySide, type ViewRect } from '../view/viewports.ts';
 import { createLabel, createLabelLayer } from '../view/labels.ts';
 import { disposeObject } from '../view/dispose.ts';
 import { PALETTE, ROLE } from '../view/palette.ts';
@@ -367,18 +367,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function fitCameras(width: number, height: number): void {
     views = splitSideBySide(width, height, 0.42, 8);
     const [square, surface] = views;
-    // Keep the square square whatever the view's shape.
-    const aspect = square.width / square.height;
-    const spanY = 1.3;
-    const spanX = Math.max(1.3, spanY * aspect);
-    const cx = 0.47;
-    const cy = 0.5;
-    const sy = Math.max(spanY, spanX / aspect);
-    squareCamera.left = cx - spanX / 2;
-    squareCamera.right = cx + spanX / 2;
-    squareCamera.top = cy + sy / 2;
-    squareCamera.bottom = cy - sy / 2;
-    squareCamera.updateProjectionMatrix();
+    frameSquare(squareCamera, square, 0.47, 0.5, 1.3);
     surfaceCamera.aspect = surface.width / surface.height;
     surfaceCamera.updateProjectionMatrix();
     fitSurfaceCamera();

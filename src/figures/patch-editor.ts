@@ -6,7 +6,8 @@
  * owns its keys (data-owns-keys: arrows do not turn the page while a point is focused).
  */
 import { Group, Mesh, MeshBasicMaterial, Plane, Raycaster, SphereGeometry, Vector2, Vector3, type Camera } from 'three';
-import type { FigureContext } from './figure.ts';
+import type { FigureContext, FigureInstance } from './figure.ts';
+import type { ParamValues } from '../app/params.ts';
 import type { PatchStage } from './patch-stage.ts';
 import { bicubicPatch, createPatch, type BezierPatch } from '../tess/bezier-patch.ts';
 import { getModel, PRESET_MODEL_NAMES } from '../tess/models/index.ts';
@@ -364,6 +365,44 @@ export function createEditablePatch(
     },
     dispose() {
       handles.dispose();
+    },
+  };
+}
+
+/**
+ * An editable patch that fills the whole figure (one view): the stage follows the figure's size.
+ * Returns the editor and the figure instance's resize(), render() and dispose() for both.
+ */
+export function createFullViewPatchEditor(
+  ctx: FigureContext,
+  stage: PatchStage,
+  params: ParamValues,
+  onChange: (patch: BezierPatch) => void,
+): { editor: EditablePatch } & Required<Pick<FigureInstance, 'resize' | 'render' | 'dispose'>> {
+  let view: ViewRect = { x: 0, y: 0, width: 1, height: 1 };
+  const resize = (width: number, height: number): void => {
+    view = { x: 0, y: 0, width, height };
+    stage.setAspect(width, height);
+  };
+  const size = ctx.size();
+  resize(size.width, size.height);
+  const editor = createEditablePatch(
+    ctx,
+    stage,
+    { preset: String(params.preset), points: params.points as readonly number[], selected: Number(params.selected) },
+    onChange,
+    () => view,
+  );
+  return {
+    editor,
+    resize,
+    render() {
+      stage.render(view, ctx.size().height);
+      editor.place();
+    },
+    dispose() {
+      editor.dispose();
+      stage.dispose();
     },
   };
 }

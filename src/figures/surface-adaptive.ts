@@ -28,7 +28,7 @@ import { addCheckbox, addRange, addSelect } from './controls.ts';
 import { createThickSegments, setThickSegments } from '../view/thick-lines.ts';
 import { createCrossMarker, createRingMarker, faceCamera } from '../view/surface-markers.ts';
 import { createLabel, createLabelLayer, setLabelText } from '../view/labels.ts';
-import { renderView, splitSideBySide, type ViewRect } from '../view/viewports.ts';
+import { frameSquare, renderView, splitSideBySide, type ViewRect } from '../view/viewports.ts';
 import { disposeObject } from '../view/dispose.ts';
 import { PALETTE, ROLE } from '../view/palette.ts';
 
@@ -376,15 +376,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function resize(width: number, height: number): void {
     views = splitSideBySide(width, height, 0.4, 8);
     const [square, space] = views;
-    const aspect = square.width / square.height;
-    const span = 1.3;
-    const sx = Math.max(span, span * aspect);
-    const sy = sx / aspect;
-    squareCamera.left = 0.46 - sx / 2;
-    squareCamera.right = 0.46 + sx / 2;
-    squareCamera.top = 0.5 + sy / 2;
-    squareCamera.bottom = 0.5 - sy / 2;
-    squareCamera.updateProjectionMatrix();
+    frameSquare(squareCamera, square, 0.46, 0.5, 1.3);
     stage.setAspect(space.width, space.height);
   }
   const size = ctx.size();

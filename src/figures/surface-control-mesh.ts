@@ -8,7 +8,7 @@ import type { ParamValues } from '../app/params.ts';
 import { evaluatePatch, type BezierPatch } from '../tess/bezier-patch.ts';
 import { tessellateUniform } from '../tess/uniform-tessellate.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
-import { createEditablePatch } from './patch-editor.ts';
+import { createFullViewPatchEditor } from './patch-editor.ts';
 import { addCheckbox, addStat } from './controls.ts';
 
 /** Fine enough that the surface looks smooth; this lesson is not about the triangles. */
@@ -19,22 +19,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
   stage.scene.add(surface);
-  let view = { x: 0, y: 0, width: 1, height: 1 };
-  function resize(width: number, height: number): void {
-    view = { x: 0, y: 0, width, height };
-    stage.setAspect(width, height);
-  }
-  const size = ctx.size();
-  resize(size.width, size.height);
-
   let onPatch: (patch: BezierPatch) => void = () => {};
-  const editor = createEditablePatch(
-    ctx,
-    stage,
-    { preset: String(initial.preset), points: initial.points as readonly number[], selected: Number(initial.selected) },
-    (patch) => onPatch(patch),
-    () => view,
-  );
+  const { editor, resize, render, dispose } = createFullViewPatchEditor(ctx, stage, initial, (patch) => onPatch(patch));
   const surfaceBox = addCheckbox(ctx.controls, 'Show the surface', showSurface, (on) => {
     showSurface = on;
     ctx.setParams({ surface: on });
@@ -59,13 +45,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       editor.update(String(params.preset), params.points as readonly number[], Number(params.selected));
     },
     resize,
-    render() {
-      stage.render(view, ctx.size().height);
-      editor.place();
-    },
-    dispose() {
-      editor.dispose();
-      stage.dispose();
-    },
+    render,
+    dispose,
   };
 }

@@ -10,7 +10,7 @@ import type { BezierPatch } from '../tess/bezier-patch.ts';
 import { convexHull, isInsideHull } from '../tess/convex-hull.ts';
 import { tessellateUniform } from '../tess/uniform-tessellate.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
-import { createEditablePatch } from './patch-editor.ts';
+import { createFullViewPatchEditor } from './patch-editor.ts';
 import { addCheckbox, addStat } from './controls.ts';
 import { createThickSegments, setThickSegments } from '../view/thick-lines.ts';
 import { PALETTE } from '../view/palette.ts';
@@ -29,22 +29,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   hullFaces.renderOrder = 2;
   const hullEdges = createThickSegments([], { color: PALETTE.purple, width: 2 });
   stage.scene.add(surface, hullFaces, hullEdges);
-  let view = { x: 0, y: 0, width: 1, height: 1 };
-  function resize(width: number, height: number): void {
-    view = { x: 0, y: 0, width, height };
-    stage.setAspect(width, height);
-  }
-  const size = ctx.size();
-  resize(size.width, size.height);
-
   let onPatch: (patch: BezierPatch) => void = () => {};
-  const editor = createEditablePatch(
-    ctx,
-    stage,
-    { preset: String(initial.preset), points: initial.points as readonly number[], selected: Number(initial.selected) },
-    (patch) => onPatch(patch),
-    () => view,
-  );
+  const { editor, resize, render, dispose } = createFullViewPatchEditor(ctx, stage, initial, (patch) => onPatch(patch));
   const hullBox = addCheckbox(ctx.controls, 'Show the hull', showHull, (on) => {
     showHull = on;
     ctx.setParams({ hull: on });
@@ -101,13 +87,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       editor.update(String(params.preset), params.points as readonly number[], Number(params.selected));
     },
     resize,
-    render() {
-      stage.render(view, ctx.size().height);
-      editor.place();
-    },
-    dispose() {
-      editor.dispose();
-      stage.dispose();
-    },
+    render,
+    dispose,
   };
 }

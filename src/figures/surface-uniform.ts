@@ -18,7 +18,7 @@ import { addCheckbox, addRange, addSelect, addStat } from './controls.ts';
 import { createThickSegments, setThickSegments } from '../view/thick-lines.ts';
 import { meshEdgePairs } from '../view/mesh-geometry.ts';
 import { createLabel, createLabelLayer } from '../view/labels.ts';
-import { renderView, splitSideBySide, type ViewRect } from '../view/viewports.ts';
+import { frameSquare, renderView, splitSideBySide, type ViewRect } from '../view/viewports.ts';
 import { disposeObject } from '../view/dispose.ts';
 import { PALETTE, ROLE, cssColor } from '../view/palette.ts';
 
@@ -197,15 +197,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function resize(width: number, height: number): void {
     views = splitSideBySide(width, height, 0.36, 8);
     const [square, space] = views;
-    const aspect = square.width / square.height;
-    const span = 1.35;
-    const sx = Math.max(span, span * aspect);
-    const sy = sx / aspect;
-    squareCamera.left = 0.47 - sx / 2;
-    squareCamera.right = 0.47 + sx / 2;
-    squareCamera.top = 0.5 + sy / 2;
-    squareCamera.bottom = 0.5 - sy / 2;
-    squareCamera.updateProjectionMatrix();
+    frameSquare(squareCamera, square, 0.47, 0.5, 1.35);
     stage.setAspect(space.width, space.height);
   }
   const size = ctx.size();

@@ -2,7 +2,7 @@
  * Several views in the one canvas (a 3D view beside its parameter square, a camera beside its
  * overhead view): each view is a rectangle drawn with viewport + scissor.
  */
-import type { Camera, Scene, WebGLRenderer } from 'three';
+import type { Camera, OrthographicCamera, Scene, WebGLRenderer } from 'three';
 
 /** In CSS pixels, origin at the top-left of the canvas (the DOM's convention). */
 export interface ViewRect {
@@ -18,6 +18,21 @@ export function splitSideBySide(width: number, height: number, leftFraction: num
     { x: 0, y: 0, width: leftWidth - gap / 2, height },
     { x: leftWidth + gap / 2, y: 0, width: width - leftWidth - gap / 2, height },
   ];
+}
+
+/**
+ * Frames at least a span × span square centred at (cx, cy) in an orthographic camera drawn into
+ * view, widening the other direction so the square stays square whatever the view's shape.
+ */
+export function frameSquare(camera: OrthographicCamera, view: ViewRect, cx: number, cy: number, span: number): void {
+  const aspect = view.width / Math.max(1, view.height);
+  const sx = Math.max(span, span * aspect);
+  const sy = sx / aspect;
+  camera.left = cx - sx / 2;
+  camera.right = cx + sx / 2;
+  camera.top = cy + sy / 2;
+  camera.bottom = cy - sy / 2;
+  camera.updateProjectionMatrix();
 }
 
 export function renderView(renderer: WebGLRenderer, scene: Scene, camera: Camera, rect: ViewRect, canvasHeight: number): void {
