@@ -191,18 +191,30 @@ function writePatchGrid(
         x = borderScratch[0]!; y = borderScratch[1]!; z = borderScratch[2]!;
       }
       positions[vo] = x; positions[vo + 1] = y; positions[vo + 2] = z;
-      const nx = sy * tz - sz * ty;
-      const ny = sz * tx - sx * tz;
-      const nz = sx * ty - sy * tx;
-      const len2 = nx * nx + ny * ny + nz * nz;
-      if (len2 > tiny) {
-        const k = 1 / Math.sqrt(len2);
-        normals[vo] = nx * k; normals[vo + 1] = ny * k; normals[vo + 2] = nz * k;
-      } else {
-        patchNormal(patch, (a / nS), (b / nT), fallbackNormal, extent);
-        normals[vo] = fallbackNormal[0]!; normals[vo + 1] = fallbackNormal[1]!; normals[vo + 2] = fallbackNormal[2]!;
-      }
+      writeGridNormal(normals, vo, sx, sy, sz, tx, ty, tz, tiny, patch, a / nS, b / nT, extent);
     }
+  }
+}
+
+/**
+ * The unit normal ∂s × ∂t at offset vo, or where it nearly vanishes (|∂s × ∂t|² ≤ tiny: a pole)
+ * the fallback of patchNormal at (s, t).
+ */
+function writeGridNormal(
+  normals: Float32Array, vo: number,
+  sx: number, sy: number, sz: number, tx: number, ty: number, tz: number,
+  tiny: number, patch: BezierPatch, s: number, t: number, extent: number,
+): void {
+  const nx = sy * tz - sz * ty;
+  const ny = sz * tx - sx * tz;
+  const nz = sx * ty - sy * tx;
+  const len2 = nx * nx + ny * ny + nz * nz;
+  if (len2 > tiny) {
+    const k = 1 / Math.sqrt(len2);
+    normals[vo] = nx * k; normals[vo + 1] = ny * k; normals[vo + 2] = nz * k;
+  } else {
+    patchNormal(patch, s, t, fallbackNormal, extent);
+    normals[vo] = fallbackNormal[0]!; normals[vo + 1] = fallbackNormal[1]!; normals[vo + 2] = fallbackNormal[2]!;
   }
 }
 
@@ -270,17 +282,7 @@ function writeBicubicGrid(
       const tx = u0 * q0x + u1 * q1x + u2 * q2x + u3 * q3x;
       const ty = u0 * q0y + u1 * q1y + u2 * q2y + u3 * q3y;
       const tz = u0 * q0z + u1 * q1z + u2 * q2z + u3 * q3z;
-      const nx = sy * tz - sz * ty;
-      const ny = sz * tx - sx * tz;
-      const nz = sx * ty - sy * tx;
-      const len2 = nx * nx + ny * ny + nz * nz;
-      if (len2 > tiny) {
-        const k = 1 / Math.sqrt(len2);
-        normals[vo] = nx * k; normals[vo + 1] = ny * k; normals[vo + 2] = nz * k;
-      } else {
-        patchNormal(patch, a / nS, b / nT, fallbackNormal, extent);
-        normals[vo] = fallbackNormal[0]!; normals[vo + 1] = fallbackNormal[1]!; normals[vo + 2] = fallbackNormal[2]!;
-      }
+      writeGridNormal(normals, vo, sx, sy, sz, tx, ty, tz, tiny, patch, a / nS, b / nT, extent);
     }
   }
   writeBorders(patch, nS, nT, positions, base);
