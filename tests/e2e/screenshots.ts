@@ -31,6 +31,8 @@ for (const lesson of compileLessons(readLessonFiles('lessons'))) {
   for (let i = 0; i < lesson.steps.length; i++) {
     await page.goto(`${server.url}#/${lesson.slug}/${i + 1}`);
     await waitForFigure(page);
+    // A figure that computes in a worker marks its controls aria-busy until the result is drawn.
+    await page.waitForFunction(() => !document.querySelector('[aria-busy="true"]'), undefined, { timeout: 60_000 });
     await page.waitForTimeout(400);
     const file = `${outDir}/${lesson.slug}-${i + 1}.png`;
     await page.screenshot({ path: file });
