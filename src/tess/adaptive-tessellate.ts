@@ -148,13 +148,49 @@ export function certifiedDeviationBound(q: Float64Array, m: number, n: number, d
       epsT = Math.max(epsT, dt2);
     }
   }
-  eps = Math.sqrt(eps);
+  eps = Math.min(Math.sqrt(eps), secondDifferenceBound(q, m, n, true), secondDifferenceBound(q, m, n, false));
   const w = Math.sqrt(w2);
   if (directions) {
     directions[0] = Math.sqrt(epsS);
     directions[1] = Math.sqrt(epsT);
   }
   return Math.max(eps + w / 4, 2 * eps + w / 16);
+}
+
+/**
+ * Another bound on |x − B| (see certifiedDeviationBound), often tighter for arcs: x − B is the
+ * chord deviation of the s-curves plus, between the two t-borders' chords, that of the borders.
+ * A degree-k curve's deviation from its chord is ≤ k(k−1)/8 · max |Δ²b| (its second derivative
+ * is k(k−1) Σ Δ²b B^{k−2}, and a function zero at both ends is ≤ 1/8 of its largest second
+ * derivative). sFirst false takes the t-curves first instead.
+ */
+function secondDifferenceBound(q: Float64Array, m: number, n: number, sFirst: boolean): number {
+  const km = (m * (m - 1)) / 8, kn = (n * (n - 1)) / 8;
+  return sFirst
+    ? km * maxSecondDifference(q, m, n, true, 0, n, 1) + kn * maxSecondDifference(q, m, n, false, 0, m, Math.max(1, m))
+    : kn * maxSecondDifference(q, m, n, false, 0, m, 1) + km * maxSecondDifference(q, m, n, true, 0, n, Math.max(1, n));
+}
+
+/**
+ * Largest |Q_k − 2 Q_k+1 + Q_k+2| of a net of degree m × n along s (alongS) or t, over the rows
+ * (along s: the j; along t: the i) first, first + step, … ≤ last.
+ */
+function maxSecondDifference(q: Float64Array, m: number, n: number, alongS: boolean, first: number, last: number, step: number): number {
+  const cs = m + 1;
+  const degree = alongS ? m : n;
+  // Offsets of Q(k) in the row: along s consecutive points, along t a row of the net apart.
+  const stride = alongS ? 3 : cs * 3;
+  let worst = 0;
+  for (let r = first; r <= last; r += step) {
+    const rowStart = alongS ? r * cs * 3 : r * 3;
+    for (let k = 0; k + 2 <= degree; k++) {
+      const a = rowStart + k * stride;
+      let d2 = 0;
+      for (let c = 0; c < 3; c++) d2 += (q[a + c]! - 2 * q[a + stride + c]! + q[a + 2 * stride + c]!) ** 2;
+      worst = Math.max(worst, d2);
+    }
+  }
+  return Math.sqrt(worst);
 }
 
 /** Smallest view depth (camera.ts viewDepth) of the first `count` points of a net. */

@@ -3,7 +3,7 @@ import { describe, expect, it, vi } from 'vitest';
 import * as fc from 'fast-check';
 import type { AdaptiveEvent, DecisionEvent, VisitEvent } from '../../src/tess/adaptive-events.ts';
 import { certifiedDeviationBound, tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
-import { createPatch, evaluatePatch } from '../../src/tess/bezier-patch.ts';
+import { type BezierPatch, createPatch, evaluatePatch, subPatchControlPoints } from '../../src/tess/bezier-patch.ts';
 import { makeCamera } from '../../src/tess/camera.ts';
 import { TessInputError } from '../../src/tess/errors.ts';
 import { FOUR_OUTCOMES_TOLERANCE, fourOutcomesPatch, getModel, saddlePatch } from '../../src/tess/models/index.ts';
@@ -101,24 +101,40 @@ describe('adaptive splitting decisions (the lecture table)', () => {
 
 describe('certified bound', () => {
   it('certifiedDeviationBound covers the sampled deviation from the two triangles (random nets)', () => {
-    const p = new Float64Array(3);
     fc.assert(
       fc.property(arbBicubic, (patch) => {
         const bound = certifiedDeviationBound(patch.points, 3, 3);
-        const c = [[0, 0], [1, 0], [0, 1], [1, 1]].map(([s, t]) => Array.from(evaluatePatch(patch, s!, t!, new Float64Array(3))));
-        for (let a = 0; a <= 12; a++) {
-          for (let b = 0; b <= 12; b++) {
-            const u = a / 12, v = b / 12;
-            evaluatePatch(patch, u, v, p);
-            // Two triangles on the diagonal (0,0)-(1,1).
-            const tri = u >= v
-              ? [0, 1, 2].map((k) => c[0]![k]! + u * (c[1]![k]! - c[0]![k]!) + v * (c[3]![k]! - c[1]![k]!))
-              : [0, 1, 2].map((k) => c[0]![k]! + v * (c[2]![k]! - c[0]![k]!) + u * (c[3]![k]! - c[2]![k]!));
-            expect(Math.hypot(p[0]! - tri[0]!, p[1]! - tri[1]!, p[2]! - tri[2]!)).toBeLessThanOrEqual(bound + 1e-12);
-          }
-        }
+        expect(twoTriangleDeviation(patch, 12)).toBeLessThanOrEqual(bound + 1e-12);
       }),
       { seed: SEED, numRuns: 200 },
+    );
+  });
+
+  it('certifiedDeviationBound covers smooth sub-patches of the teapot and mixed degrees, where the second-difference form is the tighter', () => {
+    const net = new Float64Array(16 * 16 * 3);
+    const rect = fc.tuple(fc.double({ min: 0, max: 0.9, noNaN: true }), fc.double({ min: 0.02, max: 0.5, noNaN: true }));
+    let tighter = 0;
+    fc.assert(
+      fc.property(fc.integer({ min: 0, max: teapot.length - 1 }), rect, rect, (index, [s0, ds], [t0, dt]) => {
+        const s1 = Math.min(1, s0 + ds), t1 = Math.min(1, t0 + dt);
+        subPatchControlPoints(teapot[index]!, s0, s1, t0, t1, net);
+        const sub = createPatch(3, 3, net.slice(0, 48));
+        const bound = certifiedDeviationBound(sub.points, 3, 3);
+        // Count where the second-difference form beat the control-point form alone.
+        if (bound < coefficientFormBound(sub.points)) tighter++;
+        expect(twoTriangleDeviation(sub, 10)).toBeLessThanOrEqual(bound * (1 + 1e-9) + 1e-12);
+      }),
+      { seed: SEED, numRuns: 150 },
+    );
+    expect(tighter).toBeGreaterThan(75);
+    // Mixed degrees (2 × 4): the rows and columns of the second differences are not swapped.
+    fc.assert(
+      fc.property(fc.array(fc.double({ min: -1, max: 1, noNaN: true }), { minLength: 45, maxLength: 45 }), (values) => {
+        const patch = createPatch(2, 4, Float64Array.from(values));
+        const bound = certifiedDeviationBound(patch.points, 2, 4);
+        expect(twoTriangleDeviation(patch, 10)).toBeLessThanOrEqual(bound + 1e-12);
+      }),
+      { seed: SEED, numRuns: 100 },
     );
   });
 
@@ -244,3 +260,41 @@ describe('bilinear example', () => {
     expect(r.mesh.indices.length).toBe(6);
   });
 });
+
+/** The bound from the control points' distance to the bilinear net alone (certifiedDeviationBound before its second-difference forms). */
+function coefficientFormBound(q: Float64Array): number {
+  let eps = 0;
+  let w2 = 0;
+  const at = (i: number, j: number, c: number): number => q[(j * 4 + i) * 3 + c]!;
+  for (let c = 0; c < 3; c++) w2 += (at(0, 0, c) - at(3, 0, c) - at(0, 3, c) + at(3, 3, c)) ** 2;
+  for (let j = 0; j <= 3; j++) {
+    for (let i = 0; i <= 3; i++) {
+      let d2 = 0;
+      for (let c = 0; c < 3; c++) {
+        const u = i / 3, v = j / 3;
+        d2 += (at(i, j, c) - ((1 - u) * (1 - v) * at(0, 0, c) + u * (1 - v) * at(3, 0, c) + (1 - u) * v * at(0, 3, c) + u * v * at(3, 3, c))) ** 2;
+      }
+      eps = Math.max(eps, Math.sqrt(d2));
+    }
+  }
+  const w = Math.sqrt(w2);
+  return Math.max(eps + w / 4, 2 * eps + w / 16);
+}
+
+/** Largest sampled distance ((n+1)² points) between a patch and its two triangles on the diagonal (0,0)-(1,1). */
+function twoTriangleDeviation(patch: BezierPatch, n: number): number {
+  const p = new Float64Array(3);
+  const c = [[0, 0], [1, 0], [0, 1], [1, 1]].map(([s, t]) => Array.from(evaluatePatch(patch, s!, t!, new Float64Array(3))));
+  let worst = 0;
+  for (let a = 0; a <= n; a++) {
+    for (let b = 0; b <= n; b++) {
+      const u = a / n, v = b / n;
+      evaluatePatch(patch, u, v, p);
+      const tri = u >= v
+        ? [0, 1, 2].map((k) => c[0]![k]! + u * (c[1]![k]! - c[0]![k]!) + v * (c[3]![k]! - c[1]![k]!))
+        : [0, 1, 2].map((k) => c[0]![k]! + v * (c[2]![k]! - c[0]![k]!) + u * (c[3]![k]! - c[2]![k]!));
+      worst = Math.max(worst, Math.hypot(p[0]! - tri[0]!, p[1]! - tri[1]!, p[2]! - tri[2]!));
+    }
+  }
+  return worst;
+}
