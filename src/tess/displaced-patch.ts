@@ -15,7 +15,7 @@ import {
   patchExtent,
   patchNormal,
 } from './bezier-patch.ts';
-import { type BaseSpreadOverRect, type BaseSurface, type DisplacedSurface, type DisplacementOptions, createDisplacedSurface } from './displacement.ts';
+import { type BaseSpreadOverRect, type BaseSurface, type DisplacedSurface, type DisplacementOptions, type SurfaceFrame, createDisplacedSurface } from './displacement.ts';
 import type { HeightField } from './height-map.ts';
 
 const basisRow = new Float64Array(MAX_PATCH_DEGREE + 1);
@@ -23,10 +23,11 @@ const basisRow1 = new Float64Array(MAX_PATCH_DEGREE + 1);
 const basisRow2 = new Float64Array(MAX_PATCH_DEGREE + 1);
 
 /**
- * Bernstein basis of degree m at u with first and second derivatives, into b, d1, d2 (m+1 each):
- * the rows of degree m−2 and m−1 are kept on the way up the triangle B^{k+1}_i = (1−u)B^k_i + u B^k_{i−1}.
+ * Bernstein basis of degree m at u with first and second derivatives, into b, d1, d2 (m+1 each;
+ * d2 null: first derivatives only): the rows of degree m−2 and m−1 are kept on the way up the
+ * triangle B^{k+1}_i = (1−u)B^k_i + u B^k_{i−1}.
  */
-function bernsteinWithDerivatives(m: number, u: number, b: Float64Array, d1: Float64Array, d2: Float64Array): void {
+function bernsteinWithDerivatives(m: number, u: number, b: Float64Array, d1: Float64Array, d2: Float64Array | null): void {
   basisRow[0] = 1;
   for (let k = 0; k <= m; k++) {
     if (k > 0) {
@@ -43,6 +44,7 @@ function bernsteinWithDerivatives(m: number, u: number, b: Float64Array, d1: Flo
     b[i] = basisRow[i]!;
     const a1 = i >= 1 ? basisRow1[i - 1]! : 0;
     d1[i] = m * (a1 - (i <= m - 1 ? basisRow1[i]! : 0));
+    if (!d2) continue;
     if (m >= 2) {
       const c2 = i >= 2 ? basisRow2[i - 2]! : 0;
       const c1 = i >= 1 && i - 1 <= m - 2 ? basisRow2[i - 1]! : 0;
@@ -54,7 +56,10 @@ function bernsteinWithDerivatives(m: number, u: number, b: Float64Array, d1: Flo
   }
 }
 
-/** The patch as a BaseSurface with exact second derivatives (hasSecondDerivatives = true). */
+/**
+ * The patch as a BaseSurface with exact second derivatives (hasSecondDerivatives = true), and a
+ * first-order frame for pointAt (half the sums: measuring samples D millions of times).
+ */
 export function baseSurfaceFromPatch(patch: BezierPatch): BaseSurface {
   const { degreeS: m, degreeT: n, points: q } = patch;
   const extent = patchExtent(patch);
@@ -85,18 +90,47 @@ export function baseSurfaceFromPatch(patch: BezierPatch): BaseSurface {
         point[c] = p; ds[c] = ps; dt[c] = pt; dss[c] = pss; dst[c] = pst; dtt[c] = ptt;
       }
       out.hasSecondDerivatives = true;
-      const nx = ds[1]! * dt[2]! - ds[2]! * dt[1]!, ny = ds[2]! * dt[0]! - ds[0]! * dt[2]!, nz = ds[0]! * dt[1]! - ds[1]! * dt[0]!;
-      const len = Math.hypot(nx, ny, nz);
-      if (len > tiny && Number.isFinite(len)) {
-        out.normal[0] = nx / len;
-        out.normal[1] = ny / len;
-        out.normal[2] = nz / len;
-      } else {
-        patchNormal(patch, s, t, out.normal, extent);
+      unitNormal(s, t, out);
+      return out;
+    },
+    pointFrameAt(s, t, out) {
+      bernsteinWithDerivatives(m, s, bs, ds1, null);
+      bernsteinWithDerivatives(n, t, bt, dt1, null);
+      const { point, ds, dt } = out;
+      for (let c = 0; c < 3; c++) {
+        // The same sums in the same order as frameAt's, so point and normal are bit-identical.
+        let p = 0, ps = 0, pt = 0;
+        for (let j = 0; j <= n; j++) {
+          const b = bt[j]!, b1 = dt1[j]!;
+          let r = 0, r1 = 0;
+          for (let i = 0; i <= m; i++) {
+            const x = q[(j * (m + 1) + i) * 3 + c]!;
+            r += bs[i]! * x;
+            r1 += ds1[i]! * x;
+          }
+          p += b * r; ps += b * r1; pt += b1 * r;
+        }
+        point[c] = p; ds[c] = ps; dt[c] = pt;
       }
+      out.hasSecondDerivatives = false;
+      unitNormal(s, t, out);
       return out;
     },
   };
+
+  /** The plain cross product, or patchNormal's pole fallback where a tangent vanishes. */
+  function unitNormal(s: number, t: number, out: SurfaceFrame): void {
+    const { ds, dt } = out;
+    const nx = ds[1]! * dt[2]! - ds[2]! * dt[1]!, ny = ds[2]! * dt[0]! - ds[0]! * dt[2]!, nz = ds[0]! * dt[1]! - ds[1]! * dt[0]!;
+    const len = Math.hypot(nx, ny, nz);
+    if (len > tiny && Number.isFinite(len)) {
+      out.normal[0] = nx / len;
+      out.normal[1] = ny / len;
+      out.normal[2] = nz / len;
+    } else {
+      patchNormal(patch, s, t, out.normal, extent);
+    }
+  }
 }
 
 /** One displaced surface per patch, in model order (index them by a mesh's patchIds). */

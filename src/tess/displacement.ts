@@ -98,6 +98,11 @@ export function createSurfaceFrame(): SurfaceFrame {
  */
 export interface BaseSurface {
   frameAt(s: number, t: number, out: SurfaceFrame): SurfaceFrame;
+  /**
+   * Optional and cheaper: only point, ds, dt and the unit normal, equal to frameAt's (all a
+   * displaced point needs). Without it pointAt uses frameAt.
+   */
+  pointFrameAt?(s: number, t: number, out: SurfaceFrame): SurfaceFrame;
 }
 
 export interface DisplacementOptions {
@@ -337,7 +342,8 @@ export function createDisplacedSurface(base: BaseSurface, field: HeightField, op
     field,
     displacement: d,
     pointAt(s, t, out) {
-      base.frameAt(s, t, sc.f);
+      if (base.pointFrameAt) base.pointFrameAt(s, t, sc.f);
+      else base.frameAt(s, t, sc.f);
       return displacedPoint(out, sc.f, field.heightAt(s, t), d);
     },
     pointAndNormalAt(s, t, outPoint, outNormal) {

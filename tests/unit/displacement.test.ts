@@ -18,6 +18,7 @@ import { type HeightField } from '../../src/tess/height-map.ts';
 import type { Mesh } from '../../src/tess/mesh.ts';
 import { heightFieldFromMap } from '../../src/tess/minmax-mipmap.ts';
 import { SPIKE_CENTER_S, SPIKE_CENTER_T, createProceduralField, proceduralHeightMap } from '../../src/tess/procedural-maps.ts';
+import { getModel } from '../../src/tess/models/index.ts';
 
 const SEED = 9001;
 const inner = fc.double({ min: 0, max: 1, noNaN: true });
@@ -218,6 +219,23 @@ describe('recomputed normals on curved bases agree with differences of displaced
       }),
       { seed: SEED, numRuns: 200 },
     );
+  });
+
+  it('the first-order frame (what pointAt uses) is bit-identical to frameAt\'s point, tangents and normal, poles included', () => {
+    const coord = fc.double({ min: -2, max: 2, noNaN: true });
+    const arb = fc.record({ m: fc.integer({ min: 1, max: 5 }), n: fc.integer({ min: 1, max: 5 }) }).chain(({ m, n }) =>
+      fc.array(coord, { minLength: (m + 1) * (n + 1) * 3, maxLength: (m + 1) * (n + 1) * 3 }).map((pts) => createPatch(m, n, pts)));
+    const full = createSurfaceFrame(), first = createSurfaceFrame();
+    const pole = getModel('collapsed-edge').patches[0]!;
+    const check = (patch: BezierPatch, s: number, t: number): void => {
+      const base = baseSurfaceFromPatch(patch);
+      base.frameAt(s, t, full);
+      base.pointFrameAt!(s, t, first);
+      for (const key of ['point', 'ds', 'dt', 'normal'] as const) expect([...first[key]]).toEqual([...full[key]]);
+      expect(first.hasSecondDerivatives).toBe(false);
+    };
+    for (const [s, t] of [[0, 0], [0.5, 1], [1, 1], [0.3, 0.7]] as const) check(pole, s, t);
+    fc.assert(fc.property(arb, inner, inner, (patch, s, t) => check(patch, s, t)), { seed: SEED, numRuns: 200 });
   });
 
   it('a pole (collapsed edge) still gives a finite unit normal', () => {
