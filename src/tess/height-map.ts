@@ -93,20 +93,32 @@ function clampAxis(u: number, size: number): number {
 
 /** h(s, t), bilinear with clamp-to-edge; s and t must be finite (a hot path: not checked). Allocates nothing. */
 export function sampleHeight(map: HeightMap, s: number, t: number): number {
+  loadCell(map, s * map.width - 0.5, t * map.height - 0.5);
+  const { fu, fv, h00, h10, h01, h11 } = cell;
+  return (1 - fv) * ((1 - fu) * h00 + fu * h10) + fv * ((1 - fu) * h01 + fu * h11);
+}
+
+/** The four texels around a sample and its fractions within them (one scratch: allocates nothing). */
+const cell = { fu: 0, fv: 0, h00: 0, h10: 0, h01: 0, h11: 0 };
+
+/** Fills cell for the sample at texel coordinates (uRaw, vRaw) (texel centres at integers). */
+function loadCell(map: HeightMap, uRaw: number, vRaw: number): void {
   const { width: w, height: hgt, data } = map;
-  const u = clampAxis(s * w - 0.5, w);
-  const v = clampAxis(t * hgt - 0.5, hgt);
+  const u = clampAxis(uRaw, w);
+  const v = clampAxis(vRaw, hgt);
   const i = Math.min(Math.floor(u), w - 1);
   const j = Math.min(Math.floor(v), hgt - 1);
-  const fu = u - i;
-  const fv = v - j;
+  cell.fu = u - i;
+  cell.fv = v - j;
   // At the last texel fu = 0, so the neighbour index may be clamped without changing the value.
   const i1 = i + 1 < w ? i + 1 : i;
   const j1 = j + 1 < hgt ? j + 1 : j;
   const r0 = j * w;
   const r1 = j1 * w;
-  const h00 = data[r0 + i]!, h10 = data[r0 + i1]!, h01 = data[r1 + i]!, h11 = data[r1 + i1]!;
-  return (1 - fv) * ((1 - fu) * h00 + fu * h10) + fv * ((1 - fu) * h01 + fu * h11);
+  cell.h00 = data[r0 + i]!;
+  cell.h10 = data[r0 + i1]!;
+  cell.h01 = data[r1 + i]!;
+  cell.h11 = data[r1 + i1]!;
 }
 
 /**
@@ -120,17 +132,8 @@ export function sampleHeightAndGradient(map: HeightMap, s: number, t: number, ou
   // Strictly inside the centre range the interpolant varies; on the clamped band it is constant.
   const uInside = uRaw >= 0 && uRaw < w - 1;
   const vInside = vRaw >= 0 && vRaw < hgt - 1;
-  const u = clampAxis(uRaw, w);
-  const v = clampAxis(vRaw, hgt);
-  const i = Math.min(Math.floor(u), w - 1);
-  const j = Math.min(Math.floor(v), hgt - 1);
-  const fu = u - i;
-  const fv = v - j;
-  const i1 = i + 1 < w ? i + 1 : i;
-  const j1 = j + 1 < hgt ? j + 1 : j;
-  const r0 = j * w;
-  const r1 = j1 * w;
-  const h00 = data[r0 + i]!, h10 = data[r0 + i1]!, h01 = data[r1 + i]!, h11 = data[r1 + i1]!;
+  loadCell(map, uRaw, vRaw);
+  const { fu, fv, h00, h10, h01, h11 } = cell;
   out[0] = (1 - fv) * ((1 - fu) * h00 + fu * h10) + fv * ((1 - fu) * h01 + fu * h11);
   out[1] = uInside ? w * ((1 - fv) * (h10 - h00) + fv * (h11 - h01)) : 0;
   out[2] = vInside ? hgt * ((1 - fu) * (h01 - h00) + fu * (h11 - h10)) : 0;
