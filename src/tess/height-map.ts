@@ -126,7 +126,7 @@ function loadCell(map: HeightMap, uRaw: number, vRaw: number): void {
  * header). In the clamped border band the derivative across it is 0. Allocates nothing.
  */
 export function sampleHeightAndGradient(map: HeightMap, s: number, t: number, out: Float64Array): Float64Array {
-  const { width: w, height: hgt, data } = map;
+  const { width: w, height: hgt } = map;
   const uRaw = s * w - 0.5;
   const vRaw = t * hgt - 0.5;
   // Strictly inside the centre range the interpolant varies; on the clamped band it is constant.
