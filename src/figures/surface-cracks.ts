@@ -205,7 +205,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setOpen(`${open.length} (${open.length - cracks.length} on the model's open border)`);
     setCracks(cracks.length === 0 ? '0: no gaps' : `${cracks.length}: gaps inside the surface`);
     legend.textContent = state.stitch
-      ? 'Stitched: each big triangle next to smaller ones is fanned to their vertices, so every inner edge is shared by two triangles.'
+      ? 'Stitched: each big rectangle next to smaller ones is cut through their vertices, so every inner edge is shared by two triangles.'
       : 'Not stitched: red dashed edges belong to one triangle only, and the holes between them are filled in red so that even the thinnest shows.';
 
     if (refocus || framedModel !== state.model) {
