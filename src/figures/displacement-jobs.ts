@@ -10,7 +10,7 @@ import { type BezierPatch, patchNormal } from '../tess/bezier-patch.ts';
 import { type CameraSpec, makeCamera } from '../tess/camera.ts';
 import { displacedPatches } from '../tess/displaced-patch.ts';
 import type { SurfaceDisplacement } from '../tess/displaced-tessellation.ts';
-import { type DisplacedErrorOptions, type DisplacedErrorReport, type DisplacedSurface, measureDisplacedError } from '../tess/displacement.ts';
+import { measureDisplacedError } from '../tess/displacement.ts';
 import { TessInputError } from '../tess/errors.ts';
 import type { HeightField } from '../tess/height-map.ts';
 import { heightFieldFromMap } from '../tess/minmax-mipmap.ts';
@@ -27,42 +27,11 @@ export const DICE_CAMERA: CameraSpec = { eye: [0, 0, 4], target: [0, 0, 0], fovY
 const diceCamera = makeCamera(DICE_CAMERA);
 /** Half a texel of the procedural maps: samples this close cannot step over a one-texel peak. */
 export const ERROR_SPACING = 0.5 / PROCEDURAL_MAP_SIZE;
-/** The measurement runs in this many slices of the triangles, reporting progress after each. */
-const MEASURE_SLICES = 20;
 
 export type PostDisplacementResponse = (message: DisplacementJobResponse, transfer?: Transferable[]) => void;
 
 function heightFieldOf(source: HeightSource): HeightField {
   return source.kind === 'procedural' ? proceduralHeightField(source.name) : heightFieldFromMap(source.map, source.name);
-}
-
-/**
- * measureDisplacedError over the triangles in slices (the same samples, the same worst point: ties
- * go to the earlier triangle, as in one pass), calling onFraction after each slice.
- */
-export function measureDisplacedErrorInSlices(
-  surfaces: readonly DisplacedSurface[],
-  mesh: Mesh,
-  options: DisplacedErrorOptions,
-  onFraction: (fraction: number) => void,
-  slices = MEASURE_SLICES,
-): DisplacedErrorReport {
-  const triangles = triangleCount(mesh);
-  const step = Math.max(1, Math.ceil(triangles / slices));
-  const total: DisplacedErrorReport = { maxError: 0, worstS: 0, worstT: 0, worstPatch: 0, samples: 0 };
-  for (let first = 0; first < triangles; first += step) {
-    const end = Math.min(triangles, first + step);
-    const slice = measureDisplacedError(surfaces, { ...mesh, indices: mesh.indices.subarray(first * 3, end * 3) }, options);
-    total.samples += slice.samples;
-    if (slice.maxError > total.maxError) {
-      total.maxError = slice.maxError;
-      total.worstS = slice.worstS;
-      total.worstT = slice.worstT;
-      total.worstPatch = slice.worstPatch;
-    }
-    onFraction(end / triangles);
-  }
-  return total;
 }
 
 /** The base patch's normals at the mesh's (s, t): what a renderer would have without recomputing. */
@@ -108,9 +77,11 @@ export function runDisplacementJob(request: DisplacementJobRequest, post: PostDi
     const measureStart = performance.now();
     // Displacement off measures against the bare patch: amplitude 0.
     const surfaces = displacedPatches([patch], field, { amplitude: request.displace ? request.amplitude : 0 });
-    const measured = measureDisplacedErrorInSlices(surfaces, result.mesh, { maxParamSpacing: ERROR_SPACING, samplesPerEdge: 2 }, (fraction) =>
-      post({ kind: 'progress', id, final: false, stage: 'measuring', fraction }),
-    );
+    const measured = measureDisplacedError(surfaces, result.mesh, {
+      maxParamSpacing: ERROR_SPACING,
+      samplesPerEdge: 2,
+      onProgress: (fraction) => post({ kind: 'progress', id, final: false, stage: 'measuring', fraction }),
+    });
     const measureMs = performance.now() - measureStart;
     const { mesh } = result;
     const carried = carriedOverNormals(mesh, patch);

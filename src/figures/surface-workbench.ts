@@ -777,6 +777,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         note.textContent = capNote ?? '';
         return;
       }
+      case 'measure-progress': {
+        const percent = `${Math.floor(response.fraction * 100)} %`;
+        setMaxError(`measuring… ${percent}`);
+        setStatus(`Measuring the error against the displaced surface: ${percent} of the triangles.`);
+        return;
+      }
       case 'measure': {
         if (shown && !shown.preview) {
           shown.triangleError = response.triangleError;

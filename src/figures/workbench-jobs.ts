@@ -132,7 +132,7 @@ interface ErrorMeasure {
   triangleMax: Float32Array;
 }
 
-function measure(patches: readonly BezierPatch[], mesh: Mesh, settings: TessellationSettings, camera: Camera): ErrorMeasure {
+function measure(patches: readonly BezierPatch[], mesh: Mesh, settings: TessellationSettings, camera: Camera, onProgress?: (fraction: number) => void): ErrorMeasure {
   const d = settings.displacement;
   if (d) {
     // Against the displaced surface, sampled at least every half texel so a one-texel spike is seen.
@@ -143,6 +143,7 @@ function measure(patches: readonly BezierPatch[], mesh: Mesh, settings: Tessella
       samplesPerEdge: samplesPerEdgeFor(triangleCount(mesh)),
       ...(settings.pixels ? { camera } : {}),
       triangleMax,
+      ...(onProgress ? { onProgress } : {}),
     });
     return { maxError: report.maxError, meanError: NaN, triangleMax };
   }
@@ -300,7 +301,8 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
         const kept: Mesh = { normals: new Float32Array(0), positions: mesh.positions.slice(), params: mesh.params.slice(), patchIds: mesh.patchIds.slice(), indices: mesh.indices.slice() };
         const display = displayArrays(mesh);
         post({ kind: 'mesh', id, final: false, mesh, display, triangleDepth, stats }, [...meshTransferables(mesh), ...displayTransferables(display), triangleDepth.buffer]);
-        const error = measure(patches, kept, request.settings, camera);
+        // Under displacement the dense measurement takes seconds: say how far it is.
+        const error = measure(patches, kept, request.settings, camera, (fraction) => post({ kind: 'measure-progress', id, final: false, fraction }));
         const unit: ErrorUnit = request.settings.pixels ? 'pixels' : 'world units';
         const open = triangleCount(kept) <= OPEN_EDGE_TRIANGLE_LIMIT ? openEdgePairs(kept) : null;
         const openEdgePairsArray = open ?? new Float32Array(0);

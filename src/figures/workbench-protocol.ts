@@ -153,6 +153,15 @@ export interface ParsedResponse {
   patches: BezierPatch[];
 }
 
+/** Between the mesh and its measure: how much of a slow measurement (under displacement) is done. */
+export interface MeasureProgressResponse {
+  kind: 'measure-progress';
+  id: number;
+  final: false;
+  /** Fraction of the triangles measured, in (0, 1]. */
+  fraction: number;
+}
+
 /** Bad input (a TessInputError's message, shown as is) or an unexpected failure. */
 export interface FailedResponse {
   kind: 'failed';
@@ -161,4 +170,4 @@ export interface FailedResponse {
   message: string;
 }
 
-export type WorkbenchResponse = MeshResponse | MeasureResponse | ChartResponse | ParsedResponse | FailedResponse;
+export type WorkbenchResponse = MeshResponse | MeasureProgressResponse | MeasureResponse | ChartResponse | ParsedResponse | FailedResponse;

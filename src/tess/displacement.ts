@@ -383,7 +383,11 @@ export interface DisplacedErrorOptions {
   camera?: Camera;
   /** When given (one entry per triangle), receives each triangle's largest sampled error (for colour-by-error). */
   triangleMax?: Float32Array;
+  /** Called with the fraction of triangles done, MEASURE_PROGRESS_STEPS times (a long measurement can show it). */
+  onProgress?: (fraction: number) => void;
 }
+
+export const MEASURE_PROGRESS_STEPS = 20;
 
 export const MAX_SAMPLES_PER_EDGE = 1024;
 
@@ -417,7 +421,9 @@ export function measureDisplacedError(
   if (perTriangle && perTriangle.length < indices.length / 3) {
     throw new TessInputError(`triangleMax needs one entry per triangle (${indices.length / 3}), got ${perTriangle.length}`);
   }
-  for (let tri = 0; tri < indices.length / 3; tri++) {
+  const triangles = indices.length / 3;
+  const progressEvery = Math.max(1, Math.ceil(triangles / MEASURE_PROGRESS_STEPS));
+  for (let tri = 0; tri < triangles; tri++) {
     let triMax = 0;
     const ia = indices[tri * 3]!, ib = indices[tri * 3 + 1]!, ic = indices[tri * 3 + 2]!;
     const patch = patchIds[ia]!;
@@ -448,6 +454,7 @@ export function measureDisplacedError(
       }
     }
     if (perTriangle) perTriangle[tri] = triMax;
+    if (options.onProgress && ((tri + 1) % progressEvery === 0 || tri + 1 === triangles)) options.onProgress((tri + 1) / triangles);
   }
   return report;
 }

@@ -6,7 +6,7 @@
  * the one-pass measurement; the packed trace is the trace; bad input is a message.
  */
 import { describe, expect, it } from 'vitest';
-import { ERROR_SPACING, measureDisplacedErrorInSlices, runDisplacementJob } from '../../src/figures/displacement-jobs.ts';
+import { ERROR_SPACING, runDisplacementJob } from '../../src/figures/displacement-jobs.ts';
 import {
   type DisplacementJobRequest,
   type DisplacementJobResponse,
@@ -20,7 +20,7 @@ import { proceduralHeightField } from '../../src/figures/procedural-fields.ts';
 import type { AdaptiveEvent } from '../../src/tess/adaptive-events.ts';
 import { tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
 import { displacedPatches } from '../../src/tess/displaced-patch.ts';
-import { measureDisplacedError } from '../../src/tess/displacement.ts';
+import { MEASURE_PROGRESS_STEPS, measureDisplacedError } from '../../src/tess/displacement.ts';
 import { createHeightMap } from '../../src/tess/height-map.ts';
 import { getModel } from '../../src/tess/models/index.ts';
 
@@ -135,8 +135,8 @@ describe('the job\'s answers', () => {
   });
 });
 
-describe('measureDisplacedErrorInSlices', () => {
-  it('gives the one-pass measurement: the same largest error, the same worst point, the same samples', () => {
+describe('measureDisplacedError with progress', () => {
+  it('reports rising fractions up to 1 and measures exactly as without them', () => {
     const field = proceduralHeightField('bumps');
     const patch = getModel('wave').patches[0]!;
     const { mesh } = tessellateAdaptive([patch], { tolerance: 0.05, displacement: { field, amplitude: 0.15, rule: 'mipmap' } });
@@ -144,9 +144,11 @@ describe('measureDisplacedErrorInSlices', () => {
     const options = { maxParamSpacing: 4 * ERROR_SPACING, samplesPerEdge: 2 };
     const whole = measureDisplacedError(surfaces, mesh, options);
     const fractions: number[] = [];
-    const sliced = measureDisplacedErrorInSlices(surfaces, mesh, options, (f) => fractions.push(f), 7);
-    expect(sliced).toEqual(whole);
-    expect(fractions).toHaveLength(7);
+    const withProgress = measureDisplacedError(surfaces, mesh, { ...options, onProgress: (f) => fractions.push(f) });
+    expect(withProgress).toEqual(whole);
+    expect(fractions.length).toBeGreaterThanOrEqual(MEASURE_PROGRESS_STEPS);
+    expect(fractions.length).toBeLessThanOrEqual(MEASURE_PROGRESS_STEPS + 1);
+    expect(fractions.every((f, k) => k === 0 || f > fractions[k - 1]!)).toBe(true);
     expect(fractions.at(-1)).toBe(1);
   });
 });

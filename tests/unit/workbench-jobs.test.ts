@@ -42,8 +42,14 @@ function run(request: WorkbenchRequest): { responses: WorkbenchResponse[]; trans
 
 function meshJob(settings: Partial<TessellationSettings>, name: 'teapot' | 'flat' | 'wave' = 'teapot'): { mesh: MeshResponse; measure: MeasureResponse; transfers: Transferable[][] } {
   const { responses, transfers } = run({ kind: 'mesh', id: 7, model: { kind: 'named', name }, settings: { ...SETTINGS, ...settings }, camera: CAMERA });
-  expect(responses.map((r) => r.kind)).toEqual(['mesh', 'measure']);
-  return { mesh: responses[0] as MeshResponse, measure: responses[1] as MeasureResponse, transfers };
+  // Under displacement the measure is preceded by its progress (fractions rising to 1).
+  const progress = responses.filter((r) => r.kind === 'measure-progress').map((r) => r.fraction);
+  expect(progress.every((f, k) => k === 0 || f > progress[k - 1]!)).toBe(true);
+  if (settings.displacement) expect(progress.at(-1)).toBe(1);
+  else expect(progress).toEqual([]);
+  const rest = responses.filter((r) => r.kind !== 'measure-progress');
+  expect(rest.map((r) => r.kind)).toEqual(['mesh', 'measure']);
+  return { mesh: rest[0] as MeshResponse, measure: rest[1] as MeasureResponse, transfers };
 }
 
 describe('workbench jobs', () => {
