@@ -92,7 +92,7 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
   const tileLabels = Array.from({ length: TILE_LEVELS + 1 }, (_, level) => {
     const label = createLabel('', 'label');
     const [x, y, size] = tileOf(level);
-    label.position.set(level === 1 ? x + size : x + size / 2, level === 0 ? 1.05 : y - 0.045, 0.1);
+    label.position.set(x + size / 2, level === 0 ? 1.05 : y - 0.045, 0.1);
     scene.add(label);
     return label;
   });
@@ -130,7 +130,7 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
         scene.add(tile);
         tiles.push(tile);
         outline(framePairs, x, x + size, y, y + size, 0.01);
-        setLabelText(label, level === 0 ? `level 0: the map, ${lv.width} × ${lv.height}` : level === 1 ? `level 1 (${lv.width}²)` : String(level));
+        setLabelText(label, level === 0 ? `level 0: the map, ${lv.width} × ${lv.height}` : level === 1 ? `1 (${lv.width}²)` : String(level));
       }
       setThickSegments(frames, framePairs);
     },
