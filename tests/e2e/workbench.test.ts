@@ -244,6 +244,16 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     expect(errors).toEqual([]);
     await context.close();
   });
+  it('the seconds-long measurement under displacement shows how far it is', async () => {
+    const { page, errors } = await openWorkbench('?model=teapot&mode=uniform&segments=8&amplitude=0.1');
+    await page.getByRole('combobox', { name: /^Displacement map\b/ }).selectOption('bumps');
+    const maxError = page.locator('[data-stat="max-error"]');
+    await expect.poll(() => maxError.textContent(), { timeout: 60_000 }).toMatch(/^measuring… \d+ %$/);
+    await expect.poll(() => maxError.textContent(), { timeout: 180_000 }).toMatch(/^\d/);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
   it('displacement changes the pixels in every mode, and the triangle count where the mode adapts to it', async () => {
     const { page, errors } = await openWorkbench('?model=wave&mode=uniform&segments=16&colour=plain&wireframe=0&amplitude=0.3');
     const displaceMap = page.getByRole('combobox', { name: /^Displacement map\b/ });
