@@ -118,7 +118,9 @@ function sortUnique(list: number[]): void {
       list[j + 1] = v;
     }
   } else {
-    list.sort((a, b) => a - b);
+    // A typed array sorts numerically without a comparator call per pair.
+    const sorted = Float64Array.from(list).sort();
+    for (let k = 0; k < n; k++) list[k] = sorted[k]!;
   }
   let w = 0;
   for (let r = 0; r < n; r++) if (r === 0 || list[r] !== list[w - 1]) list[w++] = list[r]!;
