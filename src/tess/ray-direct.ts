@@ -106,6 +106,8 @@ export class DirectTracer implements RayTracer {
   readonly strategy = 'direct' as const;
   readonly counters: RayCounters = createRayCounters();
   readonly tolerance: number;
+  /** Whether the last hit returned came from a converged Newton solve (false: a leaf's triangle answered). */
+  hitFromNewton = false;
   private readonly patches: readonly BezierPatch[];
   private readonly extents: Float64Array;
   /** The roots' boxes and shapes: part of the model (its control nets), not a tessellation. */
@@ -144,6 +146,7 @@ export class DirectTracer implements RayTracer {
 
   intersect(ray: Ray, hit: RayHit, dMax = Infinity): boolean {
     clearRayHit(hit);
+    this.hitFromNewton = false;
     const c = this.counters;
     c.rays++;
     let best = dMax;
@@ -260,12 +263,13 @@ export class DirectTracer implements RayTracer {
     c.newtonSteps += n.steps;
     if (n.converged) {
       if (n.distance >= best) return best;
+      this.hitFromNewton = true;
       setHit(hit, p, n.distance, Math.min(1, Math.max(0, n.s)), Math.min(1, Math.max(0, n.t)));
       return n.distance;
     }
-    if (!triangleHit) return best;
+    if (!triangleHit || d >= best) return best;
     c.newtonFallbacks++;
-    if (d >= best) return best;
+    this.hitFromNewton = false;
     setHit(hit, p, d, s, t);
     return d;
   }

@@ -157,7 +157,7 @@ export interface RayCounters {
   trianglesBuilt: number;
   /** Newton iterations (direct only). */
   newtonSteps: number;
-  /** Direct: leaves where Newton left the rectangle or stalled and the leaf's triangle answered instead. */
+  /** Direct: leaves where Newton stalled or left the patch and the leaf's triangle hit became the nearest so far. */
   newtonFallbacks: number;
   /** Subdivisions stopped by the depth cap (the leaf is then two triangles that may exceed the tolerance). */
   depthCapHits: number;
@@ -225,8 +225,10 @@ export interface PixelHits {
   patch: Int32Array;
   /** 3 per pixel. */
   normal: Float32Array;
-  /** Newton steps for this pixel's ray (direct; 0 otherwise). */
+  /** Newton steps for this pixel's ray (direct; 0 otherwise), at most 255. */
   newtonSteps: Uint8Array;
+  /** Ray–box tests for this pixel's ray, at most 65535. */
+  boxTests: Uint16Array;
 }
 
 export function createPixelHits(width: number, height: number): PixelHits {
@@ -236,7 +238,7 @@ export function createPixelHits(width: number, height: number): PixelHits {
     width, height,
     distance: new Float64Array(n).fill(Infinity),
     s: new Float32Array(n), t: new Float32Array(n), patch: new Int32Array(n).fill(-1),
-    normal: new Float32Array(n * 3), newtonSteps: new Uint8Array(n),
+    normal: new Float32Array(n * 3), newtonSteps: new Uint8Array(n), boxTests: new Uint16Array(n),
   };
 }
 
@@ -258,10 +260,11 @@ export function traceImageRows(tracer: RayTracer, camera: Camera, out: PixelHits
   for (let py = Math.max(0, rowStart); py < Math.min(height, rowEnd); py++) {
     for (let px = 0; px < width; px++) {
       const k = py * width + px;
-      const before = tracer.counters.newtonSteps;
+      const stepsBefore = tracer.counters.newtonSteps, boxesBefore = tracer.counters.boxTests;
       cameraRay(camera, width, height, px, py, rowRay);
       tracer.intersect(rowRay, rowHit);
-      out.newtonSteps[k] = Math.min(255, tracer.counters.newtonSteps - before);
+      out.newtonSteps[k] = Math.min(255, tracer.counters.newtonSteps - stepsBefore);
+      out.boxTests[k] = Math.min(65535, tracer.counters.boxTests - boxesBefore);
       if (!rowHit.hit) {
         out.distance[k] = Infinity;
         out.patch[k] = -1;
