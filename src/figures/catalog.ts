@@ -7,6 +7,7 @@ import type { ParamSchema } from '../app/params.ts';
 import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
 import { CURVE_FIGURE_CATALOG } from './curve-catalog.ts';
 import { DISPLACEMENT_FIGURE_CATALOG } from './displacement-catalog.ts';
+import { RAY_FIGURE_CATALOG } from './ray-catalog.ts';
 
 export interface FigureCatalogEntry {
   /** Shown in messages, e.g. when WebGL is missing. */
@@ -44,6 +45,7 @@ export const FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
   ...CURVE_FIGURE_CATALOG,
   ...SURFACE_FIGURE_CATALOG,
   ...DISPLACEMENT_FIGURE_CATALOG,
+  ...RAY_FIGURE_CATALOG,
   'surface-workbench': {
     title: 'Surface workbench: uniform, adaptive and mixed tessellation compared',
     params: {

@@ -84,3 +84,14 @@ export function addStat(parent: HTMLElement, label: string, testId?: string): (t
     if (value.textContent !== text) value.textContent = text;
   };
 }
+
+/** A titled group of controls (fieldset + legend) appended to parent; returns the fieldset to fill. */
+export function addFieldset(parent: HTMLElement, title: string, className: string): HTMLFieldSetElement {
+  const fieldset = document.createElement('fieldset');
+  fieldset.className = className;
+  const legend = document.createElement('legend');
+  legend.textContent = title;
+  fieldset.append(legend);
+  parent.append(fieldset);
+  return fieldset;
+}

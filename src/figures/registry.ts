@@ -6,6 +6,7 @@ import type { FigureModule } from './figure.ts';
 import { SURFACE_FIGURE_LOADERS } from './surface-registry.ts';
 import { CURVE_FIGURE_LOADERS } from './curve-registry.ts';
 import { DISPLACEMENT_FIGURE_LOADERS } from './displacement-registry.ts';
+import { RAY_FIGURE_LOADERS } from './ray-registry.ts';
 
 export const FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>>> = {
   tiling: () => import('./tiling.ts'),
@@ -13,5 +14,6 @@ export const FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>
   ...CURVE_FIGURE_LOADERS,
   ...SURFACE_FIGURE_LOADERS,
   ...DISPLACEMENT_FIGURE_LOADERS,
+  ...RAY_FIGURE_LOADERS,
   'surface-workbench': () => import('./surface-workbench.ts'),
 };
