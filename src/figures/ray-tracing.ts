@@ -441,7 +441,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     if (state.strategy === 'lazy') {
       return 'One square per patch in file order (rows: rim and body; body and handle; spout and lid; lid and bottom). Filled and outlined = leaves split down to the tolerance (darker = smaller); pale = never split, no ray came near.';
     }
-    if (state.strategy === 'direct') return `Light = few Newton steps, dark = ${NEWTON_RAMP_MAX} or more; white = the ray hit nothing.`;
+    if (state.strategy === 'direct') return `Light = few Newton steps, dark = ${NEWTON_RAMP_MAX} or more (misses near the pot solve too, and fail); white = no flat piece met, no Newton step.`;
     return `Light = few box tests, dark = ${BOX_TESTS_RAMP_MAX} or more (log scale); white = the ray missed the whole BVH.`;
   }
 
