@@ -116,6 +116,8 @@ export class DirectTracer implements RayTracer {
   private readonly rootFlat: Uint8Array;
   private readonly rootSplitS: Uint8Array;
   private readonly stack: Float64Array;
+  private readonly rootOrder: Int32Array;
+  private readonly rootEntries: Float64Array;
   private readonly net = new Float64Array(NET_NUMBERS);
   private readonly childBoxes = new Float64Array(12);
   private readonly shape: NodeShape = { bound: 0, splitS: true };
@@ -141,6 +143,8 @@ export class DirectTracer implements RayTracer {
       this.rootSplitS[p] = this.shape.splitS ? 1 : 0;
     });
     this.modelBox = unionOfBoxes(this.rootBoxes, patches.length);
+    this.rootOrder = new Int32Array(patches.length);
+    this.rootEntries = new Float64Array(patches.length);
     this.stack = new Float64Array((MAX_RAY_SUBDIVISION_DEPTH + 4) * ENTRY);
   }
 
@@ -152,11 +156,21 @@ export class DirectTracer implements RayTracer {
     let best = dMax;
     c.boxTests++;
     if (rayBoxEntry(ray, this.modelBox, 0, 0, best) === Infinity) return false;
+    // The patches whose boxes the ray enters, nearest first (a hidden patch is then skipped).
+    let count = 0;
+    const order = this.rootOrder, entries = this.rootEntries;
     for (let p = 0; p < this.patches.length; p++) {
       c.boxTests++;
       const entry = rayBoxEntry(ray, this.rootBoxes, p * 6, 0, best);
       if (entry === Infinity) continue;
-      const found = this.intersectPatch(p, ray, entry, best, hit);
+      let k = count++;
+      while (k > 0 && entries[k - 1]! > entry) { order[k] = order[k - 1]!; entries[k] = entries[k - 1]!; k--; }
+      order[k] = p;
+      entries[k] = entry;
+    }
+    for (let k = 0; k < count; k++) {
+      if (entries[k]! >= best) break;
+      const found = this.intersectPatch(order[k]!, ray, entries[k]!, best, hit);
       if (found < best) best = found;
     }
     if (!hit.hit) return false;

@@ -118,7 +118,13 @@ export class LazyTracer implements RayTracer {
     for (let p = 0; p < this.patches.length; p++) {
       c.boxTests++;
       const d = rayBoxEntry(ray, this.boxes, p * 6, 0, best);
-      if (d !== Infinity) { stack[top] = p; stackEntry[top++] = d; }
+      if (d === Infinity) continue;
+      // Insertion by entry distance, nearest on top: a patch hidden behind a nearer hit is then
+      // skipped instead of split.
+      let k = top++;
+      while (k > 0 && stackEntry[k - 1]! < d) { stack[k] = stack[k - 1]!; stackEntry[k] = stackEntry[k - 1]!; k--; }
+      stack[k] = p;
+      stackEntry[k] = d;
     }
     while (top > 0) {
       top--;

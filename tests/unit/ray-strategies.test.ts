@@ -5,10 +5,10 @@
  * budget, and every cap is reported.
  */
 import { describe, expect, it, vi } from 'vitest';
-import { evaluatePatch } from '../../src/tess/bezier-patch.ts';
+import { createPatch, evaluatePatch } from '../../src/tess/bezier-patch.ts';
 import { makeCamera } from '../../src/tess/camera.ts';
 import { TessInputError } from '../../src/tess/errors.ts';
-import { getModel } from '../../src/tess/models/index.ts';
+import { bumpPatch, getModel } from '../../src/tess/models/index.ts';
 import {
   type PixelHits, type RayStrategy, type RayTracer,
   cameraRay, createPixelHits, createRay, createRayHit, setRay, traceImageRows,
@@ -195,6 +195,34 @@ describe('lazy evaluation', () => {
     const area = new Float64Array(teapot.length);
     for (let k = 0; k < count; k++) area[rects[k * 6]!]! += (rects[k * 6 + 2]! - rects[k * 6 + 1]!) * (rects[k * 6 + 4]! - rects[k * 6 + 3]!);
     for (const a of area) expect(a).toBeCloseTo(1, 6);
+  });
+});
+
+describe('nearest patch first', () => {
+  // A bump, and the same bump 5 units further down the ray: the far one is hidden behind the near one.
+  const near = bumpPatch();
+  const far = createPatch(3, 3, near.points.map((v, k) => (k % 3 === 2 ? v - 5 : v)));
+  const down = (): ReturnType<typeof createRay> => setRay(createRay(), 0.1, 0.05, 10, 0, 0, -1);
+
+  it('lazy never splits a patch whose box is entered only behind a nearer hit', () => {
+    // The far patch last: pushed last, an unsorted stack would pop and split it first.
+    const lazy = new LazyTracer([near, far], { tolerance: 0.001 });
+    expect(lazy.intersect(down(), createRayHit())).toBe(true);
+    const { rects, count } = lazy.frontier();
+    const farNodes = [...Array(count).keys()].filter((k) => rects[k * 6] === 1);
+    expect(farNodes.map((k) => rects[k * 6 + 5])).toEqual([0]); // still the one unexpanded root
+    expect(lazy.retainedNodes()).toBeGreaterThan(10);
+  });
+
+  it('direct does the same work with or without the hidden patch behind', () => {
+    const alone = new DirectTracer([near], { tolerance: 0.001 });
+    // The far patch first: a loop in list order would subdivide it first.
+    const both = new DirectTracer([far, near], { tolerance: 0.001 });
+    const a = createRayHit(), b = createRayHit();
+    alone.intersect(down(), a);
+    both.intersect(down(), b);
+    expect(b.distance).toBe(a.distance);
+    expect(both.counters.nodesBuilt).toBe(alone.counters.nodesBuilt);
   });
 });
 
