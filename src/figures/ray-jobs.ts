@@ -56,21 +56,22 @@ function runCompare(request: CompareRequest, post: Post): void {
   const { width, height } = request;
   const camera = makeCamera({ ...request.camera, heightPx: height });
   const patches = getModel('teapot').patches;
-  let direct: PixelHits | null = null;
-  (['pretessellate', 'lazy', 'direct'] as const).forEach((strategy: RayStrategy, panel) => {
+  const [pre, lazy, direct] = (['pretessellate', 'lazy', 'direct'] as const).map((strategy: RayStrategy, panel) => {
     const started = performance.now();
     const tracer = createRayTracer(strategy, patches, { tolerance: request.tolerance });
     const hits = createPixelHits(width, height);
     traceProgressively(tracer, camera, hits, panel, performance.now() - started, request.id, post, false);
-    if (strategy === 'direct') direct = hits;
-  });
+    return hits;
+  }) as [PixelHits, PixelHits, PixelHits];
   const coarse = createRayTracer('pretessellate', patches, { tolerance: request.tolerance, uniformSegments: request.coarseSegments });
   const coarseHits = createPixelHits(width, height);
   traceImageRows(coarse, camera, coarseHits, 0, height);
   const image = new Uint8Array(width * height * 4);
-  const error = gapImage(coarseHits, direct!, camera, image);
+  const error = gapImage(coarseHits, direct, camera, image);
   error.coarseSegments = request.coarseSegments;
   error.coarseTriangles = coarse.retainedTriangles();
+  error.preVsDirect = coverageDifferences(pre, direct);
+  error.lazyVsDirect = coverageDifferences(lazy, direct);
   post(rowsMessage(request.id, 3, 0, height, image, null, null, error, null), [image.buffer]);
 }
 
@@ -218,5 +219,15 @@ export function gapImage(coarse: PixelHits, direct: PixelHits, camera: Camera, o
       rampRgb(gapPx / GAP_RAMP_MAX_PX, out, o);
     }
   }
-  return { coarseSegments: 0, coarseTriangles: 0, maxGapPx, meanGapPx: both ? sumGapPx / both : 0, coverageDifferences, rampMaxPx: GAP_RAMP_MAX_PX };
+  return {
+    coarseSegments: 0, coarseTriangles: 0, maxGapPx, meanGapPx: both ? sumGapPx / both : 0, coverageDifferences,
+    rampMaxPx: GAP_RAMP_MAX_PX, preVsDirect: 0, lazyVsDirect: 0,
+  };
+}
+
+/** Pixels that one image hits and the other misses. */
+export function coverageDifferences(a: PixelHits, b: PixelHits): number {
+  let count = 0;
+  for (let k = 0; k < a.distance.length; k++) if ((a.distance[k] === Infinity) !== (b.distance[k] === Infinity)) count++;
+  return count;
 }

@@ -61,6 +61,9 @@ export interface ErrorStats {
   coverageDifferences: number;
   /** Where the gap ramp saturates. */
   rampMaxPx: number;
+  /** Pixels where pre-tessellation and lazy evaluation disagree with direct on hit or miss. */
+  preVsDirect: number;
+  lazyVsDirect: number;
 }
 
 /** A few finished rows of one panel (0 for a single render; 0–3 in the comparison). */

@@ -46,6 +46,9 @@ describe('ray tracing jobs', () => {
       return messages.find((m): m is RowsResponse => m.kind === 'rows' && m.panel === 3)!.error!;
     };
     const coarse = gapOf(2), fine = gapOf(12);
+    // The tolerance-bound strategies agree with direct but for a few silhouette pixels of 48 × 36.
+    expect(fine.preVsDirect).toBeLessThanOrEqual(10);
+    expect(fine.lazyVsDirect).toBeLessThanOrEqual(10);
     expect(coarse.maxGapPx).toBeGreaterThan(fine.maxGapPx);
     expect(coarse.coverageDifferences).toBeGreaterThan(fine.coverageDifferences);
     expect(fine.meanGapPx).toBeLessThan(0.2);
