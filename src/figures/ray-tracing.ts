@@ -399,14 +399,17 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   function renderCompareTable(): void {
-    const head = ['', 'rays/s', 'box tests per ray', 'triangle tests per ray', 'nodes built', 'triangles built', 'memory kept', 'time'];
+    const head = ['', 'rays/s', 'box · triangle tests per ray', 'built: nodes · triangles', 'memory kept', 'time'];
     const rowsOf = compareStats.map((s, k) => {
       const name = STRATEGY_NAMES[(['pretessellate', 'lazy', 'direct'] as const)[k]!];
-      if (!s) return [name, '…', '', '', '', '', '', ''];
-      return [name, raysPerSecond(s), (s.boxTests / Math.max(1, s.rays)).toFixed(1), (s.triangleTests / Math.max(1, s.rays)).toFixed(1),
-        count(s.nodesBuilt), count(s.trianglesBuilt), kilobytes(s.retainedBytes), `${Math.round(s.setupMs + s.traceMs)} ms`];
+      if (!s) return [name, '…', '', '', '', ''];
+      const perRay = (n: number): string => (n / Math.max(1, s.rays)).toFixed(1);
+      return [name, raysPerSecond(s), `${perRay(s.boxTests)} · ${perRay(s.triangleTests)}`,
+        `${count(s.nodesBuilt)} · ${count(s.trianglesBuilt)}`, kilobytes(s.retainedBytes), `${Math.round(s.setupMs + s.traceMs)} ms`];
     });
     table.replaceChildren();
+    table.style.fontSize = '0.85rem';
+    table.style.borderCollapse = 'collapse';
     const caption = table.createCaption();
     caption.textContent = `The same rays, three ways (tolerance ${state.tolerance})`;
     caption.style.textAlign = 'left';
@@ -424,7 +427,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         const cell = k === 0 ? document.createElement('th') : document.createElement('td');
         if (k === 0) (cell as HTMLTableCellElement).scope = 'row';
         cell.textContent = text;
-        cell.style.padding = '0 0.6rem';
+        cell.style.padding = '0 0.4rem';
+        if (k > 0) Object.assign(cell.style, { textAlign: 'right', whiteSpace: 'nowrap' });
         tr.append(cell);
       });
     }
