@@ -14,7 +14,7 @@ import { measureDisplacedError } from '../tess/displacement.ts';
 import { TessInputError } from '../tess/errors.ts';
 import type { HeightField } from '../tess/height-map.ts';
 import { heightFieldFromMap } from '../tess/minmax-mipmap.ts';
-import { type Mesh, meshTransferables, triangleCount } from '../tess/mesh.ts';
+import { type Mesh, meshTransferables } from '../tess/mesh.ts';
 import type { LeafList } from '../tess/leaf-mesher.ts';
 import { PROCEDURAL_MAP_SIZE, proceduralHeightField } from './procedural-fields.ts';
 import { type DisplacementJobRequest, type DisplacementJobResponse, type HeightSource, packTrace } from './displacement-protocol.ts';

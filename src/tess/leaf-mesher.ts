@@ -119,7 +119,7 @@ function sortUnique(list: number[]): void {
     }
   } else {
     // A typed array sorts numerically without a comparator call per pair.
-    const sorted = Float64Array.from(list).sort();
+    const sorted = Float64Array.from(list).toSorted();
     for (let k = 0; k < n; k++) list[k] = sorted[k]!;
   }
   let w = 0;
