@@ -15,7 +15,7 @@ import { type PixelHits, type RayStrategy, type RayTracer, createPixelHits, trac
 import { LazyTracer } from '../tess/ray-lazy.ts';
 import { createRayTracer } from '../tess/ray-strategies.ts';
 import { SEQUENTIAL_HEX } from '../view/colour-ramps.ts';
-import type { CompareRequest, ErrorStats, RayRequest, RayResponse, RayStats, RowsResponse, TraceRequest } from './ray-protocol.ts';
+import { type CompareRequest, type ErrorStats, type RayRequest, type RayResponse, type RayStats, type RowsResponse, SURFACE_JUMP_TOLERANCES, type TraceRequest } from './ray-protocol.ts';
 
 export type Post = (message: RayResponse, transfer?: Transferable[]) => void;
 
@@ -72,6 +72,8 @@ function runCompare(request: CompareRequest, post: Post): void {
   error.coarseTriangles = coarse.retainedTriangles();
   error.preVsDirect = coverageDifferences(pre, direct);
   error.lazyVsDirect = coverageDifferences(lazy, direct);
+  error.preBehindDirect = surfaceJumps(pre, direct, SURFACE_JUMP_TOLERANCES * request.tolerance);
+  error.lazyBehindDirect = surfaceJumps(lazy, direct, SURFACE_JUMP_TOLERANCES * request.tolerance);
   post(rowsMessage(request.id, 3, 0, height, image, null, null, error, null), [image.buffer]);
 }
 
@@ -221,8 +223,18 @@ export function gapImage(coarse: PixelHits, direct: PixelHits, camera: Camera, o
   }
   return {
     coarseSegments: 0, coarseTriangles: 0, maxGapPx, meanGapPx: both ? sumGapPx / both : 0, coverageDifferences,
-    rampMaxPx: GAP_RAMP_MAX_PX, preVsDirect: 0, lazyVsDirect: 0,
+    rampMaxPx: GAP_RAMP_MAX_PX, preVsDirect: 0, lazyVsDirect: 0, preBehindDirect: 0, lazyBehindDirect: 0,
   };
+}
+
+/** Pixels that both images hit, at distances more than `jump` apart (one saw another surface). */
+export function surfaceJumps(a: PixelHits, b: PixelHits, jump: number): number {
+  let count = 0;
+  for (let k = 0; k < a.distance.length; k++) {
+    const da = a.distance[k]!, db = b.distance[k]!;
+    if (da !== Infinity && db !== Infinity && Math.abs(da - db) > jump) count++;
+  }
+  return count;
 }
 
 /** Pixels that one image hits and the other misses. */

@@ -64,7 +64,15 @@ export interface ErrorStats {
   /** Pixels where pre-tessellation and lazy evaluation disagree with direct on hit or miss. */
   preVsDirect: number;
   lazyVsDirect: number;
+  /**
+   * Pixels where both hit but far apart (more than SURFACE_JUMP_TOLERANCES tolerances along the
+   * ray): a ray that went through a gap to a surface behind.
+   */
+  preBehindDirect: number;
+  lazyBehindDirect: number;
 }
+
+export const SURFACE_JUMP_TOLERANCES = 10;
 
 /** A few finished rows of one panel (0 for a single render; 0–3 in the comparison). */
 export interface RowsResponse {

@@ -434,7 +434,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     }
     if (errorStats) {
       const e = errorStats;
-      note.textContent = `${legendText()} Against the direct hits, pre-tessellation differs in ${count(e.preVsDirect)} and lazy evaluation in ${count(e.lazyVsDirect)} of ${count(compareStats[2]?.rays ?? 0)} pixels (hit or miss). Coarse ${e.coarseSegments} × ${e.coarseSegments} mesh (${count(e.coarseTriangles)} triangles): largest gap ${e.maxGapPx.toFixed(2)} px, mean ${e.meanGapPx.toFixed(2)} px, ${count(e.coverageDifferences)} pixels covered by only one of them.`;
+      note.textContent = `${legendText()} Against the direct hits, pre-tessellation differs in ${count(e.preVsDirect)} and lazy evaluation in ${count(e.lazyVsDirect)} of ${count(compareStats[2]?.rays ?? 0)} pixels (hit or miss); they see another surface behind in ${count(e.preBehindDirect)} and ${count(e.lazyBehindDirect)} (the ray went through a gap). Coarse ${e.coarseSegments} × ${e.coarseSegments} mesh (${count(e.coarseTriangles)} triangles): largest gap ${e.maxGapPx.toFixed(2)} px, mean ${e.meanGapPx.toFixed(2)} px, ${count(e.coverageDifferences)} pixels covered by only one of them.`;
     }
   }
 

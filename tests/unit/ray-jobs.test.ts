@@ -1,6 +1,7 @@
 /** The ray tracing figure's worker jobs, in Node: every row arrives once, the counts are the tracer's, the gap picture measures. */
 import { describe, expect, it, vi } from 'vitest';
-import { runRayJob } from '../../src/figures/ray-jobs.ts';
+import { runRayJob, surfaceJumps } from '../../src/figures/ray-jobs.ts';
+import { createPixelHits } from '../../src/tess/ray.ts';
 import type { RayResponse, RowsResponse } from '../../src/figures/ray-protocol.ts';
 import { TEAPOT_RAY_VIEW } from '../../src/tess/ray-strategies.ts';
 
@@ -49,6 +50,9 @@ describe('ray tracing jobs', () => {
     // The tolerance-bound strategies agree with direct but for a few silhouette pixels of 48 × 36.
     expect(fine.preVsDirect).toBeLessThanOrEqual(10);
     expect(fine.lazyVsDirect).toBeLessThanOrEqual(10);
+    // Rays through a gap (the pot's openings, a crack between lazy leaves) to a surface behind: rare.
+    expect(fine.preBehindDirect).toBeLessThanOrEqual(5);
+    expect(fine.lazyBehindDirect).toBeLessThanOrEqual(5);
     expect(coarse.maxGapPx).toBeGreaterThan(fine.maxGapPx);
     expect(coarse.coverageDifferences).toBeGreaterThan(fine.coverageDifferences);
     expect(fine.meanGapPx).toBeLessThan(0.2);
@@ -57,5 +61,15 @@ describe('ray tracing jobs', () => {
   it('bad settings come back as a failure that states the rule, not a crash', () => {
     const messages = run({ kind: 'trace', id: 3, strategy: 'lazy', width: 16, height: 12, tolerance: 0.01, nodeBudget: 10, camera });
     expect(messages).toEqual([{ kind: 'failed', id: 3, final: true, message: expect.stringMatching(/node budget must be a whole number from 64/) }]);
+  });
+});
+
+describe('surfaceJumps', () => {
+  it('counts pixels both images hit at distances further apart than the jump, and nothing else', () => {
+    const a = createPixelHits(4, 1), b = createPixelHits(4, 1);
+    a.distance.set([1, 2, 3, Infinity]);
+    b.distance.set([1.05, 2.5, Infinity, 4]);
+    expect(surfaceJumps(a, b, 0.1)).toBe(1);
+    expect(surfaceJumps(a, b, 0.01)).toBe(2);
   });
 });
