@@ -251,7 +251,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         imagePanel('Pre-tessellation', width, height),
         imagePanel('Lazy evaluation', width, height),
         imagePanel('Direct intersection', width, height),
-        imagePanel(`Gap: ${state.coarse} × ${state.coarse} mesh vs direct`, width, height),
+        imagePanel(`${state.coarse} × ${state.coarse} mesh: gap`, width, height),
       ];
     } else {
       const sideTitle = state.strategy === 'lazy'

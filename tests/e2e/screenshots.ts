@@ -1,7 +1,8 @@
 /**
  * `npm run screenshots [-- lesson-slug]`: builds the site, serves it from a sub-path and saves a
  * screenshot of every step (or one lesson's steps) to test-output/screenshots/, for looking at
- * the product as a student on a projector would.
+ * the product as a student on a projector would. SCREENSHOT_HEIGHT=1400 takes taller pictures,
+ * to see the controls and numbers under a figure too.
  */
 import { mkdirSync } from 'node:fs';
 import { build } from 'vite';
@@ -20,7 +21,8 @@ mkdirSync(outDir, { recursive: true });
 await build({ configFile: 'vite.config.ts', logLevel: 'warn', build: { outDir: 'test-output/screenshots-dist', emptyOutDir: true } });
 const server = await startStaticServer('test-output/screenshots-dist');
 const browser = await launchChromium(chromiumPath);
-const context = await browser.newContext({ viewport: { width: 1280, height: 800 } });
+const height = Number(process.env.SCREENSHOT_HEIGHT ?? 800);
+const context = await browser.newContext({ viewport: { width: 1280, height: Number.isFinite(height) && height >= 400 ? height : 800 } });
 const page = await context.newPage();
 page.on('console', (m) => {
   if (m.type() === 'error' || m.type() === 'warning') console.log(`[${m.type()}] ${m.text()}`);
