@@ -87,7 +87,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const squareIsoT = createThickSegments([], { color: ROLE.isoT, width: 2, dashed: true });
   const squareDiagonals = createThickSegments([], { color: ROLE.wire, width: 1.5 });
   const squarePointS = createThickSegments([], { color: ROLE.isoS, width: 4 });
-  const squarePointT = createThickSegments([], { color: ROLE.isoT, width: 4 });
+  const squarePointT = createThickSegments([], { color: ROLE.isoT, width: 4, dashed: true });
   const squareBorders = BORDER_COLOURS.map((color) => createThickSegments([], { color, width: 6 }));
   const squareDot = new Mesh(new CircleGeometry(0.028, 24), new MeshBasicMaterial({ color: PALETTE.black }));
   squareDot.position.z = 0.1;
@@ -125,7 +125,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const surfaceIsoT = createThickSegments([], { color: ROLE.isoT, width: 2, dashed: true });
   const surfaceWire = createThickSegments([], { color: ROLE.wire, width: 1.2 });
   const surfacePointS = createThickSegments([], { color: ROLE.isoS, width: 4 });
-  const surfacePointT = createThickSegments([], { color: ROLE.isoT, width: 4 });
+  const surfacePointT = createThickSegments([], { color: ROLE.isoT, width: 4, dashed: true });
   const surfaceBorders = BORDER_COLOURS.map((color) => createThickSegments([], { color, width: 6 }));
   const surfaceDot = new Mesh(new SphereGeometry(0.045, 20, 12), new MeshBasicMaterial({ color: PALETTE.black }));
   const pointLabel = createLabel('f(s, t)');
