@@ -41,7 +41,7 @@ import { disposeObject } from '../view/dispose.ts';
 import type { ViewRect } from '../view/viewports.ts';
 import { ROLE, cssColor } from '../view/palette.ts';
 import { CATEGORY_HEX, categoryColour, sequentialColour, sequentialCss } from '../view/colour-ramps.ts';
-import { addCheckbox, addRange, addSelect, addStat } from './controls.ts';
+import { addCheckbox, addFieldset, addRange, addSelect, addStat } from './controls.ts';
 import { createErrorChart, formatError, type CurrentPoint } from './error-chart.ts';
 import { WorkerChannel } from './workbench-client.ts';
 import { displayArrays, type DisplayArrays } from './workbench-display.ts';
@@ -384,13 +384,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   panel.append(stats);
 
   function row(title: string): HTMLElement {
-    const fieldset = document.createElement('fieldset');
-    fieldset.className = 'workbench-row';
-    const caption = document.createElement('legend');
-    caption.textContent = title;
-    fieldset.append(caption);
-    root.append(fieldset);
-    return fieldset;
+    return addFieldset(root, title, 'workbench-row');
   }
 
   /** A slider over log10 of the value (tolerances span decades); shows and announces the value. */
