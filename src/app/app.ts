@@ -2,8 +2,8 @@
  * The lesson shell: table of contents, step text, the figure panel, navigation by buttons, keys
  * and links. Lessons arrive compiled (virtual:lessons); figures load lazily by name.
  */
-import type { CompiledLesson, CompiledStep } from './lesson-types.ts';
-import { formatParams, parseParams, type ParamValues } from './params.ts';
+import type { CompiledLesson, CompiledStep } from '../build/lesson-types.ts';
+import { formatParams, parseParams, type ParamValues } from '../figures/params.ts';
 import { formatRoute, parseRoute, type Route } from './route.ts';
 import { navigationForKey, type NavigationAction } from './keys.ts';
 import { createStage, type Stage } from './stage.ts';

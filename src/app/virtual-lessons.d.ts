@@ -1,4 +1,4 @@
 declare module 'virtual:lessons' {
-  import type { CompiledLesson } from './lesson-types.ts';
+  import type { CompiledLesson } from '../build/lesson-types.ts';
   export const LESSONS: CompiledLesson[];
 }

@@ -21,11 +21,11 @@
 import MarkdownIt from 'markdown-it';
 import katex from 'katex';
 import markdownItKatex from '@vscode/markdown-it-katex';
-import { parseParams, type ParamValue } from '../app/params.ts';
+import { parseParams, type ParamValue } from '../figures/params.ts';
 import { FIGURE_CATALOG } from '../figures/catalog.ts';
-import type { CompiledLesson } from '../app/lesson-types.ts';
+import type { CompiledLesson } from './lesson-types.ts';
 
-export type { CompiledLesson, CompiledStep } from '../app/lesson-types.ts';
+export type { CompiledLesson, CompiledStep } from './lesson-types.ts';
 
 export class LessonError extends Error {
   override readonly name = 'LessonError';

@@ -13,14 +13,14 @@
  *
  * Bad arguments throw CliUsageError; the entry point prints its one-line message and exits 2.
  */
-import { type Camera, parseCameraSpec } from '../tess/camera.ts';
-import { TessInputError } from '../tess/errors.ts';
+import { type Camera, parseCameraSpec } from '../tess/core/camera.ts';
+import { TessInputError } from '../tess/core/errors.ts';
 import {
   MAX_DEPTH_HARD_CAP,
   MAX_SEGMENTS_HARD_CAP,
   type SubdivisionOptions,
   parseRuleList,
-} from '../tess/subdivision-rules.ts';
+} from '../tess/core/subdivision-rules.ts';
 
 /** A command line the user got wrong. The message is one line that says what and how to fix it. */
 export class CliUsageError extends Error {

@@ -7,10 +7,10 @@
  * maxError is the measured error (curve-error.ts) in the tolerance's unit; it is null when part of
  * the curve lies at or behind the camera's near plane (an infinite pixel error).
  */
-import { type BezierCurve, MAX_BEZIER_DEGREE, bezierCurveFromPoints } from '../tess/bezier-curve.ts';
-import { DEFAULT_ERROR_SAMPLES_PER_SEGMENT, MAX_ERROR_SAMPLES, measurePolylineError } from '../tess/curve-error.ts';
-import { tessellateCurve } from '../tess/curve-tessellate.ts';
-import { TessInputError } from '../tess/errors.ts';
+import { type BezierCurve, MAX_BEZIER_DEGREE, bezierCurveFromPoints } from '../tess/curves/bezier-curve.ts';
+import { DEFAULT_ERROR_SAMPLES_PER_SEGMENT, MAX_ERROR_SAMPLES, measurePolylineError } from '../tess/curves/curve-error.ts';
+import { tessellateCurve } from '../tess/curves/curve-tessellate.ts';
+import { TessInputError } from '../tess/core/errors.ts';
 import {
   type CliCommand,
   CliUsageError,

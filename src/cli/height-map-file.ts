@@ -16,11 +16,11 @@ import {
   type DisplacementRule,
   parseDisplacementRule,
   resolveDisplacementOptions,
-} from '../tess/displacement.ts';
-import { TessInputError } from '../tess/errors.ts';
-import { type HeightField, type HeightMap, heightMapFromRgba, requireHeightMapSize } from '../tess/height-map.ts';
-import { heightFieldFromMap } from '../tess/minmax-mipmap.ts';
-import { createProceduralField, parseHeightSourceSpec } from '../tess/procedural-maps.ts';
+} from '../tess/displacement/displacement.ts';
+import { TessInputError } from '../tess/core/errors.ts';
+import { type HeightField, type HeightMap, heightMapFromRgba, requireHeightMapSize } from '../tess/displacement/height-map.ts';
+import { heightFieldFromMap } from '../tess/displacement/minmax-mipmap.ts';
+import { createProceduralField, parseHeightSourceSpec } from '../tess/displacement/procedural-maps.ts';
 import { CliUsageError, type FlagSpec, type ParsedArgs, parseNumberFlag } from './args.ts';
 
 /** Largest height-map file read (bytes). */

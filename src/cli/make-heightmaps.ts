@@ -10,8 +10,8 @@
 import { mkdirSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import type { HeightMap } from '../tess/height-map.ts';
-import { PROCEDURAL_HEIGHT_NAMES, proceduralHeightMap } from '../tess/procedural-maps.ts';
+import type { HeightMap } from '../tess/displacement/height-map.ts';
+import { PROCEDURAL_HEIGHT_NAMES, proceduralHeightMap } from '../tess/displacement/procedural-maps.ts';
 import { encodeHeightMapPng } from './height-map-file.ts';
 
 export const HEIGHT_MAP_FILE_SIZE = 256;

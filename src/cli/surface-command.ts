@@ -23,18 +23,18 @@
  * (meanError is null: the displaced measure has none), and the stats add a "displacement" entry.
  */
 import { readFileSync, writeFileSync } from 'node:fs';
-import { type AdaptiveSurfaceOptions, MAX_LEAVES_HARD_CAP, tessellateAdaptive } from '../tess/adaptive-tessellate.ts';
-import type { BezierPatch } from '../tess/bezier-patch.ts';
-import { displacedPatches } from '../tess/displaced-patch.ts';
-import type { SurfaceDisplacement } from '../tess/displaced-tessellation.ts';
-import { measureDisplacedError } from '../tess/displacement.ts';
-import type { MinMaxMipmap } from '../tess/minmax-mipmap.ts';
-import type { Mesh } from '../tess/mesh.ts';
-import { tessellateMixed, MAX_DICE, type MixedSurfaceOptions } from '../tess/mixed-tessellate.ts';
-import { MODEL_NAMES, isModelName, getModel } from '../tess/models/index.ts';
-import { parsePatchFile } from '../tess/models/patch-formats.ts';
-import { measureSurfaceError } from '../tess/surface-error.ts';
-import { MAX_UNIFORM_SEGMENTS, tessellateUniform } from '../tess/uniform-tessellate.ts';
+import { type AdaptiveSurfaceOptions, MAX_LEAVES_HARD_CAP, tessellateAdaptive } from '../tess/surfaces/adaptive-tessellate.ts';
+import type { BezierPatch } from '../tess/patches/bezier-patch.ts';
+import { displacedPatches } from '../tess/displacement/displaced-patch.ts';
+import type { SurfaceDisplacement } from '../tess/displacement/displaced-tessellation.ts';
+import { measureDisplacedError } from '../tess/displacement/displacement.ts';
+import type { MinMaxMipmap } from '../tess/displacement/minmax-mipmap.ts';
+import type { Mesh } from '../tess/core/mesh.ts';
+import { tessellateMixed, MAX_DICE, type MixedSurfaceOptions } from '../tess/surfaces/mixed-tessellate.ts';
+import { MODEL_NAMES, isModelName, getModel } from '../tess/patches/models/index.ts';
+import { parsePatchFile } from '../tess/patches/models/patch-formats.ts';
+import { measureSurfaceError } from '../tess/surfaces/surface-error.ts';
+import { MAX_UNIFORM_SEGMENTS, tessellateUniform } from '../tess/surfaces/uniform-tessellate.ts';
 import {
   type CliCommand,
   CliUsageError,

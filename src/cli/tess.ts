@@ -5,7 +5,7 @@
  * To add a command, write a CliCommand (see args.ts) in its own file and add one line to COMMANDS.
  */
 import { pathToFileURL } from 'node:url';
-import { TessInputError } from '../tess/errors.ts';
+import { TessInputError } from '../tess/core/errors.ts';
 import { type CliCommand, type CliIo, CliUsageError, EXIT_USAGE } from './args.ts';
 import { curveCommand } from './curve-command.ts';
 import { surfaceCommand } from './surface-command.ts';

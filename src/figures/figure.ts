@@ -8,7 +8,7 @@
  * `ctx.overlay` and `ctx.controls`.
  */
 import type { WebGLRenderer } from 'three';
-import type { ParamValues } from '../app/params.ts';
+import type { ParamValues } from './params.ts';
 
 export interface FigureContext {
   readonly renderer: WebGLRenderer;

@@ -1,6 +1,6 @@
 /** A core Mesh into a BufferGeometry without copying: the typed arrays become the attributes. */
 import { BufferAttribute, BufferGeometry } from 'three';
-import type { Mesh } from '../tess/mesh.ts';
+import type { Mesh } from '../tess/core/mesh.ts';
 
 export function meshToGeometry(mesh: Mesh): BufferGeometry {
   const geometry = new BufferGeometry();

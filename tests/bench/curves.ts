@@ -12,11 +12,11 @@ import {
   curveSize,
   makeBezierCurve,
   wangSegmentCount,
-} from '../../src/tess/bezier-curve.ts';
-import { measurePolylineError } from '../../src/tess/curve-error.ts';
-import { LESSON_CUBICS } from '../../src/tess/curve-presets.ts';
-import { type CurveTraceEvent, tessellateCurve } from '../../src/tess/curve-tessellate.ts';
-import type { SubdivisionRule } from '../../src/tess/subdivision-rules.ts';
+} from '../../src/tess/curves/bezier-curve.ts';
+import { measurePolylineError } from '../../src/tess/curves/curve-error.ts';
+import { LESSON_CUBICS } from '../../src/tess/curves/curve-presets.ts';
+import { type CurveTraceEvent, tessellateCurve } from '../../src/tess/curves/curve-tessellate.ts';
+import type { SubdivisionRule } from '../../src/tess/core/subdivision-rules.ts';
 
 const RELATIVE_TOLERANCES = [1e-1, 1e-2, 1e-3, 1e-4] as const;
 

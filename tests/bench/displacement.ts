@@ -8,14 +8,14 @@
  *   subpixel  the smallest camera (80, 160, 320 px high, straight down) whose dicing meets it.
  * Times are medians of CPU time; the largest runs are timed once.
  */
-import { tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
-import { makeCamera } from '../../src/tess/camera.ts';
-import { displacedPatches } from '../../src/tess/displaced-patch.ts';
-import { measureDisplacedError } from '../../src/tess/displacement.ts';
-import type { Mesh } from '../../src/tess/mesh.ts';
-import { heightFieldFromMap } from '../../src/tess/minmax-mipmap.ts';
-import { flatPatch } from '../../src/tess/models/index.ts';
-import { proceduralHeightMap } from '../../src/tess/procedural-maps.ts';
+import { tessellateAdaptive } from '../../src/tess/surfaces/adaptive-tessellate.ts';
+import { makeCamera } from '../../src/tess/core/camera.ts';
+import { displacedPatches } from '../../src/tess/displacement/displaced-patch.ts';
+import { measureDisplacedError } from '../../src/tess/displacement/displacement.ts';
+import type { Mesh } from '../../src/tess/core/mesh.ts';
+import { heightFieldFromMap } from '../../src/tess/displacement/minmax-mipmap.ts';
+import { flatPatch } from '../../src/tess/patches/models/index.ts';
+import { proceduralHeightMap } from '../../src/tess/displacement/procedural-maps.ts';
 import { timeMedian } from './surfaces.ts';
 
 const AMPLITUDE = 0.2;

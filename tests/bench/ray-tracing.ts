@@ -6,10 +6,10 @@
  * same run. Times are medians of CPU time; lazy gets a fresh tracer per run, so it always starts empty
  * (nodes built and bytes kept: one image traced by a fresh tracer).
  */
-import { makeCamera } from '../../src/tess/camera.ts';
-import { getModel } from '../../src/tess/models/index.ts';
-import { RAY_STRATEGIES, type RayTracer, createPixelHits, traceImageRows } from '../../src/tess/ray.ts';
-import { TEAPOT_RAY_VIEW, createRayTracer } from '../../src/tess/ray-strategies.ts';
+import { makeCamera } from '../../src/tess/core/camera.ts';
+import { getModel } from '../../src/tess/patches/models/index.ts';
+import { RAY_STRATEGIES, type RayTracer, createPixelHits, traceImageRows } from '../../src/tess/raytrace/ray.ts';
+import { TEAPOT_RAY_VIEW, createRayTracer } from '../../src/tess/raytrace/ray-strategies.ts';
 import { timeMedian } from './surfaces.ts';
 
 const TOLERANCE = 0.01;

@@ -12,15 +12,15 @@
  *    and 1280×720, in milliseconds.
  */
 import { TeapotGeometry } from 'three/addons/geometries/TeapotGeometry.js';
-import { tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
-import type { BezierPatch } from '../../src/tess/bezier-patch.ts';
-import { makeCamera } from '../../src/tess/camera.ts';
-import type { Mesh } from '../../src/tess/mesh.ts';
-import { tessellateMixed } from '../../src/tess/mixed-tessellate.ts';
-import { getModel } from '../../src/tess/models/index.ts';
-import type { SubdivisionRule } from '../../src/tess/subdivision-rules.ts';
-import { measureSurfaceError } from '../../src/tess/surface-error.ts';
-import { tessellateUniform } from '../../src/tess/uniform-tessellate.ts';
+import { tessellateAdaptive } from '../../src/tess/surfaces/adaptive-tessellate.ts';
+import type { BezierPatch } from '../../src/tess/patches/bezier-patch.ts';
+import { makeCamera } from '../../src/tess/core/camera.ts';
+import type { Mesh } from '../../src/tess/core/mesh.ts';
+import { tessellateMixed } from '../../src/tess/surfaces/mixed-tessellate.ts';
+import { getModel } from '../../src/tess/patches/models/index.ts';
+import type { SubdivisionRule } from '../../src/tess/core/subdivision-rules.ts';
+import { measureSurfaceError } from '../../src/tess/surfaces/surface-error.ts';
+import { tessellateUniform } from '../../src/tess/surfaces/uniform-tessellate.ts';
 
 /**
  * Median CPU time (user + system, ms) of fn over repeated runs, after a warm-up so the JIT has

@@ -10,9 +10,9 @@ import type { Page } from 'playwright-core';
 import AxeBuilder from '@axe-core/playwright';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
-import { tessellateAdaptive } from '../../src/tess/adaptive-tessellate.ts';
-import { FOUR_OUTCOMES_TOLERANCE, getModel } from '../../src/tess/models/index.ts';
-import type { AdaptiveEvent } from '../../src/tess/adaptive-events.ts';
+import { tessellateAdaptive } from '../../src/tess/surfaces/adaptive-tessellate.ts';
+import { FOUR_OUTCOMES_TOLERANCE, getModel } from '../../src/tess/patches/models/index.ts';
+import type { AdaptiveEvent } from '../../src/tess/surfaces/adaptive-events.ts';
 import { countChangedPixels, countInkPixels, stageShot, waitForFigure } from './support.ts';
 
 const chromiumPath = inject('chromiumPath');

@@ -1,7 +1,7 @@
 /** Crack detection for surface meshes, shared by the adaptive, mixed and CLI tests. */
-import type { BezierPatch } from '../../../src/tess/bezier-patch.ts';
-import type { Mesh } from '../../../src/tess/mesh.ts';
-import { findCracks } from '../../../src/tess/mesh-topology.ts';
+import type { BezierPatch } from '../../../src/tess/patches/bezier-patch.ts';
+import type { Mesh } from '../../../src/tess/core/mesh.ts';
+import { findCracks } from '../../../src/tess/patches/mesh-topology.ts';
 
 /**
  * Open edges (used by one triangle after welding by position) and, of those, the cracks: not lying

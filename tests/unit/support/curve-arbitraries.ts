@@ -1,6 +1,6 @@
 /** fast-check generators for Bezier curves, shared by the curve tests. */
 import * as fc from 'fast-check';
-import { type BezierCurve, MAX_BEZIER_DEGREE, makeBezierCurve } from '../../../src/tess/bezier-curve.ts';
+import { type BezierCurve, MAX_BEZIER_DEGREE, makeBezierCurve } from '../../../src/tess/curves/bezier-curve.ts';
 
 /** Seeded runs, so a failure reproduces; the seed is printed by fast-check on failure. */
 export const FC_PARAMS = { seed: 20261213, numRuns: 200 } as const;

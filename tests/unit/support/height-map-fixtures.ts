@@ -1,5 +1,5 @@
 import * as fc from 'fast-check';
-import { createHeightMap, type HeightMap } from '../../../src/tess/height-map.ts';
+import { createHeightMap, type HeightMap } from '../../../src/tess/displacement/height-map.ts';
 
 /** A random map of the given maximum size with heights in [0, 1] (small, so edges and odd sizes are common). */
 export function arbHeightMap(maxSide = 9): fc.Arbitrary<HeightMap> {

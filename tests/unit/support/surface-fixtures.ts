@@ -1,6 +1,6 @@
 /** Patch fixtures for the surface tests. */
 import * as fc from 'fast-check';
-import { type BezierPatch, createPatch } from '../../../src/tess/bezier-patch.ts';
+import { type BezierPatch, createPatch } from '../../../src/tess/patches/bezier-patch.ts';
 
 /**
  * A C0-joined 2×2 sheet of strongly curved bicubic patches from one 7×7 grid of control points

@@ -1,0 +1,298 @@
+/**
+ * Lesson "Pixel-based error": a 3D cubic in front of a pinhole camera, tessellated with the
+ * tolerance in pixels (tessellateCurve with pixelTolerance and a Camera from src/tess/camera.ts).
+ * Top: what the camera sees. Below: the view from above (the camera at the left, looking right),
+ * with its frustum and the curve. Moving the curve away (the Distance slider, or dragging in the overhead view) shrinks it
+ * on screen, so the same pixel tolerance lets fewer segments through.
+ */
+import {
+  BufferAttribute,
+  BufferGeometry,
+  OrthographicCamera,
+  PerspectiveCamera,
+  Points,
+  PointsMaterial,
+  Scene,
+} from 'three';
+import type { FigureContext, FigureInstance } from '../figure.ts';
+import type { ParamValues } from '../params.ts';
+import { makeBezierCurve, evaluateCurve, type BezierCurve } from '../../tess/curves/bezier-curve.ts';
+import { frustumCorners, makeCamera, pixelsToWorld, type Camera } from '../../tess/core/camera.ts';
+import { tessellateCurve } from '../../tess/curves/curve-tessellate.ts';
+import { measurePolylineError } from '../../tess/curves/curve-error.ts';
+import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
+import { createLabel, createLabelLayer } from '../../view/labels.ts';
+import { containsPoint, renderView, type ViewRect } from '../../view/viewports.ts';
+import { disposeObject } from '../../view/dispose.ts';
+import { PALETTE, ROLE } from '../../view/palette.ts';
+import { addRange, addStat } from '../shared/controls.ts';
+import { glideToward } from '../shared/curve-glide.ts';
+
+/** The pinhole camera: at the origin, looking down -z, a 720-pixel-tall image. */
+const CAMERA: Camera = makeCamera({ eye: [0, 0, 0], target: [0, 0, -1], up: [0, 1, 0], fovYDeg: 45, heightPx: 720, near: 0.1 });
+/**
+ * The curve around its own centre: an arch whose left end leans towards the camera, so its near
+ * half needs more segments than its far half at any distance.
+ */
+const LOCAL_CURVE = [-2.5, -1.5, 1.5, -1.5, 1.5, 0.5, 1.8, 1.7, -0.5, 2.5, -1.7, -1.5];
+/** The overhead view shows depths from just behind the camera to beyond the farthest distance. */
+const OVERHEAD_NEAR = 3;
+const OVERHEAD_FAR = 34;
+const CURVE_SAMPLES = 160;
+/** The camera view's share of the canvas height; the overhead strip takes the rest. */
+const CAMERA_VIEW_SHARE = 0.6;
+/** Below about 1.6 the curve's near end reaches the camera's plane: allowed, to show what that costs. */
+const MIN_DISTANCE = 1;
+const NEAR_PLANE_TROUBLE = 2;
+const MAX_DISTANCE = 30;
+
+function curveAt(distance: number): BezierCurve {
+  return makeBezierCurve(3, LOCAL_CURVE.map((v, i) => (i % 3 === 2 ? v - distance : v)));
+}
+
+function sampleCurve3D(curve: BezierCurve): Float32Array {
+  const out = new Float32Array((CURVE_SAMPLES + 1) * 3);
+  const p = new Float64Array(3);
+  for (let i = 0; i <= CURVE_SAMPLES; i++) {
+    evaluateCurve(curve, i / CURVE_SAMPLES, p);
+    out.set(p, i * 3);
+  }
+  return out;
+}
+
+function formatDistance(d: number): string {
+  return String(Math.round(d * 10) / 10);
+}
+
+function pointsGeometry(points: ArrayLike<number>): BufferGeometry {
+  const geometry = new BufferGeometry();
+  geometry.setAttribute('position', new BufferAttribute(Float32Array.from(points), 3));
+  return geometry;
+}
+
+export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
+  let distance = Number(initial.distance);
+  let pixels = Number(initial.pixels);
+
+  // ---- the camera's view ------------------------------------------------------------------------
+  const cameraScene = new Scene();
+  const viewCamera = new PerspectiveCamera(CAMERA.fovYDeg, 1, CAMERA.near, 200);
+  viewCamera.position.set(0, 0, 0);
+  viewCamera.lookAt(0, 0, -1);
+  const curveLine = createThickSegments([], { color: ROLE.curve, width: 2 });
+  const polyline = createThickSegments([], { color: ROLE.approximation, width: 4 });
+  polyline.renderOrder = 2;
+  const vertices = new Points(pointsGeometry([]), new PointsMaterial({ color: PALETTE.black, size: 5, sizeAttenuation: false }));
+  vertices.renderOrder = 3;
+  cameraScene.add(curveLine, polyline, vertices);
+
+  // ---- the overhead view ------------------------------------------------------------------------
+  const overheadScene = new Scene();
+  const overheadCamera = new OrthographicCamera(-1, 1, 1, -1, 0.1, 200);
+  overheadCamera.position.set(0, 100, 0);
+  // Looking down, with screen-right = -z (the pinhole camera's view direction) and screen-up = -x.
+  overheadCamera.up.set(-1, 0, 0);
+  overheadCamera.lookAt(0, 0, 0);
+  const frustumLines = createThickSegments([], { color: PALETTE.grey, width: 2 });
+  const overheadCurve = createThickSegments([], { color: ROLE.curve, width: 2 });
+  const overheadPolyline = createThickSegments([], { color: ROLE.approximation, width: 3.5 });
+  const distanceLine = createThickSegments([], { color: PALETTE.grey, width: 1.5 });
+  const eyeMarker = createThickSegments([], { color: PALETTE.black, width: 3 });
+  overheadScene.add(frustumLines, distanceLine, overheadCurve, overheadPolyline, eyeMarker);
+  const eyeLabel = createLabel('camera');
+  const frustumLabel = createLabel('frustum');
+  const distanceLabel = createLabel('');
+  overheadScene.add(eyeLabel, frustumLabel, distanceLabel);
+
+  const cameraLabels = createLabelLayer(ctx.overlay);
+  const overheadLabels = createLabelLayer(ctx.overlay);
+  const captions = ['What the camera sees', 'Seen from above: the camera (left) looks right'].map((text) => {
+    const caption = document.createElement('p');
+    caption.className = 'curve-view-caption';
+    caption.textContent = text;
+    caption.setAttribute('aria-hidden', 'true');
+    ctx.overlay.append(caption);
+    return caption;
+  });
+
+  const divider = document.createElement('div');
+  divider.className = 'curve-view-divider';
+  ctx.overlay.append(divider);
+
+  // ---- controls ------------------------------------------------------------------------------------
+  const settings = document.createElement('div');
+  settings.className = 'curve-stats';
+  ctx.controls.append(settings);
+  const distanceRange = addRange(settings, 'Distance', { min: MIN_DISTANCE, max: MAX_DISTANCE, step: 0.5 }, distance, (value) => {
+    setDistance(value);
+  }, ctx.signal);
+  const pixelRange = addRange(settings, 'Tolerance (pixels)', { min: 0.25, max: 8, step: 0.25 }, pixels, (value) => {
+    pixels = value;
+    redraw();
+    ctx.setParams({ pixels });
+  }, ctx.signal);
+  const stats = document.createElement('div');
+  stats.className = 'curve-stats';
+  ctx.controls.append(stats);
+  const setSegments = addStat(stats, 'Segments', 'segments');
+  const setError = addStat(stats, 'Max error (measured)', 'pixel-error');
+  const setWorld = addStat(stats, 'One pixel at the curve', 'pixel-size');
+
+  /** Where a lesson step wants the curve; `distance` glides to it. */
+  const target = [distance];
+  function setDistance(value: number): void {
+    distance = Math.min(MAX_DISTANCE, Math.max(MIN_DISTANCE, Math.round(value * 2) / 2));
+    target[0] = distance;
+    redraw();
+    ctx.setParams({ distance });
+  }
+
+  // Dragging in the overhead view moves the curve along the camera's view direction.
+  let views: [ViewRect, ViewRect] = [
+    { x: 0, y: 0, width: 1, height: 1 },
+    { x: 0, y: 0, width: 1, height: 1 },
+  ];
+  let dragging = false;
+  function depthAt(event: PointerEvent): number {
+    const rect = ctx.canvas.getBoundingClientRect();
+    const view = views[1];
+    const u = (event.clientX - rect.left - view.x) / view.width;
+    // Screen right is -z: the left edge is at depth -OVERHEAD_NEAR, the right edge at OVERHEAD_FAR.
+    return -OVERHEAD_NEAR + u * (OVERHEAD_FAR + OVERHEAD_NEAR);
+  }
+  ctx.canvas.addEventListener('pointerdown', (event) => {
+    const rect = ctx.canvas.getBoundingClientRect();
+    if (!containsPoint(views[1], event.clientX - rect.left, event.clientY - rect.top)) return;
+    dragging = true;
+    ctx.canvas.setPointerCapture(event.pointerId);
+    setDistance(depthAt(event));
+  }, { signal: ctx.signal });
+  ctx.canvas.addEventListener('pointermove', (event) => {
+    if (dragging) setDistance(depthAt(event));
+  }, { signal: ctx.signal });
+  ctx.canvas.addEventListener('pointerup', () => (dragging = false), { signal: ctx.signal });
+  ctx.canvas.addEventListener('pointercancel', () => (dragging = false), { signal: ctx.signal });
+
+  // ---- state -> scene --------------------------------------------------------------------------------
+  function redraw(): void {
+    const curve = curveAt(distance);
+    const result = tessellateCurve(curve, { pixelTolerance: pixels, camera: CAMERA, rules: ['midpoint'] });
+    const samples = sampleCurve3D(curve);
+    setThickSegments(curveLine, polylineToPairs(samples));
+    setThickSegments(polyline, polylineToPairs(result.points));
+    vertices.geometry.dispose();
+    vertices.geometry = pointsGeometry(result.points);
+    // Above the ground plane y = 0 the overhead view sees everything projected, so draw it at y = 1.
+    const flat = (pts: ArrayLike<number>): Float32Array => {
+      const out = Float32Array.from(pts);
+      for (let i = 1; i < out.length; i += 3) out[i] = 1;
+      return out;
+    };
+    setThickSegments(overheadCurve, polylineToPairs(flat(samples)));
+    setThickSegments(overheadPolyline, polylineToPairs(flat(result.points)));
+    setThickSegments(distanceLine, [0, 0, 0, 0, 0, -distance]);
+    // Above the curve (screen-up is -x), clear of the camera's label below the eye.
+    distanceLabel.position.set(-2.6, 1, -distance);
+    distanceLabel.center.set(0.5, 1);
+    distanceLabel.element.textContent = `distance ${formatDistance(distance)}`;
+
+    const error = measurePolylineError(curve, result.params, result.points, { camera: CAMERA, samplesPerSegment: 64 });
+    setSegments(String(result.segments) + (result.maxDepthReached ? ' (depth cap reached)' : ''));
+    setError(
+      Number.isFinite(error.maxError)
+        ? `${error.maxError.toFixed(2)} px, tolerance ${pixels} px`
+        : 'infinite: part of the curve is at or behind the camera',
+    );
+    const centre = [0, 0, -distance];
+    setWorld(`${pixelsToWorld(CAMERA, 1, centre).toPrecision(2)} world units (image 720 px tall)`);
+    distanceRange.input.value = String(distance);
+    distanceRange.output.textContent = formatDistance(distance);
+    pixelRange.input.value = String(pixels);
+    pixelRange.output.textContent = String(pixels);
+    ctx.requestRender();
+  }
+
+  function layout(width: number, height: number): void {
+    const split = Math.round(height * CAMERA_VIEW_SHARE);
+    views = [
+      { x: 0, y: 0, width, height: split - 3 },
+      { x: 0, y: split + 3, width, height: height - split - 3 },
+    ];
+    const [top, bottom] = views;
+    viewCamera.aspect = top.width / top.height;
+    viewCamera.updateProjectionMatrix();
+    // Overhead: the depth range fills the width; the sideways range follows the view's shape.
+    const halfDepth = (OVERHEAD_FAR + OVERHEAD_NEAR) / 2;
+    const halfSide = (halfDepth * bottom.height) / bottom.width;
+    const centreZ = -(OVERHEAD_FAR - OVERHEAD_NEAR) / 2;
+    overheadCamera.left = -halfDepth;
+    overheadCamera.right = halfDepth;
+    overheadCamera.top = halfSide;
+    overheadCamera.bottom = -halfSide;
+    overheadCamera.position.set(0, 100, centreZ);
+    overheadCamera.lookAt(0, 0, centreZ);
+    overheadCamera.updateProjectionMatrix();
+    // The frustum's left and right edges, from the eye to the far end of the overhead view.
+    const far = frustumCorners(CAMERA, viewCamera.aspect, OVERHEAD_FAR);
+    const near = frustumCorners(CAMERA, viewCamera.aspect, CAMERA.near);
+    const edges: number[] = [];
+    for (const k of [0, 1]) edges.push(near[k]![0], 0.5, near[k]![2], far[k]![0], 0.5, far[k]![2]);
+    setThickSegments(frustumLines, edges);
+    setThickSegments(eyeMarker, [-0.8, 1, 1.2, 0, 1, 0, 0, 1, 0, 0.8, 1, 1.2, 0.8, 1, 1.2, -0.8, 1, 1.2]);
+    eyeLabel.position.set(0, 1, 0);
+    eyeLabel.center.set(0.5, -0.6); // below the eye marker
+    // Inside the wedge near its far end: the strip is too short to show the edges far out.
+    frustumLabel.position.set(-0.6, 1, -(OVERHEAD_FAR - 1));
+    frustumLabel.center.set(1, 1);
+    frustumLabel.element.textContent = 'frustum: what the camera can see';
+    divider.style.top = `${split}px`;
+    captions.forEach((caption, i) => {
+      caption.style.left = `${views[i]!.x + 8}px`;
+      caption.style.top = `${views[i]!.y + 6}px`;
+    });
+  }
+
+  const size = ctx.size();
+  layout(size.width, size.height);
+  redraw();
+
+  return {
+    update(params) {
+      pixels = Number(params.pixels);
+      target[0] = Number(params.distance);
+      // Near the camera each frame may cost thousands of segments: jump there instead of gliding.
+      if (ctx.reducedMotion || Math.min(target[0], distance) < NEAR_PLANE_TROUBLE) {
+        distance = target[0];
+        redraw();
+      } else {
+        ctx.animate();
+      }
+    },
+    tick(dt) {
+      // A new step moved the curve: slide it there, re-tessellating on the way.
+      const shown = [distance];
+      const moving = glideToward(shown, target, dt, 110, 0.02);
+      distance = shown[0]!;
+      redraw();
+      return moving;
+    },
+    resize(width, height) {
+      layout(width, height);
+    },
+    render() {
+      const { height } = ctx.size();
+      renderView(ctx.renderer, cameraScene, viewCamera, views[0], height);
+      renderView(ctx.renderer, overheadScene, overheadCamera, views[1], height);
+      cameraLabels.render(cameraScene, viewCamera, views[0]);
+      overheadLabels.render(overheadScene, overheadCamera, views[1]);
+    },
+    dispose() {
+      cameraLabels.dispose();
+      overheadLabels.dispose();
+      captions.forEach((c) => c.remove());
+      divider.remove();
+      disposeObject(cameraScene);
+      disposeObject(overheadScene);
+    },
+  };
+}

@@ -1,6 +1,0 @@
-/** Loader of the displacement lesson's figure (lesson 19), spread into FIGURE_LOADERS; names match displacement-catalog.ts. */
-import type { FigureModule } from './figure.ts';
-
-export const DISPLACEMENT_FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>>> = {
-  'displacement-mapping': () => import('./displacement-mapping.ts'),
-};

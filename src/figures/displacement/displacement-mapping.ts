@@ -1,0 +1,663 @@
+/**
+ * Lesson "Displacement mapping": a patch pushed along its normal by a height map, tessellated by
+ * the real tessellateAdaptive with its displacement option, under the three subdivision rules.
+ *
+ * Views (param view):
+ *   mesh     left the min/max mipmap (level 0 is the map and the (s, t) square, with the accepted
+ *            rectangles), right the displaced mesh; where the mesh misses the surface most, a
+ *            vertical bar from the mesh up to the true surface says by how much;
+ *   trace    the same panes, replaying the core's trace one visited rectangle per frame: the
+ *            rectangle under test on level 0, the mipmap texels its height range came from on their
+ *            level, the bound against the tolerance in words;
+ *   normals  the same mesh twice, lit with the base patch's normals carried over (left) and with the
+ *            normals recomputed from the displaced surface (right), under one camera.
+ * The map: a procedural one rasterised at 256² (the PNGs in public/heightmaps are made the same
+ * way), or an image the student picks (displacement-image.ts); a failed load changes nothing.
+ * Sub-pixel dicing judges pixels through a fixed 80-pixel-high camera straight above the patch, so
+ * the triangle count is the same on every screen.
+ *
+ * The tessellation, its measurement and the trace run in a Web Worker (displacement-jobs.ts), latest
+ * request wins: while a job runs, the last result stays on screen under a progress badge with a
+ * Cancel button (Escape does the same and puts the controls back to what is shown); a failure is
+ * said in the figure and leaves the last result. The page builds only the map's mipmap (for the
+ * pyramid, milliseconds) and, for the trace, the outline of one rectangle per frame.
+ */
+import { BufferGeometry, Mesh, MeshBasicMaterial, Scene, AmbientLight, DirectionalLight } from 'three';
+import type { FigureContext, FigureInstance } from '../figure.ts';
+import type { ParamValues } from '../params.ts';
+import { type BezierPatch, evaluatePatch } from '../../tess/patches/bezier-patch.ts';
+import { displacedPatches } from '../../tess/displacement/displaced-patch.ts';
+import type { DisplacedSurface, DisplacementRule } from '../../tess/displacement/displacement.ts';
+import type { HeightMap } from '../../tess/displacement/height-map.ts';
+import { heightFieldFromMap } from '../../tess/displacement/minmax-mipmap.ts';
+import { PROCEDURAL_HEIGHT_DESCRIPTIONS, type ProceduralHeightName, SPIKE_CENTER_S, SPIKE_CENTER_T } from '../../tess/displacement/procedural-maps.ts';
+import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from '../surfaces/patch-stage.ts';
+import { patchFromParams } from '../surfaces/patch-editor.ts';
+import { createTracePlayer } from '../shared/trace-player.ts';
+import { addCheckbox, addRange, addSelect, addStat } from '../shared/controls.ts';
+import { createPyramidView } from './displacement-pyramid.ts';
+import { HeightImageError, heightMapFromImageFile } from './displacement-image.ts';
+import {
+  type DisplacementJobRequest,
+  type DisplacementJobResponse,
+  type DisplacementJobResult,
+  type HeightSource,
+  type TraceVisit,
+  traceDecisionAt,
+  traceLength,
+  traceVisitAt,
+} from './displacement-protocol.ts';
+import { type MappedHeightField, proceduralHeightField } from '../../tess/displacement/procedural-fields.ts';
+import { LatestJobChannel } from '../shared/worker-channel.ts';
+import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
+import { createLabel, setLabelText } from '../../view/labels.ts';
+import { meshToGeometry } from '../../view/mesh-geometry.ts';
+import { renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
+import { disposeObject } from '../../view/dispose.ts';
+import { PALETTE, ROLE } from '../../view/palette.ts';
+
+const MAP_NAMES = ['spike', 'spikes', 'bumps', 'ridges', 'noise', 'text', 'waves'] as const satisfies readonly ProceduralHeightName[];
+const RULE_WORDS: Record<DisplacementRule, string> = {
+  midpoint: 'midpoint rule on displaced points',
+  subpixel: 'sub-pixel dicing (80-pixel camera)',
+  mipmap: 'min/max mipmap bound',
+};
+const MAX_WIRED_TRIANGLES = 12_000;
+/** Above this many accepted rectangles the map is shown without their outlines (a solid mesh of lines). */
+const MAX_OUTLINED_LEAVES = 2_500;
+/** Slider drags send one request when the thumb rests this long, not one per input event. */
+const SLIDER_SETTLE_MS = 120;
+
+interface State {
+  map: string;
+  patch: string;
+  amplitude: number;
+  displace: boolean;
+  rule: DisplacementRule;
+  tolerance: number;
+  view: 'mesh' | 'trace' | 'normals';
+  event: number;
+  speed: number;
+}
+
+function stateFrom(params: ParamValues): State {
+  return {
+    map: String(params.map),
+    patch: String(params.patch),
+    amplitude: Number(params.amplitude),
+    displace: Boolean(params.displace),
+    rule: String(params.rule) as DisplacementRule,
+    tolerance: Number(params.tolerance),
+    view: String(params.view) as State['view'],
+    event: Number(params.event),
+    speed: Number(params.speed),
+  };
+}
+
+/** What a job depends on: two states with the same key give the same result. */
+interface JobState extends Pick<State, 'map' | 'patch' | 'amplitude' | 'displace' | 'rule' | 'tolerance'> {
+  /** The trace view replays the splitter: record its events. */
+  trace: boolean;
+  /** Which of the student's images (0 for a procedural map): a new file is a new state. */
+  image: number;
+}
+
+function jobStateOf(state: State, image: number): JobState {
+  const { map, patch, amplitude, displace, rule, tolerance } = state;
+  return { map, patch, amplitude, displace, rule, tolerance, trace: state.view === 'trace', image: map === 'custom' ? image : 0 };
+}
+
+function jobKey(job: JobState): string {
+  return JSON.stringify(job);
+}
+
+/** A finished job as the figure draws it, with the state it was computed for. */
+interface Run {
+  job: JobState;
+  map: MapEntry;
+  result: DisplacementJobResult;
+  triangles: number;
+  /** The displaced surface on the page: the trace outlines one rectangle on it per frame. */
+  surfaces: DisplacedSurface[];
+}
+
+interface MapEntry {
+  field: MappedHeightField;
+  title: string;
+  source: HeightSource;
+  /** The student's images are numbered from 1; 0 for a procedural map. */
+  image: number;
+}
+
+export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
+  let state = stateFrom(initial);
+  /** The student's image, once loaded (the procedural maps are cached by procedural-fields.ts). */
+  let custom: MapEntry | null = null;
+  function mapOf(name: string): MapEntry {
+    if (name === 'custom' && custom) return custom;
+    const key = ((MAP_NAMES as readonly string[]).includes(name) ? name : 'spike') as ProceduralHeightName;
+    return { field: proceduralHeightField(key), title: `${key}: ${PROCEDURAL_HEIGHT_DESCRIPTIONS[key]}`, source: { kind: 'procedural', name: key }, image: 0 };
+  }
+
+  // ---- panes -----------------------------------------------------------------------------------
+  const pyramid = createPyramidView(ctx.renderer, ctx.overlay);
+  const stage = createPatchStage(ctx);
+  const surface = createSurfaceMesh();
+  const wire = new Mesh(new BufferGeometry(), new MeshBasicMaterial({ color: ROLE.wire, wireframe: true, transparent: true, opacity: 0.4 }));
+  const missBar = createThickSegments([], { color: PALETTE.vermillion, width: 4 });
+  const missLabel = createLabel('', 'label');
+  const currentOnSurface = createThickSegments([], { color: ROLE.highlight, width: 4 });
+  stage.scene.add(surface, wire, missBar, missLabel, currentOnSurface);
+  // Captions of the two normals views: plain overlay text at the top of each view.
+  const normalCaptions = ['Base normals, carried over', 'Recomputed normals'].map((text) => {
+    const div = document.createElement('div');
+    div.className = 'label';
+    div.style.position = 'absolute';
+    div.textContent = text;
+    ctx.overlay.append(div);
+    return div;
+  });
+  // The left twin of the normals view: same mesh positions, the base patch's normals.
+  const oldScene = new Scene();
+  oldScene.add(new AmbientLight(0xffffff, 1.15));
+  const oldSun = new DirectionalLight(0xffffff, 2.1);
+  oldSun.position.set(2, -3, 5);
+  oldScene.add(oldSun);
+  const oldSurface = createSurfaceMesh();
+  oldScene.add(oldSurface);
+
+  // Progress over the 3D view: the stage, a percentage while measuring, and a Cancel button.
+  const badge = document.createElement('div');
+  badge.className = 'displacement-badge';
+  badge.hidden = true;
+  const badgeText = document.createElement('span');
+  badgeText.dataset.stat = 'progress';
+  const cancelButton = document.createElement('button');
+  cancelButton.type = 'button';
+  cancelButton.textContent = 'Cancel (Esc)';
+  cancelButton.addEventListener('click', () => cancelJob(), { signal: ctx.signal });
+  badge.append(badgeText, cancelButton);
+  // A failed job: said where the eyes are, over the last result (which stays).
+  const failure = document.createElement('p');
+  failure.className = 'displacement-failure';
+  failure.setAttribute('role', 'alert');
+  failure.hidden = true;
+  ctx.overlay.append(badge, failure);
+
+  // ---- controls --------------------------------------------------------------------------------
+  ctx.controls.dataset.jobState = 'busy';
+  const caption = document.createElement('p');
+  caption.className = 'surface-caption';
+  caption.dataset.stat = 'caption';
+  caption.setAttribute('aria-live', 'polite');
+  ctx.controls.append(caption);
+  const setTriangles = addStat(ctx.controls, 'Triangles', 'triangles');
+  const setError = addStat(ctx.controls, 'Largest distance to the displaced surface', 'error');
+  const mapSelect = addSelect(ctx.controls, 'Height map', MAP_NAMES.map((name) => ({ value: name, text: name })), state.map, (value) => {
+    state = { ...state, map: value };
+    if (value !== 'custom') ctx.setParams({ map: value });
+    requestRun(true);
+  }, ctx.signal);
+  const displaceBox = addCheckbox(ctx.controls, 'Displacement on', state.displace, (on) => {
+    state = { ...state, displace: on };
+    ctx.setParams({ displace: on });
+    requestRun(false);
+  }, ctx.signal);
+  const ruleSelect = addSelect(ctx.controls, 'Rule', (['midpoint', 'subpixel', 'mipmap'] as const).map((rule) => ({ value: rule, text: RULE_WORDS[rule] })), state.rule, (value) => {
+    state = { ...state, rule: value as DisplacementRule };
+    ctx.setParams({ rule: value });
+    requestRun(false);
+  }, ctx.signal);
+  const amplitudeRange = addRange(ctx.controls, 'Amplitude', { min: 0, max: 0.5, step: 0.01 }, state.amplitude, (value) => {
+    state = { ...state, amplitude: value };
+    ctx.setParams({ amplitude: value });
+    requestRun(false, SLIDER_SETTLE_MS);
+  }, ctx.signal);
+  const fileLabel = document.createElement('label');
+  fileLabel.append('Load an image ');
+  const fileInput = document.createElement('input');
+  fileInput.type = 'file';
+  fileInput.accept = 'image/*';
+  fileInput.dataset.role = 'height-image';
+  fileLabel.append(fileInput);
+  const imageStatus = document.createElement('p');
+  imageStatus.className = 'surface-caption';
+  imageStatus.dataset.stat = 'image-status';
+  imageStatus.setAttribute('role', 'status');
+  // What the worker is doing or did, in words (the badge says it over the figure too).
+  const jobStatus = document.createElement('p');
+  jobStatus.className = 'displacement-job-status';
+  jobStatus.dataset.stat = 'job-status';
+  ctx.controls.append(fileLabel, imageStatus, jobStatus);
+  fileInput.addEventListener('change', () => {
+    const file = fileInput.files?.[0];
+    if (!file) return;
+    loadImage(file);
+  }, { signal: ctx.signal });
+  // Escape stops a job from anywhere on the page (it turns no page, so nothing else wants it).
+  window.addEventListener('keydown', (event) => {
+    if (event.key !== 'Escape' || event.defaultPrevented || !channel.isBusy) return;
+    event.preventDefault();
+    cancelJob();
+  }, { signal: ctx.signal });
+
+  const traceBox = document.createElement('div');
+  const before = ctx.controls.childElementCount;
+  const player = createTracePlayer(ctx, {
+    count: 1,
+    index: state.event,
+    speed: state.speed,
+    onIndex(index) {
+      state = { ...state, event: index };
+      ctx.setParams({ event: index });
+      drawTrace();
+    },
+    onSpeed(speed) {
+      state = { ...state, speed };
+      ctx.setParams({ speed });
+    },
+  });
+  // The player appends its rows to the controls; keep them in one box shown only in the trace view.
+  while (ctx.controls.childElementCount > before) traceBox.append(ctx.controls.children[before]!);
+  ctx.controls.append(traceBox);
+
+  /** The result on screen (null until the first job answers). */
+  let run: Run | null = null;
+  let disposed = false;
+
+  async function loadImage(file: File): Promise<void> {
+    imageStatus.textContent = `Reading ${file.name} …`;
+    let map: HeightMap;
+    try {
+      map = await heightMapFromImageFile(file);
+    } catch (error) {
+      if (disposed) return;
+      imageStatus.dataset.error = 'true';
+      imageStatus.textContent = error instanceof HeightImageError || error instanceof Error ? `${error.message} The map was not changed.` : 'That file could not be read. The map was not changed.';
+      return;
+    }
+    if (disposed) return;
+    custom = {
+      field: heightFieldFromMap(map, file.name),
+      title: `your image ${file.name} (${map.width} × ${map.height})`,
+      source: { kind: 'image', name: file.name, map },
+      image: (custom?.image ?? 0) + 1,
+    };
+    nameCustomOption(file.name);
+    delete imageStatus.dataset.error;
+    imageStatus.textContent = `Loaded ${file.name}: ${map.width} × ${map.height} pixels, brightness as height.`;
+    state = { ...state, map: 'custom' };
+    mapSelect.value = 'custom';
+    requestRun(true);
+  }
+
+  function nameCustomOption(fileName: string): void {
+    let option = [...mapSelect.options].find((o) => o.value === 'custom');
+    if (!option) {
+      option = new Option('', 'custom');
+      mapSelect.add(option);
+    }
+    option.text = `your image: ${fileName}`;
+  }
+
+  function patchOf(name: string): BezierPatch {
+    return patchFromParams(name, [0]);
+  }
+
+  // ---- jobs ------------------------------------------------------------------------------------
+  const channel = new LatestJobChannel<DisplacementJobRequest, DisplacementJobResponse>(
+    () => new Worker(new URL('./displacement-worker.ts', import.meta.url), { type: 'module' }),
+    (id, message) => ({ kind: 'failed', id, final: true, message: `the displacement worker failed: ${message}` }),
+  );
+  /** The key of the job in flight (or on screen, when none is): asking for it again sends nothing. */
+  let pendingKey = '';
+  /** Reframe the view when the next result arrives (a newer request keeps an older one's wish). */
+  let reframePending = false;
+  let settleTimer: ReturnType<typeof setTimeout> | undefined;
+
+  function setJobState(jobState: 'busy' | 'done' | 'error' | 'cancelled'): void {
+    ctx.controls.dataset.jobState = jobState;
+    if (jobState === 'busy') ctx.controls.setAttribute('aria-busy', 'true');
+    else ctx.controls.removeAttribute('aria-busy');
+    badge.hidden = jobState !== 'busy';
+  }
+
+  function showProgress(text: string): void {
+    badgeText.textContent = text;
+    jobStatus.textContent = `${text} The figure shows the last result until the new one is ready.`;
+  }
+
+  /** Asks the worker for the current state's result (after `delayMs`, for slider drags). */
+  function requestRun(reframe: boolean, delayMs = 0): void {
+    reframePending ||= reframe;
+    clearTimeout(settleTimer);
+    if (delayMs > 0) {
+      settleTimer = setTimeout(() => requestRun(false), delayMs);
+      return;
+    }
+    const job = jobStateOf(state, custom?.image ?? 0);
+    const key = jobKey(job);
+    if (run && jobKey(run.job) === key) {
+      // The state on screen (a slider back at its value): a job in flight for another is not wanted.
+      if (channel.isBusy) {
+        channel.stop();
+        jobStatus.textContent = '';
+      }
+      failure.hidden = true;
+      setJobState('done');
+      pendingKey = key;
+      if (reframePending) frameView(run.job);
+      reframePending = false;
+      ctx.requestRender();
+      return;
+    }
+    if (key === pendingKey && channel.isBusy) return;
+    pendingKey = key;
+    const map = mapOf(job.map);
+    setJobState('busy');
+    showProgress('Tessellating…');
+    channel.send(
+      {
+        kind: 'displace',
+        patch: patchOf(job.patch),
+        source: map.source,
+        displace: job.displace,
+        amplitude: job.amplitude,
+        rule: job.rule,
+        tolerance: job.tolerance,
+        trace: job.trace,
+      },
+      (response) => onResponse(response, job, map),
+    );
+  }
+
+  function onResponse(response: DisplacementJobResponse, job: JobState, map: MapEntry): void {
+    if (disposed) return;
+    switch (response.kind) {
+      case 'progress':
+        showProgress(response.stage === 'tessellating' ? 'Tessellating…' : `Measuring error… ${Math.round(response.fraction * 100)} %`);
+        return;
+      case 'failed':
+        failure.hidden = false;
+        failure.textContent = `Could not compute this state: ${response.message}. ${run ? 'The last result is still shown.' : 'Change a setting to try again.'}`;
+        jobStatus.textContent = '';
+        pendingKey = run ? jobKey(run.job) : '';
+        setJobState('error');
+        return;
+      case 'result': {
+        failure.hidden = true;
+        const { tessellateMs, measureMs } = response;
+        jobStatus.textContent = `Computed in the background: tessellation ${seconds(tessellateMs)}, error measurement ${seconds(measureMs)}.`;
+        show({
+          job,
+          map,
+          result: response,
+          triangles: response.mesh.indices.length / 3,
+          surfaces: displacedPatches([patchOf(job.patch)], map.field, { amplitude: job.displace ? job.amplitude : 0 }),
+        });
+        setJobState('done');
+        return;
+      }
+    }
+  }
+
+  /** Stops the job in flight and puts the controls (and the link) back to the result on screen. */
+  function cancelJob(): void {
+    clearTimeout(settleTimer);
+    if (!channel.isBusy) return;
+    channel.stop();
+    setJobState('cancelled');
+    if (!run) {
+      pendingKey = '';
+      jobStatus.textContent = 'Cancelled before the first result: change a setting to compute again.';
+      return;
+    }
+    const { map, patch, amplitude, displace, rule, tolerance } = run.job;
+    state = { ...state, map, patch, amplitude, displace, rule, tolerance };
+    if (map === 'custom' && custom !== run.map) {
+      // A newer image was cancelled: the one on screen is the map again.
+      custom = run.map;
+      nameCustomOption(run.map.source.name);
+      imageStatus.textContent = `Cancelled: the map is ${run.map.source.name} again.`;
+    }
+    pendingKey = jobKey(run.job);
+    reframePending = false;
+    ctx.setParams({ ...(map === 'custom' ? {} : { map }), amplitude, displace, rule });
+    jobStatus.textContent = 'Cancelled: the figure and the controls show the last result.';
+    syncControls();
+    draw();
+  }
+
+  function show(next: Run): void {
+    run = next;
+    const { mesh, carriedOverNormals } = next.result;
+    setSurfaceGeometry(surface, mesh);
+    wire.geometry.dispose();
+    wire.geometry = surface.geometry;
+    oldSurface.geometry.dispose();
+    oldSurface.geometry = meshToGeometry({ ...mesh, normals: carriedOverNormals });
+    pyramid.setMipmap(next.map.field.mipmap);
+    if (reframePending) frameView(next.job);
+    reframePending = false;
+    player.setCount(Math.max(1, traceLength(next.result.trace)));
+    syncControls();
+    draw();
+  }
+
+  /**
+   * The whole patch, except on the one-spike map outside the trace: a needle 1/128 of the patch
+   * wide is invisible from afar, so the camera moves in on it, lower, to see it from the side.
+   */
+  function frameView(job: JobState): void {
+    const patch = patchOf(job.patch);
+    if (job.map !== 'spike' || job.trace) {
+      stage.frame(patch.points, 0.95);
+      return;
+    }
+    const around: number[] = [];
+    const p = new Float64Array(3);
+    for (const [ds, dt] of [[-1, -1], [1, -1], [-1, 1], [1, 1]] as const) {
+      evaluatePatch(patch, SPIKE_CENTER_S + ds * 0.15, SPIKE_CENTER_T + dt * 0.15, p);
+      around.push(p[0]!, p[1]!, p[2]!);
+    }
+    evaluatePatch(patch, SPIKE_CENTER_S, SPIKE_CENTER_T, p);
+    around.push(p[0]!, p[1]!, p[2]! + job.amplitude);
+    stage.frame(around, 0.9, [0.9, -1.5, 0.7]);
+  }
+
+  function syncControls(): void {
+    mapSelect.value = state.map;
+    displaceBox.checked = state.displace;
+    ruleSelect.value = state.rule;
+    ruleSelect.disabled = !state.displace;
+    amplitudeRange.input.value = String(state.amplitude);
+    amplitudeRange.output.textContent = state.amplitude.toFixed(2);
+    traceBox.hidden = state.view !== 'trace';
+  }
+
+  const worstPoint = new Float64Array(3);
+  /** Draws the result on screen; the words describe the state it was computed for (run.job). */
+  function draw(): void {
+    if (!run) {
+      caption.textContent = 'Tessellating in the background…';
+      ctx.requestRender();
+      return;
+    }
+    const r = run;
+    const job = r.job;
+    const { error } = r.result;
+    setTriangles(r.triangles.toLocaleString('en'));
+    setError(`${error.toFixed(4)} (tolerance ${job.tolerance})`);
+    ctx.controls.dataset.triangles = String(r.triangles);
+    // Wires on tens of thousands of triangles turn the surface dark (and cost a software rasteriser
+    // seconds); sub-pixel dicing keeps them, since its density is the point.
+    wire.visible = state.view !== 'normals' && (r.triangles <= MAX_WIRED_TRIANGLES || (job.displace && job.rule === 'subpixel'));
+    // The worst miss: a bar from the mesh's point to the surface's, when it breaks the tolerance.
+    const missPairs: number[] = [];
+    missLabel.visible = false;
+    if (state.view !== 'normals' && error > job.tolerance && job.displace) {
+      r.surfaces[r.result.worstPatch]!.pointAt(r.result.worstS, r.result.worstT, worstPoint);
+      const [x, y, z] = worstPoint;
+      const flatZ = z! - error; // the mesh lies below the peak it missed (heights push outwards)
+      missPairs.push(x!, y!, flatZ, x!, y!, z!);
+      missLabel.position.set(x!, y!, z!);
+      setLabelText(missLabel, `missed by ${error.toFixed(3)}`);
+      missLabel.visible = true;
+    }
+    setThickSegments(missBar, missPairs);
+    if (state.view === 'trace' && job.trace) {
+      drawTrace();
+      return;
+    }
+    pyramid.setLeaves(r.result.leafRects.length / 4 <= MAX_OUTLINED_LEAVES ? r.result.leafRects : []);
+    pyramid.setCurrent(null);
+    pyramid.setQuery(null);
+    setThickSegments(currentOnSurface, []);
+    const title = r.map.title;
+    caption.textContent =
+      state.view === 'trace'
+        ? 'The trace of this state is not recorded yet: it is computed in the background, or was cancelled (change a setting to compute it).'
+        : state.view === 'normals'
+          ? `The same ${r.triangles.toLocaleString('en')} triangles, lit twice. Left: the flat patch's normals, carried over: the light cannot see the ${job.map === 'custom' ? 'image' : job.map}. Right: normals of the displaced surface.`
+          : job.displace
+            ? `Map ${title}. Subdivision: ${RULE_WORDS[job.rule]}.${error > job.tolerance ? ' The red bar is the largest miss.' : ' Within the tolerance everywhere.'}`
+            : 'Displacement off: the patch alone, split by the midpoint rule.';
+    ctx.requestRender();
+  }
+
+  const edgePoint = new Float64Array(3);
+  function drawTrace(): void {
+    if (!run || !run.job.trace || state.view !== 'trace') return;
+    const { trace } = run.result;
+    const count = traceLength(trace);
+    const frame = Math.max(0, Math.min(state.event, count - 1));
+    player.setIndex(frame);
+    if (count === 0) {
+      caption.textContent = 'Displacement is off: there is no displaced surface to test.';
+      ctx.requestRender();
+      return;
+    }
+    const v = traceVisitAt(trace, frame);
+    // Accepted so far on level 0; the rectangle under test; the texels its height range came from.
+    const accepted: number[] = [];
+    for (let k = 0; k <= frame; k++) {
+      if (traceDecisionAt(trace, k) !== 'accept') continue;
+      const w = traceVisitAt(trace, k);
+      accepted.push(w.s0, w.s1, w.t0, w.t1);
+    }
+    pyramid.setLeaves(accepted.length / 4 <= MAX_OUTLINED_LEAVES ? accepted : []);
+    const { s0, s1, t0, t1 } = v;
+    pyramid.setCurrent([s0, s1, t0, t1]);
+    pyramid.setQuery(v.query && v.query.level >= 0 ? v.query : null);
+    // The rectangle's border on the displaced surface (16 samples per edge).
+    const surfaceNow = run.surfaces[v.patchIndex]!;
+    const pairs: number[] = [];
+    const edge = (sa: number, ta: number, sb: number, tb: number): void => {
+      for (let k = 0; k < 16; k++) {
+        surfaceNow.pointAt(sa + ((sb - sa) * k) / 16, ta + ((tb - ta) * k) / 16, edgePoint);
+        pairs.push(edgePoint[0]!, edgePoint[1]!, edgePoint[2]! + 0.004);
+        surfaceNow.pointAt(sa + ((sb - sa) * (k + 1)) / 16, ta + ((tb - ta) * (k + 1)) / 16, edgePoint);
+        pairs.push(edgePoint[0]!, edgePoint[1]!, edgePoint[2]! + 0.004);
+      }
+    };
+    edge(s0, t0, s1, t0);
+    edge(s1, t0, s1, t1);
+    edge(s1, t1, s0, t1);
+    edge(s0, t1, s0, t0);
+    setThickSegments(currentOnSurface, pairs);
+    caption.textContent = describeVisit(v, frame, count, run.job.rule);
+    ctx.requestRender();
+  }
+
+  // ---- layout and drawing ----------------------------------------------------------------------
+  let views: [ViewRect, ViewRect] = splitSideBySide(1, 1, 0.4, 8);
+  function resize(width: number, height: number): void {
+    views = splitSideBySide(width, height, state.view === 'normals' ? 0.5 : 0.4, 8);
+    pyramid.resize(views[0]);
+    stage.setAspect(views[1].width, views[1].height);
+    normalCaptions.forEach((div, k) => {
+      div.style.left = `${views[k]!.x + 12}px`;
+      div.style.top = '10px';
+    });
+    // Progress and failures sit over the 3D view, whose result they are about.
+    for (const box of [badge, failure]) {
+      box.style.left = `${views[1].x + 12}px`;
+      box.style.maxWidth = `${Math.max(160, views[1].width - 24)}px`;
+    }
+  }
+  const size = ctx.size();
+  resize(size.width, size.height);
+  // The map shows at once (its mipmap is cheap); the mesh comes from the worker.
+  pyramid.setMipmap(mapOf(state.map).field.mipmap);
+  syncControls();
+  draw();
+  requestRun(true);
+
+  return {
+    update(params) {
+      const next = stateFrom(params);
+      const reframe = next.patch !== state.patch || next.view !== state.view || next.map !== state.map;
+      const viewChanged = next.view !== state.view;
+      state = next;
+      player.setSpeed(state.speed);
+      if (viewChanged) {
+        const s = ctx.size();
+        resize(s.width, s.height);
+      }
+      syncControls();
+      draw();
+      requestRun(reframe);
+    },
+    tick(dt) {
+      return player.tick(dt);
+    },
+    resize,
+    render() {
+      const height = ctx.size().height;
+      const normals = state.view === 'normals';
+      for (const div of normalCaptions) div.hidden = !normals;
+      if (normals) {
+        pyramid.hide(views[0]);
+        renderView(ctx.renderer, oldScene, stage.camera, views[0], height);
+        stage.render(views[1], height);
+        return;
+      }
+      pyramid.render(views[0], height);
+      stage.render(views[1], height);
+    },
+    dispose() {
+      disposed = true;
+      channel.stop();
+      clearTimeout(settleTimer);
+      player.pause();
+      // wire shares the surface's geometry: drop it from the scene first so it is disposed once.
+      stage.scene.remove(wire);
+      (wire.material as MeshBasicMaterial).dispose();
+      pyramid.dispose();
+      for (const div of [...normalCaptions, badge, failure]) div.remove();
+      disposeObject(oldScene);
+      stage.dispose();
+    },
+  };
+}
+
+function describeVisit(v: TraceVisit, frame: number, count: number, rule: DisplacementRule): string {
+  const { s0, s1, t0, t1, depth } = v;
+  const where = `Rectangle ${frame + 1} of ${count} (depth ${depth}), s ${fmt(s0)}–${fmt(s1)}, t ${fmt(t0)}–${fmt(t1)}.`;
+  const decision = v.decision ? (v.decision === 'accept' ? 'accept it' : v.decision.replace('split-', 'split in ').replace('in both', 'both ways')) : '';
+  const q = v.query;
+  if (!q) {
+    return `${where} The ${RULE_WORDS[rule]} does not read the mipmap; decision: ${decision}.`;
+  }
+  const source = q.level < 0 ? 'the formula' : q.exact ? `level 0 (exact, texels ${q.i0}–${q.i1} × ${q.j0}–${q.j1})` : `level ${q.level}, texels ${q.i0}–${q.i1} × ${q.j0}–${q.j1}`;
+  const verdict = q.bound <= q.tolerance ? '≤' : '>';
+  return `${where} Heights ${q.minHeight.toFixed(2)}–${q.maxHeight.toFixed(2)} from ${source}: the surface can leave its triangles by up to ${q.bound.toFixed(4)} ${verdict} tolerance ${q.tolerance}, so ${decision}.`;
+}
+
+function seconds(ms: number): string {
+  return `${(ms / 1000).toFixed(2)} s`;
+}
+
+function fmt(value: number): string {
+  return String(Number(value.toFixed(4)));
+}

@@ -1,0 +1,185 @@
+/**
+ * The min/max mipmap drawn as a pyramid, for the displacement lesson: level 0 (the map, which is
+ * also the (s, t) square) large, the coarser levels as a row of tiles under it, each texel shaded
+ * by its maximum (light = low, dark = high, the sequential ramp). On top: outlines of rectangles on
+ * level 0 (accepted leaves, the rectangle under test) and the texels a query read, on its level.
+ * Coordinates: level 0 covers [0, 1]²; the tiles sit below y = 0.
+ */
+import { DataTexture, DoubleSide, Mesh, MeshBasicMaterial, NearestFilter, OrthographicCamera, PlaneGeometry, RGBAFormat, SRGBColorSpace, Scene, type WebGLRenderer } from 'three';
+import type { MinMaxMipmap } from '../../tess/displacement/minmax-mipmap.ts';
+import { createLabel, createLabelLayer, setLabelText } from '../../view/labels.ts';
+import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
+import { disposeObject } from '../../view/dispose.ts';
+import { PALETTE, ROLE } from '../../view/palette.ts';
+import { renderView, type ViewRect } from '../../view/viewports.ts';
+
+/** Tiles under level 0: levels 1 … 8 in two rows of four. */
+const TILE_LEVELS = 8;
+const TILE = 0.22;
+const TILE_GAP = (1 - 4 * TILE) / 3;
+
+export interface PyramidView {
+  readonly scene: Scene;
+  /** A new map (or the same): rebuilds the level textures. */
+  setMipmap(mipmap: MinMaxMipmap): void;
+  /** Outlines on level 0, as (s0, s1, t0, t1) quadruples. */
+  setLeaves(rects: ArrayLike<number>): void;
+  /** The rectangle under test on level 0, or null. */
+  setCurrent(rect: readonly [number, number, number, number] | null): void;
+  /** The texels a query read: its level and inclusive texel ranges, or null. */
+  setQuery(query: { level: number; i0: number; i1: number; j0: number; j1: number } | null): void;
+  resize(rect: ViewRect): void;
+  render(rect: ViewRect, canvasHeight: number): void;
+  /** Not drawn this frame (another view has the space): hides its labels. */
+  hide(rect: ViewRect): void;
+  dispose(): void;
+}
+
+/** Where level k's tile lies: [x, y, size] (level 0 is the big square). */
+function tileOf(level: number): [number, number, number] {
+  if (level === 0) return [0, 0, 1];
+  const k = level - 1;
+  const row = Math.floor(k / 4), col = k % 4;
+  return [col * (TILE + TILE_GAP), -0.12 - (row + 1) * TILE - row * 0.1, TILE];
+}
+
+/** Ramp from the palette's light end (low) to dark (high), 8-bit sRGB. */
+function rampBytes(): Uint8Array {
+  const ramp = new Uint8Array(256 * 3);
+  // White (low) to the palette's blue (high): light enough that the outlines show on every height.
+  const stops = [PALETTE.background, PALETTE.skyBlue, PALETTE.blue];
+  for (let k = 0; k < 256; k++) {
+    const x = (k / 255) * (stops.length - 1);
+    const a = Math.min(stops.length - 2, Math.floor(x)), f = x - a;
+    for (let c = 0; c < 3; c++) {
+      const shift = 16 - 8 * c;
+      const from = (stops[a]! >> shift) & 255, to = (stops[a + 1]! >> shift) & 255;
+      ramp[k * 3 + c] = Math.round(from + (to - from) * f);
+    }
+  }
+  return ramp;
+}
+const RAMP = rampBytes();
+
+function levelTexture(width: number, height: number, max: Float32Array): DataTexture {
+  const rgba = new Uint8Array(width * height * 4);
+  for (let k = 0; k < width * height; k++) {
+    const r = Math.round(Math.min(1, Math.max(0, max[k]!)) * 255) * 3;
+    rgba[k * 4] = RAMP[r]!;
+    rgba[k * 4 + 1] = RAMP[r + 1]!;
+    rgba[k * 4 + 2] = RAMP[r + 2]!;
+    rgba[k * 4 + 3] = 255;
+  }
+  // Row 0 is t = 0, and a DataTexture's first row is its bottom (flipY off): upright as is.
+  const texture = new DataTexture(rgba, width, height, RGBAFormat);
+  texture.magFilter = NearestFilter;
+  texture.minFilter = NearestFilter;
+  texture.colorSpace = SRGBColorSpace;
+  texture.needsUpdate = true;
+  return texture;
+}
+
+function outline(pairs: number[], x0: number, x1: number, y0: number, y1: number, z: number): void {
+  pairs.push(x0, y0, z, x1, y0, z, x1, y0, z, x1, y1, z, x1, y1, z, x0, y1, z, x0, y1, z, x0, y0, z);
+}
+
+export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement): PyramidView {
+  const scene = new Scene();
+  const camera = new OrthographicCamera(-0.1, 1.1, 1.1, -0.8, -10, 10);
+  camera.position.z = 5;
+  const labels = createLabelLayer(overlay);
+  const tiles: Mesh[] = [];
+  const tileLabels = Array.from({ length: TILE_LEVELS + 1 }, (_, level) => {
+    const label = createLabel('', 'label');
+    const [x, y, size] = tileOf(level);
+    label.position.set(x + size / 2, level === 0 ? 1.05 : y - 0.045, 0.1);
+    scene.add(label);
+    return label;
+  });
+  const frames = createThickSegments([], { color: PALETTE.grey, width: 1 });
+  const leaves = createThickSegments([], { color: PALETTE.black, width: 1, opacity: 0.6 });
+  const current = createThickSegments([], { color: ROLE.highlight, width: 4 });
+  const texels = createThickSegments([], { color: PALETTE.vermillion, width: 3.5 });
+  scene.add(frames, leaves, current, texels);
+  let mipmap: MinMaxMipmap | null = null;
+
+  function clearTiles(): void {
+    for (const tile of tiles) {
+      scene.remove(tile);
+      disposeObject(tile);
+    }
+    tiles.length = 0;
+  }
+
+  return {
+    scene,
+    setMipmap(next) {
+      if (next === mipmap) return;
+      mipmap = next;
+      clearTiles();
+      const framePairs: number[] = [];
+      for (let level = 0; level <= TILE_LEVELS; level++) {
+        const lv = next.levels[level];
+        const label = tileLabels[level]!;
+        label.visible = lv !== undefined;
+        if (!lv) continue;
+        const [x, y, size] = tileOf(level);
+        const material = new MeshBasicMaterial({ map: levelTexture(lv.width, lv.height, lv.max), side: DoubleSide });
+        const tile = new Mesh(new PlaneGeometry(size, size), material);
+        tile.position.set(x + size / 2, y + size / 2, 0);
+        scene.add(tile);
+        tiles.push(tile);
+        outline(framePairs, x, x + size, y, y + size, 0.01);
+        setLabelText(label, level === 0 ? `level 0: the map, ${lv.width} × ${lv.height}` : level === 1 ? `1 (${lv.width}²)` : String(level));
+      }
+      setThickSegments(frames, framePairs);
+    },
+    setLeaves(rects) {
+      const pairs: number[] = [];
+      for (let k = 0; k + 3 < rects.length; k += 4) outline(pairs, rects[k]!, rects[k + 1]!, rects[k + 2]!, rects[k + 3]!, 0.02);
+      setThickSegments(leaves, pairs);
+    },
+    setCurrent(rect) {
+      const pairs: number[] = [];
+      if (rect) outline(pairs, rect[0], rect[1], rect[2], rect[3], 0.03);
+      setThickSegments(current, pairs);
+    },
+    setQuery(query) {
+      const pairs: number[] = [];
+      const lv = query && mipmap ? mipmap.levels[query.level] : undefined;
+      if (query && lv && query.level <= TILE_LEVELS) {
+        const [x, y, size] = tileOf(query.level);
+        const dx = size / lv.width, dy = size / lv.height;
+        outline(pairs, x + query.i0 * dx, x + (query.i1 + 1) * dx, y + query.j0 * dy, y + (query.j1 + 1) * dy, 0.04);
+      }
+      setThickSegments(texels, pairs);
+    },
+    resize(rect) {
+      // Fit [−0.05, 1.05] × [bottom of the tiles, 1.12] into the view, keeping squares square.
+      const [, bottom] = tileOf(TILE_LEVELS);
+      const x0 = -0.05, x1 = 1.05, y0 = bottom - 0.08, y1 = 1.12;
+      const aspect = rect.width / Math.max(1, rect.height);
+      const w = Math.max(x1 - x0, (y1 - y0) * aspect);
+      const h = w / aspect;
+      camera.left = (x0 + x1) / 2 - w / 2;
+      camera.right = (x0 + x1) / 2 + w / 2;
+      camera.top = (y0 + y1) / 2 + h / 2;
+      camera.bottom = (y0 + y1) / 2 - h / 2;
+      camera.updateProjectionMatrix();
+    },
+    render(rect, canvasHeight) {
+      tileLabels.forEach((label, level) => (label.visible = mipmap?.levels[level] !== undefined));
+      renderView(renderer, scene, camera, rect, canvasHeight);
+      labels.render(scene, camera, rect);
+    },
+    hide(rect) {
+      for (const label of tileLabels) label.visible = false;
+      labels.render(scene, camera, rect);
+    },
+    dispose() {
+      clearTiles();
+      labels.dispose();
+      disposeObject(scene);
+    },
+  };
+}

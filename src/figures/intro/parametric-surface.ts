@@ -1,0 +1,437 @@
+/**
+ * Lesson "Parametric surfaces": the unit (s, t) square on the left, its image x = f(s, t) on the
+ * right. Moving the point in the square (drag, touch, arrow keys or the sliders) moves its image;
+ * lines of constant s and t are drawn on both; the resolution turns the square's grid into the
+ * surface's triangles.
+ */
+import {
+  AmbientLight,
+  DirectionalLight,
+  DoubleSide,
+  Mesh,
+  MeshBasicMaterial,
+  MeshLambertMaterial,
+  OrthographicCamera,
+  PerspectiveCamera,
+  Vector3,
+  Scene,
+  SphereGeometry,
+  CircleGeometry,
+} from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import type { FigureContext, FigureInstance } from '../figure.ts';
+import type { ParamValues } from '../params.ts';
+import { PARAMETRIC_SURFACES, sampleIsoLine, tessellateParametricGrid, type SurfaceFunction } from '../../tess/patches/parametric-surfaces.ts';
+import { triangleCount } from '../../tess/core/mesh.ts';
+import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
+import { meshEdgePairs, meshToGeometry } from '../../view/mesh-geometry.ts';
+import { containsPoint, frameSquare, renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
+import { createLabel, createLabelLayer } from '../../view/labels.ts';
+import { disposeObject } from '../../view/dispose.ts';
+import { PALETTE, ROLE } from '../../view/palette.ts';
+import { addRange, addSelect, addStat } from '../shared/controls.ts';
+
+type ShowMode = 'point' | 'lines' | 'triangles' | 'border';
+const ISO_SAMPLES = 64;
+const BORDER_COLOURS = [PALETTE.vermillion, PALETTE.green, PALETTE.purple, PALETTE.blue];
+const KEY_STEP = 1 / 40;
+
+interface State {
+  surface: string;
+  resolution: number;
+  s: number;
+  t: number;
+  show: ShowMode;
+}
+
+function stateFrom(params: ParamValues): State {
+  return {
+    surface: String(params.surface),
+    resolution: Number(params.resolution),
+    s: Number(params.s),
+    t: Number(params.t),
+    show: params.show as ShowMode,
+  };
+}
+
+/** Iso lines as segment pairs: in the square (z = 0) or on the surface. */
+function isoPairs(fn: SurfaceFunction | null, fixed: 's' | 't', values: number[]): Float32Array {
+  const chunks: Float32Array[] = values.map((value) => {
+    if (fn) return polylineToPairs(sampleIsoLine(fn, fixed, value, ISO_SAMPLES));
+    const line = fixed === 's' ? [value, 0, 0, value, 1, 0] : [0, value, 0, 1, value, 0];
+    return Float32Array.from(line);
+  });
+  const out = new Float32Array(chunks.reduce((n, c) => n + c.length, 0));
+  let o = 0;
+  for (const c of chunks) {
+    out.set(c, o);
+    o += c.length;
+  }
+  return out;
+}
+
+export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
+  let state = stateFrom(initial);
+  let shownS = state.s;
+  let shownT = state.t;
+
+  // ---- the (s, t) square --------------------------------------------------------------------
+  const squareScene = new Scene();
+  const squareCamera = new OrthographicCamera(-0.25, 1.15, 1.15, -0.25, -10, 10);
+  squareCamera.position.z = 5;
+  const squareOutline = createThickSegments(
+    [0, 0, 0, 1, 0, 0, 1, 0, 0, 1, 1, 0, 1, 1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0],
+    { color: PALETTE.black, width: 2.5 },
+  );
+  const squareIsoS = createThickSegments([], { color: ROLE.isoS, width: 2 });
+  const squareIsoT = createThickSegments([], { color: ROLE.isoT, width: 2, dashed: true });
+  const squareDiagonals = createThickSegments([], { color: ROLE.wire, width: 1.5 });
+  const squarePointS = createThickSegments([], { color: ROLE.isoS, width: 4 });
+  const squarePointT = createThickSegments([], { color: ROLE.isoT, width: 4, dashed: true });
+  const squareBorders = BORDER_COLOURS.map((color) => createThickSegments([], { color, width: 6 }));
+  const squareDot = new Mesh(new CircleGeometry(0.028, 24), new MeshBasicMaterial({ color: PALETTE.black }));
+  squareDot.position.z = 0.1;
+  squareScene.add(squareOutline, squareIsoS, squareIsoT, squareDiagonals, squarePointS, squarePointT, squareDot, ...squareBorders);
+  const axisLabels = [
+    ['s →', 0.5, -0.08],
+    ['t ↑', -0.09, 0.5],
+    ['(0, 0)', -0.04, -0.06],
+    ['(1, 1)', 0.94, 1.07],
+  ] as const;
+  for (const [text, x, y] of axisLabels) {
+    const label = createLabel(text);
+    label.position.set(x, y, 0);
+    squareScene.add(label);
+  }
+
+  // ---- the surface --------------------------------------------------------------------------
+  const surfaceScene = new Scene();
+  surfaceScene.add(new AmbientLight(0xffffff, 1.1));
+  const sun = new DirectionalLight(0xffffff, 2.2);
+  sun.position.set(2, 4, 3);
+  surfaceScene.add(sun);
+  const surfaceCamera = new PerspectiveCamera(40, 1.4, 0.05, 50);
+  const viewDirection = new Vector3(0.5, 0.55, 0.8).normalize();
+  let fittedSurface = '';
+  const surfaceMaterial = new MeshLambertMaterial({
+    color: ROLE.surface,
+    side: DoubleSide,
+    polygonOffset: true,
+    polygonOffsetFactor: 1,
+    polygonOffsetUnits: 1,
+  });
+  const surfaceMesh = new Mesh(undefined, surfaceMaterial);
+  const surfaceIsoS = createThickSegments([], { color: ROLE.isoS, width: 2 });
+  const surfaceIsoT = createThickSegments([], { color: ROLE.isoT, width: 2, dashed: true });
+  const surfaceWire = createThickSegments([], { color: ROLE.wire, width: 1.2 });
+  const surfacePointS = createThickSegments([], { color: ROLE.isoS, width: 4 });
+  const surfacePointT = createThickSegments([], { color: ROLE.isoT, width: 4, dashed: true });
+  const surfaceBorders = BORDER_COLOURS.map((color) => createThickSegments([], { color, width: 6 }));
+  const surfaceDot = new Mesh(new SphereGeometry(0.045, 20, 12), new MeshBasicMaterial({ color: PALETTE.black }));
+  const pointLabel = createLabel('f(s, t)');
+  surfaceScene.add(surfaceMesh, surfaceIsoS, surfaceIsoT, surfaceWire, surfacePointS, surfacePointT, surfaceDot, pointLabel, ...surfaceBorders);
+
+  const orbit = new OrbitControls(surfaceCamera, ctx.canvas);
+  orbit.target.set(0, 0, 0);
+  orbit.enableDamping = false;
+  orbit.addEventListener('change', () => ctx.requestRender());
+
+  const squareLabels = createLabelLayer(ctx.overlay);
+  const surfaceLabels = createLabelLayer(ctx.overlay);
+
+  // ---- controls -------------------------------------------------------------------------------
+  const controls = ctx.controls;
+  const surfaceSelect = addSelect(
+    controls,
+    'Surface',
+    Object.values(PARAMETRIC_SURFACES).map((s) => ({ value: s.name, text: `${s.name}: ${s.description}` })),
+    state.surface,
+    (value) => commit({ surface: value }),
+    ctx.signal,
+  );
+  const showSelect = addSelect(
+    controls,
+    'Show',
+    [
+      { value: 'point', text: 'the point only' },
+      { value: 'lines', text: 'lines of constant s and t' },
+      { value: 'triangles', text: 'the triangles' },
+      { value: 'border', text: 'the four borders' },
+    ],
+    state.show,
+    (value) => commit({ show: value as ShowMode }),
+    ctx.signal,
+  );
+  const resolutionRange = addRange(controls, 'Grid n', { min: 1, max: 48, step: 1 }, state.resolution, (value) => commit({ resolution: value }), ctx.signal);
+  const sRange = addRange(controls, 's', { min: 0, max: 1, step: 0.01 }, state.s, (value) => commit({ s: value }, true), ctx.signal);
+  const tRange = addRange(controls, 't', { min: 0, max: 1, step: 0.01 }, state.t, (value) => commit({ t: value }, true), ctx.signal);
+  const setTriangles = addStat(controls, 'Triangles', 'triangles');
+  const setPoint = addStat(controls, 'Point', 'point');
+  const legend = document.createElement('p');
+  legend.className = 'legend';
+  legend.style.margin = '0';
+  controls.append(legend);
+
+  // The keyboard handle for the point: focus it and use the arrow keys.
+  const handle = document.createElement('button');
+  handle.type = 'button';
+  handle.className = 'point-handle';
+  handle.dataset.ownsKeys = '';
+  Object.assign(handle.style, {
+    position: 'absolute',
+    width: '34px',
+    height: '34px',
+    marginLeft: '-17px',
+    marginTop: '-17px',
+    borderRadius: '50%',
+    border: '2px solid transparent',
+    background: 'transparent',
+    padding: '0',
+    cursor: 'grab',
+  });
+  ctx.overlay.append(handle);
+  handle.addEventListener(
+    'keydown',
+    (event) => {
+      const step = event.shiftKey ? KEY_STEP / 5 : KEY_STEP;
+      const moves: Record<string, [number, number]> = {
+        ArrowLeft: [-step, 0],
+        ArrowRight: [step, 0],
+        ArrowUp: [0, step],
+        ArrowDown: [0, -step],
+      };
+      const move = moves[event.key];
+      if (!move) return;
+      event.preventDefault();
+      commit({ s: clamp01(state.s + move[0]), t: clamp01(state.t + move[1]) }, true);
+    },
+    { signal: ctx.signal },
+  );
+
+  // ---- dragging in the square -------------------------------------------------------------
+  let views: [ViewRect, ViewRect] = layout();
+  let dragging = false;
+  function layout(): [ViewRect, ViewRect] {
+    const { width, height } = ctx.size();
+    return splitSideBySide(width, height, 0.42, 8);
+  }
+  function squareParamsAt(event: PointerEvent): [number, number] {
+    const rect = ctx.canvas.getBoundingClientRect();
+    const view = views[0];
+    const x = (event.clientX - rect.left - view.x) / view.width;
+    const y = (event.clientY - rect.top - view.y) / view.height;
+    const s = squareCamera.left + x * (squareCamera.right - squareCamera.left);
+    const t = squareCamera.top - y * (squareCamera.top - squareCamera.bottom);
+    return [clamp01(s), clamp01(t)];
+  }
+  ctx.canvas.addEventListener(
+    'pointerdown',
+    (event) => {
+      const rect = ctx.canvas.getBoundingClientRect();
+      const inSquare = containsPoint(views[0], event.clientX - rect.left, event.clientY - rect.top);
+      orbit.enabled = !inSquare;
+      if (!inSquare) return;
+      dragging = true;
+      ctx.canvas.setPointerCapture(event.pointerId);
+      const [s, t] = squareParamsAt(event);
+      commit({ s, t }, true);
+    },
+    { signal: ctx.signal },
+  );
+  ctx.canvas.addEventListener(
+    'pointermove',
+    (event) => {
+      if (!dragging) return;
+      const [s, t] = squareParamsAt(event);
+      commit({ s, t }, true);
+    },
+    { signal: ctx.signal },
+  );
+  const endDrag = (): void => {
+    dragging = false;
+    orbit.enabled = true;
+  };
+  ctx.canvas.addEventListener('pointerup', endDrag, { signal: ctx.signal });
+  ctx.canvas.addEventListener('pointercancel', endDrag, { signal: ctx.signal });
+
+  // ---- state -> scene -----------------------------------------------------------------------
+  function surfaceFn(): SurfaceFunction {
+    return (PARAMETRIC_SURFACES[state.surface] ?? PARAMETRIC_SURFACES.wave!).evaluate;
+  }
+
+  function rebuildSurface(): void {
+    const fn = surfaceFn();
+    const n = state.resolution;
+    const mesh = tessellateParametricGrid(fn, n, n);
+    surfaceMesh.geometry.dispose();
+    surfaceMesh.geometry = meshToGeometry(mesh);
+    if (fittedSurface !== state.surface) fitSurfaceCamera();
+    const grid = Array.from({ length: n + 1 }, (_, i) => i / n);
+    const showLines = state.show === 'lines';
+    const showTriangles = state.show === 'triangles';
+    setThickSegments(squareIsoS, showLines ? isoPairs(null, 's', grid) : []);
+    setThickSegments(squareIsoT, showLines ? isoPairs(null, 't', grid) : []);
+    setThickSegments(surfaceIsoS, showLines ? isoPairs(fn, 's', grid) : []);
+    setThickSegments(surfaceIsoT, showLines ? isoPairs(fn, 't', grid) : []);
+    setThickSegments(surfaceWire, showTriangles ? meshEdgePairs(mesh) : []);
+    const diagonals: number[] = [];
+    if (showTriangles) {
+      // Each cell is cut along the same diagonal the mesh uses (v00 -> v11).
+      for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) diagonals.push(i / n, j / n, 0, (i + 1) / n, (j + 1) / n, 0);
+      // The grid itself, in the wireframe's colour: the square shows the same triangles as the surface.
+      for (const u of grid) diagonals.push(u, 0, 0, u, 1, 0, 0, u, 0, 1, u, 0);
+    }
+    setThickSegments(squareDiagonals, diagonals);
+    const borders: ['s' | 't', number][] = [['t', 0], ['s', 1], ['t', 1], ['s', 0]];
+    borders.forEach(([fixed, value], k) => {
+      const on = state.show === 'border';
+      setThickSegments(squareBorders[k]!, on ? isoPairs(null, fixed, [value]) : []);
+      setThickSegments(surfaceBorders[k]!, on ? isoPairs(fn, fixed, [value]) : []);
+    });
+    const cells = `${n} × ${n} cells`;
+    setTriangles(`${triangleCount(mesh)} (${cells}, 2 per cell)`);
+    legend.textContent =
+      state.show === 'border'
+        ? 'Borders: t = 0 red, s = 1 green, t = 1 pink, s = 0 blue: each edge of the square becomes one edge of the surface.'
+        : 'Solid blue: s held constant. Dashed orange: t held constant.';
+  }
+
+  const point = [0, 0, 0];
+  function placePoint(): void {
+    const fn = surfaceFn();
+    fn(shownS, shownT, point);
+    surfaceDot.position.set(point[0]!, point[1]!, point[2]!);
+    pointLabel.position.set(point[0]!, point[1]! + 0.16, point[2]!);
+    squareDot.position.set(shownS, shownT, 0.1);
+    setThickSegments(squarePointS, isoPairs(null, 's', [shownS]));
+    setThickSegments(squarePointT, isoPairs(null, 't', [shownT]));
+    setThickSegments(surfacePointS, isoPairs(fn, 's', [shownS]));
+    setThickSegments(surfacePointT, isoPairs(fn, 't', [shownT]));
+    const f = point.map((v) => v.toFixed(2)).join(', ');
+    setPoint(`(s, t) = (${shownS.toFixed(2)}, ${shownT.toFixed(2)}) → f = (${f})`);
+    handle.setAttribute(
+      'aria-label',
+      `Point in the square at s ${shownS.toFixed(2)}, t ${shownT.toFixed(2)}. Arrow keys move it; Shift moves it less.`,
+    );
+    placeHandle();
+  }
+
+  function placeHandle(): void {
+    const view = views[0];
+    const x = view.x + ((shownS - squareCamera.left) / (squareCamera.right - squareCamera.left)) * view.width;
+    const y = view.y + ((squareCamera.top - shownT) / (squareCamera.top - squareCamera.bottom)) * view.height;
+    handle.style.left = `${x}px`;
+    handle.style.top = `${y}px`;
+  }
+
+  function syncControls(): void {
+    surfaceSelect.value = state.surface;
+    showSelect.value = state.show;
+    resolutionRange.input.value = String(state.resolution);
+    resolutionRange.output.textContent = String(state.resolution);
+    sRange.input.value = String(state.s);
+    sRange.output.textContent = state.s.toFixed(2);
+    tRange.input.value = String(state.t);
+    tRange.output.textContent = state.t.toFixed(2);
+  }
+
+  /** A change from the student: apply at once and mirror into the link. */
+  function commit(change: Partial<State>, immediate = false): void {
+    const rebuild = change.surface !== undefined || change.resolution !== undefined || change.show !== undefined;
+    state = { ...state, ...change };
+    if (immediate || rebuild) {
+      shownS = state.s;
+      shownT = state.t;
+    }
+    if (rebuild) rebuildSurface();
+    placePoint();
+    syncControls();
+    ctx.setParams({ ...change });
+    ctx.requestRender();
+  }
+
+  /** Frame the whole surface (a new surface, or a new view shape), seen from the same direction. */
+  function fitSurfaceCamera(): void {
+    const sphere = surfaceMesh.geometry.boundingSphere;
+    if (!sphere) return;
+    fittedSurface = state.surface;
+    const halfFov = (surfaceCamera.fov * Math.PI) / 360;
+    const fit = Math.min(halfFov, Math.atan(Math.tan(halfFov) * surfaceCamera.aspect));
+    const distance = (sphere.radius * 1.08) / Math.sin(fit);
+    orbit.target.copy(sphere.center);
+    surfaceCamera.position.copy(sphere.center).addScaledVector(viewDirection, distance);
+    surfaceCamera.updateProjectionMatrix();
+    orbit.update();
+  }
+
+  function fitCameras(width: number, height: number): void {
+    views = splitSideBySide(width, height, 0.42, 8);
+    const [square, surface] = views;
+    frameSquare(squareCamera, square, 0.47, 0.5, 1.3);
+    surfaceCamera.aspect = surface.width / surface.height;
+    surfaceCamera.updateProjectionMatrix();
+    fitSurfaceCamera();
+    placeHandle();
+  }
+
+  rebuildSurface();
+  placePoint();
+  syncControls();
+  const initialSize = ctx.size();
+  fitCameras(initialSize.width, initialSize.height);
+
+  return {
+    update(params) {
+      const next = stateFrom(params);
+      const rebuild = next.surface !== state.surface || next.resolution !== state.resolution || next.show !== state.show;
+      state = next;
+      if (rebuild) rebuildSurface();
+      syncControls();
+      if (ctx.reducedMotion) {
+        shownS = state.s;
+        shownT = state.t;
+        placePoint();
+      } else {
+        ctx.animate();
+      }
+      ctx.requestRender();
+    },
+    tick(dt) {
+      // Glide the point to where the new step puts it.
+      const k = 1 - Math.exp(-dt / 90);
+      shownS += (state.s - shownS) * k;
+      shownT += (state.t - shownT) * k;
+      const done = Math.abs(state.s - shownS) < 1e-3 && Math.abs(state.t - shownT) < 1e-3;
+      if (done) {
+        shownS = state.s;
+        shownT = state.t;
+      }
+      placePoint();
+      return !done;
+    },
+    resize(width, height) {
+      fitCameras(width, height);
+    },
+    render() {
+      const { height } = ctx.size();
+      const [square, surface] = views;
+      renderView(ctx.renderer, squareScene, squareCamera, square, height);
+      renderView(ctx.renderer, surfaceScene, surfaceCamera, surface, height);
+      squareLabels.render(squareScene, squareCamera, square);
+      surfaceLabels.render(surfaceScene, surfaceCamera, surface);
+    },
+    dispose() {
+      orbit.dispose();
+      squareLabels.dispose();
+      surfaceLabels.dispose();
+      disposeObject(squareScene);
+      disposeObject(surfaceScene);
+      handle.remove();
+    },
+  };
+}
+
+function clamp01(value: number): number {
+  return Math.min(1, Math.max(0, value));
+}
+

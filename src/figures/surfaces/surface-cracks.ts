@@ -1,0 +1,278 @@
+/**
+ * Lesson "Cracks": adaptive tessellation with stitching off and on. Where a big rectangle meets two
+ * small ones, the small side has a vertex in the middle of the big side's edge (a T-junction);
+ * without stitching the big side's triangle ignores it and a sliver of background shows through.
+ *
+ * The figure measures this on the mesh it uploads: after welding by position (mesh-topology.ts),
+ * an edge used by one triangle is either a natural opening (on a patch border no other patch
+ * shares) or a crack. The counts are shown and exposed as data attributes; crack edges are drawn
+ * thick and dashed; the right view magnifies the widest crack, over a dark backdrop so the gap
+ * shows as a dark sliver. The hole lies in the plane through the long edge and the vertex that
+ * misses it, nearly along the surface normal, so from above it is seen edge-on; the magnified view
+ * looks at it face-on instead.
+ */
+import { BufferAttribute, BufferGeometry, DoubleSide, FrontSide, Mesh, MeshBasicMaterial, MeshLambertMaterial, PerspectiveCamera, Vector3, type Material } from 'three';
+import type { FigureContext, FigureInstance } from '../figure.ts';
+import type { ParamValues } from '../params.ts';
+import { tessellateAdaptive } from '../../tess/surfaces/adaptive-tessellate.ts';
+import { getModel } from '../../tess/patches/models/index.ts';
+import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
+import { openEdges, type EdgeUse } from '../../tess/patches/mesh-topology.ts';
+import { findSharedBorders, type PatchBorder } from '../../tess/patches/patch-borders.ts';
+import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
+import { addCheckbox, addRange, addSelect, addStat } from '../shared/controls.ts';
+import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
+import { meshEdgePairs } from '../../view/mesh-geometry.ts';
+import { renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
+import { PALETTE, ROLE } from '../../view/palette.ts';
+
+type ModelChoice = 'bump' | 'teapot';
+const INSET_BACKDROP = 0x2b2b30;
+
+interface State {
+  model: ModelChoice;
+  tolerance: number;
+  stitch: boolean;
+  zoom: number;
+}
+
+function stateFrom(params: ParamValues): State {
+  return { model: params.model as ModelChoice, tolerance: Number(params.tolerance), stitch: Boolean(params.stitch), zoom: Number(params.zoom) };
+}
+
+/** The borders (s0, s1, t0, t1) a vertex lies on, from its (s, t). */
+function bordersOf(mesh: CoreMesh, v: number): PatchBorder[] {
+  const s = mesh.params[v * 2]!, t = mesh.params[v * 2 + 1]!;
+  const out: PatchBorder[] = [];
+  if (s === 0) out.push('s0');
+  if (s === 1) out.push('s1');
+  if (t === 0) out.push('t0');
+  if (t === 1) out.push('t1');
+  return out;
+}
+
+/** Open edges split into natural openings and cracks (open edges inside the surface). */
+function classifyOpenEdges(mesh: CoreMesh, shared: ReadonlySet<string>): { open: EdgeUse[]; cracks: EdgeUse[] } {
+  const open = openEdges(mesh);
+  const cracks = open.filter((e) => {
+    const pa = mesh.patchIds[e.a]!, pb = mesh.patchIds[e.b]!;
+    if (pa !== pb) return true;
+    const common = bordersOf(mesh, e.a).filter((b) => bordersOf(mesh, e.b).includes(b));
+    return !common.some((b) => !shared.has(`${pa}:${b}`));
+  });
+  return { open, cracks };
+}
+
+/**
+ * The widest T-junction gap: for each crack edge inside one patch, the vertices of other crack
+ * edges on the same parameter line strictly between its ends, and their distance to the edge.
+ */
+interface Gap {
+  centre: [number, number, number];
+  length: number;
+  width: number;
+  /** The hole: the long edge's ends and the vertex that misses it (9 numbers). */
+  triangle: number[];
+}
+
+/** T-junction holes inside patches: each vertex of a finer side on a longer crack edge. */
+function gapsOf(mesh: CoreMesh, cracks: readonly EdgeUse[]): Gap[] {
+  const P = mesh.positions, ST = mesh.params, id = mesh.patchIds;
+  const ends = new Set<number>();
+  for (const e of cracks) ends.add(e.a).add(e.b);
+  const found: Gap[] = [];
+  for (const e of cracks) {
+    const pa = id[e.a]!;
+    if (id[e.b] !== pa) continue;
+    const sa = ST[e.a * 2]!, ta = ST[e.a * 2 + 1]!, sb = ST[e.b * 2]!, tb = ST[e.b * 2 + 1]!;
+    const alongT = sa === sb;
+    if (!alongT && ta !== tb) continue;
+    const lo = alongT ? Math.min(ta, tb) : Math.min(sa, sb);
+    const hi = alongT ? Math.max(ta, tb) : Math.max(sa, sb);
+    const ax = P[e.a * 3]!, ay = P[e.a * 3 + 1]!, az = P[e.a * 3 + 2]!;
+    const dx = P[e.b * 3]! - ax, dy = P[e.b * 3 + 1]! - ay, dz = P[e.b * 3 + 2]! - az;
+    const length2 = dx * dx + dy * dy + dz * dz;
+    if (length2 === 0) continue;
+    for (const v of ends) {
+      if (id[v] !== pa) continue;
+      const sv = ST[v * 2]!, tv = ST[v * 2 + 1]!;
+      const on = alongT ? sv === sa && tv > lo && tv < hi : tv === ta && sv > lo && sv < hi;
+      if (!on) continue;
+      const vx = P[v * 3]! - ax, vy = P[v * 3 + 1]! - ay, vz = P[v * 3 + 2]! - az;
+      const u = Math.min(1, Math.max(0, (vx * dx + vy * dy + vz * dz) / length2));
+      const width = Math.hypot(vx - u * dx, vy - u * dy, vz - u * dz);
+      found.push({
+        centre: [ax + vx / 2 + (u * dx) / 2, ay + vy / 2 + (u * dy) / 2, az + vz / 2 + (u * dz) / 2],
+        length: Math.sqrt(length2),
+        width,
+        triangle: [ax, ay, az, P[v * 3]!, P[v * 3 + 1]!, P[v * 3 + 2]!, ax + dx, ay + dy, az + dz],
+      });
+    }
+  }
+  return found;
+}
+
+/**
+ * The gap the magnified view shows: of the (nearly) widest, the one whose hole faces the eye most
+ * (a hole is a thin triangle; seen edge-on, or from the side where the surface covers it, it hides).
+ */
+function widestGap(gaps: readonly Gap[], eye: Vector3): Gap | null {
+  const widest = Math.max(0, ...gaps.map((g) => g.width));
+  const a = new Vector3(), b = new Vector3(), c = new Vector3(), n = new Vector3(), toEye = new Vector3();
+  const facing = (g: Gap): number => {
+    const t = g.triangle;
+    a.set(t[0]!, t[1]!, t[2]!);
+    b.set(t[3]!, t[4]!, t[5]!).sub(a);
+    c.set(t[6]!, t[7]!, t[8]!).sub(a);
+    n.crossVectors(b, c).normalize();
+    toEye.copy(eye).sub(a).normalize();
+    return Math.abs(n.dot(toEye));
+  };
+  return gaps.filter((g) => g.width >= widest * 0.8).toSorted((x, y) => facing(y) - facing(x))[0] ?? null;
+}
+
+function edgePairs(mesh: CoreMesh, edges: readonly EdgeUse[]): number[] {
+  const p = mesh.positions;
+  const pairs: number[] = [];
+  for (const e of edges) pairs.push(p[e.a * 3]!, p[e.a * 3 + 1]!, p[e.a * 3 + 2]!, p[e.b * 3]!, p[e.b * 3 + 1]!, p[e.b * 3 + 2]!);
+  return pairs;
+}
+
+export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
+  let state = stateFrom(initial);
+
+  const stage = createPatchStage(ctx);
+  const surface = createSurfaceMesh();
+  const wire = createThickSegments([], { color: ROLE.wire, width: 1 });
+  const crackLines = createThickSegments([], { color: PALETTE.vermillion, width: 3, dashed: true });
+  // The holes themselves, filled, so that a gap thinner than a pixel still shows.
+  const holes = new Mesh(new BufferGeometry(), new MeshBasicMaterial({ color: PALETTE.vermillion, side: DoubleSide }));
+  stage.scene.add(surface, wire, crackLines, holes);
+  // The magnified view draws front faces only: through a crack it then shows the dark backdrop,
+  // not the back of the surface behind it, so every hole is unmistakable.
+  const frontOnly = new MeshLambertMaterial({ color: ROLE.surface, side: FrontSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 });
+  const doubleSided = surface.material as Material;
+  const inset = new PerspectiveCamera(30, 1, 0.001, 100);
+  inset.up.set(0, 0, 1);
+  const focus = new Vector3();
+  let focusSize = 0.2;
+  const toCamera = new Vector3();
+
+  const root = document.createElement('div');
+  root.className = 'surface-cracks';
+  ctx.controls.append(root);
+  const modelSelect = addSelect(root, 'Model', [
+    { value: 'bump', text: 'one patch (bump)' },
+    { value: 'teapot', text: 'the teapot (32 patches)' },
+  ], state.model, (value) => commit({ model: value as ModelChoice }, true), ctx.signal);
+  const stitchBox = addCheckbox(root, 'Stitch T-junctions', state.stitch, (on) => commit({ stitch: on }), ctx.signal);
+  const toleranceRange = addRange(root, 'Tolerance', { min: 0.01, max: 0.3, step: 0.01 }, state.tolerance, (value) => commit({ tolerance: value }, true), ctx.signal);
+  const zoomRange = addRange(root, 'Magnify ×', { min: 2, max: 40, step: 1 }, state.zoom, (value) => commit({ zoom: value }), ctx.signal);
+  const setTriangles = addStat(root, 'Triangles', 'triangles');
+  const setOpen = addStat(root, 'Edges used once', 'open-edges');
+  const setCracks = addStat(root, 'Crack edges', 'crack-edges');
+  const setWidest = addStat(root, 'Widest gap', 'widest-gap');
+  let gapWidth = 0;
+  const legend = document.createElement('p');
+  legend.className = 'surface-caption';
+  root.append(legend);
+
+  function commit(change: Partial<State>, refocus = false): void {
+    state = { ...state, ...change };
+    ctx.setParams({ ...change });
+    rebuild(refocus);
+  }
+
+  let framedModel: ModelChoice | null = null;
+  function rebuild(refocus: boolean): void {
+    const model = getModel(state.model);
+    const shared = new Set(findSharedBorders(model.patches).flatMap((b) => [`${b.patchA}:${b.borderA}`, `${b.patchB}:${b.borderB}`]));
+    const mesh = tessellateAdaptive(model.patches, { tolerance: state.tolerance, stitch: state.stitch }).mesh;
+    // Counted on exactly the mesh that is uploaded below.
+    const { open, cracks } = classifyOpenEdges(mesh, shared);
+    setSurfaceGeometry(surface, mesh);
+    setThickSegments(wire, meshEdgePairs(mesh));
+    setThickSegments(crackLines, edgePairs(mesh, cracks));
+    const holeGaps = gapsOf(mesh, cracks);
+    holes.geometry.dispose();
+    holes.geometry = new BufferGeometry();
+    holes.geometry.setAttribute('position', new BufferAttribute(Float32Array.from(holeGaps.flatMap((g) => g.triangle)), 3));
+    root.dataset.stitch = String(state.stitch);
+    root.dataset.triangles = String(mesh.indices.length / 3);
+    root.dataset.openEdges = String(open.length);
+    root.dataset.crackEdges = String(cracks.length);
+    setTriangles(String(mesh.indices.length / 3));
+    setOpen(`${open.length} (${open.length - cracks.length} on the model's open border)`);
+    setCracks(cracks.length === 0 ? '0: no gaps' : `${cracks.length}: gaps inside the surface`);
+    legend.textContent = state.stitch
+      ? 'Stitched: each big rectangle next to smaller ones is cut through their vertices, so every inner edge is shared by two triangles.'
+      : 'Not stitched: red dashed edges belong to one triangle only, and the holes between them are filled in red so that even the thinnest shows.';
+
+    if (refocus || framedModel !== state.model) {
+      if (framedModel !== state.model) stage.frame(mesh.positions, state.model === 'teapot' ? 0.8 : 1.0);
+      framedModel = state.model;
+      // Focus the inset on the longest crack edge of the unstitched mesh (the widest gap), so
+      // switching stitching on shows the same place closed.
+      const unstitched = state.stitch ? tessellateAdaptive(model.patches, { tolerance: state.tolerance, stitch: false }).mesh : mesh;
+      const gaps = state.stitch ? classifyOpenEdges(unstitched, shared).cracks : cracks;
+      const widest = widestGap(gapsOf(unstitched, gaps), stage.camera.position);
+      if (widest) {
+        focus.set(...widest.centre);
+        focusSize = widest.length;
+      }
+      gapWidth = widest?.width ?? 0;
+      if (!widest) focus.copy(stage.orbit.target);
+    }
+    setWidest(state.stitch ? `0 (${gapWidth.toPrecision(2)} without stitching)` : `${gapWidth.toPrecision(2)} (tolerance ${state.tolerance.toFixed(2)})`);
+    modelSelect.value = state.model;
+    stitchBox.checked = state.stitch;
+    toleranceRange.input.value = String(state.tolerance);
+    toleranceRange.output.textContent = state.tolerance.toFixed(2);
+    zoomRange.input.value = String(state.zoom);
+    zoomRange.output.textContent = String(state.zoom);
+    ctx.requestRender();
+  }
+
+  let views: [ViewRect, ViewRect] = splitSideBySide(1, 1, 0.56, 8);
+  function resize(width: number, height: number): void {
+    views = splitSideBySide(width, height, 0.56, 8);
+    stage.setAspect(views[0].width, views[0].height);
+    inset.aspect = views[1].width / views[1].height;
+    inset.updateProjectionMatrix();
+  }
+  const size = ctx.size();
+  resize(size.width, size.height);
+  rebuild(true);
+
+  return {
+    update(params) {
+      const next = stateFrom(params);
+      const refocus = next.model !== state.model || next.tolerance !== state.tolerance;
+      state = next;
+      rebuild(refocus);
+    },
+    resize,
+    render() {
+      const height = ctx.size().height;
+      stage.render(views[0], height);
+      // The inset looks at the widest crack from the main camera's direction; at zoom 8 the
+      // crack's long edge spans about the view.
+      const distance = (focusSize * 4) / state.zoom / Math.tan((inset.fov * Math.PI) / 360);
+      toCamera.copy(stage.camera.position).sub(stage.orbit.target).normalize();
+      inset.position.copy(focus).addScaledVector(toCamera, distance);
+      inset.near = distance / 50;
+      inset.far = distance * 50;
+      inset.updateProjectionMatrix();
+      inset.lookAt(focus);
+      ctx.renderer.setClearColor(INSET_BACKDROP, 1);
+      surface.material = frontOnly;
+      renderView(ctx.renderer, stage.scene, inset, views[1], height);
+      surface.material = doubleSided;
+      ctx.renderer.setClearColor(0xffffff, 1);
+    },
+    dispose() {
+      frontOnly.dispose();
+      stage.dispose();
+    },
+  };
+}

@@ -1,0 +1,172 @@
+/**
+ * Lesson "Mixed uniform/adaptive tessellation" (REYES): split each patch adaptively until every
+ * subpatch is about a target size in pixels on screen (through the figure's own camera), then dice
+ * every subpatch into a K × K grid. Subpatch borders are drawn thick (colours only tell neighbours
+ * apart), the diced grid thin. Orbiting or zooming re-tessellates when the camera comes to rest,
+ * so near parts get more subpatches than far ones.
+ */
+import type { FigureContext, FigureInstance } from '../figure.ts';
+import type { ParamValues } from '../params.ts';
+import { tessellateMixed } from '../../tess/surfaces/mixed-tessellate.ts';
+import { makeCamera } from '../../tess/core/camera.ts';
+import { evaluatePatch } from '../../tess/patches/bezier-patch.ts';
+import { getModel } from '../../tess/patches/models/index.ts';
+import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
+import { addRange, addSelect, addStat } from '../shared/controls.ts';
+import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
+import { meshEdgePairs } from '../../view/mesh-geometry.ts';
+import { PALETTE, ROLE } from '../../view/palette.ts';
+
+type ModelChoice = 'bump' | 'teapot';
+/** Neighbouring subpatches get different colours; their borders are what matters, not the hue. */
+const BORDER_COLOURS = [PALETTE.vermillion, PALETTE.blue, PALETTE.green, PALETTE.purple];
+const BORDER_SAMPLES = 8;
+/** Keeps the main thread responsive when the camera comes close (the split is capped, and says so). */
+const MAX_TRIANGLES = 120_000;
+/** Thin grid lines stop being readable (and cheap) beyond this many triangles. */
+const MAX_GRID_TRIANGLES = 40_000;
+
+interface State {
+  model: ModelChoice;
+  pixels: number;
+  dice: number;
+}
+
+function stateFrom(params: ParamValues): State {
+  return { model: params.model as ModelChoice, pixels: Number(params.pixels), dice: Number(params.dice) };
+}
+
+export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
+  let state = stateFrom(initial);
+  const stage = createPatchStage(ctx);
+  const surface = createSurfaceMesh({ color: 0xdfe8f1 });
+  const grid = createThickSegments([], { color: ROLE.wire, width: 0.8, opacity: 0.6 });
+  const borders = BORDER_COLOURS.map((color) => createThickSegments([], { color, width: 2.5 }));
+  stage.scene.add(surface, grid, ...borders);
+
+  const root = document.createElement('div');
+  root.className = 'surface-cracks surface-mixed';
+  ctx.controls.append(root);
+  const modelSelect = addSelect(root, 'Model', [
+    { value: 'bump', text: 'one patch (bump)' },
+    { value: 'teapot', text: 'the teapot (32 patches)' },
+  ], state.model, (value) => commit({ model: value as ModelChoice }, true), ctx.signal);
+  const pixelsRange = addRange(root, 'Subpatch size (pixels)', { min: 10, max: 200, step: 5 }, state.pixels, (value) => commit({ pixels: value }), ctx.signal);
+  const diceRange = addRange(root, 'Dice rate K', { min: 1, max: 16, step: 1 }, state.dice, (value) => commit({ dice: value }), ctx.signal);
+  const setSubpatches = addStat(root, 'Subpatches', 'subpatches');
+  const setTriangles = addStat(root, 'Triangles', 'triangles');
+  const setTriangleSize = addStat(root, 'Triangle size on screen', 'triangle-pixels');
+  const note = document.createElement('p');
+  note.className = 'surface-caption';
+  note.textContent = 'Thick lines: subpatch borders (colours only tell neighbours apart). Thin lines: the K × K dicing grid. Orbit or zoom, and the split follows the camera once it stops.';
+  root.append(note);
+
+  function commit(change: Partial<State>, reframe = false): void {
+    state = { ...state, ...change };
+    ctx.setParams({ ...change });
+    rebuild(reframe);
+  }
+
+  const point = new Float64Array(3);
+  let view = { x: 0, y: 0, width: 1, height: 1 };
+  let framed: ModelChoice | null = null;
+  function rebuild(reframe: boolean): void {
+    const model = getModel(state.model);
+    if (reframe || framed !== state.model) {
+      const all: number[] = [];
+      for (const patch of model.patches) all.push(...patch.points);
+      stage.frame(all, state.model === 'teapot' ? 0.8 : 1.0);
+      // Never into the model: a camera inside it would ask for endless splits at the near plane.
+      stage.orbit.minDistance = stage.camera.position.distanceTo(stage.orbit.target) * 0.35;
+      framed = state.model;
+    }
+    const cam = stage.camera;
+    const camera = makeCamera({
+      eye: [cam.position.x, cam.position.y, cam.position.z],
+      target: [stage.orbit.target.x, stage.orbit.target.y, stage.orbit.target.z],
+      up: [0, 0, 1],
+      fovYDeg: cam.fov,
+      heightPx: Math.max(1, Math.round(view.height)),
+      near: cam.near,
+    });
+    const bordersBySlot: number[][] = BORDER_COLOURS.map(() => []);
+    let subpatchCount = 0;
+    const result = tessellateMixed(model.patches, {
+      camera,
+      subpatchPixels: state.pixels,
+      dice: state.dice,
+      maxTriangles: MAX_TRIANGLES,
+      onSubpatch(sp) {
+        const pairs = bordersBySlot[subpatchCount++ % BORDER_COLOURS.length]!;
+        const patch = model.patches[sp.patchIndex]!;
+        const edges: [number, number, number, number][] = [
+          [sp.s0, sp.t0, sp.s1, sp.t0],
+          [sp.s1, sp.t0, sp.s1, sp.t1],
+          [sp.s1, sp.t1, sp.s0, sp.t1],
+          [sp.s0, sp.t1, sp.s0, sp.t0],
+        ];
+        for (const [sa, ta, sb, tb] of edges) {
+          let previous: number[] | null = null;
+          for (let k = 0; k <= BORDER_SAMPLES; k++) {
+            const u = k / BORDER_SAMPLES;
+            evaluatePatch(patch, sa + (sb - sa) * u, ta + (tb - ta) * u, point);
+            const current = [point[0]!, point[1]!, point[2]!];
+            if (previous) pairs.push(...previous, ...current);
+            previous = current;
+          }
+        }
+      },
+    });
+    setSurfaceGeometry(surface, result.mesh);
+    setThickSegments(grid, result.mesh.indices.length / 3 <= MAX_GRID_TRIANGLES ? meshEdgePairs(result.mesh) : []);
+    borders.forEach((line, k) => setThickSegments(line, bordersBySlot[k]!));
+    const triangles = result.mesh.indices.length / 3;
+    root.dataset.subpatches = String(result.report.subpatches);
+    root.dataset.triangles = String(triangles);
+    setSubpatches(String(result.report.subpatches));
+    const capped = result.report.sizeCapHits > 0 ? `; capped at ${MAX_TRIANGLES} here, so some subpatches stay bigger` : '';
+    setTriangles(`${triangles} (${result.report.subpatches} × ${state.dice} × ${state.dice} × 2, plus stitching${capped})`);
+    setTriangleSize(`about ${(state.pixels / state.dice).toFixed(1)} px or less`);
+    modelSelect.value = state.model;
+    pixelsRange.input.value = String(state.pixels);
+    pixelsRange.output.textContent = String(state.pixels);
+    diceRange.input.value = String(state.dice);
+    diceRange.output.textContent = String(state.dice);
+    ctx.requestRender();
+  }
+
+  // Re-split for the new view once the camera comes to rest (not on every drag or wheel event).
+  let pending: ReturnType<typeof setTimeout> | undefined;
+  stage.orbit.addEventListener('end', () => {
+    clearTimeout(pending);
+    pending = setTimeout(() => rebuild(false), 150);
+  });
+
+  function resize(width: number, height: number): void {
+    view = { x: 0, y: 0, width, height };
+    stage.setAspect(width, height);
+  }
+  const size = ctx.size();
+  resize(size.width, size.height);
+  rebuild(true);
+
+  return {
+    update(params) {
+      const next = stateFrom(params);
+      const reframe = next.model !== state.model;
+      state = next;
+      rebuild(reframe);
+    },
+    resize(width, height) {
+      resize(width, height);
+      rebuild(false);
+    },
+    render() {
+      stage.render(view, ctx.size().height);
+    },
+    dispose() {
+      clearTimeout(pending);
+      stage.dispose();
+    },
+  };
+}

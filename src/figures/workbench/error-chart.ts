@@ -1,0 +1,234 @@
+/**
+ * The workbench's chart: maximum error against triangle count, both on log scales, one series per
+ * tessellation mode, plus a ring on the current result. SVG in the DOM, so it stays crisp on a
+ * projector and screen readers get its summary. Each series has its own marker shape, line dash
+ * and name in the legend: meaning never by colour alone.
+ */
+import type { ChartSeries, ErrorUnit, WorkbenchMode } from './workbench-protocol.ts';
+import { PALETTE, cssColor } from '../../view/palette.ts';
+
+const SVG = 'http://www.w3.org/2000/svg';
+/** In CSS pixels: the SVG is drawn at its on-screen size, so text stays 12 px whatever the stage. */
+const MARGIN = { left: 50, right: 26, top: 8, bottom: 32 };
+const MIN_SIZE = { width: 200, height: 110 };
+
+interface SeriesStyle {
+  name: string;
+  color: string;
+  dash: string;
+  marker: 'circle' | 'square' | 'triangle';
+}
+
+export const SERIES_STYLE: Readonly<Record<WorkbenchMode, SeriesStyle>> = {
+  uniform: { name: 'Uniform', color: cssColor(PALETTE.blue), dash: '', marker: 'circle' },
+  adaptive: { name: 'Adaptive', color: cssColor(PALETTE.vermillion), dash: '7 4', marker: 'square' },
+  mixed: { name: 'Mixed', color: cssColor(PALETTE.green), dash: '2 3', marker: 'triangle' },
+};
+
+export interface CurrentPoint {
+  mode: WorkbenchMode;
+  triangles: number;
+  maxError: number;
+  /** The ring is drawn only when this matches the chart's unit (both change when pixels toggles). */
+  unit: ErrorUnit;
+}
+
+export interface ErrorChart {
+  readonly element: HTMLElement;
+  /** Draws the sweeps; `current` is the result shown in the 3D view (ringed). */
+  setData(series: readonly ChartSeries[], unit: ErrorUnit, current: CurrentPoint | null): void;
+  setCurrent(current: CurrentPoint | null): void;
+  setBusy(busy: boolean): void;
+  dispose(): void;
+}
+
+function svgElement<K extends keyof SVGElementTagNameMap>(name: K, attributes: Record<string, string | number>): SVGElementTagNameMap[K] {
+  const element = document.createElementNS(SVG, name);
+  for (const [key, value] of Object.entries(attributes)) element.setAttribute(key, String(value));
+  return element;
+}
+
+function markerAt(shape: SeriesStyle['marker'], x: number, y: number, r: number, attributes: Record<string, string | number>): SVGElement {
+  switch (shape) {
+    case 'circle':
+      return svgElement('circle', { cx: x, cy: y, r, ...attributes });
+    case 'square':
+      return svgElement('rect', { x: x - r * 0.9, y: y - r * 0.9, width: r * 1.8, height: r * 1.8, ...attributes });
+    case 'triangle':
+      return svgElement('polygon', { points: `${x},${y - r * 1.15} ${x + r},${y + r * 0.7} ${x - r},${y + r * 0.7}`, ...attributes });
+  }
+}
+
+function formatCount(n: number): string {
+  return n.toLocaleString('en-US');
+}
+
+export function formatError(value: number): string {
+  if (value === 0) return '0';
+  if (!Number.isFinite(value)) return String(value);
+  return value >= 0.01 && value < 1000 ? value.toPrecision(3) : value.toExponential(2);
+}
+
+/** Tick labels at powers of ten: counts as 1, 10, 100, 1k … 1M; errors as 0.01 … 100 or 1e-5. */
+function countLabel(exponent: number): string {
+  return ['1', '10', '100', '1k', '10k', '100k', '1M', '10M'][exponent] ?? `1e${exponent}`;
+}
+
+function errorLabel(exponent: number): string {
+  if (exponent >= 0 && exponent <= 3) return String(10 ** exponent);
+  if (exponent < 0 && exponent >= -3) return String(10 ** exponent);
+  return `1e${exponent}`;
+}
+
+function keySvg(draw: (svg: SVGSVGElement) => void): SVGSVGElement {
+  const svg = svgElement('svg', { width: 24, height: 14, viewBox: '0 0 24 14', 'aria-hidden': 'true' });
+  draw(svg);
+  return svg;
+}
+
+/** A legend entry in words, with the series' line dash and marker shape. */
+function legendEntry(style: SeriesStyle): HTMLElement {
+  const entry = document.createElement('span');
+  entry.className = 'chart-key';
+  entry.append(
+    keySvg((svg) => {
+      svg.append(svgElement('line', { x1: 0, x2: 24, y1: 7, y2: 7, stroke: style.color, 'stroke-width': 2.5, 'stroke-dasharray': style.dash }));
+      svg.append(markerAt(style.marker, 12, 7, 4.5, { fill: style.color }));
+    }),
+    style.name,
+  );
+  return entry;
+}
+
+export function createErrorChart(parent: HTMLElement): ErrorChart {
+  const figure = document.createElement('figure');
+  figure.className = 'error-chart';
+  const caption = document.createElement('figcaption');
+  for (const mode of Object.keys(SERIES_STYLE) as WorkbenchMode[]) caption.append(legendEntry(SERIES_STYLE[mode]));
+  const ringKey = document.createElement('span');
+  ringKey.className = 'chart-key';
+  ringKey.append(keySvg((svg) => svg.append(svgElement('circle', { cx: 12, cy: 7, r: 5.5, fill: 'none', stroke: '#000', 'stroke-width': 1.8 }))), 'now');
+  caption.append(ringKey);
+  const svg = svgElement('svg', { role: 'img', class: 'error-chart-plot' });
+  const status = document.createElement('p');
+  status.className = 'error-chart-status';
+  status.setAttribute('aria-live', 'polite');
+  figure.append(caption, svg, status);
+  parent.append(figure);
+
+  let lastSeries: readonly ChartSeries[] = [];
+  let lastUnit: ErrorUnit = 'world units';
+  let ringed: CurrentPoint | null = null;
+  let chartWidth = 0;
+  let chartHeight = 0;
+  figure.dataset.chartState = 'busy';
+  const resizer = new ResizeObserver(() => {
+    const width = Math.max(MIN_SIZE.width, Math.round(svg.clientWidth));
+    const height = Math.max(MIN_SIZE.height, Math.round(svg.clientHeight));
+    if (width === chartWidth && height === chartHeight) return;
+    chartWidth = width;
+    chartHeight = height;
+    svg.setAttribute('viewBox', `0 0 ${chartWidth} ${chartHeight}`);
+    draw();
+  });
+  resizer.observe(svg);
+
+  function draw(): void {
+    svg.replaceChildren();
+    const current = ringed && ringed.unit === lastUnit ? ringed : null;
+    if (chartWidth === 0) return;
+    const points = lastSeries.flatMap((s) => s.points).concat(current ? [{ parameter: 0, ...current }] : []);
+    const positive = points.filter((p) => p.maxError > 0 && Number.isFinite(p.maxError));
+    if (positive.length === 0) {
+      svg.setAttribute('aria-label', 'No chart yet');
+      return;
+    }
+    // Log axes over whole decades that hold every point; a zero error sits on the bottom edge.
+    const xs = points.map((p) => Math.log10(Math.max(1, p.triangles)));
+    const ys = positive.map((p) => Math.log10(p.maxError));
+    const x0 = Math.floor(Math.min(...xs)), x1 = Math.max(x0 + 1, Math.ceil(Math.max(...xs)));
+    const y0 = Math.floor(Math.min(...ys)), y1 = Math.max(y0 + 1, Math.ceil(Math.max(...ys)));
+    const plotW = chartWidth - MARGIN.left - MARGIN.right;
+    const plotH = chartHeight - MARGIN.top - MARGIN.bottom;
+    const px = (triangles: number): number => MARGIN.left + ((Math.log10(Math.max(1, triangles)) - x0) / (x1 - x0)) * plotW;
+    const py = (error: number): number =>
+      error > 0 ? MARGIN.top + (1 - (Math.log10(error) - y0) / (y1 - y0)) * plotH : MARGIN.top + plotH;
+
+    const axes = svgElement('g', { class: 'axes', 'aria-hidden': 'true' });
+    axes.append(svgElement('rect', { x: MARGIN.left, y: MARGIN.top, width: plotW, height: plotH, fill: 'none', stroke: '#888' }));
+    for (let e = x0; e <= x1; e++) {
+      const x = px(10 ** e);
+      axes.append(svgElement('line', { x1: x, x2: x, y1: MARGIN.top, y2: MARGIN.top + plotH, stroke: '#ddd' }));
+      const label = svgElement('text', { x, y: MARGIN.top + plotH + 16, 'text-anchor': 'middle' });
+      label.textContent = countLabel(e);
+      axes.append(label);
+    }
+    for (let e = y0; e <= y1; e++) {
+      const y = py(10 ** e);
+      axes.append(svgElement('line', { x1: MARGIN.left, x2: MARGIN.left + plotW, y1: y, y2: y, stroke: '#ddd' }));
+      const label = svgElement('text', { x: MARGIN.left - 6, y: y + 4, 'text-anchor': 'end' });
+      label.textContent = errorLabel(e);
+      axes.append(label);
+    }
+    const xTitle = svgElement('text', { x: MARGIN.left + plotW / 2, y: chartHeight - 6, 'text-anchor': 'middle', class: 'axis-title' });
+    xTitle.textContent = 'triangles';
+    const yTitle = svgElement('text', { x: 14, y: MARGIN.top + plotH / 2, 'text-anchor': 'middle', class: 'axis-title', transform: `rotate(-90 14 ${MARGIN.top + plotH / 2})` });
+    yTitle.textContent = lastUnit === 'pixels' ? 'max error, px' : 'max error';
+    axes.append(xTitle, yTitle);
+    svg.append(axes);
+
+    const summary: string[] = [];
+    for (const series of lastSeries) {
+      const style = SERIES_STYLE[series.mode];
+      const group = svgElement('g', { 'data-series': series.mode, 'data-points': series.points.length });
+      const path = series.points.map((p, k) => `${k === 0 ? 'M' : 'L'}${px(p.triangles).toFixed(1)},${py(p.maxError).toFixed(1)}`).join(' ');
+      if (series.points.length > 1) {
+        group.append(svgElement('path', { d: path, fill: 'none', stroke: style.color, 'stroke-width': 2.5, 'stroke-dasharray': style.dash }));
+      }
+      for (const p of series.points) {
+        const marker = markerAt(style.marker, px(p.triangles), py(p.maxError), 5, { fill: style.color, stroke: '#fff', 'stroke-width': 1 });
+        const title = svgElement('title', {});
+        title.textContent = `${style.name}, ${series.parameterName} ${formatError(p.parameter)}: ${formatCount(p.triangles)} triangles, max error ${formatError(p.maxError)}`;
+        marker.append(title);
+        group.append(marker);
+      }
+      svg.append(group);
+      const range = series.points.length > 0
+        ? `${series.points.length} points from ${formatCount(series.points[0]!.triangles)} triangles at error ${formatError(series.points[0]!.maxError)} to ${formatCount(series.points.at(-1)!.triangles)} at ${formatError(series.points.at(-1)!.maxError)}`
+        : `no points${series.note ? ` (${series.note})` : ''}`;
+      summary.push(`${style.name}: ${range}`);
+    }
+    if (current) {
+      const ring = svgElement('circle', { cx: px(current.triangles), cy: py(current.maxError), r: 10, fill: 'none', stroke: '#000', 'stroke-width': 2, 'data-current': current.mode });
+      const label = svgElement('text', { x: px(current.triangles) + 13, y: py(current.maxError) - 8, class: 'current-label' });
+      label.textContent = 'now';
+      svg.append(ring, label);
+    }
+    svg.setAttribute('aria-label', `Chart of max error (${lastUnit}) against triangles. ${summary.join('. ')}.`);
+  }
+
+  return {
+    element: figure,
+    setData(series, unit, now) {
+      lastSeries = series;
+      lastUnit = unit;
+      ringed = now;
+      const notes = series.filter((s) => s.note).map((s) => `${SERIES_STYLE[s.mode].name}: ${s.note}`);
+      status.textContent = notes.join(' ');
+      draw();
+    },
+    setCurrent(now) {
+      ringed = now;
+      draw();
+    },
+    setBusy(busy) {
+      figure.dataset.chartState = busy ? 'busy' : 'done';
+      figure.classList.toggle('is-busy', busy);
+      if (busy) status.textContent = 'Computing the chart…';
+      else if (status.textContent === 'Computing the chart…') status.textContent = '';
+    },
+    dispose() {
+      resizer.disconnect();
+    },
+  };
+}

@@ -1,0 +1,173 @@
+/**
+ * The messages between the surface workbench (surface-workbench.ts) and its tessellation worker
+ * (workbench-worker.ts). Plain data only: everything here survives structured cloning, and the big
+ * typed arrays travel as transferables (moved, not copied).
+ *
+ * A request carries everything the worker needs (the model or its patches, the mode and its
+ * parameters, the camera in the model's own coordinates), so the worker keeps no state and can be
+ * terminated at any moment: that is how a newer request cancels an older one.
+ */
+import type { SurfaceRule } from '../../tess/surfaces/adaptive-events.ts';
+import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
+import type { CameraSpec } from '../../tess/core/camera.ts';
+import type { DisplacementRule } from '../../tess/displacement/displacement.ts';
+import type { Mesh } from '../../tess/core/mesh.ts';
+import type { ModelName } from '../../tess/patches/models/index.ts';
+import type { ProceduralHeightName } from '../../tess/displacement/procedural-maps.ts';
+import type { DisplayArrays } from './workbench-display.ts';
+
+export type WorkbenchMode = 'uniform' | 'adaptive' | 'mixed';
+export const WORKBENCH_MODES: readonly WorkbenchMode[] = ['uniform', 'adaptive', 'mixed'];
+
+/** A model by name (the worker has the data), or a user's patches (parsed from their file). */
+export type ModelSource = { kind: 'named'; name: ModelName } | { kind: 'patches'; patches: readonly BezierPatch[] };
+
+/** Where the heights come from: here one of the procedural maps (rasterised 256 × 256 in the worker). */
+export type DisplacementSource = { kind: 'procedural'; name: ProceduralHeightName; seed: number };
+
+/** Displace the surface along its normal by amplitude × height; the rule is how adaptive and mixed split for it. */
+export interface DisplacementSettings {
+  source: DisplacementSource;
+  /** World units per unit height (the maps' heights are in [0, 1]). */
+  amplitude: number;
+  rule: DisplacementRule;
+}
+
+export interface TessellationSettings {
+  mode: WorkbenchMode;
+  /** Uniform: an N×N grid per patch. */
+  segments: number;
+  /** Adaptive: measure the tolerance (and every reported error) in pixels through the camera. */
+  pixels: boolean;
+  /** Adaptive tolerance in world units (when pixels is off). */
+  tolerance: number;
+  /** Adaptive tolerance in pixels (when pixels is on). */
+  pixelTolerance: number;
+  rules: readonly SurfaceRule[];
+  /** Adaptive, when only the centre test fails: split both ways (the lecture) or once, across the larger edge deviation. */
+  centreOnly: 'both' | 'larger-edge';
+  /** Mixed: target sub-patch size in pixels, then a K×K dice of each. */
+  subpatchPixels: number;
+  dice: number;
+  /** Adaptive and mixed: stitch T-junctions (crack-free) or not (shows the cracks). */
+  stitch: boolean;
+  /** All modes: a height map that displaces the surface, or null for the bare surface. */
+  displacement: DisplacementSettings | null;
+}
+
+export interface MeshRequest {
+  kind: 'mesh';
+  id: number;
+  model: ModelSource;
+  settings: TessellationSettings;
+  camera: CameraSpec;
+}
+
+export interface ChartRequest {
+  kind: 'chart';
+  id: number;
+  model: ModelSource;
+  settings: TessellationSettings;
+  camera: CameraSpec;
+}
+
+export interface ParseRequest {
+  kind: 'parse';
+  id: number;
+  text: string;
+}
+
+export type WorkbenchRequest = MeshRequest | ChartRequest | ParseRequest;
+
+export interface MeshStats {
+  triangles: number;
+  vertices: number;
+  /** Time of the tessellation alone. */
+  ms: number;
+  /** A cap that stopped the refinement ("size cap reached ..."), or null. */
+  capNote: string | null;
+}
+
+/** First answer to a MeshRequest: the mesh, as soon as it exists. */
+export interface MeshResponse {
+  kind: 'mesh';
+  id: number;
+  final: false;
+  mesh: Mesh;
+  /** The same triangles ready to draw (expanded per corner, wireframe pairs). */
+  display: DisplayArrays;
+  /** Per triangle: how often the (s, t) square was halved to make it (from its size in s and t). */
+  triangleDepth: Uint8Array;
+  stats: MeshStats;
+}
+
+export type ErrorUnit = 'world units' | 'pixels';
+
+/** Second answer: the measured error of that mesh (sampled densely, so it comes later). */
+export interface MeasureResponse {
+  kind: 'measure';
+  id: number;
+  final: true;
+  maxError: number;
+  meanError: number;
+  unit: ErrorUnit;
+  /** Per triangle: its largest sampled deviation. */
+  triangleError: Float32Array;
+  /**
+   * Edges used by one triangle only after welding by position: cracks, and the model's own
+   * openings. Null when the mesh is too big to check quickly.
+   */
+  openEdgeCount: number | null;
+  /** Those edges as segment pairs (x0,y0,z0, x1,y1,z1, ...), for drawing. */
+  openEdgePairs: Float32Array;
+}
+
+export interface ChartPoint {
+  /** The parameter value that made this point (segments, tolerance, sub-patch pixels). */
+  parameter: number;
+  triangles: number;
+  maxError: number;
+}
+
+export interface ChartSeries {
+  mode: WorkbenchMode;
+  /** What was swept, e.g. "segments". */
+  parameterName: string;
+  points: ChartPoint[];
+  /** Why a series has no points (e.g. the mode is not in this build). */
+  note: string | null;
+}
+
+export interface ChartResponse {
+  kind: 'chart';
+  id: number;
+  final: true;
+  unit: ErrorUnit;
+  series: ChartSeries[];
+}
+
+export interface ParsedResponse {
+  kind: 'parsed';
+  id: number;
+  final: true;
+  patches: BezierPatch[];
+}
+
+/** Between the mesh and its measure: how much of a slow measurement (under displacement) is done. */
+export interface MeasureProgressResponse {
+  kind: 'measure-progress';
+  id: number;
+  final: false;
+  /** Fraction of the triangles measured, in (0, 1]. */
+  fraction: number;
+}
+
+/** Bad input (a TessInputError's message, shown as is) or an unexpected failure. */
+export interface FailedResponse {
+  kind: 'failed';
+  id: number;
+  final: true;
+  message: string;
+}
+
+export type WorkbenchResponse = MeshResponse | MeasureProgressResponse | MeasureResponse | ChartResponse | ParsedResponse | FailedResponse;

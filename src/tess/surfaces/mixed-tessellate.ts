@@ -1,0 +1,207 @@
+/**
+ * Mixed uniform/adaptive tessellation (lecture, "Mixed Uniform/Adaptive Tessellation"; REYES):
+ *  1. split each patch adaptively until every subpatch's projected size is at most
+ *     `subpatchPixels` (through the camera) or `subpatchSize` world units (without one);
+ *  2. dice every subpatch uniformly into K × K cells;
+ *  3. mesh the cells crack-free (leaf-mesher.ts): a subpatch next to smaller ones takes their
+ *     vertices on the shared edge, inside a patch and across shared patch borders.
+ *
+ * Size of a subpatch: the sub-patch's control net contains it (convex hull property), so the net's
+ * extent along s (longest control-polygon run of its s-curves) and along t bound its size; in pixels
+ * they are divided by the smallest depth of the net (a net reaching the near plane is Infinity, so
+ * it splits until the depth cap). A direction longer than the target is split; both → both.
+ *
+ * Optional `tolerance` (world units): a subpatch also splits until every one of its K × K cells
+ * passes the certified bound of adaptive-tessellate.ts, so the measured error is ≤ tolerance.
+ * Caps: maxDepth splits per direction, maxTriangles (subpatches × 2K² ≤ it); both are reported.
+ *
+ * Displacement (option displacement, displaced-tessellation.ts), by its rule:
+ *   midpoint  no extra split: the dice samples D at its grid only, and may miss what lies between;
+ *   subpixel  a subpatch also splits until its cells are at most subpixelSize (pixels through the
+ *             mixed camera, which replaces displacement.camera; else world units; judged by the base
+ *             net's extent / K);
+ *   mipmap    needs tolerance: every cell must pass base bound + mipmap displacement bound.
+ * The diced mesh is then displaced with recomputed normals.
+ */
+import { type BezierPatch, subPatchControlPoints } from '../patches/bezier-patch.ts';
+import { certifiedDeviationBound, MAX_SURFACE_DEPTH, minNetDepth } from './adaptive-tessellate.ts';
+import type { Camera } from '../core/camera.ts';
+import {
+  type SurfaceDisplacement,
+  createDisplacedBoundReport,
+  displacedMeshOf,
+  displacedRectBound,
+  resolveSurfaceDisplacement,
+} from '../displacement/displaced-tessellation.ts';
+import { TessInputError, requireIntegerIn, requirePositive } from '../core/errors.ts';
+import { LeafList, diceParam, meshLeaves, snapParam } from './leaf-mesher.ts';
+import type { Mesh } from '../core/mesh.ts';
+
+export const DEFAULT_SUBPATCH_PIXELS = 10;
+export const DEFAULT_DICE = 8;
+export const MAX_DICE = 64;
+export const DEFAULT_MIXED_MAX_TRIANGLES = 1 << 21;
+
+export interface MixedSurfaceOptions {
+  /** With subpatchPixels: the size target is in pixels through this camera. */
+  camera?: Camera;
+  /** Target projected subpatch size in pixels (needs camera); default 10. */
+  subpatchPixels?: number;
+  /** Target subpatch size in world units, when there is no camera. */
+  subpatchSize?: number;
+  /** K: each subpatch is diced into K × K cells; default 8. */
+  dice?: number;
+  /** Optional certified world tolerance on the diced cells. */
+  tolerance?: number;
+  /** Crack-free stitching; default true. */
+  stitch?: boolean;
+  /** Splits per direction, default 16, at most MAX_SURFACE_DEPTH. */
+  maxDepth?: number;
+  /** Output size cap, default 2^21 triangles. */
+  maxTriangles?: number;
+  /** Displace the surface by a height field (module comment); omit for none. */
+  displacement?: SurfaceDisplacement;
+  /** Receives each accepted subpatch (for figures that colour subpatch borders). */
+  onSubpatch?: (subpatch: { patchIndex: number; s0: number; s1: number; t0: number; t1: number; depth: number; size: number }) => void;
+}
+
+export interface MixedReport {
+  subpatches: number;
+  depthCapHits: number;
+  sizeCapHits: number;
+  deepest: number;
+}
+
+export interface MixedResult {
+  mesh: Mesh;
+  /** The subpatches (before dicing): 5 numbers each, see LeafList. */
+  subpatches: LeafList;
+  report: MixedReport;
+}
+
+const net = new Float64Array(16 * 16 * 3);
+const cellNet = new Float64Array(16 * 16 * 3);
+
+/** Longest control-polygon run along s and along t of a net (degree m×n) into out[0], out[1]. */
+function netExtents(q: Float64Array, m: number, n: number, out: Float64Array): void {
+  const cs = m + 1;
+  let alongS = 0, alongT = 0;
+  for (let j = 0; j <= n; j++) {
+    let run = 0;
+    for (let i = 0; i < m; i++) {
+      const a = (j * cs + i) * 3, b = a + 3;
+      run += Math.hypot(q[b]! - q[a]!, q[b + 1]! - q[a + 1]!, q[b + 2]! - q[a + 2]!);
+    }
+    alongS = Math.max(alongS, run);
+  }
+  for (let i = 0; i <= m; i++) {
+    let run = 0;
+    for (let j = 0; j < n; j++) {
+      const a = (j * cs + i) * 3, b = a + cs * 3;
+      run += Math.hypot(q[b]! - q[a]!, q[b + 1]! - q[a + 1]!, q[b + 2]! - q[a + 2]!);
+    }
+    alongT = Math.max(alongT, run);
+  }
+  out[0] = alongS;
+  out[1] = alongT;
+}
+
+const extents = new Float64Array(2);
+const cellBound = createDisplacedBoundReport();
+
+/** Tessellates the patches in the mixed (REYES) way; see the module comment. */
+export function tessellateMixed(patches: readonly BezierPatch[], options: MixedSurfaceOptions): MixedResult {
+  const camera = options.camera ?? null;
+  let target: number;
+  if (camera) {
+    if (options.subpatchSize !== undefined) throw new TessInputError('give subpatchPixels with a camera, or subpatchSize without one, not both');
+    target = requirePositive('subpatch size in pixels', options.subpatchPixels ?? DEFAULT_SUBPATCH_PIXELS);
+  } else {
+    if (options.subpatchPixels !== undefined) throw new TessInputError('subpatchPixels needs a camera (eye, target, fov, height) to convert pixels');
+    if (options.subpatchSize === undefined) throw new TessInputError('give subpatchPixels with a camera, or subpatchSize in world units');
+    target = requirePositive('subpatch size', options.subpatchSize);
+  }
+  const K = requireIntegerIn('dice', options.dice ?? DEFAULT_DICE, 1, MAX_DICE);
+  const tolerance = options.tolerance === undefined ? null : requirePositive('tolerance', options.tolerance);
+  const maxDepth = requireIntegerIn('maxDepth', options.maxDepth ?? 16, 0, MAX_SURFACE_DEPTH);
+  const maxTriangles = requireIntegerIn('maxTriangles', options.maxTriangles ?? DEFAULT_MIXED_MAX_TRIANGLES, 2 * K * K, 1 << 24);
+  const maxSubpatches = Math.floor(maxTriangles / (2 * K * K));
+  // Sub-pixel cells are measured through mixed's own camera, whatever displacement.camera says.
+  const disp = options.displacement ? resolveSurfaceDisplacement(patches, { ...options.displacement, camera: camera ?? undefined }, camera, tolerance) : null;
+  if (disp?.rule === 'mipmap' && tolerance === null) {
+    throw new TessInputError('the mipmap displacement rule in mixed mode needs a tolerance (world units) for its certified cells');
+  }
+  // subpixel: a subpatch of K cells per side is small enough once its size is K cell targets.
+  const cellTarget = disp?.rule === 'subpixel' ? disp.subpixelSize * K : Infinity;
+
+  const report: MixedReport = { subpatches: 0, depthCapHits: 0, sizeCapHits: 0, deepest: 0 };
+  const subpatches = new LeafList();
+  // Queue entries: patch, s0, s1, t0, t1, depthS, depthT (breadth first, as in adaptive).
+  const queue: number[] = [];
+  patches.forEach((_, p) => queue.push(p, 0, 1, 0, 1, 0, 0));
+
+  for (let head = 0; head < queue.length; head += 7) {
+    const p = queue[head]!, s0 = queue[head + 1]!, s1 = queue[head + 2]!, t0 = queue[head + 3]!, t1 = queue[head + 4]!;
+    const dS = queue[head + 5]!, dT = queue[head + 6]!;
+    const patch = patches[p]!;
+    const { degreeS: m, degreeT: n } = patch;
+    subPatchControlPoints(patch, s0, s1, t0, t1, net);
+    netExtents(net, m, n, extents);
+    let scale = 1;
+    if (camera) {
+      const minDepth = minNetDepth(camera, net, (m + 1) * (n + 1));
+      scale = minDepth > camera.near ? camera.focalPx / minDepth : Infinity;
+    }
+    const sizeS = extents[0]! * scale, sizeT = extents[1]! * scale;
+    let splitS = sizeS > target || sizeS > cellTarget;
+    let splitT = sizeT > target || sizeT > cellTarget;
+    if (!splitS && !splitT && tolerance !== null) {
+      // Certified: every diced cell must pass; a failing cell splits the subpatch both ways.
+      const withMipmap = disp?.rule === 'mipmap';
+      let worst = 0;
+      for (let b = 0; b < K && worst <= tolerance; b++) {
+        for (let a = 0; a < K && worst <= tolerance; a++) {
+          const cs0 = diceParam(s0, s1, a, K), cs1 = diceParam(s0, s1, a + 1, K);
+          const ct0 = diceParam(t0, t1, b, K), ct1 = diceParam(t0, t1, b + 1, K);
+          subPatchControlPoints(patch, cs0, cs1, ct0, ct1, cellNet);
+          const baseBound = certifiedDeviationBound(cellNet, m, n);
+          const cell = withMipmap ? displacedRectBound(disp!, cellNet, m, n, cs0, cs1, ct0, ct1, baseBound, null, cellBound).bound : baseBound;
+          worst = Math.max(worst, cell);
+        }
+      }
+      if (worst > tolerance) splitS = splitT = true;
+    }
+    const wanted = splitS || splitT;
+    if (splitS && dS >= maxDepth) splitS = false;
+    if (splitT && dT >= maxDepth) splitT = false;
+    if (wanted && !splitS && !splitT) report.depthCapHits++;
+    if (splitS || splitT) {
+      const pending = (queue.length - head) / 7 - 1;
+      const extra = splitS && splitT ? 3 : 1;
+      if (report.subpatches + pending + 1 + extra > maxSubpatches) {
+        splitS = splitT = false;
+        report.sizeCapHits++;
+      }
+    }
+    const depth = dS + dT;
+    if (!splitS && !splitT) {
+      subpatches.push(p, s0, s1, t0, t1);
+      report.subpatches++;
+      report.deepest = Math.max(report.deepest, Math.max(dS, dT));
+      options.onSubpatch?.({ patchIndex: p, s0, s1, t0, t1, depth, size: Math.max(sizeS, sizeT) });
+      continue;
+    }
+    const sm = snapParam((s0 + s1) / 2), tm = snapParam((t0 + t1) / 2);
+    const ns = splitS ? [s0, sm, s1] : [s0, s1];
+    const nt = splitT ? [t0, tm, t1] : [t0, t1];
+    for (let b = 0; b + 1 < nt.length; b++) {
+      for (let a = 0; a + 1 < ns.length; a++) queue.push(p, ns[a]!, ns[a + 1]!, nt[b]!, nt[b + 1]!, dS + (splitS ? 1 : 0), dT + (splitT ? 1 : 0));
+    }
+  }
+
+  // Dice: K × K cells per subpatch, meshed crack-free (boundary cells stitched to neighbours).
+  // A certified tolerance's proof covers a centre fan in stitched cells, not the clipped ears.
+  const base = meshLeaves(patches, subpatches, options.stitch ?? true, K, tolerance === null ? 'ears' : 'centre-fan');
+  const mesh = disp ? displacedMeshOf(base, disp) : base;
+  return { mesh, subpatches, report };
+}

@@ -1,0 +1,74 @@
+import { describe, expect, it } from 'vitest';
+import { compileLesson, compileLessons, LessonError } from '../../../src/build/lesson-markdown.ts';
+import { readLessonFiles } from '../../../src/build/vite-plugin-lessons.ts';
+import { FIGURE_CATALOG } from '../../../src/figures/catalog.ts';
+import { FIGURE_LOADERS } from '../../../src/figures/registry.ts';
+import { parseParams } from '../../../src/figures/params.ts';
+
+const files = readLessonFiles('lessons');
+
+describe('the lessons in lessons/', () => {
+  const lessons = compileLessons(files);
+
+  it('all parse, in file order, each with a title and steps', () => {
+    expect(lessons.length).toBe(files.length);
+    expect(lessons[0]!.slug).toBe('what-is-tessellation');
+    for (const lesson of lessons) {
+      expect(lesson.title.length).toBeGreaterThan(3);
+      expect(lesson.steps.length).toBeGreaterThan(0);
+    }
+  });
+
+  it('every step names a registered figure with valid, complete parameters', () => {
+    for (const lesson of lessons) {
+      for (const step of lesson.steps) {
+        const entry = FIGURE_CATALOG[step.figure];
+        expect(entry, `${lesson.slug}: ${step.title}`).toBeDefined();
+        expect(FIGURE_LOADERS[step.figure]).toBeTypeOf('function');
+        expect(Object.keys(step.params).toSorted()).toEqual(Object.keys(entry!.params).toSorted());
+        const reparsed = parseParams(entry!.params, Object.entries(step.params).map(([k, v]) => [k, Array.isArray(v) ? v.join(',') : String(v === true ? 1 : v === false ? 0 : v)]));
+        expect(reparsed.problems).toEqual([]);
+      }
+    }
+  });
+
+  it('renders math to KaTeX HTML at build time, and raw HTML stays text', () => {
+    const html = lessons.flatMap((l) => l.steps.map((s) => s.html)).join('\n');
+    expect(html).toContain('class="katex"');
+    const lesson = compileLesson('07-raw.md', '# T\n\n## S\n\n```figure\ntiling\n```\n\n<script>alert(1)</script> and $x^2$\n');
+    expect(lesson.steps[0]!.html).not.toContain('<script>');
+    expect(lesson.steps[0]!.html).toContain('&lt;script&gt;');
+  });
+});
+
+describe('the figure registry', () => {
+  it('lists exactly the figures of the catalog', () => {
+    expect(Object.keys(FIGURE_LOADERS).toSorted()).toEqual(Object.keys(FIGURE_CATALOG).toSorted());
+  });
+});
+
+describe('lesson errors name the file, the line and the rule', () => {
+  const cases: [string, string, RegExp][] = [
+    ['bad name', '# T\n', /named NN-slug\.md/],
+    ['01-x.md', '## S\n```figure\ntiling\n```\n', /title comes before/],
+    ['01-x.md', '# T\n\n## S\nno figure\n', /01-x\.md:3: step "S" needs a ```figure block/],
+    ['01-x.md', '# T\n## S\n```figure\nnope\n```\n', /01-x\.md:3: unknown figure "nope"/],
+    ['01-x.md', '# T\n## S\n```figure\ntiling pattern=circles\n```\n', /not one of triangles/],
+    ['01-x.md', '# T\n## S\n```figure\ntiling colour=red\n```\n', /unknown parameter "colour"/],
+    ['01-x.md', '# T\n## S\n```figure\ntiling\n```\n```figure\ntiling\n```\n', /already has a figure/],
+    ['01-x.md', '# T\n## S\n```figure\ntiling\n', /never closed/],
+    ['01-x.md', '# T\n## S\n```figure\ntiling\n```\n$\\frac{1}{$\n', /KaTeX cannot render/],
+    ['01-x.md', '# T\nstray text\n## S\n', /no step to belong to/],
+  ];
+  for (const [name, text, pattern] of cases) {
+    it(`${name}: ${pattern.source}`, () => {
+      expect(() => compileLesson(name, text)).toThrow(LessonError);
+      expect(() => compileLesson(name, text)).toThrow(pattern);
+    });
+  }
+  it('two lessons may not share an order or a slug', () => {
+    const ok = '# T\n## S\n```figure\ntiling\n```\n';
+    expect(() => compileLessons([{ name: '01-a.md', text: ok }, { name: '01-b.md', text: ok }])).toThrow(/same order 1/);
+    expect(() => compileLessons([{ name: '01-a.md', text: ok }, { name: '02-a.md', text: ok }])).toThrow(/same slug a/);
+  });
+});

@@ -1,0 +1,75 @@
+/** The ray tracing figure's worker jobs, in Node: every row arrives once, the counts are the tracer's, the gap picture measures. */
+import { describe, expect, it, vi } from 'vitest';
+import { runRayJob, surfaceJumps } from '../../../../src/figures/raytrace/ray-jobs.ts';
+import { createPixelHits } from '../../../../src/tess/raytrace/ray.ts';
+import type { RayResponse, RowsResponse } from '../../../../src/figures/raytrace/ray-protocol.ts';
+import { TEAPOT_RAY_VIEW } from '../../../../src/tess/raytrace/ray-strategies.ts';
+
+vi.setConfig({ testTimeout: 120_000 });
+
+const camera = { ...TEAPOT_RAY_VIEW, heightPx: 36 };
+
+function run(request: Parameters<typeof runRayJob>[0]): RayResponse[] {
+  const messages: RayResponse[] = [];
+  runRayJob(request, (m) => messages.push(m));
+  return messages;
+}
+
+describe('ray tracing jobs', () => {
+  it('a trace delivers every row exactly once, in order, then done; the last counts cover all rays', () => {
+    // Regression: the chunk size changed inside the loop and rows were skipped between chunks.
+    for (const strategy of ['pretessellate', 'lazy', 'direct'] as const) {
+      const messages = run({ kind: 'trace', id: 7, strategy, width: 48, height: 36, tolerance: 0.02, nodeBudget: 0, camera });
+      const rows = messages.filter((m): m is RowsResponse => m.kind === 'rows');
+      let next = 0;
+      for (const r of rows) {
+        expect(r.rowStart).toBe(next);
+        expect(r.image.length).toBe((r.rowEnd - r.rowStart) * 48 * 4);
+        next = r.rowEnd;
+      }
+      expect(next).toBe(36);
+      expect(messages.at(-1)).toEqual({ kind: 'done', id: 7, final: true });
+      const last = rows.at(-1)!.stats!;
+      expect(last.strategy).toBe(strategy);
+      expect(last.rays).toBe(48 * 36);
+      expect(last.hits).toBeGreaterThan(0.25 * 48 * 36);
+      // Lazy sends its tree, the others a per-ray work map.
+      expect(rows.at(-1)!.frontier !== null).toBe(strategy === 'lazy');
+      expect(rows.at(-1)!.side !== null).toBe(strategy !== 'lazy');
+    }
+  });
+
+  it('a comparison sends the three strategies and the gap picture; a finer coarse mesh has a smaller gap', () => {
+    const gapOf = (coarseSegments: number) => {
+      const messages = run({ kind: 'compare', id: 1, width: 48, height: 36, tolerance: 0.02, coarseSegments, camera });
+      const panels = new Set(messages.filter((m): m is RowsResponse => m.kind === 'rows').map((m) => m.panel));
+      expect([...panels].toSorted()).toEqual([0, 1, 2, 3]);
+      return messages.find((m): m is RowsResponse => m.kind === 'rows' && m.panel === 3)!.error!;
+    };
+    const coarse = gapOf(2), fine = gapOf(12);
+    // The tolerance-bound strategies agree with direct but for a few silhouette pixels of 48 × 36.
+    expect(fine.preVsDirect).toBeLessThanOrEqual(10);
+    expect(fine.lazyVsDirect).toBeLessThanOrEqual(10);
+    // Rays through a gap (the pot's openings, a crack between lazy leaves) to a surface behind: rare.
+    expect(fine.preBehindDirect).toBeLessThanOrEqual(5);
+    expect(fine.lazyBehindDirect).toBeLessThanOrEqual(5);
+    expect(coarse.maxGapPx).toBeGreaterThan(fine.maxGapPx);
+    expect(coarse.coverageDifferences).toBeGreaterThan(fine.coverageDifferences);
+    expect(fine.meanGapPx).toBeLessThan(0.2);
+  });
+
+  it('bad settings come back as a failure that states the rule, not a crash', () => {
+    const messages = run({ kind: 'trace', id: 3, strategy: 'lazy', width: 16, height: 12, tolerance: 0.01, nodeBudget: 10, camera });
+    expect(messages).toEqual([{ kind: 'failed', id: 3, final: true, message: expect.stringMatching(/node budget must be a whole number from 64/) }]);
+  });
+});
+
+describe('surfaceJumps', () => {
+  it('counts pixels both images hit at distances further apart than the jump, and nothing else', () => {
+    const a = createPixelHits(4, 1), b = createPixelHits(4, 1);
+    a.distance.set([1, 2, 3, Infinity]);
+    b.distance.set([1.05, 2.5, Infinity, 4]);
+    expect(surfaceJumps(a, b, 0.1)).toBe(1);
+    expect(surfaceJumps(a, b, 0.01)).toBe(2);
+  });
+});
