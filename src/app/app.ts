@@ -56,6 +56,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     overlay: byId<HTMLElement>('figure-overlay'),
     message: byId<HTMLElement>('figure-message'),
     controls: byId<HTMLElement>('figure-controls'),
+    figure: document.querySelector<HTMLElement>('section.figure') as HTMLElement,
     prev: byId<HTMLButtonElement>('prev-step'),
     next: byId<HTMLButtonElement>('next-step'),
   };
@@ -69,6 +70,17 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
   /** Bumps on every navigation so a figure that finishes loading late is not mounted over a newer step. */
   let showToken = 0;
   let contextLost = false;
+
+  // aria-busy on the figure's region: loading, computing (setBusy) or animating.
+  const busy = { loading: true, computing: false, animating: false };
+  function markBusy(change: Partial<typeof busy>): void {
+    Object.assign(busy, change);
+    const value = busy.loading || busy.computing || busy.animating;
+    if (value) elements.figure.setAttribute('aria-busy', 'true');
+    else elements.figure.removeAttribute('aria-busy');
+  }
+  markBusy({});
+  stage?.onAnimatingChange((animating) => markBusy({ animating }));
 
   const debug: TessLabDebug = {
     webgl: stage !== null,
@@ -136,6 +148,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
       console.error('figure dispose failed', error);
     }
     mounted = null;
+    markBusy({ computing: false });
     stage?.setClient(null);
     elements.overlay.replaceChildren();
     elements.controls.replaceChildren();
@@ -167,12 +180,14 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
           'the browser settings, or try another browser.',
       );
       debug.ready = true;
+      markBusy({ loading: false });
       return;
     }
     if (mounted && mounted.name === step.figure && mounted.lessonIndex === current.lessonIndex) {
       mounted.instance.update(params);
       stage.requestRender();
       debug.ready = true;
+      markBusy({ loading: false });
       return;
     }
     disposeFigure();
@@ -180,6 +195,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     const loader = FIGURE_LOADERS[step.figure];
     if (!loader) {
       showMessage(`This step names a figure, "${step.figure}", that this build does not have.`);
+      markBusy({ loading: false });
       return;
     }
     const module = await loader();
@@ -198,6 +214,9 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
       setParams: (values) => {
         if (!controller.signal.aborted) replaceParams(values);
       },
+      setBusy: (computing) => {
+        if (!controller.signal.aborted) markBusy({ computing });
+      },
     };
     const instance = module.mount(ctx, params);
     mounted = { name: step.figure, lessonIndex: current.lessonIndex, instance, controller };
@@ -205,6 +224,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     showMessage(contextLost ? contextLostText : null);
     debug.figure = step.figure;
     debug.ready = true;
+    markBusy({ loading: false });
   }
 
   const contextLostText =
@@ -266,10 +286,12 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     debug.lessonIndex = route.lessonIndex;
     debug.stepIndex = route.stepIndex;
     debug.ready = false;
+    markBusy({ loading: true });
     void showFigure(step, currentParams, ++showToken).catch((error: unknown) => {
       console.error(error);
       showMessage(`This figure failed to start: ${error instanceof Error ? error.message : String(error)}`);
       debug.ready = true;
+      markBusy({ loading: false });
     });
   }
 

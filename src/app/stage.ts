@@ -24,6 +24,8 @@ export interface Stage {
   requestRender(): void;
   animate(): void;
   onContextChange(listener: (lost: boolean) => void): void;
+  /** Told when the figure starts or stops animating (its tick loop), so the shell can mark it busy. */
+  onAnimatingChange(listener: (animating: boolean) => void): void;
 }
 
 function canvasSize(canvas: HTMLCanvasElement): { width: number; height: number } {
@@ -55,6 +57,13 @@ export function createStage(canvas: HTMLCanvasElement): Stage | null {
   let width = 0;
   let height = 0;
   const contextListeners: ((lost: boolean) => void)[] = [];
+  const animatingListeners: ((animating: boolean) => void)[] = [];
+  let reportedAnimating = false;
+  function reportAnimating(): void {
+    if (animating === reportedAnimating) return;
+    reportedAnimating = animating;
+    animatingListeners.forEach((l) => l(animating));
+  }
 
   function resizeIfNeeded(): void {
     const size = canvasSize(canvas);
@@ -85,6 +94,7 @@ export function createStage(canvas: HTMLCanvasElement): Stage | null {
       renderer.clear();
       client?.render();
     }
+    reportAnimating();
     if (!animating && !dirty) {
       renderer.setAnimationLoop(null);
       looping = false;
@@ -125,6 +135,7 @@ export function createStage(canvas: HTMLCanvasElement): Stage | null {
     setClient(next) {
       client = next;
       animating = false;
+      reportAnimating();
       width = 0;
       dirty = true;
       ensureLoop();
@@ -135,10 +146,14 @@ export function createStage(canvas: HTMLCanvasElement): Stage | null {
     },
     animate() {
       animating = true;
+      reportAnimating();
       ensureLoop();
     },
     onContextChange(listener) {
       contextListeners.push(listener);
+    },
+    onAnimatingChange(listener) {
+      animatingListeners.push(listener);
     },
   };
 }

@@ -27,6 +27,13 @@ export interface FigureContext {
   requestRender(): void;
   /** Call `tick` every frame until it returns false. */
   animate(): void;
+  /**
+   * Say that the figure is computing (a worker job, a long measurement) or settled again. The shell
+   * sets aria-busy on the figure's region while the figure is loading, computing or animating
+   * (ctx.animate() with tick returning true), so tests, screenshots and a second window can wait
+   * for the settled state. Call setBusy(false) when the last result is drawn.
+   */
+  setBusy(busy: boolean): void;
   /** Mirror figure state into the link (history.replaceState), so a copied URL reproduces it. */
   setParams(values: Readonly<Record<string, ParamValues[string]>>): void;
 }
