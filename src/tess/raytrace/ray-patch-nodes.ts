@@ -7,7 +7,7 @@
  * (c00, c10, c11) and (c00, c11, c01) on the net's corners lies within `tolerance` of the surface
  * point with the same (s, t). Both triangles lie in the net's hull, so the box holds them too.
  */
-import { certifiedDeviationBound } from '../surfaces/adaptive-tessellate.ts';
+import { certifiedDeviationBound } from '../patches/deviation-bound.ts';
 import { type BezierPatch, MAX_PATCH_DEGREE, subPatchControlPoints } from '../patches/bezier-patch.ts';
 import { type Ray, boxOfPoints, rayTriangle } from './ray.ts';
 

@@ -24,7 +24,8 @@
  * The diced mesh is then displaced with recomputed normals.
  */
 import { type BezierPatch, subPatchControlPoints } from '../patches/bezier-patch.ts';
-import { certifiedDeviationBound, MAX_SURFACE_DEPTH, minNetDepth } from './adaptive-tessellate.ts';
+import { MAX_SURFACE_DEPTH } from './adaptive-tessellate.ts';
+import { certifiedDeviationBound, minNetDepth } from '../patches/deviation-bound.ts';
 import type { Camera } from '../core/camera.ts';
 import {
   type SurfaceDisplacement,
