@@ -107,7 +107,7 @@ export interface AdaptiveResult {
   report: AdaptiveReport;
 }
 
-const SURFACE_RULES: readonly SurfaceRule[] = ['midpoint', 'quarter', 'angle', 'ratio', 'bound'];
+export const SURFACE_RULES: readonly SurfaceRule[] = ['midpoint', 'quarter', 'angle', 'ratio', 'bound'];
 
 interface Settings {
   sub: ResolvedSubdivision;
