@@ -11,6 +11,8 @@ export default defineConfig({
   },
   worker: { format: 'es' },
   test: {
+    // `slow`: heavy teapot cases; `npm run test:unit` leaves them out, `npm test` runs them.
+    tags: [{ name: 'slow', description: 'Heavy whole-teapot cases (seconds each).', timeout: 120_000 }],
     projects: [
       {
         extends: true,

@@ -62,11 +62,11 @@ describe('the displacement job on the lesson\'s spike', () => {
     expect(result.error).toBeGreaterThan(0.5 * SPIKE_STEP.amplitude);
   });
 
-  it('sub-pixel dicing: tens of thousands of triangles, and the spike reached (error far below the amplitude)', () => {
+  it('sub-pixel dicing: tens of thousands of triangles, and the spike reached (error far below the amplitude)', { tags: ['slow'] }, () => {
     const result = resultOf(run({ ...SPIKE_STEP, id: 2, rule: 'subpixel' }).responses);
     expect(triangles(result)).toBeGreaterThan(20_000);
     expect(result.error).toBeLessThan(0.5 * SPIKE_STEP.amplitude);
-  }, 30_000);
+  });
 
   it('mipmap: within the tolerance with under a thousand triangles', () => {
     const result = resultOf(run({ ...SPIKE_STEP, id: 3, rule: 'mipmap' }).responses);

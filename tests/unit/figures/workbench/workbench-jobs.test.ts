@@ -152,7 +152,7 @@ describe('workbench jobs with displacement', () => {
     rule,
   });
 
-  it('refines more where the map has detail: adaptive with the mipmap rule, spike and bumps', () => {
+  it('refines more where the map has detail: adaptive with the mipmap rule, spike and bumps', { tags: ['slow'] }, () => {
     for (const name of ['spike', 'bumps'] as const) {
       const bare = meshJob({ mode: 'adaptive' }, 'wave');
       const { mesh, measure } = meshJob({ mode: 'adaptive', displacement: displaced(name) }, 'wave');
@@ -166,7 +166,7 @@ describe('workbench jobs with displacement', () => {
     }
   });
 
-  it('is accepted by every mode with every rule, and moves the surface', () => {
+  it('is accepted by every mode with every rule, and moves the surface', { tags: ['slow'] }, () => {
     const bare = meshJob({ mode: 'uniform' }, 'wave').mesh;
     for (const mode of ['uniform', 'adaptive', 'mixed'] as const) {
       for (const rule of ['mipmap', 'midpoint', 'subpixel'] as const) {
@@ -182,10 +182,10 @@ describe('workbench jobs with displacement', () => {
     }
   });
 
-  it('keeps the output cap: a one-pixel subpixel job on the teapot stops at it and says so', () => {
+  it('keeps the output cap: a one-pixel subpixel job on the teapot stops at it and says so', { tags: ['slow'] }, () => {
     const { mesh } = meshJob({ mode: 'adaptive', pixels: true, displacement: displaced('noise', 'subpixel') });
     expect(mesh.stats.capNote).toMatch(/size cap reached/);
-  }, 90_000);
+  });
 
   it('leaves the chart without displacement (a sweep of dense measurements would take too long)', () => {
     const settings = { ...SETTINGS, displacement: displaced('bumps') };

@@ -167,7 +167,7 @@ describe('recomputed normals match the analytic normals of an analytic height fi
     ['mixed', tessellateMixed(flat, { subpatchSize: 0.5, dice: 6, tolerance: 0.002, displacement }).mesh],
   ];
   for (const [mode, mesh] of meshes) {
-    it(`${mode}: every vertex normal is the analytic one, and not the base normal (0, 0, 1) where the map slopes`, () => {
+    it(`${mode}: every vertex normal is the analytic one, and not the base normal (0, 0, 1) where the map slopes`, { tags: ['slow'] }, () => {
       let sloped = 0;
       let worst = 0;
       for (let v = 0; v < mesh.positions.length / 3; v++) {
@@ -194,7 +194,7 @@ describe('crack-free with displacement on the teapot (procedural bumps)', () => 
     ['mixed', () => tessellateMixed(teapot, { subpatchSize: 0.6, dice: 4, displacement }).mesh],
   ];
   for (const [mode, make] of cases) {
-    it(`${mode}: no cracks, only the natural openings, and the surface really moved`, () => {
+    it(`${mode}: no cracks, only the natural openings, and the surface really moved`, { tags: ['slow'] }, () => {
       const mesh = make();
       expect(findCracks(teapot, mesh).cracks).toBe(0);
       const plain = tessellateUniform(teapot, 2);
@@ -202,10 +202,10 @@ describe('crack-free with displacement on the teapot (procedural bumps)', () => 
       for (let k = 0; k < mesh.normals.length; k += 3) {
         expect(Math.hypot(mesh.normals[k]!, mesh.normals[k + 1]!, mesh.normals[k + 2]!)).toBeCloseTo(1, 5);
       }
-    }, 60_000);
+    });
   }
 
-  it('the mipmap rule keeps its promise on a curved base too: the teapot within the tolerance (border welds included)', () => {
+  it('the mipmap rule keeps its promise on a curved base too: the teapot within the tolerance (border welds included)', { tags: ['slow'] }, () => {
     const d = { amplitude: 0.15 };
     const field = createProceduralField('bumps');
     const { mesh, report } = tessellateAdaptive(teapot, { tolerance: 0.05, displacement: { field, ...d, rule: 'mipmap' } });
@@ -213,7 +213,7 @@ describe('crack-free with displacement on the teapot (procedural bumps)', () => 
     const error = measured(teapot, field, d, mesh, 1 / 64);
     expect(error).toBeLessThanOrEqual(0.05);
     expect(error).toBeGreaterThan(0.005);
-  }, 60_000);
+  });
 
   it('without the weld the displaced borders would open (each patch samples the map in its own (s, t))', () => {
     const waves: SurfaceDisplacement = { field: createProceduralField('waves'), amplitude: 0.1 };

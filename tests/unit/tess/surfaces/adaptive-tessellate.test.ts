@@ -230,7 +230,7 @@ describe('caps and bad input', () => {
     expect(() => tessellateAdaptive(teapot, { tolerance: 0.1, maxDepth: 30 })).toThrow(/at most 24/);
   });
 
-  it('other rules work and refine: ratio and angle make more triangles as thresholds shrink', () => {
+  it('other rules work and refine: ratio and angle make more triangles as thresholds shrink', { tags: ['slow'] }, () => {
     const count = (o: Parameters<typeof tessellateAdaptive>[1]): number => tessellateAdaptive(teapot, o).mesh.indices.length;
     expect(count({ tolerance: 1, rules: ['angle'], maxAngleDeg: 5 })).toBeGreaterThan(count({ tolerance: 1, rules: ['angle'], maxAngleDeg: 20 }));
     expect(count({ tolerance: 1, rules: ['ratio'], maxRatio: 0.01 })).toBeGreaterThan(count({ tolerance: 1, rules: ['ratio'], maxRatio: 0.05 }));
