@@ -26,7 +26,7 @@ import { containsPoint, renderView, type ViewRect } from '../../view/viewports.t
 import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 import { addRange, addStat } from '../shared/controls.ts';
-import { glideToward } from '../shared/curve-glide.ts';
+import { glideToward } from '../shared/glide.ts';
 
 /** The pinhole camera: at the origin, looking down -z, a 720-pixel-tall image. */
 const CAMERA: Camera = makeCamera({ eye: [0, 0, 0], target: [0, 0, -1], up: [0, 1, 0], fovYDeg: 45, heightPx: 720, near: 0.1 });

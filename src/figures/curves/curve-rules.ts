@@ -22,7 +22,7 @@ import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 import { addCheckbox, addRange, addSelect, addStat } from '../shared/controls.ts';
 import { createCurveEditor } from './curve-editor.ts';
-import { glideToward } from '../shared/curve-glide.ts';
+import { glideToward } from '../shared/glide.ts';
 import type { CSS2DObject } from 'three/addons/renderers/CSS2DRenderer.js';
 
 /** The letter each rule writes on the splits it caused. */

@@ -1,6 +1,6 @@
 /**
  * One job at a time on one Web Worker, latest wins: the client side shared by the figures that
- * compute in a worker (the surface workbench, the displacement lesson).
+ * compute in a worker (the surface workbench, the displacement lesson, the ray tracer).
  *
  * A worker cannot be interrupted in the middle of a synchronous tessellation, so a newer request
  * terminates a busy worker and starts a fresh one (the workers are stateless, so nothing is lost);

@@ -22,7 +22,7 @@ import adaptiveSource from '../../tess/surfaces/adaptive-tessellate.ts?raw';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { patchFromParams, PATCH_PRESETS, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts';
 import { createTracePlayer } from '../shared/trace-player.ts';
-import { createFrameGlide } from '../shared/surface-frame-glide.ts';
+import { createFrameGlide } from '../shared/glide.ts';
 import { createSourceView, lineContaining } from '../shared/source-view.ts';
 import { addCheckbox, addRange, addSelect } from '../shared/controls.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';

@@ -16,7 +16,7 @@ import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { createControlNet, patchFromParams } from './patch-editor.ts';
 import { createTracePlayer } from '../shared/trace-player.ts';
-import { createFrameGlide } from '../shared/surface-frame-glide.ts';
+import { createFrameGlide } from '../shared/glide.ts';
 import { addRange, addSelect, addStat } from '../shared/controls.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { createDot } from '../../view/surface-markers.ts';

@@ -43,7 +43,7 @@ import { ROLE, cssColor } from '../../view/palette.ts';
 import { CATEGORY_HEX, categoryColour, sequentialColour, sequentialCss } from '../../view/colour-ramps.ts';
 import { addCheckbox, addFieldset, addRange, addSelect, addStat } from '../shared/controls.ts';
 import { createErrorChart, formatError, type CurrentPoint } from './error-chart.ts';
-import { WorkerChannel } from './workbench-client.ts';
+import { WorkbenchChannel } from './workbench-client.ts';
 import { displayArrays, type DisplayArrays } from './workbench-display.ts';
 import type { ErrorUnit, ModelSource, TessellationSettings, WorkbenchMode, WorkbenchResponse } from './workbench-protocol.ts';
 
@@ -713,9 +713,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   // ---- jobs ---------------------------------------------------------------------------------
-  const meshChannel = new WorkerChannel();
-  const chartChannel = new WorkerChannel();
-  const parseChannel = new WorkerChannel();
+  const meshChannel = new WorkbenchChannel();
+  const chartChannel = new WorkbenchChannel();
+  const parseChannel = new WorkbenchChannel();
   let meshTimer: ReturnType<typeof setTimeout> | undefined;
   let chartTimer: ReturnType<typeof setTimeout> | undefined;
   let lastMeshKey = '';

@@ -5,7 +5,7 @@
 import type { WorkbenchRequest, WorkbenchResponse } from './workbench-protocol.ts';
 import { LatestJobChannel } from '../shared/worker-channel.ts';
 
-export class WorkerChannel extends LatestJobChannel<WorkbenchRequest, WorkbenchResponse> {
+export class WorkbenchChannel extends LatestJobChannel<WorkbenchRequest, WorkbenchResponse> {
   constructor() {
     super(
       () => new Worker(new URL('./workbench-worker.ts', import.meta.url), { type: 'module' }),

@@ -1,8 +1,10 @@
 /**
- * When the next step of a lesson shows the same animated figure further along (a later trace event
- * or construction step), the figure runs through the frames in between instead of jumping, so the
- * student sees how it got there. Frames are whole numbers and each one is drawn from scratch, so a
- * glide ends on exactly the picture a jump would give.
+ * How a figure moves to the next step's state instead of jumping, so the student sees what changed:
+ * - glideToward: continuous numbers (control points, a distance) approach their targets
+ *   exponentially, frame-rate independent, settling exactly on the target;
+ * - createFrameGlide: an animated figure shown further along (a later trace event or construction
+ *   step) runs through the whole frames in between; each frame is drawn from scratch, so a glide
+ *   ends on exactly the picture a jump would give.
  */
 export interface FrameGlide {
   /** Glides from `from` to `to`; returns false (nothing to do) when they are equal. */
@@ -46,4 +48,21 @@ export function createFrameGlide(durationMs = 1500, framesPerSecond = 4): FrameG
       active = false;
     },
   };
+}
+
+/** Moves `current` toward `target` in place; returns true while it has not arrived. */
+export function glideToward(current: number[], target: readonly number[], dtMs: number, timeConstantMs = 110, epsilon = 1e-3): boolean {
+  const k = 1 - Math.exp(-dtMs / timeConstantMs);
+  let moving = false;
+  for (let i = 0; i < current.length; i++) {
+    const goal = target[i] ?? current[i]!;
+    const next = current[i]! + (goal - current[i]!) * k;
+    if (Math.abs(goal - next) < epsilon) {
+      current[i] = goal;
+    } else {
+      current[i] = next;
+      moving = true;
+    }
+  }
+  return moving;
 }
