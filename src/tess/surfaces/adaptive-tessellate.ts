@@ -6,8 +6,8 @@
  *   a t-edge (s = s0 or s = s1, running along t) fails → split in t;
  *   both → split both; only the centre fails → split both; nothing fails → accept.
  * (Option centreOnly: 'larger-edge' departs from the lecture in one case: a centre-only failure
- * splits across the direction whose edge midpoints deviate more. About half the triangles of
- * uniform dicing on the teapot at equal measured error, against ~0.75 with the lecture's table.)
+ * splits across the direction whose edge midpoints deviate more. On the teapot at equal measured
+ * error: 0.43–0.44 of uniform dicing's triangles, against 0.66–0.72 with the lecture's table.)
  * The approximation of an edge is its chord (corner to corner); of the centre, the midpoint of the
  * diagonal (s0,t0)-(s1,t1) that the two triangles share.
  *

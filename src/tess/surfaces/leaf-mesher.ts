@@ -3,15 +3,18 @@
  *
  * A leaf is a rectangle [s0,s1]×[t0,t1] of one patch that was accepted as flat enough. Leaves of
  * different sizes meet in T-junctions; triangulating each leaf from its own four corners leaves gaps
- * there (cracks). The design here is "stitching" (see GUIDE.md, crack-free designs):
+ * there (cracks). The design here is "stitching" (docs/architecture.md, "Crack-free output"):
  *  1. Every leaf corner is registered on the grid lines it lies on (the line t = t0, the line
  *     s = s0, …): its h-line numbers it, its v-line is where a neighbour's edge looks for it.
  *  2. Across patches, the corners on a shared border (found by identical control points,
  *     patch-borders.ts) are copied onto the neighbour's border line, with u → 1 − u if it runs the
  *     other way.
  *  3. A leaf whose edges carry no foreign vertices becomes the two triangles the tests judged
- *     (diagonal (s0,t0)-(s1,t1)). A leaf with vertices on its edges becomes a fan from its centre
- *     (a surface point) over its boundary polygon, so no vertex of a neighbour is left hanging.
+ *     (diagonal (s0,t0)-(s1,t1)). A leaf with vertices on its edges is cut into ears through its
+ *     boundary polygon: V − 2 triangles and no new vertex, each cut where the surface bulges
+ *     least at the new diagonal's midpoint, so no vertex of a neighbour is left hanging. Under a
+ *     certified bound it is fanned from its centre (a surface point) instead, the one other form
+ *     the bound's proof covers.
  *  4. Border vertices are evaluated from the border's control points in canonical order
  *     (patch-borders.ts), so both sides produce identical floats and welding by position joins them.
  * All parameters are snapped to multiples of 2^-44 (see snapParam), so 1 − u is exact and the same
