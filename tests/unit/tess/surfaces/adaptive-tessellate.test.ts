@@ -34,15 +34,19 @@ describe('adaptive splitting decisions (the lecture table)', () => {
   it('each decision follows from its tests: s-edge → split s, t-edge → split t, only centre → both', () => {
     const events = collect([fourOutcomesPatch()], { tolerance: FOUR_OUTCOMES_TOLERANCE });
     const failed = new Map<number, Set<string>>();
+    let decisions = 0;
     for (const e of events) {
       if (e.kind === 'test' && !e.pass) failed.set(e.id, (failed.get(e.id) ?? new Set()).add(e.which));
       if (e.kind !== 'decision') continue;
+      decisions++;
       const f = failed.get(e.id) ?? new Set();
       const s = f.has('s-edge-bottom') || f.has('s-edge-top');
       const t = f.has('t-edge-left') || f.has('t-edge-right');
       const expected = s && t ? 'split-both' : s ? 'split-s' : t ? 'split-t' : f.has('centre') ? 'split-both' : 'accept';
       expect(e.decision).toBe(expected);
     }
+    // The loop must have judged something: the four-outcomes preset makes a tree of decisions.
+    expect(decisions).toBeGreaterThan(4);
   });
 
   it('the saddle (straight edges) fails only its centre at the root and splits both ways', () => {
@@ -59,14 +63,18 @@ describe('adaptive splitting decisions (the lecture table)', () => {
     const events = collect([fourOutcomesPatch()], { tolerance: FOUR_OUTCOMES_TOLERANCE });
     const patch = fourOutcomesPatch();
     const p = new Float64Array(3);
+    let tests = 0;
     for (const e of events) {
       if (e.kind !== 'test') continue;
+      tests++;
       evaluatePatch(patch, e.s, e.t, p);
       expect(Math.hypot(p[0]! - e.surface[0], p[1]! - e.surface[1], p[2]! - e.surface[2])).toBeLessThan(1e-12);
       const d = Math.hypot(e.surface[0] - e.approximation[0], e.surface[1] - e.approximation[1], e.surface[2] - e.approximation[2]);
       expect(e.distance).toBeCloseTo(d, 12);
       expect(e.pass).toBe(e.distance <= e.tolerance);
     }
+    // Five tests (four edge midpoints and the centre) per visited rectangle, several rectangles.
+    expect(tests).toBeGreaterThanOrEqual(5 * 4);
   });
 
   it('replaying the trace reproduces the leaves: accepted visits are exactly the output rectangles', () => {
