@@ -34,6 +34,54 @@ export interface FigureCatalogEntry {
 export type ParamValue = number | boolean | string | readonly number[];
 export type ParamValues = Readonly<Record<string, ParamValue>>;
 
+/**
+ * The value a spec gives a figure: a number, a boolean, one of an enum's own names (its literal
+ * union when the catalog declares the schema `as const`), or a list of numbers.
+ */
+export type ValueOf<S extends ParamSpec> = S extends { type: 'number' | 'int' }
+  ? number
+  : S extends { type: 'bool' }
+    ? boolean
+    : S extends { type: 'enum'; values: readonly (infer V extends string)[] }
+      ? V
+      : S extends { type: 'numbers' }
+        ? readonly number[]
+        : never;
+
+/** A figure's parameters, typed from its schema: the catalog is the one source of names and kinds. */
+export type ValuesOf<S extends ParamSchema> = { readonly [K in keyof S]: ValueOf<S[K]> };
+
+function fitsSpec(spec: ParamSpec, value: ParamValue | undefined): boolean {
+  switch (spec.type) {
+    case 'number':
+    case 'int':
+      return typeof value === 'number' && Number.isFinite(value);
+    case 'bool':
+      return typeof value === 'boolean';
+    case 'enum':
+      return typeof value === 'string' && spec.values.includes(value);
+    case 'numbers':
+      return Array.isArray(value) && value.every((x) => typeof x === 'number' && Number.isFinite(x));
+  }
+}
+
+/**
+ * A figure's parameters typed from its schema. The shell has already parsed and clamped them
+ * against the same schema, so a value of the wrong kind here is a bug in the shell: it throws.
+ */
+export function valuesOf<S extends ParamSchema>(schema: S, params: ParamValues): ValuesOf<S> {
+  for (const [key, spec] of Object.entries(schema)) {
+    if (!fitsSpec(spec, params[key])) throw new Error(`figure parameter ${key} = ${String(params[key])} does not fit its ${spec.type} schema`);
+  }
+  return params as ValuesOf<S>;
+}
+
+/** A slider's range from a number spec, so a control repeats no limit of the catalog. */
+export function rangeOf(spec: ParamSpec, step?: number): { min: number; max: number; step: number } {
+  if (spec.type !== 'number' && spec.type !== 'int') throw new Error(`rangeOf needs a number spec, got ${spec.type}`);
+  return { min: spec.min, max: spec.max, step: step ?? (spec.type === 'int' ? 1 : (spec.max - spec.min) / 100) };
+}
+
 /** Longest raw value we look at; anything longer is hostile or a mistake. */
 export const MAX_RAW_PARAM_LENGTH = 600;
 

@@ -1,7 +1,8 @@
 /** Catalog entries of the first two lessons' figures (what-is-tessellation, parametric-surfaces). Pure data. */
 import type { FigureCatalogEntry } from '../params.ts';
 
-export const INTRO_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
+// `as const` keeps each enum's names as literal types, so figures get typed values (ValuesOf).
+export const INTRO_FIGURE_CATALOG = {
   tiling: {
     title: 'Tilings of the plane',
     params: {
@@ -28,4 +29,4 @@ export const INTRO_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> 
       },
     },
   },
-};
+} as const satisfies Readonly<Record<string, FigureCatalogEntry>>;

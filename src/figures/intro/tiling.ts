@@ -14,8 +14,9 @@ import {
   Scene,
 } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
-import { makeTiling, measureCoverage, type TilingKind } from '../../tess/core/plane-tilings.ts';
+import { type ParamValues, valuesOf } from '../params.ts';
+import { INTRO_FIGURE_CATALOG } from './intro-catalog.ts';
+import { makeTiling, measureCoverage } from '../../tess/core/plane-tilings.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE } from '../../view/palette.ts';
@@ -23,6 +24,9 @@ import { addSelect, addStat } from '../shared/controls.ts';
 
 const TILE_COLOURS = [0xbfd9ee, 0xf5d9a6, 0xb8e0d2];
 const GAP_COLOUR = 0xf4b6a0;
+const SCHEMA = INTRO_FIGURE_CATALOG.tiling.params;
+type TilingKind = (typeof SCHEMA.pattern.values)[number];
+
 const PATTERN_NAMES: Record<TilingKind, string> = {
   triangles: 'Equilateral triangles',
   squares: 'Squares',
@@ -91,16 +95,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const select = addSelect(
     ctx.controls,
     'Tiling',
-    (Object.keys(PATTERN_NAMES) as TilingKind[]).map((value) => ({ value, text: PATTERN_NAMES[value] })),
-    String(initial.pattern),
-    (value) => {
-      apply(value as TilingKind);
-      ctx.setParams({ pattern: value });
-    },
+    SCHEMA.pattern.values.map((value) => ({ value, text: PATTERN_NAMES[value] })),
+    valuesOf(SCHEMA, initial).pattern,
+    (value) => ctx.setParams({ pattern: apply(valuesOf(SCHEMA, { pattern: value }).pattern) }),
     ctx.signal,
   );
 
-  function apply(kind: TilingKind): void {
+  function apply(kind: TilingKind): TilingKind {
     const tiling = makeTiling(kind);
     const overlapping = kind === 'overlaps';
     fill.geometry.dispose();
@@ -113,6 +114,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setOverlaps(`${(coverage.overlapFraction * 100).toFixed(1)} % (darker where tiles stack)`);
     select.value = kind;
     ctx.requestRender();
+    return kind;
   }
 
   function fitCamera(width: number, height: number): void {
@@ -125,13 +127,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     camera.updateProjectionMatrix();
   }
 
-  apply(initial.pattern as TilingKind);
+  apply(valuesOf(SCHEMA, initial).pattern);
   const size = ctx.size();
   fitCamera(size.width, size.height);
 
   return {
     update(params) {
-      apply(params.pattern as TilingKind);
+      apply(valuesOf(SCHEMA, params).pattern);
     },
     resize(width, height) {
       fitCamera(width, height);
