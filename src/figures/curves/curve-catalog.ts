@@ -1,5 +1,5 @@
 /**
- * The curve lessons' figures (lessons 3–5) and their parameters, spread into FIGURE_CATALOG; the
+ * The curve lessons' figures (recursive-curve-tessellation, subdivision-rules, pixel-based-error) and their parameters, spread into FIGURE_CATALOG; the
  * names match curve-registry.ts. Every state a step or a link needs is a parameter: the control
  * points, the tolerance, the rules, the trace event, the preset, the distance.
  */

@@ -1,4 +1,4 @@
-/** Loaders of the curve lessons' figures (lessons 3–5), spread into FIGURE_LOADERS; names match curve-catalog.ts. */
+/** Loaders of the curve lessons' figures (recursive-curve-tessellation, subdivision-rules, pixel-based-error), spread into FIGURE_LOADERS; names match curve-catalog.ts. */
 import type { FigureModule } from '../figure.ts';
 
 export const CURVE_FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>>> = {

@@ -1,5 +1,5 @@
 /**
- * Catalog entries of the surface lessons' figures (lessons 6–13), spread into FIGURE_CATALOG.
+ * Catalog entries of the surface lessons' figures (bezier-control-mesh through cracks), spread into FIGURE_CATALOG.
  * Pure data like catalog.ts: no three.js, no DOM. Kept in its own file so the surface lessons add
  * figures without touching the shared list each time.
  */

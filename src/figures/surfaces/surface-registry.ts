@@ -1,4 +1,4 @@
-/** Loaders of the surface lessons' figures (lessons 6–13), spread into FIGURE_LOADERS; names match surface-catalog.ts. */
+/** Loaders of the surface lessons' figures (bezier-control-mesh through cracks), spread into FIGURE_LOADERS; names match surface-catalog.ts. */
 import type { FigureModule } from '../figure.ts';
 
 export const SURFACE_FIGURE_LOADERS: Readonly<Record<string, () => Promise<FigureModule>>> = {
