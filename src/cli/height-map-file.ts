@@ -11,12 +11,8 @@
  */
 import { readFileSync, statSync } from 'node:fs';
 import { PNG } from 'pngjs';
-import {
-  type DisplacementOptions,
-  type DisplacementRule,
-  parseDisplacementRule,
-  resolveDisplacementOptions,
-} from '../tess/displacement/displacement.ts';
+import { type DisplacementOptions, resolveDisplacementOptions } from '../tess/displacement/displaced-surface.ts';
+import { type DisplacementRule, parseDisplacementRule } from '../tess/displacement/displaced-tessellation.ts';
 import { TessInputError } from '../tess/core/errors.ts';
 import { type HeightField, type HeightMap, heightMapFromRgba, requireHeightMapSize } from '../tess/displacement/height-map.ts';
 import { heightFieldFromMap } from '../tess/displacement/minmax-mipmap.ts';

@@ -27,7 +27,7 @@ import { type AdaptiveSurfaceOptions, MAX_LEAVES_HARD_CAP, tessellateAdaptive } 
 import type { BezierPatch } from '../tess/patches/bezier-patch.ts';
 import { displacedPatches } from '../tess/displacement/displaced-patch.ts';
 import type { SurfaceDisplacement } from '../tess/displacement/displaced-tessellation.ts';
-import { measureDisplacedError } from '../tess/displacement/displacement.ts';
+import { measureDisplacedError } from '../tess/displacement/displaced-error.ts';
 import type { MinMaxMipmap } from '../tess/displacement/minmax-mipmap.ts';
 import type { Mesh } from '../tess/core/mesh.ts';
 import { tessellateMixed, MAX_DICE, type MixedSurfaceOptions } from '../tess/surfaces/mixed-tessellate.ts';

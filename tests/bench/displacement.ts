@@ -11,7 +11,7 @@
 import { tessellateAdaptive } from '../../src/tess/surfaces/adaptive-tessellate.ts';
 import { makeCamera } from '../../src/tess/core/camera.ts';
 import { displacedPatches } from '../../src/tess/displacement/displaced-patch.ts';
-import { measureDisplacedError } from '../../src/tess/displacement/displacement.ts';
+import { measureDisplacedError } from '../../src/tess/displacement/displaced-error.ts';
 import type { Mesh } from '../../src/tess/core/mesh.ts';
 import { heightFieldFromMap } from '../../src/tess/displacement/minmax-mipmap.ts';
 import { flatPatch } from '../../src/tess/patches/models/index.ts';

@@ -10,7 +10,7 @@ import { type BezierPatch, patchNormal } from '../../tess/patches/bezier-patch.t
 import { type CameraSpec, makeCamera } from '../../tess/core/camera.ts';
 import { displacedPatches } from '../../tess/displacement/displaced-patch.ts';
 import type { SurfaceDisplacement } from '../../tess/displacement/displaced-tessellation.ts';
-import { measureDisplacedError } from '../../tess/displacement/displacement.ts';
+import { measureDisplacedError } from '../../tess/displacement/displaced-error.ts';
 import { TessInputError } from '../../tess/core/errors.ts';
 import type { HeightField } from '../../tess/displacement/height-map.ts';
 import { heightFieldFromMap } from '../../tess/displacement/minmax-mipmap.ts';

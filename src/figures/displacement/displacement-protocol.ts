@@ -9,7 +9,7 @@
  */
 import type { AdaptiveEvent, MipmapQueryEvent, SplitDecision } from '../../tess/surfaces/adaptive-events.ts';
 import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
-import type { DisplacementRule } from '../../tess/displacement/displacement.ts';
+import type { DisplacementRule } from '../../tess/displacement/displaced-tessellation.ts';
 import type { HeightMap } from '../../tess/displacement/height-map.ts';
 import type { Mesh } from '../../tess/core/mesh.ts';
 import type { ProceduralHeightName } from '../../tess/displacement/procedural-maps.ts';

@@ -32,7 +32,7 @@ import type { ParamValues } from '../params.ts';
 import type { SurfaceRule } from '../../tess/surfaces/adaptive-events.ts';
 import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import type { CameraSpec } from '../../tess/core/camera.ts';
-import { DISPLACEMENT_RULES, type DisplacementRule } from '../../tess/displacement/displacement.ts';
+import { DISPLACEMENT_RULES, type DisplacementRule } from '../../tess/displacement/displaced-tessellation.ts';
 import { PROCEDURAL_HEIGHT_DESCRIPTIONS, PROCEDURAL_HEIGHT_NAMES, type ProceduralHeightName } from '../../tess/displacement/procedural-maps.ts';
 import { triangleCount, type Mesh } from '../../tess/core/mesh.ts';
 import { getModel, isModelName, MODEL_NAMES, type UpAxis } from '../../tess/patches/models/index.ts';

@@ -9,7 +9,7 @@ import { makeCamera, type Camera } from '../../tess/core/camera.ts';
 import { TessInputError } from '../../tess/core/errors.ts';
 import { displacedPatches } from '../../tess/displacement/displaced-patch.ts';
 import type { SurfaceDisplacement } from '../../tess/displacement/displaced-tessellation.ts';
-import { measureDisplacedError } from '../../tess/displacement/displacement.ts';
+import { measureDisplacedError } from '../../tess/displacement/displaced-error.ts';
 import type { HeightField } from '../../tess/displacement/height-map.ts';
 import { openEdges } from '../../tess/patches/mesh-topology.ts';
 import { meshTransferables, triangleCount, vertexCount, type Mesh } from '../../tess/core/mesh.ts';

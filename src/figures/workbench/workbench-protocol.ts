@@ -10,7 +10,7 @@
 import type { SurfaceRule } from '../../tess/surfaces/adaptive-events.ts';
 import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import type { CameraSpec } from '../../tess/core/camera.ts';
-import type { DisplacementRule } from '../../tess/displacement/displacement.ts';
+import type { DisplacementRule } from '../../tess/displacement/displaced-tessellation.ts';
 import type { Mesh } from '../../tess/core/mesh.ts';
 import type { ModelName } from '../../tess/patches/models/index.ts';
 import type { ProceduralHeightName } from '../../tess/displacement/procedural-maps.ts';

@@ -15,7 +15,7 @@ import {
   patchExtent,
   patchNormal,
 } from '../patches/bezier-patch.ts';
-import { type BaseSpreadOverRect, type BaseSurface, type DisplacedSurface, type DisplacementOptions, type SurfaceFrame, createDisplacedSurface } from './displacement.ts';
+import { type BaseSpreadOverRect, type BaseSurface, type DisplacedSurface, type DisplacementOptions, type SurfaceFrame, createDisplacedSurface } from './displaced-surface.ts';
 import type { HeightField } from './height-map.ts';
 
 const basisRow = new Float64Array(MAX_PATCH_DEGREE + 1);

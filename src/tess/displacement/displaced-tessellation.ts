@@ -31,20 +31,24 @@
 import type { Camera } from '../core/camera.ts';
 import { type BezierPatch } from '../patches/bezier-patch.ts';
 import { baseSpreadOfSubPatch, createBaseSpread, displacedPatches } from './displaced-patch.ts';
-import {
-  type DisplacedSurface,
-  type DisplacementOptions,
-  type DisplacementRule,
-  type ResolvedDisplacement,
-  DISPLACEMENT_RULES,
-  displaceMesh,
-  displacementBound,
-  resolveDisplacementOptions,
-} from './displacement.ts';
+import { type DisplacedSurface, type DisplacementOptions, type ResolvedDisplacement, displacementBound, resolveDisplacementOptions } from './displaced-surface.ts';
+import { displaceMesh } from './displaced-mesh.ts';
 import { TessInputError, requirePositive } from '../core/errors.ts';
 import type { HeightField } from './height-map.ts';
 import type { Mesh } from '../core/mesh.ts';
 import { type HeightRangeQuery, type MinMaxMipmap, createHeightRangeQuery, queryHeightRange } from './minmax-mipmap.ts';
+
+export const DISPLACEMENT_RULES = ['midpoint', 'mipmap', 'subpixel'] as const;
+export type DisplacementRule = (typeof DISPLACEMENT_RULES)[number];
+
+/** Parses `--displace-rule`; unknown names throw with the list. */
+export function parseDisplacementRule(text: string): DisplacementRule {
+  const rule = text.trim();
+  if (!(DISPLACEMENT_RULES as readonly string[]).includes(rule)) {
+    throw new TessInputError(`unknown displacement rule "${text}"; choose one of ${DISPLACEMENT_RULES.join(', ')}`);
+  }
+  return rule as DisplacementRule;
+}
 
 /** The `displacement` option of tessellateUniform, tessellateAdaptive and tessellateMixed. */
 export interface SurfaceDisplacement extends DisplacementOptions {

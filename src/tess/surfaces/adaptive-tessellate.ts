@@ -42,7 +42,7 @@
  */
 import type { AdaptiveEvent, SplitDecision, SurfaceRule, TestPointName, TestRule } from './adaptive-events.ts';
 import { type BezierPatch, createPatchDerivatives, evaluatePatch, evaluatePatchDerivatives, patchNormal, subPatchControlPoints } from '../patches/bezier-patch.ts';
-import { type Camera, worldToPixels } from '../core/camera.ts';
+import { worldToPixels } from '../core/camera.ts';
 import { certifiedDeviationBound, minNetDepth } from '../patches/deviation-bound.ts';
 import {
   type DisplacedBoundReport,

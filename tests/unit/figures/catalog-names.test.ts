@@ -9,7 +9,7 @@ import { SURFACE_FIGURE_CATALOG } from '../../../src/figures/surfaces/surface-ca
 import type { ParamSpec } from '../../../src/figures/params.ts';
 import { MODEL_NAMES, PRESET_MODEL_NAMES } from '../../../src/tess/patches/models/index.ts';
 import { PROCEDURAL_HEIGHT_NAMES } from '../../../src/tess/displacement/procedural-maps.ts';
-import { DISPLACEMENT_RULES } from '../../../src/tess/displacement/displacement.ts';
+import { DISPLACEMENT_RULES } from '../../../src/tess/displacement/displaced-tessellation.ts';
 import { RAY_STRATEGIES } from '../../../src/tess/raytrace/ray.ts';
 import { SURFACE_RULES } from '../../../src/tess/surfaces/adaptive-tessellate.ts';
 import { LESSON_CUBICS } from '../../../src/tess/curves/curve-presets.ts';
@@ -20,7 +20,7 @@ function enumValues(figure: string, param: string): readonly string[] {
   return spec.values;
 }
 
-const sorted = (names: readonly string[]): string[] => [...names].sort();
+const sorted = (names: readonly string[]): string[] => names.toSorted();
 
 describe('catalog name lists match the core', () => {
   it('workbench models are MODEL_NAMES', () => {

@@ -20,7 +20,7 @@ import { proceduralHeightField } from '../../../../src/tess/displacement/procedu
 import type { AdaptiveEvent } from '../../../../src/tess/surfaces/adaptive-events.ts';
 import { tessellateAdaptive } from '../../../../src/tess/surfaces/adaptive-tessellate.ts';
 import { displacedPatches } from '../../../../src/tess/displacement/displaced-patch.ts';
-import { MEASURE_PROGRESS_STEPS, measureDisplacedError } from '../../../../src/tess/displacement/displacement.ts';
+import { MEASURE_PROGRESS_STEPS, measureDisplacedError } from '../../../../src/tess/displacement/displaced-error.ts';
 import { createHeightMap } from '../../../../src/tess/displacement/height-map.ts';
 import { getModel } from '../../../../src/tess/patches/models/index.ts';
 

@@ -2,17 +2,10 @@ import { describe, expect, it } from 'vitest';
 import * as fc from 'fast-check';
 import { type BezierPatch, createPatch, createPatchDerivatives, evaluatePatch, evaluatePatchDerivatives, patchNormal, subPatchControlPoints } from '../../../../src/tess/patches/bezier-patch.ts';
 import { baseSpreadOfSubPatch, baseSurfaceFromPatch, createBaseSpread, displacedPatches } from '../../../../src/tess/displacement/displaced-patch.ts';
-import {
-  type BaseSurface,
-  type SurfaceFrame,
-  createDisplacedSurface,
-  createSurfaceFrame,
-  displaceMesh,
-  displacementBound,
-  measureDisplacedError,
-  parseDisplacementRule,
-  resolveDisplacementOptions,
-} from '../../../../src/tess/displacement/displacement.ts';
+import { type BaseSurface, type SurfaceFrame, createDisplacedSurface, createSurfaceFrame, displacementBound, resolveDisplacementOptions } from '../../../../src/tess/displacement/displaced-surface.ts';
+import { displaceMesh } from '../../../../src/tess/displacement/displaced-mesh.ts';
+import { measureDisplacedError } from '../../../../src/tess/displacement/displaced-error.ts';
+import { parseDisplacementRule } from '../../../../src/tess/displacement/displaced-tessellation.ts';
 import { TessInputError } from '../../../../src/tess/core/errors.ts';
 import { type HeightField } from '../../../../src/tess/displacement/height-map.ts';
 import type { Mesh } from '../../../../src/tess/core/mesh.ts';
