@@ -21,8 +21,10 @@
  * Cancel button (Escape does the same and puts the controls back to what is shown); a failure is
  * said in the figure and leaves the last result. The page builds only the map's mipmap (for the
  * pyramid, milliseconds) and, for the trace, the outline of one rectangle per frame.
+ *
+ * This module is the orchestration (state, controls, jobs, words); the panes that draw are in
+ * displacement-panes.ts.
  */
-import { BufferGeometry, Mesh, MeshBasicMaterial, Scene, AmbientLight, DirectionalLight } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
 import { type BezierPatch, evaluatePatch } from '../../tess/patches/bezier-patch.ts';
@@ -32,11 +34,10 @@ import type { DisplacementRule } from '../../tess/displacement/displaced-tessell
 import type { HeightMap } from '../../tess/displacement/height-map.ts';
 import { heightFieldFromMap } from '../../tess/displacement/minmax-mipmap.ts';
 import { PROCEDURAL_HEIGHT_DESCRIPTIONS, type ProceduralHeightName, SPIKE_CENTER_S, SPIKE_CENTER_T } from '../../tess/displacement/procedural-maps.ts';
-import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from '../surfaces/patch-stage.ts';
 import { patchFromParams } from '../surfaces/patch-editor.ts';
 import { createTracePlayer } from '../shared/trace-player.ts';
 import { addCheckbox, addRange, addSelect, addStat } from '../shared/controls.ts';
-import { createPyramidView } from './displacement-pyramid.ts';
+import { createDisplacementPanes, type DisplacementView } from './displacement-panes.ts';
 import { HeightImageError, heightMapFromImageFile } from './displacement-image.ts';
 import {
   type DisplacementJobRequest,
@@ -50,12 +51,6 @@ import {
 } from './displacement-protocol.ts';
 import { type MappedHeightField, proceduralHeightField } from '../../tess/displacement/procedural-fields.ts';
 import { LatestJobChannel } from '../shared/worker-channel.ts';
-import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
-import { createLabel, setLabelText } from '../../view/labels.ts';
-import { meshToGeometry } from '../../view/mesh-geometry.ts';
-import { renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
-import { disposeObject } from '../../view/dispose.ts';
-import { PALETTE, ROLE } from '../../view/palette.ts';
 
 const MAP_NAMES = ['spike', 'spikes', 'bumps', 'ridges', 'noise', 'text', 'waves'] as const satisfies readonly ProceduralHeightName[];
 const RULE_WORDS: Record<DisplacementRule, string> = {
@@ -76,7 +71,7 @@ interface State {
   displace: boolean;
   rule: DisplacementRule;
   tolerance: number;
-  view: 'mesh' | 'trace' | 'normals';
+  view: DisplacementView;
   event: number;
   speed: number;
 }
@@ -140,50 +135,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     return { field: proceduralHeightField(key), title: `${key}: ${PROCEDURAL_HEIGHT_DESCRIPTIONS[key]}`, source: { kind: 'procedural', name: key }, image: 0 };
   }
 
-  // ---- panes -----------------------------------------------------------------------------------
-  const pyramid = createPyramidView(ctx.renderer, ctx.overlay);
-  const stage = createPatchStage(ctx);
-  const surface = createSurfaceMesh();
-  const wire = new Mesh(new BufferGeometry(), new MeshBasicMaterial({ color: ROLE.wire, wireframe: true, transparent: true, opacity: 0.4 }));
-  const missBar = createThickSegments([], { color: PALETTE.vermillion, width: 4 });
-  const missLabel = createLabel('', 'label');
-  const currentOnSurface = createThickSegments([], { color: ROLE.highlight, width: 4 });
-  stage.scene.add(surface, wire, missBar, missLabel, currentOnSurface);
-  // Captions of the two normals views: plain overlay text at the top of each view.
-  const normalCaptions = ['Base normals, carried over', 'Recomputed normals'].map((text) => {
-    const div = document.createElement('div');
-    div.className = 'label';
-    div.style.position = 'absolute';
-    div.textContent = text;
-    ctx.overlay.append(div);
-    return div;
-  });
-  // The left twin of the normals view: same mesh positions, the base patch's normals.
-  const oldScene = new Scene();
-  oldScene.add(new AmbientLight(0xffffff, 1.15));
-  const oldSun = new DirectionalLight(0xffffff, 2.1);
-  oldSun.position.set(2, -3, 5);
-  oldScene.add(oldSun);
-  const oldSurface = createSurfaceMesh();
-  oldScene.add(oldSurface);
-
-  // Progress over the 3D view: the stage, a percentage while measuring, and a Cancel button.
-  const badge = document.createElement('div');
-  badge.className = 'displacement-badge';
-  badge.hidden = true;
-  const badgeText = document.createElement('span');
-  badgeText.dataset.stat = 'progress';
-  const cancelButton = document.createElement('button');
-  cancelButton.type = 'button';
-  cancelButton.textContent = 'Cancel (Esc)';
-  cancelButton.addEventListener('click', () => cancelJob(), { signal: ctx.signal });
-  badge.append(badgeText, cancelButton);
-  // A failed job: said where the eyes are, over the last result (which stays).
-  const failure = document.createElement('p');
-  failure.className = 'displacement-failure';
-  failure.setAttribute('role', 'alert');
-  failure.hidden = true;
-  ctx.overlay.append(badge, failure);
+  // ---- panes (displacement-panes.ts) -----------------------------------------------------------
+  const panes = createDisplacementPanes(ctx, () => cancelJob());
+  const { pyramid, stage } = panes;
 
   // ---- controls --------------------------------------------------------------------------------
   ctx.controls.dataset.jobState = 'busy';
@@ -320,11 +274,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.controls.dataset.jobState = jobState;
     if (jobState === 'busy') ctx.controls.setAttribute('aria-busy', 'true');
     else ctx.controls.removeAttribute('aria-busy');
-    badge.hidden = jobState !== 'busy';
+    panes.setBusy(jobState === 'busy');
   }
 
   function showProgress(text: string): void {
-    badgeText.textContent = text;
+    panes.setProgressText(text);
     jobStatus.textContent = `${text} The figure shows the last result until the new one is ready.`;
   }
 
@@ -344,7 +298,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         channel.stop();
         jobStatus.textContent = '';
       }
-      failure.hidden = true;
+      panes.setFailure(null);
       setJobState('done');
       pendingKey = key;
       if (reframePending) frameView(run.job);
@@ -379,14 +333,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         showProgress(response.stage === 'tessellating' ? 'Tessellating…' : `Measuring error… ${Math.round(response.fraction * 100)} %`);
         return;
       case 'failed':
-        failure.hidden = false;
-        failure.textContent = `Could not compute this state: ${response.message}. ${run ? 'The last result is still shown.' : 'Change a setting to try again.'}`;
+        panes.setFailure(`Could not compute this state: ${response.message}. ${run ? 'The last result is still shown.' : 'Change a setting to try again.'}`);
         jobStatus.textContent = '';
         pendingKey = run ? jobKey(run.job) : '';
         setJobState('error');
         return;
       case 'result': {
-        failure.hidden = true;
+        panes.setFailure(null);
         const { tessellateMs, measureMs } = response;
         jobStatus.textContent = `Computed in the background: tessellation ${seconds(tessellateMs)}, error measurement ${seconds(measureMs)}.`;
         show({
@@ -431,12 +384,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   function show(next: Run): void {
     run = next;
-    const { mesh, carriedOverNormals } = next.result;
-    setSurfaceGeometry(surface, mesh);
-    wire.geometry.dispose();
-    wire.geometry = surface.geometry;
-    oldSurface.geometry.dispose();
-    oldSurface.geometry = meshToGeometry({ ...mesh, normals: carriedOverNormals });
+    panes.setMesh(next.result.mesh, next.result.carriedOverNormals);
     pyramid.setMipmap(next.map.field.mipmap);
     if (reframePending) frameView(next.job);
     reframePending = false;
@@ -476,7 +424,6 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     traceBox.hidden = state.view !== 'trace';
   }
 
-  const worstPoint = new Float64Array(3);
   /** Draws the result on screen; the words describe the state it was computed for (run.job). */
   function draw(): void {
     if (!run) {
@@ -492,20 +439,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.controls.dataset.triangles = String(r.triangles);
     // Wires on tens of thousands of triangles turn the surface dark (and cost a software rasteriser
     // seconds); sub-pixel dicing keeps them, since its density is the point.
-    wire.visible = state.view !== 'normals' && (r.triangles <= MAX_WIRED_TRIANGLES || (job.displace && job.rule === 'subpixel'));
+    panes.setWireVisible(state.view !== 'normals' && (r.triangles <= MAX_WIRED_TRIANGLES || (job.displace && job.rule === 'subpixel')));
     // The worst miss: a bar from the mesh's point to the surface's, when it breaks the tolerance.
-    const missPairs: number[] = [];
-    missLabel.visible = false;
-    if (state.view !== 'normals' && error > job.tolerance && job.displace) {
-      r.surfaces[r.result.worstPatch]!.pointAt(r.result.worstS, r.result.worstT, worstPoint);
-      const [x, y, z] = worstPoint;
-      const flatZ = z! - error; // the mesh lies below the peak it missed (heights push outwards)
-      missPairs.push(x!, y!, flatZ, x!, y!, z!);
-      missLabel.position.set(x!, y!, z!);
-      setLabelText(missLabel, `missed by ${error.toFixed(3)}`);
-      missLabel.visible = true;
-    }
-    setThickSegments(missBar, missPairs);
+    const missed = state.view !== 'normals' && error > job.tolerance && job.displace;
+    panes.setMiss(missed ? { surface: r.surfaces[r.result.worstPatch]!, s: r.result.worstS, t: r.result.worstT, error } : null);
     if (state.view === 'trace' && job.trace) {
       drawTrace();
       return;
@@ -513,7 +450,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     pyramid.setLeaves(r.result.leafRects.length / 4 <= MAX_OUTLINED_LEAVES ? r.result.leafRects : []);
     pyramid.setCurrent(null);
     pyramid.setQuery(null);
-    setThickSegments(currentOnSurface, []);
+    panes.setRectOnSurface(null);
     const title = r.map.title;
     caption.textContent =
       state.view === 'trace'
@@ -526,7 +463,6 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.requestRender();
   }
 
-  const edgePoint = new Float64Array(3);
   function drawTrace(): void {
     if (!run || !run.job.trace || state.view !== 'trace') return;
     const { trace } = run.result;
@@ -550,41 +486,15 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const { s0, s1, t0, t1 } = v;
     pyramid.setCurrent([s0, s1, t0, t1]);
     pyramid.setQuery(v.query && v.query.level >= 0 ? v.query : null);
-    // The rectangle's border on the displaced surface (16 samples per edge).
-    const surfaceNow = run.surfaces[v.patchIndex]!;
-    const pairs: number[] = [];
-    const edge = (sa: number, ta: number, sb: number, tb: number): void => {
-      for (let k = 0; k < 16; k++) {
-        surfaceNow.pointAt(sa + ((sb - sa) * k) / 16, ta + ((tb - ta) * k) / 16, edgePoint);
-        pairs.push(edgePoint[0]!, edgePoint[1]!, edgePoint[2]! + 0.004);
-        surfaceNow.pointAt(sa + ((sb - sa) * (k + 1)) / 16, ta + ((tb - ta) * (k + 1)) / 16, edgePoint);
-        pairs.push(edgePoint[0]!, edgePoint[1]!, edgePoint[2]! + 0.004);
-      }
-    };
-    edge(s0, t0, s1, t0);
-    edge(s1, t0, s1, t1);
-    edge(s1, t1, s0, t1);
-    edge(s0, t1, s0, t0);
-    setThickSegments(currentOnSurface, pairs);
+    // The rectangle's border on the displaced surface.
+    panes.setRectOnSurface(run.surfaces[v.patchIndex]!, [s0, s1, t0, t1]);
     caption.textContent = describeVisit(v, frame, count, run.job.rule);
     ctx.requestRender();
   }
 
   // ---- layout and drawing ----------------------------------------------------------------------
-  let views: [ViewRect, ViewRect] = splitSideBySide(1, 1, 0.4, 8);
   function resize(width: number, height: number): void {
-    views = splitSideBySide(width, height, state.view === 'normals' ? 0.5 : 0.4, 8);
-    pyramid.resize(views[0]);
-    stage.setAspect(views[1].width, views[1].height);
-    normalCaptions.forEach((div, k) => {
-      div.style.left = `${views[k]!.x + 12}px`;
-      div.style.top = '10px';
-    });
-    // Progress and failures sit over the 3D view, whose result they are about.
-    for (const box of [badge, failure]) {
-      box.style.left = `${views[1].x + 12}px`;
-      box.style.maxWidth = `${Math.max(160, views[1].width - 24)}px`;
-    }
+    panes.resize(width, height, state.view);
   }
   const size = ctx.size();
   resize(size.width, size.height);
@@ -614,30 +524,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     resize,
     render() {
-      const height = ctx.size().height;
-      const normals = state.view === 'normals';
-      for (const div of normalCaptions) div.hidden = !normals;
-      if (normals) {
-        pyramid.hide(views[0]);
-        renderView(ctx.renderer, oldScene, stage.camera, views[0], height);
-        stage.render(views[1], height);
-        return;
-      }
-      pyramid.render(views[0], height);
-      stage.render(views[1], height);
+      panes.render(state.view);
     },
     dispose() {
       disposed = true;
       channel.stop();
       clearTimeout(settleTimer);
       player.pause();
-      // wire shares the surface's geometry: drop it from the scene first so it is disposed once.
-      stage.scene.remove(wire);
-      (wire.material as MeshBasicMaterial).dispose();
-      pyramid.dispose();
-      for (const div of [...normalCaptions, badge, failure]) div.remove();
-      disposeObject(oldScene);
-      stage.dispose();
+      panes.dispose();
     },
   };
 }
