@@ -54,7 +54,8 @@ export function parseFlags(argv: readonly string[], spec: FlagSpec): ParsedArgs 
     }
     const eq = arg.indexOf('=');
     const name = eq >= 0 ? arg.slice(2, eq) : arg.slice(2);
-    const kind = spec[name];
+    // Own keys only: "--constructor" or "--__proto__" must not find Object.prototype's members.
+    const kind = Object.hasOwn(spec, name) ? spec[name] : undefined;
     if (kind === undefined) throw new CliUsageError(`unknown flag --${name} (known: ${known})`);
     if (flags.has(name)) throw new CliUsageError(`--${name} is given twice`);
     if (kind === 'boolean') {

@@ -10,15 +10,18 @@ import { type CliCommand, type CliIo, CliUsageError, EXIT_USAGE } from './args.t
 import { curveCommand } from './curve-command.ts';
 import { surfaceCommand } from './surface-command.ts';
 
-/** The dispatch table: command name -> command. */
-export const COMMANDS: Readonly<Record<string, CliCommand>> = {
-  curve: curveCommand,
-  surface: surfaceCommand,
-};
+/**
+ * The dispatch table: command name -> command. A Map, so no Object member ("constructor",
+ * "__proto__", "toString"...) can be taken for a command.
+ */
+export const COMMANDS: ReadonlyMap<string, CliCommand> = new Map([
+  ['curve', curveCommand],
+  ['surface', surfaceCommand],
+]);
 
 function helpText(): string {
   const lines = ['usage: npm run tess -- <command> [flags]', '', 'commands:'];
-  for (const [name, command] of Object.entries(COMMANDS)) lines.push(`  ${name.padEnd(10)} ${command.summary}`);
+  for (const [name, command] of COMMANDS) lines.push(`  ${name.padEnd(10)} ${command.summary}`);
   lines.push('', 'npm run tess -- <command> --help shows its flags.');
   return lines.join('\n');
 }
@@ -30,16 +33,16 @@ function helpText(): string {
 export async function runTess(argv: readonly string[], io: CliIo, stderr: (text: string) => void): Promise<number> {
   const [name, ...rest] = argv;
   if (name === undefined) {
-    stderr(`tess: give a command: ${Object.keys(COMMANDS).join(', ')} (npm run tess -- --help lists them)\n`);
+    stderr(`tess: give a command: ${[...COMMANDS.keys()].join(', ')} (npm run tess -- --help lists them)\n`);
     return EXIT_USAGE;
   }
   if (name === '--help' || name === '-h') {
     io.stdout(`${helpText()}\n`);
     return 0;
   }
-  const command = COMMANDS[name];
+  const command = COMMANDS.get(name);
   if (command === undefined) {
-    stderr(`tess: unknown command "${name}" (commands: ${Object.keys(COMMANDS).join(', ')})\n`);
+    stderr(`tess: unknown command "${name}" (commands: ${[...COMMANDS.keys()].join(', ')})\n`);
     return EXIT_USAGE;
   }
   if (rest.includes('--help') || rest.includes('-h')) {
