@@ -6,7 +6,7 @@
  *          rectangle under test on the displaced surface;
  *   over   the progress badge with its Cancel button, a failure line, the normals views' captions.
  */
-import { AmbientLight, BufferGeometry, DirectionalLight, Mesh, MeshBasicMaterial, Scene } from 'three';
+import { AmbientLight, DirectionalLight, Mesh, MeshBasicMaterial, Scene } from 'three';
 import type { FigureContext } from '../figure.ts';
 import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import type { DisplacedSurface } from '../../tess/displacement/displacement.ts';
@@ -45,7 +45,9 @@ export function createDisplacementPanes(ctx: FigureContext, onCancel: () => void
   const pyramid = createPyramidView(ctx.renderer, ctx.overlay);
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
-  const wire = new Mesh(new BufferGeometry(), new MeshBasicMaterial({ color: ROLE.wire, wireframe: true, transparent: true, opacity: 0.4 }));
+  // The wireframe shares the surface's geometry from the start: a figure left before its first
+  // result used to keep an empty geometry of its own that nothing disposed (one per visit).
+  const wire = new Mesh(surface.geometry, new MeshBasicMaterial({ color: ROLE.wire, wireframe: true, transparent: true, opacity: 0.4 }));
   const missBar = createThickSegments([], { color: PALETTE.vermillion, width: 4 });
   const missLabel = createLabel('', 'label');
   const currentOnSurface = createThickSegments([], { color: ROLE.highlight, width: 4 });
@@ -94,8 +96,7 @@ export function createDisplacementPanes(ctx: FigureContext, onCancel: () => void
     pyramid,
     stage,
     setMesh(mesh, carriedOverNormals) {
-      setSurfaceGeometry(surface, mesh);
-      wire.geometry.dispose();
+      setSurfaceGeometry(surface, mesh); // disposes the old geometry, the wire's too
       wire.geometry = surface.geometry;
       oldSurface.geometry.dispose();
       oldSurface.geometry = meshToGeometry({ ...mesh, normals: carriedOverNormals });
