@@ -75,11 +75,29 @@ export function parseFlags(argv: readonly string[], spec: FlagSpec): ParsedArgs 
   return { flags, positionals };
 }
 
-/** A finite number from a flag's text. */
-export function parseNumberFlag(name: string, text: string): number {
+/**
+ * Largest magnitude of a coordinate or displacement factor the CLI accepts. Squares, cross products
+ * and pixel projections of such numbers stay far from overflow (1.8e308), and float32 meshes
+ * (up to 3.4e38) hold every output point; so no NaN or Infinity reaches JSON or OBJ.
+ */
+export const COORDINATE_LIMIT = 1e30;
+
+/** "±1e30" */
+export function limitText(limit: number): string {
+  return `±${limit.toExponential().replace('e+', 'e')}`;
+}
+
+/** Throws a one-line usage error unless |value| ≤ limit. `what` names the value ("--amplitude"). */
+export function requireWithin(what: string, value: number, limit = COORDINATE_LIMIT): number {
+  if (!(Math.abs(value) <= limit)) throw new CliUsageError(`${what} must be within ${limitText(limit)}, got ${value}`);
+  return value;
+}
+
+/** A finite number from a flag's text; with `within`, also |value| ≤ within. */
+export function parseNumberFlag(name: string, text: string, within?: number): number {
   const value = text.trim() === '' ? NaN : Number(text);
   if (!Number.isFinite(value)) throw new CliUsageError(`--${name} must be a number, got "${text}"`);
-  return value;
+  return within === undefined ? value : requireWithin(`--${name}`, value, within);
 }
 
 /** A whole number in [min, max] from a flag's text. */
@@ -119,10 +137,26 @@ function asFlagError<T>(name: string, parse: () => T): T {
   }
 }
 
-/** The camera of --camera, or null when the flag is absent. */
+/** Camera limits: with them, a pixel error (distance / depth × focal length) is always finite. */
+export const CAMERA_LIMITS = { minFovDeg: 0.01, maxFovDeg: 179, maxHeightPx: 100_000, minNear: 1e-9 } as const;
+
+/** The camera of --camera, or null when the flag is absent. Limits: CAMERA_LIMITS and COORDINATE_LIMIT. */
 export function cameraFromFlags(args: ParsedArgs): Camera | null {
   const text = args.flags.get('camera');
-  return text === undefined ? null : asFlagError('camera', () => parseCameraSpec(text));
+  if (text === undefined) return null;
+  const camera = asFlagError('camera', () => parseCameraSpec(text));
+  for (const key of ['eye', 'target', 'up'] as const) {
+    for (const v of camera[key]) requireWithin(`--camera ${key} coordinates`, v);
+  }
+  const { minFovDeg, maxFovDeg, maxHeightPx, minNear } = CAMERA_LIMITS;
+  if (!(camera.fovYDeg >= minFovDeg && camera.fovYDeg <= maxFovDeg)) {
+    throw new CliUsageError(`--camera fov must be from ${minFovDeg} to ${maxFovDeg} degrees, got ${camera.fovYDeg}`);
+  }
+  if (camera.heightPx > maxHeightPx) throw new CliUsageError(`--camera height must be at most ${maxHeightPx} pixels, got ${camera.heightPx}`);
+  if (!(camera.near >= minNear && camera.near <= COORDINATE_LIMIT)) {
+    throw new CliUsageError(`--camera near must be from ${minNear} to ${COORDINATE_LIMIT}, got ${camera.near}`);
+  }
+  return camera;
 }
 
 /**

@@ -17,6 +17,7 @@ import {
   SUBDIVISION_FLAGS,
   SUBDIVISION_USAGE,
   parseFlags,
+  requireWithin,
   subdivisionOptionsFromFlags,
 } from './args.ts';
 
@@ -37,6 +38,8 @@ export function parseControlPoints(text: string): BezierCurve {
     if ((parts.length !== 2 && parts.length !== 3) || coords.some((c) => !Number.isFinite(c))) {
       throw new CliUsageError(`--control: point ${i} "${token}" must be x,y or x,y,z with finite numbers`);
     }
+    // Squared distances of larger coordinates overflow (an error of 0 for a chord 1e150 off).
+    for (const c of coords) requireWithin(`--control coordinates (point ${i})`, c);
     return coords;
   });
   try {

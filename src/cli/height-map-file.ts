@@ -17,7 +17,8 @@ import { TessInputError } from '../tess/core/errors.ts';
 import { type HeightField, type HeightMap, heightMapFromRgba, requireHeightMapSize } from '../tess/displacement/height-map.ts';
 import { heightFieldFromMap } from '../tess/displacement/minmax-mipmap.ts';
 import { createProceduralField, parseHeightSourceSpec } from '../tess/displacement/procedural-maps.ts';
-import { CliUsageError, type FlagSpec, type ParsedArgs, parseNumberFlag } from './args.ts';
+import { COORDINATE_LIMIT, CliUsageError, type FlagSpec, type ParsedArgs, limitText, parseNumberFlag } from './args.ts';
+import type { BezierPatch } from '../tess/patches/bezier-patch.ts';
 
 /** Largest height-map file read (bytes). */
 export const MAX_HEIGHT_MAP_FILE_BYTES = 64 * 1024 * 1024;
@@ -142,17 +143,44 @@ export function displacementFromFlags(args: ParsedArgs): DisplacementFromFlags |
   }
   const amplitudeText = flags.get('amplitude');
   if (amplitudeText === undefined) throw new CliUsageError('--displace needs --amplitude A (world units per unit of height)');
-  const options: DisplacementOptions = { amplitude: parseNumberFlag('amplitude', amplitudeText) };
+  const options: DisplacementOptions = { amplitude: parseNumberFlag('amplitude', amplitudeText, COORDINATE_LIMIT) };
   const offset = flags.get('displace-offset');
-  if (offset !== undefined) options.offset = parseNumberFlag('displace-offset', offset);
+  if (offset !== undefined) options.offset = parseNumberFlag('displace-offset', offset, COORDINATE_LIMIT);
   const tangents = flags.get('displace-tangents');
   if (tangents !== undefined) {
     const parts = tangents.split(',');
     if (parts.length !== 2) throw new CliUsageError(`--displace-tangents takes AS,AT (two numbers), got "${tangents}"`);
-    options.tangentS = parseNumberFlag('displace-tangents', parts[0]!);
-    options.tangentT = parseNumberFlag('displace-tangents', parts[1]!);
+    options.tangentS = parseNumberFlag('displace-tangents', parts[0]!, COORDINATE_LIMIT);
+    options.tangentT = parseNumberFlag('displace-tangents', parts[1]!, COORDINATE_LIMIT);
   }
   resolveDisplacementOptions(options);
   const rule = parseDisplacementRule(flags.get('displace-rule') ?? 'mipmap');
   return { field: loadHeightField(spec), options, rule };
+}
+
+/**
+ * How far the displacement can move a point of these patches: |h − c| ≤ 1 + |c| (heights are in
+ * [0, 1]) times |A| + (|a_s| + |a_t|) × the largest derivative (degree × the largest step of the
+ * control net bounds it). Refused beyond COORDINATE_LIMIT, so the displaced mesh stays finite.
+ */
+export function requireDisplacementReach(patches: readonly BezierPatch[], options: DisplacementOptions): void {
+  let derivative = 0;
+  for (const { degreeS: m, degreeT: n, points: P } of patches) {
+    for (let j = 0; j <= n; j++) {
+      for (let i = 0; i <= m; i++) {
+        for (let c = 0; c < 3; c++) {
+          const here = P[(j * (m + 1) + i) * 3 + c]!;
+          if (i < m) derivative = Math.max(derivative, m * Math.abs(P[(j * (m + 1) + i + 1) * 3 + c]! - here));
+          if (j < n) derivative = Math.max(derivative, n * Math.abs(P[((j + 1) * (m + 1) + i) * 3 + c]! - here));
+        }
+      }
+    }
+  }
+  const factor = Math.abs(options.amplitude) + (Math.abs(options.tangentS ?? 0) + Math.abs(options.tangentT ?? 0)) * derivative * Math.sqrt(3);
+  const reach = (1 + Math.abs(options.offset ?? 0)) * factor;
+  if (!(reach <= COORDINATE_LIMIT)) {
+    throw new CliUsageError(
+      `the displacement can move points by up to ${reach.toPrecision(3)} ((1 + |offset|) × (|amplitude| + (|AS| + |AT|) × the patches' derivative)); it must be within ${limitText(COORDINATE_LIMIT)}`,
+    );
+  }
 }

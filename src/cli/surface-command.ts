@@ -45,7 +45,7 @@ import {
   parseNumberFlag,
   subdivisionOptionsFromFlags,
 } from './args.ts';
-import { DISPLACEMENT_FLAGS, DISPLACEMENT_USAGE, displacementFromFlags } from './height-map-file.ts';
+import { DISPLACEMENT_FLAGS, DISPLACEMENT_USAGE, displacementFromFlags, requireDisplacementReach } from './height-map-file.ts';
 
 const USAGE =
   'surface --model teapot|teacup|teaspoon|FILE --mode uniform|adaptive|mixed [--segments N] ' +
@@ -166,6 +166,7 @@ export const surfaceCommand: CliCommand = {
     const displaceFlags = displacementFromFlags(args);
     let displacement: SurfaceDisplacement | undefined;
     if (displaceFlags) {
+      requireDisplacementReach(patches, displaceFlags.options);
       displacement = { field: displaceFlags.field, ...displaceFlags.options, rule: displaceFlags.rule };
       if (mode === 'uniform' && f.has('displace-rule')) throw new CliUsageError('--displace-rule is used only with --mode adaptive or mixed (uniform samples the map where its grid falls)');
       if (displaceFlags.rule === 'subpixel') {

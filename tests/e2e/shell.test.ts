@@ -133,20 +133,53 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     await page.context().close();
   }, 900_000); // axe takes seconds a page under SwiftShader, and there are dozens of steps
 
-  it('returns renderer memory to its baseline after 100 step changes', async () => {
+  it('returns renderer memory and the JS heap to their baseline after 1,000 step changes through every lesson', async () => {
+    // The walk goes back and forth over every step of every lesson, so each figure is mounted and
+    // disposed many times, often before its worker answers (the displacement lesson used to leak a
+    // geometry exactly then). Slack: renderer counts exact; heap within HEAP_SLACK_BYTES after a GC.
+    const HEAP_SLACK_BYTES = 1_000_000;
+    const STEP_CHANGES = 1000;
     const { page, errors } = await openPage();
-    const baseline = await page.evaluate(() => window.__tessLab!.memory());
-    for (let i = 0; i < 100; i++) {
-      await page.keyboard.press(i % 10 < 5 ? 'ArrowRight' : 'ArrowLeft');
+    const cdp = await page.context().newCDPSession(page);
+    const measure = async (): Promise<{ geometries: number; textures: number; heap: number }> => {
+      // Twice: objects freed by the first collection's finalizers go in the second.
+      await cdp.send('HeapProfiler.collectGarbage');
+      await cdp.send('HeapProfiler.collectGarbage');
+      const { usedSize } = await cdp.send('Runtime.getHeapUsage');
+      const memory = await page.evaluate(() => window.__tessLab!.memory()!);
+      return { ...memory, heap: usedSize };
+    };
+    const home = async (): Promise<void> => {
+      await page.evaluate((hash) => (location.hash = hash), `#/${lessons[0]!.slug}/1`);
       await waitForFigure(page);
-    }
-    // After an even walk we are back on step 1.
-    expect(await stepOf(page)).toEqual({ lesson: 0, step: 0 });
-    const after = await page.evaluate(() => window.__tessLab!.memory());
-    expect(after).toEqual(baseline);
+    };
+    // One walk first, so every figure's code is loaded and the heap counts code once.
+    const walk = async (changes: number): Promise<Set<number>> => {
+      const seen = new Set<number>();
+      let forward = true;
+      for (let i = 0; i < changes; i++) {
+        const where = await stepOf(page);
+        seen.add(where.lesson);
+        const flat = lessons.slice(0, where.lesson).reduce((n, l) => n + l.steps.length, 0) + where.step;
+        if (flat === totalSteps - 1) forward = false;
+        if (flat === 0) forward = true;
+        await page.keyboard.press(forward ? 'ArrowRight' : 'ArrowLeft');
+        await waitForFigure(page);
+      }
+      return seen;
+    };
+    await walk(totalSteps - 1);
+    await home();
+    const baseline = await measure();
+    const seen = await walk(STEP_CHANGES);
+    expect(seen.size, 'the walk visits every lesson').toBe(lessons.length);
+    await home();
+    const after = await measure();
+    expect({ geometries: after.geometries, textures: after.textures }).toEqual({ geometries: baseline.geometries, textures: baseline.textures });
+    expect(after.heap, `heap ${baseline.heap} -> ${after.heap} bytes`).toBeLessThan(baseline.heap + HEAP_SLACK_BYTES);
     expect(errors).toEqual([]);
     await page.context().close();
-  }, 600_000);
+  }, 900_000);
 
   it('shows a message on WebGL context loss and draws again once it is restored', async () => {
     const { page } = await openPage(`#/${lessons[1]!.slug}/2`);

@@ -19,44 +19,67 @@
  *
  * Separators may be commas and/or whitespace; blank lines and lines starting with '#' are skipped
  * (and still counted for line numbers).
+ *
+ * Limits (each refused with its line number): MAX_FILE_PATCHES patches, MAX_FILE_CONTROL_POINTS
+ * points, coordinates within ±MAX_FILE_COORDINATE, lines of MAX_LINE_CHARS, MAX_PATCH_FILE_BYTES
+ * in all. Lines are read lazily and parsing stops at the first error.
  */
 import { TessInputError } from '../../core/errors.ts';
 import { createPatch, MAX_PATCH_DEGREE, type BezierPatch } from '../bezier-patch.ts';
 
 /** Largest patch count accepted from a file (an output-size guard, not a format rule). */
-export const MAX_FILE_PATCHES = 100_000;
+export const MAX_FILE_PATCHES = 65_536;
+/** Largest number of control points (bpt) or vertices (teaset) in a file: the largest legal model. */
+export const MAX_FILE_CONTROL_POINTS = 1 << 20;
+/**
+ * Largest coordinate magnitude: products and squares of such numbers (normals, distances) stay far
+ * from overflow, and the float32 meshes (up to 3.4e38) hold every point of the surface.
+ */
+export const MAX_FILE_COORDINATE = 1e30;
+/** No line of either format needs more (16 indices, or 3 numbers in full precision). */
+export const MAX_LINE_CHARS = 4096;
+/**
+ * A file bigger than this is refused before it is parsed: the largest legal model (1 048 576
+ * points of three 17-digit numbers, plus the patch lines) fits in it.
+ */
+export const MAX_PATCH_FILE_BYTES = 64 * 1024 * 1024;
 
 interface Line {
   number: number;
   fields: string[];
 }
 
-function meaningfulLines(text: string): Line[] {
-  const lines: Line[] = [];
-  const raw = text.split(/\r?\n/);
-  for (let k = 0; k < raw.length; k++) {
-    const trimmed = raw[k]!.trim();
-    if (trimmed === '' || trimmed.startsWith('#')) continue;
-    lines.push({ number: k + 1, fields: trimmed.split(/[\s,]+/).filter((f) => f !== '') });
-  }
-  return lines;
-}
-
+/**
+ * Meaningful lines one at a time, split only when asked for: a file is read as far as its first
+ * error, so a huge file with a bad line 1 is refused at once.
+ */
 class Reader {
-  private next = 0;
-  constructor(
-    private readonly lines: Line[],
-    private readonly totalLines: number,
-  ) {}
+  private position = 0;
+  private lineNumber = 0;
+  constructor(private readonly text: string) {}
+
+  next(): Line | null {
+    const text = this.text;
+    while (this.position < text.length) {
+      let end = text.indexOf('\n', this.position);
+      if (end < 0) end = text.length;
+      const start = this.position;
+      this.position = end + 1;
+      this.lineNumber++;
+      if (end - start > MAX_LINE_CHARS) {
+        throw new TessInputError(`line ${this.lineNumber}: longer than ${MAX_LINE_CHARS} characters, which no patch file line needs`);
+      }
+      const trimmed = text.slice(start, end).trim();
+      if (trimmed === '' || trimmed.startsWith('#')) continue;
+      return { number: this.lineNumber, fields: trimmed.split(/[\s,]+/).filter((f) => f !== '') };
+    }
+    return null;
+  }
 
   take(what: string): Line {
-    const line = this.lines[this.next++];
-    if (!line) throw new TessInputError(`line ${this.totalLines + 1}: file ended, expected ${what}`);
+    const line = this.next();
+    if (!line) throw new TessInputError(`line ${this.lineNumber + 1}: file ended, expected ${what}`);
     return line;
-  }
-
-  get remaining(): Line[] {
-    return this.lines.slice(this.next);
   }
 }
 
@@ -71,6 +94,16 @@ function numbersOf(line: Line, count: number, what: string): number[] {
   });
 }
 
+function pointOf(line: Line, what: string): number[] {
+  const point = numbersOf(line, 3, what);
+  for (const v of point) {
+    if (Math.abs(v) > MAX_FILE_COORDINATE) {
+      throw new TessInputError(`line ${line.number}: coordinates must be within ±${MAX_FILE_COORDINATE}, got ${v}`);
+    }
+  }
+  return point;
+}
+
 function countOf(line: Line, what: string, max: number): number {
   const [v] = numbersOf(line, 1, what);
   if (!(Number.isInteger(v) && v! >= 1 && v! <= max)) {
@@ -79,22 +112,23 @@ function countOf(line: Line, what: string, max: number): number {
   return v!;
 }
 
-/** Lines in the file, not counting the empty piece after a final newline. */
-function totalLineCount(text: string): number {
-  const lines = text.split(/\r?\n/);
-  return lines[lines.length - 1] === '' ? lines.length - 1 : lines.length;
+function requireFileSize(text: string): void {
+  if (text.length > MAX_PATCH_FILE_BYTES) {
+    throw new TessInputError(`the file has ${text.length} characters, more than the ${MAX_PATCH_FILE_BYTES} the largest legal model needs`);
+  }
 }
 
 /** Parses the Newell teaset text format into bicubic patches, in file order. */
 export function parseTeaset(text: string): BezierPatch[] {
-  const reader = new Reader(meaningfulLines(text), totalLineCount(text));
+  requireFileSize(text);
+  const reader = new Reader(text);
   const patchCount = countOf(reader.take('the patch count'), 'the patch count', MAX_FILE_PATCHES);
   const patchLines: Line[] = [];
   for (let p = 0; p < patchCount; p++) patchLines.push(reader.take(`16 vertex indices of patch ${p}`));
-  const vertexCount = countOf(reader.take('the vertex count'), 'the vertex count', 16 * MAX_FILE_PATCHES);
+  const vertexCount = countOf(reader.take('the vertex count'), 'the vertex count', MAX_FILE_CONTROL_POINTS);
   const vertices: number[][] = [];
-  for (let v = 0; v < vertexCount; v++) vertices.push(numbersOf(reader.take(`vertex ${v + 1}`), 3, 'x,y,z'));
-  const extra = reader.remaining[0];
+  for (let v = 0; v < vertexCount; v++) vertices.push(pointOf(reader.take(`vertex ${v + 1}`), 'x,y,z'));
+  const extra = reader.next();
   if (extra) throw new TessInputError(`line ${extra.number}: unexpected text after the ${vertexCount} vertices`);
 
   return patchLines.map((line, p) => {
@@ -112,9 +146,11 @@ export function parseTeaset(text: string): BezierPatch[] {
 
 /** Parses the .bpt format (patch count; per patch "m n" then (m+1)(n+1) lines "x y z"). */
 export function parseBpt(text: string): BezierPatch[] {
-  const reader = new Reader(meaningfulLines(text), totalLineCount(text));
+  requireFileSize(text);
+  const reader = new Reader(text);
   const patchCount = countOf(reader.take('the patch count'), 'the patch count', MAX_FILE_PATCHES);
   const patches: BezierPatch[] = [];
+  let pointCount = 0;
   for (let p = 0; p < patchCount; p++) {
     const header = reader.take(`the degrees "m n" of patch ${p}`);
     const [m, n] = numbersOf(header, 2, `m n (the degrees of patch ${p})`) as [number, number];
@@ -123,13 +159,17 @@ export function parseBpt(text: string): BezierPatch[] {
         throw new TessInputError(`line ${header.number}: a patch degree must be a whole number from 1 to ${MAX_PATCH_DEGREE}, got ${d}`);
       }
     }
+    pointCount += (m + 1) * (n + 1);
+    if (pointCount > MAX_FILE_CONTROL_POINTS) {
+      throw new TessInputError(`line ${header.number}: more than ${MAX_FILE_CONTROL_POINTS} control points in all, the largest model accepted`);
+    }
     const points: number[] = [];
     for (let k = 0; k < (m + 1) * (n + 1); k++) {
-      points.push(...numbersOf(reader.take(`control point ${k} of patch ${p}`), 3, 'x y z'));
+      points.push(...pointOf(reader.take(`control point ${k} of patch ${p}`), 'x y z'));
     }
     patches.push(createPatch(n, m, points));
   }
-  const extra = reader.remaining[0];
+  const extra = reader.next();
   if (extra) throw new TessInputError(`line ${extra.number}: unexpected text after the ${patchCount} patches`);
   return patches;
 }
@@ -139,12 +179,14 @@ export function parseBpt(text: string): BezierPatch[] {
  * file's has 2. Anything else is reported with its line number.
  */
 export function parsePatchFile(text: string): BezierPatch[] {
-  const lines = meaningfulLines(text);
-  const second = lines[1];
+  requireFileSize(text);
+  const reader = new Reader(text);
+  const first = reader.next();
+  const second = reader.next();
   if (second && second.fields.length === 16) return parseTeaset(text);
   if (second && second.fields.length === 2) return parseBpt(text);
-  if (!lines[0]) throw new TessInputError('line 1: the file is empty, expected a patch count');
-  if (!second) throw new TessInputError(`line ${lines[0].number + 1}: file ended after the patch count`);
+  if (!first) throw new TessInputError('line 1: the file is empty, expected a patch count');
+  if (!second) throw new TessInputError(`line ${first.number + 1}: file ended after the patch count`);
   throw new TessInputError(
     `line ${second.number}: expected 16 vertex indices (teaset format) or "m n" degrees (.bpt format), got ${second.fields.length} fields`,
   );
