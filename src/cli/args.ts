@@ -204,6 +204,8 @@ export function subdivisionOptionsFromFlags(args: ParsedArgs): SubdivisionOption
 /** Where a command writes. Tests pass their own. */
 export interface CliIo {
   stdout(text: string): void;
+  /** Progress lines of long jobs (progress.ts); absent: none. */
+  stderr?(text: string): void;
 }
 
 /** One `npm run tess -- <name> ...` command. */

@@ -22,7 +22,7 @@
  * maxError is then measured against the displaced surface, with samples at most half a texel apart
  * (meanError is null: the displaced measure has none), and the stats add a "displacement" entry.
  */
-import { readFileSync, writeFileSync } from 'node:fs';
+import { readFileSync, statSync } from 'node:fs';
 import { type AdaptiveSurfaceOptions, MAX_LEAVES_HARD_CAP, tessellateAdaptive } from '../tess/surfaces/adaptive-tessellate.ts';
 import type { BezierPatch } from '../tess/patches/bezier-patch.ts';
 import { displacedPatches } from '../tess/displacement/displaced-patch.ts';
@@ -32,7 +32,7 @@ import type { MinMaxMipmap } from '../tess/displacement/minmax-mipmap.ts';
 import type { Mesh } from '../tess/core/mesh.ts';
 import { tessellateMixed, MAX_DICE, type MixedSurfaceOptions } from '../tess/surfaces/mixed-tessellate.ts';
 import { MODEL_NAMES, isModelName, getModel } from '../tess/patches/models/index.ts';
-import { parsePatchFile } from '../tess/patches/models/patch-formats.ts';
+import { MAX_PATCH_FILE_BYTES, parsePatchFile } from '../tess/patches/models/patch-formats.ts';
 import { measureSurfaceError } from '../tess/surfaces/surface-error.ts';
 import { MAX_UNIFORM_SEGMENTS, tessellateUniform } from '../tess/surfaces/uniform-tessellate.ts';
 import {
@@ -45,6 +45,9 @@ import {
   parseNumberFlag,
   subdivisionOptionsFromFlags,
 } from './args.ts';
+import { objChunks } from './obj-file.ts';
+import { requireWritableTarget, writeFileAtomically } from './output-file.ts';
+import { createProgress } from './progress.ts';
 import { DISPLACEMENT_FLAGS, DISPLACEMENT_USAGE, displacementFromFlags, requireDisplacementReach } from './height-map-file.ts';
 
 const USAGE =
@@ -75,8 +78,15 @@ export function loadModelPatches(model: string): readonly BezierPatch[] {
   if (isModelName(model)) return getModel(model).patches;
   let text: string;
   try {
+    // The size first: a file larger than the largest legal model is refused before it is read.
+    const stat = statSync(model);
+    if (!stat.isFile()) throw new CliUsageError(`--model "${model}" is not a file`);
+    if (stat.size > MAX_PATCH_FILE_BYTES) {
+      throw new CliUsageError(`--model "${model}" is ${stat.size} bytes, more than the ${MAX_PATCH_FILE_BYTES} the largest legal model needs`);
+    }
     text = readFileSync(model, 'utf8');
   } catch (error) {
+    if (error instanceof CliUsageError) throw error;
     const code = (error as { code?: string }).code ?? 'unreadable';
     throw new CliUsageError(`--model "${model}" is neither a model (${MODEL_NAMES.join(', ')}) nor a readable file (${code})`);
   }
@@ -88,34 +98,7 @@ export function loadModelPatches(model: string): readonly BezierPatch[] {
   }
 }
 
-/** Wavefront OBJ of a surface mesh: one group per patch, v/vt/vn with the same index per corner. */
-export function meshToObj(mesh: Mesh, patchCount: number, header = 'Tessellation Lab surface'): string {
-  const out: string[] = [`# ${header}`, `# ${mesh.positions.length / 3} vertices, ${mesh.indices.length / 3} triangles`];
-  const P = mesh.positions, N = mesh.normals, ST = mesh.params;
-  // The shortest decimal that reads back as the same float32 (1.4, not 1.399999976158142).
-  const f = (x: number): string => {
-    for (let digits = 6; digits < 9; digits++) {
-      const short = Number(x.toPrecision(digits));
-      if (Math.fround(short) === x) return String(short);
-    }
-    return String(Number(x.toPrecision(9)));
-  };
-  for (let v = 0; v < P.length / 3; v++) out.push(`v ${f(P[v * 3]!)} ${f(P[v * 3 + 1]!)} ${f(P[v * 3 + 2]!)}`);
-  for (let v = 0; v < ST.length / 2; v++) out.push(`vt ${f(ST[v * 2]!)} ${f(ST[v * 2 + 1]!)}`);
-  for (let v = 0; v < N.length / 3; v++) out.push(`vn ${f(N[v * 3]!)} ${f(N[v * 3 + 1]!)} ${f(N[v * 3 + 2]!)}`);
-  // Faces grouped by patch (a triangle's patch is its first corner's).
-  const byPatch: number[][] = Array.from({ length: patchCount }, () => []);
-  const I = mesh.indices;
-  for (let k = 0; k < I.length; k += 3) byPatch[mesh.patchIds[I[k]!]!]!.push(k);
-  byPatch.forEach((tris, p) => {
-    out.push(`g patch-${p}`);
-    for (const k of tris) {
-      const a = I[k]! + 1, b = I[k + 1]! + 1, c = I[k + 2]! + 1;
-      out.push(`f ${a}/${a}/${a} ${b}/${b}/${b} ${c}/${c}/${c}`);
-    }
-  });
-  return `${out.join('\n')}\n`;
-}
+export { meshToObj } from './obj-file.ts';
 
 function median(values: number[]): number {
   const sorted = values.toSorted((a, b) => a - b);
@@ -134,18 +117,19 @@ function measureDisplaced(
   mesh: Mesh,
   samplesPerEdge: number,
   camera: ReturnType<typeof cameraFromFlags> | undefined,
+  onProgress: (fraction: number) => void,
 ): { maxError: number; meanError: number; triangles: number; vertices: number } {
   const map = (displacement.field as { mipmap?: MinMaxMipmap }).mipmap?.map;
   const spacing = 0.5 / (map ? Math.max(map.width, map.height) : 256);
   const surfaces = displacedPatches(patches, displacement.field, displacement);
-  const report = measureDisplacedError(surfaces, mesh, { maxParamSpacing: spacing, samplesPerEdge, ...(camera ? { camera } : {}) });
+  const report = measureDisplacedError(surfaces, mesh, { maxParamSpacing: spacing, samplesPerEdge, onProgress, ...(camera ? { camera } : {}) });
   return { maxError: report.maxError, meanError: NaN, triangles: mesh.indices.length / 3, vertices: mesh.positions.length / 3 };
 }
 
 export const surfaceCommand: CliCommand = {
   summary: 'tessellate Bezier patches (teaset, presets or a file) uniform, adaptive or mixed; write OBJ, print stats',
   usage: USAGE,
-  run(argv, io) {
+  async run(argv, io) {
     const args = parseFlags(argv, FLAGS);
     const f = args.flags;
     if (args.positionals.length > 0) throw new CliUsageError(`unexpected argument "${args.positionals[0] ?? ''}" (usage: ${USAGE})`);
@@ -162,6 +146,8 @@ export const surfaceCommand: CliCommand = {
     const repeat = parseIntegerFlag('repeat', f.get('repeat') ?? '1', 1, 1000);
     const errorSamples = parseIntegerFlag('error-samples', f.get('error-samples') ?? '4', 1, 64);
     const stitch = !f.has('no-stitch');
+    const out = f.get('out');
+    if (out !== undefined) requireWritableTarget('out', out);
     const patches = loadModelPatches(model);
     const displaceFlags = displacementFromFlags(args);
     let displacement: SurfaceDisplacement | undefined;
@@ -238,25 +224,30 @@ export const surfaceCommand: CliCommand = {
       };
     }
 
+    const progress = createProgress('tess surface', io.stderr);
     const times: number[] = [];
     let mesh: Mesh | undefined;
     for (let k = 0; k < repeat; k++) {
+      progress.report(repeat > 1 ? `tessellating, run ${k + 1} of ${repeat}` : 'tessellating');
       const t0 = performance.now();
       mesh = run();
       times.push(performance.now() - t0);
     }
     if (!mesh) throw new Error('no run');
+    progress.report(`measuring the error of ${mesh.indices.length / 3} triangles`);
     const measured = displacement
-      ? measureDisplaced(patches, displacement, mesh, errorSamples, errorCamera)
+      ? measureDisplaced(patches, displacement, mesh, errorSamples, errorCamera, (fraction) => progress.report('measuring the error', fraction))
       : measureSurfaceError(patches, mesh, errorCamera ? { camera: errorCamera, samplesPerEdge: errorSamples } : { samplesPerEdge: errorSamples });
     if (displaceFlags) details.displacement = { source: f.get('displace'), amplitude: displaceFlags.options.amplitude, rule: displaceFlags.rule };
-    const out = f.get('out');
     if (out !== undefined) {
-      try {
-        writeFileSync(out, meshToObj(mesh, patches.length, `${model} ${mode}`));
-      } catch (error) {
-        throw new CliUsageError(`--out "${out}" cannot be written (${(error as { code?: string }).code ?? 'error'})`);
-      }
+      const written = mesh;
+      const vertices = written.positions.length / 3;
+      // v, vt, vn lines, then faces: about 90 bytes a vertex and 40 a triangle.
+      const expectedBytes = vertices * 90 + (written.indices.length / 3) * 40;
+      progress.report(`writing ${out}`, 0);
+      await writeFileAtomically('out', out, objChunks(written, patches.length, `${model} ${mode}`), (bytes) =>
+        progress.report(`writing ${out}`, Math.min(1, bytes / expectedBytes)),
+      );
     }
     const stats = {
       triangles: measured.triangles,

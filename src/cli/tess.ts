@@ -50,7 +50,7 @@ export async function runTess(argv: readonly string[], io: CliIo, stderr: (text:
     return 0;
   }
   try {
-    await command.run(rest, io);
+    await command.run(rest, { stderr, ...io });
     return 0;
   } catch (error) {
     if (error instanceof CliUsageError || error instanceof TessInputError) {
