@@ -74,18 +74,28 @@ export const curveCommand: CliCommand = {
       ...(options.camera ? { camera: options.camera } : {}),
     });
 
-    const d = result.dimension;
-    const points: number[][] = [];
-    for (let i = 0; i < result.params.length; i++) points.push(Array.from(result.points.subarray(i * d, (i + 1) * d)));
-    const output = {
-      params: Array.from(result.params),
-      points,
+    const rest = {
       segments: result.segments,
       maxError: Number.isFinite(error.maxError) ? error.maxError : null,
       maxDepthReached: result.maxDepthReached,
       capped: result.capped,
       errorUnit: error.unit,
     };
-    io.stdout(`${JSON.stringify(output)}\n`);
+    // The same JSON as JSON.stringify of the whole, written in chunks: 4 million points as one
+    // string (and its arrays of arrays) took over a gigabyte.
+    const d = result.dimension;
+    const count = result.params.length;
+    const CHUNK = 65_536;
+    io.stdout('{"params":[');
+    for (let i = 0; i < count; i += CHUNK) {
+      io.stdout(`${i > 0 ? ',' : ''}${Array.from(result.params.subarray(i, Math.min(count, i + CHUNK)), String).join(',')}`);
+    }
+    io.stdout('],"points":[');
+    for (let i = 0; i < count; i += CHUNK) {
+      const part: string[] = [];
+      for (let k = i; k < Math.min(count, i + CHUNK); k++) part.push(`[${Array.from(result.points.subarray(k * d, (k + 1) * d), String).join(',')}]`);
+      io.stdout(`${i > 0 ? ',' : ''}${part.join(',')}`);
+    }
+    io.stdout(`],${JSON.stringify(rest).slice(1)}\n`);
   },
 };

@@ -27,7 +27,7 @@ import { type AdaptiveSurfaceOptions, MAX_LEAVES_HARD_CAP, tessellateAdaptive } 
 import type { BezierPatch } from '../tess/patches/bezier-patch.ts';
 import { displacedPatches } from '../tess/displacement/displaced-patch.ts';
 import type { SurfaceDisplacement } from '../tess/displacement/displaced-tessellation.ts';
-import { measureDisplacedError } from '../tess/displacement/displaced-error.ts';
+import { displacedSamplesPerEdge, measureDisplacedError } from '../tess/displacement/displaced-error.ts';
 import type { MinMaxMipmap } from '../tess/displacement/minmax-mipmap.ts';
 import type { Mesh } from '../tess/core/mesh.ts';
 import { tessellateMixed, MAX_DICE, type MixedSurfaceOptions } from '../tess/surfaces/mixed-tessellate.ts';
@@ -100,6 +100,44 @@ export function loadModelPatches(model: string): readonly BezierPatch[] {
 
 export { meshToObj } from './obj-file.ts';
 
+/**
+ * Output and work limits of the command, so every legal command line ends in well under a minute
+ * on a small machine: triangles written, leaves of the adaptive splitter, error samples (fewer
+ * per triangle, or sparser under displacement, beyond it; the stats say how many), time spent on
+ * --repeat runs.
+ */
+export const SURFACE_LIMITS = {
+  maxTriangles: 1 << 22,
+  maxLeaves: 1 << 20,
+  maxErrorSamples: 1 << 25,
+  repeatBudgetMs: 20_000,
+} as const;
+
+/** Samples per triangle of a barycentric grid with k steps per edge. */
+function gridSamples(k: number): number {
+  return ((k + 1) * (k + 2)) / 2;
+}
+
+/** The largest samples per edge, at most `wanted`, that keeps the measurement within the budget. */
+function plainErrorSamples(triangles: number, wanted: number): number {
+  let k = wanted;
+  while (k > 1 && triangles * gridSamples(k) > SURFACE_LIMITS.maxErrorSamples) k--;
+  return k;
+}
+
+/** The sample spacing of the displaced measure: half a texel, doubled until the samples fit the budget. */
+function displacedErrorSpacing(mesh: Mesh, kMin: number, halfTexel: number): number {
+  const { params: ST, indices: I } = mesh;
+  for (let spacing = halfTexel; ; spacing *= 2) {
+    let samples = 0;
+    for (let k = 0; k < I.length && samples <= SURFACE_LIMITS.maxErrorSamples; k += 3) {
+      const a = I[k]! * 2, b = I[k + 1]! * 2, c = I[k + 2]! * 2;
+      samples += gridSamples(displacedSamplesPerEdge(ST[a]!, ST[a + 1]!, ST[b]!, ST[b + 1]!, ST[c]!, ST[c + 1]!, kMin, spacing));
+    }
+    if (samples <= SURFACE_LIMITS.maxErrorSamples || spacing > 1) return spacing;
+  }
+}
+
 function median(values: number[]): number {
   const sorted = values.toSorted((a, b) => a - b);
   const mid = sorted.length >> 1;
@@ -118,12 +156,13 @@ function measureDisplaced(
   samplesPerEdge: number,
   camera: ReturnType<typeof cameraFromFlags> | undefined,
   onProgress: (fraction: number) => void,
-): { maxError: number; meanError: number; triangles: number; vertices: number } {
+): { maxError: number; meanError: number; triangles: number; vertices: number; errorSpacing: number; errorSamples: number } {
   const map = (displacement.field as { mipmap?: MinMaxMipmap }).mipmap?.map;
-  const spacing = 0.5 / (map ? Math.max(map.width, map.height) : 256);
+  const kMin = plainErrorSamples(mesh.indices.length / 3, samplesPerEdge);
+  const spacing = displacedErrorSpacing(mesh, kMin, 0.5 / (map ? Math.max(map.width, map.height) : 256));
   const surfaces = displacedPatches(patches, displacement.field, displacement);
-  const report = measureDisplacedError(surfaces, mesh, { maxParamSpacing: spacing, samplesPerEdge, onProgress, ...(camera ? { camera } : {}) });
-  return { maxError: report.maxError, meanError: NaN, triangles: mesh.indices.length / 3, vertices: mesh.positions.length / 3 };
+  const report = measureDisplacedError(surfaces, mesh, { maxParamSpacing: spacing, samplesPerEdge: kMin, onProgress, ...(camera ? { camera } : {}) });
+  return { maxError: report.maxError, meanError: NaN, triangles: mesh.indices.length / 3, vertices: mesh.positions.length / 3, errorSpacing: spacing, errorSamples: kMin };
 }
 
 export const surfaceCommand: CliCommand = {
@@ -169,6 +208,13 @@ export const surfaceCommand: CliCommand = {
       only(['tolerance', 'pixels', 'rules', 'min-depth', 'max-depth', 'max-angle', 'max-ratio', 'max-leaves', 'centre-only', 'no-stitch', 'camera', 'displace-rule'], 'adaptive or mixed');
       only(['subpatch-pixels', 'subpatch-size', 'dice'], 'mixed');
       const segments = parseIntegerFlag('segments', f.get('segments') ?? '16', 1, MAX_UNIFORM_SEGMENTS);
+      const triangles = patches.length * 2 * segments * segments;
+      if (triangles > SURFACE_LIMITS.maxTriangles) {
+        const largest = Math.floor(Math.sqrt(SURFACE_LIMITS.maxTriangles / (2 * patches.length)));
+        throw new CliUsageError(
+          `--segments ${segments} on ${patches.length} patches makes ${triangles} triangles, more than the ${SURFACE_LIMITS.maxTriangles} the command writes; give --segments ${largest} or less`,
+        );
+      }
       details.segments = segments;
       run = () => tessellateUniform(patches, segments, segments, displacement ? { displacement } : {});
     } else if (mode === 'adaptive') {
@@ -177,7 +223,7 @@ export const surfaceCommand: CliCommand = {
       const options: AdaptiveSurfaceOptions = { ...subdivisionOptionsFromFlags(args), stitch };
       if (displacement) options.displacement = displacement;
       const maxLeaves = f.get('max-leaves');
-      if (maxLeaves !== undefined) options.maxLeaves = parseIntegerFlag('max-leaves', maxLeaves, 1, MAX_LEAVES_HARD_CAP);
+      if (maxLeaves !== undefined) options.maxLeaves = parseIntegerFlag('max-leaves', maxLeaves, 1, Math.min(MAX_LEAVES_HARD_CAP, SURFACE_LIMITS.maxLeaves));
       const centreOnly = f.get('centre-only');
       if (centreOnly !== undefined) {
         if (centreOnly !== 'both' && centreOnly !== 'larger-edge') throw new CliUsageError(`--centre-only must be both or larger-edge, got "${centreOnly}"`);
@@ -232,18 +278,30 @@ export const surfaceCommand: CliCommand = {
       const t0 = performance.now();
       mesh = run();
       times.push(performance.now() - t0);
+      // --repeat is for timing: it stops once the runs took the budget, and the stats say how many ran.
+      if (k + 1 < repeat && times.reduce((a, b) => a + b, 0) > SURFACE_LIMITS.repeatBudgetMs) break;
     }
     if (!mesh) throw new Error('no run');
-    progress.report(`measuring the error of ${mesh.indices.length / 3} triangles`);
-    const measured = displacement
-      ? measureDisplaced(patches, displacement, mesh, errorSamples, errorCamera, (fraction) => progress.report('measuring the error', fraction))
-      : measureSurfaceError(patches, mesh, errorCamera ? { camera: errorCamera, samplesPerEdge: errorSamples } : { samplesPerEdge: errorSamples });
+    if (repeat > 1) details.runs = times.length;
+    const triangleCount = mesh.indices.length / 3;
+    progress.report(`measuring the error of ${triangleCount} triangles`);
+    let measured: { maxError: number; meanError: number; triangles: number; vertices: number };
+    if (displacement) {
+      const report = measureDisplaced(patches, displacement, mesh, errorSamples, errorCamera, (fraction) => progress.report('measuring the error', fraction));
+      details.errorSamples = report.errorSamples;
+      details.errorSpacing = report.errorSpacing;
+      measured = report;
+    } else {
+      const samplesPerEdge = plainErrorSamples(triangleCount, errorSamples);
+      details.errorSamples = samplesPerEdge;
+      measured = measureSurfaceError(patches, mesh, errorCamera ? { camera: errorCamera, samplesPerEdge } : { samplesPerEdge });
+    }
     if (displaceFlags) details.displacement = { source: f.get('displace'), amplitude: displaceFlags.options.amplitude, rule: displaceFlags.rule };
     if (out !== undefined) {
       const written = mesh;
       const vertices = written.positions.length / 3;
-      // v, vt, vn lines, then faces: about 90 bytes a vertex and 40 a triangle.
-      const expectedBytes = vertices * 90 + (written.indices.length / 3) * 40;
+      // v, vt, vn lines, then faces: about 100 bytes a vertex and 45 a triangle.
+      const expectedBytes = vertices * 100 + (written.indices.length / 3) * 45;
       progress.report(`writing ${out}`, 0);
       await writeFileAtomically('out', out, objChunks(written, patches.length, `${model} ${mode}`), (bytes) =>
         progress.report(`writing ${out}`, Math.min(1, bytes / expectedBytes)),

@@ -137,9 +137,11 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     // The walk goes back and forth over every step of every lesson, so each figure is mounted and
     // disposed many times, often before its worker answers (the displacement lesson used to leak a
     // geometry exactly then). Slack: renderer counts exact; heap within HEAP_SLACK_BYTES after a GC.
+    // Fast navigation: the steps change inside the page (one round trip per 100), each shown for one
+    // frame, in a small viewport (the software renderer's cost grows with the pixels).
     const HEAP_SLACK_BYTES = 1_000_000;
     const STEP_CHANGES = 1000;
-    const { page, errors } = await openPage();
+    const { page, errors } = await openPage('', { viewport: { width: 640, height: 480 } });
     const cdp = await page.context().newCDPSession(page);
     const measure = async (): Promise<{ geometries: number; textures: number; heap: number }> => {
       // Twice: objects freed by the first collection's finalizers go in the second.
@@ -149,31 +151,32 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
       const memory = await page.evaluate(() => window.__tessLab!.memory()!);
       return { ...memory, heap: usedSize };
     };
-    const home = async (): Promise<void> => {
-      await page.evaluate((hash) => (location.hash = hash), `#/${lessons[0]!.slug}/1`);
-      await waitForFigure(page);
-    };
-    // One walk first, so every figure's code is loaded and the heap counts code once.
-    const walk = async (changes: number): Promise<Set<number>> => {
-      const seen = new Set<number>();
-      let forward = true;
-      for (let i = 0; i < changes; i++) {
-        const where = await stepOf(page);
-        seen.add(where.lesson);
-        const flat = lessons.slice(0, where.lesson).reduce((n, l) => n + l.steps.length, 0) + where.step;
-        if (flat === totalSteps - 1) forward = false;
-        if (flat === 0) forward = true;
-        await page.keyboard.press(forward ? 'ArrowRight' : 'ArrowLeft');
-        await waitForFigure(page);
+    const allSteps = lessons.flatMap((lesson) => lesson.steps.map((_, k) => `#/${lesson.slug}/${k + 1}`));
+    // Forth and back over every step, as often as it takes.
+    const pingPong = [...allSteps.slice(1), ...allSteps.slice(0, -1).reverse()];
+    const walk = async (hashes: string[]): Promise<void> => {
+      for (let start = 0; start < hashes.length; start += 100) {
+        await page.evaluate(async (batch) => {
+          const later = (ms: number): Promise<void> => new Promise((done) => setTimeout(done, ms));
+          for (const hash of batch) {
+            location.hash = hash;
+            await later(0);
+            while (!window.__tessLab!.ready) await later(5);
+            await new Promise((done) => requestAnimationFrame(() => done(null)));
+          }
+        }, hashes.slice(start, start + 100));
       }
-      return seen;
     };
-    await walk(totalSteps - 1);
-    await home();
+    const home = allSteps[0]!;
+    // One walk first, so every figure's code is loaded and the heap counts it in the baseline too.
+    await walk([...allSteps.slice(1), home]);
+    await waitForFigure(page);
     const baseline = await measure();
-    const seen = await walk(STEP_CHANGES);
-    expect(seen.size, 'the walk visits every lesson').toBe(lessons.length);
-    await home();
+    const hashes = Array.from({ length: STEP_CHANGES - 1 }, (_, k) => pingPong[k % pingPong.length]!);
+    expect(new Set(hashes.map((h) => h.split('/')[1])).size, 'the walk visits every lesson').toBe(lessons.length);
+    await walk([...hashes, home]);
+    await waitForFigure(page);
+    expect(await stepOf(page)).toEqual({ lesson: 0, step: 0 });
     const after = await measure();
     expect({ geometries: after.geometries, textures: after.textures }).toEqual({ geometries: baseline.geometries, textures: baseline.textures });
     expect(after.heap, `heap ${baseline.heap} -> ${after.heap} bytes`).toBeLessThan(baseline.heap + HEAP_SLACK_BYTES);

@@ -9,7 +9,7 @@
 import { AmbientLight, DirectionalLight, Mesh, MeshBasicMaterial, Scene } from 'three';
 import type { FigureContext } from '../figure.ts';
 import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
-import type { DisplacedSurface } from '../../tess/displacement/displacement.ts';
+import type { DisplacedSurface } from '../../tess/displacement/displaced-surface.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry, type PatchStage } from '../surfaces/patch-stage.ts';
 import { createPyramidView, type PyramidView } from './displacement-pyramid.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';

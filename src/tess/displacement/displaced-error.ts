@@ -38,6 +38,12 @@ export interface DisplacedErrorReport {
   samples: number;
 }
 
+/** Samples per edge measureDisplacedError takes on the triangle with these (s, t) corners. */
+export function displacedSamplesPerEdge(sa: number, ta: number, sb: number, tb: number, sc: number, tc: number, kMin: number, spacing: number): number {
+  const longest = Math.max(Math.hypot(sb - sa, tb - ta), Math.hypot(sc - sb, tc - tb), Math.hypot(sa - sc, ta - tc));
+  return Math.min(MAX_SAMPLES_PER_EDGE, Math.max(kMin, Math.ceil(longest / spacing)));
+}
+
 /**
  * Measured parametric deviation of `mesh` from the displaced surfaces (mesh.patchIds index
  * `surfaces`): for each triangle and each sample with barycentric weights (a, b, c),
@@ -68,8 +74,7 @@ export function measureDisplacedError(
     const surface = surfaces[patch];
     if (!surface) throw new TessInputError(`mesh vertex ${ia} names patch ${patch}, but only ${surfaces.length} surfaces were given`);
     const sa = ST[ia * 2]!, ta = ST[ia * 2 + 1]!, sb = ST[ib * 2]!, tb = ST[ib * 2 + 1]!, scc = ST[ic * 2]!, tc = ST[ic * 2 + 1]!;
-    const longest = Math.max(Math.hypot(sb - sa, tb - ta), Math.hypot(scc - sb, tc - tb), Math.hypot(sa - scc, ta - tc));
-    const k = Math.min(MAX_SAMPLES_PER_EDGE, Math.max(kMin, Math.ceil(longest / spacing)));
+    const k = displacedSamplesPerEdge(sa, ta, sb, tb, scc, tc, kMin, spacing);
     for (let i = 0; i <= k; i++) {
       for (let j = 0; j <= k - i; j++) {
         const wb = i / k, wc = j / k, wa = 1 - wb - wc;
