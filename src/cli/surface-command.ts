@@ -109,7 +109,11 @@ export { meshToObj } from './obj-file.ts';
 export const SURFACE_LIMITS = {
   maxTriangles: 1 << 22,
   maxLeaves: 1 << 20,
+  /** Displaced splitting costs a height-range query per test: half the leaves. */
+  maxDisplacedLeaves: 1 << 19,
   maxErrorSamples: 1 << 25,
+  /** A displaced sample evaluates the patch, its frame and the map: a quarter of the samples. */
+  maxDisplacedErrorSamples: 1 << 23,
   repeatBudgetMs: 20_000,
 } as const;
 
@@ -119,9 +123,9 @@ function gridSamples(k: number): number {
 }
 
 /** The largest samples per edge, at most `wanted`, that keeps the measurement within the budget. */
-function plainErrorSamples(triangles: number, wanted: number): number {
+function plainErrorSamples(triangles: number, wanted: number, budget: number = SURFACE_LIMITS.maxErrorSamples): number {
   let k = wanted;
-  while (k > 1 && triangles * gridSamples(k) > SURFACE_LIMITS.maxErrorSamples) k--;
+  while (k > 1 && triangles * gridSamples(k) > budget) k--;
   return k;
 }
 
@@ -130,11 +134,11 @@ function displacedErrorSpacing(mesh: Mesh, kMin: number, halfTexel: number): num
   const { params: ST, indices: I } = mesh;
   for (let spacing = halfTexel; ; spacing *= 2) {
     let samples = 0;
-    for (let k = 0; k < I.length && samples <= SURFACE_LIMITS.maxErrorSamples; k += 3) {
+    for (let k = 0; k < I.length && samples <= SURFACE_LIMITS.maxDisplacedErrorSamples; k += 3) {
       const a = I[k]! * 2, b = I[k + 1]! * 2, c = I[k + 2]! * 2;
       samples += gridSamples(displacedSamplesPerEdge(ST[a]!, ST[a + 1]!, ST[b]!, ST[b + 1]!, ST[c]!, ST[c + 1]!, kMin, spacing));
     }
-    if (samples <= SURFACE_LIMITS.maxErrorSamples || spacing > 1) return spacing;
+    if (samples <= SURFACE_LIMITS.maxDisplacedErrorSamples || spacing > 1) return spacing;
   }
 }
 
@@ -158,7 +162,7 @@ function measureDisplaced(
   onProgress: (fraction: number) => void,
 ): { maxError: number; meanError: number; triangles: number; vertices: number; errorSpacing: number; errorSamples: number } {
   const map = (displacement.field as { mipmap?: MinMaxMipmap }).mipmap?.map;
-  const kMin = plainErrorSamples(mesh.indices.length / 3, samplesPerEdge);
+  const kMin = plainErrorSamples(mesh.indices.length / 3, samplesPerEdge, SURFACE_LIMITS.maxDisplacedErrorSamples);
   const spacing = displacedErrorSpacing(mesh, kMin, 0.5 / (map ? Math.max(map.width, map.height) : 256));
   const surfaces = displacedPatches(patches, displacement.field, displacement);
   const report = measureDisplacedError(surfaces, mesh, { maxParamSpacing: spacing, samplesPerEdge: kMin, onProgress, ...(camera ? { camera } : {}) });
@@ -223,7 +227,8 @@ export const surfaceCommand: CliCommand = {
       const options: AdaptiveSurfaceOptions = { ...subdivisionOptionsFromFlags(args), stitch };
       if (displacement) options.displacement = displacement;
       const maxLeaves = f.get('max-leaves');
-      if (maxLeaves !== undefined) options.maxLeaves = parseIntegerFlag('max-leaves', maxLeaves, 1, Math.min(MAX_LEAVES_HARD_CAP, SURFACE_LIMITS.maxLeaves));
+      const leavesLimit = Math.min(MAX_LEAVES_HARD_CAP, displacement ? SURFACE_LIMITS.maxDisplacedLeaves : SURFACE_LIMITS.maxLeaves);
+      if (maxLeaves !== undefined) options.maxLeaves = parseIntegerFlag('max-leaves', maxLeaves, 1, leavesLimit);
       const centreOnly = f.get('centre-only');
       if (centreOnly !== undefined) {
         if (centreOnly !== 'both' && centreOnly !== 'larger-edge') throw new CliUsageError(`--centre-only must be both or larger-edge, got "${centreOnly}"`);
