@@ -153,7 +153,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     };
     const allSteps = lessons.flatMap((lesson) => lesson.steps.map((_, k) => `#/${lesson.slug}/${k + 1}`));
     // Forth and back over every step, as often as it takes.
-    const pingPong = [...allSteps.slice(1), ...allSteps.slice(0, -1).reverse()];
+    const pingPong = [...allSteps.slice(1), ...allSteps.slice(0, -1).toReversed()];
     const walk = async (hashes: string[]): Promise<void> => {
       for (let start = 0; start < hashes.length; start += 100) {
         await page.evaluate(async (batch) => {

@@ -1,18 +1,10 @@
-import { spawnSync } from 'node:child_process';
-import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { CliUsageError, parseFlags, subdivisionOptionsFromFlags } from '../../../src/cli/args.ts';
 import { runTess } from '../../../src/cli/tess.ts';
+import { runCli, spawnCli } from './cli-runner.ts';
 import { bezierCurveFromPoints } from '../../../src/tess/curves/bezier-curve.ts';
 import { tessellateCurve } from '../../../src/tess/curves/curve-tessellate.ts';
 
-const root = fileURLToPath(new URL('../../..', import.meta.url));
-
-/** Runs the real entry point as `node --import tsx src/cli/tess.ts ...`. */
-function tess(...args: string[]): { status: number | null; stdout: string; stderr: string } {
-  const r = spawnSync(process.execPath, ['--import', 'tsx', 'src/cli/tess.ts', ...args], { cwd: root, encoding: 'utf8' });
-  return { status: r.status, stdout: r.stdout, stderr: r.stderr };
-}
 
 interface CurveJson {
   params: number[];
@@ -24,9 +16,9 @@ interface CurveJson {
   errorUnit: string;
 }
 
-describe('npm run tess -- curve (spawned)', () => {
-  it('prints the polyline as JSON, the same as tessellateCurve', () => {
-    const r = tess('curve', '--control', '0,0 0.3,0.6 0.7,-0.6 1,0', '--tolerance', '0.05', '--rules', 'midpoint,quarter');
+describe('npm run tess -- curve', () => {
+  it('prints the polyline as JSON, the same as tessellateCurve (the real process)', () => {
+    const r = spawnCli('curve', '--control', '0,0 0.3,0.6 0.7,-0.6 1,0', '--tolerance', '0.05', '--rules', 'midpoint,quarter');
     expect(r.stderr).toBe('');
     expect(r.status).toBe(0);
     const out = JSON.parse(r.stdout) as CurveJson;
@@ -48,8 +40,8 @@ describe('npm run tess -- curve (spawned)', () => {
     expect(out.errorUnit).toBe('world');
   });
 
-  it('tessellates in pixels through a camera; 3D points stay 3D', () => {
-    const r = tess(
+  it('tessellates in pixels through a camera; 3D points stay 3D', async () => {
+    const r = await runCli(
       'curve',
       '--control=0,0,0 1,2,-1 2,0,-2',
       '--pixels',
@@ -68,8 +60,8 @@ describe('npm run tess -- curve (spawned)', () => {
     expect(out.maxError).toBeLessThanOrEqual(0.5);
   });
 
-  it('reports the depth cap', () => {
-    const r = tess('curve', '--control', '0,0 1,2 2,0', '--tolerance', '1e-9', '--max-depth', '3');
+  it('reports the depth cap', async () => {
+    const r = await runCli('curve', '--control', '0,0 1,2 2,0', '--tolerance', '1e-9', '--max-depth', '3');
     const out = JSON.parse(r.stdout) as CurveJson;
     expect(out.maxDepthReached).toBe(true);
     expect(out.segments).toBe(8);
@@ -98,16 +90,8 @@ describe('npm run tess -- curve (spawned)', () => {
     ['unknown command', ['spline'], /unknown command "spline"/],
     ['no command', [], /give a command: curve/],
   ])('exits 2 with one line for %s', async (name, args, message) => {
-    // Spawning costs ~0.5 s, so a few cases run the real process and the rest call runTess.
-    const spawned = ['tolerance 0', 'bad camera', 'unknown rule', 'degree 8', 'no command'].includes(name);
-    let status: number | null;
-    let stdout = '';
-    let stderr = '';
-    if (spawned) {
-      ({ status, stdout, stderr } = tess(...args));
-    } else {
-      status = await runTess(args, { stdout: (t) => (stdout += t) }, (t) => (stderr += t));
-    }
+    // One case runs the real process (its exit status and streams); the rest call runTess.
+    const { status, stdout, stderr } = name === 'no command' ? spawnCli(...args) : await runCli(...args);
     expect(status).toBe(2);
     expect(stdout).toBe('');
     const lines = stderr.split('\n').filter((l) => l !== '');
@@ -115,8 +99,8 @@ describe('npm run tess -- curve (spawned)', () => {
     expect(lines[0]).toMatch(message);
   });
 
-  it('--help prints usage and exits 0', () => {
-    const r = tess('curve', '--help');
+  it('--help prints usage and exits 0', async () => {
+    const r = await runCli('curve', '--help');
     expect(r.status).toBe(0);
     expect(r.stdout).toContain('--control');
     expect(tess('--help').stdout).toContain('curve');

@@ -140,9 +140,7 @@ async function check(argv: string[]): Promise<void> {
   const args = argv.map((a) => (a === 'out.obj' || a === 'sub/none/out.obj' ? join(dir, a) : a === '.' ? dir : a.replace(/^--out=(out\.obj|sub\/none\/out\.obj)$/, (_, p: string) => `--out=${join(dir, p)}`)));
   let stdout = '';
   let stderr = '';
-  const t0 = performance.now();
   const status = await runTess(args, { stdout: (t) => (stdout += t) }, (t) => (stderr += t));
-  if (process.env.FUZZ_LOG && performance.now() - t0 > 300) console.log('SLOW', Math.round(performance.now() - t0), JSON.stringify(argv));
   const context = `argv: ${JSON.stringify(argv)}\nstderr: ${stderr}`;
   expect([0, 2], context).toContain(status);
   const left = readdirSync(dir);
