@@ -103,7 +103,7 @@ describe('npm run tess -- curve', () => {
     const r = await runCli('curve', '--help');
     expect(r.status).toBe(0);
     expect(r.stdout).toContain('--control');
-    expect(tess('--help').stdout).toContain('curve');
+    expect((await runCli('--help')).stdout).toContain('curve');
   });
 });
 

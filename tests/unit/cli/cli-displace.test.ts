@@ -2,15 +2,12 @@
  * `tess surface --displace`: the displacement flags in every mode, the rule choice, the exit code
  * and message for a file that is not an image, and stats measured against the displaced surface.
  */
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { runTess } from '../../../src/cli/tess.ts';
 
-const root = fileURLToPath(new URL('../../..', import.meta.url));
 const dir = mkdtempSync(join(tmpdir(), 'tess-displace-'));
 const CAMERA = 'eye=0,0,4 target=0,0,0 fov=30 height=80';
 
@@ -76,13 +73,13 @@ describe('tess surface --displace', () => {
     }
   });
 
-  it('a file that is not an image exits 2 with one line that says so (spawned)', () => {
+  it('a file that is not an image exits 2 with one line that says so', async () => {
     const fake = join(dir, 'notes.png');
     writeFileSync(fake, 'these are my notes, not a picture\n');
-    const r = spawnSync(process.execPath, ['--import', 'tsx', 'src/cli/tess.ts', 'surface', '--model', 'flat', '--displace', fake, '--amplitude', '1'], { cwd: root, encoding: 'utf8' });
-    expect(r.status).toBe(2);
-    expect(r.stderr).toMatch(/is not a PNG image/);
-    expect(r.stderr.trim().split('\n').length).toBe(1);
-    expect(r.stdout).toBe('');
-  }, 30_000);
+    const r = await run('--model', 'flat', '--displace', fake, '--amplitude', '1');
+    expect(r.code).toBe(2);
+    expect(r.error).toMatch(/is not a PNG image/);
+    expect(r.error.trim().split('\n').length).toBe(1);
+    expect(r.stats).toBe(null);
+  });
 });

@@ -1,21 +1,15 @@
-import { spawnSync } from 'node:child_process';
 import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { describe, expect, it } from 'vitest';
 import { meshToObj } from '../../../src/cli/surface-command.ts';
 import { runTess } from '../../../src/cli/tess.ts';
+import { runCli, spawnCli } from './cli-runner.ts';
 import { getModel } from '../../../src/tess/patches/models/index.ts';
 import { tessellateUniform } from '../../../src/tess/surfaces/uniform-tessellate.ts';
 
-const root = fileURLToPath(new URL('../../..', import.meta.url));
 const dir = mkdtempSync(join(tmpdir(), 'tess-surface-'));
 
-function tess(...args: string[]): { status: number | null; stdout: string; stderr: string } {
-  const r = spawnSync(process.execPath, ['--import', 'tsx', 'src/cli/tess.ts', ...args], { cwd: root, encoding: 'utf8' });
-  return { status: r.status, stdout: r.stdout, stderr: r.stderr };
-}
 
 interface Stats {
   triangles: number;
@@ -49,10 +43,10 @@ function parseObj(text: string): { v: number; vt: number; vn: number; f: number;
   return { v, vt, vn, f, groups, st };
 }
 
-describe('npm run tess -- surface (spawned)', () => {
-  it('adaptive teapot: the OBJ parses, has 32 patch groups, and its counts match the printed stats', () => {
+describe('npm run tess -- surface', () => {
+  it('adaptive teapot: the OBJ parses, has 32 patch groups, and its counts match the printed stats', async () => {
     const out = join(dir, 'teapot.obj');
-    const r = tess('surface', '--model', 'teapot', '--mode', 'adaptive', '--tolerance', '0.02', '--out', out);
+    const r = await runCli('surface', '--model', 'teapot', '--mode', 'adaptive', '--tolerance', '0.02', '--out', out);
     expect(r.stderr).toBe('');
     expect(r.status).toBe(0);
     const stats = JSON.parse(r.stdout) as Stats;
@@ -67,20 +61,20 @@ describe('npm run tess -- surface (spawned)', () => {
     expect(stats.ms).toBeGreaterThan(0);
   }, 30_000);
 
-  it('uniform and mixed modes, a .bpt file and --repeat', () => {
+  it('uniform and mixed modes, a .bpt file and --repeat', async () => {
     const bpt = join(dir, 'one.bpt');
     writeFileSync(bpt, '1\n1 1\n0 0 0\n1 0 0\n0 1 0\n1 1 1\n');
-    const u = tess('surface', '--model', bpt, '--mode', 'uniform', '--segments', '4', '--repeat', '3');
+    const u = await runCli('surface', '--model', bpt, '--mode', 'uniform', '--segments', '4', '--repeat', '3');
     expect(u.status).toBe(0);
     expect(JSON.parse(u.stdout)).toMatchObject({ triangles: 32, vertices: 25 });
-    const m = tess('surface', '--model', 'teacup', '--mode', 'mixed', '--subpatch-pixels', '40', '--dice', '4', '--camera', 'eye=0,4,8 target=0,1,0 fov=45 height=480');
+    const m = await runCli('surface', '--model', 'teacup', '--mode', 'mixed', '--subpatch-pixels', '40', '--dice', '4', '--camera', 'eye=0,4,8 target=0,1,0 fov=45 height=480');
     expect(m.stderr).toBe('');
     const ms = JSON.parse(m.stdout) as Stats & { subpatches: number };
     expect(ms.triangles).toBeGreaterThan(0);
     expect(ms.subpatches).toBeGreaterThanOrEqual(26);
   }, 30_000);
 
-  it('bad input exits 2 with one line', () => {
+  it('bad input exits 2 with one line', async () => {
     for (const args of [
       ['surface', '--model', 'teapot', '--mode', 'adaptive', '--tolerance', '0'],
       ['surface', '--model', 'kettle.txt', '--mode', 'uniform'],
@@ -89,17 +83,17 @@ describe('npm run tess -- surface (spawned)', () => {
       ['surface', '--model', 'teapot', '--mode', 'mixed', '--subpatch-pixels', '10'],
       ['surface', '--model', 'teapot', '--mode', 'adaptive', '--tolerance', '0.1', '--rules', 'curvature'],
     ]) {
-      const r = tess(...args);
+      const r = await runCli(...args);
       expect(r.status, args.join(' ')).toBe(2);
       expect(r.stderr.trim().split('\n').length).toBe(1);
       expect(r.stdout).toBe('');
     }
   }, 60_000);
 
-  it('a file with an error reports its line number', () => {
+  it('a file with an error reports its line number (the real process)', () => {
     const bad = join(dir, 'bad.bpt');
     writeFileSync(bad, '1\n1 1\n0 0 0\n1 0\n0 1 0\n1 1 1\n');
-    const r = tess('surface', '--model', bad, '--mode', 'uniform');
+    const r = spawnCli('surface', '--model', bad, '--mode', 'uniform');
     expect(r.status).toBe(2);
     expect(r.stderr).toMatch(/line 4: expected 3 numbers x y z, got 2/);
   }, 30_000);
@@ -115,7 +109,7 @@ describe('surface command in process', () => {
     expect(a!.triangles).toBeLessThan(b!.triangles);
   });
 
-  it('meshToObj writes groups in patch order with 1-based v/vt/vn corners', () => {
+  it('meshToObj writes groups in patch order with 1-based v/vt/vn corners', async () => {
     const mesh = tessellateUniform(getModel('teapot').patches.slice(0, 2), 1);
     const obj = meshToObj(mesh, 2);
     expect(obj).toContain('g patch-0\nf 1/1/1 2/2/2 4/4/4\nf 1/1/1 4/4/4 3/3/3\ng patch-1\n');

@@ -182,6 +182,8 @@ export function parsePatchFile(text: string): BezierPatch[] {
   requireFileSize(text);
   const reader = new Reader(text);
   const first = reader.next();
+  // Line 1 is the patch count in both formats: a file that is no patch file stops here.
+  if (first) countOf(first, 'the patch count', MAX_FILE_PATCHES);
   const second = reader.next();
   if (second && second.fields.length === 16) return parseTeaset(text);
   if (second && second.fields.length === 2) return parseBpt(text);
