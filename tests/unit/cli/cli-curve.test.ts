@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import { CliUsageError, parseFlags, subdivisionOptionsFromFlags } from '../../../src/cli/args.ts';
 import { runTess } from '../../../src/cli/tess.ts';
-import { runCli, spawnCli } from './cli-runner.ts';
+import { problems, runCli, spawnCli } from './cli-runner.ts';
 import { bezierCurveFromPoints } from '../../../src/tess/curves/bezier-curve.ts';
 import { tessellateCurve } from '../../../src/tess/curves/curve-tessellate.ts';
 
@@ -19,7 +19,7 @@ interface CurveJson {
 describe('npm run tess -- curve', () => {
   it('prints the polyline as JSON, the same as tessellateCurve (the real process)', () => {
     const r = spawnCli('curve', '--control', '0,0 0.3,0.6 0.7,-0.6 1,0', '--tolerance', '0.05', '--rules', 'midpoint,quarter');
-    expect(r.stderr).toBe('');
+    expect(problems(r.stderr)).toEqual([]);
     expect(r.status).toBe(0);
     const out = JSON.parse(r.stdout) as CurveJson;
     const curve = bezierCurveFromPoints([

@@ -33,3 +33,8 @@ export function spawnCli(...args: string[]): CliRun {
 export function startCli(...args: string[]): ChildProcess {
   return spawn(process.execPath, ['--import', 'tsx', 'src/cli/tess.ts', ...args], { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] });
 }
+
+/** stderr without the progress lines a slow (loaded) machine may add: what remains is a problem. */
+export function problems(stderr: string): string[] {
+  return stderr.split('\n').filter((line) => line !== '' && !/^tess \w+: .* \(\d+\.\d s\)$/.test(line));
+}

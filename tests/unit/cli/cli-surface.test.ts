@@ -4,7 +4,7 @@ import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
 import { meshToObj } from '../../../src/cli/surface-command.ts';
 import { runTess } from '../../../src/cli/tess.ts';
-import { runCli, spawnCli } from './cli-runner.ts';
+import { problems, runCli, spawnCli } from './cli-runner.ts';
 import { getModel } from '../../../src/tess/patches/models/index.ts';
 import { tessellateUniform } from '../../../src/tess/surfaces/uniform-tessellate.ts';
 
@@ -47,7 +47,7 @@ describe('npm run tess -- surface', () => {
   it('adaptive teapot: the OBJ parses, has 32 patch groups, and its counts match the printed stats', async () => {
     const out = join(dir, 'teapot.obj');
     const r = await runCli('surface', '--model', 'teapot', '--mode', 'adaptive', '--tolerance', '0.02', '--out', out);
-    expect(r.stderr).toBe('');
+    expect(problems(r.stderr)).toEqual([]);
     expect(r.status).toBe(0);
     const stats = JSON.parse(r.stdout) as Stats;
     const obj = parseObj(readFileSync(out, 'utf8'));
@@ -68,7 +68,7 @@ describe('npm run tess -- surface', () => {
     expect(u.status).toBe(0);
     expect(JSON.parse(u.stdout)).toMatchObject({ triangles: 32, vertices: 25 });
     const m = await runCli('surface', '--model', 'teacup', '--mode', 'mixed', '--subpatch-pixels', '40', '--dice', '4', '--camera', 'eye=0,4,8 target=0,1,0 fov=45 height=480');
-    expect(m.stderr).toBe('');
+    expect(problems(m.stderr)).toEqual([]);
     const ms = JSON.parse(m.stdout) as Stats & { subpatches: number };
     expect(ms.triangles).toBeGreaterThan(0);
     expect(ms.subpatches).toBeGreaterThanOrEqual(26);
