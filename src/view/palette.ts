@@ -30,6 +30,29 @@ export const ROLE = {
   wire: 0x1f3b57,
 } as const;
 
+/**
+ * What each palette colour is called in legends and lesson prose, so a legend names the colour
+ * that is drawn. Vermillion reads as orange-red and purple as pink on screen, so those are their names.
+ */
+export const COLOUR_NAME: Readonly<Record<number, string>> = {
+  [PALETTE.black]: 'black',
+  [PALETTE.orange]: 'orange',
+  [PALETTE.skyBlue]: 'light blue',
+  [PALETTE.green]: 'green',
+  [PALETTE.yellow]: 'yellow',
+  [PALETTE.blue]: 'blue',
+  [PALETTE.vermillion]: 'orange-red',
+  [PALETTE.purple]: 'pink',
+  [PALETTE.grey]: 'grey',
+  [PALETTE.lightGrey]: 'light grey',
+};
+
+export function colourName(hex: number): string {
+  const name = COLOUR_NAME[hex];
+  if (name === undefined) throw new Error(`colour #${hex.toString(16).padStart(6, '0')} has no name in the palette`);
+  return name;
+}
+
 export function cssColor(hex: number): string {
   return `#${hex.toString(16).padStart(6, '0')}`;
 }

@@ -89,7 +89,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await page.keyboard.press('ArrowRight');
     await waitForFigure(page);
     expect(await stat(page, 'point')).not.toBe(pointBefore);
-    expect(await stat(page, 'point')).toContain('P11 = (-0.23, -0.33, 1.70)');
+    expect(await stat(page, 'point')).toContain('p₁₁ = (-0.23, -0.33, 1.70)');
     expect(await stat(page, 'centre')).not.toBe(centreBefore);
     expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(200);
     expect(await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }))).toEqual(where);
@@ -110,7 +110,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await page.mouse.up();
     await waitForFigure(page);
     expect(await stat(page, 'point')).not.toBe(before);
-    expect(await stat(page, 'point')).toMatch(/^P11 = /);
+    expect(await stat(page, 'point')).toMatch(/^p₁₁ = /);
     expect(countChangedPixels(shot, await stageShot(page))).toBeGreaterThan(200);
     expect(errors).toEqual([]);
     await page.context().close();

@@ -1,9 +1,10 @@
 /**
  * Lesson "Pixel-based error": a 3D cubic in front of a pinhole camera, tessellated with the
- * tolerance in pixels (tessellateCurve with pixelTolerance and a Camera from src/tess/camera.ts).
- * Top: what the camera sees. Below: the view from above (the camera at the left, looking right),
- * with its frustum and the curve. Moving the curve away (the Distance slider, or dragging in the overhead view) shrinks it
- * on screen, so the same pixel tolerance lets fewer segments through.
+ * tolerance in pixels (pixel-curve.ts: tessellateCurve with pixelTolerance and a Camera from
+ * src/tess/core/camera.ts). Top: what the camera sees. Below: the view from above (the camera at
+ * the left, looking right), with its frustum and the curve. Moving the curve away (the Distance
+ * slider, or dragging in the overhead view) shrinks it on screen, so the same pixel tolerance lets
+ * fewer segments through; the near half and the far half are counted apart.
  */
 import {
   BufferAttribute,
@@ -16,9 +17,8 @@ import {
 } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
-import { makeBezierCurve, evaluateCurve, type BezierCurve } from '../../tess/curves/bezier-curve.ts';
-import { frustumCorners, makeCamera, pixelsToWorld, type Camera } from '../../tess/core/camera.ts';
-import { tessellateCurve } from '../../tess/curves/curve-tessellate.ts';
+import { evaluateCurve, type BezierCurve } from '../../tess/curves/bezier-curve.ts';
+import { frustumCorners } from '../../tess/core/camera.ts';
 import { measurePolylineError } from '../../tess/curves/curve-error.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { createLabel, createLabelLayer } from '../../view/labels.ts';
@@ -27,28 +27,19 @@ import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 import { addRange, addStat } from '../shared/controls.ts';
 import { glideToward } from '../shared/glide.ts';
+import { NEAR_END_AT_NEAR_PLANE, PIXEL_CAMERA as CAMERA, pixelOutcome } from './pixel-curve.ts';
 
-/** The pinhole camera: at the origin, looking down -z, a 720-pixel-tall image. */
-const CAMERA: Camera = makeCamera({ eye: [0, 0, 0], target: [0, 0, -1], up: [0, 1, 0], fovYDeg: 45, heightPx: 720, near: 0.1 });
-/**
- * The curve around its own centre: an arch whose left end leans towards the camera, so its near
- * half needs more segments than its far half at any distance.
- */
-const LOCAL_CURVE = [-2.5, -1.5, 1.5, -1.5, 1.5, 0.5, 1.8, 1.7, -0.5, 2.5, -1.7, -1.5];
 /** The overhead view shows depths from just behind the camera to beyond the farthest distance. */
 const OVERHEAD_NEAR = 3;
 const OVERHEAD_FAR = 34;
 const CURVE_SAMPLES = 160;
 /** The camera view's share of the canvas height; the overhead strip takes the rest. */
 const CAMERA_VIEW_SHARE = 0.6;
-/** Below about 1.6 the curve's near end reaches the camera's plane: allowed, to show what that costs. */
+/** Closer than NEAR_END_AT_NEAR_PLANE the curve's near end is behind the near plane: allowed, to show what that costs. */
 const MIN_DISTANCE = 1;
-const NEAR_PLANE_TROUBLE = 2;
+/** Near the near plane each frame may cost thousands of segments. */
+const NEAR_PLANE_TROUBLE = NEAR_END_AT_NEAR_PLANE + 0.5;
 const MAX_DISTANCE = 30;
-
-function curveAt(distance: number): BezierCurve {
-  return makeBezierCurve(3, LOCAL_CURVE.map((v, i) => (i % 3 === 2 ? v - distance : v)));
-}
 
 function sampleCurve3D(curve: BezierCurve): Float32Array {
   const out = new Float32Array((CURVE_SAMPLES + 1) * 3);
@@ -136,7 +127,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   ctx.controls.append(stats);
   const setSegments = addStat(stats, 'Segments', 'segments');
   const setError = addStat(stats, 'Max error (measured)', 'pixel-error');
-  const setWorld = addStat(stats, 'One pixel at the curve', 'pixel-size');
+  const setHalves = addStat(stats, 'Near half / far half', 'halves');
+  const setWorld = addStat(stats, 'One pixel at the near end / far end', 'pixel-size');
 
   /** Where a lesson step wants the curve; `distance` glides to it. */
   const target = [distance];
@@ -175,8 +167,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   // ---- state -> scene --------------------------------------------------------------------------------
   function redraw(): void {
-    const curve = curveAt(distance);
-    const result = tessellateCurve(curve, { pixelTolerance: pixels, camera: CAMERA, rules: ['midpoint'] });
+    const outcome = pixelOutcome(distance, pixels);
+    const { curve, result, near, far } = outcome;
     const samples = sampleCurve3D(curve);
     setThickSegments(curveLine, polylineToPairs(samples));
     setThickSegments(polyline, polylineToPairs(result.points));
@@ -203,8 +195,17 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         ? `${error.maxError.toFixed(2)} px, tolerance ${pixels} px`
         : 'infinite: part of the curve is at or behind the camera',
     );
-    const centre = [0, 0, -distance];
-    setWorld(`${pixelsToWorld(CAMERA, 1, centre).toPrecision(2)} world units (image 720 px tall)`);
+    setHalves(
+      near.segments + far.segments === result.segments
+        ? `${near.segments} / ${far.segments} segments, ${near.meanLength.toFixed(2)} / ${far.meanLength.toFixed(2)} long on average`
+        : 'one segment for the whole curve',
+    );
+    const { near: nearPixel, far: farPixel } = outcome.pixelAt;
+    setWorld(
+      nearPixel > 0
+        ? `${nearPixel.toPrecision(2)} / ${farPixel.toPrecision(2)} world units (image 720 px tall)`
+        : `none: the near end is behind the near plane / ${farPixel.toPrecision(2)} world units`,
+    );
     distanceRange.input.value = String(distance);
     distanceRange.output.textContent = formatDistance(distance);
     pixelRange.input.value = String(pixels);

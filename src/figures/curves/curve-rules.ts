@@ -175,6 +175,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const setSplits = addStat(stats, 'Splits', 'splits');
   const setError = addStat(stats, 'Max error (measured)', 'error');
   const setCertified = addStat(stats, 'Certified B', 'certified');
+  // The certified comparison is about rule B: shown only while B is on.
+  const certifiedStat = stats.querySelector('[data-stat="certified"]')!.parentElement!;
 
   // ---- state -> scene --------------------------------------------------------------------------------
   function redraw(): void {
@@ -245,11 +247,16 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       .map((r) => [r, outcome.splits.filter((s) => s.rules.includes(r)).length] as const)
       .map(([r, n]) => `${RULE_LETTERS[r]} ${n}`);
     setSplits(rules.length === 0 ? 'none: no rule is on' : `${outcome.splits.length} (${counts.join(', ')})`);
-    const certified = tessellateWith(curve, ['bound'], tolerance);
-    const midpointOnly = tessellateWith(curve, ['midpoint'], tolerance);
-    setCertified(
-      `every span within tolerance, guaranteed: ${certified.segments} segments vs ${midpointOnly.segments} for M alone`,
-    );
+    certifiedStat.hidden = !enabled.has('bound');
+    if (enabled.has('bound')) {
+      const certified = tessellateWith(curve, ['bound'], tolerance);
+      const midpointOnly = tessellateWith(curve, ['midpoint'], tolerance);
+      const midpointError = measurePolylineError(curve, midpointOnly.params, midpointOnly.points, { samplesPerSegment: 256 }).maxError;
+      setCertified(
+        `B alone: ${certified.segments} segments, every one within the tolerance by proof; ` +
+          `M alone: ${midpointOnly.segments}, measured error ${(midpointError / tolerance).toFixed(2)} × tolerance`,
+      );
+    }
     ctx.requestRender();
   }
 

@@ -28,12 +28,21 @@ import { meshEdgePairs, meshToGeometry } from '../../view/mesh-geometry.ts';
 import { containsPoint, frameSquare, renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
 import { createLabel, createLabelLayer } from '../../view/labels.ts';
 import { disposeObject } from '../../view/dispose.ts';
-import { PALETTE, ROLE } from '../../view/palette.ts';
+import { colourName, PALETTE, ROLE } from '../../view/palette.ts';
 import { addRange, addSelect, addStat } from '../shared/controls.ts';
 
-type ShowMode = 'point' | 'lines' | 'triangles' | 'border';
+export type ShowMode = 'point' | 'lines' | 'triangles' | 'border';
 const ISO_SAMPLES = 64;
-const BORDER_COLOURS = [PALETTE.vermillion, PALETTE.green, PALETTE.purple, PALETTE.blue];
+/**
+ * The borders t = 0, s = 1, t = 1, s = 0. The point's own lines are hidden while the borders show,
+ * so the s = 0 border's blue and the t = 0 border's orange mean one thing only.
+ */
+const BORDERS: readonly { fixed: 's' | 't'; value: number; colour: number }[] = [
+  { fixed: 't', value: 0, colour: PALETTE.orange },
+  { fixed: 's', value: 1, colour: PALETTE.green },
+  { fixed: 't', value: 1, colour: PALETTE.purple },
+  { fixed: 's', value: 0, colour: PALETTE.blue },
+];
 const KEY_STEP = 1 / 40;
 
 interface State {
@@ -88,7 +97,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const squareDiagonals = createThickSegments([], { color: ROLE.wire, width: 1.5 });
   const squarePointS = createThickSegments([], { color: ROLE.isoS, width: 4 });
   const squarePointT = createThickSegments([], { color: ROLE.isoT, width: 4, dashed: true });
-  const squareBorders = BORDER_COLOURS.map((color) => createThickSegments([], { color, width: 6 }));
+  const squareBorders = BORDERS.map(({ colour }) => createThickSegments([], { color: colour, width: 6 }));
   const squareDot = new Mesh(new CircleGeometry(0.028, 24), new MeshBasicMaterial({ color: PALETTE.black }));
   squareDot.position.z = 0.1;
   squareScene.add(squareOutline, squareIsoS, squareIsoT, squareDiagonals, squarePointS, squarePointT, squareDot, ...squareBorders);
@@ -126,7 +135,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const surfaceWire = createThickSegments([], { color: ROLE.wire, width: 1.2 });
   const surfacePointS = createThickSegments([], { color: ROLE.isoS, width: 4 });
   const surfacePointT = createThickSegments([], { color: ROLE.isoT, width: 4, dashed: true });
-  const surfaceBorders = BORDER_COLOURS.map((color) => createThickSegments([], { color, width: 6 }));
+  const surfaceBorders = BORDERS.map(({ colour }) => createThickSegments([], { color: colour, width: 6 }));
   const surfaceDot = new Mesh(new SphereGeometry(0.045, 20, 12), new MeshBasicMaterial({ color: PALETTE.black }));
   const pointLabel = createLabel('f(s, t)');
   surfaceScene.add(surfaceMesh, surfaceIsoS, surfaceIsoT, surfaceWire, surfacePointS, surfacePointT, surfaceDot, pointLabel, ...surfaceBorders);
@@ -166,6 +175,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const sRange = addRange(controls, 's', { min: 0, max: 1, step: 0.01 }, state.s, (value) => commit({ s: value }, true), ctx.signal);
   const tRange = addRange(controls, 't', { min: 0, max: 1, step: 0.01 }, state.t, (value) => commit({ t: value }, true), ctx.signal);
   const setTriangles = addStat(controls, 'Triangles', 'triangles');
+  // The count belongs to the triangles view only; in the others it would describe nothing drawn.
+  const trianglesStat = controls.querySelector('[data-stat="triangles"]')!.parentElement!;
   const setPoint = addStat(controls, 'Point', 'point');
   const legend = document.createElement('p');
   legend.className = 'legend';
@@ -187,7 +198,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     border: '2px solid transparent',
     background: 'transparent',
     padding: '0',
-    cursor: 'grab',
+    // The canvas under it does the dragging: a button on top would swallow the pointer. Clicking
+    // the square focuses this handle, so the arrow keys work at once; Tab reaches it too.
+    pointerEvents: 'none',
   });
   ctx.overlay.append(handle);
   handle.addEventListener(
@@ -233,6 +246,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       if (!inSquare) return;
       dragging = true;
       ctx.canvas.setPointerCapture(event.pointerId);
+      handle.focus({ preventScroll: true });
       const [s, t] = squareParamsAt(event);
       commit({ s, t }, true);
     },
@@ -282,18 +296,15 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       for (const u of grid) diagonals.push(u, 0, 0, u, 1, 0, 0, u, 0, 1, u, 0);
     }
     setThickSegments(squareDiagonals, diagonals);
-    const borders: ['s' | 't', number][] = [['t', 0], ['s', 1], ['t', 1], ['s', 0]];
-    borders.forEach(([fixed, value], k) => {
+    BORDERS.forEach(({ fixed, value }, k) => {
       const on = state.show === 'border';
       setThickSegments(squareBorders[k]!, on ? isoPairs(null, fixed, [value]) : []);
       setThickSegments(surfaceBorders[k]!, on ? isoPairs(fn, fixed, [value]) : []);
     });
     const cells = `${n} × ${n} cells`;
     setTriangles(`${triangleCount(mesh)} (${cells}, 2 per cell)`);
-    legend.textContent =
-      state.show === 'border'
-        ? 'Borders: t = 0 red, s = 1 green, t = 1 pink, s = 0 blue: each edge of the square becomes one edge of the surface.'
-        : 'Solid blue: s held constant. Dashed orange: t held constant.';
+    trianglesStat.hidden = !showTriangles;
+    legend.textContent = legendText(state.show);
   }
 
   const point = [0, 0, 0];
@@ -303,10 +314,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     surfaceDot.position.set(point[0]!, point[1]!, point[2]!);
     pointLabel.position.set(point[0]!, point[1]! + 0.16, point[2]!);
     squareDot.position.set(shownS, shownT, 0.1);
-    setThickSegments(squarePointS, isoPairs(null, 's', [shownS]));
-    setThickSegments(squarePointT, isoPairs(null, 't', [shownT]));
-    setThickSegments(surfacePointS, isoPairs(fn, 's', [shownS]));
-    setThickSegments(surfacePointT, isoPairs(fn, 't', [shownT]));
+    // The point's own lines belong to the lines view; elsewhere the dot alone is the point.
+    const lines = state.show === 'lines';
+    setThickSegments(squarePointS, lines ? isoPairs(null, 's', [shownS]) : []);
+    setThickSegments(squarePointT, lines ? isoPairs(null, 't', [shownT]) : []);
+    setThickSegments(surfacePointS, lines ? isoPairs(fn, 's', [shownS]) : []);
+    setThickSegments(surfacePointT, lines ? isoPairs(fn, 't', [shownT]) : []);
     const f = point.map((v) => v.toFixed(2)).join(', ');
     setPoint(`(s, t) = (${shownS.toFixed(2)}, ${shownT.toFixed(2)}) → f = (${f})`);
     handle.setAttribute(
@@ -429,6 +442,23 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       handle.remove();
     },
   };
+}
+
+/** The legend under the figure, with colour names taken from the colours drawn. */
+export function legendText(show: ShowMode): string {
+  const dot = `The ${colourName(PALETTE.black)} dot is the point (s, t) in the square and its image f(s, t) on the surface.`;
+  switch (show) {
+    case 'point':
+      return dot;
+    case 'lines':
+      return `Solid ${colourName(ROLE.isoS)}: s held constant. Dashed ${colourName(ROLE.isoT)}: t held constant. The thick pair crosses at the point.`;
+    case 'triangles':
+      return `Dark lines: the grid's cells, each cut along one diagonal into two triangles, in the square and on the surface.`;
+    case 'border': {
+      const named = BORDERS.map(({ fixed, value, colour }) => `${fixed} = ${value} ${colourName(colour)}`).join(', ');
+      return `Borders: ${named}. Each edge of the square becomes one edge of the surface.`;
+    }
+  }
 }
 
 function clamp01(value: number): number {

@@ -12,6 +12,7 @@ import type { PatchStage } from './patch-stage.ts';
 import { bicubicPatch, createPatch, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { getModel, PRESET_MODEL_NAMES } from '../../tess/patches/models/index.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
+import { createLabel } from '../../view/labels.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 import type { ViewRect } from '../../view/viewports.ts';
 
@@ -47,9 +48,21 @@ export function withControlPoint(patch: BezierPatch, k: number, xyz: readonly nu
   return bicubicPatch(pts);
 }
 
-/** Control point k as P(i, j): i along s, j along t (teaset order). */
+const SUBSCRIPT_DIGITS = '₀₁₂₃';
+
+/**
+ * Control point k (teaset order, k = 4j + i) as p_ij: i is its place along s within its row, j
+ * its row, along t. Two indices, not the lecture's single p0…p15, because the lessons talk in rows
+ * and columns and write the patch as the double sum over B_i(s) B_j(t) p_ij; the lesson on the
+ * control mesh says how the two numberings match.
+ */
 export function controlPointName(k: number): string {
-  return `P${k % 4}${Math.floor(k / 4)}`;
+  return `p${SUBSCRIPT_DIGITS[k % 4]}${SUBSCRIPT_DIGITS[Math.floor(k / 4)]}`;
+}
+
+/** The same name in plain digits, for screen readers ("p 1 1"). */
+function spokenPointName(k: number): string {
+  return `p ${k % 4} ${Math.floor(k / 4)}`;
 }
 
 /** Rounded to what a link keeps (params.ts keeps 6 significant digits). */
@@ -64,8 +77,11 @@ export interface ControlNet {
   update(patch: BezierPatch, selected: number | null): void;
 }
 
-/** Rows (s-curves' control polygons) solid, columns (t-curves') dashed; dots at the points. */
-export function createControlNet(): ControlNet {
+/**
+ * Rows (s-curves' control polygons) solid, columns (t-curves') dashed; dots at the points, and
+ * with `labels` each point's name beside it.
+ */
+export function createControlNet(options: { labels?: boolean } = {}): ControlNet {
   const group = new Group();
   const rows = createThickSegments([], { color: ROLE.control, width: 2.5 });
   const columns = createThickSegments([], { color: ROLE.control, width: 2.5, dashed: true });
@@ -78,6 +94,14 @@ export function createControlNet(): ControlNet {
     dots.push(dot);
     group.add(dot);
   }
+  const names = options.labels
+    ? dots.map((_, k) => {
+        const label = createLabel(controlPointName(k), 'label control-point-label');
+        label.center.set(-0.15, 1.15); // above and right of the dot, off the net's lines at the dot
+        group.add(label);
+        return label;
+      })
+    : [];
   // The selected dot's material is only sometimes in the scene: keep it reachable for dispose.
   const selectedHolder = new Mesh(dotGeometry, selectedMaterial);
   selectedHolder.visible = false;
@@ -104,6 +128,7 @@ export function createControlNet(): ControlNet {
         dot.position.set(p[k * 3]!, p[k * 3 + 1]!, p[k * 3 + 2]!);
         dot.material = k === selected ? selectedMaterial : dotMaterial;
         dot.scale.setScalar(k === selected ? radius * 1.5 : radius);
+        names[k]?.position.copy(dot.position);
       });
     },
   };
@@ -221,7 +246,7 @@ export function createPointHandles(
     const [x, y, z] = point(k);
     buttons[k]!.setAttribute(
       'aria-label',
-      `Control point ${controlPointName(k)} at x ${x.toFixed(2)}, y ${y.toFixed(2)}, z ${z.toFixed(2)}. ` +
+      `Control point ${spokenPointName(k)} at x ${x.toFixed(2)}, y ${y.toFixed(2)}, z ${z.toFixed(2)}. ` +
         'Left and right arrows move it in x, up and down in z, Page Up and Page Down in y; Shift for small steps.',
     );
   }
@@ -277,7 +302,7 @@ export interface EditablePatch {
 export function createEditablePatch(
   ctx: FigureContext,
   stage: PatchStage,
-  initial: { preset: string; points: readonly number[]; selected: number },
+  initial: { preset: string; points: readonly number[]; selected: number; labelPoints?: boolean },
   onChange: (patch: BezierPatch) => void,
   view: () => ViewRect,
 ): EditablePatch {
@@ -285,7 +310,7 @@ export function createEditablePatch(
   let points = initial.points;
   let selected = initial.selected;
   let patch = patchFromParams(preset, points);
-  const net = createControlNet();
+  const net = createControlNet({ labels: initial.labelPoints === true });
   stage.scene.add(net.group);
   const handles = createPointHandles(ctx, {
     onMove(k, xyz) {
@@ -378,6 +403,7 @@ export function createFullViewPatchEditor(
   stage: PatchStage,
   params: ParamValues,
   onChange: (patch: BezierPatch) => void,
+  options: { labelPoints?: boolean } = {},
 ): { editor: EditablePatch } & Required<Pick<FigureInstance, 'resize' | 'render' | 'dispose'>> {
   let view: ViewRect = { x: 0, y: 0, width: 1, height: 1 };
   const resize = (width: number, height: number): void => {
@@ -389,7 +415,7 @@ export function createFullViewPatchEditor(
   const editor = createEditablePatch(
     ctx,
     stage,
-    { preset: String(params.preset), points: params.points as readonly number[], selected: Number(params.selected) },
+    { preset: String(params.preset), points: params.points as readonly number[], selected: Number(params.selected), labelPoints: options.labelPoints },
     onChange,
     () => view,
   );

@@ -1,14 +1,16 @@
 /**
- * Lesson "Bézier surfaces and the control mesh": one bicubic patch and its 4 × 4 control net.
- * Every control point can be dragged (mouse, touch) or moved with the arrow keys; the surface is
- * re-evaluated by the core on every move, and the numbers under the figure follow.
+ * Lesson "Bézier surfaces and the control mesh": one bicubic patch and its 4 × 4 control net, each
+ * point labelled p_ij. Every control point can be dragged (mouse, touch) or moved with the arrow
+ * keys; the surface is re-evaluated by the core on every move, and the numbers under the figure
+ * follow, among them how far the held point is from the surface (0 for a corner, more for an
+ * inner point: the claim of the lesson's "pull" and "corners" steps).
  */
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
-import { evaluatePatch, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
+import { evaluatePatch, sampledDistanceToPatch, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
-import { createFullViewPatchEditor } from './patch-editor.ts';
+import { controlPointName, createFullViewPatchEditor } from './patch-editor.ts';
 import { addCheckbox, addStat } from '../shared/controls.ts';
 
 /** Fine enough that the surface looks smooth; this lesson is not about the triangles. */
@@ -20,7 +22,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const surface = createSurfaceMesh();
   stage.scene.add(surface);
   let onPatch: (patch: BezierPatch) => void = () => {};
-  const { editor, resize, render, dispose } = createFullViewPatchEditor(ctx, stage, initial, (patch) => onPatch(patch));
+  const { editor, resize, render, dispose } = createFullViewPatchEditor(ctx, stage, initial, (patch) => onPatch(patch), { labelPoints: true });
   const surfaceBox = addCheckbox(ctx.controls, 'Show the surface', showSurface, (on) => {
     showSurface = on;
     ctx.setParams({ surface: on });
@@ -28,11 +30,20 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.requestRender();
   }, ctx.signal);
   const setCentre = addStat(ctx.controls, 'Surface at (½, ½)', 'centre');
+  const setGap = addStat(ctx.controls, 'Held point to the surface', 'point-gap');
   const centre = new Float64Array(3);
   onPatch = (patch: BezierPatch): void => {
     setSurfaceGeometry(surface, tessellateUniform([patch], DISPLAY_SEGMENTS));
     evaluatePatch(patch, 0.5, 0.5, centre);
     setCentre(`(${centre[0]!.toFixed(2)}, ${centre[1]!.toFixed(2)}, ${centre[2]!.toFixed(2)})`);
+    const k = editor.selected;
+    const held = patch.points.subarray(k * 3, k * 3 + 3);
+    const gap = sampledDistanceToPatch(patch, held);
+    setGap(
+      gap.distance < 5e-4
+        ? `${controlPointName(k)} lies on it, at (s, t) = (${gap.s}, ${gap.t})`
+        : `${gap.distance.toFixed(2)} from ${controlPointName(k)} to the nearest surface point`,
+    );
   };
   onPatch(editor.patch);
   surface.visible = showSurface;

@@ -467,3 +467,29 @@ function evaluateBicubicDerivatives(P: Float64Array, s: number, t: number, out: 
   }
   return out;
 }
+
+/**
+ * The distance from `point` to the nearest of the patch's points on an (n + 1) × (n + 1) grid of
+ * (s, t), with the (s, t) where it is found. An upper bound on the true distance, exact at the
+ * grid's corners and edges' grid points: enough to show that a corner control point lies on its
+ * patch (0) while an inner one does not.
+ */
+export function sampledDistanceToPatch(
+  patch: BezierPatch,
+  point: ArrayLike<number>,
+  n = 64,
+): { distance: number; s: number; t: number } {
+  const samples = Math.max(1, Math.min(1024, Math.floor(n)));
+  const p = new Float64Array(3);
+  let best = { distance: Infinity, s: 0, t: 0 };
+  for (let j = 0; j <= samples; j++) {
+    for (let i = 0; i <= samples; i++) {
+      const s = i / samples;
+      const t = j / samples;
+      evaluatePatch(patch, s, t, p);
+      const d = Math.hypot(p[0]! - point[0]!, p[1]! - point[1]!, p[2]! - point[2]!);
+      if (d < best.distance) best = { distance: d, s, t };
+    }
+  }
+  return best;
+}
