@@ -28,6 +28,7 @@ export const CURVE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> 
       event: { type: 'int', default: 0, min: 0, max: 9999, label: 'Trace event (0 = first; past the end = last)' },
       speed: { type: 'number', default: 2, min: 0.5, max: 12, label: 'Events per second' },
       zoom: { type: 'bool', default: false, label: 'Close-up of the current span' },
+      pseudocode: { type: 'bool', default: false, label: 'Pseudocode beside the source' },
     },
   },
   'curve-rules': {

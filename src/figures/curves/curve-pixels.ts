@@ -89,7 +89,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const overheadPolyline = createThickSegments([], { color: ROLE.approximation, width: 3.5 });
   const distanceLine = createThickSegments([], { color: PALETTE.grey, width: 1.5 });
   const eyeMarker = createThickSegments([], { color: PALETTE.black, width: 3 });
-  overheadScene.add(frustumLines, distanceLine, overheadCurve, overheadPolyline, eyeMarker);
+  // The vertices seen from above show the segments' lengths in the world: short near, long far.
+  const overheadVertices = new Points(pointsGeometry([]), new PointsMaterial({ color: PALETTE.black, size: 5, sizeAttenuation: false }));
+  overheadVertices.renderOrder = 3;
+  overheadScene.add(frustumLines, distanceLine, overheadCurve, overheadPolyline, overheadVertices, eyeMarker);
   const eyeLabel = createLabel('camera');
   const frustumLabel = createLabel('frustum');
   const distanceLabel = createLabel('');
@@ -182,6 +185,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     };
     setThickSegments(overheadCurve, polylineToPairs(flat(samples)));
     setThickSegments(overheadPolyline, polylineToPairs(flat(result.points)));
+    overheadVertices.geometry.dispose();
+    overheadVertices.geometry = pointsGeometry(flat(result.points));
     setThickSegments(distanceLine, [0, 0, 0, 0, 0, -distance]);
     // Above the curve (screen-up is -x), clear of the camera's label below the eye.
     distanceLabel.position.set(-2.6, 1, -distance);

@@ -6,7 +6,8 @@
  * Each event draws: the span being looked at (a halo on the curve), its chord (dashed), the curve
  * midpoint (filled disc), the chord midpoint (hollow square), the tolerance circle around the
  * chord midpoint, and the verdict in words. Below, the recursion tree marks the current span;
- * under the figure, the source of curve-tessellate.ts marks the line that emitted the event.
+ * under the figure, the source of curve-tessellate.ts marks the line that emitted the event (and,
+ * with `pseudocode`, ten lines of pseudocode beside it mark the same moment).
  *
  * Everything drawn is a function of (curve, tolerance, event index) alone, so a link with
  * `event=12` reproduces the picture, and a step forward then back returns to the same pixels.
@@ -205,7 +206,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   ctx.controls.append(stats);
   const setSegments = addStat(stats, 'Segments', 'segments');
   const setEvent = addStat(stats, 'Event', 'event');
-  const source = createSourcePanel(ctx.controls);
+  let pseudocode = initial.pseudocode === true;
+  let source = createSourcePanel(ctx.controls, { pseudocode });
 
   // ---- state -> scene --------------------------------------------------------------------------------
   /** Runs the real algorithm once, recording every event it emits. */
@@ -325,6 +327,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       index = Number(params.event);
       closeUp = params.zoom === true;
       zoomBox.checked = closeUp;
+      if ((params.pseudocode === true) !== pseudocode) {
+        pseudocode = params.pseudocode === true;
+        source.dispose();
+        source = createSourcePanel(ctx.controls, { pseudocode });
+      }
       retrace();
     },
     tick(dt) {

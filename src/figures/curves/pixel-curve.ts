@@ -19,13 +19,13 @@ export const PIXEL_CAMERA: Camera = makeCamera({ eye: [0, 0, 0], target: [0, 0, 
 export const CURVE_HALF_DEPTH = 4;
 /**
  * The curve around its centre (x, y, z per control point; -z is away from the camera). Its plane
- * is 0.4 below the eye, so the camera sees it from above, like a road; P0 is the near end.
+ * is 0.3 below the eye, so the camera sees it from above, like a road; P0 is the near end.
  */
 const LOCAL_CURVE = [
-  -0.3, -0.4, CURVE_HALF_DEPTH,
-  1, -0.4, CURVE_HALF_DEPTH / 3,
-  1, -0.4, -CURVE_HALF_DEPTH / 3,
-  -0.3, -0.4, -CURVE_HALF_DEPTH,
+  -0.3, -0.3, CURVE_HALF_DEPTH,
+  1, -0.3, CURVE_HALF_DEPTH / 3,
+  1, -0.3, -CURVE_HALF_DEPTH / 3,
+  -0.3, -0.3, -CURVE_HALF_DEPTH,
 ];
 /** At or below this distance of its centre, the curve's near end is at or behind the near plane. */
 export const NEAR_END_AT_NEAR_PLANE = CURVE_HALF_DEPTH + PIXEL_CAMERA.near;

@@ -10,6 +10,14 @@ export interface SourceViewOptions {
   className?: string;
   /** The caption while no line is highlighted; the path by default. */
   idleCaption?: string;
+  /** Class of each line's element ('source-line' by default). */
+  lineClassName?: string;
+  /**
+   * Show only these 0-based lines (first, last inclusive), and with `expanded` a button that shows
+   * the wider range instead, in full, without a scroll bar of its own.
+   */
+  range?: { first: number; last: number };
+  expanded?: { first: number; last: number; label: string };
 }
 
 export interface SourceView {
@@ -39,7 +47,7 @@ export function createSourceView(
   const code = document.createElement('code');
   const lines = source.split('\n').map((text, i) => {
     const line = document.createElement('span');
-    line.className = 'source-line';
+    line.className = options.lineClassName ?? 'source-line';
     line.dataset.line = String(i + 1);
     line.textContent = `${text}\n`;
     return line;
@@ -49,6 +57,35 @@ export function createSourceView(
   figure.append(caption, pre);
   parent.append(figure);
   let current: readonly number[] = [];
+
+  const { range, expanded } = options;
+  const showRange = (shown: { first: number; last: number } | undefined): void => {
+    lines.forEach((line, i) => (line.hidden = shown !== undefined && (i < shown.first || i > shown.last)));
+  };
+  showRange(range);
+  if (expanded) {
+    const toggle = document.createElement('button');
+    toggle.type = 'button';
+    toggle.className = 'source-expand';
+    toggle.setAttribute('aria-expanded', 'false');
+    toggle.textContent = expanded.label;
+    toggle.addEventListener('click', () => {
+      const open = !figure.classList.contains('expanded');
+      figure.classList.toggle('expanded', open);
+      toggle.setAttribute('aria-expanded', String(open));
+      toggle.textContent = open ? 'Show less' : expanded.label;
+      showRange(open ? expanded : range);
+      centreOn(current[0]);
+    });
+    figure.append(toggle);
+  }
+
+  /** Scrolls the panel (never the page) so this line sits in its middle. */
+  function centreOn(index: number | undefined): void {
+    if (index === undefined) return;
+    const line = lines[index]!;
+    pre.scrollTop = Math.max(0, line.offsetTop - pre.clientHeight / 2 + line.offsetHeight / 2);
+  }
 
   return {
     highlight(next, why) {
@@ -63,10 +100,7 @@ export function createSourceView(
       }
       const first = current[0];
       caption.textContent = first === undefined ? (options.idleCaption ?? path) : `${path}, line ${current.map((i) => i + 1).join(' and ')}: ${why}`;
-      if (first !== undefined) {
-        const line = lines[first]!;
-        pre.scrollTop = Math.max(0, line.offsetTop - pre.clientHeight / 2 + line.offsetHeight / 2);
-      }
+      centreOn(first);
     },
     dispose() {
       figure.remove();

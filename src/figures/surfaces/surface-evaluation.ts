@@ -21,7 +21,7 @@ import { addRange, addSelect, addStat } from '../shared/controls.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { createDot } from '../../view/surface-markers.ts';
 import { createLabel, setLabelText } from '../../view/labels.ts';
-import { PALETTE, ROLE } from '../../view/palette.ts';
+import { colourName, PALETTE, ROLE } from '../../view/palette.ts';
 import type { Object3D } from 'three';
 
 type Order = 's-first' | 't-first' | 'both';
@@ -235,7 +235,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         const letter = dir === 's' ? 'Q' : 'R';
         words.push(
           `${name} of the mesh is the control polygon of a cubic in ${dir}. de Casteljau at ${dir} = ${u[dir].toFixed(2)} ` +
-            `(thin black lines) gives ${letter}${SUBSCRIPTS[active.index]}.`,
+            `(thin ${colourName(PALETTE.black)} lines) gives ${letter}${SUBSCRIPTS[active.index]}.`,
         );
       } else {
         setThickSegments(layer.polygon, []);
@@ -247,7 +247,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       if (active?.kind === 'gather') {
         const letter = dir === 's' ? 'Q' : 'R';
         words.push(
-          `The four points ${letter}₀…${letter}₃ are the control points of a new cubic, in ${across} (dashed pink polygon). ` +
+          `The four points ${letter}₀…${letter}₃ are the control points of a new cubic, in ${across} (dashed ${colourName(PALETTE.purple)} polygon). ` +
             `It lies on the surface: it is the line of constant ${dir} = ${u[dir].toFixed(2)}.`,
         );
       }

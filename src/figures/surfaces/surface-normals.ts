@@ -16,7 +16,7 @@ import { addRange, addSelect, addStat } from '../shared/controls.ts';
 import { createArrow, createDot } from '../../view/surface-markers.ts';
 import { createLabel } from '../../view/labels.ts';
 import { meshToGeometry } from '../../view/mesh-geometry.ts';
-import { PALETTE, ROLE } from '../../view/palette.ts';
+import { colourName, PALETTE, ROLE } from '../../view/palette.ts';
 
 type ModelChoice = 'patch' | 'teapot';
 const KEY_STEP = 0.02;
@@ -198,7 +198,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     rule.dataset.pole = String(pole);
     rule.textContent = pole
       ? `Pole: ${vanished} is zero here, so the cross product is the zero vector and cannot be normalised. ` +
-        `The core falls back to the limit of the normal as the point moves off the collapsed edge (red arrow).`
+        `The core falls back to the limit of the normal as the point moves off the collapsed edge (${colourName(PALETTE.vermillion)} arrow).`
       : 'n is the cross product ∂x/∂s × ∂x/∂t divided by its length.';
 
     modelSelect.value = state.model;
