@@ -229,9 +229,12 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     expect(await stat(page, 'error')).toContain('within');
     expect(await page.locator('.curve-split-label').allTextContents()).toContain('Q');
     expect(Number(await stat(page, 'segments'))).toBeGreaterThan(1);
-    // The certified rule states its guarantee beside its cost.
-    expect(await stat(page, 'certified')).toMatch(/^every span within tolerance, guaranteed: \d+ segments vs 1 for M alone$/);
     await expect.poll(() => page.url()).toContain('quarter=1');
+    // The certified rule's line shows only while B is on, and states its guarantee beside its cost.
+    await expect.poll(() => page.locator('[data-stat="certified"]').isVisible()).toBe(false);
+    await page.locator('input[data-rule="bound"]').check();
+    await waitForFigure(page);
+    expect(await stat(page, 'certified')).toMatch(/^B alone: \d+ segments, every one within the tolerance by proof; M alone: 1, measured error [\d.]+ × tolerance$/);
     expect(errors).toEqual([]);
     await page.context().close();
   });
@@ -245,7 +248,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     };
     const middle = await segmentsAt(8);
     const shotMiddle = await stageShot(page);
-    const near = await segmentsAt(3);
+    const near = await segmentsAt(5);
     expect(near).toBeGreaterThan(middle);
     const far = await segmentsAt(28);
     expect(far).toBeLessThan(middle);
@@ -256,7 +259,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     const box = (await page.locator('#figure-canvas').boundingBox())!;
     await page.mouse.move(box.x + box.width * 0.7, box.y + box.height * 0.8);
     await page.mouse.down();
-    await page.mouse.move(box.x + box.width * 0.2, box.y + box.height * 0.8, { steps: 4 });
+    await page.mouse.move(box.x + box.width * 0.25, box.y + box.height * 0.8, { steps: 4 });
     await page.mouse.up();
     await waitForFigure(page);
     expect(Number(await page.getByLabel('Distance').inputValue())).toBeLessThan(10);

@@ -246,6 +246,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       if (!inSquare) return;
       dragging = true;
       ctx.canvas.setPointerCapture(event.pointerId);
+      // No mousedown default either: it would move the focus off the handle again.
+      event.preventDefault();
       handle.focus({ preventScroll: true });
       const [s, t] = squareParamsAt(event);
       commit({ s, t }, true);
