@@ -78,7 +78,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
   }, 300_000); // ~30 steps at 1–3 s each on a shared two-core machine
 
   it('moves a control point with the keyboard: the surface, the numbers and the link change, the step does not', async () => {
-    const { page, errors } = await openPage(`#/${slugOf('surface-control-mesh')}/2`);
+    const { page, errors } = await openPage(`#/${slugOf('surface-control-mesh')}/1`);
     const where = await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }));
     const pointBefore = await stat(page, 'point');
     const centreBefore = await stat(page, 'centre');
