@@ -234,7 +234,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     await expect.poll(() => page.locator('[data-stat="certified"]').isVisible()).toBe(false);
     await page.locator('input[data-rule="bound"]').check();
     await waitForFigure(page);
-    expect(await stat(page, 'certified')).toMatch(/^B alone: \d+ segments, every one within the tolerance by proof; M alone: 1, measured error [\d.]+ × tolerance$/);
+    expect(await stat(page, 'certified')).toMatch(/^\d+ segments with B alone, every one within the tolerance by proof; M alone: 1, measured error [\d.]+ × tolerance$/);
     expect(errors).toEqual([]);
     await page.context().close();
   });

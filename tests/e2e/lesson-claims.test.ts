@@ -97,7 +97,7 @@ describe.skipIf(!chromiumPath)('lessons 1–8: the figure shows what the text sa
     await page.goto(`${baseUrl}#/subdivision-rules/6`);
     await waitForFigure(page);
     await page.waitForFunction(() => !document.querySelector('[aria-busy="true"]'));
-    expect(await stat(page, 'certified')).toMatch(/^B alone: \d+ segments, every one within the tolerance by proof; M alone: 1, /);
+    expect(await stat(page, 'certified')).toMatch(/^\d+ segments with B alone, every one within the tolerance by proof; M alone: 1, /);
     await page.context().close();
   });
 

@@ -90,7 +90,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const distanceLine = createThickSegments([], { color: PALETTE.grey, width: 1.5 });
   const eyeMarker = createThickSegments([], { color: PALETTE.black, width: 3 });
   // The vertices seen from above show the segments' lengths in the world: short near, long far.
-  const overheadVertices = new Points(pointsGeometry([]), new PointsMaterial({ color: PALETTE.black, size: 5, sizeAttenuation: false }));
+  const overheadVertices = new Points(pointsGeometry([]), new PointsMaterial({ color: PALETTE.black, size: 3.5, sizeAttenuation: false }));
   overheadVertices.renderOrder = 3;
   overheadScene.add(frustumLines, distanceLine, overheadCurve, overheadPolyline, overheadVertices, eyeMarker);
   const eyeLabel = createLabel('camera');

@@ -253,7 +253,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       const midpointOnly = tessellateWith(curve, ['midpoint'], tolerance);
       const midpointError = measurePolylineError(curve, midpointOnly.params, midpointOnly.points, { samplesPerSegment: 256 }).maxError;
       setCertified(
-        `B alone: ${certified.segments} segments, every one within the tolerance by proof; ` +
+        `${certified.segments} segments with B alone, every one within the tolerance by proof; ` +
           `M alone: ${midpointOnly.segments}, measured error ${(midpointError / tolerance).toFixed(2)} × tolerance`,
       );
     }

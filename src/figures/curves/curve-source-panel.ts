@@ -28,8 +28,8 @@ type EventKind = CurveTraceEvent['kind'];
 export const PSEUDOCODE: readonly { text: string; kinds: readonly EventKind[] }[] = [
   { text: 'tessellate(t0, t1, p0, p1):', kinds: ['visit'] },
   { text: '  tm = (t0 + t1) / 2', kinds: [] },
-  { text: '  c  = C(tm)             -- on the curve', kinds: [] },
-  { text: '  h  = (p0 + p1) / 2     -- on the chord', kinds: [] },
+  { text: '  c = C(tm)          -- curve point', kinds: [] },
+  { text: '  h = (p0 + p1) / 2  -- chord middle', kinds: [] },
   { text: '  if distance(c, h) > tolerance:', kinds: ['test'] },
   { text: '    tessellate(t0, tm, p0, c)', kinds: ['split'] },
   { text: '    tessellate(tm, t1, c, p1)', kinds: ['split'] },

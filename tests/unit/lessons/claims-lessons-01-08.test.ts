@@ -266,7 +266,7 @@ describe('lesson 5, pixel-based error', () => {
   it('"closer means more segments": the close step needs well more than the first steps, and the far step fewer', () => {
     const first = at('Tolerance on the screen');
     const close = at('Closer means more segments');
-    const far = at('Far away, almost free');
+    const far = at('Far away, cheaper');
     expect(close.distance).toBeLessThan(first.distance);
     expect(close.outcome.result.segments).toBeGreaterThanOrEqual(first.outcome.result.segments * 1.4);
     expect(far.outcome.result.segments).toBeLessThan(first.outcome.result.segments);
@@ -284,7 +284,7 @@ describe('lesson 5, pixel-based error', () => {
   });
 
   it('far away the two halves get the same number of segments', () => {
-    const { outcome } = at('Far away, almost free');
+    const { outcome } = at('Far away, cheaper');
     expect(outcome.near.segments).toBe(outcome.far.segments);
   });
 
@@ -369,6 +369,19 @@ describe('lesson 8, normals', () => {
     const normal = patchNormal(patch, Number(params.s), Number(params.t), new Float64Array(3));
     return { lenS: Math.hypot(...d.ds), lenT: Math.hypot(...d.dt), normal };
   };
+
+  it('"each of the four patches there has one whole row of control points collapsed onto that point"', () => {
+    const params = stepParams(slug, 'A pole on the teapot\'s lid');
+    const teapot = getModel('teapot');
+    const row0 = (k: number) => Array.from(teapot.patches[k]!.points.subarray(0, 12));
+    const tip = row0(Number(params.patch)).slice(0, 3);
+    const collapsedAt = (k: number) => {
+      const row = row0(k);
+      return [0, 1, 2, 3].every((i) => Math.hypot(row[3 * i]! - tip[0]!, row[3 * i + 1]! - tip[1]!, row[3 * i + 2]! - tip[2]!) < 1e-9);
+    };
+    expect(collapsedAt(Number(params.patch))).toBe(true);
+    expect(teapot.patches.filter((_, k) => collapsedAt(k))).toHaveLength(4);
+  });
 
   it('near the lid\'s pole the s tangent is short; at the pole it is zero, and the normal is a unit vector straight up', () => {
     const near = at('A pole on the teapot\'s lid');
