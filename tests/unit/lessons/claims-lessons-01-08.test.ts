@@ -16,8 +16,14 @@ import { bezierCurveFromPoints, makeBezierCurve, type BezierCurve } from '../../
 import { tessellateCurve, type CurveTraceEvent } from '../../../src/tess/curves/curve-tessellate.ts';
 import { measurePolylineError } from '../../../src/tess/curves/curve-error.ts';
 import { LESSON_CUBICS } from '../../../src/tess/curves/curve-presets.ts';
-import { SUBDIVISION_RULES, type SubdivisionRule } from '../../../src/tess/core/subdivision-rules.ts';
-import { PIXEL_CAMERA, pixelOutcome } from '../../../src/figures/curves/pixel-curve.ts';
+import {
+  DEFAULT_MAX_ANGLE_DEG,
+  DEFAULT_MAX_DEPTH,
+  DEFAULT_MAX_RATIO,
+  SUBDIVISION_RULES,
+  type SubdivisionRule,
+} from '../../../src/tess/core/subdivision-rules.ts';
+import { CURVE_HALF_DEPTH, PIXEL_CAMERA, pixelOutcome } from '../../../src/figures/curves/pixel-curve.ts';
 import { traceStateAt } from '../../../src/figures/curves/curve-subdivision.ts';
 import { emittingLineOf, PSEUDOCODE, pseudocodeLinesOf, RECURSIVE_STEP, WHOLE_FUNCTION } from '../../../src/figures/curves/curve-source-panel.ts';
 import {
@@ -393,3 +399,26 @@ describe('lesson 8, normals', () => {
     expect(pole.normal[2]).toBeCloseTo(1, 6);
   });
 });
+
+describe('numbers written in the prose are the ones the code uses', () => {
+  const lessonText = (slug: string) => LESSONS.find((l) => l.slug === slug)!.steps.map((st) => st.html.replace(/<[^>]+>/g, '')).join('\n');
+
+  it('lesson 3: "ten lines of pseudocode"', () => {
+    expect(stepText('recursive-curve-tessellation', 'The real code')).toContain('ten lines of pseudocode');
+    expect(PSEUDOCODE.filter((line) => line.text.trim() !== '')).toHaveLength(10);
+  });
+
+  it('lesson 4: the angle rule splits above 10°, the ratio rule above 0.02', () => {
+    const source = readLessonFiles('lessons').find((f) => f.name.includes('subdivision-rules'))!.text;
+    expect(source).toContain(`differ by more than $${DEFAULT_MAX_ANGLE_DEG}^\\circ$`);
+    expect(source).toContain(`splits above $${DEFAULT_MAX_RATIO}$`);
+  });
+
+  it('lesson 5: a 720-pixel image, a curve 8 units deep, a depth limit of 16 halvings', () => {
+    const text = lessonText('pixel-based-error');
+    expect(text).toContain(`${PIXEL_CAMERA.heightPx}-pixel-tall image`);
+    expect(text).toContain(`${2 * CURVE_HALF_DEPTH} units from its near end to its far end`);
+    expect(text).toContain(`depth limit (${DEFAULT_MAX_DEPTH} halvings)`);
+  });
+});
+
