@@ -72,7 +72,10 @@ describe.skipIf(!chromiumPath)('lessons 1–8: the figure shows what the text sa
     await page.getByRole('button', { name: 'Step forward' }).click();
     await waitForFigure(page);
     expect(await pseudo.first().textContent()).toContain('if distance(c, h) > tolerance');
-    expect(await real.textContent()).toContain("kind: 'test'");
+    // The step's call of the rules is marked (in view), and the helper's line that emits the test.
+    expect(await real.first().textContent()).toContain('rulesThatFire(');
+    expect(await real.last().textContent()).toContain("kind: 'test'");
+    expect(await real.first().isVisible()).toBe(true);
     // Long lines wrap instead of running off the panel.
     const clipped = await page.locator('.curve-source .source-line').evaluateAll((lines) =>
       lines.filter((l) => !(l as HTMLElement).hidden && l.scrollWidth > l.clientWidth + 1).length,

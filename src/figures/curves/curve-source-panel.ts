@@ -60,6 +60,8 @@ function blockOf(opening: string, closing: string, leadingCommentLines = 0): { f
 /** The recursive step (with its one-line doc comment), and the whole exported function. */
 export const RECURSIVE_STEP = blockOf('function tessellateSpan(', '  }', 1);
 export const WHOLE_FUNCTION = blockOf('export function tessellateCurve(', '}');
+/** The recursive step's line that asks the rules (their helper emits the 'test' events). */
+export const ASKS_THE_RULES = lineContaining(SOURCE_LINES, 'rulesThatFire(t0, t1, t05');
 
 export interface SourcePanel {
   /** Highlights the line that emitted `kind` and scrolls it to the middle of the panel. */
@@ -90,7 +92,13 @@ export function createSourcePanel(parent: HTMLElement, options: { pseudocode?: b
       if (kind === current) return; // same line: leave the panel's scroll where the student put it
       current = kind;
       const index = kind === null ? -1 : emittingLineOf(kind);
-      view.highlight(index < 0 ? [] : [index], `emits the "${kind}" event`);
+      if (kind === 'test') {
+        // The test is emitted in the rules' helper, outside the recursive step: mark the step's
+        // call of it first (always in view), then the emitting line (in view in the whole function).
+        view.highlight([ASKS_THE_RULES, index], `the step asks the rules, which emit the "test" event`);
+      } else {
+        view.highlight(index < 0 ? [] : [index], `emits the "${kind}" event`);
+      }
       if (pseudo) {
         const lines = kind === null ? [] : pseudocodeLinesOf(kind);
         const why = lines.length > 0 ? `the "${kind}" event` : `the "${kind}" event is bookkeeping the pseudocode leaves out`;

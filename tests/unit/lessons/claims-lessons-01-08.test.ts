@@ -25,7 +25,7 @@ import {
 } from '../../../src/tess/core/subdivision-rules.ts';
 import { CURVE_HALF_DEPTH, PIXEL_CAMERA, pixelOutcome } from '../../../src/figures/curves/pixel-curve.ts';
 import { traceStateAt } from '../../../src/figures/curves/curve-subdivision.ts';
-import { emittingLineOf, PSEUDOCODE, pseudocodeLinesOf, RECURSIVE_STEP, WHOLE_FUNCTION } from '../../../src/figures/curves/curve-source-panel.ts';
+import { ASKS_THE_RULES, emittingLineOf, PSEUDOCODE, pseudocodeLinesOf, RECURSIVE_STEP, WHOLE_FUNCTION } from '../../../src/figures/curves/curve-source-panel.ts';
 import {
   createPatchDerivatives,
   evaluatePatch,
@@ -183,6 +183,8 @@ describe('lesson 3, recursive tessellation of a curve', () => {
       expect(line).toBeGreaterThanOrEqual(shown.first);
       expect(line).toBeLessThanOrEqual(shown.last);
     }
+    expect(ASKS_THE_RULES).toBeGreaterThanOrEqual(RECURSIVE_STEP.first);
+    expect(ASKS_THE_RULES).toBeLessThanOrEqual(RECURSIVE_STEP.last);
     expect(PSEUDOCODE.length).toBeLessThanOrEqual(12);
     expect(stepParams('recursive-curve-tessellation', 'The real code').pseudocode).toBe(true);
   });
