@@ -108,7 +108,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       dir,
       polygon: createThickSegments([], { color: colour[dir], width: 4, dashed }),
       curve: createThickSegments([], { color: colour[dir], width: 3.5 }),
-      levels: createThickSegments([], { color: PALETTE.black, width: 1.5 }),
+      levels: createThickSegments([], { color: PALETTE.black, width: 2.5 }), // the construction must read on a projector
       gathered: createThickSegments([], { color: PALETTE.purple, width: 3, dashed: true }),
       onSurface: createThickSegments([], { color: PALETTE.purple, width: 4.5 }),
       dots: [0, 1, 2, 3].map(() => createDot(colour[dir], 1)),
