@@ -252,7 +252,9 @@ describe('lesson 4, subdivision rules', () => {
     const big = makeBezierCurve(2, Array.from(curve.points, (v) => v * 10));
     const count = (c: BezierCurve, tolerance: number) => tessellateCurve(c, { tolerance, rules: ['ratio'] }).segments;
     expect(count(big, 1)).toBe(count(curve, 0.1));
-    expect(rulesOutcome(params).segments).toBeGreaterThan(rulesOutcome(params, { ratio: false, midpoint: true }).segments);
+    // "more than three times the midpoint rule's, and the measured error is far below the tolerance"
+    expect(rulesOutcome(params).segments).toBeGreaterThan(3 * rulesOutcome(params, { ratio: false, midpoint: true }).segments);
+    expect(rulesOutcome(params).errorRatio).toBeLessThan(0.25);
   });
 
   it('B on the S-curve: within the tolerance everywhere, with more segments than M alone', () => {
