@@ -287,7 +287,7 @@ describe('lesson 5, pixel-based error', () => {
 
   it('"the near end is only 1 away" in the close step, and its near half gets more and shorter segments', () => {
     const { distance, outcome } = at('Closer means more segments');
-    expect(stepText(slug, 'Closer means more segments')).toContain(`now ${distance} units away`);
+    expect(stepText(slug, 'Closer means more segments')).toContain(`now ${distance} units away, and its near end only ${distance - CURVE_HALF_DEPTH}.`);
     expect(outcome.near.segments).toBeGreaterThan(outcome.far.segments);
     expect(outcome.near.meanLength).toBeLessThan(outcome.far.meanLength * 0.75);
     expect(outcome.near.segments + outcome.far.segments).toBe(outcome.result.segments);
