@@ -28,6 +28,9 @@ function patchParams(defaultPreset: (typeof PRESET_NAMES)[number]): Record<'pres
   };
 }
 
+/** How the hull figure cuts the patch: not at all, at s = ½, at t = ½, or both (into four). */
+export const HULL_SPLITS = ['none', 's', 't', 'both'] as const;
+
 const selected: ParamSpec = { type: 'int', default: 5, min: 0, max: 15, label: 'Selected control point (0–15, teaset order)' };
 
 export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
@@ -64,6 +67,7 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
     params: {
       ...patchParams('bump'),
       hull: { type: 'bool', default: true, label: 'Show the hull' },
+      split: { type: 'enum', default: 'none', values: HULL_SPLITS, label: 'Split the patch' },
       selected,
     } satisfies ParamSchema,
   },

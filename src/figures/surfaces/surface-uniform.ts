@@ -12,6 +12,7 @@ import type { ParamValues } from '../params.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { measureSurfaceError } from '../../tess/surfaces/surface-error.ts';
 import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
+import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { createPatchStage } from './patch-stage.ts';
 import { patchFromParams, PATCH_PRESETS, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts';
 import { addCheckbox, addRange, addSelect, addStat } from '../shared/controls.ts';
@@ -22,7 +23,7 @@ import { frameSquare, renderView, splitSideBySide, type ViewRect } from '../../v
 import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE, cssColor } from '../../view/palette.ts';
 
-type Verdict = 'coarse' | 'fine' | 'wasted';
+export type Verdict = 'coarse' | 'fine' | 'wasted';
 const VERDICT_COLOUR: Record<Verdict, number> = { coarse: PALETTE.vermillion, fine: PALETTE.skyBlue, wasted: PALETTE.yellow };
 const NEUTRAL = ROLE.surface;
 /** Select value shown when a step gives its own 48 control point coordinates. */
@@ -50,6 +51,13 @@ function stateFrom(params: ParamValues): State {
 
 function verdictOf(error: number, tolerance: number): Verdict {
   return error > tolerance ? 'coarse' : error <= tolerance / 4 ? 'wasted' : 'fine';
+}
+
+/** The grid the figure draws and each triangle's verdict by its measured error (what the counts show). */
+export function uniformVerdicts(patch: BezierPatch, n: number, tolerance: number): { mesh: CoreMesh; maxError: number; verdicts: Verdict[] } {
+  const mesh = tessellateUniform([patch], n);
+  const report = measureSurfaceError([patch], mesh, { samplesPerEdge: 8 });
+  return { mesh, maxError: report.maxError, verdicts: Array.from(report.triangleMax, (e) => verdictOf(e, tolerance)) };
 }
 
 /** Flat-coloured triangles (one colour per triangle): in space, or in (s, t) when `flat`. */
@@ -146,9 +154,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function rebuild(reframe: boolean): void {
     const patch = patchFromParams(state.preset, state.points);
     if (reframe) stage.frame(patch.points, 1.0, VIEW_FROM);
-    const mesh = tessellateUniform([patch], state.n);
-    const report = measureSurfaceError([patch], mesh, { samplesPerEdge: 8 });
-    const verdicts = Array.from(report.triangleMax, (e) => verdictOf(e, state.tolerance));
+    const { mesh, maxError, verdicts } = uniformVerdicts(patch, state.n, state.tolerance);
     const colours = verdicts.map((v) => (state.colour ? VERDICT_COLOUR[v] : NEUTRAL));
     const coarse = verdicts.flatMap((v, k) => (v === 'coarse' ? [k] : []));
     surface.geometry.dispose();
@@ -163,7 +169,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const count = (v: Verdict): number => verdicts.filter((x) => x === v).length;
     const total = verdicts.length;
     setTriangles(`${total} (${state.n} × ${state.n} cells, 2 per cell)`);
-    setMaxError(`${report.maxError.toFixed(4)} (tolerance ${state.tolerance.toFixed(3)})`);
+    setMaxError(`${maxError.toFixed(4)} (tolerance ${state.tolerance.toFixed(3)})`);
     setCoarse(`${count('coarse')} of ${total}`);
     setWasted(`${count('wasted')} of ${total}`);
     legend.replaceChildren();

@@ -126,6 +126,25 @@ export function isInsideHull(hull: ConvexHull, x: number, y: number, z: number, 
   return true;
 }
 
+/**
+ * The volume the hull encloses (0 unless it is a solid): the sum of the tetrahedra from the
+ * origin to each outward face (divergence theorem). The hull lesson uses it as "the room" a
+ * patch has inside its hull, before and after a split.
+ */
+export function hullVolume(hull: ConvexHull, points: ArrayLike<number>): number {
+  if (hull.kind !== 'solid') return 0;
+  const t = hull.triangles;
+  let sixTimes = 0;
+  for (let k = 0; k < t.length; k += 3) {
+    const a = t[k]! * 3, b = t[k + 1]! * 3, c = t[k + 2]! * 3;
+    const ax = points[a]!, ay = points[a + 1]!, az = points[a + 2]!;
+    const bx = points[b]!, by = points[b + 1]!, bz = points[b + 2]!;
+    const cx = points[c]!, cy = points[c + 1]!, cz = points[c + 2]!;
+    sixTimes += ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx);
+  }
+  return Math.abs(sixTimes) / 6;
+}
+
 function makeFace(P: (k: number, c: number) => number, a: number, b: number, c: number): Face {
   const ex = P(b, 0) - P(a, 0), ey = P(b, 1) - P(a, 1), ez = P(b, 2) - P(a, 2);
   const fx = P(c, 0) - P(a, 0), fy = P(c, 1) - P(a, 1), fz = P(c, 2) - P(a, 2);
