@@ -22,7 +22,6 @@ import adaptiveSource from '../../tess/surfaces/adaptive-tessellate.ts?raw';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { patchFromParams, PATCH_PRESETS, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts';
 import { createTracePlayer } from '../shared/trace-player.ts';
-import { createFrameGlide } from '../shared/glide.ts';
 import { createSourceView, lineContaining } from '../shared/source-view.ts';
 import { addCheckbox, addRange, addSelect } from '../shared/controls.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
@@ -198,13 +197,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const tableBody = testTable.createTBody();
   root.append(decisionLine, testTable);
 
-  const glide = createFrameGlide(2000, 12);
   const player = createTracePlayer(ctx, {
     count: trace.events.length,
     index: Math.min(state.event, trace.events.length - 1),
     speed: state.speed,
     onIndex(index) {
-      glide.stop();
       state = { ...state, event: index };
       ctx.setParams({ event: index });
       draw();
@@ -288,7 +285,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     acceptedFill.geometry.setAttribute('position', new BufferAttribute(new Float32Array(fill), 3));
     setThickSegments(squareCuts, cuts);
     const c = f.current;
-    setThickSegments(squareCurrent, rectPairs(c.s0, c.s1, c.t0, c.t1, 0.02));
+    // The current rectangle and the diagonal its two triangles share (the centre test's chord).
+    setThickSegments(squareCurrent, [...rectPairs(c.s0, c.s1, c.t0, c.t1, 0.02), c.s0, c.t0, 0.02, c.s1, c.t1, 0.02]);
     const cutNow: number[] = [];
     if (f.decision && f.decision.decision !== 'accept') {
       const sm = (c.s0 + c.s1) / 2, tm = (c.t0 + c.t1) / 2;
@@ -311,8 +309,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     }
     const gapPairs: number[] = [];
     const midpointTests = f.tests.filter((t) => t.rule === 'midpoint');
+    // At the last event the tree is finished: show the whole mesh, not the last rectangle's markers.
+    const finished = frame === trace.events.length - 1;
+    currentWire.visible = squareCurrent.visible = !finished;
     markers.forEach((m, k) => {
-      const test = midpointTests[k];
+      const test = finished ? undefined : midpointTests[k];
       const shown = test !== undefined;
       m.pass.visible = m.inSquarePass.visible = shown && test.pass;
       m.fail.visible = m.inSquareFail.visible = shown && !test.pass;
@@ -388,30 +389,23 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       const next = stateFrom(params);
       const again = next.preset !== state.preset || next.points.join() !== state.points.join() || next.tolerance !== state.tolerance;
       const reframe = next.preset !== state.preset || next.points.join() !== state.points.join();
-      const from = Math.min(state.event, trace.events.length - 1);
+      const followChanged = next.follow !== state.follow;
       state = next;
       player.setSpeed(state.speed);
+      followBox.checked = state.follow;
+      // A step opens on the event it names; only Play replays the trace.
       if (again) {
-        glide.stop();
         retrace(reframe);
         return;
       }
-      // The same trace further along: run through the events in between (reduced motion: jump).
-      const to = Math.min(next.event, trace.events.length - 1);
-      if (!ctx.reducedMotion && to > from && glide.start(from, to)) {
-        state = { ...state, event: from };
-        ctx.animate();
-      } else {
-        glide.stop();
+      if (followChanged) {
+        framedVisit = -1;
+        if (!state.follow) stage.frame(patch.points, 0.85);
       }
       draw();
     },
     tick(dt) {
-      const gliding = glide.tick(dt, (frame) => {
-        state = { ...state, event: frame };
-        draw();
-      });
-      return player.tick(dt) || gliding;
+      return player.tick(dt);
     },
     resize,
     render() {

@@ -9,6 +9,8 @@ import { readLessonFiles } from '../../../src/build/vite-plugin-lessons.ts';
 import type { ParamValues } from '../../../src/figures/params.ts';
 import { patchFromParams } from '../../../src/figures/surfaces/patch-editor.ts';
 import { splitHulls, type HullSplit } from '../../../src/figures/surfaces/surface-hull.ts';
+import { tessellateAdaptive } from '../../../src/tess/surfaces/adaptive-tessellate.ts';
+import type { AdaptiveEvent, DecisionEvent, TestEvent } from '../../../src/tess/surfaces/adaptive-events.ts';
 import { uniformVerdicts, type Verdict } from '../../../src/figures/surfaces/surface-uniform.ts';
 
 const lessons = compileLessons(readLessonFiles('lessons'));
@@ -88,5 +90,88 @@ describe('10 Uniform tessellation', () => {
   it('10.4: on the flat square every triangle is finer than needed, even at n = 1', () => {
     const cells = uniformStep({ preset: 'flat', points: [0], tolerance: 0.02 }, 1);
     expect(cells.every((c) => c.verdict === 'wasted')).toBe(true);
+  });
+});
+
+/** The adaptive figure's trace for a step: the same call the figure makes (traceOf in surface-adaptive.ts). */
+function adaptiveTrace(params: ParamValues, tolerance = Number(params.tolerance)): { events: AdaptiveEvent[]; leaves: number } {
+  const events: AdaptiveEvent[] = [];
+  const patch = patchFromParams(String(params.preset), params.points as number[]);
+  const result = tessellateAdaptive([patch], { tolerance, onEvent: (e) => events.push(e) });
+  return { events, leaves: result.report.leaves };
+}
+const shownEvent = (params: ParamValues): AdaptiveEvent => {
+  const { events } = adaptiveTrace(params);
+  return events[Math.min(Number(params.event), events.length - 1)]!;
+};
+
+describe('11 Adaptive tessellation', () => {
+  it('11.1: the first rectangle is the whole square, and the five midpoint tests follow its visit', () => {
+    const params = stepParams(11, 1);
+    const { events } = adaptiveTrace(params);
+    expect(events[0]).toMatchObject({ kind: 'visit', id: 0, s0: 0, s1: 1, t0: 0, t1: 1 });
+    expect(shownEvent(params)).toMatchObject({ kind: 'test', id: 0, which: 'centre' });
+    expect(events.slice(1, 6).map((e) => (e.kind === 'test' ? e.which : e.kind))).toEqual(['s-edge-bottom', 's-edge-top', 't-edge-left', 't-edge-right', 'centre']);
+  });
+  it('11.2: the left and right edges fail, so the cut runs across t; 11.3: the saddle fails only at the centre and splits both ways', () => {
+    expect(shownEvent(stepParams(11, 2))).toMatchObject({ kind: 'decision', decision: 'split-t', sFailed: false, tFailed: true });
+    const saddle = adaptiveTrace(stepParams(11, 3)).events.filter((e): e is TestEvent => e.kind === 'test' && e.id === 0);
+    expect(saddle.filter((e) => !e.pass).map((e) => e.which)).toEqual(['centre']);
+    expect(shownEvent(stepParams(11, 3))).toMatchObject({ kind: 'decision', decision: 'split-both', centreFailed: true });
+  });
+  it('11.4: the step opens on the first split in s', () => {
+    const params = stepParams(11, 4);
+    const { events } = adaptiveTrace(params);
+    const firstSplitS = events.findIndex((e) => e.kind === 'decision' && e.decision === 'split-s');
+    expect(Number(params.event)).toBe(firstSplitS);
+  });
+  it('11.5: the step opens on the first accept, the rectangle s 0.25–0.5, t 0–0.125 at depth 4', () => {
+    const params = stepParams(11, 5);
+    const { events } = adaptiveTrace(params);
+    const firstAccept = events.findIndex((e) => e.kind === 'decision' && e.decision === 'accept');
+    expect(Number(params.event)).toBe(firstAccept);
+    const id = (events[firstAccept] as DecisionEvent).id;
+    expect(events.find((e) => e.kind === 'visit' && e.id === id)).toMatchObject({ depth: 4, s0: 0.25, s1: 0.5, t0: 0, t1: 0.125 });
+    const tests = events.filter((e): e is TestEvent => e.kind === 'test' && e.id === id);
+    expect(tests.length).toBe(5);
+    expect(tests.every((e) => e.pass)).toBe(true);
+  });
+  it('11.6: the middle band s 0.25–0.75 ends in 16 rectangles a quarter wide, the outer bands in 32 an eighth wide', () => {
+    const { events } = adaptiveTrace(stepParams(11, 6));
+    const visits = new Map(events.flatMap((e) => (e.kind === 'visit' ? [[e.id, e] as const] : [])));
+    const leaves = events.flatMap((e) => (e.kind === 'decision' && e.decision === 'accept' ? [visits.get(e.id)!] : []));
+    const wide = leaves.filter((v) => v.s1 - v.s0 === 0.25);
+    const narrow = leaves.filter((v) => v.s1 - v.s0 === 0.125);
+    expect([wide.length, narrow.length, leaves.length]).toEqual([16, 32, 48]);
+    expect(wide.every((v) => v.s0 >= 0.25 && v.s1 <= 0.75)).toBe(true);
+    expect(narrow.every((v) => v.s1 <= 0.25 || v.s0 >= 0.75)).toBe(true);
+  });
+  it('11.6: the finished tree used all four decisions; a smaller tolerance grows a deeper tree with more triangles', () => {
+    const params = stepParams(11, 6);
+    expect(params.follow).toBe(false);
+    const { events, leaves } = adaptiveTrace(params);
+    expect(Number(params.event)).toBeGreaterThanOrEqual(events.length - 1);
+    expect(new Set(events.flatMap((e) => (e.kind === 'decision' ? [e.decision] : [])))).toEqual(new Set(['split-s', 'split-t', 'split-both', 'accept']));
+    const maxDepth = (list: AdaptiveEvent[]): number => Math.max(...list.map((e) => (e.kind === 'visit' ? e.depth : 0)));
+    const finer = adaptiveTrace(params, Number(params.tolerance) / 2);
+    expect(finer.leaves).toBeGreaterThan(leaves);
+    expect(maxDepth(finer.events)).toBeGreaterThan(maxDepth(events));
+  });
+  it('11.6: a uniform grid within the same tolerance needs more triangles than the finished tree', () => {
+    const params = stepParams(11, 6);
+    const adaptiveTriangles = 2 * adaptiveTrace(params).leaves;
+    const patch = patchFromParams(String(params.preset), params.points as number[]);
+    let n = 1;
+    while (uniformVerdicts(patch, n, Number(params.tolerance)).maxError > Number(params.tolerance)) n++;
+    expect(2 * n * n).toBeGreaterThan(adaptiveTriangles);
+  });
+  it('11.7: on the wave all five distances are zero and the whole patch is accepted at once', () => {
+    const params = stepParams(11, 7);
+    const { events, leaves } = adaptiveTrace(params);
+    const tests = events.filter((e): e is TestEvent => e.kind === 'test' && e.id === 0);
+    expect(tests.length).toBe(5);
+    for (const test of tests) expect(test.distance).toBeLessThan(1e-12);
+    expect(shownEvent(params)).toMatchObject({ kind: 'decision', decision: 'accept', id: 0 });
+    expect(leaves).toBe(1);
   });
 });
