@@ -213,6 +213,41 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await page.context().close();
   });
 
+  it('the adaptive steps open on the state they name: Next from 11.4 shows the accept at once, every test passing', async () => {
+    const slug = slugOf('surface-adaptive');
+    const accept = lessons.find((l) => l.slug === slug)!.steps[4]!;
+    const { page, errors } = await openPage(`#/${slug}/4`);
+    const root = page.locator('.surface-adaptive');
+    await page.getByRole('button', { name: /Next/ }).click();
+    await waitForFigure(page);
+    // No replay towards it: the frame is the step's event the moment it is drawn, and nothing animates.
+    expect(await root.getAttribute('data-frame')).toBe(String(accept.params.event));
+    expect(await page.locator('section.figure[aria-busy="true"]').count()).toBe(0);
+    expect(await stat(page, 'decision')).toContain('Decision: accept');
+    const verdicts = await page.locator('.surface-tests tbody tr').evaluateAll((rows) => rows.map((r) => (r as HTMLElement).dataset.pass));
+    expect(verdicts).toEqual(['true', 'true', 'true', 'true', 'true']);
+    // The finished tree: the last event, framed on the whole patch.
+    await page.getByRole('button', { name: /Next/ }).click();
+    await waitForFigure(page);
+    expect(Number(await root.getAttribute('data-frame'))).toBe(Number(await root.getAttribute('data-events')) - 1);
+    expect(await page.getByLabel('Follow the current rectangle').isChecked()).toBe(false);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('mixed 12.3 shows near against far: the near spout gets well over the far handle\'s subpatches', async () => {
+    const { page, errors } = await openPage(`#/${slugOf('surface-mixed')}/3`);
+    const root = page.locator('.surface-mixed');
+    const spout = Number(await root.getAttribute('data-spout'));
+    const handle = Number(await root.getAttribute('data-handle'));
+    // The lesson says "about twice as many".
+    expect(spout).toBeGreaterThan(1.6 * handle);
+    expect(spout).toBeLessThan(2.6 * handle);
+    expect(await stat(page, 'near-far')).toBe(`spout ${spout} subpatches, handle ${handle} (four patches each)`);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
   it('the normal figure moves its point with the keys, and at the teapot lid pole the normal is still a unit vector', async () => {
     const { page, errors } = await openPage(`#/${slugOf('surface-normals')}/1`);
     const before = await stat(page, 'normal');

@@ -37,7 +37,8 @@ export interface PatchStage {
 }
 
 /** The default view direction: from the front right, somewhat above (z up). */
-const VIEW_DIRECTION = new Vector3(1.1, -1.6, 1.15).normalize();
+export const DEFAULT_VIEW_FROM = [1.1, -1.6, 1.15] as const;
+const VIEW_DIRECTION = new Vector3(...DEFAULT_VIEW_FROM).normalize();
 
 export function createPatchStage(ctx: FigureContext): PatchStage {
   const scene = new Scene();

@@ -105,6 +105,7 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       model: { type: 'enum', default: 'bump', values: ['bump', 'teapot'], label: 'Model' },
       pixels: { type: 'number', default: 60, min: 10, max: 200, label: 'Subpatch size in pixels' },
       dice: { type: 'int', default: 4, min: 1, max: 16, label: 'Dice rate K (K × K per subpatch)' },
+      view: { type: 'enum', default: 'front', values: ['front', 'spout'], label: 'Camera: from the front, or close to the spout' },
     } satisfies ParamSchema,
   },
 };

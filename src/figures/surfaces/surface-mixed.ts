@@ -11,13 +11,18 @@ import { tessellateMixed } from '../../tess/surfaces/mixed-tessellate.ts';
 import { makeCamera } from '../../tess/core/camera.ts';
 import { evaluatePatch } from '../../tess/patches/bezier-patch.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
-import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
+import { createPatchStage, createSurfaceMesh, DEFAULT_VIEW_FROM, setSurfaceGeometry } from './patch-stage.ts';
 import { addRange, addSelect, addStat } from '../shared/controls.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs } from '../../view/mesh-geometry.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 
 type ModelChoice = 'bump' | 'teapot';
+type ViewChoice = 'front' | 'spout';
+/** Close to the spout, looking past it at the body: the spout is near, the handle far. */
+const SPOUT_VIEW = { direction: [0.85, -1, 0.45] as const, target: [0.5, 0, 1.3] as const, distance: 7.8 };
+/** Parts of the Newell teapot, by patch index: two parts of about the same size, far apart. */
+const TEAPOT_PARTS = { handle: [12, 16], spout: [16, 20] } as const;
 /** Neighbouring subpatches get different colours; their borders are what matters, not the hue. */
 const BORDER_COLOURS = [PALETTE.vermillion, PALETTE.blue, PALETTE.green, PALETTE.purple];
 const BORDER_SAMPLES = 8;
@@ -30,10 +35,11 @@ interface State {
   model: ModelChoice;
   pixels: number;
   dice: number;
+  view: ViewChoice;
 }
 
 function stateFrom(params: ParamValues): State {
-  return { model: params.model as ModelChoice, pixels: Number(params.pixels), dice: Number(params.dice) };
+  return { model: params.model as ModelChoice, pixels: Number(params.pixels), dice: Number(params.dice), view: params.view as ViewChoice };
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
@@ -53,7 +59,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   ], state.model, (value) => commit({ model: value as ModelChoice }, true), ctx.signal);
   const pixelsRange = addRange(root, 'Subpatch size (pixels)', { min: 10, max: 200, step: 5 }, state.pixels, (value) => commit({ pixels: value }), ctx.signal);
   const diceRange = addRange(root, 'Dice rate K', { min: 1, max: 16, step: 1 }, state.dice, (value) => commit({ dice: value }), ctx.signal);
+  const viewSelect = addSelect(root, 'Camera', [
+    { value: 'front', text: 'from the front' },
+    { value: 'spout', text: 'close to the spout' },
+  ], state.view, (value) => commit({ view: value as ViewChoice }, true), ctx.signal);
   const setSubpatches = addStat(root, 'Subpatches', 'subpatches');
+  const setNearFar = addStat(root, 'Near against far', 'near-far');
   const setTriangles = addStat(root, 'Triangles', 'triangles');
   const setTriangleSize = addStat(root, 'Triangle size on screen', 'triangle-pixels');
   const note = document.createElement('p');
@@ -75,7 +86,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     if (reframe || framed !== state.model) {
       const all: number[] = [];
       for (const patch of model.patches) all.push(...patch.points);
-      stage.frame(all, state.model === 'teapot' ? 0.8 : 1.0);
+      if (state.model === 'teapot' && state.view === 'spout') {
+        stage.frame(all, 0.8, SPOUT_VIEW.direction);
+        const [dx, dy, dz] = SPOUT_VIEW.direction;
+        const scale = SPOUT_VIEW.distance / Math.hypot(dx, dy, dz);
+        stage.orbit.target.set(...SPOUT_VIEW.target);
+        stage.camera.position.set(SPOUT_VIEW.target[0] + dx * scale, SPOUT_VIEW.target[1] + dy * scale, SPOUT_VIEW.target[2] + dz * scale);
+        stage.orbit.update();
+      } else stage.frame(all, state.model === 'teapot' ? 0.8 : 1.0, DEFAULT_VIEW_FROM);
       // Never into the model: a camera inside it would ask for endless splits at the near plane.
       stage.orbit.minDistance = stage.camera.position.distanceTo(stage.orbit.target) * 0.35;
       framed = state.model;
@@ -91,6 +109,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     });
     const bordersBySlot: number[][] = BORDER_COLOURS.map(() => []);
     let subpatchCount = 0;
+    const perPatch = Array.from({ length: model.patches.length }, () => 0);
     const result = tessellateMixed(model.patches, {
       camera,
       subpatchPixels: state.pixels,
@@ -98,6 +117,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       maxTriangles: MAX_TRIANGLES,
       onSubpatch(sp) {
         const pairs = bordersBySlot[subpatchCount++ % BORDER_COLOURS.length]!;
+        perPatch[sp.patchIndex]!++;
         const patch = model.patches[sp.patchIndex]!;
         const edges: [number, number, number, number][] = [
           [sp.s0, sp.t0, sp.s1, sp.t0],
@@ -124,6 +144,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     root.dataset.subpatches = String(result.report.subpatches);
     root.dataset.triangles = String(triangles);
     setSubpatches(String(result.report.subpatches));
+    if (state.model === 'teapot') {
+      const [spout, handle] = [TEAPOT_PARTS.spout, TEAPOT_PARTS.handle].map(([from, to]) => perPatch.slice(from, to).reduce((a, b) => a + b, 0));
+      root.dataset.spout = String(spout);
+      root.dataset.handle = String(handle);
+      setNearFar(`spout ${spout} subpatches, handle ${handle} (four patches each)`);
+    } else {
+      setNearFar('one patch: choose the teapot');
+    }
     const capped = result.report.sizeCapHits > 0 ? `; capped at ${MAX_TRIANGLES} here, so some subpatches stay bigger` : '';
     setTriangles(`${triangles} (${result.report.subpatches} × ${state.dice} × ${state.dice} × 2, plus stitching${capped})`);
     setTriangleSize(`about ${(state.pixels / state.dice).toFixed(1)} px or less`);
@@ -132,6 +160,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     pixelsRange.output.textContent = String(state.pixels);
     diceRange.input.value = String(state.dice);
     diceRange.output.textContent = String(state.dice);
+    viewSelect.value = state.view;
     ctx.requestRender();
   }
 
@@ -153,7 +182,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   return {
     update(params) {
       const next = stateFrom(params);
-      const reframe = next.model !== state.model;
+      const reframe = next.model !== state.model || next.view !== state.view;
       state = next;
       rebuild(reframe);
     },
