@@ -3,9 +3,9 @@
  * small ones, the small side has a vertex in the middle of the big side's edge (a T-junction);
  * without stitching the big side's triangle ignores it and a sliver of background shows through.
  *
- * The figure measures this on the mesh it uploads: after welding by position (mesh-topology.ts),
- * an edge used by one triangle is either a natural opening (on a patch border no other patch
- * shares) or a crack. The counts are shown and exposed as data attributes; crack edges are drawn
+ * The figure measures this on the mesh it uploads with the core's findCracks (mesh-topology.ts):
+ * after welding by position, an edge used by one triangle is either a natural opening (on a patch
+ * border no other patch shares) or a crack. The counts are shown and exposed as data attributes; crack edges are drawn
  * thick and dashed; the right view magnifies the widest crack, over a dark backdrop so the gap
  * shows as a dark sliver. The hole lies in the plane through the long edge and the vertex that
  * misses it, nearly along the surface normal, so from above it is seen edge-on; the magnified view
@@ -17,17 +17,19 @@ import type { ParamValues } from '../params.ts';
 import { tessellateAdaptive } from '../../tess/surfaces/adaptive-tessellate.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
 import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
-import { openEdges, type EdgeUse } from '../../tess/patches/mesh-topology.ts';
-import { findSharedBorders, type PatchBorder } from '../../tess/patches/patch-borders.ts';
+import { findCracks, type EdgeUse } from '../../tess/patches/mesh-topology.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { addCheckbox, addRange, addSelect, addStat } from '../shared/controls.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs } from '../../view/mesh-geometry.ts';
+import { createLabel, setLabelText } from '../../view/labels.ts';
 import { renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 
 type ModelChoice = 'bump' | 'teapot';
 const INSET_BACKDROP = 0x2b2b30;
+/** The magnified view's frame on the main view is at least this many pixels from centre to top. */
+const MIN_FRAME_PX = 10;
 
 interface State {
   model: ModelChoice;
@@ -38,29 +40,6 @@ interface State {
 
 function stateFrom(params: ParamValues): State {
   return { model: params.model as ModelChoice, tolerance: Number(params.tolerance), stitch: Boolean(params.stitch), zoom: Number(params.zoom) };
-}
-
-/** The borders (s0, s1, t0, t1) a vertex lies on, from its (s, t). */
-function bordersOf(mesh: CoreMesh, v: number): PatchBorder[] {
-  const s = mesh.params[v * 2]!, t = mesh.params[v * 2 + 1]!;
-  const out: PatchBorder[] = [];
-  if (s === 0) out.push('s0');
-  if (s === 1) out.push('s1');
-  if (t === 0) out.push('t0');
-  if (t === 1) out.push('t1');
-  return out;
-}
-
-/** Open edges split into natural openings and cracks (open edges inside the surface). */
-function classifyOpenEdges(mesh: CoreMesh, shared: ReadonlySet<string>): { open: EdgeUse[]; cracks: EdgeUse[] } {
-  const open = openEdges(mesh);
-  const cracks = open.filter((e) => {
-    const pa = mesh.patchIds[e.a]!, pb = mesh.patchIds[e.b]!;
-    if (pa !== pb) return true;
-    const common = bordersOf(mesh, e.a).filter((b) => bordersOf(mesh, e.b).includes(b));
-    return !common.some((b) => !shared.has(`${pa}:${b}`));
-  });
-  return { open, cracks };
 }
 
 /**
@@ -147,7 +126,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const crackLines = createThickSegments([], { color: PALETTE.vermillion, width: 3, dashed: true });
   // The holes themselves, filled, so that a gap thinner than a pixel still shows.
   const holes = new Mesh(new BufferGeometry(), new MeshBasicMaterial({ color: PALETTE.vermillion, side: DoubleSide }));
-  stage.scene.add(surface, wire, crackLines, holes);
+  // Where the magnified view looks: its frame drawn on the main view, with a label.
+  const insetFrame = createThickSegments([], { color: PALETTE.black, width: 3 });
+  // Drawn over the surface, so the whole frame shows even where the surface bulges in front of it.
+  insetFrame.material.depthTest = false;
+  insetFrame.renderOrder = 5;
+  const insetLabel = createLabel('', 'label crack-inset-label');
+  stage.scene.add(surface, wire, crackLines, holes, insetFrame, insetLabel);
   // The magnified view draws front faces only: through a crack it then shows the dark backdrop,
   // not the back of the surface behind it, so every hole is unmistakable.
   const frontOnly = new MeshLambertMaterial({ color: ROLE.surface, side: FrontSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 });
@@ -186,10 +171,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   let framedModel: ModelChoice | null = null;
   function rebuild(refocus: boolean): void {
     const model = getModel(state.model);
-    const shared = new Set(findSharedBorders(model.patches).flatMap((b) => [`${b.patchA}:${b.borderA}`, `${b.patchB}:${b.borderB}`]));
     const mesh = tessellateAdaptive(model.patches, { tolerance: state.tolerance, stitch: state.stitch }).mesh;
-    // Counted on exactly the mesh that is uploaded below.
-    const { open, cracks } = classifyOpenEdges(mesh, shared);
+    // Counted by the core's crack report on exactly the mesh that is uploaded below.
+    const { openEdges: open, crackEdges: cracks } = findCracks(model.patches, mesh);
     setSurfaceGeometry(surface, mesh);
     setThickSegments(wire, meshEdgePairs(mesh));
     setThickSegments(crackLines, edgePairs(mesh, cracks));
@@ -206,7 +190,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setCracks(cracks.length === 0 ? '0: no gaps' : `${cracks.length}: gaps inside the surface`);
     legend.textContent = state.stitch
       ? 'Stitched: each big rectangle next to smaller ones is cut through their vertices, so every inner edge is shared by two triangles.'
-      : 'Not stitched: red dashed edges belong to one triangle only, and the holes between them are filled in red so that even the thinnest shows.';
+      : 'Not stitched: orange-red dashed edges belong to one triangle only, and the holes between them are filled orange-red so that even the thinnest shows. The black frame marks what the right view magnifies.';
 
     if (refocus || framedModel !== state.model) {
       if (framedModel !== state.model) stage.frame(mesh.positions, state.model === 'teapot' ? 0.8 : 1.0);
@@ -214,7 +198,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       // Focus the inset on the longest crack edge of the unstitched mesh (the widest gap), so
       // switching stitching on shows the same place closed.
       const unstitched = state.stitch ? tessellateAdaptive(model.patches, { tolerance: state.tolerance, stitch: false }).mesh : mesh;
-      const gaps = state.stitch ? classifyOpenEdges(unstitched, shared).cracks : cracks;
+      const gaps = state.stitch ? findCracks(model.patches, unstitched).crackEdges : cracks;
       const widest = widestGap(gapsOf(unstitched, gaps), stage.camera.position);
       if (widest) {
         focus.set(...widest.centre);
@@ -231,6 +215,31 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     zoomRange.input.value = String(state.zoom);
     zoomRange.output.textContent = String(state.zoom);
     ctx.requestRender();
+  }
+
+  /**
+   * The magnified view's rectangle, drawn in the main view around its centre (facing the camera),
+   * and never smaller than MIN_FRAME_PX on screen, so the place stays visible at high zoom.
+   */
+  const right = new Vector3(), up = new Vector3(), corner = new Vector3();
+  function placeInsetFrame(distance: number, mainHeightPx: number): void {
+    let halfHeight = distance * Math.tan((inset.fov * Math.PI) / 360);
+    const mainDistance = stage.camera.position.distanceTo(focus);
+    const worldPerPixel = (2 * mainDistance * Math.tan((stage.camera.fov * Math.PI) / 360)) / Math.max(1, mainHeightPx);
+    halfHeight = Math.max(halfHeight, MIN_FRAME_PX * worldPerPixel);
+    const halfWidth = halfHeight * inset.aspect;
+    right.setFromMatrixColumn(inset.matrixWorld, 0);
+    up.setFromMatrixColumn(inset.matrixWorld, 1);
+    const at = (sx: number, sy: number): number[] => {
+      corner.copy(focus).addScaledVector(right, sx * halfWidth).addScaledVector(up, sy * halfHeight);
+      return [corner.x, corner.y, corner.z];
+    };
+    const a = at(-1, -1), b = at(1, -1), c = at(1, 1), d = at(-1, 1);
+    setThickSegments(insetFrame, [...a, ...b, ...b, ...c, ...c, ...d, ...d, ...a]);
+    // Above the frame's top edge, short enough to stay inside the view near its right border.
+    insetLabel.position.set((c[0]! + d[0]!) / 2, (c[1]! + d[1]!) / 2, (c[2]! + d[2]!) / 2);
+    setLabelText(insetLabel, `×${state.zoom} →`);
+    insetFrame.visible = insetLabel.visible = gapWidth > 0;
   }
 
   let views: [ViewRect, ViewRect] = splitSideBySide(1, 1, 0.56, 8);
@@ -254,7 +263,6 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     resize,
     render() {
       const height = ctx.size().height;
-      stage.render(views[0], height);
       // The inset looks at the widest crack from the main camera's direction; at zoom 8 the
       // crack's long edge spans about the view.
       const distance = (focusSize * 4) / state.zoom / Math.tan((inset.fov * Math.PI) / 360);
@@ -264,6 +272,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       inset.far = distance * 50;
       inset.updateProjectionMatrix();
       inset.lookAt(focus);
+      inset.updateMatrixWorld();
+      placeInsetFrame(distance, views[0].height);
+      stage.render(views[0], height);
+      insetFrame.visible = insetLabel.visible = false;
       ctx.renderer.setClearColor(INSET_BACKDROP, 1);
       surface.material = frontOnly;
       renderView(ctx.renderer, stage.scene, inset, views[1], height);

@@ -86,7 +86,9 @@ export interface CrackReport {
   open: number;
   /** Of those, the cracks: not along a patch border that no other patch shares. */
   cracks: number;
-  /** The crack edges (mesh vertex indices), e.g. to draw them magnified. */
+  /** Every open edge (mesh vertex indices): the natural openings and the cracks. */
+  openEdges: EdgeUse[];
+  /** The crack edges (mesh vertex indices), e.g. to draw them magnified; a subset of openEdges. */
   crackEdges: EdgeUse[];
 }
 
@@ -111,5 +113,5 @@ export function findCracks(patches: readonly BezierPatch[], mesh: Mesh): CrackRe
     const common = pa === pb ? ba.filter((b) => bb.includes(b)) : [];
     if (!common.some((b) => !shared.has(`${pa}:${b}`))) crackEdges.push(e);
   }
-  return { open: open.length, cracks: crackEdges.length, crackEdges };
+  return { open: open.length, cracks: crackEdges.length, openEdges: open, crackEdges };
 }

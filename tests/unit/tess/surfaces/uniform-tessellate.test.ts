@@ -100,6 +100,12 @@ describe('tessellateUniform', () => {
     const report = findCracks(teapot, mixed);
     expect(report.cracks).toBe(432);
     expect(report.crackEdges.length).toBe(report.cracks);
+    // The open edges it returns are the mesh's open edges, and every crack is one of them.
+    expect(report.openEdges.length).toBe(report.open);
+    expect(report.open).toBe(openEdges(mixed).length);
+    const open = new Set(report.openEdges);
+    expect(report.crackEdges.every((e) => open.has(e))).toBe(true);
+    expect(report.open).toBeGreaterThan(report.cracks);
   });
 
   it('rejects bad resolutions and oversized output with a TessInputError', () => {
