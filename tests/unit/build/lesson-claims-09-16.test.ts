@@ -11,6 +11,9 @@ import { patchFromParams } from '../../../src/figures/surfaces/patch-editor.ts';
 import { splitHulls, type HullSplit } from '../../../src/figures/surfaces/surface-hull.ts';
 import { tessellateAdaptive } from '../../../src/tess/surfaces/adaptive-tessellate.ts';
 import type { AdaptiveEvent, DecisionEvent, TestEvent } from '../../../src/tess/surfaces/adaptive-events.ts';
+import { findCracks } from '../../../src/tess/patches/mesh-topology.ts';
+import { getModel } from '../../../src/tess/patches/models/index.ts';
+import type { Mesh as CoreMesh } from '../../../src/tess/core/mesh.ts';
 import { uniformVerdicts, type Verdict } from '../../../src/figures/surfaces/surface-uniform.ts';
 
 const lessons = compileLessons(readLessonFiles('lessons'));
@@ -173,5 +176,36 @@ describe('11 Adaptive tessellation', () => {
     for (const test of tests) expect(test.distance).toBeLessThan(1e-12);
     expect(shownEvent(params)).toMatchObject({ kind: 'decision', decision: 'accept', id: 0 });
     expect(leaves).toBe(1);
+  });
+});
+
+/** The cracks figure's mesh for a step and the core's crack report on it (what the figure counts). */
+function cracksStep(params: ParamValues): { mesh: CoreMesh; report: ReturnType<typeof findCracks> } {
+  const patches = getModel(params.model as 'bump' | 'teapot').patches;
+  const mesh = tessellateAdaptive(patches, { tolerance: Number(params.tolerance), stitch: Boolean(params.stitch) }).mesh;
+  return { mesh, report: findCracks(patches, mesh) };
+}
+
+describe('13 Cracks', () => {
+  it('13.1–13.2: unstitched, the bump has crack edges inside the surface besides its open border', () => {
+    for (const step of [1, 2]) {
+      const { report } = cracksStep(stepParams(13, step));
+      expect(stepParams(13, step).stitch).toBe(false);
+      expect(report.cracks).toBeGreaterThan(0);
+      expect(report.open).toBeGreaterThan(report.cracks);
+    }
+  });
+  it('13.3: stitching drops the crack count to zero, and only the open border is left', () => {
+    const stitched = cracksStep(stepParams(13, 3)).report;
+    const unstitched = cracksStep({ ...stepParams(13, 3), stitch: false }).report;
+    expect(stitched.cracks).toBe(0);
+    expect(stitched.open).toBe(unstitched.open - unstitched.cracks);
+  });
+  it('13.4: on the unstitched teapot some cracks run along patch borders; stitched, only the natural openings stay', () => {
+    const { mesh, report } = cracksStep(stepParams(13, 4));
+    const onBorder = (v: number): boolean => [mesh.params[v * 2]!, mesh.params[v * 2 + 1]!].some((x) => x === 0 || x === 1);
+    expect(report.crackEdges.some((e) => onBorder(e.a) && onBorder(e.b))).toBe(true);
+    expect(cracksStep({ ...stepParams(13, 4), stitch: true }).report.cracks).toBe(0);
+    expect(cracksStep(stepParams(13, 5)).report.cracks).toBe(0);
   });
 });
