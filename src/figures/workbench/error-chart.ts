@@ -8,9 +8,14 @@ import type { ChartSeries, ErrorUnit, WorkbenchMode } from './workbench-protocol
 import { PALETTE, cssColor } from '../../view/palette.ts';
 
 const SVG = 'http://www.w3.org/2000/svg';
-/** In CSS pixels: the SVG is drawn at its on-screen size, so text stays 12 px whatever the stage. */
-const MARGIN = { left: 50, right: 26, top: 8, bottom: 32 };
-const MIN_SIZE = { width: 200, height: 110 };
+/**
+ * The SVG's viewBox is its on-screen size in CSS pixels, never more, so its text is drawn at the
+ * font size the stylesheet gives (at least 14 px) and is never scaled down. The margins around the
+ * plot are in units of that font size, so tick labels and titles fit whatever it is.
+ */
+const MARGIN_EM = { left: 3.6, right: 1.8, top: 0.6, bottom: 2.5 };
+/** Below this the plot would be too small to read: the chart says so instead of shrinking its text. */
+const MIN_PLOT = { width: 120, height: 60 };
 
 interface SeriesStyle {
   name: string;
@@ -123,8 +128,8 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
   let chartHeight = 0;
   figure.dataset.chartState = 'busy';
   const resizer = new ResizeObserver(() => {
-    const width = Math.max(MIN_SIZE.width, Math.round(svg.clientWidth));
-    const height = Math.max(MIN_SIZE.height, Math.round(svg.clientHeight));
+    const width = Math.max(1, Math.round(svg.clientWidth));
+    const height = Math.max(1, Math.round(svg.clientHeight));
     if (width === chartWidth && height === chartHeight) return;
     chartWidth = width;
     chartHeight = height;
@@ -137,6 +142,12 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
     svg.replaceChildren();
     const current = ringed && ringed.unit === lastUnit ? ringed : null;
     if (chartWidth === 0) return;
+    const em = Number.parseFloat(getComputedStyle(svg).fontSize) || 14;
+    const MARGIN = { left: MARGIN_EM.left * em, right: MARGIN_EM.right * em, top: MARGIN_EM.top * em, bottom: MARGIN_EM.bottom * em };
+    if (chartWidth - MARGIN.left - MARGIN.right < MIN_PLOT.width || chartHeight - MARGIN.top - MARGIN.bottom < MIN_PLOT.height) {
+      svg.setAttribute('aria-label', 'The chart needs more room: make the window larger');
+      return;
+    }
     const points = lastSeries.flatMap((s) => s.points).concat(current ? [{ parameter: 0, ...current }] : []);
     const positive = points.filter((p) => p.maxError > 0 && Number.isFinite(p.maxError));
     if (positive.length === 0) {
@@ -159,20 +170,20 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
     for (let e = x0; e <= x1; e++) {
       const x = px(10 ** e);
       axes.append(svgElement('line', { x1: x, x2: x, y1: MARGIN.top, y2: MARGIN.top + plotH, stroke: '#ddd' }));
-      const label = svgElement('text', { x, y: MARGIN.top + plotH + 16, 'text-anchor': 'middle' });
+      const label = svgElement('text', { x, y: MARGIN.top + plotH + 1.15 * em, 'text-anchor': 'middle' });
       label.textContent = countLabel(e);
       axes.append(label);
     }
     for (let e = y0; e <= y1; e++) {
       const y = py(10 ** e);
       axes.append(svgElement('line', { x1: MARGIN.left, x2: MARGIN.left + plotW, y1: y, y2: y, stroke: '#ddd' }));
-      const label = svgElement('text', { x: MARGIN.left - 6, y: y + 4, 'text-anchor': 'end' });
+      const label = svgElement('text', { x: MARGIN.left - 0.4 * em, y: y + 0.35 * em, 'text-anchor': 'end' });
       label.textContent = errorLabel(e);
       axes.append(label);
     }
-    const xTitle = svgElement('text', { x: MARGIN.left + plotW / 2, y: chartHeight - 6, 'text-anchor': 'middle', class: 'axis-title' });
+    const xTitle = svgElement('text', { x: MARGIN.left + plotW / 2, y: chartHeight - 0.3 * em, 'text-anchor': 'middle', class: 'axis-title' });
     xTitle.textContent = 'triangles';
-    const yTitle = svgElement('text', { x: 14, y: MARGIN.top + plotH / 2, 'text-anchor': 'middle', class: 'axis-title', transform: `rotate(-90 14 ${MARGIN.top + plotH / 2})` });
+    const yTitle = svgElement('text', { x: em, y: MARGIN.top + plotH / 2, 'text-anchor': 'middle', class: 'axis-title', transform: `rotate(-90 ${em} ${MARGIN.top + plotH / 2})` });
     yTitle.textContent = lastUnit === 'pixels' ? 'max error, px' : 'max error';
     axes.append(xTitle, yTitle);
     svg.append(axes);
