@@ -32,6 +32,16 @@ export function sequentialColour(u: number, out: Float32Array, offset: number): 
   out[offset + 2] = a.b + (b.b - a.b) * f;
 }
 
+/**
+ * Where an ordered level (a subdivision depth, say) sits on the ramp: the shallowest level present
+ * at the light end, the deepest at the dark end, evenly between. Spreading the levels actually
+ * present over the whole ramp keeps neighbouring levels apart (depth / deepest put the common
+ * depths of a mesh all in the ramp's dark half, where teal and blue are hard to tell apart).
+ */
+export function levelAmount(level: number, shallowest: number, deepest: number): number {
+  return deepest > shallowest ? (level - shallowest) / (deepest - shallowest) : 0;
+}
+
 /** Category k (cycling) into out[offset..offset+2]. */
 export function categoryColour(k: number, out: Float32Array, offset: number): void {
   const c = categories[k % categories.length]!;

@@ -40,7 +40,7 @@ import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import type { ViewRect } from '../../view/viewports.ts';
 import { ROLE, cssColor } from '../../view/palette.ts';
-import { CATEGORY_HEX, categoryColour, sequentialColour, sequentialCss } from '../../view/colour-ramps.ts';
+import { CATEGORY_HEX, categoryColour, levelAmount, sequentialColour, sequentialCss } from '../../view/colour-ramps.ts';
 import { addCheckbox, addFieldset, addRange, addSelect, addStat } from '../shared/controls.ts';
 import { createErrorChart, formatError, type CurrentPoint } from './error-chart.ts';
 import { WorkbenchChannel } from './workbench-client.ts';
@@ -622,7 +622,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const { mesh, triangleDepth, triangleError, maxError } = shown;
     const triangles = triangleCount(mesh);
     const colouring = state.colour === 'error' && !triangleError ? 'plain' : state.colour;
-    const deepest = Math.max(1, ...sampleDepths(triangleDepth));
+    const depths = sampleDepths(triangleDepth);
+    const deepest = Math.max(1, ...depths);
+    const shallowest = Math.min(deepest, ...depths);
     for (let tri = 0; tri < triangles; tri++) {
       const o = tri * 9;
       switch (colouring) {
@@ -633,7 +635,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
           categoryColour(mesh.patchIds[mesh.indices[tri * 3]!]!, out, o);
           break;
         case 'depth':
-          sequentialColour(triangleDepth[tri]! / deepest, out, o);
+          sequentialColour(levelAmount(triangleDepth[tri]!, shallowest, deepest), out, o);
           break;
         case 'error':
           sequentialColour(maxError > 0 ? triangleError![tri]! / maxError : 0, out, o);
@@ -693,7 +695,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       case 'depth': {
         title.textContent = 'Colour = subdivision depth';
         const present = sampleDepths(shown.triangleDepth).toSorted((a, b) => a - b);
-        for (const d of present.slice(0, 10)) swatch(sequentialCss(d / deepest), String(d));
+        for (const d of present.slice(0, 10)) swatch(sequentialCss(levelAmount(d, present[0]!, deepest)), String(d));
         break;
       }
       case 'error': {

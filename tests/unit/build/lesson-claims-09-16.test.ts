@@ -14,6 +14,9 @@ import type { AdaptiveEvent, DecisionEvent, TestEvent } from '../../../src/tess/
 import { findCracks } from '../../../src/tess/patches/mesh-topology.ts';
 import { getModel } from '../../../src/tess/patches/models/index.ts';
 import type { Mesh as CoreMesh } from '../../../src/tess/core/mesh.ts';
+import { runWorkbenchJob } from '../../../src/figures/workbench/workbench-jobs.ts';
+import type { MeasureResponse, MeshResponse, TessellationSettings, WorkbenchResponse } from '../../../src/figures/workbench/workbench-protocol.ts';
+import type { CameraSpec } from '../../../src/tess/core/camera.ts';
 import { uniformVerdicts, type Verdict } from '../../../src/figures/surfaces/surface-uniform.ts';
 
 const lessons = compileLessons(readLessonFiles('lessons'));
@@ -207,5 +210,80 @@ describe('13 Cracks', () => {
     expect(report.crackEdges.some((e) => onBorder(e.a) && onBorder(e.b))).toBe(true);
     expect(cracksStep({ ...stepParams(13, 4), stitch: true }).report.cracks).toBe(0);
     expect(cracksStep(stepParams(13, 5)).report.cracks).toBe(0);
+  });
+});
+
+/** One workbench mesh job (the worker's own code) for a step's parameters, with overrides. */
+function workbenchStep(params: ParamValues, change: Partial<TessellationSettings> = {}, model = String(params.model)): { mesh: MeshResponse; measure: MeasureResponse } {
+  const settings: TessellationSettings = {
+    mode: params.mode as TessellationSettings['mode'],
+    segments: Number(params.segments),
+    pixels: false,
+    tolerance: Number(params.tolerance),
+    pixelTolerance: Number(params.pixelTolerance),
+    rules: [params.rules as TessellationSettings['rules'][number]],
+    centreOnly: params.centreOnly as TessellationSettings['centreOnly'],
+    subpatchPixels: Number(params.subpatch),
+    dice: Number(params.dice),
+    stitch: Boolean(params.stitch),
+    displacement: null,
+    ...change,
+  };
+  const responses: WorkbenchResponse[] = [];
+  runWorkbenchJob({ kind: 'mesh', id: 1, model: { kind: 'named', name: model as 'teapot' }, settings, camera: WORKBENCH_CAMERA }, (m) => responses.push(m));
+  return { mesh: responses.find((r): r is MeshResponse => r.kind === 'mesh')!, measure: responses.find((r): r is MeasureResponse => r.kind === 'measure')! };
+}
+const WORKBENCH_CAMERA: CameraSpec = { eye: [0, -9, 5], target: [0, 0, 1.5], up: [0, 0, 1], fovYDeg: 35, heightPx: 400 };
+
+describe('14 Surface workbench', () => {
+  it('14.2: at tolerance 0.005 no triangle goes past it, and not all come close to it', () => {
+    const params = stepParams(14, 2);
+    expect(params.tolerance).toBe(0.005);
+    const { measure } = workbenchStep(params);
+    expect(measure.maxError).toBeLessThanOrEqual(0.005);
+    expect(Math.min(...measure.triangleError)).toBeLessThan(0.005 / 4);
+  });
+  it('14.2: the body patches are halved more often than those of the spout and the lid', () => {
+    const { mesh } = workbenchStep(stepParams(14, 2));
+    const meanDepth = (from: number, to: number): number => {
+      let sum = 0, count = 0;
+      for (let tri = 0; tri < mesh.triangleDepth.length; tri++) {
+        const patch = mesh.mesh.patchIds[mesh.mesh.indices[tri * 3]!]!;
+        if (patch < from || patch >= to) continue;
+        sum += mesh.triangleDepth[tri]!;
+        count++;
+      }
+      return sum / count;
+    };
+    // Newell's order: body 4–11, spout 16–19, lid 20–27.
+    expect(meanDepth(4, 12)).toBeGreaterThan(meanDepth(16, 20));
+    expect(meanDepth(4, 12)).toBeGreaterThan(meanDepth(20, 28));
+  });
+  it('14.2: a uniform grid as accurate as adaptive needs more triangles, but not dramatically more; larger-edge needs fewer still', () => {
+    const params = stepParams(14, 2);
+    const adaptive = workbenchStep(params);
+    let n = 2;
+    while (workbenchStep(params, { mode: 'uniform', segments: n }).measure.maxError > adaptive.measure.maxError) n++;
+    const uniform = workbenchStep(params, { mode: 'uniform', segments: n }).mesh.stats.triangles;
+    expect(uniform).toBeGreaterThan(adaptive.mesh.stats.triangles);
+    expect(uniform).toBeLessThan(3 * adaptive.mesh.stats.triangles);
+    expect(workbenchStep(params, { centreOnly: 'larger-edge' }).mesh.stats.triangles).toBeLessThan(adaptive.mesh.stats.triangles);
+  });
+  it('14.2: on the wave the midpoint test accepts two triangles; quarter points split it; the certified bound pays with more', () => {
+    const params = stepParams(14, 2);
+    const midpoint = workbenchStep(params, { rules: ['midpoint'] }, 'wave');
+    expect(midpoint.mesh.stats.triangles).toBe(2);
+    const quarter = workbenchStep(params, { rules: ['quarter'] }, 'wave');
+    expect(quarter.mesh.stats.triangles).toBeGreaterThan(2);
+    expect(quarter.measure.maxError).toBeLessThan(midpoint.measure.maxError / 10);
+    let n = 2;
+    while (workbenchStep(params, { mode: 'uniform', segments: n }, 'wave').measure.maxError > quarter.measure.maxError) n++;
+    expect(workbenchStep(params, { mode: 'uniform', segments: n }, 'wave').mesh.stats.triangles).toBeGreaterThan(quarter.mesh.stats.triangles);
+    expect(workbenchStep(params, { rules: ['bound'] }, 'wave').mesh.stats.triangles).toBeGreaterThan(quarter.mesh.stats.triangles);
+  });
+  it('14.3: without stitching there are more open edges (the cracks) than with it', () => {
+    const params = stepParams(14, 3);
+    const stitched = workbenchStep(params, { stitch: true }).measure.openEdgeCount!;
+    expect(workbenchStep(params, { stitch: false }).measure.openEdgeCount!).toBeGreaterThan(stitched);
   });
 });
