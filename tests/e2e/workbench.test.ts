@@ -151,6 +151,17 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     // The ring marks the mesh in the 3D view.
     expect(await page.locator('.error-chart-plot [data-current="adaptive"]').count()).toBe(1);
     expect(await page.getByRole('img', { name: /^Chart of max error/ }).getAttribute('aria-label')).toMatch(/Uniform: 6 points.*Adaptive: \d points.*Mixed: \d points/);
+    // Readable on a projector at 1280 × 800: every text of the chart at 14 px or more, as drawn
+    // (an SVG's viewBox would scale its text with the element).
+    const sizes = await page.locator('.error-chart').evaluate((chart) => {
+      const svg = chart.querySelector<SVGSVGElement>('svg.error-chart-plot')!;
+      const scale = svg.getBoundingClientRect().width / svg.viewBox.baseVal.width;
+      const inSvg = [...svg.querySelectorAll('text')].map((t) => Number.parseFloat(getComputedStyle(t).fontSize) * scale);
+      const inCaption = [...chart.querySelectorAll('figcaption, figcaption *')].map((e) => Number.parseFloat(getComputedStyle(e).fontSize));
+      return { inSvg, inCaption };
+    });
+    expect(sizes.inSvg.length).toBeGreaterThan(4);
+    expect(Math.min(...sizes.inSvg, ...sizes.inCaption)).toBeGreaterThanOrEqual(14);
     expect(errors).toEqual([]);
     await context.close();
   });

@@ -13,9 +13,9 @@ const SVG = 'http://www.w3.org/2000/svg';
  * font size the stylesheet gives (at least 14 px) and is never scaled down. The margins around the
  * plot are in units of that font size, so tick labels and titles fit whatever it is.
  */
-const MARGIN_EM = { left: 3.6, right: 1.8, top: 0.6, bottom: 2.5 };
+const MARGIN_EM = { left: 3.3, right: 1.4, top: 0.6, bottom: 1.5 };
 /** Below this the plot would be too small to read: the chart says so instead of shrinking its text. */
-const MIN_PLOT = { width: 120, height: 60 };
+const MIN_PLOT = { width: 120, height: 50 };
 
 interface SeriesStyle {
   name: string;
@@ -109,6 +109,10 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
   const figure = document.createElement('figure');
   figure.className = 'error-chart';
   const caption = document.createElement('figcaption');
+  // The axes are named here, in the legend's line, so the plot keeps its height in a short panel.
+  const axesTitle = document.createElement('span');
+  axesTitle.className = 'chart-axes';
+  caption.append(axesTitle);
   for (const mode of Object.keys(SERIES_STYLE) as WorkbenchMode[]) caption.append(legendEntry(SERIES_STYLE[mode]));
   const ringKey = document.createElement('span');
   ringKey.className = 'chart-key';
@@ -123,6 +127,7 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
 
   let lastSeries: readonly ChartSeries[] = [];
   let lastUnit: ErrorUnit = 'world units';
+  axesTitle.textContent = 'Max error ↑ against triangles →';
   let ringed: CurrentPoint | null = null;
   let chartWidth = 0;
   let chartHeight = 0;
@@ -167,25 +172,25 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
 
     const axes = svgElement('g', { class: 'axes', 'aria-hidden': 'true' });
     axes.append(svgElement('rect', { x: MARGIN.left, y: MARGIN.top, width: plotW, height: plotH, fill: 'none', stroke: '#888' }));
+    const xLabelEvery = Math.max(1, Math.ceil((2.6 * em) / (plotW / (x1 - x0))));
     for (let e = x0; e <= x1; e++) {
       const x = px(10 ** e);
       axes.append(svgElement('line', { x1: x, x2: x, y1: MARGIN.top, y2: MARGIN.top + plotH, stroke: '#ddd' }));
+      if ((e - x0) % xLabelEvery !== 0) continue;
       const label = svgElement('text', { x, y: MARGIN.top + plotH + 1.15 * em, 'text-anchor': 'middle' });
       label.textContent = countLabel(e);
       axes.append(label);
     }
+    // Label every decade that has room for a line of text (grid lines stay on every decade).
+    const yLabelEvery = Math.max(1, Math.ceil((1.2 * em) / (plotH / (y1 - y0))));
     for (let e = y0; e <= y1; e++) {
       const y = py(10 ** e);
       axes.append(svgElement('line', { x1: MARGIN.left, x2: MARGIN.left + plotW, y1: y, y2: y, stroke: '#ddd' }));
+      if ((y1 - e) % yLabelEvery !== 0) continue;
       const label = svgElement('text', { x: MARGIN.left - 0.4 * em, y: y + 0.35 * em, 'text-anchor': 'end' });
       label.textContent = errorLabel(e);
       axes.append(label);
     }
-    const xTitle = svgElement('text', { x: MARGIN.left + plotW / 2, y: chartHeight - 0.3 * em, 'text-anchor': 'middle', class: 'axis-title' });
-    xTitle.textContent = 'triangles';
-    const yTitle = svgElement('text', { x: em, y: MARGIN.top + plotH / 2, 'text-anchor': 'middle', class: 'axis-title', transform: `rotate(-90 ${em} ${MARGIN.top + plotH / 2})` });
-    yTitle.textContent = lastUnit === 'pixels' ? 'max error, px' : 'max error';
-    axes.append(xTitle, yTitle);
     svg.append(axes);
 
     const summary: string[] = [];
@@ -223,6 +228,7 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
     setData(series, unit, now) {
       lastSeries = series;
       lastUnit = unit;
+      axesTitle.textContent = `Max error${unit === 'pixels' ? ' (pixels)' : ''} ↑ against triangles →`;
       ringed = now;
       const notes = series.filter((s) => s.note).map((s) => `${SERIES_STYLE[s.mode].name}: ${s.note}`);
       status.textContent = notes.join(' ');
