@@ -153,10 +153,17 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const setBytes = addStat(single, 'Memory', 'bytes');
   const setNewton = addStat(single, 'Newton steps', 'newton');
   const setTime = addStat(single, 'Time', 'ms');
-  const table = statElement(stats, 'table', 'workbench-note', 'compare');
+  // A narrow screen scrolls the comparison table inside its own box, never the page.
+  const tableBox = document.createElement('div');
+  tableBox.className = 'ray-compare-box';
+  stats.append(tableBox);
+  const table = statElement(tableBox, 'table', 'workbench-note ray-compare', 'compare');
   const note = statElement(stats, 'p', 'workbench-note', 'note');
   const status = statElement(stats, 'p', 'workbench-status', 'status');
   status.setAttribute('role', 'status');
+  // The numbers first, right under the pictures, so they are in view with them; the render and
+  // settings rows follow.
+  root.insertBefore(stats, settings);
 
   /** An element that tests and screen readers find by its data-stat name. */
   function statElement<K extends 'table' | 'p'>(parent: HTMLElement, tag: K, className: string, name: string): HTMLElementTagNameMap[K] {
@@ -305,7 +312,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setStats(null);
     renderCompareTable();
     // style, not the hidden attribute: the workbench classes set display themselves.
-    table.style.display = state.view === 'compare' ? '' : 'none';
+    tableBox.style.display = state.view === 'compare' ? '' : 'none';
     single.style.display = state.view === 'compare' ? 'none' : '';
     note.textContent = legendText();
     setBusy(true);
@@ -372,6 +379,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   // ---- numbers
   const count = (n: number): string => n.toLocaleString('en-US');
+  /** 4,508 stays; 10,955 becomes 11.0k: the table's columns stay narrow. */
+  const compactCount = (n: number): string => (n < 10_000 ? count(n) : `${(n / 1000).toFixed(n < 100_000 ? 1 : 0)}k`);
   const kilobytes = (bytes: number): string => (bytes < 10_000 ? `${count(bytes)} B` : `${count(Math.round(bytes / 1024))} KB`);
   const raysPerSecond = (s: RayStats): string => (s.traceMs > 0 ? count(Math.round(s.rays / (s.traceMs / 1000))) : '–');
 
@@ -399,25 +408,27 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   function renderCompareTable(): void {
-    const head = ['', 'rays/s', 'box · triangle tests per ray', 'built: nodes · triangles', 'memory kept', 'time'];
+    // Short headers that stay on one line; the caption says what the pairs are.
+    const head = ['', 'rays/s', 'tests/ray', 'built', 'kept'];
     const rowsOf = compareStats.map((s, k) => {
-      const name = STRATEGY_NAMES[(['pretessellate', 'lazy', 'direct'] as const)[k]!];
-      if (!s) return [name, '…', '', '', '', ''];
+      const name = (['pre-tessellation', 'lazy', 'direct'] as const)[k]!;
+      if (!s) return [name, '…', '', '', ''];
       const perRay = (n: number): string => (n / Math.max(1, s.rays)).toFixed(1);
       return [name, raysPerSecond(s), `${perRay(s.boxTests)} · ${perRay(s.triangleTests)}`,
-        `${count(s.nodesBuilt)} · ${count(s.trianglesBuilt)}`, kilobytes(s.retainedBytes), `${Math.round(s.setupMs + s.traceMs)} ms`];
+        `${compactCount(s.nodesBuilt)} · ${compactCount(s.trianglesBuilt)}`, kilobytes(s.retainedBytes)];
     });
     table.replaceChildren();
-    table.style.fontSize = '0.85rem';
+    table.style.fontSize = 'max(14px, 0.9rem)';
     table.style.borderCollapse = 'collapse';
     const caption = table.createCaption();
-    caption.textContent = `The same rays, three ways (tolerance ${state.tolerance})`;
+    caption.textContent = `The same rays, three ways (tolerance ${state.tolerance}). Tests per ray: boxes · triangles; built: nodes · triangles; kept: the memory left at the end.`;
     caption.style.textAlign = 'left';
     const headRow = table.createTHead().insertRow();
     for (const text of head) {
       const th = document.createElement('th');
       th.scope = 'col';
       th.textContent = text;
+      Object.assign(th.style, { padding: '0 0.4rem', whiteSpace: 'nowrap', textAlign: text === '' ? 'left' : 'right' });
       headRow.append(th);
     }
     const body = table.createTBody();
@@ -427,8 +438,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         const cell = k === 0 ? document.createElement('th') : document.createElement('td');
         if (k === 0) (cell as HTMLTableCellElement).scope = 'row';
         cell.textContent = text;
-        cell.style.padding = '0 0.4rem';
-        if (k > 0) Object.assign(cell.style, { textAlign: 'right', whiteSpace: 'nowrap' });
+        Object.assign(cell.style, { padding: '0 0.4rem', whiteSpace: 'nowrap', textAlign: k > 0 ? 'right' : 'left' });
         tr.append(cell);
       });
     }

@@ -17,6 +17,10 @@ import type { Mesh as CoreMesh } from '../../../src/tess/core/mesh.ts';
 import { runWorkbenchJob } from '../../../src/figures/workbench/workbench-jobs.ts';
 import type { MeasureResponse, MeshResponse, TessellationSettings, WorkbenchResponse } from '../../../src/figures/workbench/workbench-protocol.ts';
 import type { CameraSpec } from '../../../src/tess/core/camera.ts';
+import { runRayJob } from '../../../src/figures/raytrace/ray-jobs.ts';
+import type { ErrorStats, RayResponse, RayStats, RowsResponse } from '../../../src/figures/raytrace/ray-protocol.ts';
+import type { RayStrategy } from '../../../src/tess/raytrace/ray.ts';
+import { TEAPOT_RAY_VIEW } from '../../../src/tess/raytrace/ray-strategies.ts';
 import { uniformVerdicts, type Verdict } from '../../../src/figures/surfaces/surface-uniform.ts';
 
 const lessons = compileLessons(readLessonFiles('lessons'));
@@ -285,5 +289,59 @@ describe('14 Surface workbench', () => {
     const params = stepParams(14, 3);
     const stitched = workbenchStep(params, { stitch: true }).measure.openEdgeCount!;
     expect(workbenchStep(params, { stitch: false }).measure.openEdgeCount!).toBeGreaterThan(stitched);
+  });
+});
+
+/** The figure's camera for an image `height` rows high. */
+const rayCamera = (height: number): CameraSpec => ({ ...TEAPOT_RAY_VIEW, eye: [...TEAPOT_RAY_VIEW.eye], target: [...TEAPOT_RAY_VIEW.target], up: [...TEAPOT_RAY_VIEW.up], heightPx: height });
+
+/** The ray figure's trace job for a step's parameters (the worker's own code); its last counts. */
+function rayStep(params: ParamValues, change: { width?: number; budget?: number; strategy?: RayStrategy } = {}): RayStats {
+  const width = change.width ?? Number(params.width);
+  const height = Math.max(12, Math.round((width * 3) / 4));
+  const messages: RayResponse[] = [];
+  runRayJob({
+    kind: 'trace', id: 1, strategy: change.strategy ?? (params.strategy as RayStrategy), width, height,
+    tolerance: Number(params.tolerance), nodeBudget: change.budget ?? Number(params.budget),
+    camera: rayCamera(height),
+  }, (m) => messages.push(m));
+  return messages.filter((m): m is RowsResponse => m.kind === 'rows').at(-1)!.stats!;
+}
+
+describe('16 Ray tracing curved surfaces', () => {
+  it('16.4: few rays build a small tree (width 16 against 192)', { tags: ['slow'], timeout: 120_000 }, () => {
+    const params = stepParams(16, 4);
+    const few = rayStep(params, { width: 16, budget: 0 });
+    const many = rayStep(params, { width: 192, budget: 0 });
+    expect(few.nodesBuilt * 3).toBeLessThan(many.nodesBuilt);
+  });
+  it('16.4: with the budget of 1500 the tree stays within it, evicting; without a limit the same image needs more', { timeout: 120_000 }, () => {
+    const params = stepParams(16, 4);
+    expect(params.budget).toBe(1500);
+    const limited = rayStep(params);
+    expect(limited.retainedNodes).toBeLessThanOrEqual(1500);
+    expect(limited.nodesEvicted).toBeGreaterThan(0);
+    expect(rayStep(params, { budget: 0 }).retainedNodes).toBeGreaterThan(1500);
+  });
+  it('16.5: direct intersection keeps nothing and takes Newton steps; pre-tessellation keeps its whole mesh', { timeout: 120_000 }, () => {
+    const params = stepParams(16, 5);
+    const direct = rayStep(params);
+    expect(direct.retainedTriangles).toBe(0);
+    expect(direct.newtonSteps).toBeGreaterThan(direct.hits);
+    const pre = rayStep(params, { strategy: 'pretessellate' });
+    expect(pre.retainedTriangles).toBe(pre.trianglesBuilt);
+  });
+  it('16.6: against the direct hits a handful of pixels differ; raising the coarse mesh N shrinks its gap', { timeout: 120_000 }, () => {
+    const params = stepParams(16, 6);
+    const width = Number(params.width), height = Math.round((width * 3) / 4);
+    const gapOf = (coarseSegments: number): ErrorStats => {
+      const messages: RayResponse[] = [];
+      runRayJob({ kind: 'compare', id: 1, width, height, tolerance: Number(params.tolerance), coarseSegments, camera: rayCamera(height) }, (m) => messages.push(m));
+      return messages.find((m): m is RowsResponse => m.kind === 'rows' && m.panel === 3)!.error!;
+    };
+    const shown = gapOf(Number(params.coarse));
+    expect(shown.preVsDirect).toBeLessThanOrEqual(10);
+    expect(shown.lazyVsDirect).toBeLessThanOrEqual(10);
+    expect(gapOf(Number(params.coarse) * 3).maxGapPx).toBeLessThan(shown.maxGapPx);
   });
 });
