@@ -78,7 +78,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
   }, 300_000); // ~30 steps at 1–3 s each on a shared two-core machine
 
   it('moves a control point with the keyboard: the surface, the numbers and the link change, the step does not', async () => {
-    const { page, errors } = await openPage(`#/${slugOf('surface-control-mesh')}/2`);
+    const { page, errors } = await openPage(`#/${slugOf('surface-control-mesh')}/1`);
     const where = await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }));
     const pointBefore = await stat(page, 'point');
     const centreBefore = await stat(page, 'centre');
@@ -89,7 +89,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await page.keyboard.press('ArrowRight');
     await waitForFigure(page);
     expect(await stat(page, 'point')).not.toBe(pointBefore);
-    expect(await stat(page, 'point')).toContain('P11 = (-0.23, -0.33, 1.70)');
+    expect(await stat(page, 'point')).toContain('p₁₁ = (-0.23, -0.33, 1.70)');
     expect(await stat(page, 'centre')).not.toBe(centreBefore);
     expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(200);
     expect(await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }))).toEqual(where);
@@ -110,7 +110,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await page.mouse.up();
     await waitForFigure(page);
     expect(await stat(page, 'point')).not.toBe(before);
-    expect(await stat(page, 'point')).toMatch(/^P11 = /);
+    expect(await stat(page, 'point')).toMatch(/^p₁₁ = /);
     expect(countChangedPixels(shot, await stageShot(page))).toBeGreaterThan(200);
     expect(errors).toEqual([]);
     await page.context().close();
@@ -209,6 +209,41 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await page.getByRole('button', { name: 'Play' }).click();
     await expect.poll(async () => Number(await root.getAttribute('data-frame')), { timeout: 10_000 }).toBeGreaterThan(174);
     await page.getByRole('button', { name: 'Pause' }).click();
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('the adaptive steps open on the state they name: Next from 11.4 shows the accept at once, every test passing', async () => {
+    const slug = slugOf('surface-adaptive');
+    const accept = lessons.find((l) => l.slug === slug)!.steps[4]!;
+    const { page, errors } = await openPage(`#/${slug}/4`);
+    const root = page.locator('.surface-adaptive');
+    await page.getByRole('button', { name: /Next/ }).click();
+    await waitForFigure(page);
+    // No replay towards it: the frame is the step's event the moment it is drawn, and nothing animates.
+    expect(await root.getAttribute('data-frame')).toBe(String(accept.params.event));
+    expect(await page.locator('section.figure[aria-busy="true"]').count()).toBe(0);
+    expect(await stat(page, 'decision')).toContain('Decision: accept');
+    const verdicts = await page.locator('.surface-tests tbody tr').evaluateAll((rows) => rows.map((r) => (r as HTMLElement).dataset.pass));
+    expect(verdicts).toEqual(['true', 'true', 'true', 'true', 'true']);
+    // The finished tree: the last event, framed on the whole patch.
+    await page.getByRole('button', { name: /Next/ }).click();
+    await waitForFigure(page);
+    expect(Number(await root.getAttribute('data-frame'))).toBe(Number(await root.getAttribute('data-events')) - 1);
+    expect(await page.getByLabel('Follow the current rectangle').isChecked()).toBe(false);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('mixed 12.3 shows near against far: the near spout gets well over the far handle\'s subpatches', async () => {
+    const { page, errors } = await openPage(`#/${slugOf('surface-mixed')}/3`);
+    const root = page.locator('.surface-mixed');
+    const spout = Number(await root.getAttribute('data-spout'));
+    const handle = Number(await root.getAttribute('data-handle'));
+    // The lesson says "about twice as many".
+    expect(spout).toBeGreaterThan(1.6 * handle);
+    expect(spout).toBeLessThan(2.6 * handle);
+    expect(await stat(page, 'near-far')).toBe(`spout ${spout} subpatches, handle ${handle} (four patches each)`);
     expect(errors).toEqual([]);
     await page.context().close();
   });

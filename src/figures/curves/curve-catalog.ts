@@ -28,6 +28,7 @@ export const CURVE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> 
       event: { type: 'int', default: 0, min: 0, max: 9999, label: 'Trace event (0 = first; past the end = last)' },
       speed: { type: 'number', default: 2, min: 0.5, max: 12, label: 'Events per second' },
       zoom: { type: 'bool', default: false, label: 'Close-up of the current span' },
+      pseudocode: { type: 'bool', default: false, label: 'Pseudocode beside the source' },
     },
   },
   'curve-rules': {
@@ -48,7 +49,7 @@ export const CURVE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> 
   'curve-pixels': {
     title: 'Pixel-based error: a curve in front of a camera',
     params: {
-      distance: { type: 'number', default: 8, min: 1, max: 30, label: 'Distance from the camera' },
+      distance: { type: 'number', default: 12, min: 1, max: 30, label: 'Distance from the camera' },
       pixels: { type: 'number', default: 1, min: 0.25, max: 8, label: 'Tolerance in pixels' },
     },
   },
