@@ -49,7 +49,7 @@ export const CURVE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> 
   'curve-pixels': {
     title: 'Pixel-based error: a curve in front of a camera',
     params: {
-      distance: { type: 'number', default: 12, min: 1, max: 30, label: 'Distance from the camera' },
+      distance: { type: 'number', default: 14, min: 1, max: 30, label: 'Distance from the camera' },
       pixels: { type: 'number', default: 1, min: 0.25, max: 8, label: 'Tolerance in pixels' },
     },
   },

@@ -3,8 +3,8 @@
  * (curve-pixels.ts) draws what these functions compute, and the lesson's claim tests call them with
  * the steps' own parameters, so text, figure and tests read the same numbers.
  *
- * The curve is a gentle arch lying on a plane below eye level and running away from the camera,
- * 8 units deep. It is symmetric about its middle, so its two halves bend equally: any difference in
+ * The curve is a gentle arch standing up from just below eye level, running away from the camera
+ * (8 units deep) and a little across its view, so the camera sees it as an arch. It is symmetric about its middle, so its two halves bend equally: any difference in
  * how they are cut comes from their depth alone. Far away the whole arch is about as deep as it is
  * long, so the near half sees a much larger pixel than the far half does only when it is close.
  */
@@ -18,14 +18,15 @@ export const PIXEL_CAMERA: Camera = makeCamera({ eye: [0, 0, 0], target: [0, 0, 
 /** How far the curve reaches in depth, in front of and behind its centre. */
 export const CURVE_HALF_DEPTH = 4;
 /**
- * The curve around its centre (x, y, z per control point; -z is away from the camera). Its plane
- * is 0.3 below the eye, so the camera sees it from above, like a road; P0 is the near end.
+ * The curve around its centre (x, y, z per control point; -z is away from the camera; y is up).
+ * Its ends are 0.35 below the eye and it rises to about 0.75 above it; P0 is the near end. The
+ * numbers keep the near end inside the picture at the lesson's closest distance (5).
  */
 const LOCAL_CURVE = [
-  -0.3, -0.3, CURVE_HALF_DEPTH,
-  1, -0.3, CURVE_HALF_DEPTH / 3,
-  1, -0.3, -CURVE_HALF_DEPTH / 3,
-  -0.3, -0.3, -CURVE_HALF_DEPTH,
+  -0.8, -0.35, CURVE_HALF_DEPTH,
+  -0.8 / 3, 1.1, CURVE_HALF_DEPTH / 3,
+  0.8 / 3, 1.1, -CURVE_HALF_DEPTH / 3,
+  0.8, -0.35, -CURVE_HALF_DEPTH,
 ];
 /** At or below this distance of its centre, the curve's near end is at or behind the near plane. */
 export const NEAR_END_AT_NEAR_PLANE = CURVE_HALF_DEPTH + PIXEL_CAMERA.near;
