@@ -9,7 +9,8 @@
 import { makeCamera } from '../../src/tess/core/camera.ts';
 import { getModel } from '../../src/tess/patches/models/index.ts';
 import { RAY_STRATEGIES, type RayTracer, createPixelHits, traceImageRows } from '../../src/tess/raytrace/ray.ts';
-import { TEAPOT_RAY_VIEW, createRayTracer } from '../../src/tess/raytrace/ray-strategies.ts';
+import { createRayTracer } from '../../src/tess/raytrace/ray-strategies.ts';
+import { TEAPOT_RAY_VIEW } from '../../src/figures/raytrace/ray-protocol.ts';
 import { timeMedian } from './surfaces.ts';
 
 const TOLERANCE = 0.01;

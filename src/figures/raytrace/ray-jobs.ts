@@ -14,20 +14,17 @@ import { getModel } from '../../tess/patches/models/index.ts';
 import { type PixelHits, type RayStrategy, type RayTracer, createPixelHits, traceImageRows } from '../../tess/raytrace/ray.ts';
 import { LazyTracer } from '../../tess/raytrace/ray-lazy.ts';
 import { createRayTracer } from '../../tess/raytrace/ray-strategies.ts';
+import { shadeRows } from '../../tess/raytrace/ray-shading.ts';
 import { SEQUENTIAL_HEX } from '../../view/colour-ramps.ts';
-import { type CompareRequest, type ErrorStats, type RayRequest, type RayResponse, type RayStats, type RowsResponse, SURFACE_JUMP_TOLERANCES, type TraceRequest } from './ray-protocol.ts';
+import {
+  BOX_TESTS_RAMP_MAX, type CompareRequest, type ErrorStats, GAP_RAMP_MAX_PX, NEWTON_RAMP_MAX, type RayRequest, type RayResponse, type RayStats,
+  type RowsResponse, SURFACE_JUMP_TOLERANCES, type TraceRequest,
+} from './ray-protocol.ts';
 
 export type Post = (message: RayResponse, transfer?: Transferable[]) => void;
 
-/** Box tests per ray at which the side map's ramp saturates (a log scale below it). */
-export const BOX_TESTS_RAMP_MAX = 400;
-/** Newton steps per ray at which the side map's ramp saturates. */
-export const NEWTON_RAMP_MAX = 8;
-/** Pixels of gap at which the comparison's error ramp saturates. */
-export const GAP_RAMP_MAX_PX = 4;
 /** Colour of pixels that one image covers and the other does not (Okabe–Ito vermillion). */
 const COVERAGE_RGB = [0xd5, 0x5e, 0x00] as const;
-const SURFACE_RGB = [0x9c, 0xc3, 0xe4] as const;
 
 export function runRayJob(request: RayRequest, post: Post): void {
   try {
@@ -70,10 +67,9 @@ function runCompare(request: CompareRequest, post: Post): void {
   const error = gapImage(coarseHits, direct, camera, image);
   error.coarseSegments = request.coarseSegments;
   error.coarseTriangles = coarse.retainedTriangles();
-  error.preVsDirect = coverageDifferences(pre, direct);
-  error.lazyVsDirect = coverageDifferences(lazy, direct);
-  error.preBehindDirect = surfaceJumps(pre, direct, SURFACE_JUMP_TOLERANCES * request.tolerance);
-  error.lazyBehindDirect = surfaceJumps(lazy, direct, SURFACE_JUMP_TOLERANCES * request.tolerance);
+  const jump = SURFACE_JUMP_TOLERANCES * request.tolerance;
+  [error.preVsDirect, error.preBehindDirect] = hitDisagreements(pre, direct, jump);
+  [error.lazyVsDirect, error.lazyBehindDirect] = hitDisagreements(lazy, direct, jump);
   post(rowsMessage(request.id, 3, 0, height, image, null, null, error, null), [image.buffer]);
 }
 
@@ -125,32 +121,6 @@ export function statsOf(tracer: RayTracer, setupMs: number, traceMs: number, row
     budgetOverruns: lazy?.budgetOverruns ?? 0, peakNodes: lazy?.peakNodes ?? tracer.retainedNodes(),
     setupMs, traceMs, rowsDone,
   };
-}
-
-/** Lambert shading of rows [row0, row1) into RGBA (top row first): a light near the eye, both sides lit. */
-export function shadeRows(hits: PixelHits, camera: Camera, row0: number, row1: number, out: Uint8Array): void {
-  const f = camera.forward, u = camera.screenUp, r = camera.right;
-  // From the eye, a little above and to the left.
-  let lx = -f[0] + 0.45 * u[0] - 0.3 * r[0], ly = -f[1] + 0.45 * u[1] - 0.3 * r[1], lz = -f[2] + 0.45 * u[2] - 0.3 * r[2];
-  const len = Math.hypot(lx, ly, lz);
-  lx /= len; ly /= len; lz /= len;
-  const { width } = hits;
-  for (let py = row0; py < row1; py++) {
-    for (let px = 0; px < width; px++) {
-      const k = py * width + px;
-      const o = ((py - row0) * width + px) * 4;
-      out[o + 3] = 255;
-      if (hits.patch[k]! < 0) {
-        out[o] = out[o + 1] = out[o + 2] = 255;
-        continue;
-      }
-      const lambert = Math.abs(hits.normal[k * 3]! * lx + hits.normal[k * 3 + 1]! * ly + hits.normal[k * 3 + 2]! * lz);
-      const shade = 0.28 + 0.72 * lambert;
-      out[o] = Math.round(SURFACE_RGB[0] * shade);
-      out[o + 1] = Math.round(SURFACE_RGB[1] * shade);
-      out[o + 2] = Math.round(SURFACE_RGB[2] * shade);
-    }
-  }
 }
 
 /** Work per ray as a ramp: box tests (log scale) for pre-tessellation, Newton steps for direct; white for a ray that hit nothing and did no work. */
@@ -227,19 +197,17 @@ export function gapImage(coarse: PixelHits, direct: PixelHits, camera: Camera, o
   };
 }
 
-/** Pixels that both images hit, at distances more than `jump` apart (one saw another surface). */
-export function surfaceJumps(a: PixelHits, b: PixelHits, jump: number): number {
-  let count = 0;
+/**
+ * Where two images of the same view disagree, per pixel: [hit by one and missed by the other,
+ * hit by both at distances more than `jump` apart (one saw another surface)].
+ */
+export function hitDisagreements(a: PixelHits, b: PixelHits, jump: number): [coverage: number, jumps: number] {
+  let coverage = 0, jumps = 0;
   for (let k = 0; k < a.distance.length; k++) {
     const da = a.distance[k]!, db = b.distance[k]!;
-    if (da !== Infinity && db !== Infinity && Math.abs(da - db) > jump) count++;
+    const hitA = da !== Infinity, hitB = db !== Infinity;
+    if (hitA !== hitB) coverage++;
+    else if (hitA && Math.abs(da - db) > jump) jumps++;
   }
-  return count;
-}
-
-/** Pixels that one image hits and the other misses. */
-export function coverageDifferences(a: PixelHits, b: PixelHits): number {
-  let count = 0;
-  for (let k = 0; k < a.distance.length; k++) if ((a.distance[k] === Infinity) !== (b.distance[k] === Infinity)) count++;
-  return count;
+  return [coverage, jumps];
 }

@@ -5,9 +5,22 @@
  * A request carries everything (strategy, image size, tolerance, budget, camera), so the worker
  * keeps no state between requests and can be terminated at any moment: that is how a newer
  * request, Cancel or leaving the step stops a render (worker-channel.ts).
+ *
+ * The constants the page and the worker share live here too, so the page's chunk imports no tracer.
  */
 import type { CameraSpec } from '../../tess/core/camera.ts';
 import type { RayCounters, RayStrategy } from '../../tess/raytrace/ray.ts';
+
+export { MIN_NODE_BUDGET } from '../../tess/raytrace/ray.ts';
+
+/** The teapot (z up) seen from the front right, a little above: the view the lesson and the tests use. */
+export const TEAPOT_RAY_VIEW = { eye: [5.0, -5.3, 3.6], target: [0.2, 0, 1.45], up: [0, 0, 1], fovYDeg: 36 } as const;
+/** Box tests per ray at which the side map's ramp saturates (a log scale below it). */
+export const BOX_TESTS_RAMP_MAX = 400;
+/** Newton steps per ray at which the side map's ramp saturates. */
+export const NEWTON_RAMP_MAX = 8;
+/** Pixels of gap at which the comparison's error ramp saturates. */
+export const GAP_RAMP_MAX_PX = 4;
 
 export interface TraceRequest {
   kind: 'trace';

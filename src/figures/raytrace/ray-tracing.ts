@@ -15,15 +15,15 @@ import {
 } from 'three';
 import type { ParamValues } from '../params.ts';
 import type { RayStrategy } from '../../tess/raytrace/ray.ts';
-import { TEAPOT_RAY_VIEW } from '../../tess/raytrace/ray-strategies.ts';
-import { MIN_NODE_BUDGET } from '../../tess/raytrace/ray-lazy.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { renderView, type ViewRect } from '../../view/viewports.ts';
 import { addFieldset, addRange, addSelect, addStat } from '../shared/controls.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import { createParameterAtlas } from './ray-atlas.ts';
-import { BOX_TESTS_RAMP_MAX, GAP_RAMP_MAX_PX, NEWTON_RAMP_MAX } from './ray-jobs.ts';
-import type { ErrorStats, RayRequest, RayResponse, RayStats, RowsResponse } from './ray-protocol.ts';
+import {
+  BOX_TESTS_RAMP_MAX, type ErrorStats, GAP_RAMP_MAX_PX, MIN_NODE_BUDGET, NEWTON_RAMP_MAX, type RayRequest, type RayResponse, type RayStats,
+  type RowsResponse, TEAPOT_RAY_VIEW,
+} from './ray-protocol.ts';
 import { LatestJobChannel } from '../shared/worker-channel.ts';
 
 type View = 'image' | 'compare';

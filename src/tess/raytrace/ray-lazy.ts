@@ -20,13 +20,11 @@ import { patchExtent, patchNormal, type BezierPatch } from '../patches/bezier-pa
 import { TessInputError, requireIntegerIn, requirePositive } from '../core/errors.ts';
 import {
   type Ray, type RayCounters, type RayHit, type RayTracer,
-  clearRayHit, createRayCounters, rayBoxEntry,
+  MIN_NODE_BUDGET, clearRayHit, createRayCounters, rayBoxEntry,
 } from './ray.ts';
 import { MAX_RAY_SUBDIVISION_DEPTH, NET_NUMBERS, type NodeShape, copyNetCorners, measureNode, rayLeafTriangles, unionOfBoxes } from './ray-patch-nodes.ts';
 
 export const MAX_LAZY_NODES = 1 << 21;
-/** Smallest node budget: room for the roots of a big model and one deep path. */
-export const MIN_NODE_BUDGET = 64;
 
 const UNEXPANDED = -1;
 const LEAF = -2;

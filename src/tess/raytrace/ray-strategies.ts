@@ -36,6 +36,3 @@ export function createRayTracer(strategy: RayStrategy, patches: readonly BezierP
       throw new TessInputError(`ray tracing strategy must be one of ${RAY_STRATEGIES.join(', ')}, got "${String(strategy)}"`);
   }
 }
-
-/** The teapot (z up) seen from the front right, a little above: the view the lesson and the tests use. */
-export const TEAPOT_RAY_VIEW = { eye: [5.0, -5.3, 3.6], target: [0.2, 0, 1.45], up: [0, 0, 1], fovYDeg: 36 } as const;

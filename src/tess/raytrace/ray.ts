@@ -195,6 +195,9 @@ export interface RayTracer {
 export const RAY_STRATEGIES = ['pretessellate', 'lazy', 'direct'] as const;
 export type RayStrategy = (typeof RAY_STRATEGIES)[number];
 
+/** Lazy evaluation's smallest node budget: room for the roots of a big model and one deep path. */
+export const MIN_NODE_BUDGET = 64;
+
 /** Largest image side traced by traceImageRows (a size cap: 2048² rays). */
 export const MAX_IMAGE_SIDE = 2048;
 

@@ -1,9 +1,9 @@
 /** The ray tracing figure's worker jobs, in Node: every row arrives once, the counts are the tracer's, the gap picture measures. */
 import { describe, expect, it, vi } from 'vitest';
-import { runRayJob, surfaceJumps } from '../../../../src/figures/raytrace/ray-jobs.ts';
+import { hitDisagreements, runRayJob } from '../../../../src/figures/raytrace/ray-jobs.ts';
 import { createPixelHits } from '../../../../src/tess/raytrace/ray.ts';
 import type { RayResponse, RowsResponse } from '../../../../src/figures/raytrace/ray-protocol.ts';
-import { TEAPOT_RAY_VIEW } from '../../../../src/tess/raytrace/ray-strategies.ts';
+import { TEAPOT_RAY_VIEW } from '../../../../src/figures/raytrace/ray-protocol.ts';
 
 vi.setConfig({ testTimeout: 120_000 });
 
@@ -64,12 +64,13 @@ describe('ray tracing jobs', () => {
   });
 });
 
-describe('surfaceJumps', () => {
-  it('counts pixels both images hit at distances further apart than the jump, and nothing else', () => {
-    const a = createPixelHits(4, 1), b = createPixelHits(4, 1);
-    a.distance.set([1, 2, 3, Infinity]);
-    b.distance.set([1.05, 2.5, Infinity, 4]);
-    expect(surfaceJumps(a, b, 0.1)).toBe(1);
-    expect(surfaceJumps(a, b, 0.01)).toBe(2);
+describe('hitDisagreements', () => {
+  it('counts pixels one image hits and the other misses, and pixels both hit at distances further apart than the jump', () => {
+    const a = createPixelHits(5, 1), b = createPixelHits(5, 1);
+    a.distance.set([1, 2, 3, Infinity, Infinity]);
+    b.distance.set([1.05, 2.5, Infinity, 4, Infinity]);
+    expect(hitDisagreements(a, b, 0.1)).toEqual([2, 1]);
+    expect(hitDisagreements(a, b, 0.01)).toEqual([2, 2]);
+    expect(hitDisagreements(a, a, 0)).toEqual([0, 0]);
   });
 });

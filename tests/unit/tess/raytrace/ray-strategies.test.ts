@@ -15,7 +15,8 @@ import {
 } from '../../../../src/tess/raytrace/ray.ts';
 import { DirectTracer, createNewtonResult, newtonOnPatch } from '../../../../src/tess/raytrace/ray-direct.ts';
 import { LazyTracer } from '../../../../src/tess/raytrace/ray-lazy.ts';
-import { TEAPOT_RAY_VIEW, createRayTracer } from '../../../../src/tess/raytrace/ray-strategies.ts';
+import { createRayTracer } from '../../../../src/tess/raytrace/ray-strategies.ts';
+import { TEAPOT_RAY_VIEW } from '../../../../src/figures/raytrace/ray-protocol.ts';
 
 vi.setConfig({ testTimeout: 120_000 });
 
