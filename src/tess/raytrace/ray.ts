@@ -83,7 +83,8 @@ export function boxOfPoints(points: ArrayLike<number>, count: number, out: Float
  * Möller–Trumbore: the ray against triangle (a, b, c), both sides (the teapot is open). On a hit
  * with distance in (dMin, dMax) writes [d, u, v] into out (x = a + u(b − a) + v(c − a)) and returns
  * true. Edges are inclusive (u, v ≥ 0, u + v ≤ 1), so a ray through a shared edge hits one of its
- * two triangles. A triangle seen exactly edge-on (det = 0) is missed.
+ * two triangles. A triangle seen exactly edge-on (det = 0) is missed. With `dMaxInclusive` a hit
+ * at exactly dMax counts too (a caller breaking ties between equally near triangles).
  */
 export function rayTriangle(
   ray: Ray,
@@ -92,6 +93,7 @@ export function rayTriangle(
   cx: number, cy: number, cz: number,
   dMin: number, dMax: number,
   out: Float64Array,
+  dMaxInclusive = false,
 ): boolean {
   const e1x = bx - ax, e1y = by - ay, e1z = bz - az;
   const e2x = cx - ax, e2y = cy - ay, e2z = cz - az;
@@ -112,7 +114,7 @@ export function rayTriangle(
   const v = (ray.dx * qx + ray.dy * qy + ray.dz * qz) * inv;
   if (v < 0 || u + v > 1) return false;
   const d = (e2x * qx + e2y * qy + e2z * qz) * inv;
-  if (!(d > dMin && d < dMax)) return false;
+  if (!(d > dMin && (d < dMax || (dMaxInclusive && d === dMax)))) return false;
   out[0] = d;
   out[1] = u;
   out[2] = v;

@@ -1,0 +1,262 @@
+/**
+ * The bounding volume hierarchy of pre-tessellation (ray-pretessellated.ts), built top down
+ * without sorting.
+ *
+ * A node of SAH_MIN_TRIANGLES or more bins its triangles' centres (the centres of their boxes)
+ * into SAH_BINS slabs across the widest axis of those centres, and a sweep prices each plane
+ * between slabs by the surface area heuristic: left area × left count + right area × right count,
+ * the expected work of a ray that enters the node. A smaller node is cut at the middle of its
+ * centres, where binning would cost more than a better plane saves. One in-place partition splits
+ * the node, and one pass gives each child its box and its centres' box. Down to
+ * BVH_LEAF_TRIANGLES per leaf, or MAX_BVH_DEPTH levels (a depth cap, reported). Flattened depth
+ * first: an inner node's first child is the next node, the second is stored.
+ *
+ * The hot loops are small functions of their own so that V8 optimises each once, with stable type
+ * feedback, instead of re-entering one large function's loops on stack replacement.
+ */
+import type { Mesh } from '../core/mesh.ts';
+
+export const BVH_LEAF_TRIANGLES = 8;
+export const MAX_BVH_DEPTH = 48;
+/** Planes tried per node: bins across the widest axis of the node's triangle centres. */
+export const SAH_BINS = 16;
+/** Nodes with fewer triangles are cut at the middle of their centres instead. */
+export const SAH_MIN_TRIANGLES = 128;
+
+export interface Bvh {
+  /** 6 numbers per node: x0 y0 z0 x1 y1 z1. */
+  boxes: Float64Array;
+  /** Leaf: index of its first triangle in `order`; inner node: index of its second child. */
+  firstOrSecond: Int32Array;
+  /** Triangles in a leaf; 0 marks an inner node. */
+  counts: Int32Array;
+  /** Triangle ids (into mesh.indices / 3), grouped by leaf. */
+  order: Uint32Array;
+  nodeCount: number;
+  depth: number;
+  /** Leaves made larger than BVH_LEAF_TRIANGLES because MAX_BVH_DEPTH was reached. */
+  depthCapHits: number;
+}
+
+/**
+ * Per slot of `order`, kept in step with it so that every pass reads memory in order: the slot's
+ * triangle's box as (x0, y0, z0, −x1, −y1, −z1), so that one `<` keeps either end. Float32 holds
+ * the corners exactly (the mesh is float32). A triangle's "centre" below is twice its box's centre,
+ * x0 + x1 = data[0] − data[3] per axis: the same order, and nothing more to store or move. Boxes
+ * elsewhere in the build are kept in the same (min, −max) form.
+ */
+const SLOT = 6;
+
+function triangleSlots(mesh: Mesh): Float32Array {
+  const { positions, indices } = mesh;
+  const triangles = indices.length / 3;
+  const data = new Float32Array(triangles * SLOT);
+  for (let f = 0; f < triangles; f++) {
+    const a = indices[f * 3]! * 3, b = indices[f * 3 + 1]! * 3, c = indices[f * 3 + 2]! * 3;
+    for (let axis = 0; axis < 3; axis++) {
+      const pa = positions[a + axis]!, pb = positions[b + axis]!, pc = positions[c + axis]!;
+      data[f * SLOT + axis] = pa < pb ? (pa < pc ? pa : pc) : (pb < pc ? pb : pc);
+      data[f * SLOT + 3 + axis] = -(pa > pb ? (pa > pc ? pa : pc) : (pb > pc ? pb : pc));
+    }
+  }
+  return data;
+}
+
+/** The bin of a centre: centres map to [0, binCount] and the largest folds into the last bin. */
+function binOf(centre: number, lo: number, scale: number, lastBin: number): number {
+  const bin = ((centre - lo) * scale) | 0;
+  return bin > lastBin ? lastBin : bin;
+}
+
+/** Counts and boxes (min, −max) of the bins of slots [first, end) along `axis`. */
+function fillBins(
+  data: Float32Array, first: number, end: number, axis: number, lo: number, scale: number, binCount: number,
+  binCounts: Int32Array, bins: Float64Array,
+): void {
+  for (let b = 0; b < binCount; b++) binCounts[b] = 0;
+  for (let q = 0; q < binCount * 6; q++) bins[q] = Infinity;
+  const lastBin = binCount - 1;
+  for (let d = first * SLOT; d < end * SLOT; d += SLOT) {
+    const bin = binOf(data[d + axis]! - data[d + 3 + axis]!, lo, scale, lastBin);
+    binCounts[bin]!++;
+    const q = bin * 6;
+    if (data[d]! < bins[q]!) bins[q] = data[d]!;
+    if (data[d + 1]! < bins[q + 1]!) bins[q + 1] = data[d + 1]!;
+    if (data[d + 2]! < bins[q + 2]!) bins[q + 2] = data[d + 2]!;
+    if (data[d + 3]! < bins[q + 3]!) bins[q + 3] = data[d + 3]!;
+    if (data[d + 4]! < bins[q + 4]!) bins[q + 4] = data[d + 4]!;
+    if (data[d + 5]! < bins[q + 5]!) bins[q + 5] = data[d + 5]!;
+  }
+}
+
+/** Half the surface area of a box in (min, −max) form (the SAH needs only ratios). */
+function halfArea(x0: number, y0: number, z0: number, x1: number, y1: number, z1: number): number {
+  const dx = -x1 - x0, dy = -y1 - y0, dz = -z1 - z0;
+  return dx * dy + dy * dz + dz * dx;
+}
+
+/** The cheapest plane p (between bins p − 1 and p, 1 ≤ p < binCount, both sides non-empty). */
+function cheapestPlane(binCount: number, binCounts: Int32Array, bins: Float64Array, prefix: Float64Array): number {
+  // prefix[p * 6..]: the box of bins [0, p); then the box of bins [p, binCount) runs from the right.
+  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = Infinity, y1 = Infinity, z1 = Infinity, count = 0;
+  for (let p = 1; p <= binCount; p++) {
+    const q = (p - 1) * 6;
+    count += binCounts[p - 1]!;
+    if (bins[q]! < x0) x0 = bins[q]!;
+    if (bins[q + 1]! < y0) y0 = bins[q + 1]!;
+    if (bins[q + 2]! < z0) z0 = bins[q + 2]!;
+    if (bins[q + 3]! < x1) x1 = bins[q + 3]!;
+    if (bins[q + 4]! < y1) y1 = bins[q + 4]!;
+    if (bins[q + 5]! < z1) z1 = bins[q + 5]!;
+    const o = p * 6;
+    prefix[o] = x0; prefix[o + 1] = y0; prefix[o + 2] = z0; prefix[o + 3] = x1; prefix[o + 4] = y1; prefix[o + 5] = z1;
+  }
+  x0 = y0 = z0 = x1 = y1 = z1 = Infinity;
+  let plane = 0, bestCost = Infinity, onRight = 0;
+  for (let p = binCount - 1; p >= 1; p--) {
+    const q = p * 6;
+    onRight += binCounts[p]!;
+    if (bins[q]! < x0) x0 = bins[q]!;
+    if (bins[q + 1]! < y0) y0 = bins[q + 1]!;
+    if (bins[q + 2]! < z0) z0 = bins[q + 2]!;
+    if (bins[q + 3]! < x1) x1 = bins[q + 3]!;
+    if (bins[q + 4]! < y1) y1 = bins[q + 4]!;
+    if (bins[q + 5]! < z1) z1 = bins[q + 5]!;
+    const onLeft = count - onRight;
+    if (onRight === 0 || onLeft === 0) continue;
+    const cost = halfArea(prefix[q]!, prefix[q + 1]!, prefix[q + 2]!, prefix[q + 3]!, prefix[q + 4]!, prefix[q + 5]!) * onLeft
+      + halfArea(x0, y0, z0, x1, y1, z1) * onRight;
+    if (cost < bestCost) {
+      bestCost = cost;
+      plane = p;
+    }
+  }
+  return plane;
+}
+
+/**
+ * Partitions slots [first, end) in place, bins below `plane` first, moving `order` with them
+ * (Hoare's scheme: each side is scanned on the split axis alone, and only misplaced pairs swap).
+ * Returns the first slot of the right side.
+ */
+function partitionSlots(
+  data: Float32Array, order: Uint32Array, first: number, end: number, axis: number, lo: number, scale: number, lastBin: number, plane: number,
+): number {
+  let i = first, j = end - 1;
+  for (;;) {
+    while (i <= j && binOf(data[i * SLOT + axis]! - data[i * SLOT + 3 + axis]!, lo, scale, lastBin) < plane) i++;
+    while (i <= j && binOf(data[j * SLOT + axis]! - data[j * SLOT + 3 + axis]!, lo, scale, lastBin) >= plane) j--;
+    if (i >= j) return i;
+    const f = order[i]!;
+    order[i] = order[j]!;
+    order[j] = f;
+    const d = i * SLOT, e = j * SLOT;
+    for (let c = 0; c < SLOT; c++) {
+      const swap = data[d + c]!;
+      data[d + c] = data[e + c]!;
+      data[e + c] = swap;
+    }
+    i++;
+    j--;
+  }
+}
+
+/** The box of slots [first, end) into out[o..o+5], and the box of their centres into out[o+6..o+11], both (min, −max). */
+function slotsBox(data: Float32Array, first: number, end: number, out: Float64Array, o: number): void {
+  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = Infinity, y1 = Infinity, z1 = Infinity;
+  let cx0 = Infinity, cy0 = Infinity, cz0 = Infinity, cx1 = Infinity, cy1 = Infinity, cz1 = Infinity;
+  for (let d = first * SLOT; d < end * SLOT; d += SLOT) {
+    const ax = data[d]!, ay = data[d + 1]!, az = data[d + 2]!, bx = data[d + 3]!, by = data[d + 4]!, bz = data[d + 5]!;
+    if (ax < x0) x0 = ax;
+    if (ay < y0) y0 = ay;
+    if (az < z0) z0 = az;
+    if (bx < x1) x1 = bx;
+    if (by < y1) y1 = by;
+    if (bz < z1) z1 = bz;
+    const cx = ax - bx, cy = ay - by, cz = az - bz;
+    if (cx < cx0) cx0 = cx;
+    if (-cx < cx1) cx1 = -cx;
+    if (cy < cy0) cy0 = cy;
+    if (-cy < cy1) cy1 = -cy;
+    if (cz < cz0) cz0 = cz;
+    if (-cz < cz1) cz1 = -cz;
+  }
+  out[o] = x0; out[o + 1] = y0; out[o + 2] = z0; out[o + 3] = x1; out[o + 4] = y1; out[o + 5] = z1;
+  out[o + 6] = cx0; out[o + 7] = cy0; out[o + 8] = cz0; out[o + 9] = cx1; out[o + 10] = cy1; out[o + 11] = cz1;
+}
+
+/** Builds the BVH over a mesh's triangles (see the module comment). */
+export function buildBvh(mesh: Mesh): Bvh {
+  const triangles = mesh.indices.length / 3;
+  // Pending nodes, depth first (at most one per level and one more): range, depth, the parent whose
+  // second child this is (−1 for a first child or the root); and the node's box and centres' box.
+  const stackSize = MAX_BVH_DEPTH + 2;
+  const pending = new Int32Array(stackSize * 4);
+  const pendingBoxes = new Float64Array(stackSize * 12);
+  const data = triangleSlots(mesh);
+  slotsBox(data, 0, triangles, pendingBoxes, 0);
+  const capacity = Math.max(1, 2 * triangles);
+  const boxes = new Float64Array(capacity * 6);
+  const firstOrSecond = new Int32Array(capacity);
+  const counts = new Int32Array(capacity);
+  const order = new Uint32Array(triangles);
+  for (let f = 0; f < triangles; f++) order[f] = f;
+  const binCounts = new Int32Array(SAH_BINS);
+  const bins = new Float64Array(SAH_BINS * 6);
+  const prefix = new Float64Array((SAH_BINS + 1) * 6);
+  let nodeCount = 0, depthReached = 0, depthCapHits = 0, top = 0;
+  if (triangles > 0) {
+    pending[0] = 0; pending[1] = triangles; pending[2] = 0; pending[3] = -1;
+    top = 1;
+  }
+  while (top > 0) {
+    top--;
+    const first = pending[top * 4]!, end = pending[top * 4 + 1]!, depth = pending[top * 4 + 2]!, parent = pending[top * 4 + 3]!;
+    const pb = top * 12;
+    const node = nodeCount++;
+    if (parent >= 0) firstOrSecond[parent] = node;
+    if (depth > depthReached) depthReached = depth;
+    for (let e = 0; e < 3; e++) {
+      boxes[node * 6 + e] = pendingBoxes[pb + e]!;
+      boxes[node * 6 + 3 + e] = -pendingBoxes[pb + 3 + e]!;
+    }
+    const count = end - first;
+    const ex = -pendingBoxes[pb + 9]! - pendingBoxes[pb + 6]!;
+    const ey = -pendingBoxes[pb + 10]! - pendingBoxes[pb + 7]!;
+    const ez = -pendingBoxes[pb + 11]! - pendingBoxes[pb + 8]!;
+    const axis = ex >= ey && ex >= ez ? 0 : ey >= ez ? 1 : 2;
+    const extent = axis === 0 ? ex : axis === 1 ? ey : ez;
+    if (count <= BVH_LEAF_TRIANGLES || !(extent > 0) || depth >= MAX_BVH_DEPTH) {
+      if (count > BVH_LEAF_TRIANGLES && depth >= MAX_BVH_DEPTH) depthCapHits++;
+      firstOrSecond[node] = first;
+      counts[node] = count;
+      continue;
+    }
+    counts[node] = 0;
+    // A large node takes the cheapest of SAH_BINS planes; a small one is cut at its centres' middle,
+    // where binning would cost more than the better plane saves.
+    const lo = pendingBoxes[pb + 6 + axis]!;
+    let binCount = 2, plane = 1;
+    if (count >= SAH_MIN_TRIANGLES) {
+      binCount = SAH_BINS;
+      fillBins(data, first, end, axis, lo, binCount / extent, binCount, binCounts, bins);
+      plane = cheapestPlane(binCount, binCounts, bins, prefix);
+    }
+    const split = partitionSlots(data, order, first, end, axis, lo, binCount / extent, binCount - 1, plane);
+    // The right child goes below the left on the stack, so the left is built next (node + 1).
+    slotsBox(data, first, split, pendingBoxes, (top + 1) * 12);
+    slotsBox(data, split, end, pendingBoxes, top * 12);
+    pending[top * 4] = split; pending[top * 4 + 1] = end; pending[top * 4 + 2] = depth + 1; pending[top * 4 + 3] = node;
+    pending[top * 4 + 4] = first; pending[top * 4 + 5] = split; pending[top * 4 + 6] = depth + 1; pending[top * 4 + 7] = -1;
+    top += 2;
+  }
+  return {
+    boxes: boxes.slice(0, nodeCount * 6),
+    firstOrSecond: firstOrSecond.slice(0, nodeCount),
+    counts: counts.slice(0, nodeCount),
+    order,
+    nodeCount,
+    depth: depthReached,
+    depthCapHits,
+  };
+}
