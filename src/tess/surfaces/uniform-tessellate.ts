@@ -113,31 +113,27 @@ function tessellateUniformBase(patches: readonly BezierPatch[], segmentsS: numbe
   }
   for (let p = 1; p < patches.length; p++) params.copyWithin(p * perPatch * 2, 0, perPatch * 2);
 
-  // One patch's triangle list, then shifted by each patch's first vertex.
-  const perPatchIndices = nS * nT * 6;
-  let o = 0;
-  for (let b = 0; b < nT; b++) {
-    for (let a = 0; a < nS; a++) {
-      const v00 = b * (nS + 1) + a;
-      const v10 = v00 + 1;
-      const v01 = v00 + nS + 1;
-      const v11 = v01 + 1;
-      indices[o++] = v00; indices[o++] = v10; indices[o++] = v11;
-      indices[o++] = v00; indices[o++] = v11; indices[o++] = v01;
-    }
-  }
   for (let p = 0; p < patches.length; p++) {
     const patch = patches[p]!;
     const base = p * perPatch;
     patchIds.fill(p, base, base + perPatch);
     if (patch.degreeS === 3 && patch.degreeT === 3) writeBicubicGrid(patch, nS, nT, positions, normals, base);
     else writePatchGrid(patch, nS, nT, positions, normals, base);
-    if (p > 0) {
-      const first = p * perPatchIndices;
-      for (let k = 0; k < perPatchIndices; k++) indices[first + k] = indices[k]! + base;
-    }
+    writeGridIndices(nS, nT, indices, p * nS * nT * 6, base);
   }
   return { positions, normals, params, patchIds, indices };
+}
+
+/** The triangles of one patch's grid, written in place from indices[o] on, vertex ids from `base` on. */
+function writeGridIndices(nS: number, nT: number, indices: Uint32Array, o: number, base: number): void {
+  for (let b = 0; b < nT; b++) {
+    let v00 = base + b * (nS + 1);
+    for (let a = 0; a < nS; a++, v00++) {
+      const v01 = v00 + nS + 1;
+      indices[o++] = v00; indices[o++] = v00 + 1; indices[o++] = v01 + 1;
+      indices[o++] = v00; indices[o++] = v01 + 1; indices[o++] = v01;
+    }
+  }
 }
 
 /** Points and normals of one patch's grid into positions/normals from vertex `base` on. */
@@ -191,19 +187,19 @@ function writePatchGrid(
         x = borderScratch[0]!; y = borderScratch[1]!; z = borderScratch[2]!;
       }
       positions[vo] = x; positions[vo + 1] = y; positions[vo + 2] = z;
-      writeGridNormal(normals, vo, sx, sy, sz, tx, ty, tz, tiny, patch, a / nS, b / nT, extent);
+      writeGridNormal(normals, vo, sx, sy, sz, tx, ty, tz, tiny, patch, a, nS, b, nT, extent);
     }
   }
 }
 
 /**
  * The unit normal ∂s × ∂t at offset vo, or where it nearly vanishes (|∂s × ∂t|² ≤ tiny: a pole)
- * the fallback of patchNormal at (s, t).
+ * the fallback of patchNormal at grid point (s, t) = (a/nS, b/nT).
  */
 function writeGridNormal(
   normals: Float32Array, vo: number,
   sx: number, sy: number, sz: number, tx: number, ty: number, tz: number,
-  tiny: number, patch: BezierPatch, s: number, t: number, extent: number,
+  tiny: number, patch: BezierPatch, a: number, nS: number, b: number, nT: number, extent: number,
 ): void {
   const nx = sy * tz - sz * ty;
   const ny = sz * tx - sx * tz;
@@ -213,7 +209,7 @@ function writeGridNormal(
     const k = 1 / Math.sqrt(len2);
     normals[vo] = nx * k; normals[vo + 1] = ny * k; normals[vo + 2] = nz * k;
   } else {
-    patchNormal(patch, s, t, fallbackNormal, extent);
+    patchNormal(patch, a / nS, b / nT, fallbackNormal, extent);
     normals[vo] = fallbackNormal[0]!; normals[vo + 1] = fallbackNormal[1]!; normals[vo + 2] = fallbackNormal[2]!;
   }
 }
@@ -282,7 +278,7 @@ function writeBicubicGrid(
       const tx = u0 * q0x + u1 * q1x + u2 * q2x + u3 * q3x;
       const ty = u0 * q0y + u1 * q1y + u2 * q2y + u3 * q3y;
       const tz = u0 * q0z + u1 * q1z + u2 * q2z + u3 * q3z;
-      writeGridNormal(normals, vo, sx, sy, sz, tx, ty, tz, tiny, patch, a / nS, b / nT, extent);
+      writeGridNormal(normals, vo, sx, sy, sz, tx, ty, tz, tiny, patch, a, nS, b, nT, extent);
     }
   }
   writeBorders(patch, nS, nT, positions, base);
