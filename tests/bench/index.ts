@@ -4,7 +4,7 @@
  */
 import { existsSync } from 'node:fs';
 
-const modules = ['./curves.ts', './surfaces.ts', './displacement.ts', './ray-tracing.ts'];
+const modules = ['./curves.ts', './surfaces.ts', './displacement.ts', './bvh.ts', './ray-tracing.ts'];
 for (const path of modules) {
   if (!existsSync(new URL(path, import.meta.url))) continue;
   const module = (await import(path)) as { default: () => Promise<void> };

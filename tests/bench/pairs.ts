@@ -91,9 +91,10 @@ export function timePair(subject: () => unknown, reference: () => unknown, optio
   };
 }
 
-/** "1.23× (IQR 1.20–1.26, range 1.10–1.31)". */
-export function formatRatio(p: PairTiming): string {
-  return `${p.ratio.toFixed(2)}× (IQR ${p.q1.toFixed(2)}–${p.q3.toFixed(2)}, range ${p.min.toFixed(2)}–${p.max.toFixed(2)})`;
+/** "1.23× (IQR 1.20–1.26, range 1.10–1.31)"; `per` scales every ratio (e.g. to work per second when the two make different amounts). */
+export function formatRatio(p: PairTiming, per = 1): string {
+  const f = (x: number): string => (x * per).toFixed(2);
+  return `${f(p.ratio)}× (IQR ${f(p.q1)}–${f(p.q3)}, range ${f(p.min)}–${f(p.max)})`;
 }
 
 export function pad(text: string | number, width: number): string {

@@ -1,8 +1,10 @@
 /**
  * Surface tessellation benchmark (printed side by side, never asserted: machines are noisy).
  *
- * 1. Uniform dicing of the teapot against three.js TeapotGeometry at the same segments per patch
- *    (10, 32, 64, 128), in vertices per second, and the ratio (target: ≥ 10× at 64).
+ * 1. Uniform dicing of the teapot at 32 and 64 segments per patch, side by side (pairs.ts) with
+ *    the tight-loop limit (uniform-reference.ts, bit-identical output; target ≥ 0.8×) and with
+ *    three.js TeapotGeometry (vertices per second); then mixed against uniform at a similar
+ *    triangle count (triangles per second; target ≥ 0.5×).
  * 2. Adaptive against uniform at equal measured maximum error on the teapot (1e-2, 1e-3, 1e-4 of
  *    the bounding-box diagonal): the triangles each needs so that the measured maximum error is
  *    within the target (target: adaptive ≤ half of uniform). Uniform's segment count is the
@@ -16,11 +18,13 @@ import { tessellateAdaptive } from '../../src/tess/surfaces/adaptive-tessellate.
 import type { BezierPatch } from '../../src/tess/patches/bezier-patch.ts';
 import { makeCamera } from '../../src/tess/core/camera.ts';
 import type { Mesh } from '../../src/tess/core/mesh.ts';
-import { tessellateMixed } from '../../src/tess/surfaces/mixed-tessellate.ts';
+import { DEFAULT_DICE, tessellateMixed } from '../../src/tess/surfaces/mixed-tessellate.ts';
 import { getModel } from '../../src/tess/patches/models/index.ts';
 import type { SubdivisionRule } from '../../src/tess/core/subdivision-rules.ts';
 import { measureSurfaceError } from '../../src/tess/surfaces/surface-error.ts';
 import { tessellateUniform } from '../../src/tess/surfaces/uniform-tessellate.ts';
+import { formatRatio, pad, timePair } from './pairs.ts';
+import { uniformReference } from './uniform-reference.ts';
 
 /**
  * Median CPU time (user + system, ms) of fn over repeated runs, after a warm-up so the JIT has
@@ -44,10 +48,6 @@ export function timeMedian(fn: () => void, minRuns = 7, minMs = 300, warmUps = 5
   return sorted[sorted.length >> 1]!;
 }
 
-function pad(text: string | number, width: number): string {
-  return String(text).padStart(width);
-}
-
 function bboxDiagonal(patches: readonly BezierPatch[]): number {
   const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
   for (const p of patches) {
@@ -63,26 +63,39 @@ function triangles(mesh: Mesh): number {
   return mesh.indices.length / 3;
 }
 
-function uniformVersusThree(teapot: readonly BezierPatch[]): void {
-  console.log('\nUniform dicing of the teapot vs three.js TeapotGeometry (same segments per patch)');
-  console.log(`${pad('segments', 9)} ${pad('ours Mvert/s', 13)} ${pad('three Mvert/s', 14)} ${pad('ratio', 7)} ${pad('ours ms', 9)} ${pad('three ms', 9)}`);
-  for (const n of [10, 32, 64, 128]) {
-    let ourVertices = 0;
-    const ours = timeMedian(() => {
-      ourVertices = tessellateUniform(teapot, n).positions.length / 3;
-    });
-    let threeVertices = 0;
-    const three = timeMedian(() => {
-      const g = new TeapotGeometry(1, n);
-      threeVertices = g.getAttribute('position').count;
-      g.dispose();
-    });
-    const ourRate = ourVertices / ours / 1000;
-    const threeRate = threeVertices / three / 1000;
-    console.log(
-      `${pad(n, 9)} ${pad(ourRate.toFixed(2), 13)} ${pad(threeRate.toFixed(2), 14)} ${pad((ourRate / threeRate).toFixed(1) + '×', 7)} ${pad(ours.toFixed(2), 9)} ${pad(three.toFixed(2), 9)}`,
-    );
+/** Rows of side-by-side pairs (pairs.ts): per-round ratios, median and spread. */
+function uniformPairs(teapot: readonly BezierPatch[]): void {
+  console.log('\nUniform dicing of the teapot, side by side (ratio = their time / ours per round, per vertex; median, IQR, range)');
+  for (const n of [32, 64]) {
+    const ours = tessellateUniform(teapot, n);
+    const limit = uniformReference(teapot, n);
+    let same = ours.indices.length === limit.indices.length;
+    for (const key of ['positions', 'normals', 'params', 'patchIds', 'indices'] as const) {
+      const x = ours[key], y = limit[key];
+      for (let k = 0; k < x.length && same; k++) same = Object.is(x[k], y[k]);
+    }
+    const vsLimit = timePair(() => tessellateUniform(teapot, n), () => uniformReference(teapot, n), { rounds: 9 });
+    console.log(`  ${pad(n, 3)} segments vs the tight-loop limit:  ours ${vsLimit.subjectMs.toFixed(2)} ms, limit ${vsLimit.referenceMs.toFixed(2)} ms: ${formatRatio(vsLimit)}  (target ≥ 0.8; bit-identical: ${same ? 'yes' : 'NO'})`);
+    const ourVertices = ours.positions.length / 3;
+    const probe = new TeapotGeometry(1, n);
+    const threeVertices = probe.getAttribute('position').count;
+    probe.dispose();
+    const vsThree = timePair(() => tessellateUniform(teapot, n), () => new TeapotGeometry(1, n).dispose(), { rounds: 5 });
+    console.log(`  ${pad(n, 3)} segments vs three.js TeapotGeometry: ours ${vsThree.subjectMs.toFixed(2)} ms, three ${vsThree.referenceMs.toFixed(2)} ms: ${formatRatio(vsThree, ourVertices / threeVertices)} the vertices per second`);
   }
+}
+
+/** Mixed (REYES) dicing against uniform at a similar triangle count, in triangles per second. */
+function mixedVersusUniform(teapot: readonly BezierPatch[]): void {
+  const camera = makeCamera({ eye: [6, -6, 4], target: [0, 0, 1.5], up: [0, 0, 1], fovYDeg: 45, heightPx: 720 });
+  const mixed = () => tessellateMixed(teapot, { camera, subpatchPixels: 20, dice: DEFAULT_DICE }).mesh;
+  const mixedTriangles = triangles(mixed());
+  const n = Math.max(1, Math.round(Math.sqrt(mixedTriangles / (2 * teapot.length))));
+  const uniformTriangles = triangles(tessellateUniform(teapot, n));
+  const pair = timePair(mixed, () => tessellateUniform(teapot, n), { rounds: 5 });
+  const rate = (tris: number, ms: number): string => `${(tris / ms / 1000).toFixed(1)} M tri/s`;
+  console.log(`\nMixed (20 px subpatches, dice ${DEFAULT_DICE}, 1280×720) vs uniform ${n}×${n}: ${mixedTriangles} vs ${uniformTriangles} triangles`);
+  console.log(`  mixed ${pair.subjectMs.toFixed(1)} ms (${rate(mixedTriangles, pair.subjectMs)}), uniform ${pair.referenceMs.toFixed(1)} ms (${rate(uniformTriangles, pair.referenceMs)}): mixed makes ${formatRatio(pair, mixedTriangles / uniformTriangles)} uniform's triangles per second  (target ≥ 0.5)`);
 }
 
 function maxErrorOf(patches: readonly BezierPatch[], mesh: Mesh): number {
@@ -171,7 +184,8 @@ function interactive(teapot: readonly BezierPatch[]): void {
 
 export default async function runSurfaceBenchmarks(): Promise<void> {
   const teapot = getModel('teapot').patches;
-  uniformVersusThree(teapot);
+  uniformPairs(teapot);
+  mixedVersusUniform(teapot);
   adaptiveVersusUniform(teapot);
   interactive(teapot);
 }
