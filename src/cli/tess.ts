@@ -8,6 +8,7 @@ import { pathToFileURL } from 'node:url';
 import { TessInputError } from '../tess/core/errors.ts';
 import { type CliCommand, type CliIo, CliUsageError, EXIT_USAGE } from './args.ts';
 import { curveCommand } from './curve-command.ts';
+import { renderCommand } from './render-command.ts';
 import { surfaceCommand } from './surface-command.ts';
 
 /**
@@ -17,6 +18,7 @@ import { surfaceCommand } from './surface-command.ts';
 export const COMMANDS: ReadonlyMap<string, CliCommand> = new Map([
   ['curve', curveCommand],
   ['surface', surfaceCommand],
+  ['render', renderCommand],
 ]);
 
 function helpText(): string {

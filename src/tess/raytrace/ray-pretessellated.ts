@@ -53,11 +53,15 @@ export class PretessellatedTracer implements RayTracer {
   readonly counters: RayCounters = createRayCounters();
   readonly mesh: Mesh;
   readonly bvh: Bvh;
+  /** Wall time of building the BVH (the rest of the set-up is tessellating). */
+  readonly bvhMs: number;
   private readonly stack = new Int32Array(MAX_BVH_DEPTH * 2 + 4);
 
   constructor(patches: readonly BezierPatch[], tess: Pretessellation) {
     this.mesh = pretessellate(patches, tess);
+    const started = performance.now();
     this.bvh = buildBvh(this.mesh);
+    this.bvhMs = performance.now() - started;
     this.counters.nodesBuilt = this.bvh.nodeCount;
     this.counters.trianglesBuilt = this.mesh.indices.length / 3;
     this.counters.depthCapHits = this.bvh.depthCapHits;

@@ -257,12 +257,14 @@ const rowRay = createRay();
 const rowHit = createRayHit();
 
 /**
- * Traces rows [rowStart, rowEnd) of the image through `camera` with `tracer`, writing into `out`.
+ * Traces rows [rowStart, rowEnd) of the image through `camera` with `tracer`, writing into `out`
+ * (every rowStep-th row from rowStart: a share of the rows for one of rowStep workers).
  * Rows are independent, so a caller can trace a few at a time and show them as they come.
  */
-export function traceImageRows(tracer: RayTracer, camera: Camera, out: PixelHits, rowStart: number, rowEnd: number): void {
+export function traceImageRows(tracer: RayTracer, camera: Camera, out: PixelHits, rowStart: number, rowEnd: number, rowStep = 1): void {
   const { width, height } = out;
-  for (let py = Math.max(0, rowStart); py < Math.min(height, rowEnd); py++) {
+  if (!(Number.isInteger(rowStep) && rowStep >= 1)) throw new TessInputError(`row step must be a whole number from 1, got ${rowStep}`);
+  for (let py = Math.max(0, rowStart); py < Math.min(height, rowEnd); py += rowStep) {
     for (let px = 0; px < width; px++) {
       const k = py * width + px;
       const stepsBefore = tracer.counters.newtonSteps, boxesBefore = tracer.counters.boxTests;
