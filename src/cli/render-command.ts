@@ -120,18 +120,34 @@ function cameraOf(text: string | undefined, patches: readonly BezierPatch[], upA
   }
 }
 
-function runWorker(job: RenderShareJob): Promise<RenderShare> {
-  return new Promise((resolvePromise, reject) => {
+/** Worker threads that each trace a share of the rows (row k to worker k mod N), kept between renders. */
+export class RenderPool {
+  private readonly workers: Worker[];
+
+  constructor(readonly size: number) {
     // The worker is TypeScript: a small bootstrap registers tsx in its thread, then loads it.
     const entry = new URL('./render-worker.ts', import.meta.url).href;
     const bootstrap = `import('tsx/esm/api').then(({ register }) => { register(); return import(${JSON.stringify(entry)}); })`;
-    const worker = new Worker(bootstrap, { eval: true, workerData: job });
-    worker.once('message', (share: RenderShare) => {
-      resolvePromise(share);
-      void worker.terminate();
-    });
-    worker.once('error', reject);
-  });
+    this.workers = Array.from({ length: size }, () => new Worker(bootstrap, { eval: true }));
+  }
+
+  /** One render of the whole image, the rows split over the pool. */
+  async render(job: Omit<RenderShareJob, 'rowStart' | 'rowStep'>): Promise<RenderOutcome> {
+    const started = performance.now();
+    const shares = await Promise.all(this.workers.map((worker, k) => new Promise<RenderShare>((resolveShare, reject) => {
+      worker.once('message', resolveShare);
+      worker.once('error', reject);
+      worker.postMessage({ ...job, rowStart: k, rowStep: this.size } satisfies RenderShareJob);
+    })));
+    for (const worker of this.workers) worker.removeAllListeners('error');
+    const image = createPixelHits(job.width, job.camera.heightPx);
+    shares.forEach((share, k) => mergeShareRows(image, share.hits, k, this.size));
+    return { image, shares, ms: performance.now() - started };
+  }
+
+  async close(): Promise<void> {
+    await Promise.all(this.workers.map((worker) => worker.terminate()));
+  }
 }
 
 export interface RenderOutcome {
@@ -140,17 +156,11 @@ export interface RenderOutcome {
   ms: number;
 }
 
-/** One render of the whole image, on this thread (workers = 1) or split over worker threads. */
-export async function renderImage(job: Omit<RenderShareJob, 'rowStart' | 'rowStep'>, workers: number): Promise<RenderOutcome> {
+/** One render of the whole image on this thread. */
+export function renderImage(job: Omit<RenderShareJob, 'rowStart' | 'rowStep'>): RenderOutcome {
   const started = performance.now();
-  if (workers === 1) {
-    const share = renderShare({ ...job, rowStart: 0, rowStep: 1 });
-    return { image: share.hits, shares: [share], ms: performance.now() - started };
-  }
-  const shares = await Promise.all(Array.from({ length: workers }, (_, k) => runWorker({ ...job, rowStart: k, rowStep: workers })));
-  const image = createPixelHits(job.width, job.camera.heightPx);
-  shares.forEach((share, k) => mergeShareRows(image, share.hits, k, workers));
-  return { image, shares, ms: performance.now() - started };
+  const share = renderShare({ ...job, rowStart: 0, rowStep: 1 });
+  return { image: share.hits, shares: [share], ms: performance.now() - started };
 }
 
 function median(values: number[]): number {
@@ -192,7 +202,12 @@ export const renderCommand: CliCommand = {
 
     const job = { strategy, patches, tolerance, camera, width, ...(nodeBudget === undefined ? {} : { nodeBudget }) };
     const runs: RenderOutcome[] = [];
-    for (let k = 0; k < repeat; k++) runs.push(await renderImage(job, workers));
+    const pool = workers > 1 ? new RenderPool(workers) : null;
+    try {
+      for (let k = 0; k < repeat; k++) runs.push(pool ? await pool.render(job) : renderImage(job));
+    } finally {
+      await pool?.close();
+    }
     const last = runs.at(-1)!;
     const sum = (pick: (s: RenderShare) => number): number => last.shares.reduce((total, s) => total + pick(s), 0);
     // Workers run side by side: a render waits for the slowest one.

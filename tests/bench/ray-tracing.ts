@@ -11,6 +11,8 @@ import { getModel } from '../../src/tess/patches/models/index.ts';
 import { RAY_STRATEGIES, type RayTracer, createPixelHits, traceImageRows } from '../../src/tess/raytrace/ray.ts';
 import { createRayTracer } from '../../src/tess/raytrace/ray-strategies.ts';
 import { TEAPOT_RAY_VIEW } from '../../src/figures/raytrace/ray-protocol.ts';
+import { availableParallelism } from 'node:os';
+import { RenderPool } from '../../src/cli/render-command.ts';
 import { timeMedian } from './surfaces.ts';
 
 const TOLERANCE = 0.01;
@@ -25,7 +27,32 @@ interface Row {
   bytes: number;
 }
 
+/**
+ * Rays per second of a 128 × 96 pre-tessellated render on 1, 2 and 4 worker threads: a warm pool
+ * (two untimed renders first), wall time, median of 3; each worker builds its own tracer.
+ */
+async function acrossWorkers(): Promise<void> {
+  const patches = getModel('teapot').patches;
+  const [width, height] = [128, 96];
+  const job = { strategy: 'pretessellate' as const, patches, tolerance: TOLERANCE, camera: { ...TEAPOT_RAY_VIEW, heightPx: height }, width };
+  console.log(`\nRay tracing across worker threads (${width}×${height}, pre-tessellation; warm pool, wall time, median of 3; ${availableParallelism()} cores here)`);
+  let single = 0;
+  for (const workers of [1, 2, 4]) {
+    const pool = new RenderPool(workers);
+    const traces: number[] = [];
+    for (let k = 0; k < 5; k++) {
+      const run = await pool.render(job);
+      if (k >= 2) traces.push(Math.max(...run.shares.map((s) => s.traceMs)));
+    }
+    await pool.close();
+    const traceMs = traces.toSorted((a, b) => a - b)[1]!;
+    if (workers === 1) single = traceMs;
+    console.log(`  ${workers} worker${workers > 1 ? 's' : ' '}: tracing ${traceMs.toFixed(1)} ms = ${((width * height) / traceMs / 1000).toFixed(2)} M rays/s, ${(single / traceMs).toFixed(2)}× one worker`);
+  }
+}
+
 export default async function benchRayTracing(): Promise<void> {
+  await acrossWorkers();
   const patches = getModel('teapot').patches;
   console.log(`\nRay tracing the teapot (${patches.length} patches), tolerance ${TOLERANCE}; ratios against pre-tessellation in the same run`);
   const head = ['image', 'strategy', 'set-up ms', 'trace ms', 'rays/s', 'rays/s incl. set-up', 'nodes built', 'KB kept', '×pre rays/s', '×pre incl. set-up', '×pre KB'];
