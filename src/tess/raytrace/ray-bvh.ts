@@ -95,37 +95,41 @@ function halfArea(x0: number, y0: number, z0: number, x1: number, y1: number, z1
   return dx * dy + dy * dz + dz * dx;
 }
 
-/** The cheapest plane p (between bins p − 1 and p, 1 ≤ p < binCount, both sides non-empty). */
-function cheapestPlane(binCount: number, binCounts: Int32Array, bins: Float64Array, prefix: Float64Array): number {
-  // prefix[p * 6..]: the box of bins [0, p); then the box of bins [p, binCount) runs from the right.
-  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = Infinity, y1 = Infinity, z1 = Infinity, count = 0;
-  for (let p = 1; p <= binCount; p++) {
-    const q = (p - 1) * 6;
-    count += binCounts[p - 1]!;
+/**
+ * Running boxes over the bins, (min, −max): from the left, out[(b + 1)·6..] = the box of bins
+ * [0, b]; from the right, out[b·6..] = the box of bins [b, binCount). Either way out[p·6..] is
+ * one side of plane p.
+ */
+function runningBoxes(bins: Float64Array, binCount: number, fromLeft: boolean, out: Float64Array): void {
+  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = Infinity, y1 = Infinity, z1 = Infinity;
+  for (let k = 0; k < binCount; k++) {
+    const bin = fromLeft ? k : binCount - 1 - k;
+    const q = bin * 6;
     if (bins[q]! < x0) x0 = bins[q]!;
     if (bins[q + 1]! < y0) y0 = bins[q + 1]!;
     if (bins[q + 2]! < z0) z0 = bins[q + 2]!;
     if (bins[q + 3]! < x1) x1 = bins[q + 3]!;
     if (bins[q + 4]! < y1) y1 = bins[q + 4]!;
     if (bins[q + 5]! < z1) z1 = bins[q + 5]!;
-    const o = p * 6;
-    prefix[o] = x0; prefix[o + 1] = y0; prefix[o + 2] = z0; prefix[o + 3] = x1; prefix[o + 4] = y1; prefix[o + 5] = z1;
+    const o = (fromLeft ? bin + 1 : bin) * 6;
+    out[o] = x0; out[o + 1] = y0; out[o + 2] = z0; out[o + 3] = x1; out[o + 4] = y1; out[o + 5] = z1;
   }
-  x0 = y0 = z0 = x1 = y1 = z1 = Infinity;
-  let plane = 0, bestCost = Infinity, onRight = 0;
-  for (let p = binCount - 1; p >= 1; p--) {
-    const q = p * 6;
-    onRight += binCounts[p]!;
-    if (bins[q]! < x0) x0 = bins[q]!;
-    if (bins[q + 1]! < y0) y0 = bins[q + 1]!;
-    if (bins[q + 2]! < z0) z0 = bins[q + 2]!;
-    if (bins[q + 3]! < x1) x1 = bins[q + 3]!;
-    if (bins[q + 4]! < y1) y1 = bins[q + 4]!;
-    if (bins[q + 5]! < z1) z1 = bins[q + 5]!;
-    const onLeft = count - onRight;
+}
+
+/** The cheapest plane p (between bins p − 1 and p, 1 ≤ p < binCount, both sides non-empty). */
+function cheapestPlane(binCount: number, binCounts: Int32Array, bins: Float64Array, left: Float64Array, right: Float64Array): number {
+  runningBoxes(bins, binCount, true, left);
+  runningBoxes(bins, binCount, false, right);
+  let count = 0;
+  for (let b = 0; b < binCount; b++) count += binCounts[b]!;
+  let plane = 0, bestCost = Infinity, onLeft = 0;
+  for (let p = 1; p < binCount; p++) {
+    onLeft += binCounts[p - 1]!;
+    const onRight = count - onLeft;
     if (onRight === 0 || onLeft === 0) continue;
-    const cost = halfArea(prefix[q]!, prefix[q + 1]!, prefix[q + 2]!, prefix[q + 3]!, prefix[q + 4]!, prefix[q + 5]!) * onLeft
-      + halfArea(x0, y0, z0, x1, y1, z1) * onRight;
+    const o = p * 6;
+    const cost = halfArea(left[o]!, left[o + 1]!, left[o + 2]!, left[o + 3]!, left[o + 4]!, left[o + 5]!) * onLeft
+      + halfArea(right[o]!, right[o + 1]!, right[o + 2]!, right[o + 3]!, right[o + 4]!, right[o + 5]!) * onRight;
     if (cost < bestCost) {
       bestCost = cost;
       plane = p;
@@ -203,7 +207,7 @@ export function buildBvh(mesh: Mesh): Bvh {
   for (let f = 0; f < triangles; f++) order[f] = f;
   const binCounts = new Int32Array(SAH_BINS);
   const bins = new Float64Array(SAH_BINS * 6);
-  const prefix = new Float64Array((SAH_BINS + 1) * 6);
+  const leftBoxes = new Float64Array((SAH_BINS + 1) * 6), rightBoxes = new Float64Array((SAH_BINS + 1) * 6);
   let nodeCount = 0, depthReached = 0, depthCapHits = 0, top = 0;
   if (triangles > 0) {
     pending[0] = 0; pending[1] = triangles; pending[2] = 0; pending[3] = -1;
@@ -240,7 +244,7 @@ export function buildBvh(mesh: Mesh): Bvh {
     if (count >= SAH_MIN_TRIANGLES) {
       binCount = SAH_BINS;
       fillBins(data, first, end, axis, lo, binCount / extent, binCount, binCounts, bins);
-      plane = cheapestPlane(binCount, binCounts, bins, prefix);
+      plane = cheapestPlane(binCount, binCounts, bins, leftBoxes, rightBoxes);
     }
     const split = partitionSlots(data, order, first, end, axis, lo, binCount / extent, binCount - 1, plane);
     // The right child goes below the left on the stack, so the left is built next (node + 1).
