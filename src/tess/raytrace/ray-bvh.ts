@@ -199,10 +199,11 @@ export function buildBvh(mesh: Mesh): Bvh {
   const pendingBoxes = new Float64Array(stackSize * 12);
   const data = triangleSlots(mesh);
   slotsBox(data, 0, triangles, pendingBoxes, 0);
-  const capacity = Math.max(1, 2 * triangles);
-  const boxes = new Float64Array(capacity * 6);
-  const firstOrSecond = new Int32Array(capacity);
-  const counts = new Int32Array(capacity);
+  // Nodes: at most 2 · triangles − 1, usually near 2 · triangles / (leaf size); grown on demand.
+  let capacity = Math.max(16, Math.ceil(triangles / 2));
+  let boxes = new Float64Array(capacity * 6);
+  let firstOrSecond = new Int32Array(capacity);
+  let counts = new Int32Array(capacity);
   const order = new Uint32Array(triangles);
   for (let f = 0; f < triangles; f++) order[f] = f;
   const binCounts = new Int32Array(SAH_BINS);
@@ -218,6 +219,14 @@ export function buildBvh(mesh: Mesh): Bvh {
     const first = pending[top * 4]!, end = pending[top * 4 + 1]!, depth = pending[top * 4 + 2]!, parent = pending[top * 4 + 3]!;
     const pb = top * 12;
     const node = nodeCount++;
+    if (node === capacity) {
+      capacity *= 2;
+      const grownBoxes = new Float64Array(capacity * 6), grownLinks = new Int32Array(capacity), grownCounts = new Int32Array(capacity);
+      grownBoxes.set(boxes);
+      grownLinks.set(firstOrSecond);
+      grownCounts.set(counts);
+      boxes = grownBoxes; firstOrSecond = grownLinks; counts = grownCounts;
+    }
     if (parent >= 0) firstOrSecond[parent] = node;
     if (depth > depthReached) depthReached = depth;
     for (let e = 0; e < 3; e++) {
