@@ -16,8 +16,7 @@ import { accessSync, constants, existsSync, statSync, writeFileSync } from 'node
 import { dirname, resolve } from 'node:path';
 import { Worker } from 'node:worker_threads';
 import { PNG } from 'pngjs';
-import { type CameraSpec, makeCamera, parseCameraSpec } from '../tess/core/camera.ts';
-import { TessInputError } from '../tess/core/errors.ts';
+import { type CameraSpec, makeCamera } from '../tess/core/camera.ts';
 import type { BezierPatch } from '../tess/patches/bezier-patch.ts';
 import { type UpAxis, getModel, isModelName } from '../tess/patches/models/index.ts';
 import { MAX_IMAGE_SIDE, MIN_NODE_BUDGET, type PixelHits, type RayStrategy, createPixelHits } from '../tess/raytrace/ray.ts';
@@ -25,7 +24,7 @@ import { MAX_LAZY_NODES } from '../tess/raytrace/ray-lazy.ts';
 import { type RenderShare, type RenderShareJob, mergeShareRows, renderShare } from '../tess/raytrace/ray-render.ts';
 import { shadeRows } from '../tess/raytrace/ray-shading.ts';
 import { tessellateUniform } from '../tess/surfaces/uniform-tessellate.ts';
-import { type CliCommand, CliUsageError, parseFlags, parseIntegerFlag, parseNumberFlag } from './args.ts';
+import { type CliCommand, CliUsageError, cameraFromFlags, parseFlags, parseIntegerFlag, parseNumberFlag } from './args.ts';
 import { loadModelPatches } from './surface-command.ts';
 
 const USAGE =
@@ -111,13 +110,9 @@ export function framingCamera(patches: readonly BezierPatch[], upAxis: UpAxis, w
 function cameraOf(text: string | undefined, patches: readonly BezierPatch[], upAxis: UpAxis, width: number, height: number): CameraSpec {
   if (text === undefined) return framingCamera(patches, upAxis, width, height);
   if (/(^|\s)height=/.test(text)) throw new CliUsageError('--camera: leave out height=, the image height comes from --size');
-  try {
-    const c = parseCameraSpec(`${text} height=${height}`);
-    return { eye: [...c.eye], target: [...c.target], up: [...c.up], fovYDeg: c.fovYDeg, heightPx: height, near: c.near };
-  } catch (error) {
-    if (error instanceof TessInputError) throw new CliUsageError(`--camera: ${error.message}`);
-    throw error;
-  }
+  // The shared --camera parsing and limits, with the height of --size.
+  const c = cameraFromFlags({ flags: new Map([['camera', `${text} height=${height}`]]), positionals: [] })!;
+  return { eye: [...c.eye], target: [...c.target], up: [...c.up], fovYDeg: c.fovYDeg, heightPx: height, near: c.near };
 }
 
 /** Worker threads that each trace a share of the rows (row k to worker k mod N), kept between renders. */

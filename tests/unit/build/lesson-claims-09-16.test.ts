@@ -20,7 +20,7 @@ import type { CameraSpec } from '../../../src/tess/core/camera.ts';
 import { runRayJob } from '../../../src/figures/raytrace/ray-jobs.ts';
 import type { ErrorStats, RayResponse, RayStats, RowsResponse } from '../../../src/figures/raytrace/ray-protocol.ts';
 import type { RayStrategy } from '../../../src/tess/raytrace/ray.ts';
-import { TEAPOT_RAY_VIEW } from '../../../src/tess/raytrace/ray-strategies.ts';
+import { TEAPOT_RAY_VIEW } from '../../../src/figures/raytrace/ray-protocol.ts';
 import { uniformVerdicts, type Verdict } from '../../../src/figures/surfaces/surface-uniform.ts';
 
 const lessons = compileLessons(readLessonFiles('lessons'));
