@@ -93,6 +93,13 @@ export function requireWithin(what: string, value: number, limit = COORDINATE_LI
   return value;
 }
 
+/** parseFlags for a command that takes no positional arguments: a stray one names the usage. */
+export function parseCommandFlags(argv: readonly string[], spec: FlagSpec, usage: string): ParsedArgs {
+  const args = parseFlags(argv, spec);
+  if (args.positionals.length > 0) throw new CliUsageError(`unexpected argument "${args.positionals[0] ?? ''}" (usage: ${usage})`);
+  return args;
+}
+
 /** A finite number from a flag's text; with `within`, also |value| ≤ within. */
 export function parseNumberFlag(name: string, text: string, within?: number): number {
   const value = text.trim() === '' ? NaN : Number(text);

@@ -24,8 +24,8 @@ import { MAX_LAZY_NODES } from '../tess/raytrace/ray-lazy.ts';
 import { type RenderShare, type RenderShareJob, mergeShareRows, renderShare } from '../tess/raytrace/ray-render.ts';
 import { shadeRows } from '../tess/raytrace/ray-shading.ts';
 import { tessellateUniform } from '../tess/surfaces/uniform-tessellate.ts';
-import { type CliCommand, CliUsageError, cameraFromFlags, parseFlags, parseIntegerFlag, parseNumberFlag } from './args.ts';
-import { loadModelPatches } from './surface-command.ts';
+import { type CliCommand, CliUsageError, cameraFromFlags, parseCommandFlags, parseIntegerFlag, parseNumberFlag } from './args.ts';
+import { loadModelPatches, median } from './surface-command.ts';
 
 const USAGE =
   'render --model teapot|teacup|teaspoon|FILE --strategy pre|lazy|direct --size WxH ' +
@@ -158,11 +158,6 @@ export function renderImage(job: Omit<RenderShareJob, 'rowStart' | 'rowStep'>): 
   return { image: share.hits, shares: [share], ms: performance.now() - started };
 }
 
-function median(values: number[]): number {
-  const sorted = values.toSorted((a, b) => a - b);
-  const mid = sorted.length >> 1;
-  return sorted.length % 2 === 1 ? sorted[mid]! : (sorted[mid - 1]! + sorted[mid]!) / 2;
-}
 
 const round = (ms: number): number => Math.round(ms * 100) / 100;
 
@@ -170,9 +165,7 @@ export const renderCommand: CliCommand = {
   summary: 'ray trace a model (pre-tessellation, lazy evaluation or direct intersection) into a PNG; print the counts',
   usage: USAGE,
   async run(argv, io) {
-    const args = parseFlags(argv, FLAGS);
-    const f = args.flags;
-    if (args.positionals.length > 0) throw new CliUsageError(`unexpected argument "${args.positionals[0] ?? ''}" (usage: ${USAGE})`);
+    const f = parseCommandFlags(argv, FLAGS, USAGE).flags;
     const model = f.get('model');
     if (model === undefined) throw new CliUsageError('give --model teapot, teacup, teaspoon or a patch file');
     const strategyName = f.get('strategy');

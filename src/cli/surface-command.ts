@@ -40,7 +40,7 @@ import {
   CliUsageError,
   SUBDIVISION_FLAGS,
   cameraFromFlags,
-  parseFlags,
+  parseCommandFlags,
   parseIntegerFlag,
   parseNumberFlag,
   subdivisionOptionsFromFlags,
@@ -142,7 +142,7 @@ function displacedErrorSpacing(mesh: Mesh, kMin: number, halfTexel: number): num
   }
 }
 
-function median(values: number[]): number {
+export function median(values: number[]): number {
   const sorted = values.toSorted((a, b) => a - b);
   const mid = sorted.length >> 1;
   return sorted.length % 2 === 1 ? sorted[mid]! : (sorted[mid - 1]! + sorted[mid]!) / 2;
@@ -173,9 +173,8 @@ export const surfaceCommand: CliCommand = {
   summary: 'tessellate Bezier patches (teaset, presets or a file) uniform, adaptive or mixed; write OBJ, print stats',
   usage: USAGE,
   async run(argv, io) {
-    const args = parseFlags(argv, FLAGS);
+    const args = parseCommandFlags(argv, FLAGS, USAGE);
     const f = args.flags;
-    if (args.positionals.length > 0) throw new CliUsageError(`unexpected argument "${args.positionals[0] ?? ''}" (usage: ${USAGE})`);
     const model = f.get('model');
     if (model === undefined) throw new CliUsageError(`give --model (${MODEL_NAMES.join(', ')} or a file)`);
     const mode = f.get('mode') ?? 'uniform';
