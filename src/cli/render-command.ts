@@ -132,6 +132,8 @@ export class RenderPool {
     const shares = await Promise.all(this.workers.map((worker, k) => new Promise<RenderShare>((resolveShare, reject) => {
       worker.once('message', resolveShare);
       worker.once('error', reject);
+      // A worker_threads Worker, not a window: postMessage takes no target origin.
+      // oxlint-disable-next-line unicorn/require-post-message-target-origin
       worker.postMessage({ ...job, rowStart: k, rowStep: this.size } satisfies RenderShareJob);
     })));
     for (const worker of this.workers) worker.removeAllListeners('error');
