@@ -1,12 +1,13 @@
 /**
  * The min/max mipmap drawn as a pyramid, for the displacement lesson: level 0 (the map, which is
- * also the (s, t) square) large, the coarser levels as a row of tiles under it, each texel shaded
- * by its maximum (light = low, dark = high, the sequential ramp). On top: outlines of rectangles on
+ * also the (s, t) square) large, the coarser levels as a row of tiles under it, each texel cut
+ * along its diagonal into its minimum (lower left) and its maximum (upper right), light = low,
+ * dark = high. On top: outlines of rectangles on
  * level 0 (accepted leaves, the rectangle under test) and the texels a query read, on its level.
  * Coordinates: level 0 covers [0, 1]²; the tiles sit below y = 0.
  */
 import { DataTexture, DoubleSide, Mesh, MeshBasicMaterial, NearestFilter, OrthographicCamera, PlaneGeometry, RGBAFormat, SRGBColorSpace, Scene, type WebGLRenderer } from 'three';
-import type { MinMaxMipmap } from '../../tess/displacement/minmax-mipmap.ts';
+import type { MinMaxMipmap, MipLevel } from '../../tess/displacement/minmax-mipmap.ts';
 import { createLabel, createLabelLayer, setLabelText } from '../../view/labels.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { disposeObject } from '../../view/dispose.ts';
@@ -61,17 +62,35 @@ function rampBytes(): Uint8Array {
 }
 const RAMP = rampBytes();
 
-function levelTexture(width: number, height: number, max: Float32Array): DataTexture {
-  const rgba = new Uint8Array(width * height * 4);
-  for (let k = 0; k < width * height; k++) {
-    const r = Math.round(Math.min(1, Math.max(0, max[k]!)) * 255) * 3;
-    rgba[k * 4] = RAMP[r]!;
-    rgba[k * 4 + 1] = RAMP[r + 1]!;
-    rgba[k * 4 + 2] = RAMP[r + 2]!;
-    rgba[k * 4 + 3] = 255;
+/** The ramp's sRGB bytes for a height in [0, 1], written at out[o..o+2]. */
+function shade(height: number, out: Uint8Array, o: number): void {
+  const r = Math.round(Math.min(1, Math.max(0, height)) * 255) * 3;
+  out[o] = RAMP[r]!;
+  out[o + 1] = RAMP[r + 1]!;
+  out[o + 2] = RAMP[r + 2]!;
+  out[o + 3] = 255;
+}
+
+/**
+ * A level as a texture. Level 0 (the map, min = max) one pixel per texel. A coarser level shows
+ * both of its numbers: each texel is cut along its diagonal, the lower-left half shaded by the
+ * minimum and the upper-right half by the maximum, drawn `scale` pixels a side so the cut shows.
+ */
+function levelTexture(level: MipLevel, isMap: boolean): DataTexture {
+  const { width, height, min, max } = level;
+  const scale = isMap ? 1 : Math.max(4, Math.min(16, Math.floor(512 / Math.max(width, height))));
+  const w = width * scale, h = height * scale;
+  const rgba = new Uint8Array(w * h * 4);
+  for (let y = 0; y < h; y++) {
+    const j = Math.floor(y / scale), fy = y % scale;
+    for (let x = 0; x < w; x++) {
+      const i = Math.floor(x / scale), fx = x % scale;
+      const k = j * width + i;
+      shade(fx + fy < scale - 1 ? min[k]! : max[k]!, rgba, (y * w + x) * 4);
+    }
   }
   // Row 0 is t = 0, and a DataTexture's first row is its bottom (flipY off): upright as is.
-  const texture = new DataTexture(rgba, width, height, RGBAFormat);
+  const texture = new DataTexture(rgba, w, h, RGBAFormat);
   texture.magFilter = NearestFilter;
   texture.minFilter = NearestFilter;
   texture.colorSpace = SRGBColorSpace;
@@ -96,6 +115,10 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
     scene.add(label);
     return label;
   });
+  // What a coarse texel's two halves mean, under the tiles.
+  const key = createLabel('◣ min  ◥ max', 'label');
+  key.position.set(0.5, tileOf(TILE_LEVELS)[1] - 0.12, 0.1);
+  scene.add(key);
   const frames = createThickSegments([], { color: PALETTE.grey, width: 1 });
   const leaves = createThickSegments([], { color: PALETTE.black, width: 1, opacity: 0.6 });
   const current = createThickSegments([], { color: ROLE.highlight, width: 4 });
@@ -124,13 +147,14 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
         label.visible = lv !== undefined;
         if (!lv) continue;
         const [x, y, size] = tileOf(level);
-        const material = new MeshBasicMaterial({ map: levelTexture(lv.width, lv.height, lv.max), side: DoubleSide });
+        const material = new MeshBasicMaterial({ map: levelTexture(lv, level === 0), side: DoubleSide });
         const tile = new Mesh(new PlaneGeometry(size, size), material);
         tile.position.set(x + size / 2, y + size / 2, 0);
         scene.add(tile);
         tiles.push(tile);
         outline(framePairs, x, x + size, y, y + size, 0.01);
-        setLabelText(label, level === 0 ? `level 0: the map, ${lv.width} × ${lv.height}` : level === 1 ? `1 (${lv.width}²)` : String(level));
+        // Short, so that no label runs past the narrow pane: the sizes halve from level to level.
+        setLabelText(label, level === 0 ? `the map: level 0, ${lv.width} × ${lv.height}` : String(level));
       }
       setThickSegments(frames, framePairs);
     },
@@ -157,7 +181,7 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
     resize(rect) {
       // Fit [−0.05, 1.05] × [bottom of the tiles, 1.12] into the view, keeping squares square.
       const [, bottom] = tileOf(TILE_LEVELS);
-      const x0 = -0.05, x1 = 1.05, y0 = bottom - 0.08, y1 = 1.12;
+      const x0 = -0.05, x1 = 1.05, y0 = bottom - 0.16, y1 = 1.12;
       const aspect = rect.width / Math.max(1, rect.height);
       const w = Math.max(x1 - x0, (y1 - y0) * aspect);
       const h = w / aspect;
@@ -169,11 +193,13 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
     },
     render(rect, canvasHeight) {
       tileLabels.forEach((label, level) => (label.visible = mipmap?.levels[level] !== undefined));
+      key.visible = true;
       renderView(renderer, scene, camera, rect, canvasHeight);
       labels.render(scene, camera, rect);
     },
     hide(rect) {
       for (const label of tileLabels) label.visible = false;
+      key.visible = false;
       labels.render(scene, camera, rect);
     },
     dispose() {

@@ -21,6 +21,8 @@ import { runRayJob } from '../../../src/figures/raytrace/ray-jobs.ts';
 import type { ErrorStats, RayResponse, RayStats, RowsResponse } from '../../../src/figures/raytrace/ray-protocol.ts';
 import type { RayStrategy } from '../../../src/tess/raytrace/ray.ts';
 import { TEAPOT_RAY_VIEW } from '../../../src/figures/raytrace/ray-protocol.ts';
+import { runDisplacementJob } from '../../../src/figures/displacement/displacement-jobs.ts';
+import type { DisplacementJobRequest, DisplacementJobResponse, DisplacementJobResult } from '../../../src/figures/displacement/displacement-protocol.ts';
 import { uniformVerdicts, type Verdict } from '../../../src/figures/surfaces/surface-uniform.ts';
 
 const lessons = compileLessons(readLessonFiles('lessons'));
@@ -343,5 +345,42 @@ describe('16 Ray tracing curved surfaces', () => {
     expect(shown.preVsDirect).toBeLessThanOrEqual(10);
     expect(shown.lazyVsDirect).toBeLessThanOrEqual(10);
     expect(gapOf(Number(params.coarse) * 3).maxGapPx).toBeLessThan(shown.maxGapPx);
+  });
+});
+
+/** The displacement figure's worker job for a step's parameters (procedural maps), with overrides. */
+function displacementStep(params: ParamValues, change: Partial<DisplacementJobRequest> = {}): DisplacementJobResult {
+  const responses: DisplacementJobResponse[] = [];
+  runDisplacementJob({
+    kind: 'displace', id: 1, patch: getModel(params.patch as 'flat').patches[0]!,
+    source: { kind: 'procedural', name: params.map as 'spike' }, displace: Boolean(params.displace), amplitude: Number(params.amplitude),
+    rule: params.rule as DisplacementJobRequest['rule'], tolerance: Number(params.tolerance), trace: false, ...change,
+  }, (m) => responses.push(m));
+  const last = responses.at(-1)!;
+  if (last.kind !== 'result') throw new Error(`no result: ${JSON.stringify(last)}`);
+  return last;
+}
+const triangleCount = (r: DisplacementJobResult): number => r.mesh.indices.length / 3;
+
+describe('15 Displacement mapping', () => {
+  it('15.1: with the bumps displaced the splitter needs more triangles than for the bare patch', { tags: ['slow'], timeout: 120_000 }, () => {
+    const params = stepParams(15, 1);
+    expect(triangleCount(displacementStep(params))).toBeGreaterThan(triangleCount(displacementStep(params, { displace: false })));
+  });
+  it('15.2: the midpoint rule accepts the spiked square as two triangles, missing by most of the amplitude', () => {
+    const params = stepParams(15, 2);
+    const result = displacementStep(params);
+    expect(triangleCount(result)).toBe(2);
+    expect(result.error).toBeGreaterThan(0.5 * Number(params.amplitude));
+  });
+  it('15.3–15.4: sub-pixel dicing cuts to 1/128 and reaches the spike; the mipmap stays within the tolerance with a small fraction of its triangles', { tags: ['slow'], timeout: 120_000 }, () => {
+    const dice = displacementStep(stepParams(15, 3));
+    // Every rectangle down to 1/128 of the side: at least the 2 · 128² triangles of that grid.
+    expect(triangleCount(dice)).toBeGreaterThanOrEqual(2 * 128 * 128);
+    expect(dice.error).toBeLessThan(0.5 * Number(stepParams(15, 3).amplitude));
+    const params = stepParams(15, 4);
+    const mipmap = displacementStep(params);
+    expect(mipmap.error).toBeLessThanOrEqual(Number(params.tolerance));
+    expect(triangleCount(mipmap)).toBeLessThan(0.05 * triangleCount(dice));
   });
 });
