@@ -22,7 +22,7 @@ import type { ErrorStats, RayResponse, RayStats, RowsResponse } from '../../../s
 import type { RayStrategy } from '../../../src/tess/raytrace/ray.ts';
 import { TEAPOT_RAY_VIEW } from '../../../src/figures/raytrace/ray-protocol.ts';
 import { runDisplacementJob } from '../../../src/figures/displacement/displacement-jobs.ts';
-import type { DisplacementJobRequest, DisplacementJobResponse, DisplacementJobResult } from '../../../src/figures/displacement/displacement-protocol.ts';
+import { type DisplacementJobRequest, type DisplacementJobResponse, type DisplacementJobResult, traceLength, traceVisitAt } from '../../../src/figures/displacement/displacement-protocol.ts';
 import { uniformVerdicts, type Verdict } from '../../../src/figures/surfaces/surface-uniform.ts';
 
 const lessons = compileLessons(readLessonFiles('lessons'));
@@ -372,6 +372,21 @@ describe('15 Displacement mapping', () => {
     const result = displacementStep(params);
     expect(triangleCount(result)).toBe(2);
     expect(result.error).toBeGreaterThan(0.5 * Number(params.amplitude));
+  });
+  it('15.5: the first rectangle reads a coarse level; the reads move down the pyramid to the map itself near the spike', () => {
+    const params = stepParams(15, 5);
+    const { trace } = displacementStep(params, { trace: true });
+    const visits = Array.from({ length: traceLength(trace) }, (_, k) => traceVisitAt(trace, k));
+    expect(visits.length).toBeGreaterThan(10);
+    const levels = visits.map((v) => v.query!.level);
+    expect(levels[0]).toBeGreaterThanOrEqual(4);
+    expect(Math.min(...levels)).toBe(0);
+    // Deeper rectangles read finer levels: the mean level falls with depth.
+    const meanLevelAt = (depth: number): number => {
+      const at = visits.filter((v) => v.depth === depth);
+      return at.reduce((sum, v) => sum + v.query!.level, 0) / at.length;
+    };
+    expect(meanLevelAt(4)).toBeLessThan(meanLevelAt(1));
   });
   it('15.3–15.4: sub-pixel dicing cuts to 1/128 and reaches the spike; the mipmap stays within the tolerance with a small fraction of its triangles', { tags: ['slow'], timeout: 120_000 }, () => {
     const dice = displacementStep(stepParams(15, 3));
