@@ -133,7 +133,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   );
   const setInside = addStat(ctx.controls, 'Surface points inside the hull', 'inside');
   const setRoom = addStat(ctx.controls, 'Room inside', 'room');
-  const setHull = addStat(ctx.controls, 'Hull', 'hull');
+  const setHull = addStat(ctx.controls, 'The whole hull', 'hull');
 
   function show(next: BezierPatch): void {
     patch = next;
