@@ -52,6 +52,8 @@ import {
 import { type MappedHeightField, proceduralHeightField } from '../../tess/displacement/procedural-fields.ts';
 import { LatestJobChannel } from '../shared/worker-channel.ts';
 
+/** The text map is looked at from the front, well above it, so the word reads. */
+const TEXT_VIEW_FROM = [0.15, -1, 1.6] as const;
 const MAP_NAMES = ['spike', 'spikes', 'bumps', 'ridges', 'noise', 'text', 'waves'] as const satisfies readonly ProceduralHeightName[];
 const RULE_WORDS: Record<DisplacementRule, string> = {
   midpoint: 'midpoint rule on displaced points',
@@ -399,6 +401,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
    */
   function frameView(job: JobState): void {
     const patch = patchOf(job.patch);
+    if (job.map === 'text' && !job.trace) {
+      // Letters read from above, not from the low side the spike is seen from.
+      stage.frame(patch.points, 0.95, TEXT_VIEW_FROM);
+      return;
+    }
     if (job.map !== 'spike' || job.trace) {
       stage.frame(patch.points, 0.95);
       return;

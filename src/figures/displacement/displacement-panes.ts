@@ -21,6 +21,11 @@ import { PALETTE, ROLE } from '../../view/palette.ts';
 
 export type DisplacementView = 'mesh' | 'trace' | 'normals';
 
+const RELIEF_AMBIENT = 0.65;
+const RELIEF_SUN = 2.9;
+/** Low over the patch from the front left: about 25° above the horizon. */
+const RELIEF_SUN_FROM = [-3, -2.2, 1.7] as const;
+
 export interface DisplacementPanes {
   readonly pyramid: PyramidView;
   readonly stage: PatchStage;
@@ -61,11 +66,21 @@ export function createDisplacementPanes(ctx: FigureContext, onCancel: () => void
     ctx.overlay.append(div);
     return div;
   });
-  // The left twin of the normals view: same mesh positions, the base patch's normals.
+  // Relief lighting for both 3D views: little ambient light and a low sun from the side, so
+  // that bumps and the slopes of letters a few hundredths high shade clearly on a projector (the
+  // surface lessons' light from high above flattens them).
+  for (const light of stage.scene.children) {
+    if (light instanceof AmbientLight) light.intensity = RELIEF_AMBIENT;
+    if (light instanceof DirectionalLight) {
+      light.intensity = RELIEF_SUN;
+      light.position.set(...RELIEF_SUN_FROM);
+    }
+  }
+  // The left twin of the normals view: same mesh positions, the base patch's normals, same light.
   const oldScene = new Scene();
-  oldScene.add(new AmbientLight(0xffffff, 1.15));
-  const oldSun = new DirectionalLight(0xffffff, 2.1);
-  oldSun.position.set(2, -3, 5);
+  oldScene.add(new AmbientLight(0xffffff, RELIEF_AMBIENT));
+  const oldSun = new DirectionalLight(0xffffff, RELIEF_SUN);
+  oldSun.position.set(...RELIEF_SUN_FROM);
   oldScene.add(oldSun);
   const oldSurface = createSurfaceMesh();
   oldScene.add(oldSurface);
