@@ -14,7 +14,7 @@ import {
   tCurvePointsAt,
   type BezierPatch,
 } from '../../../../src/tess/patches/bezier-patch.ts';
-import { convexHull, isInsideHull } from '../../../../src/tess/core/convex-hull.ts';
+import { convexHull, hullVolume, isInsideHull } from '../../../../src/tess/core/convex-hull.ts';
 import { TessInputError } from '../../../../src/tess/core/errors.ts';
 import { MODEL_NAMES, TEASET_MODEL_NAMES, collapsedEdgePatch, getModel } from '../../../../src/tess/patches/models/index.ts';
 
@@ -262,5 +262,17 @@ describe('convex hull property', () => {
     expect(isInsideHull(hull, 1.01, 0, 0)).toBe(false); // beside the net
     expect(isInsideHull(hull, 0, 0, 1.3)).toBe(false);
     expect(isInsideHull(hull, 0, 0, 0.5)).toBe(true);
+  });
+
+  it('hullVolume: a unit cube (with a point inside) holds 1, a flat net 0, and each half of a split patch less', () => {
+    const cube = [0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 0, 1, 1, 0, 1, 0, 1, 1, 1, 1, 1, 0.5, 0.5, 0.5];
+    expect(hullVolume(convexHull(cube), cube)).toBeCloseTo(1, 12);
+    const flat = getModel('flat').patches[0]!;
+    expect(hullVolume(convexHull(flat.points), flat.points)).toBe(0);
+    const bump = getModel('bump').patches[0]!;
+    const whole = hullVolume(convexHull(bump.points), bump.points);
+    const left = subPatchControlPoints(bump, 0, 0.5, 0, 1, new Float64Array(48));
+    expect(hullVolume(convexHull(left), left)).toBeLessThan(whole);
+    expect(hullVolume(convexHull(left), left)).toBeGreaterThan(0);
   });
 });
