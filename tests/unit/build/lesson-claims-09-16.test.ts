@@ -311,6 +311,19 @@ function rayStep(params: ParamValues, change: { width?: number; budget?: number;
 }
 
 describe('16 Ray tracing curved surfaces', () => {
+  it('16.3: the tree grows only where rays come: some patches stay one unsplit box, others are cut fine', { timeout: 120_000 }, () => {
+    const params = stepParams(16, 3);
+    const width = Number(params.width), height = Math.round((width * 3) / 4);
+    const messages: RayResponse[] = [];
+    runRayJob({ kind: 'trace', id: 1, strategy: 'lazy', width, height, tolerance: Number(params.tolerance), nodeBudget: 0, camera: rayCamera(height) }, (m) => messages.push(m));
+    const frontier = messages.filter((m): m is RowsResponse => m.kind === 'rows').at(-1)!.frontier!;
+    const piecesPerPatch = new Map<number, number>();
+    for (let k = 0; k < frontier.length; k += 6) piecesPerPatch.set(frontier[k]!, (piecesPerPatch.get(frontier[k]!) ?? 0) + 1);
+    const counts = [...piecesPerPatch.values()];
+    expect(counts.length).toBe(32);
+    expect(counts.filter((c) => c === 1).length).toBeGreaterThan(0);
+    expect(Math.max(...counts)).toBeGreaterThan(50);
+  });
   it('16.4: few rays build a small tree (width 16 against 192)', { tags: ['slow'], timeout: 120_000 }, () => {
     const params = stepParams(16, 4);
     const few = rayStep(params, { width: 16, budget: 0 });
