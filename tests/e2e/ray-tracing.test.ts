@@ -68,7 +68,12 @@ describe.skipIf(!chromiumPath)('ray tracing lesson in Chromium', () => {
     const { page, errors } = await openPage(`#/${SLUG}/6?width=32`);
     await rendered(page);
     const table = await stat(page, 'compare');
-    for (const name of ['pre-tessellation', 'lazy evaluation', 'direct intersection']) expect(table).toContain(name);
+    for (const name of ['pre-tessellation', 'lazy', 'direct']) expect(table).toContain(name);
+    // Every header and row name on one line (the headers used to wrap onto four).
+    const cells = await page.locator('[data-stat="compare"] th').evaluateAll((ths) =>
+      ths.map((th) => th.getBoundingClientRect().height / Number.parseFloat(getComputedStyle(th).lineHeight === 'normal' ? getComputedStyle(th).fontSize : getComputedStyle(th).lineHeight)));
+    expect(cells.length).toBe(8);
+    expect(Math.max(...cells)).toBeLessThan(1.9);
     expect(await stat(page, 'note')).toMatch(/largest gap \d+\.\d+ px/);
 
     await page.goto(`${baseUrl}#/${SLUG}/5?width=192`);
