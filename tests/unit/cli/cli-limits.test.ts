@@ -92,6 +92,12 @@ describe('outputs and files beyond the largest legal job', () => {
     expect(() => parsePatchFile(text)).toThrow(/^line 1: "patches" is not a number/);
     expect(() => parsePatchFile(`1\n${'1 '.repeat(2500)}\n`)).toThrow(/^line 2: longer than 4096 characters/);
   });
+
+  it('at most 65536 patches and 1048576 vertices', () => {
+    expect(() => parsePatchFile('65537\n1 1\n')).toThrow(/^line 1: the patch count must be a whole number from 1 to 65536, got 65537/);
+    const indices = Array.from({ length: 16 }, () => '1').join(',');
+    expect(() => parsePatchFile(`1\n${indices}\n1048577\n`)).toThrow(/^line 3: the vertex count must be a whole number from 1 to 1048576/);
+  });
 });
 
 describe('OBJ files are whole or absent', () => {
