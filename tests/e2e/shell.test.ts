@@ -182,7 +182,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     expect(after.heap, `heap ${baseline.heap} -> ${after.heap} bytes`).toBeLessThan(baseline.heap + HEAP_SLACK_BYTES);
     expect(errors).toEqual([]);
     await page.context().close();
-  }, 900_000);
+  }, 1_800_000); // 1.6 s a step was measured on a 2-core machine under a load of 25; far less when idle
 
   it('shows a message on WebGL context loss and draws again once it is restored', async () => {
     const { page } = await openPage(`#/${lessons[1]!.slug}/2`);
