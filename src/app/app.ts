@@ -10,6 +10,10 @@ import { createStage, type Stage } from './stage.ts';
 import { FIGURE_CATALOG } from '../figures/catalog.ts';
 import { FIGURE_LOADERS } from '../figures/registry.ts';
 import type { FigureContext, FigureInstance } from '../figures/figure.ts';
+import type { FigureReport } from '../figures/check-types.ts';
+import { practiceParams, renderStepChecks, type StepChecks } from './checks-panel.ts';
+import { browserStorage, createProgressStore } from './progress.ts';
+import { createLearningShell, pageOfHash, PAGE_ROUTES } from './learning.ts';
 
 interface MountedFigure {
   name: string;
@@ -70,6 +74,11 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
   /** Bumps on every navigation so a figure that finishes loading late is not mounted over a newer step. */
   let showToken = 0;
   let contextLost = false;
+  // ---- learning: checks, practice seed, figure reports, progress (checks-panel.ts, learning.ts)
+  const progress = createProgressStore(browserStorage());
+  let stepChecks: StepChecks | null = null;
+  let practiceSeed: number | null = null;
+  let lastReport: FigureReport | null = null;
 
   // aria-busy on the figure's region: loading, computing (setBusy) or animating.
   const busy = { loading: true, computing: false, animating: false };
@@ -148,6 +157,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
       console.error('figure dispose failed', error);
     }
     mounted = null;
+    lastReport = null;
     markBusy({ computing: false });
     stage?.setClient(null);
     elements.overlay.replaceChildren();
@@ -158,15 +168,21 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
   let pendingUrl: ReturnType<typeof setTimeout> | undefined;
   function replaceParams(values: Readonly<Record<string, ParamValues[string]>>): void {
     currentParams = { ...currentParams, ...values };
+    stepChecks?.paramsChanged();
     // Dragging fires many changes a second; browsers throttle replaceState, so write the link once it settles.
     clearTimeout(pendingUrl);
     pendingUrl = setTimeout(writeParamsToUrl, 150);
   }
   function writeParamsToUrl(): void {
+    history.replaceState(history.state, '', currentLink());
+  }
+  /** The link to the state on screen: the step, the figure's changed parameters, the practice seed. */
+  function currentLink(): string {
     const step = stepAt(current);
     const schema = FIGURE_CATALOG[step.figure]?.params ?? {};
     const query = formatParams(schema, currentParams, step.params);
-    history.replaceState(history.state, '', formatRoute(lessons[current.lessonIndex]!.slug, current.stepIndex, query));
+    if (practiceSeed !== null) query.push(['seed', String(practiceSeed)]);
+    return formatRoute(lessons[current.lessonIndex]!.slug, current.stepIndex, query);
   }
 
   async function showFigure(step: CompiledStep, params: ParamValues, token: number): Promise<void> {
@@ -217,6 +233,11 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
       setBusy: (computing) => {
         if (!controller.signal.aborted) markBusy({ computing });
       },
+      report: (measurements) => {
+        if (controller.signal.aborted) return;
+        lastReport = { ...measurements };
+        stepChecks?.reported();
+      },
     };
     const instance = module.mount(ctx, params);
     mounted = { name: step.figure, lessonIndex: current.lessonIndex, instance, controller };
@@ -254,12 +275,19 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
 
   function show(route: Route): void {
     clearTimeout(pendingUrl);
+    learning.leavePage();
     const previous = current;
     current = route;
     const lesson = lessons[route.lessonIndex]!;
     const step = stepAt(route);
     const schema = FIGURE_CATALOG[step.figure]?.params ?? {};
-    const parsed = parseParams(schema, route.query, step.params);
+    // A practice seed (checks-panel.ts) stands for drawn figure parameters; the rest of the link goes over them.
+    const seedText = route.query.find(([key]) => key === 'seed')?.[1];
+    const seed = seedText !== undefined && /^\d{1,9}$/.test(seedText) ? Number(seedText) : null;
+    const practice = seed === null ? null : practiceParams(step, seed);
+    practiceSeed = practice ? seed : null;
+    const figureQuery = route.query.filter(([key]) => key !== 'seed');
+    const parsed = parseParams(schema, figureQuery, { ...step.params, ...practice });
     currentParams = parsed.values;
     const notices: string[] = [];
     if (route.notice) notices.push(route.notice);
@@ -274,6 +302,9 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     // Trusted: built from our own markdown with raw HTML turned off.
     elements.text.innerHTML = step.html;
     elements.text.prepend(heading);
+    stepChecks?.dispose();
+    stepChecks = renderStepChecks(learning.checksContainer(route), step, { slug: lesson.slug, stepIndex: route.stepIndex }, learningHost, progress);
+    learning.stepShown(route);
 
     stepLinks[previous.lessonIndex]?.[previous.stepIndex]?.removeAttribute('aria-current');
     const link = stepLinks[route.lessonIndex]?.[route.stepIndex];
@@ -282,7 +313,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
 
     const flat = flatIndex(route);
     elements.prev.disabled = flat === 0;
-    elements.next.disabled = flat === totalSteps - 1;
+    elements.next.disabled = false; // the last step's Next leads to the course wrap-up
     debug.lessonIndex = route.lessonIndex;
     debug.stepIndex = route.stepIndex;
     debug.ready = false;
@@ -322,10 +353,13 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     const lesson = lessons[current.lessonIndex]!;
     switch (action) {
       case 'next':
+        if (learning.page !== null) break;
         if (flat < totalSteps - 1) go(routeAtFlat(flat + 1));
+        else location.hash = PAGE_ROUTES['wrap-up'];
         break;
       case 'previous':
-        if (flat > 0) go(routeAtFlat(flat - 1));
+        if (learning.page === 'wrap-up') go(routeAtFlat(totalSteps - 1));
+        else if (learning.page === null && flat > 0) go(routeAtFlat(flat - 1));
         break;
       case 'first':
         go({ lessonIndex: current.lessonIndex, stepIndex: 0, query: [] });
@@ -346,6 +380,22 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
   });
 
   function onHashChange(): void {
+    const page = pageOfHash(location.hash);
+    if (page) {
+      clearTimeout(pendingUrl);
+      ++showToken;
+      stepChecks?.dispose();
+      stepChecks = null;
+      disposeFigure();
+      showNotice([]);
+      learning.showPage(page);
+      stepLinks[current.lessonIndex]?.[current.stepIndex]?.removeAttribute('aria-current');
+      elements.prev.disabled = page !== 'wrap-up';
+      elements.next.disabled = true;
+      debug.ready = true;
+      markBusy({ loading: false });
+      return;
+    }
     const route = parseRoute(location.hash, lessonIndex);
     if (route.notice || location.hash === '' || location.hash === '#' || location.hash === '#/') {
       // Keep the notice, but put a real address in the bar so reload and sharing work.
@@ -353,6 +403,21 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     }
     show(route);
   }
+  const learningHost = {
+    params: () => currentParams,
+    apply: (changes: Readonly<Record<string, ParamValues[string]>>) => {
+      currentParams = { ...currentParams, ...changes };
+      mounted?.instance.update(currentParams);
+      stage?.requestRender();
+      replaceParams(changes);
+    },
+    link: () => currentLink(),
+    setSeed: (seed: number | null) => {
+      practiceSeed = seed;
+    },
+    report: () => lastReport,
+  };
+  const learning = createLearningShell({ lessons, progress, toc: elements.toc, text: elements.text, figure: elements.figure, lessonTitle: elements.lessonTitle, counter: elements.counter });
   window.addEventListener('hashchange', onHashChange);
   onHashChange();
 }

@@ -24,6 +24,7 @@ import markdownItKatex from '@vscode/markdown-it-katex';
 import { parseParams, type ParamValue } from '../figures/params.ts';
 import { FIGURE_CATALOG } from '../figures/catalog.ts';
 import type { CompiledLesson } from './lesson-types.ts';
+import { compileCheckBlock, type RawCheckBlock } from './lesson-checks.ts';
 
 export type { CompiledLesson, CompiledStep } from './lesson-types.ts';
 
@@ -90,10 +91,12 @@ export function compileLesson(fileName: string, markdown: string): CompiledLesso
     line: number;
     body: string[];
     figure?: { figure: string; params: Record<string, ParamValue> };
+    checks: RawCheckBlock[];
   }
   const steps: RawStep[] = [];
   let inFence = false;
   let fenceIsFigure = false;
+  let fenceIsCheck = false;
   let fenceStart = 0;
   let figureLines: string[] = [];
 
@@ -105,9 +108,10 @@ export function compileLesson(fileName: string, markdown: string): CompiledLesso
       if (!inFence) {
         inFence = true;
         fenceIsFigure = fence[2] === 'figure';
+        fenceIsCheck = fence[2] === 'check';
         fenceStart = lineNo;
         figureLines = [];
-        if (!fenceIsFigure) steps.at(-1)?.body.push(line);
+        if (!fenceIsFigure && !fenceIsCheck) steps.at(-1)?.body.push(line);
         return;
       }
       inFence = false;
@@ -116,13 +120,17 @@ export function compileLesson(fileName: string, markdown: string): CompiledLesso
         if (!step) throw new LessonError(`${fileName}:${fenceStart}: a figure block must sit inside a ## step`);
         if (step.figure) throw new LessonError(`${fileName}:${fenceStart}: step "${step.title}" already has a figure`);
         step.figure = parseFigureBlock(figureLines.join(' '), `${fileName}:${fenceStart}`);
+      } else if (fenceIsCheck) {
+        const step = steps.at(-1);
+        if (!step) throw new LessonError(`${fileName}:${fenceStart}: a check block must sit inside a ## step`);
+        step.checks.push({ line: fenceStart, lines: figureLines });
       } else {
         steps.at(-1)?.body.push(line);
       }
       return;
     }
     if (inFence) {
-      if (fenceIsFigure) figureLines.push(line);
+      if (fenceIsFigure || fenceIsCheck) figureLines.push(line);
       else steps.at(-1)?.body.push(line);
       return;
     }
@@ -134,7 +142,7 @@ export function compileLesson(fileName: string, markdown: string): CompiledLesso
     }
     if (heading && heading[1] === '##') {
       if (title === undefined) throw new LessonError(`${where}: the # title comes before the first ## step`);
-      steps.push({ title: heading[2] as string, line: lineNo, body: [] });
+      steps.push({ title: heading[2] as string, line: lineNo, body: [], checks: [] });
       return;
     }
     const step = steps.at(-1);
@@ -161,7 +169,10 @@ export function compileLesson(fileName: string, markdown: string): CompiledLesso
         const detail = /title="([^"]*)"/.exec(html.slice(html.indexOf('katex-error')))?.[1] ?? '';
         throw new LessonError(`${fileName}:${step.line}: step "${step.title}" has math KaTeX cannot render: ${detail}`);
       }
-      return { title: step.title, html, figure: step.figure.figure, params: step.figure.params };
+      const { figure, params } = step.figure;
+      const fail = (line: number, message: string): LessonError => new LessonError(`${fileName}:${line}: ${message}`);
+      const checks = step.checks.map((block) => compileCheckBlock(block, figure, params, md, fail));
+      return { title: step.title, html, figure, params, checks };
     }),
   };
 }

@@ -7,10 +7,25 @@ export interface CompiledStep {
   figure: string;
   /** The step's figure parameters: defaults with the step's overrides, complete and valid. */
   params: Record<string, ParamValue>;
+  /** The step's ```check blocks, in order (often none). */
+  checks: CompiledCheck[];
 }
 
 export interface CompiledLesson {
   slug: string;
   title: string;
   steps: CompiledStep[];
+}
+
+/** A ```check block of a step (lesson-checks.ts): its answer comes from the named computation. */
+export interface CompiledCheck {
+  kind: 'choice' | 'number' | 'challenge';
+  /** A computation of the step's figure (src/figures/checks.ts). */
+  computation: string;
+  /** Figure parameters the question is about, over the state on screen ({}: the state as it is). */
+  at: Record<string, ParamValue>;
+  /** number: the allowed difference, when the block gives one. */
+  within?: number;
+  /** The question, rendered inline. */
+  html: string;
 }

@@ -9,6 +9,7 @@
  */
 import type { WebGLRenderer } from 'three';
 import type { ParamValues } from './params.ts';
+import type { FigureReport } from './check-types.ts';
 
 export interface FigureContext {
   readonly renderer: WebGLRenderer;
@@ -34,6 +35,11 @@ export interface FigureContext {
    * for the settled state. Call setBusy(false) when the last result is drawn.
    */
   setBusy(busy: boolean): void;
+  /**
+   * Publish the figure's live measurements (plain named numbers, e.g. { triangles, maxError }) to
+   * the shell, where the lesson's challenges read them. Call it whenever a new result is measured.
+   */
+  report?(measurements: FigureReport): void;
   /** Mirror figure state into the link (history.replaceState), so a copied URL reproduces it. */
   setParams(values: Readonly<Record<string, ParamValues[string]>>): void;
 }

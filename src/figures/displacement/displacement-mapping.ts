@@ -443,6 +443,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const { error } = r.result;
     setTriangles(r.triangles.toLocaleString('en'));
     setError(`${error.toFixed(4)} (tolerance ${job.tolerance})`);
+    ctx.report?.({ triangles: r.triangles, error, tolerance: job.tolerance });
     ctx.controls.dataset.triangles = String(r.triangles);
     // Wires on tens of thousands of triangles turn the surface dark (and cost a software rasteriser
     // seconds); sub-pixel dicing keeps them, since its density is the point.

@@ -351,6 +351,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     if (!oneStrategy) renderCompareTable();
     const height = imageHeight(state.width);
     rowsDone = r.rowEnd;
+    if (oneStrategy && r.stats) ctx.report?.({ nodesBuilt: r.stats.nodesBuilt, complete: r.rowEnd === height ? 1 : 0 });
     progress.value = oneStrategy ? r.rowEnd : r.panel * height + r.rowEnd;
     progressLabel.textContent = oneStrategy ? `rows ${r.rowEnd} of ${height}` : `picture ${r.panel + 1} of 4, rows ${r.rowEnd} of ${height}`;
     ctx.requestRender();

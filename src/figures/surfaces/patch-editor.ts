@@ -9,15 +9,17 @@ import { Group, Mesh, MeshBasicMaterial, Plane, Raycaster, SphereGeometry, Vecto
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
 import type { PatchStage } from './patch-stage.ts';
-import { bicubicPatch, createPatch, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
-import { getModel, PRESET_MODEL_NAMES } from '../../tess/patches/models/index.ts';
+import { bicubicPatch, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
+import { PRESET_MODEL_NAMES } from '../../tess/patches/models/index.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { createLabel } from '../../view/labels.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 import type { ViewRect } from '../../view/viewports.ts';
 
 export const PATCH_PRESETS = PRESET_MODEL_NAMES;
-export type PatchPreset = (typeof PRESET_MODEL_NAMES)[number];
+export type { PatchPreset } from './patch-params.ts';
+export { PRESET_POINTS, patchFromParams } from './patch-params.ts';
+import { PRESET_POINTS, patchFromParams, type PatchPreset } from './patch-params.ts';
 
 export const PRESET_TITLES: Record<PatchPreset, string> = {
   saddle: 'saddle',
@@ -27,16 +29,6 @@ export const PRESET_TITLES: Record<PatchPreset, string> = {
   'collapsed-edge': 'dome corner (one edge collapsed)',
   'four-outcomes': 'wave and bend',
 };
-
-/** The `points` value that means "use the preset" (see surface-catalog.ts). */
-export const PRESET_POINTS: readonly number[] = [0];
-
-/** The patch a step shows: its own 16 points if it gives all 48 numbers, else the preset. */
-export function patchFromParams(preset: string, points: readonly number[]): BezierPatch {
-  if (points.length === 48) return createPatch(3, 3, points);
-  const name = (PRESET_MODEL_NAMES as readonly string[]).includes(preset) ? (preset as PatchPreset) : 'bump';
-  return getModel(name).patches[0]!;
-}
 
 /** A copy of the patch with control point k (teaset order) moved to xyz. */
 export function withControlPoint(patch: BezierPatch, k: number, xyz: readonly number[]): BezierPatch {

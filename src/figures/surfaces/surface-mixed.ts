@@ -143,6 +143,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const triangles = result.mesh.indices.length / 3;
     root.dataset.subpatches = String(result.report.subpatches);
     root.dataset.triangles = String(triangles);
+    ctx.report?.({ triangles, subpatches: result.report.subpatches });
     setSubpatches(String(result.report.subpatches));
     if (state.model === 'teapot') {
       const [spout, handle] = [TEAPOT_PARTS.spout, TEAPOT_PARTS.handle].map(([from, to]) => perPatch.slice(from, to).reduce((a, b) => a + b, 0));

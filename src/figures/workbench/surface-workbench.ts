@@ -794,6 +794,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         setStatus(`Done. Errors in ${response.unit}.`);
         setBusy(false);
         current = { mode, triangles: shown ? triangleCount(shown.mesh) : 0, maxError: response.maxError, unit: response.unit };
+        ctx.report?.({ triangles: current.triangles, maxError: response.maxError });
         chart.setCurrent(current);
         return;
       }

@@ -1,0 +1,298 @@
+/**
+ * The step's checks under its text: predict, then the app computes the answer on the figure's
+ * state (src/figures/checks.ts), says why in one sentence with the numbers, and moves the figure
+ * to the state that shows it, the same way for a right or a wrong answer. "Try another" draws a
+ * seeded practice case (the seed goes into the link). Challenges are re-measured on every change
+ * of the figure's state or its reported measurements; a met one is kept with its link.
+ */
+import type { CompiledCheck, CompiledStep } from '../build/lesson-types.ts';
+import { FIGURE_COMPUTATIONS } from '../figures/checks.ts';
+import {
+  drawPractice,
+  type ChallengeComputation,
+  type CheckComputation,
+  type CheckOutcome,
+  type FigureParamChanges,
+  type FigureReport,
+} from '../figures/check-types.ts';
+import type { ParamValues } from '../figures/params.ts';
+import type { ProgressStore } from './progress.ts';
+
+export interface LearningHost {
+  /** The figure's parameters as they are now. */
+  params(): ParamValues;
+  /** Move the figure (update) and the link to these parameters. */
+  apply(changes: FigureParamChanges): void;
+  /** The link to the state on screen now (with the practice seed). */
+  link(): string;
+  /** A new practice seed (null: none), kept in the link. */
+  setSeed(seed: number | null): void;
+  /** The figure's latest measurements (ctx.report), or null. */
+  report(): FigureReport | null;
+}
+
+export interface StepChecks {
+  /** The figure's state changed (a control, a drag, a reveal): re-measure the challenges. */
+  paramsChanged(): void;
+  /** The figure reported new measurements. */
+  reported(): void;
+  dispose(): void;
+}
+
+export function checkId(slug: string, stepIndex: number, k: number): string {
+  return `${slug}/${stepIndex}/${k}`;
+}
+
+function computationOf(figure: string, check: CompiledCheck): CheckComputation | ChallengeComputation {
+  const computation = FIGURE_COMPUTATIONS[figure]?.[check.computation];
+  if (!computation) throw new Error(`figure ${figure} has no computation ${check.computation}`);
+  return computation;
+}
+
+/** The first practice generator among the step's checks: the one a link's seed is for. */
+function practiceCheck(step: CompiledStep): { check: CompiledCheck; computation: CheckComputation } | null {
+  for (const check of step.checks) {
+    const computation = FIGURE_COMPUTATIONS[step.figure]?.[check.computation];
+    if (computation && computation.kind !== 'challenge' && computation.practice) return { check, computation };
+  }
+  return null;
+}
+
+/** The figure parameters a practice seed stands for on this step, or null if the step has no practice. */
+export function practiceParams(step: CompiledStep, seed: number): FigureParamChanges | null {
+  const practice = practiceCheck(step);
+  if (!practice?.computation.practice) return null;
+  return drawPractice(practice.computation.practice, { ...step.params, ...practice.check.at }, seed);
+}
+
+let formCounter = 0;
+
+function answerLabel(computation: CheckComputation, answer: string | number): string {
+  if (computation.kind === 'number') return String(answer);
+  return computation.options.find((o) => o.id === answer)?.label ?? String(answer);
+}
+
+export function renderStepChecks(
+  container: HTMLElement,
+  step: CompiledStep,
+  ids: { slug: string; stepIndex: number },
+  host: LearningHost,
+  progress: ProgressStore,
+): StepChecks {
+  const challenges: (() => void)[] = [];
+  const timers = new Set<ReturnType<typeof setTimeout>>();
+  const later = (fn: () => void, ms: number): void => {
+    const timer = setTimeout(() => {
+      timers.delete(timer);
+      fn();
+    }, ms);
+    timers.add(timer);
+  };
+
+  step.checks.forEach((check, k) => {
+    const id = checkId(ids.slug, ids.stepIndex, k);
+    const computation = computationOf(step.figure, check);
+    if (computation.kind === 'challenge') challenges.push(renderChallenge(container, check, computation, id, host, progress));
+    else renderCheck(container, check, computation, id, host, progress, later);
+  });
+
+  let pending = false;
+  function remeasure(): void {
+    if (pending) return;
+    pending = true;
+    later(() => {
+      pending = false;
+      for (const measure of challenges) measure();
+    }, 250);
+  }
+  for (const measure of challenges) measure();
+  return {
+    paramsChanged: remeasure,
+    reported: remeasure,
+    dispose() {
+      for (const timer of timers) clearTimeout(timer);
+      timers.clear();
+    },
+  };
+}
+
+function renderCheck(
+  container: HTMLElement,
+  check: CompiledCheck,
+  computation: CheckComputation,
+  id: string,
+  host: LearningHost,
+  progress: ProgressStore,
+  later: (fn: () => void, ms: number) => void,
+): void {
+  const n = ++formCounter;
+  const form = document.createElement('form');
+  form.className = 'check';
+  form.dataset.check = id;
+  form.noValidate = true;
+  const questionId = `check-question-${n}`;
+  const heading = document.createElement('p');
+  heading.className = 'check-kicker';
+  heading.textContent = 'Predict';
+  const question = document.createElement('p');
+  question.className = 'check-question';
+  question.id = questionId;
+  question.innerHTML = check.html; // Trusted: rendered by the lesson build from our own markdown.
+
+  let readAnswer: () => string | number | null;
+  const inputs = document.createElement('div');
+  inputs.className = 'check-inputs';
+  if (computation.kind === 'choice') {
+    const fieldset = document.createElement('fieldset');
+    fieldset.setAttribute('aria-labelledby', questionId);
+    for (const option of computation.options) {
+      const label = document.createElement('label');
+      const radio = document.createElement('input');
+      radio.type = 'radio';
+      radio.name = `check-${n}`;
+      radio.value = option.id;
+      label.append(radio, ` ${option.label}`);
+      fieldset.append(label);
+    }
+    inputs.append(fieldset);
+    readAnswer = () => fieldset.querySelector<HTMLInputElement>('input:checked')?.value ?? null;
+  } else {
+    const label = document.createElement('label');
+    label.textContent = 'Your answer ';
+    const input = document.createElement('input');
+    input.type = 'text';
+    input.inputMode = 'decimal';
+    input.autocomplete = 'off';
+    input.size = 8;
+    input.setAttribute('aria-describedby', questionId);
+    label.append(input);
+    inputs.append(label);
+    readAnswer = () => {
+      const text = input.value.trim().replace(',', '.');
+      const value = Number(text);
+      return text === '' || !Number.isFinite(value) ? null : value;
+    };
+  }
+
+  const buttons = document.createElement('div');
+  buttons.className = 'check-buttons';
+  const submit = document.createElement('button');
+  submit.type = 'submit';
+  submit.textContent = 'Check';
+  buttons.append(submit);
+  const practice = computation.practice;
+  if (practice) {
+    const another = document.createElement('button');
+    another.type = 'button';
+    another.className = 'check-another';
+    another.textContent = 'Try another';
+    another.addEventListener('click', () => {
+      const seed = 1 + Math.floor(Math.random() * 999_999);
+      const changes = drawPractice(practice, { ...host.params(), ...check.at }, seed);
+      if (!changes) return;
+      outcome = null;
+      form.reset();
+      feedback.textContent = '';
+      form.classList.remove('check-right', 'check-wrong');
+      host.setSeed(seed);
+      host.apply(changes);
+      feedback.textContent = 'A new case: predict again before you look.';
+    });
+    buttons.append(another);
+  }
+  const feedback = document.createElement('p');
+  feedback.className = 'check-feedback';
+  feedback.setAttribute('role', 'status');
+
+  /** Computed at the first answer and kept: the reveal changes the figure, not the question. */
+  let outcome: CheckOutcome | null = null;
+  form.addEventListener('submit', (event) => {
+    event.preventDefault();
+    const answer = readAnswer();
+    if (answer === null) {
+      feedback.textContent = computation.kind === 'choice' ? 'Pick one answer first.' : 'Type a number first.';
+      return;
+    }
+    feedback.textContent = 'Working it out…';
+    submit.disabled = true;
+    // Let the browser paint "Working it out…" before a computation that may take a moment.
+    later(() => {
+      submit.disabled = false;
+      try {
+        outcome ??= computation.compute({ ...host.params(), ...check.at });
+      } catch (error) {
+        feedback.textContent = `This check could not be computed: ${error instanceof Error ? error.message : String(error)}`;
+        return;
+      }
+      const within = check.within ?? (computation.kind === 'number' ? computation.within : 0);
+      const correct = computation.kind === 'number' ? Math.abs(Number(answer) - Number(outcome.answer)) <= within + 1e-9 : answer === outcome.answer;
+      progress.answer(id, correct);
+      form.classList.toggle('check-right', correct);
+      form.classList.toggle('check-wrong', !correct);
+      const right = answerLabel(computation, outcome.answer);
+      feedback.textContent = `${correct ? 'Right.' : `Not this time: the answer is ${right}.`} ${outcome.because}`;
+      host.apply({ ...check.at, ...outcome.reveal });
+    }, 30);
+  });
+
+  form.append(heading, question, inputs, buttons, feedback);
+  container.append(form);
+}
+
+function renderChallenge(
+  container: HTMLElement,
+  check: CompiledCheck,
+  computation: ChallengeComputation,
+  id: string,
+  host: LearningHost,
+  progress: ProgressStore,
+): () => void {
+  const section = document.createElement('section');
+  section.className = 'challenge';
+  section.dataset.challenge = id;
+  const n = ++formCounter;
+  section.setAttribute('aria-labelledby', `challenge-${n}`);
+  const heading = document.createElement('h3');
+  heading.id = `challenge-${n}`;
+  heading.textContent = 'Challenge';
+  const task = document.createElement('p');
+  task.innerHTML = check.html; // Trusted: rendered by the lesson build.
+  const now = document.createElement('p');
+  now.className = 'challenge-now';
+  now.setAttribute('role', 'status');
+  const met = document.createElement('p');
+  met.className = 'challenge-met';
+  section.append(heading, task, now, met);
+  container.append(section);
+
+  function showMet(): void {
+    const record = progress.state.challenges[id];
+    section.classList.toggle('challenge-done', record !== undefined);
+    met.replaceChildren();
+    if (!record) return;
+    const link = document.createElement('a');
+    link.href = record.link;
+    link.textContent = 'the state that met it';
+    met.append(`✓ Met (${record.measured}): `, link, '.');
+  }
+  showMet();
+
+  return () => {
+    let status;
+    try {
+      status = computation.evaluate({ ...host.params(), ...check.at }, host.report());
+    } catch (error) {
+      now.textContent = `Cannot measure this state: ${error instanceof Error ? error.message : String(error)}`;
+      return;
+    }
+    if (!status) {
+      now.textContent = 'Waiting for the figure’s measurements…';
+      return;
+    }
+    now.textContent = `${status.met ? 'Met now' : 'Now'}: ${status.measured}.`;
+    if (status.met && !progress.state.challenges[id]) {
+      progress.meet(id, host.link(), status.measured);
+      showMet();
+    }
+  };
+}

@@ -1,0 +1,119 @@
+/**
+ * The contract between a lesson's ```check blocks and the figures: named computations on a
+ * figure's state. A check never holds its answer; it names a computation here, and the app runs
+ * it on the figure's parameters (the same core code the figure replays), so a check stays true
+ * when the figure or the core changes. Pure: no DOM, no three.js, so the lesson build runs every
+ * check once and the unit tests compare each answer with the core.
+ */
+import { uniformFloat64 } from 'pure-rand/distribution/uniformFloat64';
+import { xoroshiro128plus } from 'pure-rand/generator/xoroshiro128plus';
+import type { ParamValue, ParamValues } from './params.ts';
+
+export type FigureParamChanges = Record<string, ParamValue>;
+
+/** What a computation says of one state. */
+export interface CheckOutcome {
+  /** choice: the id of the right option; number: the value. */
+  answer: string | number;
+  /** One sentence: why, with the numbers. */
+  because: string;
+  /** Figure parameters that move the figure to the state that shows why. */
+  reveal: FigureParamChanges;
+}
+
+/** Uniform in [0, 1): the only randomness a practice generator may use, so a seed fixes the draw. */
+export type Random = () => number;
+
+/** "Try another": draws a new state and says whether its answer is clear-cut. */
+export interface PracticeGenerator {
+  /** Figure parameters for a new exercise. */
+  draw(random: Random): FigureParamChanges;
+  /**
+   * The relative margin of the state's deciding comparison (|distance - tolerance| / tolerance);
+   * draws under PRACTICE_MARGIN are thrown away as too close to call.
+   */
+  margin(params: ParamValues): number;
+}
+
+interface ComputationBase {
+  /** What it computes, in a few words (listed in build errors). */
+  summary: string;
+  compute(params: ParamValues): CheckOutcome;
+  practice?: PracticeGenerator;
+}
+
+export interface CheckOption {
+  id: string;
+  label: string;
+}
+
+export interface ChoiceComputation extends ComputationBase {
+  kind: 'choice';
+  options: readonly CheckOption[];
+}
+
+export interface NumberComputation extends ComputationBase {
+  kind: 'number';
+  /** Default allowed difference from the answer (a block may give its own `within=`). */
+  within: number;
+}
+
+/** Live measurements a figure publishes (ctx.report): plain named numbers. */
+export type FigureReport = Readonly<Record<string, number>>;
+
+export interface ChallengeStatus {
+  met: boolean;
+  /** The measured numbers, in one line. */
+  measured: string;
+}
+
+/** An open task checked live on every change of the figure's state. */
+export interface ChallengeComputation {
+  kind: 'challenge';
+  summary: string;
+  /** null: nothing measured yet (a report-driven figure that has not reported). */
+  evaluate(params: ParamValues, report: FigureReport | null): ChallengeStatus | null;
+}
+
+export type CheckComputation = ChoiceComputation | NumberComputation;
+export type FigureComputation = CheckComputation | ChallengeComputation;
+export type FigureComputations = Readonly<Record<string, FigureComputation>>;
+
+export const CHECK_KINDS = ['choice', 'number', 'challenge'] as const;
+export type CheckKind = (typeof CHECK_KINDS)[number];
+
+/** A drawn case closer than this (relative) to its threshold is not asked. */
+export const PRACTICE_MARGIN = 0.02;
+const MAX_PRACTICE_DRAWS = 200;
+
+/** A seeded uniform generator (pure-rand's xoroshiro128+): the same seed, the same sequence. */
+export function seededRandom(seed: number): Random {
+  const rng = xoroshiro128plus(seed | 0);
+  return () => uniformFloat64(rng);
+}
+
+/**
+ * The exercise a seed stands for: the first draw whose margin is at least PRACTICE_MARGIN.
+ * Deterministic; null when no clear-cut draw turns up (never expected, but bounded).
+ */
+export function drawPractice(generator: PracticeGenerator, base: ParamValues, seed: number): FigureParamChanges | null {
+  const random = seededRandom(seed);
+  for (let i = 0; i < MAX_PRACTICE_DRAWS; i++) {
+    const changes = generator.draw(random);
+    if (generator.margin({ ...base, ...changes }) >= PRACTICE_MARGIN) return changes;
+  }
+  return null;
+}
+
+/** A number as the feedback shows it: at most 3 significant decimals, no trailing zeros. */
+export function formatMeasure(value: number): string {
+  if (!Number.isFinite(value)) return String(value);
+  const abs = Math.abs(value);
+  const digits = abs >= 100 ? 0 : abs >= 1 ? 2 : 3;
+  return String(Number(value.toFixed(digits)));
+}
+
+export const YES_NO: readonly CheckOption[] = [
+  { id: 'yes', label: 'Yes' },
+  { id: 'no', label: 'No' },
+];
