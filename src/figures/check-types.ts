@@ -6,7 +6,7 @@
  * check once and the unit tests compare each answer with the core.
  */
 import { uniformFloat64 } from 'pure-rand/distribution/uniformFloat64';
-import { xoroshiro128plus } from 'pure-rand/generator/xoroshiro128plus';
+import { mersenne } from 'pure-rand/generator/mersenne';
 import type { ParamValue, ParamValues } from './params.ts';
 
 export type FigureParamChanges = Record<string, ParamValue>;
@@ -86,9 +86,9 @@ export type CheckKind = (typeof CHECK_KINDS)[number];
 export const PRACTICE_MARGIN = 0.02;
 const MAX_PRACTICE_DRAWS = 200;
 
-/** A seeded uniform generator (pure-rand's xoroshiro128+): the same seed, the same sequence. */
+/** A seeded uniform generator (pure-rand's Mersenne Twister, whose seeding spreads nearby seeds apart): the same seed, the same sequence. */
 export function seededRandom(seed: number): Random {
-  const rng = xoroshiro128plus(seed | 0);
+  const rng = mersenne(seed | 0);
   return () => uniformFloat64(rng);
 }
 

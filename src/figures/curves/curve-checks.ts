@@ -41,9 +41,9 @@ function testMargin(test: CurveTestEvent): number {
   return Math.abs(test.value - test.threshold) / test.threshold;
 }
 
-/** A random cubic the curve figures can show (|x| <= 3, |y| <= 2.4, ends left and right). */
+/** A random cubic the curve figures can show (|x| <= 3, |y| <= 1.6, ends left and right). */
 function randomCubic(random: Random): number[] {
-  const y = (): number => Number((random() * 4.4 - 2.2).toFixed(2));
+  const y = (): number => Number((random() * 3.2 - 1.6).toFixed(2));
   const x = (lo: number, hi: number): number => Number((lo + random() * (hi - lo)).toFixed(2));
   return [x(-3, -2), y(), x(-2, 0.5), y(), x(-0.5, 2), y(), x(2, 3), y()];
 }

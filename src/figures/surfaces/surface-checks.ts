@@ -104,13 +104,17 @@ function rootTests(events: readonly AdaptiveEvent[]): TestEvent[] {
 /** A random bicubic height patch over [-1, 1]² the adaptive figure can show. */
 function randomHeightPatch(random: Random): number[] {
   const points: number[] = [];
-  const waveS = random() * 1.6 - 0.8;
-  const bendT = random() * 1.2 - 0.6;
-  const twist = random() * 0.6 - 0.3;
+  // Each shape is present or not (a coin each), so all four decisions come up: a bend across s
+  // bends the s-edges, a bend along t the t-edges, and the twist moves only the centre.
+  const coin = (): boolean => random() < 0.5;
+  const waveS = coin() ? random() * 1.6 - 0.8 : 0;
+  const bendT = coin() ? random() * 1.2 - 0.6 : 0;
+  let twist = coin() ? random() * 0.8 - 0.4 : 0;
+  if (waveS === 0 && bendT === 0 && twist === 0) twist = 0.5; // never the flat square
   for (let j = 0; j < 4; j++) {
     for (let i = 0; i < 4; i++) {
       const inner = (k: number): number => (k === 1 || k === 2 ? 1 : 0);
-      const z = waveS * inner(i) * (i === 1 ? 1 : -1) + bendT * inner(j) + twist * (i - 1.5) * (j - 1.5);
+      const z = waveS * inner(i) + bendT * inner(j) + twist * (i - 1.5) * (j - 1.5);
       points.push(Number((-1 + (2 * i) / 3).toFixed(4)), Number((-1 + (2 * j) / 3).toFixed(4)), Number(z.toFixed(3)));
     }
   }
