@@ -1,0 +1,171 @@
+/**
+ * Checks, challenges, progress, glossary and the wrap-up in real Chromium: answer wrong then
+ * right, the figure moves to the revealing state, progress survives a reload and the reset
+ * clears it, blocked storage logs nothing, keyboard-only answering, axe on the checks.
+ */
+import { describe, expect, inject, it } from 'vitest';
+import type { Page } from 'playwright-core';
+import AxeBuilder from '@axe-core/playwright';
+import { useBrowserSession } from './browser-session.ts';
+import { waitForFigure } from './support.ts';
+
+const chromiumPath = inject('chromiumPath');
+const baseUrl = inject('baseUrl');
+const CURVE = '#/recursive-curve-tessellation/1';
+
+async function feedback(page: Page, index = 0): Promise<string> {
+  const locator = page.locator('form.check .check-feedback').nth(index);
+  await expect.poll(async () => (await locator.textContent()) ?? '', { timeout: 20_000 }).not.toMatch(/^$|Working it out/);
+  return (await locator.textContent()) ?? '';
+}
+
+describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
+  const { openPage } = useBrowserSession(chromiumPath, baseUrl);
+
+  it('a wrong answer, then the right one; the figure moves to the verdict; progress survives a reload; reset clears it', async () => {
+    const { page, errors } = await openPage(CURVE);
+    const form = page.locator('form.check').first();
+    await expect(form.locator('.check-question').textContent()).resolves.toMatch(/whole curve, be split/);
+    // The default arch's midpoint is far from its chord: it splits, so "No" is wrong.
+    await form.getByLabel('No').check();
+    await form.getByRole('button', { name: 'Check' }).click();
+    expect(await feedback(page)).toMatch(/^Not this time: the answer is Yes\. The curve's midpoint is [\d.]+ from the chord's midpoint, more than the tolerance 0\.1/);
+    await waitForFigure(page);
+    // The reveal: the trace jumped to the root's split, in the figure and in the link.
+    expect(page.url()).toMatch(/event=2/);
+    await expect(page.locator('#figure-controls').textContent()).resolves.toMatch(/3 of \d+, split/);
+    await form.getByLabel('Yes').check();
+    await form.getByRole('button', { name: 'Check' }).click();
+    expect(await feedback(page)).toMatch(/^Right\./);
+
+    await page.reload();
+    await waitForFigure(page);
+    await expect(page.locator('.toc-progress').nth(2).textContent()).resolves.toMatch(/1 of 5 steps, 1 of 2 checks, challenge open/);
+    const resume = page.locator('.progress-resume');
+    await expect(resume.textContent()).resolves.toMatch(/Continue where you left off: Recursive tessellation of a curve/);
+    const stored = await page.evaluate(() => JSON.parse(localStorage.getItem('tessellation-lab.progress.v1') ?? '{}'));
+    expect(stored.checks['recursive-curve-tessellation/0/0']).toEqual({ firstTry: false, solved: true });
+
+    page.once('dialog', (dialog) => void dialog.accept());
+    await page.getByRole('button', { name: 'Reset progress' }).click();
+    expect(await page.evaluate(() => localStorage.getItem('tessellation-lab.progress.v1'))).toBeNull();
+    await expect(page.locator('.toc-progress:not([hidden])').count()).resolves.toBe(0);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 120_000);
+
+  it('answers with the keyboard alone, and the number check accepts within its tolerance', async () => {
+    const { page, errors } = await openPage('#/parametric-surfaces/5');
+    const form = page.locator('form.check').first();
+    await form.locator('input[type="text"]').focus();
+    await page.keyboard.type('127');
+    await page.keyboard.press('Enter'); // within 0: 127 is wrong
+    expect(await feedback(page)).toMatch(/^Not this time: the answer is 128\. An 8 × 8 grid has 64/);
+    await waitForFigure(page);
+    expect(page.url()).toMatch(/resolution=8/);
+    await form.locator('input[type="text"]').fill('');
+    await form.locator('input[type="text"]').focus();
+    await page.keyboard.type('128');
+    await page.keyboard.press('Tab'); // to Check
+    await page.keyboard.press('Enter');
+    expect(await feedback(page)).toMatch(/^Right\./);
+    // A choice with arrows and Space: lesson 4's S-curve question.
+    await page.goto(`${baseUrl}#/subdivision-rules/2`);
+    await waitForFigure(page);
+    const choice = page.locator('form.check').first();
+    await choice.locator('input[type="radio"]').first().focus();
+    await page.keyboard.press('ArrowDown'); // moves and selects "Only Q"
+    await page.keyboard.press('Tab');
+    await page.keyboard.press('Enter');
+    expect(await feedback(page)).toMatch(/^Right\. On the whole curve M measures 0 at the midpoint and Q measures 0\.676/);
+    // Arrow keys inside the check did not turn the page.
+    expect(page.url()).toContain('#/subdivision-rules/2');
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 120_000);
+
+  it('with storage blocked everything works and nothing is logged', async () => {
+    const { page, errors } = await openPage('#/parametric-surfaces/5');
+    // Make localStorage throw, as a browser with site data blocked does.
+    await page.context().addInitScript(() => {
+      Object.defineProperty(window, 'localStorage', {
+        get() {
+          throw new DOMException('The operation is insecure.', 'SecurityError');
+        },
+      });
+    });
+    await page.reload();
+    await waitForFigure(page);
+    await expect(page.locator('.progress-kept').textContent()).resolves.toMatch(/does not let the page keep anything/);
+    await page.locator('form.check input[type="text"]').first().fill('128');
+    await page.locator('form.check').first().getByRole('button', { name: 'Check' }).click();
+    expect(await feedback(page)).toMatch(/^Right\./);
+    await page.getByRole('button', { name: 'Next step' }).click();
+    await waitForFigure(page);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 120_000);
+
+  it('a seeded practice case opens from its link; Try another draws a new one into the link', async () => {
+    const controls = (p: Page): Promise<string> => p.locator('#figure-controls .stat, #figure-controls').first().innerText();
+    const { page: plain } = await openPage(CURVE);
+    const defaultState = await controls(plain);
+    await plain.context().close();
+    const { page, errors } = await openPage(`${CURVE}?seed=42`);
+    expect(await page.evaluate(() => location.hash)).toMatch(/seed=42/);
+    const seeded = await controls(page);
+    expect(seeded).not.toBe(defaultState); // another curve and tolerance: other segment and event counts
+    await page.reload();
+    await waitForFigure(page);
+    expect(await controls(page)).toBe(seeded);
+    await page.getByRole('button', { name: 'Try another' }).click();
+    await waitForFigure(page);
+    await expect.poll(() => page.evaluate(() => location.hash), { timeout: 5000 }).not.toMatch(/seed=42/);
+    expect(await page.evaluate(() => location.hash)).toMatch(/seed=\d+/);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 120_000);
+
+  it('a challenge met is kept with its link; glossary terms explain themselves; the last Next leads to the wrap-up', async () => {
+    const { page, errors } = await openPage('#/what-is-tessellation/3?resolution=23');
+    const challenge = page.locator('section.challenge');
+    await expect.poll(async () => (await challenge.locator('.challenge-met').textContent()) ?? '', { timeout: 10_000 }).toMatch(/Met \(1058 triangles at n = 23, 968 at n = 22\)/);
+    await expect(challenge.locator('.challenge-met a').getAttribute('href')).resolves.toMatch(/#\/what-is-tessellation\/3\?resolution=23/);
+
+    // A term's definition is its link's description, shown on keyboard focus ("chord", first used here).
+    await page.goto(`${baseUrl}${CURVE}`);
+    await waitForFigure(page);
+    const term = page.locator('#step-text a.term', { hasText: 'chord' });
+    await term.focus();
+    const tipId = await term.getAttribute('aria-describedby');
+    await expect(page.locator(`[id="${tipId}"]`).isVisible()).resolves.toBe(true);
+
+    const results = await new AxeBuilder({ page }).include('#step-text').analyze();
+    expect(results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => `${v.id}: ${v.help}`)).toEqual([]);
+
+    await page.goto(`${baseUrl}#/ray-tracing-curved-surfaces/6`);
+    await waitForFigure(page);
+    await page.getByRole('button', { name: 'Next step' }).click();
+    await waitForFigure(page);
+    expect(page.url()).toContain('#/wrap-up');
+    await expect(page.locator('#step-text').textContent()).resolves.toMatch(/met 1 of 16 challenges[\s\S]*Further reading/);
+    await expect(page.locator('#step-text a[href="https://pbr-book.org/4ed/Shapes"]').count()).resolves.toBe(1);
+    const wrapUp = await new AxeBuilder({ page }).include('#step-text').analyze();
+    expect(wrapUp.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => v.id)).toEqual([]);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 150_000);
+
+  it('axe passes on answered checks and a challenge', async () => {
+    const { page, errors } = await openPage('#/uniform-tessellation/1');
+    const form = page.locator('form.check').nth(1);
+    await form.getByLabel('Yes').check();
+    await form.getByRole('button', { name: 'Check' }).click();
+    expect(await feedback(page, 1)).toMatch(/At n = 6 the largest measured error is/);
+    await waitForFigure(page);
+    const results = await new AxeBuilder({ page }).analyze();
+    expect(results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => `${v.id}: ${v.help}`)).toEqual([]);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 120_000);
+});
