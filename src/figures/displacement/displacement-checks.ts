@@ -45,12 +45,12 @@ export const DISPLACEMENT_CHECKS: Readonly<Record<string, FigureComputations>> =
     },
     'catch-it-cheaply': {
       kind: 'challenge',
-      summary: 'the spike map within a measured tolerance of 0.01 or less, with fewer than 12,000 triangles',
+      summary: 'the spike map within a measured tolerance of 0.01 or less, with fewer than 1,000 triangles',
       evaluate(params, report) {
         if (!report || report.triangles === undefined || report.error === undefined || report.tolerance === undefined) return null;
         const tolerance = report.tolerance; // the tolerance of the job that was measured
         return {
-          met: params.map === 'spike' && params.displace === true && tolerance <= 0.01 && report.error <= tolerance && report.triangles < 12000,
+          met: params.map === 'spike' && params.displace === true && tolerance <= 0.01 && report.error <= tolerance && report.triangles < 1000,
           measured: `${params.rule}: ${report.triangles} triangles, measured error ${f(report.error)} at tolerance ${f(tolerance)}`,
         };
       },
