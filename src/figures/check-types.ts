@@ -113,6 +113,18 @@ export function formatMeasure(value: number): string {
   return String(Number(value.toFixed(digits)));
 }
 
+/** "How does the count grow?": the three answers a halved tolerance can give. */
+export const GROWTH_OPTIONS: readonly CheckOption[] = [
+  { id: 'x1.4', label: 'About × 1.4' },
+  { id: 'x2', label: 'About × 2' },
+  { id: 'x4', label: 'About × 4' },
+];
+
+/** The GROWTH_OPTIONS answer nearest (on a log scale) to a measured ratio of counts. */
+export function growthAnswer(ratio: number): string {
+  return ratio < 1.7 ? 'x1.4' : ratio < 2.8 ? 'x2' : 'x4';
+}
+
 export const YES_NO: readonly CheckOption[] = [
   { id: 'yes', label: 'Yes' },
   { id: 'no', label: 'No' },

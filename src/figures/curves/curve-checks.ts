@@ -9,7 +9,7 @@ import { LESSON_CUBICS } from '../../tess/curves/curve-presets.ts';
 import type { SubdivisionRule } from '../../tess/core/subdivision-rules.ts';
 import { PIXEL_CAMERA, pixelCurveAt } from './pixel-curve.ts';
 import type { ParamValues } from '../params.ts';
-import { formatMeasure as f, YES_NO, type FigureComputations, type Random } from '../check-types.ts';
+import { formatMeasure as f, GROWTH_OPTIONS, growthAnswer, YES_NO, type FigureComputations, type Random } from '../check-types.ts';
 
 function figureCurve(params: ParamValues): BezierCurve {
   const preset = typeof params.preset === 'string' ? LESSON_CUBICS[params.preset] : undefined;
@@ -207,11 +207,7 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
     'halve-pixels': {
       kind: 'choice',
       summary: 'how the segment count grows when the pixel tolerance is halved',
-      options: [
-        { id: 'x1.4', label: 'About × 1.4' },
-        { id: 'x2', label: 'About × 2' },
-        { id: 'x4', label: 'About × 4' },
-      ],
+      options: GROWTH_OPTIONS,
       compute(params) {
         const distance = Number(params.distance);
         const pixels = Number(params.pixels);
@@ -219,7 +215,7 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         const after = pixelSegments(distance, pixels / 2);
         const ratio = after / before;
         return {
-          answer: ratio < 1.7 ? 'x1.4' : ratio < 3 ? 'x2' : 'x4',
+          answer: growthAnswer(ratio),
           because: `At ${f(pixels)} px the curve takes ${before} segments and at ${f(pixels / 2)} px ${after}, × ${f(ratio)}: a chord's error shrinks with the square of its length, so half the error takes about √2 times the segments (the recursion rounds that to whole halvings).`,
           reveal: { pixels: pixels / 2 },
         };

@@ -4,7 +4,7 @@ import { tessellateAdaptive } from '../../tess/surfaces/adaptive-tessellate.ts';
 import { triangleCount } from '../../tess/core/mesh.ts';
 import type { SurfaceRule } from '../../tess/surfaces/adaptive-events.ts';
 import type { ParamValues } from '../params.ts';
-import { formatMeasure as f, type FigureComputations } from '../check-types.ts';
+import { formatMeasure as f, GROWTH_OPTIONS, growthAnswer, type FigureComputations } from '../check-types.ts';
 
 function adaptiveTriangles(params: ParamValues, tolerance: number): number {
   const model = getModel(isModelName(String(params.model)) ? (String(params.model) as never) : 'teapot');
@@ -17,18 +17,14 @@ export const WORKBENCH_CHECKS: Readonly<Record<string, FigureComputations>> = {
     'halve-tolerance': {
       kind: 'choice',
       summary: 'how the adaptive triangle count grows when the world tolerance is halved',
-      options: [
-        { id: 'x1.4', label: 'About × 1.4' },
-        { id: 'x2', label: 'About × 2' },
-        { id: 'x4', label: 'About × 4' },
-      ],
+      options: GROWTH_OPTIONS,
       compute(params) {
         const tolerance = Number(params.tolerance);
         const before = adaptiveTriangles(params, tolerance);
         const after = adaptiveTriangles(params, tolerance / 2);
         const ratio = after / before;
         return {
-          answer: ratio < 1.7 ? 'x1.4' : ratio < 3 ? 'x2' : 'x4',
+          answer: growthAnswer(ratio),
           because: `At tolerance ${f(tolerance)} adaptive makes ${before} triangles and at ${f(tolerance / 2)} ${after}, × ${f(ratio)}: a triangle's error shrinks with the square of its size, in two directions at once.`,
           reveal: { mode: 'adaptive', pixels: false, tolerance: tolerance / 2, colour: 'error' },
         };
