@@ -14,6 +14,7 @@ import {
   type CheckOutcome,
   type FigureParamChanges,
   type FigureReport,
+  type PracticeGenerator,
 } from '../figures/check-types.ts';
 import type { ParamValues } from '../figures/params.ts';
 import type { ProgressStore } from './progress.ts';
@@ -49,11 +50,20 @@ function computationOf(figure: string, check: CompiledCheck): CheckComputation |
   return computation;
 }
 
+/**
+ * A check's practice generator, unless its question is about a fixed state (parameters in its
+ * block, "at a tolerance of 0.3"), which a drawn case would contradict.
+ */
+function practiceOf(check: CompiledCheck, computation: CheckComputation): PracticeGenerator | null {
+  return computation.practice && Object.keys(check.at).length === 0 ? computation.practice : null;
+}
+
 /** The first practice generator among the step's checks: the one a link's seed is for. */
-function practiceCheck(step: CompiledStep): { check: CompiledCheck; computation: CheckComputation } | null {
+function practiceCheck(step: CompiledStep): PracticeGenerator | null {
   for (const check of step.checks) {
     const computation = FIGURE_COMPUTATIONS[step.figure]?.[check.computation];
-    if (computation && computation.kind !== 'challenge' && computation.practice) return { check, computation };
+    const practice = computation && computation.kind !== 'challenge' ? practiceOf(check, computation) : null;
+    if (practice) return practice;
   }
   return null;
 }
@@ -61,8 +71,7 @@ function practiceCheck(step: CompiledStep): { check: CompiledCheck; computation:
 /** The figure parameters a practice seed stands for on this step, or null if the step has no practice. */
 export function practiceParams(step: CompiledStep, seed: number): FigureParamChanges | null {
   const practice = practiceCheck(step);
-  if (!practice?.computation.practice) return null;
-  return drawPractice(practice.computation.practice, { ...step.params, ...practice.check.at }, seed);
+  return practice ? drawPractice(practice, step.params, seed) : null;
 }
 
 let formCounter = 0;
@@ -180,7 +189,7 @@ function renderCheck(
   submit.type = 'submit';
   submit.textContent = 'Check';
   buttons.append(submit);
-  const practice = computation.practice;
+  const practice = practiceOf(check, computation);
   if (practice) {
     const another = document.createElement('button');
     another.type = 'button';
@@ -188,7 +197,7 @@ function renderCheck(
     another.textContent = 'Try another';
     another.addEventListener('click', () => {
       const seed = 1 + Math.floor(Math.random() * 999_999);
-      const changes = drawPractice(practice, { ...host.params(), ...check.at }, seed);
+      const changes = drawPractice(practice, host.params(), seed);
       if (!changes) return;
       outcome = null;
       form.reset();
@@ -204,8 +213,14 @@ function renderCheck(
   feedback.className = 'check-feedback';
   feedback.setAttribute('role', 'status');
 
-  /** Computed at the first answer and kept: the reveal changes the figure, not the question. */
+  /**
+   * Computed at the first answer and kept while the question's state stands: the reveal changes
+   * the figure, not the question; the student changing anything else asks it anew.
+   */
   let outcome: CheckOutcome | null = null;
+  let askedOf = '';
+  const stateKey = (params: ParamValues, reveal: FigureParamChanges): string =>
+    JSON.stringify(Object.entries(params).filter(([key]) => !(key in reveal)));
   form.addEventListener('submit', (event) => {
     event.preventDefault();
     const answer = readAnswer();
@@ -219,7 +234,11 @@ function renderCheck(
     later(() => {
       submit.disabled = false;
       try {
-        outcome ??= computation.compute({ ...host.params(), ...check.at });
+        const state = { ...host.params(), ...check.at };
+        if (!outcome || stateKey(state, outcome.reveal) !== askedOf) {
+          outcome = computation.compute(state);
+          askedOf = stateKey(state, outcome.reveal);
+        }
       } catch (error) {
         feedback.textContent = `This check could not be computed: ${error instanceof Error ? error.message : String(error)}`;
         return;
