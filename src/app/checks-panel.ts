@@ -278,9 +278,10 @@ function renderChallenge(
   task.innerHTML = check.html; // Trusted: rendered by the lesson build.
   const now = document.createElement('p');
   now.className = 'challenge-now';
-  now.setAttribute('role', 'status');
+  // Only meeting it is announced: the live numbers change with every drag.
   const met = document.createElement('p');
   met.className = 'challenge-met';
+  met.setAttribute('role', 'status');
   section.append(heading, task, now, met);
   container.append(section);
 

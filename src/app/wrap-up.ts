@@ -11,16 +11,16 @@ const FURTHER_READING: readonly { title: string; href?: string; note: string }[]
   {
     title: 'Physically Based Rendering: From Theory to Implementation (Pharr, Jakob, Humphreys)',
     href: 'https://pbr-book.org/4ed/Shapes',
-    note: 'the chapter on shapes: curves, bilinear patches and subdivision surfaces, and how a renderer intersects rays with them.',
+    note: 'the chapter on shapes: curves, bilinear patches and triangle meshes, and how a renderer intersects rays with them.',
   },
   {
     title: 'A Primer on Bézier Curves (Pomax)',
     href: 'https://pomax.github.io/bezierinfo/',
-    note: 'de Casteljau, splitting, flattening, bounding boxes and much more, each with a live figure.',
+    note: 'de Casteljau’s algorithm, splitting a curve, bounding boxes, curvature and much more, each with a live figure.',
   },
   {
     title: 'Steve Rotenberg, “Tessellation”, CSE168 Rendering Algorithms, UC San Diego, 2014',
-    note: 'the lecture this course follows: parametric surfaces, recursive and adaptive tessellation, cracks, displacement and ray tracing of patches.',
+    note: 'the lecture this course follows: parametric and Bézier surfaces, recursive, uniform, adaptive and mixed tessellation, displacement, and ray tracing of patches.',
   },
 ];
 
