@@ -199,7 +199,7 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         const segments = pixelSegments(distance, pixels);
         return {
           answer: segments,
-          because: `At distance ${f(distance)} with a tolerance of ${f(pixels)} px the curve needs ${segments} segments; at distance 8 it needs ${pixelSegments(8, pixels)}.`,
+          because: `At distance ${f(distance)} with a tolerance of ${f(pixels)} px the curve needs ${segments} segments; at distance 12 it needs ${pixelSegments(12, pixels)}.`,
           reveal: { distance },
         };
       },
@@ -223,12 +223,12 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
     },
     'sharp-and-cheap': {
       kind: 'challenge',
-      summary: 'a pixel tolerance of 2 px or less with at most 8 segments',
+      summary: 'a pixel tolerance of 2 px or less with at most 5 segments',
       evaluate(params) {
         const distance = Number(params.distance);
         const pixels = Number(params.pixels);
         const segments = pixelSegments(distance, pixels);
-        return { met: pixels <= 2 && segments <= 8, measured: `${segments} segments at ${f(pixels)} px, distance ${f(distance)}` };
+        return { met: pixels <= 2 && segments <= 5, measured: `${segments} segments at ${f(pixels)} px, distance ${f(distance)}` };
       },
     },
   },

@@ -74,7 +74,7 @@ describe('curve checks equal tessellateCurve', () => {
     expect(answer('curve-rules', 'which-rule', { preset: 'gentle', tolerance: 1 }).answer).toBe('neither');
   });
   it('the pixel checks follow the distance', () => {
-    expect(Number(answer('curve-pixels', 'segments-at', { distance: 2 }).answer)).toBeGreaterThan(Number(answer('curve-pixels', 'segments-at', { distance: 28 }).answer));
+    expect(Number(answer('curve-pixels', 'segments-at', { distance: 5 }).answer)).toBeGreaterThan(Number(answer('curve-pixels', 'segments-at', { distance: 28 }).answer));
   });
 });
 
