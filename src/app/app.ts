@@ -284,10 +284,9 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     // A practice seed (checks-panel.ts) stands for drawn figure parameters; the rest of the link goes over them.
     const seedText = route.query.find(([key]) => key === 'seed')?.[1];
     const seed = seedText !== undefined && /^\d{1,9}$/.test(seedText) ? Number(seedText) : null;
-    const practice = seed === null ? null : practiceParams(step, seed);
-    practiceSeed = practice ? seed : null;
+    practiceSeed = null;
     const figureQuery = route.query.filter(([key]) => key !== 'seed');
-    const parsed = parseParams(schema, figureQuery, { ...step.params, ...practice });
+    const parsed = parseParams(schema, figureQuery, step.params);
     currentParams = parsed.values;
     const notices: string[] = [];
     if (route.notice) notices.push(route.notice);
@@ -318,7 +317,20 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     debug.stepIndex = route.stepIndex;
     debug.ready = false;
     markBusy({ loading: true });
-    void showFigure(step, currentParams, ++showToken).catch((error: unknown) => {
+    const token = ++showToken;
+    const start = async (): Promise<void> => {
+      if (seed !== null) {
+        // The seed's draw needs the check computations, loaded on demand: the figure waits for them.
+        const practice = await practiceParams(step, seed);
+        if (token !== showToken) return;
+        if (practice) {
+          practiceSeed = seed;
+          currentParams = parseParams(schema, figureQuery, { ...step.params, ...practice }).values;
+        }
+      }
+      await showFigure(step, currentParams, token);
+    };
+    void start().catch((error: unknown) => {
       console.error(error);
       showMessage(`This figure failed to start: ${error instanceof Error ? error.message : String(error)}`);
       debug.ready = true;

@@ -6,7 +6,7 @@
  * of the figure's state or its reported measurements; a met one is kept with its link.
  */
 import type { CompiledCheck, CompiledStep } from '../build/lesson-types.ts';
-import { FIGURE_COMPUTATIONS } from '../figures/checks.ts';
+import type { FigureComputations } from '../figures/check-types.ts';
 import {
   drawPractice,
   type ChallengeComputation,
@@ -40,12 +40,22 @@ export interface StepChecks {
   dispose(): void;
 }
 
+type ComputationTable = Readonly<Record<string, FigureComputations>>;
+let computations: Promise<ComputationTable> | null = null;
+/**
+ * The computations, loaded on first use: they pull in the whole core (the teaset, the ray
+ * tracers), which the first page must not wait for.
+ */
+export function loadComputations(): Promise<ComputationTable> {
+  return (computations ??= import('../figures/checks.ts').then((module) => module.FIGURE_COMPUTATIONS));
+}
+
 export function checkId(slug: string, stepIndex: number, k: number): string {
   return `${slug}/${stepIndex}/${k}`;
 }
 
-function computationOf(figure: string, check: CompiledCheck): CheckComputation | ChallengeComputation {
-  const computation = FIGURE_COMPUTATIONS[figure]?.[check.computation];
+function computationOf(table: ComputationTable, figure: string, check: CompiledCheck): CheckComputation | ChallengeComputation {
+  const computation = table[figure]?.[check.computation];
   if (!computation) throw new Error(`figure ${figure} has no computation ${check.computation}`);
   return computation;
 }
@@ -59,9 +69,9 @@ function practiceOf(check: CompiledCheck, computation: CheckComputation): Practi
 }
 
 /** The first practice generator among the step's checks: the one a link's seed is for. */
-function practiceCheck(step: CompiledStep): PracticeGenerator | null {
+function practiceCheck(table: ComputationTable, step: CompiledStep): PracticeGenerator | null {
   for (const check of step.checks) {
-    const computation = FIGURE_COMPUTATIONS[step.figure]?.[check.computation];
+    const computation = table[step.figure]?.[check.computation];
     const practice = computation && computation.kind !== 'challenge' ? practiceOf(check, computation) : null;
     if (practice) return practice;
   }
@@ -69,8 +79,9 @@ function practiceCheck(step: CompiledStep): PracticeGenerator | null {
 }
 
 /** The figure parameters a practice seed stands for on this step, or null if the step has no practice. */
-export function practiceParams(step: CompiledStep, seed: number): FigureParamChanges | null {
-  const practice = practiceCheck(step);
+export async function practiceParams(step: CompiledStep, seed: number): Promise<FigureParamChanges | null> {
+  if (step.checks.length === 0) return null;
+  const practice = practiceCheck(await loadComputations(), step);
   return practice ? drawPractice(practice, step.params, seed) : null;
 }
 
@@ -98,12 +109,19 @@ export function renderStepChecks(
     timers.add(timer);
   };
 
-  step.checks.forEach((check, k) => {
-    const id = checkId(ids.slug, ids.stepIndex, k);
-    const computation = computationOf(step.figure, check);
-    if (computation.kind === 'challenge') challenges.push(renderChallenge(container, check, computation, id, host, progress));
-    else renderCheck(container, check, computation, id, host, progress, later);
-  });
+  let disposed = false;
+  if (step.checks.length > 0) {
+    void loadComputations().then((table) => {
+      if (disposed) return;
+      step.checks.forEach((check, k) => {
+        const id = checkId(ids.slug, ids.stepIndex, k);
+        const computation = computationOf(table, step.figure, check);
+        if (computation.kind === 'challenge') challenges.push(renderChallenge(container, check, computation, id, host, progress));
+        else renderCheck(container, check, computation, id, host, progress, later);
+      });
+      for (const measure of challenges) measure();
+    });
+  }
 
   let pending = false;
   function remeasure(): void {
@@ -114,11 +132,11 @@ export function renderStepChecks(
       for (const measure of challenges) measure();
     }, 250);
   }
-  for (const measure of challenges) measure();
   return {
     paramsChanged: remeasure,
     reported: remeasure,
     dispose() {
+      disposed = true;
       for (const timer of timers) clearTimeout(timer);
       timers.clear();
     },
