@@ -1,7 +1,7 @@
 /** Checks and the challenge of the ray tracing lesson: the tracers' own counters on a whole image. */
 import { createRayTracer } from '../../tess/raytrace/ray-strategies.ts';
 import { createPixelHits, RAY_STRATEGIES, traceImageRows, type RayStrategy } from '../../tess/raytrace/ray.ts';
-import { TEAPOT_RAY_VIEW } from '../../tess/raytrace/ray-strategies.ts';
+import { TEAPOT_RAY_VIEW } from './ray-protocol.ts';
 import { makeCamera, type Point3 } from '../../tess/core/camera.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
 import type { ParamValues } from '../params.ts';
