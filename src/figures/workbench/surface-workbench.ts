@@ -7,6 +7,10 @@
  * page never stalls: a newer request cancels an older one, the panel says "tessellating…" while a
  * job runs, and a failed job leaves the previous mesh in place with its message in the panel.
  * The root of the controls carries data-workbench-state (busy | done | error) for tests.
+ *
+ * This module orchestrates; the parts are: workbench-state.ts (state and worker settings),
+ * workbench-controls.ts (controls, numbers, legend DOM), workbench-colouring.ts (colours and
+ * legend, pure), workbench-framing.ts (camera framing), workbench-jobs.ts (the worker's jobs).
  */
 import {
   AmbientLight,
@@ -15,13 +19,12 @@ import {
   Color,
   DirectionalLight,
   DoubleSide,
-  Matrix4,
   Mesh as ThreeMesh,
   MeshLambertMaterial,
   PerspectiveCamera,
   Scene,
   Group,
-  Vector3,
+  type Vector3,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { LineSegments2 } from 'three/addons/lines/LineSegments2.js';
@@ -29,65 +32,24 @@ import { LineSegmentsGeometry } from 'three/addons/lines/LineSegmentsGeometry.js
 import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
-import type { SurfaceRule } from '../../tess/surfaces/adaptive-events.ts';
 import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import type { CameraSpec } from '../../tess/core/camera.ts';
-import { DISPLACEMENT_RULES, type DisplacementRule } from '../../tess/displacement/displaced-tessellation.ts';
-import { PROCEDURAL_HEIGHT_DESCRIPTIONS, PROCEDURAL_HEIGHT_NAMES, type ProceduralHeightName } from '../../tess/displacement/procedural-maps.ts';
 import { triangleCount, type Mesh } from '../../tess/core/mesh.ts';
-import { getModel, isModelName, MODEL_NAMES, type UpAxis } from '../../tess/patches/models/index.ts';
+import { getModel, isModelName, type UpAxis } from '../../tess/patches/models/index.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import type { ViewRect } from '../../view/viewports.ts';
-import { ROLE, cssColor } from '../../view/palette.ts';
-import { CATEGORY_HEX, categoryColour, levelAmount, sequentialColour, sequentialCss } from '../../view/colour-ramps.ts';
-import { addCheckbox, addFieldset, addRange, addSelect, addStat } from '../shared/controls.ts';
+import { ROLE } from '../../view/palette.ts';
 import { createErrorChart, formatError, type CurrentPoint } from './error-chart.ts';
 import { WorkbenchChannel } from './workbench-client.ts';
 import { displayArrays, type DisplayArrays } from './workbench-display.ts';
-import type { ErrorUnit, ModelSource, TessellationSettings, WorkbenchMode, WorkbenchResponse } from './workbench-protocol.ts';
-
-type Colouring = 'plain' | 'patch' | 'depth' | 'error';
-type DisplaceChoice = 'none' | ProceduralHeightName;
-
-const DISPLACE_RULE_TEXT: Readonly<Record<DisplacementRule, string>> = {
-  mipmap: 'min/max mipmap (certified)',
-  midpoint: 'midpoint tests on the displaced surface',
-  subpixel: 'split to one pixel (brute force)',
-};
-/** The procedural maps' seed (only the noise map uses it). */
-const DISPLACE_SEED = 1;
-type RuleChoice = 'midpoint' | 'quarter' | 'angle' | 'ratio' | 'bound';
-
-/** The rule menu: the lecture's midpoint test alone, with one extra rule, or the certified bound. */
-const RULE_CHOICES: Readonly<Record<RuleChoice, { rules: SurfaceRule[]; text: string }>> = {
-  midpoint: { rules: ['midpoint'], text: 'midpoint (the lecture’s 5 tests)' },
-  quarter: { rules: ['midpoint', 'quarter'], text: 'midpoint + quarter points' },
-  angle: { rules: ['midpoint', 'angle'], text: 'midpoint + tangent angle' },
-  ratio: { rules: ['midpoint', 'ratio'], text: 'midpoint + distance/length ratio' },
-  bound: { rules: ['bound'], text: 'certified bound (guaranteed)' },
-};
-
-const MODEL_TEXT: Readonly<Record<string, string>> = {
-  teapot: 'Utah teapot (32 patches)',
-  teacup: 'teacup (26 patches)',
-  teaspoon: 'teaspoon (16 patches)',
-  saddle: 'saddle (1 patch)',
-  wave: 'wave (1 patch)',
-  bump: 'bump (1 patch)',
-  flat: 'flat (1 patch)',
-  'collapsed-edge': 'collapsed edge, a pole (1 patch)',
-  'four-outcomes': 'four outcomes (1 patch)',
-};
-const FILE_MODEL = 'file';
+import { effectiveColouring, legendOf, paintTriangles, type ColouredMesh } from './workbench-colouring.ts';
+import { createWorkbenchControls, drawLegend } from './workbench-controls.ts';
+import { cameraSpecOf, placeCamera as placeCameraAt, standUpright, viewAnglesOf } from './workbench-framing.ts';
+import type { ModelSource, WorkbenchMode, WorkbenchResponse } from './workbench-protocol.ts';
+import { FILE_MODEL, meshDependsOnView as dependsOnView, settingsOf, stateFrom, type WorkbenchState } from './workbench-state.ts';
 
 const FOV_DEG = 35;
-/** At zoom 1 the model's control points fill this fraction of the view. */
-const FRAME_FILL = 0.94;
-const MAX_FRAME_POINTS = 4096;
-/** One press of a view button turns this far, or zooms by this factor. */
-const VIEW_TURN_DEG = 15;
-const VIEW_ZOOM_STEP = 1.25;
 /** Orbiting re-tessellates once the camera rests this long (pixel tolerances depend on the view). */
 const RETESSELLATE_DELAY_MS = 160;
 const CHART_DELAY_MS = 450;
@@ -104,52 +66,6 @@ function viewRect(width: number, height: number): ViewRect {
   return { x: 0, y: 0, width, height: Math.round(height * VIEW_FRACTION) };
 }
 
-interface State {
-  model: string;
-  mode: WorkbenchMode;
-  segments: number;
-  pixels: boolean;
-  tolerance: number;
-  pixelTolerance: number;
-  rules: RuleChoice;
-  centreOnly: 'both' | 'larger-edge';
-  subpatch: number;
-  dice: number;
-  stitch: boolean;
-  displace: DisplaceChoice;
-  amplitude: number;
-  displaceRule: DisplacementRule;
-  colour: Colouring;
-  wireframe: boolean;
-  azimuth: number;
-  elevation: number;
-  zoom: number;
-}
-
-function stateFrom(params: ParamValues): State {
-  return {
-    model: String(params.model),
-    mode: params.mode as WorkbenchMode,
-    segments: Number(params.segments),
-    pixels: Boolean(params.pixels),
-    tolerance: Number(params.tolerance),
-    pixelTolerance: Number(params.pixelTolerance),
-    rules: params.rules as RuleChoice,
-    centreOnly: params.centreOnly as State['centreOnly'],
-    subpatch: Number(params.subpatch),
-    dice: Number(params.dice),
-    stitch: Boolean(params.stitch),
-    displace: params.displace as DisplaceChoice,
-    amplitude: Number(params.amplitude),
-    displaceRule: params.displaceRule as DisplacementRule,
-    colour: params.colour as Colouring,
-    wireframe: Boolean(params.wireframe),
-    azimuth: Number(params.azimuth),
-    elevation: Number(params.elevation),
-    zoom: Number(params.zoom),
-  };
-}
-
 /** What a user's file became: its patches, shown under the name "file". */
 interface LoadedFile {
   name: string;
@@ -163,22 +79,14 @@ interface ModelInfo {
 }
 
 /** A mesh as the 3D view draws it: one vertex per triangle corner, so colours can be per triangle. */
-interface ShownMesh {
+interface ShownMesh extends ColouredMesh {
   mesh: Mesh;
-  triangleDepth: Uint8Array;
-  triangleError: Float32Array | null;
-  maxError: number;
-  unit: ErrorUnit;
   mode: WorkbenchMode;
-  preview: boolean;
-}
-
-function roundTo2Significant(value: number): number {
-  return Number(value.toPrecision(2));
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
   let state = stateFrom(initial);
+  let stepView = { azimuth: state.azimuth, elevation: state.elevation, zoom: state.zoom };
   let file: LoadedFile | null = null;
   /** Counts uploads, so a second file (even of the same name) replaces the first. */
   let fileVersion = 0;
@@ -210,7 +118,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   orbit.minPolarAngle = (5 * Math.PI) / 180;
   orbit.maxPolarAngle = (175 * Math.PI) / 180;
 
-  // ---- overlay: busy badge and colour legend ------------------------------------------------
+  // ---- overlay: busy badge and colour legend; below the view the numbers and the chart ------
   const badge = document.createElement('p');
   badge.className = 'workbench-badge';
   badge.setAttribute('aria-hidden', 'true');
@@ -221,363 +129,63 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   panel.className = 'workbench-panel';
   ctx.overlay.append(badge, legend, panel);
 
-  // ---- controls -----------------------------------------------------------------------------
   const root = document.createElement('div');
   root.className = 'workbench';
   root.dataset.workbenchState = 'busy';
   ctx.controls.append(root);
-  const rowModel = row('Which surface');
-  const rowMode = row('How to tessellate');
-  const rowDisplace = row('Displacement');
-  const rowDisplay = row('How to draw');
-
-  const modelSelect = addSelect(rowModel, 'Model', MODEL_NAMES.map((name) => ({ value: name, text: MODEL_TEXT[name] ?? name })), state.model, (value) => commit({ model: value }), ctx.signal);
-  const fileLabel = document.createElement('label');
-  fileLabel.className = 'workbench-file';
-  fileLabel.append('Load a patch file (.bpt or teaset) ');
-  const fileInput = document.createElement('input');
-  fileInput.type = 'file';
-  fileInput.accept = '.bpt,.txt,.teaset,text/plain';
-  fileLabel.append(fileInput);
-  rowModel.append(fileLabel);
-  // A file does not say which way is up (the Newell teapot is z-up, its cup and spoon y-up).
-  let fileUpAxis: UpAxis = 'z';
-  const upSelect = addSelect(
-    rowModel,
-    'Your file’s up axis',
-    [
-      { value: 'z', text: 'z (like the teapot)' },
-      { value: 'y', text: 'y (like the teacup)' },
-    ],
-    fileUpAxis,
-    (value) => {
-      fileUpAxis = value as UpAxis;
+  const controls = createWorkbenchControls(root, {
+    signal: ctx.signal,
+    state: () => state,
+    commit,
+    stepView: () => stepView,
+    onUpAxis: () => {
       model = modelInfo();
       placeModel();
       placeCamera();
       if (meshDependsOnView()) requestMesh();
       ctx.requestRender();
     },
-    ctx.signal,
-  );
-
-  const modeSelect = addSelect(
-    rowMode,
-    'Mode',
-    [
-      { value: 'uniform', text: 'Uniform: N × N per patch' },
-      { value: 'adaptive', text: 'Adaptive: split until flat' },
-      { value: 'mixed', text: 'Mixed: split to size, then dice' },
-    ],
-    state.mode,
-    (value) => commit({ mode: value as WorkbenchMode }),
-    ctx.signal,
-  );
-  const segmentsRange = addRange(rowMode, 'Segments N', { min: 1, max: 64, step: 1 }, state.segments, (value) => commit({ segments: value }), ctx.signal);
-  const pixelsBox = addCheckbox(rowMode, 'Tolerance and error in pixels', state.pixels, (checked) => commit({ pixels: checked }), ctx.signal);
-  const toleranceRange = addLogRange(rowMode, 'Tolerance (world units)', -4, 0, state.tolerance, (value) => commit({ tolerance: value }));
-  const pixelRange = addLogRange(rowMode, 'Tolerance (pixels)', -1, Math.log10(20), state.pixelTolerance, (value) => commit({ pixelTolerance: value }));
-  const rulesSelect = addSelect(rowMode, 'Rules', Object.entries(RULE_CHOICES).map(([value, c]) => ({ value, text: c.text })), state.rules, (value) => commit({ rules: value as RuleChoice }), ctx.signal);
-  const centreSelect = addSelect(
-    rowMode,
-    'Only the centre fails',
-    [
-      { value: 'both', text: 'split both ways (the lecture)' },
-      { value: 'larger-edge', text: 'split once, across the larger edge deviation' },
-    ],
-    state.centreOnly,
-    (value) => commit({ centreOnly: value as State['centreOnly'] }),
-    ctx.signal,
-  );
-  const subpatchRange = addRange(rowMode, 'Sub-patch size (pixels)', { min: 2, max: 64, step: 1 }, state.subpatch, (value) => commit({ subpatch: value }), ctx.signal);
-  const diceRange = addRange(rowMode, 'Dice K', { min: 1, max: 16, step: 1 }, state.dice, (value) => commit({ dice: value }), ctx.signal);
-  const stitchBox = addCheckbox(rowMode, 'Crack-free stitching', state.stitch, (checked) => commit({ stitch: checked }), ctx.signal);
-
-  const displaceSelect = addSelect(
-    rowDisplace,
-    'Displacement map',
-    [{ value: 'none', text: 'none' }, ...PROCEDURAL_HEIGHT_NAMES.map((name) => ({ value: name, text: `${name}: ${PROCEDURAL_HEIGHT_DESCRIPTIONS[name]}` }))],
-    state.displace,
-    (value) => commit({ displace: value as DisplaceChoice }),
-    ctx.signal,
-  );
-  const amplitudeRange = addRange(rowDisplace, 'Displacement amplitude (world units)', { min: 0, max: 1, step: 0.01 }, state.amplitude, (value) => commit({ amplitude: value }), ctx.signal);
-  const displaceRuleSelect = addSelect(
-    rowDisplace,
-    'Displacement rule',
-    DISPLACEMENT_RULES.map((rule) => ({ value: rule, text: DISPLACE_RULE_TEXT[rule] })),
-    state.displaceRule,
-    (value) => commit({ displaceRule: value as DisplacementRule }),
-    ctx.signal,
-  );
-
-  const colourSelect = addSelect(
-    rowDisplay,
-    'Colour',
-    [
-      { value: 'plain', text: 'plain' },
-      { value: 'patch', text: 'by patch' },
-      { value: 'depth', text: 'by subdivision depth' },
-      { value: 'error', text: 'by measured error' },
-    ],
-    state.colour,
-    (value) => commit({ colour: value as Colouring }),
-    ctx.signal,
-  );
-  const wireBox = addCheckbox(rowDisplay, 'Wireframe', state.wireframe, (checked) => commit({ wireframe: checked }), ctx.signal);
-
-  // The view by buttons too (keyboard, presentation clicker); dragging and scrolling do the same.
-  const rowView = row('View: drag the figure to turn it, scroll to zoom, or');
-  let stepView = { azimuth: state.azimuth, elevation: state.elevation, zoom: state.zoom };
-  const wrapDegrees = (a: number): number => ((((a + 180) % 360) + 360) % 360) - 180;
-  const clampTo = (v: number, lo: number, hi: number): number => Math.min(hi, Math.max(lo, v));
-  const viewButtons: [string, () => Partial<State>][] = [
-    ['Turn left', () => ({ azimuth: wrapDegrees(state.azimuth - VIEW_TURN_DEG) })],
-    ['Turn right', () => ({ azimuth: wrapDegrees(state.azimuth + VIEW_TURN_DEG) })],
-    ['Look from higher', () => ({ elevation: clampTo(state.elevation + VIEW_TURN_DEG, -85, 85) })],
-    ['Look from lower', () => ({ elevation: clampTo(state.elevation - VIEW_TURN_DEG, -85, 85) })],
-    ['Closer', () => ({ zoom: clampTo(Number((state.zoom * VIEW_ZOOM_STEP).toFixed(3)), 0.25, 4) })],
-    ['Farther', () => ({ zoom: clampTo(Number((state.zoom / VIEW_ZOOM_STEP).toFixed(3)), 0.25, 4) })],
-    ['Reset view', () => ({ ...stepView })],
-  ];
-  for (const [text, change] of viewButtons) {
-    const button = document.createElement('button');
-    button.type = 'button';
-    button.textContent = text;
-    button.addEventListener('click', () => commit(change()), { signal: ctx.signal });
-    rowView.append(button);
-  }
-
-  const stats = document.createElement('div');
-  stats.className = 'workbench-stats';
-  stats.setAttribute('aria-label', 'Result');
-  stats.setAttribute('role', 'group');
-  const setTriangles = addStat(stats, 'Triangles', 'triangles');
-  const setVertices = addStat(stats, 'Vertices', 'vertices');
-  const setMaxError = addStat(stats, 'Max error', 'max-error');
-  const setMeanError = addStat(stats, 'Mean error', 'mean-error');
-  const setOpenEdges = addStat(stats, 'Open edges', 'open-edges');
-  const setTime = addStat(stats, 'Worker time', 'ms');
-  const statusLine = document.createElement('p');
-  statusLine.className = 'workbench-status';
-  statusLine.dataset.stat = 'status';
-  statusLine.setAttribute('role', 'status');
-  stats.append(statusLine);
-  const setStatus = (text: string): void => {
-    if (statusLine.textContent !== text) statusLine.textContent = text;
-  };
-  const note = document.createElement('p');
-  note.className = 'workbench-note';
-  note.setAttribute('role', 'status');
-  const message = document.createElement('p');
-  message.className = 'workbench-message';
-  message.setAttribute('role', 'alert');
-  message.hidden = true;
-  stats.append(note);
-  const chartNote = document.createElement('p');
-  chartNote.className = 'workbench-note';
-  chartNote.dataset.stat = 'chart-note';
-  chartNote.hidden = true;
-  stats.append(chartNote);
-  root.prepend(message); // right under the figure, where the student looks
+  });
+  const { set, fileInput } = controls;
   const chart = createErrorChart(panel);
-  panel.append(stats);
-
-  function row(title: string): HTMLElement {
-    return addFieldset(root, title, 'workbench-row');
-  }
-
-  /** A slider over log10 of the value (tolerances span decades); shows and announces the value. */
-  function addLogRange(parent: HTMLElement, label: string, minExp: number, maxExp: number, value: number, onInput: (value: number) => void) {
-    const range = addRange(parent, label, { min: minExp, max: maxExp, step: 0.05 }, Math.log10(value), (exponent) => {
-      const v = roundTo2Significant(10 ** exponent);
-      show(v);
-      onInput(v);
-    }, ctx.signal);
-    const show = (v: number): void => {
-      range.output.textContent = String(v);
-      range.input.setAttribute('aria-valuetext', String(v));
-    };
-    show(value);
-    return {
-      set(v: number): void {
-        range.input.value = String(Math.log10(v));
-        show(v);
-      },
-      label: range.input.closest('label') as HTMLElement,
-    };
-  }
-
-  function labelOf(input: HTMLElement): HTMLElement {
-    return input.closest('label') as HTMLElement;
-  }
+  panel.append(controls.stats);
 
   function syncControls(): void {
-    if (state.model === FILE_MODEL && file && !modelSelect.querySelector(`option[value="${FILE_MODEL}"]`)) {
-      modelSelect.add(new Option(`your file: ${file.name} (${file.patches.length} patches)`, FILE_MODEL));
-    }
-    const fileOption = modelSelect.querySelector<HTMLOptionElement>(`option[value="${FILE_MODEL}"]`);
-    if (fileOption && file) fileOption.text = `your file: ${file.name} (${file.patches.length} patches)`;
-    modelSelect.value = state.model;
-    modeSelect.value = state.mode;
-    segmentsRange.input.value = String(state.segments);
-    segmentsRange.output.textContent = String(state.segments);
-    pixelsBox.checked = state.pixels;
-    toleranceRange.set(state.tolerance);
-    pixelRange.set(state.pixelTolerance);
-    rulesSelect.value = state.rules;
-    centreSelect.value = state.centreOnly;
-    subpatchRange.input.value = String(state.subpatch);
-    subpatchRange.output.textContent = String(state.subpatch);
-    diceRange.input.value = String(state.dice);
-    diceRange.output.textContent = String(state.dice);
-    stitchBox.checked = state.stitch;
-    displaceSelect.value = state.displace;
-    amplitudeRange.input.value = String(state.amplitude);
-    amplitudeRange.output.textContent = String(state.amplitude);
-    displaceRuleSelect.value = state.displaceRule;
-    colourSelect.value = state.colour;
-    wireBox.checked = state.wireframe;
-    // Each mode shows only its own parameters.
-    labelOf(segmentsRange.input).hidden = state.mode !== 'uniform';
-    toleranceRange.label.hidden = state.mode !== 'adaptive' || state.pixels;
-    pixelRange.label.hidden = state.mode !== 'adaptive' || !state.pixels;
-    labelOf(rulesSelect).hidden = state.mode !== 'adaptive';
-    // The certified bound judges the whole sub-rectangle: it has no centre test.
-    labelOf(centreSelect).hidden = state.mode !== 'adaptive' || state.rules === 'bound';
-    labelOf(subpatchRange.input).hidden = state.mode !== 'mixed';
-    labelOf(diceRange.input).hidden = state.mode !== 'mixed';
-    labelOf(stitchBox).hidden = state.mode === 'uniform';
-    labelOf(amplitudeRange.input).hidden = state.displace === 'none';
-    // A uniform grid is only moved onto the displaced surface: the rule changes nothing there.
-    labelOf(displaceRuleSelect).hidden = state.displace === 'none' || state.mode === 'uniform';
-    chartNote.textContent = state.displace === 'none' ? '' : 'The chart is of the surface without displacement (measuring displaced meshes densely is too slow for a sweep).';
-    chartNote.hidden = state.displace === 'none';
-    labelOf(upSelect).hidden = state.model !== FILE_MODEL;
+    controls.sync(state, file ? { name: file.name, patchCount: file.patches.length } : null);
   }
 
   // ---- model and view -----------------------------------------------------------------------
   let model: ModelInfo = modelInfo();
+  /** Control points of the model in the view's coordinates (the model centred at the origin). */
+  let framePoints: Vector3[] = [];
 
   function modelInfo(): ModelInfo {
-    if (state.model === FILE_MODEL && file) return { source: { kind: 'patches', patches: file.patches }, patches: file.patches, upAxis: fileUpAxis };
+    if (state.model === FILE_MODEL && file) return { source: { kind: 'patches', patches: file.patches }, patches: file.patches, upAxis: controls.fileUpAxis() };
     const name = isModelName(state.model) ? state.model : 'teapot';
     const named = getModel(name);
     return { source: { kind: 'named', name }, patches: named.patches, upAxis: named.upAxis };
   }
 
-  /** Stand the model upright (y up on screen), centred at the origin and scaled to radius 1. */
   function placeModel(): void {
-    const lo = [Infinity, Infinity, Infinity];
-    const hi = [-Infinity, -Infinity, -Infinity];
-    for (const patch of model.patches) {
-      for (let k = 0; k < patch.points.length; k += 3) {
-        for (let c = 0; c < 3; c++) {
-          lo[c] = Math.min(lo[c]!, patch.points[k + c]!);
-          hi[c] = Math.max(hi[c]!, patch.points[k + c]!);
-        }
-      }
-    }
-    const centre = new Vector3((lo[0]! + hi[0]!) / 2, (lo[1]! + hi[1]!) / 2, (lo[2]! + hi[2]!) / 2);
-    const radius = Math.max(1e-9, Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!) / 2);
-    modelGroup.rotation.set(model.upAxis === 'z' ? -Math.PI / 2 : 0, 0, 0);
-    modelGroup.scale.setScalar(1 / radius);
-    modelGroup.position.set(0, 0, 0);
-    modelGroup.updateMatrix();
-    modelGroup.position.copy(centre.clone().applyMatrix4(modelGroup.matrix).negate());
-    modelGroup.updateMatrixWorld(true);
-    // The control points hold the surface (convex hull property) and hug it far closer than the
-    // bounding box, so framing them fits the model snugly; a big file is sampled, not read whole.
-    framePoints = [];
-    const total = model.patches.reduce((n, p) => n + p.points.length / 3, 0);
-    const stride = Math.max(1, Math.ceil(total / MAX_FRAME_POINTS));
-    let k = 0;
-    for (const patch of model.patches) {
-      for (let i = 0; i < patch.points.length; i += 3, k++) {
-        if (k % stride !== 0) continue;
-        framePoints.push(new Vector3(patch.points[i]!, patch.points[i + 1]!, patch.points[i + 2]!).applyMatrix4(modelGroup.matrixWorld));
-      }
-    }
-  }
-
-  /** Control points of the model in the view's coordinates (the model centred at the origin). */
-  let framePoints: Vector3[] = [];
-
-  /**
-   * The distance at which the model just fits the view from this direction: each control point p
-   * must satisfy |p·up| ≤ tan(fovY/2)·depth and |p·right| ≤ tan(fovX/2)·depth, depth = d + p·forward.
-   */
-  function framedDistance(azimuth: number, elevation: number): number {
-    const toEye = new Vector3(Math.cos(elevation) * Math.sin(azimuth), Math.sin(elevation), Math.cos(elevation) * Math.cos(azimuth));
-    const forward = toEye.clone().negate();
-    const right = new Vector3().crossVectors(forward, new Vector3(0, 1, 0)).normalize();
-    const up = new Vector3().crossVectors(right, forward);
-    const tanY = Math.tan((camera.fov * Math.PI) / 360) * FRAME_FILL;
-    const tanX = tanY * camera.aspect;
-    let distance = 0.5;
-    for (const p of framePoints) {
-      const along = p.dot(forward);
-      distance = Math.max(distance, Math.abs(p.dot(up)) / tanY - along, Math.abs(p.dot(right)) / tanX - along);
-    }
-    return distance;
+    framePoints = standUpright(modelGroup, model.patches, model.upAxis);
   }
 
   function placeCamera(): void {
-    const azimuth = (state.azimuth * Math.PI) / 180;
-    const elevation = (state.elevation * Math.PI) / 180;
-    const framed = framedDistance(azimuth, elevation);
-    const distance = framed / state.zoom;
+    const framed = placeCameraAt(camera, framePoints, state);
     // The zoom parameter's range (0.25 to 4), so a link can say where the student scrolled to.
     orbit.minDistance = framed / 4;
     orbit.maxDistance = framed * 4;
     orbit.target.set(0, 0, 0);
-    camera.position.set(distance * Math.cos(elevation) * Math.sin(azimuth), distance * Math.sin(elevation), distance * Math.cos(elevation) * Math.cos(azimuth));
-    camera.lookAt(orbit.target);
     orbit.update();
   }
 
-  /** The three.js camera in the model's own coordinates, as the core's pinhole camera wants it. */
   function cameraSpec(): CameraSpec {
-    camera.updateMatrixWorld();
-    const toModel = new Matrix4().copy(modelGroup.matrixWorld).invert();
-    const eye = camera.position.clone().applyMatrix4(toModel);
-    const target = orbit.target.clone().applyMatrix4(toModel);
-    const up = camera.up.clone().transformDirection(toModel);
-    const scale = 1 / modelGroup.scale.x;
-    return {
-      eye: [eye.x, eye.y, eye.z],
-      target: [target.x, target.y, target.z],
-      up: [up.x, up.y, up.z],
-      fovYDeg: camera.fov,
-      heightPx: Math.max(1, Math.round(viewRect(ctx.size().width, ctx.size().height).height)),
-      near: camera.near * scale,
-    };
+    const size = ctx.size();
+    return cameraSpecOf(camera, orbit.target, modelGroup, viewRect(size.width, size.height).height);
   }
 
-  function settings(): TessellationSettings {
-    return {
-      mode: state.mode,
-      segments: state.segments,
-      pixels: state.pixels,
-      tolerance: state.tolerance,
-      pixelTolerance: state.pixelTolerance,
-      rules: RULE_CHOICES[state.rules]?.rules ?? ['midpoint'],
-      centreOnly: state.centreOnly,
-      subpatchPixels: state.subpatch,
-      dice: state.dice,
-      stitch: state.stitch,
-      displacement:
-        state.displace === 'none'
-          ? null
-          : { source: { kind: 'procedural', name: state.displace, seed: DISPLACE_SEED }, amplitude: state.amplitude, rule: state.displaceRule },
-    };
-  }
-
-  /** Whether the mesh changes when only the camera moves (pixel tolerances, mixed sizing, pixel error). */
-  function meshDependsOnView(): boolean {
-    // The subpixel displacement rule sizes adaptive triangles in pixels through the camera too.
-    return state.pixels || state.mode === 'mixed' || (state.displace !== 'none' && state.mode === 'adaptive' && state.displaceRule === 'subpixel');
-  }
+  const settings = () => settingsOf(state);
+  const meshDependsOnView = () => dependsOnView(state);
 
   // ---- the mesh in the view -----------------------------------------------------------------
   let shown: ShownMesh | null = null;
@@ -613,108 +221,24 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     return state.mode !== 'uniform' && !state.stitch && openEdgePairCount > 0;
   }
 
+  const plainColour = new Color(ROLE.surface); // linear floats, as the color attribute wants
   /** Colours and wireframe for the current display settings (no new geometry). */
   function paint(): void {
     if (!shown) return;
     const colours = surface.geometry.getAttribute('color') as BufferAttribute | undefined;
     if (!colours) return;
-    const out = colours.array as Float32Array;
-    const { mesh, triangleDepth, triangleError, maxError } = shown;
-    const triangles = triangleCount(mesh);
-    const colouring = state.colour === 'error' && !triangleError ? 'plain' : state.colour;
-    const depths = sampleDepths(triangleDepth);
-    const deepest = Math.max(1, ...depths);
-    const shallowest = Math.min(deepest, ...depths);
-    for (let tri = 0; tri < triangles; tri++) {
-      const o = tri * 9;
-      switch (colouring) {
-        case 'plain':
-          surfacePlainColour(out, o);
-          break;
-        case 'patch':
-          categoryColour(mesh.patchIds[mesh.indices[tri * 3]!]!, out, o);
-          break;
-        case 'depth':
-          sequentialColour(levelAmount(triangleDepth[tri]!, shallowest, deepest), out, o);
-          break;
-        case 'error':
-          sequentialColour(maxError > 0 ? triangleError![tri]! / maxError : 0, out, o);
-          break;
-      }
-      out.copyWithin(o + 3, o, o + 3);
-      out.copyWithin(o + 6, o, o + 3);
-    }
+    paintTriangles(colours.array as Float32Array, shown, effectiveColouring(state.colour, shown), [plainColour.r, plainColour.g, plainColour.b]);
     colours.needsUpdate = true;
+    const triangles = triangleCount(shown.mesh);
     wire.visible = state.wireframe;
     openEdgeLines.visible = showsCracks();
     // Many small triangles would paint the surface in the wire's colour: fade the wire as they multiply.
     wireMaterial.opacity = Math.min(WIRE_OPACITY, Math.max(0.12, WIRE_OPACITY * Math.sqrt(WIRE_FULL_TRIANGLES / Math.max(1, triangles))));
-    drawLegend(colouring, deepest);
+    drawLegend(legend, legendOf(state.colour, shown, model.patches.length), showsCracks());
     ctx.requestRender();
   }
 
-  const plainColour = new Color(ROLE.surface); // linear floats, as the color attribute wants
-  function surfacePlainColour(out: Float32Array, o: number): void {
-    out[o] = plainColour.r;
-    out[o + 1] = plainColour.g;
-    out[o + 2] = plainColour.b;
-  }
-
-  /** The depths present (for the legend), without spreading a huge array into Math.max. */
-  function sampleDepths(depths: Uint8Array): number[] {
-    const seen = new Set<number>();
-    for (let k = 0; k < depths.length; k++) seen.add(depths[k]!);
-    return [...seen];
-  }
-
-  function drawLegend(colouring: Colouring, deepest: number): void {
-    legend.replaceChildren();
-    if (!shown) return;
-    const title = document.createElement('p');
-    const swatches = document.createElement('div');
-    swatches.className = 'workbench-swatches';
-    const swatch = (css: string, text: string): void => {
-      const item = document.createElement('span');
-      const box = document.createElement('span');
-      box.className = 'swatch';
-      box.style.background = css;
-      item.append(box, text);
-      swatches.append(item);
-    };
-    switch (colouring) {
-      case 'plain':
-        title.textContent = shown.preview ? 'Coarse preview while the worker starts' : 'Plain surface';
-        break;
-      case 'patch': {
-        const count = model.patches.length;
-        title.textContent = `Colour = patch (${count} in all)`;
-        CATEGORY_HEX.slice(0, Math.min(count, 4)).forEach((hex, k) => swatch(cssColor(hex), String(k)));
-        if (count > 4) swatches.append('…');
-        break;
-      }
-      case 'depth': {
-        title.textContent = 'Colour = subdivision depth';
-        const present = sampleDepths(shown.triangleDepth).toSorted((a, b) => a - b);
-        for (const d of present.slice(0, 10)) swatch(sequentialCss(levelAmount(d, present[0]!, deepest)), String(d));
-        break;
-      }
-      case 'error': {
-        title.textContent = `Colour = measured error (${shown.unit})`;
-        for (const u of [0, 0.25, 0.5, 0.75, 1]) swatch(sequentialCss(u), formatError(u * shown.maxError));
-        break;
-      }
-    }
-    if (state.colour === 'error' && !shown.triangleError) title.textContent = 'Colour by error: measuring…';
-    legend.append(title, swatches);
-    if (showsCracks()) {
-      const cracks = document.createElement('p');
-      cracks.className = 'workbench-crack-key';
-      cracks.textContent = 'Thick red lines: edges only one triangle uses (cracks, and the model’s own openings)';
-      legend.append(cracks);
-    }
-  }
-
-  // ---- jobs ---------------------------------------------------------------------------------
+// ---- jobs ---------------------------------------------------------------------------------
   const meshChannel = new WorkbenchChannel();
   const chartChannel = new WorkbenchChannel();
   const parseChannel = new WorkbenchChannel();
@@ -736,16 +260,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   function setBusy(busy: boolean): void {
-    root.dataset.workbenchState = busy ? 'busy' : message.hidden ? 'done' : 'error';
+    root.dataset.workbenchState = busy ? 'busy' : controls.hasError() ? 'error' : 'done';
     badge.textContent = busy ? 'tessellating…' : '';
     badge.hidden = !busy;
-    if (busy) setStatus('Tessellating…');
+    if (busy) set.status('Tessellating…');
   }
 
-  function showError(text: string | null): void {
-    message.hidden = text === null;
-    message.textContent = text ?? '';
-  }
+  const showError = (text: string | null): void => controls.showError(text);
 
   function requestMesh(force = false): void {
     const key = meshKey();
@@ -762,21 +283,21 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         showError(null);
         showMesh({ mesh: response.mesh, triangleDepth: response.triangleDepth, triangleError: null, maxError: 0, unit: state.pixels ? 'pixels' : 'world units', mode, preview: false }, response.display);
         const { triangles, vertices, ms, capNote } = response.stats;
-        setTriangles(triangles.toLocaleString('en-US'));
-        setVertices(vertices.toLocaleString('en-US'));
-        setTime(`${ms < 10 ? ms.toFixed(1) : Math.round(ms)} ms`);
-        setMaxError('measuring…');
-        setMeanError('measuring…');
-        setOpenEdges('counting…');
+        set.triangles(triangles.toLocaleString('en-US'));
+        set.vertices(vertices.toLocaleString('en-US'));
+        set.time(`${ms < 10 ? ms.toFixed(1) : Math.round(ms)} ms`);
+        set.maxError('measuring…');
+        set.meanError('measuring…');
+        set.openEdges('counting…');
         setOpenEdgeLines(new Float32Array(0));
-        setStatus('Measuring the error…');
-        note.textContent = capNote ?? '';
+        set.status('Measuring the error…');
+        set.note(capNote ?? '');
         return;
       }
       case 'measure-progress': {
         const percent = `${Math.floor(response.fraction * 100)} %`;
-        setMaxError(`measuring… ${percent}`);
-        setStatus(`Measuring the error against the displaced surface: ${percent} of the triangles.`);
+        set.maxError(`measuring… ${percent}`);
+        set.status(`Measuring the error against the displaced surface: ${percent} of the triangles.`);
         return;
       }
       case 'measure': {
@@ -786,12 +307,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
           shown.unit = response.unit;
           paint();
         }
-        setMaxError(formatError(response.maxError));
+        set.maxError(formatError(response.maxError));
         // Not measured under displacement (NaN): a dash, not "NaN".
-        setMeanError(Number.isNaN(response.meanError) ? '—' : formatError(response.meanError));
-        setOpenEdges(response.openEdgeCount === null ? 'not counted (too many)' : response.openEdgeCount.toLocaleString('en-US'));
+        set.meanError(Number.isNaN(response.meanError) ? '—' : formatError(response.meanError));
+        set.openEdges(response.openEdgeCount === null ? 'not counted (too many)' : response.openEdgeCount.toLocaleString('en-US'));
         setOpenEdgeLines(response.openEdgePairs);
-        setStatus(`Done. Errors in ${response.unit}.`);
+        set.status(`Done. Errors in ${response.unit}.`);
         setBusy(false);
         current = { mode, triangles: shown ? triangleCount(shown.mesh) : 0, maxError: response.maxError, unit: response.unit };
         chart.setCurrent(current);
@@ -800,7 +321,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       case 'failed':
         // The previous mesh stays; the message says what to change.
         showError(`Could not tessellate: ${response.message}`);
-        setStatus('Failed: the previous mesh is still shown.');
+        set.status('Failed: the previous mesh is still shown.');
         setBusy(false);
         return;
       default:
@@ -883,16 +404,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     scheduleChart(CHART_DELAY_MS);
   });
   orbit.addEventListener('end', () => {
-    const offset = camera.position.clone().sub(orbit.target);
-    const distance = offset.length();
-    state.azimuth = Number(((Math.atan2(offset.x, offset.z) * 180) / Math.PI).toFixed(1));
-    state.elevation = Number(((Math.asin(offset.y / distance) * 180) / Math.PI).toFixed(1));
-    state.zoom = Number((framedDistance((state.azimuth * Math.PI) / 180, (state.elevation * Math.PI) / 180) / distance).toFixed(3));
-    ctx.setParams({ azimuth: state.azimuth, elevation: state.elevation, zoom: state.zoom });
+    const view = viewAnglesOf(camera, orbit.target, framePoints);
+    Object.assign(state, view);
+    ctx.setParams({ ...view });
   });
 
   // ---- state changes ------------------------------------------------------------------------
-  function apply(previous: State): void {
+  function apply(previous: WorkbenchState): void {
     if (state.model !== previous.model || (state.model === FILE_MODEL && shownFileVersion !== fileVersion)) {
       loadModel();
       placeCamera();
@@ -907,7 +425,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   /** A change from the student: apply it and mirror it into the link. */
-  function commit(change: Partial<State>): void {
+  function commit(change: Partial<WorkbenchState>): void {
     const previous = state;
     state = { ...state, ...change };
     apply(previous);
