@@ -1,12 +1,13 @@
 /**
  * The lesson shell: table of contents, step text, the figure panel, navigation by buttons, keys
- * and links. Lessons arrive compiled (virtual:lessons); figures load lazily by name.
+ * and links. Lessons arrive compiled (virtual:lessons): the contents at once, each lesson's HTML
+ * when the lesson is shown; figures load lazily by name.
  */
-import type { CompiledLesson, CompiledStep } from '../build/lesson-types.ts';
+import type { LessonSummary, StepSummary } from '../build/lesson-types.ts';
 import { formatParams, parseParams, type ParamValues } from '../figures/params.ts';
 import { formatRoute, parseRoute, type Route } from './route.ts';
 import { navigationForKey, type NavigationAction } from './keys.ts';
-import { createStage, type Stage } from './stage.ts';
+import type { Stage } from './stage.ts';
 import { FIGURE_CATALOG } from '../figures/catalog.ts';
 import { FIGURE_LOADERS } from '../figures/registry.ts';
 import type { FigureContext, FigureInstance } from '../figures/figure.ts';
@@ -42,7 +43,7 @@ function byId<T extends HTMLElement>(id: string): T {
   return element as T;
 }
 
-export function startApp(lessons: readonly CompiledLesson[]): void {
+export function startApp(lessons: readonly LessonSummary[], loadLessonHtml: (lessonIndex: number) => Promise<readonly string[]>): void {
   if (lessons.length === 0) throw new Error('no lessons were compiled');
   const elements = {
     toc: byId<HTMLElement>('toc'),
@@ -61,7 +62,15 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     next: byId<HTMLButtonElement>('next-step'),
   };
   const reducedMotion = window.matchMedia('(prefers-reduced-motion: reduce)').matches;
-  const stage: Stage | null = createStage(elements.canvas);
+  // three.js and the renderer load beside the lesson text, not before it: the text needs neither.
+  let stage: Stage | null = null;
+  const stageReady: Promise<Stage | null> = import('./stage.ts').then(({ createStage }) => {
+    stage = createStage(elements.canvas);
+    debug.webgl = stage !== null;
+    stage?.onAnimatingChange((animating) => markBusy({ animating }));
+    stage?.onContextChange(onContextChange);
+    return stage;
+  });
   const lessonIndex = lessons.map((l) => ({ slug: l.slug, stepCount: l.steps.length }));
 
   let current: Route = { lessonIndex: 0, stepIndex: 0, query: [] };
@@ -80,10 +89,9 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     else elements.figure.removeAttribute('aria-busy');
   }
   markBusy({});
-  stage?.onAnimatingChange((animating) => markBusy({ animating }));
 
   const debug: TessLabDebug = {
-    webgl: stage !== null,
+    webgl: false,
     ready: false,
     figure: null,
     lessonIndex: 0,
@@ -99,6 +107,15 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
       return stage !== null;
     },
   };
+  // Ready means the figure is up and the step's text is in (it loads with its lesson).
+  let figureReady = false;
+  let textReady = false;
+  Object.defineProperty(debug, 'ready', {
+    get: () => figureReady && textReady,
+    set: (value: boolean) => {
+      figureReady = value;
+    },
+  });
   window.__tessLab = debug;
 
   // ---- table of contents -------------------------------------------------------------------
@@ -169,7 +186,9 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     history.replaceState(history.state, '', formatRoute(lessons[current.lessonIndex]!.slug, current.stepIndex, query));
   }
 
-  async function showFigure(step: CompiledStep, params: ParamValues, token: number): Promise<void> {
+  async function showFigure(step: StepSummary, params: ParamValues, token: number): Promise<void> {
+    const stage = await stageReady;
+    if (token !== showToken) return;
     const entry = FIGURE_CATALOG[step.figure];
     const title = entry?.title ?? step.figure;
     if (!stage) {
@@ -229,7 +248,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
 
   const contextLostText =
     'The graphics context was lost (the GPU was reset or is busy). The figure comes back as soon as the browser restores it.';
-  stage?.onContextChange((lost) => {
+  function onContextChange(lost: boolean): void {
     contextLost = lost;
     if (lost) {
       showMessage(contextLostText);
@@ -240,10 +259,10 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     disposeFigure();
     showMessage(null);
     void showFigure(step, currentParams, ++showToken);
-  });
+  }
 
   // ---- steps -------------------------------------------------------------------------------
-  function stepAt(route: Route): CompiledStep {
+  function stepAt(route: Route): StepSummary {
     return lessons[route.lessonIndex]!.steps[route.stepIndex]!;
   }
 
@@ -269,11 +288,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     elements.lessonTitle.textContent = lesson.title;
     elements.counter.textContent = `Step ${route.stepIndex + 1} of ${lesson.steps.length}`;
     document.title = `${step.title} · ${lesson.title} · Tessellation Lab`;
-    const heading = document.createElement('h2');
-    heading.textContent = step.title;
-    // Trusted: built from our own markdown with raw HTML turned off.
-    elements.text.innerHTML = step.html;
-    elements.text.prepend(heading);
+    showStepText(route, step);
 
     stepLinks[previous.lessonIndex]?.[previous.stepIndex]?.removeAttribute('aria-current');
     const link = stepLinks[route.lessonIndex]?.[route.stepIndex];
@@ -293,6 +308,34 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
       debug.ready = true;
       markBusy({ loading: false });
     });
+  }
+
+  // Each lesson's HTML is its own module: fetched when the lesson is first shown, then kept.
+  const lessonHtml: (readonly string[] | undefined)[] = [];
+  function showStepText(route: Route, step: StepSummary): void {
+    const heading = document.createElement('h2');
+    heading.textContent = step.title;
+    const fill = (html: string): void => {
+      // Trusted: built from our own markdown with raw HTML turned off.
+      elements.text.innerHTML = html;
+      elements.text.prepend(heading);
+      textReady = true;
+    };
+    const loaded = lessonHtml[route.lessonIndex];
+    if (loaded) return fill(loaded[route.stepIndex] ?? '');
+    textReady = false;
+    elements.text.replaceChildren(heading);
+    loadLessonHtml(route.lessonIndex).then(
+      (html) => {
+        lessonHtml[route.lessonIndex] = html;
+        if (current === route) fill(html[route.stepIndex] ?? '');
+      },
+      (error: unknown) => {
+        if (current !== route) return;
+        elements.text.append(`This lesson's text failed to load (${error instanceof Error ? error.message : String(error)}). Reload the page to try again.`);
+        textReady = true;
+      },
+    );
   }
 
   const totalSteps = lessons.reduce((n, l) => n + l.steps.length, 0);

@@ -1,6 +1,6 @@
 import 'katex/dist/katex.min.css';
 import './styles.css';
-import { LESSONS } from 'virtual:lessons';
+import { LESSONS, loadLessonHtml } from 'virtual:lessons';
 import { startApp } from './app.ts';
 
-startApp(LESSONS);
+startApp(LESSONS, loadLessonHtml);

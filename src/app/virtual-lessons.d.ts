@@ -1,4 +1,6 @@
 declare module 'virtual:lessons' {
-  import type { CompiledLesson } from '../build/lesson-types.ts';
-  export const LESSONS: CompiledLesson[];
+  import type { LessonSummary } from '../build/lesson-types.ts';
+  export const LESSONS: LessonSummary[];
+  /** The HTML of each step of lesson k (0-based, in the contents' order), loaded with the lesson. */
+  export function loadLessonHtml(k: number): Promise<string[]>;
 }

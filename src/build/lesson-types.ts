@@ -14,3 +14,13 @@ export interface CompiledLesson {
   title: string;
   steps: CompiledStep[];
 }
+
+/** A step without its text: what the shell needs before the lesson's HTML arrives. */
+export type StepSummary = Omit<CompiledStep, 'html'>;
+
+/** The contents' entry of a lesson (the first load carries these; the HTML comes with the lesson). */
+export interface LessonSummary {
+  slug: string;
+  title: string;
+  steps: StepSummary[];
+}

@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import { compileLesson, compileLessons, LessonError } from '../../../src/build/lesson-markdown.ts';
-import { readLessonFiles } from '../../../src/build/vite-plugin-lessons.ts';
+import { lessonIndexModule, readLessonFiles } from '../../../src/build/vite-plugin-lessons.ts';
 import { FIGURE_CATALOG } from '../../../src/figures/catalog.ts';
 import { FIGURE_LOADERS } from '../../../src/figures/registry.ts';
 import { parseParams } from '../../../src/figures/params.ts';
@@ -30,6 +30,16 @@ describe('the lessons in lessons/', () => {
         expect(reparsed.problems).toEqual([]);
       }
     }
+  });
+
+  it('the first load carries the contents only: each lesson\'s HTML is a module of its own', () => {
+    const index = lessonIndexModule(lessons);
+    const summaries = JSON.parse(/^export const LESSONS = (.*);$/m.exec(index)![1]!) as { slug: string; steps: { title: string; html?: string }[] }[];
+    expect(summaries.map((l) => l.slug)).toEqual(lessons.map((l) => l.slug));
+    expect(summaries.flatMap((l) => l.steps.map((s) => s.title))).toEqual(lessons.flatMap((l) => l.steps.map((s) => s.title)));
+    expect(summaries.every((l) => l.steps.every((s) => s.html === undefined))).toBe(true);
+    expect(index).not.toContain('katex');
+    lessons.forEach((_, k) => expect(index).toContain(`import("virtual:lesson-html/lesson-${k}")`));
   });
 
   it('renders math to KaTeX HTML at build time, and raw HTML stays text', () => {
