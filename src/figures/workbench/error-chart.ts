@@ -43,7 +43,8 @@ export interface ErrorChart {
   /** Draws the sweeps; `current` is the result shown in the 3D view (ringed). */
   setData(series: readonly ChartSeries[], unit: ErrorUnit, current: CurrentPoint | null): void;
   setCurrent(current: CurrentPoint | null): void;
-  setBusy(busy: boolean): void;
+  /** While busy the status says so, with how far the sweep is (e.g. "5 of 14 points") when known. */
+  setBusy(busy: boolean, progress?: string): void;
   dispose(): void;
 }
 
@@ -105,6 +106,8 @@ function legendEntry(style: SeriesStyle): HTMLElement {
   return entry;
 }
 
+const COMPUTING = 'Computing the chart…';
+
 export function createErrorChart(parent: HTMLElement): ErrorChart {
   const figure = document.createElement('figure');
   figure.className = 'error-chart';
@@ -125,7 +128,7 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
   figure.append(caption, svg, status);
   parent.append(figure);
 
-  let lastSeries: readonly ChartSeries[] = [];
+  let drawnSeries: readonly ChartSeries[] = [];
   let lastUnit: ErrorUnit = 'world units';
   axesTitle.textContent = 'Max error ↑ against triangles →';
   let ringed: CurrentPoint | null = null;
@@ -145,7 +148,10 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
 
   function draw(): void {
     svg.replaceChildren();
-    const current = ringed && ringed.unit === lastUnit ? ringed : null;
+    // A point without a finite error (no size in pixels at the near plane) has no place on a log axis.
+    const ringable = ringed && ringed.unit === lastUnit && Number.isFinite(ringed.maxError);
+    const current = ringable ? ringed : null;
+    const lastSeries = drawnSeries.map((s) => ({ ...s, points: s.points.filter((p) => Number.isFinite(p.maxError)) }));
     if (chartWidth === 0) return;
     const em = Number.parseFloat(getComputedStyle(svg).fontSize) || 14;
     const MARGIN = { left: MARGIN_EM.left * em, right: MARGIN_EM.right * em, top: MARGIN_EM.top * em, bottom: MARGIN_EM.bottom * em };
@@ -226,7 +232,7 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
   return {
     element: figure,
     setData(series, unit, now) {
-      lastSeries = series;
+      drawnSeries = series;
       lastUnit = unit;
       axesTitle.textContent = `Max error${unit === 'pixels' ? ' (pixels)' : ''} ↑ against triangles →`;
       ringed = now;
@@ -238,11 +244,11 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
       ringed = now;
       draw();
     },
-    setBusy(busy) {
+    setBusy(busy, progress) {
       figure.dataset.chartState = busy ? 'busy' : 'done';
       figure.classList.toggle('is-busy', busy);
-      if (busy) status.textContent = 'Computing the chart…';
-      else if (status.textContent === 'Computing the chart…') status.textContent = '';
+      if (busy) status.textContent = progress ? `${COMPUTING} ${progress}` : COMPUTING;
+      else if (status.textContent.startsWith(COMPUTING)) status.textContent = '';
     },
     dispose() {
       resizer.disconnect();

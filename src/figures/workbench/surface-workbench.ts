@@ -19,6 +19,8 @@ import {
   Color,
   DirectionalLight,
   DoubleSide,
+  LineBasicMaterial,
+  LineSegments,
   Mesh as ThreeMesh,
   MeshLambertMaterial,
   PerspectiveCamera,
@@ -46,7 +48,7 @@ import { displayArrays, type DisplayArrays } from './workbench-display.ts';
 import { effectiveColouring, legendOf, paintTriangles, type ColouredMesh } from './workbench-colouring.ts';
 import { createWorkbenchControls, drawLegend } from './workbench-controls.ts';
 import { cameraSpecOf, placeCamera as placeCameraAt, standUpright, viewAnglesOf } from './workbench-framing.ts';
-import type { ModelSource, WorkbenchMode, WorkbenchResponse } from './workbench-protocol.ts';
+import type { MeshStats, ModelSource, WorkbenchMode, WorkbenchResponse } from './workbench-protocol.ts';
 import { FILE_MODEL, meshDependsOnView as dependsOnView, settingsOf, stateFrom, type WorkbenchState } from './workbench-state.ts';
 
 const FOV_DEG = 35;
@@ -84,8 +86,24 @@ interface ShownMesh extends ColouredMesh {
   mode: WorkbenchMode;
 }
 
+/**
+ * Triangles drawn at most. The software renderer (no GPU, as in the browser tests) blocks the page
+ * for seconds uploading and drawing more; a GPU draws every mesh the worker makes (its caps are
+ * 2^19 triangles for mixed, about 2^22 for uniform).
+ */
+const SOFTWARE_DRAW_LIMIT = 25_000;
+const GPU_DRAW_LIMIT = 1 << 23;
+
+function drawLimitFor(renderer: FigureContext['renderer']): number {
+  const gl = renderer.getContext();
+  const info = gl.getExtension('WEBGL_debug_renderer_info');
+  const name = String(info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER));
+  return /swiftshader|llvmpipe|softpipe|software/i.test(name) ? SOFTWARE_DRAW_LIMIT : GPU_DRAW_LIMIT;
+}
+
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
   let state = stateFrom(initial);
+  const drawLimit = drawLimitFor(ctx.renderer);
   let stepView = { azimuth: state.azimuth, elevation: state.elevation, zoom: state.zoom };
   let file: LoadedFile | null = null;
   /** Counts uploads, so a second file (even of the same name) replaces the first. */
@@ -104,8 +122,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   // The teapot's lid and body do not close, so the inside shows: both sides are drawn.
   const surfaceMaterial = new MeshLambertMaterial({ vertexColors: true, side: DoubleSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 });
   const surface = new ThreeMesh(new BufferGeometry(), surfaceMaterial);
-  const wireMaterial = new LineMaterial({ color: ROLE.wire, linewidth: 1, worldUnits: false, transparent: true, opacity: WIRE_OPACITY });
-  const wire = new LineSegments2(new LineSegmentsGeometry(), wireMaterial);
+  // One-pixel GL lines: the same look as a 1 px LineMaterial, but one vertex pair per edge and no
+  // instanced quads, which the software renderer draws many times slower.
+  const wireMaterial = new LineBasicMaterial({ color: ROLE.wire, transparent: true, opacity: WIRE_OPACITY });
+  const wire = new LineSegments(new BufferGeometry(), wireMaterial);
   // Edges only one triangle uses: with stitching off these are the cracks, drawn thick so a
   // sub-pixel gap shows; the model's own openings (the teapot's lid rim, the spout's mouth) too.
   const openEdgeLines = new LineSegments2(new LineSegmentsGeometry(), new LineMaterial({ color: ROLE.fail, linewidth: 3, worldUnits: false }));
@@ -199,8 +219,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     geometry.computeBoundingSphere();
     surface.geometry.dispose();
     surface.geometry = geometry;
-    const wireGeometry = new LineSegmentsGeometry();
-    if (display.edgePairs.length >= 6) wireGeometry.setPositions(display.edgePairs);
+    const wireGeometry = new BufferGeometry();
+    wireGeometry.setAttribute('position', new BufferAttribute(display.edgePairs, 3));
     wire.geometry.dispose();
     wire.geometry = wireGeometry;
     paint();
@@ -259,7 +279,15 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     return JSON.stringify([state.model, fileVersion, s.pixels, s.rules, s.centreOnly, s.dice, s.stitch, cameraSpec()]);
   }
 
+  // The figure region is aria-busy while either job runs.
+  const jobs = { mesh: false, chart: false };
+  function markJob(job: keyof typeof jobs, busy: boolean): void {
+    jobs[job] = busy;
+    ctx.setBusy(jobs.mesh || jobs.chart);
+  }
+
   function setBusy(busy: boolean): void {
+    markJob('mesh', busy);
     root.dataset.workbenchState = busy ? 'busy' : controls.hasError() ? 'error' : 'done';
     badge.textContent = busy ? 'tessellating…' : '';
     badge.hidden = !busy;
@@ -272,26 +300,41 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const key = meshKey();
     if (!force && key === lastMeshKey) return;
     lastMeshKey = key;
+    meshArrived = false;
     setBusy(true);
     const requestedMode = state.mode;
-    meshChannel.send({ kind: 'mesh', model: model.source, settings: settings(), camera: cameraSpec() }, (response) => onMeshResponse(response, requestedMode));
+    meshChannel.send({ kind: 'mesh', model: model.source, settings: settings(), camera: cameraSpec(), drawLimit }, (response) => onMeshResponse(response, requestedMode));
   }
 
+  function showStats({ triangles, vertices, ms }: MeshStats): void {
+    set.triangles(triangles.toLocaleString('en-US'));
+    set.vertices(vertices.toLocaleString('en-US'));
+    set.time(`${ms < 10 ? ms.toFixed(1) : Math.round(ms)} ms`);
+  }
+
+  /** Whether the mesh job in flight has posted its mesh (it is measuring now), or failed. */
+  let meshArrived = true;
+  /** What the mesh's stats said (a cap that was hit), kept when the measurement adds to it. */
+  let meshNote = '';
   function onMeshResponse(response: WorkbenchResponse, mode: WorkbenchMode): void {
+    if (response.kind === 'mesh' || response.kind === 'failed') meshArrived = true;
     switch (response.kind) {
+      case 'mesh-stats':
+        showStats(response.stats);
+        set.status('Preparing the mesh for drawing…');
+        return;
       case 'mesh': {
         showError(null);
-        showMesh({ mesh: response.mesh, triangleDepth: response.triangleDepth, triangleError: null, maxError: 0, unit: state.pixels ? 'pixels' : 'world units', mode, preview: false }, response.display);
-        const { triangles, vertices, ms, capNote } = response.stats;
-        set.triangles(triangles.toLocaleString('en-US'));
-        set.vertices(vertices.toLocaleString('en-US'));
-        set.time(`${ms < 10 ? ms.toFixed(1) : Math.round(ms)} ms`);
+        showMesh({ mesh: response.mesh, triangleDepth: response.triangleDepth, triangleError: null, maxError: 0, unit: state.pixels ? 'pixels' : 'world units', mode, preview: false, drawn: response.display.drawn }, response.display);
+        showStats(response.stats);
         set.maxError('measuring…');
         set.meanError('measuring…');
         set.openEdges('counting…');
         setOpenEdgeLines(new Float32Array(0));
         set.status('Measuring the error…');
-        set.note(capNote ?? '');
+        meshNote = response.stats.capNote ?? '';
+        set.note(meshNote);
+        startWaitingChart();
         return;
       }
       case 'measure-progress': {
@@ -313,6 +356,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         set.openEdges(response.openEdgeCount === null ? 'not counted (too many)' : response.openEdgeCount.toLocaleString('en-US'));
         setOpenEdgeLines(response.openEdgePairs);
         set.status(`Done. Errors in ${response.unit}.`);
+        if (response.behindNearPlane > 0) {
+          const count = response.behindNearPlane.toLocaleString('en-US');
+          set.note(`${meshNote} ${count} triangles reach the camera’s near plane and have no size in pixels there; the max error is of the others.`.trim());
+        }
         setBusy(false);
         current = { mode, triangles: shown ? triangleCount(shown.mesh) : 0, maxError: response.maxError, unit: response.unit };
         chart.setCurrent(current);
@@ -323,25 +370,41 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         showError(`Could not tessellate: ${response.message}`);
         set.status('Failed: the previous mesh is still shown.');
         setBusy(false);
+        startWaitingChart();
         return;
       default:
         return;
     }
   }
 
+  /** The chart waits while the mesh is tessellated, so the two jobs do not share the cores then. */
+  let chartWaiting = false;
+  function startWaitingChart(): void {
+    if (!chartWaiting) return;
+    chartWaiting = false;
+    requestChart();
+  }
+
   function requestChart(): void {
+    if (meshChannel.isBusy && !meshArrived) {
+      chartWaiting = true;
+      return;
+    }
     const key = chartKey();
     if (key === lastChartKey) return;
     lastChartKey = key;
     chart.setBusy(true);
+    markJob('chart', true);
     chartChannel.send({ kind: 'chart', model: model.source, settings: settings(), camera: cameraSpec() }, (response) => {
-      if (response.kind === 'chart') {
+      if (response.kind === 'chart-progress') {
         chart.setData(response.series, response.unit, current);
-        chart.setBusy(false);
-      } else if (response.kind === 'failed') {
-        chart.setBusy(false);
-        chart.setData([], state.pixels ? 'pixels' : 'world units', null);
+        chart.setBusy(true, `${response.done} of ${response.total} points`);
+        return;
       }
+      if (response.kind === 'chart') chart.setData(response.series, response.unit, current);
+      else if (response.kind === 'failed') chart.setData([], state.pixels ? 'pixels' : 'world units', null);
+      chart.setBusy(false);
+      markJob('chart', false);
     });
   }
 
@@ -358,7 +421,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function showPreview(): void {
     if (model.patches.length > PREVIEW_MAX_PATCHES) return;
     const mesh = tessellateUniform(model.patches, PREVIEW_SEGMENTS);
-    showMesh({ mesh, triangleDepth: new Uint8Array(triangleCount(mesh)), triangleError: null, maxError: 0, unit: 'world units', mode: 'uniform', preview: true }, displayArrays(mesh));
+    showMesh({ mesh, triangleDepth: new Uint8Array(triangleCount(mesh)), triangleError: null, maxError: 0, unit: 'world units', mode: 'uniform', preview: true, drawn: null }, displayArrays(mesh));
   }
 
   function loadModel(): void {

@@ -21,6 +21,8 @@ export interface ColouredMesh {
   unit: ErrorUnit;
   /** The coarse grid drawn while the worker starts. */
   preview: boolean;
+  /** When decimated for drawing: the mesh triangle of each drawn triangle (workbench-display.ts). */
+  drawn: Uint32Array | null;
 }
 
 /** The depths present, in increasing order (a Set, never a spread of a huge array). */
@@ -40,13 +42,14 @@ export function effectiveColouring(requested: Colouring, shown: ColouredMesh): C
  * `plain` is the plain surface's colour. Returns the deepest depth the depth ramp spans.
  */
 export function paintTriangles(out: Float32Array, shown: ColouredMesh, colouring: Colouring, plain: readonly [number, number, number]): number {
-  const { mesh, triangleDepth, triangleError, maxError } = shown;
-  const triangles = mesh.indices.length / 3;
+  const { mesh, triangleDepth, triangleError, maxError, drawn } = shown;
+  const count = drawn ? drawn.length : mesh.indices.length / 3;
   const depths = depthsPresent(triangleDepth);
   const deepest = Math.max(1, ...depths);
   const shallowest = Math.min(deepest, ...depths);
-  for (let tri = 0; tri < triangles; tri++) {
-    const o = tri * 9;
+  for (let k = 0; k < count; k++) {
+    const tri = drawn ? drawn[k]! : k;
+    const o = k * 9;
     switch (colouring) {
       case 'plain':
         out[o] = plain[0];
@@ -79,6 +82,16 @@ export interface Legend {
   swatches: LegendSwatch[];
   /** More categories than swatches (patches beyond the first four). */
   more: boolean;
+  /** Said when only part of the mesh is drawn, or null. */
+  decimation: string | null;
+}
+
+/** What the figure says when it draws only part of a big mesh. */
+export function decimationNote(shown: ColouredMesh): string | null {
+  if (!shown.drawn) return null;
+  const total = shown.mesh.indices.length / 3;
+  const count = (n: number): string => n.toLocaleString('en-US');
+  return `Decimated preview: ${count(shown.drawn.length)} of ${count(total)} triangles drawn, in runs, so the page stays responsive; the numbers are of the whole mesh.`;
 }
 
 /** How many patch colours the legend shows before "…". */
@@ -113,5 +126,5 @@ export function legendOf(requested: Colouring, shown: ColouredMesh, patchCount: 
       break;
   }
   if (requested === 'error' && !shown.triangleError) title = 'Colour by error: measuring…';
-  return { title, swatches, more };
+  return { title, swatches, more, decimation: decimationNote(shown) };
 }

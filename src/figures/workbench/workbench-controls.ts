@@ -332,6 +332,13 @@ export function drawLegend(box: HTMLElement, legend: Legend | null, cracksShown:
   }
   if (legend.more) swatches.append('…');
   box.append(title, swatches);
+  if (legend.decimation) {
+    const note = document.createElement('p');
+    note.className = 'workbench-decimation';
+    note.dataset.stat = 'decimation';
+    note.textContent = legend.decimation;
+    box.append(note);
+  }
   if (cracksShown) {
     const cracks = document.createElement('p');
     cracks.className = 'workbench-crack-key';

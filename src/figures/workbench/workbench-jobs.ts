@@ -172,13 +172,18 @@ function triangleDepths(mesh: Mesh, tessellation: Tessellation): Uint8Array {
   const depths = new Uint8Array(indices.length / 3);
   const { leaves } = tessellation;
   if (!leaves) return depths.fill(Math.round(Math.log2(Math.max(1, tessellation.segments))));
-  // Leaves are dyadic rectangles: key each by patch, halvings in s and t, and cell index.
-  const keys = new Set<string>();
+  // Leaves are dyadic rectangles: keyed by patch and halvings in s and t (a number), then by cell
+  // index (a number below 2^(ds+dt)); numbers, not strings, since a mixed mesh has 2^19 triangles.
+  const cells = new Map<number, Set<number>>();
+  const sizeKey = (patch: number, ds: number, dt: number): number => (patch * 64 + ds) * 64 + dt;
   const L = leaves.data;
   for (let o = 0; o < leaves.count * 5; o += 5) {
     const p = L[o]!, s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
     const ds = halvings(s1 - s0), dt = halvings(t1 - t0);
-    keys.add(`${p},${ds},${dt},${Math.round(s0 * 2 ** ds)},${Math.round(t0 * 2 ** dt)}`);
+    const key = sizeKey(p, ds, dt);
+    let set = cells.get(key);
+    if (!set) cells.set(key, (set = new Set()));
+    set.add(Math.round(s0 * 2 ** ds) * 2 ** dt + Math.round(t0 * 2 ** dt));
   }
   for (let tri = 0; tri < depths.length; tri++) {
     let sMin = Infinity, sMax = -Infinity, tMin = Infinity, tMax = -Infinity, sSum = 0, tSum = 0;
@@ -201,7 +206,7 @@ function triangleDepths(mesh: Mesh, tessellation: Tessellation): Uint8Array {
     for (let back = 0; back <= ds0 + dt0 && found < 0; back++) {
       for (let a = Math.max(0, back - dt0); a <= Math.min(back, ds0) && found < 0; a++) {
         const ds = ds0 - a, dt = dt0 - (back - a);
-        if (keys.has(`${patch},${ds},${dt},${Math.floor(sc * 2 ** ds)},${Math.floor(tc * 2 ** dt)}`)) found = Math.max(ds, dt);
+        if (cells.get(sizeKey(patch, ds, dt))?.has(Math.floor(sc * 2 ** ds) * 2 ** dt + Math.floor(tc * 2 ** dt))) found = Math.max(ds, dt);
       }
     }
     depths[tri] = found < 0 ? DEPTH_NOT_FOUND : found;
@@ -229,8 +234,17 @@ function boundingDiagonal(patches: readonly BezierPatch[]): number {
   return Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!) || 1;
 }
 
-/** Max error against triangle count for the three modes, a few points each, on this model and camera. */
-function chartSeries(patches: readonly BezierPatch[], settings: TessellationSettings, camera: Camera): ChartSeries[] {
+/**
+ * Max error against triangle count for the three modes, a few points each, on this model and
+ * camera. `onPoint` hears the series so far after each point, with how many of the sweep's values
+ * are done (a sweep stops early at the triangle limit, so the count is an upper bound).
+ */
+function chartSeries(
+  patches: readonly BezierPatch[],
+  settings: TessellationSettings,
+  camera: Camera,
+  onPoint?: (series: ChartSeries[], done: number, total: number) => void,
+): ChartSeries[] {
   const diagonal = boundingDiagonal(patches);
   const sweeps: { mode: TessellationSettings['mode']; parameterName: string; values: number[]; apply: (v: number) => Partial<TessellationSettings> }[] = [
     { mode: 'uniform', parameterName: 'segments', values: UNIFORM_SWEEP, apply: (segments) => ({ segments }) },
@@ -239,24 +253,33 @@ function chartSeries(patches: readonly BezierPatch[], settings: TessellationSett
       : { mode: 'adaptive', parameterName: 'tolerance (world units)', values: WORLD_SWEEP.map((f) => f * diagonal), apply: (tolerance) => ({ tolerance }) },
     { mode: 'mixed', parameterName: 'sub-patch pixels', values: SUBPATCH_SWEEP, apply: (subpatchPixels) => ({ subpatchPixels }) },
   ];
-  return sweeps.map(({ mode, parameterName, values, apply }) => {
-    const series: ChartSeries = { mode, parameterName, points: [], note: null };
+  const total = sweeps.reduce((n, sweep) => n + sweep.values.length, 0);
+  const all: ChartSeries[] = sweeps.map(({ mode, parameterName }) => ({ mode, parameterName, points: [], note: null }));
+  let done = 0;
+  sweeps.forEach(({ mode, values, apply }, k) => {
+    const series = all[k]!;
     for (const value of values) {
+      done++;
       // A uniform grid's size is known in advance: skip points that would only cost time.
       if (mode === 'uniform' && patches.length * 2 * value * value > CHART_TRIANGLE_LIMIT * 2) break;
       try {
         // Without displacement: measuring a displaced mesh samples every half texel (seconds per point).
         const { mesh } = tessellate(patches, { ...settings, ...apply(value), mode, displacement: null }, camera);
         const error = measure(patches, mesh, { ...settings, displacement: null }, camera);
+        if (!Number.isFinite(error.maxError)) {
+          series.note = 'stops where part of the mesh reaches the camera’s near plane (no size in pixels there)';
+          break;
+        }
         series.points.push({ parameter: value, triangles: triangleCount(mesh), maxError: error.maxError });
+        onPoint?.(all, done, total);
         if (triangleCount(mesh) > CHART_TRIANGLE_LIMIT) break;
       } catch (error) {
         series.note = messageOf(error);
         break;
       }
     }
-    return series;
   });
+  return all;
 }
 
 /** The edges only one triangle uses (after welding by position), as segment pairs. */
@@ -270,6 +293,21 @@ function openEdgePairs(mesh: Mesh): Float32Array {
     }
   });
   return pairs;
+}
+
+/**
+ * The largest finite entry, and how many are not finite: in pixels, a triangle that reaches the
+ * camera's near plane has no size on screen (worldToPixels gives Infinity), so it is counted apart.
+ */
+export function finiteMaximum(values: Float32Array): { maxError: number; nonFinite: number } {
+  let maxError = 0;
+  let nonFinite = 0;
+  for (let k = 0; k < values.length; k++) {
+    const v = values[k]!;
+    if (!Number.isFinite(v)) nonFinite++;
+    else if (v > maxError) maxError = v;
+  }
+  return { maxError, nonFinite };
 }
 
 function messageOf(error: unknown): string {
@@ -294,16 +332,19 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
         const camera = makeCamera(request.camera);
         const tessellation = tessellate(patches, request.settings, camera);
         const { mesh, ms, capNote } = tessellation;
-        const triangleDepth = triangleDepths(mesh, tessellation);
         const stats = { triangles: triangleCount(mesh), vertices: vertexCount(mesh), ms, capNote };
+        // The numbers first: depths and drawing arrays take a while on a big mesh.
+        post({ kind: 'mesh-stats', id, final: false, stats });
+        const triangleDepth = triangleDepths(mesh, tessellation);
         // The mesh goes to the page at once; measuring takes longer and works on a copy, because
         // transferred arrays are gone from this side.
         const kept: Mesh = { normals: new Float32Array(0), positions: mesh.positions.slice(), params: mesh.params.slice(), patchIds: mesh.patchIds.slice(), indices: mesh.indices.slice() };
-        const display = displayArrays(mesh);
+        const display = displayArrays(mesh, request.drawLimit);
         post({ kind: 'mesh', id, final: false, mesh, display, triangleDepth, stats }, [...meshTransferables(mesh), ...displayTransferables(display), triangleDepth.buffer]);
         // Under displacement the dense measurement takes seconds: say how far it is.
         const error = measure(patches, kept, request.settings, camera, (fraction) => post({ kind: 'measure-progress', id, final: false, fraction }));
         const unit: ErrorUnit = request.settings.pixels ? 'pixels' : 'world units';
+        const { maxError, nonFinite } = finiteMaximum(error.triangleMax);
         const open = triangleCount(kept) <= OPEN_EDGE_TRIANGLE_LIMIT ? openEdgePairs(kept) : null;
         const openEdgePairsArray = open ?? new Float32Array(0);
         post(
@@ -311,8 +352,10 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
             kind: 'measure',
             id,
             final: true,
-            maxError: error.maxError,
-            meanError: error.meanError,
+            maxError,
+            // A mean over triangles some of which have no size in pixels would not be a number.
+            meanError: nonFinite > 0 ? NaN : error.meanError,
+            behindNearPlane: nonFinite,
             unit,
             triangleError: error.triangleMax,
             openEdgeCount: open ? open.length / 6 : null,
@@ -324,8 +367,11 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
       }
       case 'chart': {
         const patches = patchesOf(request.model);
-        const series = chartSeries(patches, request.settings, makeCamera(request.camera));
-        post({ kind: 'chart', id, final: true, unit: request.settings.pixels ? 'pixels' : 'world units', series });
+        const unit: ErrorUnit = request.settings.pixels ? 'pixels' : 'world units';
+        const series = chartSeries(patches, request.settings, makeCamera(request.camera), (partial, done, total) =>
+          post({ kind: 'chart-progress', id, final: false, unit, series: structuredClone(partial), done, total }),
+        );
+        post({ kind: 'chart', id, final: true, unit, series });
         return;
       }
     }

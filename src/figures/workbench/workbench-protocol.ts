@@ -61,6 +61,8 @@ export interface MeshRequest {
   model: ModelSource;
   settings: TessellationSettings;
   camera: CameraSpec;
+  /** Draw at most this many triangles (a bigger mesh is decimated for drawing, never for the numbers). */
+  drawLimit: number;
 }
 
 export interface ChartRequest {
@@ -88,7 +90,15 @@ export interface MeshStats {
   capNote: string | null;
 }
 
-/** First answer to a MeshRequest: the mesh, as soon as it exists. */
+/** First answer to a MeshRequest: its counts, as soon as the tessellation is done. */
+export interface MeshStatsResponse {
+  kind: 'mesh-stats';
+  id: number;
+  final: false;
+  stats: MeshStats;
+}
+
+/** Second answer: the mesh, ready to draw. */
 export interface MeshResponse {
   kind: 'mesh';
   id: number;
@@ -108,9 +118,13 @@ export interface MeasureResponse {
   kind: 'measure';
   id: number;
   final: true;
+  /** The largest finite error (triangles that reach the camera's near plane are counted apart). */
   maxError: number;
+  /** NaN when not measured (under displacement, or with triangles at the near plane). */
   meanError: number;
   unit: ErrorUnit;
+  /** In pixels: triangles that reach the camera's near plane, so have no size on screen (their error is Infinity). */
+  behindNearPlane: number;
   /** Per triangle: its largest sampled deviation. */
   triangleError: Float32Array;
   /**
@@ -146,6 +160,18 @@ export interface ChartResponse {
   series: ChartSeries[];
 }
 
+/** The chart's points so far, after each one (the sweep takes a few seconds in all). */
+export interface ChartProgressResponse {
+  kind: 'chart-progress';
+  id: number;
+  final: false;
+  unit: ErrorUnit;
+  series: ChartSeries[];
+  /** Sweep values done, of at most `total` (a sweep stops early at its triangle limit). */
+  done: number;
+  total: number;
+}
+
 export interface ParsedResponse {
   kind: 'parsed';
   id: number;
@@ -170,4 +196,12 @@ export interface FailedResponse {
   message: string;
 }
 
-export type WorkbenchResponse = MeshResponse | MeasureProgressResponse | MeasureResponse | ChartResponse | ParsedResponse | FailedResponse;
+export type WorkbenchResponse =
+  | MeshStatsResponse
+  | MeshResponse
+  | MeasureProgressResponse
+  | MeasureResponse
+  | ChartProgressResponse
+  | ChartResponse
+  | ParsedResponse
+  | FailedResponse;

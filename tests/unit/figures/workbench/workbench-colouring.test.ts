@@ -15,6 +15,7 @@ function twoTriangles(overrides: Partial<ColouredMesh> = {}): ColouredMesh {
     maxError: 0,
     unit: 'world units',
     preview: false,
+    drawn: null,
     ...overrides,
   };
 }

@@ -4,12 +4,14 @@
  * the chart's sweeps, and bad input reported as a message.
  */
 import { describe, expect, it } from 'vitest';
-import { DEPTH_NOT_FOUND, runWorkbenchJob } from '../../../../src/figures/workbench/workbench-jobs.ts';
+import { DEPTH_NOT_FOUND, finiteMaximum, runWorkbenchJob } from '../../../../src/figures/workbench/workbench-jobs.ts';
+import { decimatedTriangles, displayArrays } from '../../../../src/figures/workbench/workbench-display.ts';
 import type { CameraSpec } from '../../../../src/tess/core/camera.ts';
 import type {
   ChartResponse,
   MeasureResponse,
   MeshResponse,
+  MeshStatsResponse,
   TessellationSettings,
   WorkbenchRequest,
   WorkbenchResponse,
@@ -41,15 +43,17 @@ function run(request: WorkbenchRequest): { responses: WorkbenchResponse[]; trans
 }
 
 function meshJob(settings: Partial<TessellationSettings>, name: 'teapot' | 'flat' | 'wave' = 'teapot'): { mesh: MeshResponse; measure: MeasureResponse; transfers: Transferable[][] } {
-  const { responses, transfers } = run({ kind: 'mesh', id: 7, model: { kind: 'named', name }, settings: { ...SETTINGS, ...settings }, camera: CAMERA });
+  const { responses, transfers } = run({ kind: 'mesh', id: 7, model: { kind: 'named', name }, settings: { ...SETTINGS, ...settings }, camera: CAMERA, drawLimit: 1 << 20 });
   // Under displacement the measure is preceded by its progress (fractions rising to 1).
   const progress = responses.filter((r) => r.kind === 'measure-progress').map((r) => r.fraction);
   expect(progress.every((f, k) => k === 0 || f > progress[k - 1]!)).toBe(true);
   if (settings.displacement) expect(progress.at(-1)).toBe(1);
   else expect(progress).toEqual([]);
   const rest = responses.filter((r) => r.kind !== 'measure-progress');
-  expect(rest.map((r) => r.kind)).toEqual(['mesh', 'measure']);
-  return { mesh: rest[0] as MeshResponse, measure: rest[1] as MeasureResponse, transfers };
+  // The counts come first, alone, so the page shows them before the mesh is ready to draw.
+  expect(rest.map((r) => r.kind)).toEqual(['mesh-stats', 'mesh', 'measure']);
+  expect(rest[0]!.kind === 'mesh-stats' && rest[0]!.stats).toEqual((rest[1] as MeshResponse).stats);
+  return { mesh: rest[1] as MeshResponse, measure: rest[2] as MeasureResponse, transfers: transfers.slice(1) };
 }
 
 describe('workbench jobs', () => {
@@ -113,8 +117,13 @@ describe('workbench jobs', () => {
 
   it('sweeps all three modes for the chart: more triangles, less error', () => {
     const { responses } = run({ kind: 'chart', id: 3, model: { kind: 'named', name: 'teapot' }, settings: SETTINGS, camera: CAMERA });
-    const chart = responses[0] as ChartResponse;
+    const chart = responses.at(-1) as ChartResponse;
     expect(chart.kind).toBe('chart');
+    // The chart fills in point by point: every answer before the last is progress, with more points each time.
+    const progress = responses.slice(0, -1);
+    expect(progress.length).toBeGreaterThan(3);
+    const counts = progress.map((r) => (r.kind === 'chart-progress' ? r.series.reduce((n, s) => n + s.points.length, 0) : -1));
+    expect(counts).toEqual(counts.map((_, k) => k + 1));
     expect(chart.series.map((s) => s.mode)).toEqual(['uniform', 'adaptive', 'mixed']);
     for (const series of chart.series) {
       expect(series.note, series.mode).toBeNull();
@@ -131,7 +140,7 @@ describe('workbench jobs', () => {
     expect(parsed).toHaveLength(1);
     expect(parsed[0]!.kind).toBe('failed');
     expect((parsed[0] as { message: string }).message).toMatch(/^line 4: /);
-    const failed = run({ kind: 'mesh', id: 2, model: { kind: 'named', name: 'teapot' }, settings: { ...SETTINGS, tolerance: 0 }, camera: CAMERA }).responses;
+    const failed = run({ kind: 'mesh', id: 2, model: { kind: 'named', name: 'teapot' }, settings: { ...SETTINGS, tolerance: 0 }, camera: CAMERA, drawLimit: 1 << 20 }).responses;
     expect(failed.map((r) => r.kind)).toEqual(['failed']);
     expect((failed[0] as { message: string }).message).toContain('tolerance must be > 0');
   });
@@ -140,8 +149,31 @@ describe('workbench jobs', () => {
     const parsed = run({ kind: 'parse', id: 1, text: '1\n1 1\n0 0 0\n1 0 0\n0 1 0\n1 1 1\n' }).responses[0]!;
     expect(parsed.kind).toBe('parsed');
     const patches = parsed.kind === 'parsed' ? parsed.patches : [];
-    const { responses } = run({ kind: 'mesh', id: 2, model: { kind: 'patches', patches }, settings: { ...SETTINGS, mode: 'uniform', segments: 3 }, camera: CAMERA });
-    expect((responses[0] as MeshResponse).stats.triangles).toBe(18);
+    const { responses } = run({ kind: 'mesh', id: 2, model: { kind: 'patches', patches }, settings: { ...SETTINGS, mode: 'uniform', segments: 3 }, camera: CAMERA, drawLimit: 1 << 20 });
+    expect((responses[0] as MeshStatsResponse).stats.triangles).toBe(18);
+  });
+
+  it('decimates a mesh for drawing in whole runs of triangles, and says which triangles it drew', () => {
+    const { mesh } = meshJob({ mode: 'uniform', segments: 16 });
+    const triangles = mesh.stats.triangles;
+    const display = displayArrays(mesh.mesh, 3000);
+    expect(display.drawn).not.toBeNull();
+    const drawn = display.drawn!;
+    expect(drawn.length).toBeLessThanOrEqual(3000);
+    expect(drawn.length).toBeGreaterThan(1500);
+    expect(display.positions.length).toBe(drawn.length * 9);
+    expect(drawn.every((tri, k) => tri < triangles && (k === 0 || tri > drawn[k - 1]!))).toBe(true);
+    // The drawn corners are the mesh's own.
+    const first = drawn[drawn.length - 1]!;
+    const v = mesh.mesh.indices[first * 3]!;
+    expect([...display.positions.slice((drawn.length - 1) * 9, (drawn.length - 1) * 9 + 3)]).toEqual([...mesh.mesh.positions.slice(v * 3, v * 3 + 3)]);
+    expect(displayArrays(mesh.mesh, triangles).drawn).toBeNull();
+    expect(decimatedTriangles(100, 100)).toBeNull();
+  });
+
+  it('keeps the largest finite error apart from the triangles with no size in pixels', () => {
+    expect(finiteMaximum(new Float32Array([0.5, Infinity, 2, NaN]))).toEqual({ maxError: 2, nonFinite: 2 });
+    expect(finiteMaximum(new Float32Array([]))).toEqual({ maxError: 0, nonFinite: 0 });
   });
 });
 
@@ -189,8 +221,8 @@ describe('workbench jobs with displacement', () => {
 
   it('leaves the chart without displacement (a sweep of dense measurements would take too long)', () => {
     const settings = { ...SETTINGS, displacement: displaced('bumps') };
-    const chart = run({ kind: 'chart', id: 4, model: { kind: 'named', name: 'wave' }, settings, camera: CAMERA }).responses[0] as ChartResponse;
-    const bare = run({ kind: 'chart', id: 5, model: { kind: 'named', name: 'wave' }, settings: SETTINGS, camera: CAMERA }).responses[0] as ChartResponse;
+    const chart = run({ kind: 'chart', id: 4, model: { kind: 'named', name: 'wave' }, settings, camera: CAMERA }).responses.at(-1) as ChartResponse;
+    const bare = run({ kind: 'chart', id: 5, model: { kind: 'named', name: 'wave' }, settings: SETTINGS, camera: CAMERA }).responses.at(-1) as ChartResponse;
     expect(chart.series).toEqual(bare.series);
   });
 });
