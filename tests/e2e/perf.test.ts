@@ -175,20 +175,33 @@ describe.skipIf(!chromiumPath)('time to a first answer (software renderer)', { t
   });
 
   it('reports the workbench: time to its counts, its chart, and a displaced measurement', async () => {
-    const page = await newPage();
-    const timeTo = async (hash: string, selector: string, done: (text: string) => boolean): Promise<number> => {
-      const start = Date.now();
-      await page.goto(`${baseUrl}${hash}`);
-      await page.waitForFunction(({ s, ok }) => new Function('t', `return (${ok})(t)`)(document.querySelector(s)?.textContent ?? ''), { s: selector, ok: done.toString() }, { timeout: SETTLE_TIMEOUT_MS, polling: 20 });
-      return Date.now() - start;
+    /** Milliseconds from opening the link until `selector`'s text matches `pattern`. */
+    const timeTo = async (page: Page, selector: string, pattern: RegExp): Promise<number> => {
+      await page.waitForFunction(
+        ({ s, p }) => new RegExp(p).test(document.querySelector(s)?.textContent ?? ''),
+        { s: selector, p: pattern.source },
+        { timeout: SETTLE_TIMEOUT_MS, polling: 20 },
+      );
+      return Math.round(await page.evaluate(() => performance.now()));
     };
-    const counts = await timeTo('#/surface-workbench/1', '[data-stat="triangles"]', (t) => /\d/.test(t));
+    const page = await newPage();
+    await page.goto(`${baseUrl}#/surface-workbench/1`);
+    await waitForFigure(page);
+    const figureMs = Math.round(await page.evaluate(() => performance.now()));
+    const countsMs = await timeTo(page, '[data-stat="triangles"]', /\d/);
     await page.waitForSelector('[data-chart-state="done"]', { timeout: SETTLE_TIMEOUT_MS });
-    const chartMs = await page.evaluate(() => performance.now());
-    const displaced = await timeTo('#/surface-workbench/1?displace=spike', '[data-stat="max-error"]', (t) => /^[\d.e+-]+$/.test(t));
-    console.log(`workbench: counts after ${counts} ms, chart after ${Math.round(chartMs)} ms from the page's start; displaced measurement (spike) done after ${displaced} ms`);
-    expect(counts).toBeGreaterThan(0);
+    const chartMs = Math.round(await page.evaluate(() => performance.now()));
     await page.context().close();
+    const displaced = await newPage();
+    await displaced.goto(`${baseUrl}#/surface-workbench/1?displace=spike`);
+    const meshMs = await timeTo(displaced, '[data-stat="max-error"]', /measuring/);
+    const measuredMs = await timeTo(displaced, '[data-stat="max-error"]', /^[\d.e+-]+$/);
+    console.log(
+      `workbench (ms from opening the page): figure mounted ${figureMs}, counts ${countsMs} (${countsMs - figureMs} after mounting), ` +
+        `chart ${chartMs} (${chartMs - figureMs} after mounting); displaced (spike) measurement ${measuredMs - meshMs} after its mesh`,
+    );
+    expect(countsMs).toBeGreaterThan(0);
+    await displaced.context().close();
   });
 
   it('reports the time each step takes to settle', async () => {

@@ -243,12 +243,19 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   const plainColour = new Color(ROLE.surface); // linear floats, as the color attribute wants
   /** Colours and wireframe for the current display settings (no new geometry). */
+  let painted: { shown: ShownMesh; colouring: string; error: Float32Array | null; colours: BufferAttribute } | null = null;
   function paint(): void {
     if (!shown) return;
     const colours = surface.geometry.getAttribute('color') as BufferAttribute | undefined;
     if (!colours) return;
-    paintTriangles(colours.array as Float32Array, shown, effectiveColouring(state.colour, shown), [plainColour.r, plainColour.g, plainColour.b]);
-    colours.needsUpdate = true;
+    // Filling and uploading the colours costs time on a big mesh: only when they change.
+    const colouring = effectiveColouring(state.colour, shown);
+    const painting = { shown, colouring, error: colouring === 'error' ? shown.triangleError : null, colours };
+    if (!painted || Object.entries(painting).some(([key, value]) => painted![key as keyof typeof painting] !== value)) {
+      paintTriangles(colours.array as Float32Array, shown, colouring, [plainColour.r, plainColour.g, plainColour.b]);
+      colours.needsUpdate = true;
+      painted = painting;
+    }
     const triangles = triangleCount(shown.mesh);
     wire.visible = state.wireframe;
     openEdgeLines.visible = showsCracks();

@@ -25,11 +25,17 @@ export interface ColouredMesh {
   drawn: Uint32Array | null;
 }
 
-/** The depths present, in increasing order (a Set, never a spread of a huge array). */
+const depthsSeen = new WeakMap<Uint8Array, number[]>();
+
+/** The depths present, in increasing order (a Set, never a spread of a huge array); once per array. */
 export function depthsPresent(depths: Uint8Array): number[] {
+  const known = depthsSeen.get(depths);
+  if (known) return known;
   const seen = new Set<number>();
   for (let k = 0; k < depths.length; k++) seen.add(depths[k]!);
-  return [...seen].toSorted((a, b) => a - b);
+  const sorted = [...seen].toSorted((a, b) => a - b);
+  depthsSeen.set(depths, sorted);
+  return sorted;
 }
 
 /** Error colouring waits for the measurement: until then the surface is plain. */
