@@ -48,7 +48,9 @@ import { displayArrays, type DisplayArrays } from './workbench-display.ts';
 import { effectiveColouring, legendOf, paintTriangles, type ColouredMesh } from './workbench-colouring.ts';
 import { createWorkbenchControls, drawLegend } from './workbench-controls.ts';
 import { cameraSpecOf, placeCamera as placeCameraAt, standUpright, viewAnglesOf } from './workbench-framing.ts';
-import type { MeshStats, ModelSource, WorkbenchMode, WorkbenchResponse } from './workbench-protocol.ts';
+import type { ErrorUnit, MeshStats, ModelSource, TessellationSettings, WorkbenchMode, WorkbenchResponse } from './workbench-protocol.ts';
+import { finiteMaximum } from './workbench-finite.ts';
+import { MeasurePool } from './workbench-measure-pool.ts';
 import { FILE_MODEL, meshDependsOnView as dependsOnView, settingsOf, stateFrom, type WorkbenchState } from './workbench-state.ts';
 
 const FOV_DEG = 35;
@@ -91,7 +93,7 @@ interface ShownMesh extends ColouredMesh {
  * for seconds uploading and drawing more; a GPU draws every mesh the worker makes (its caps are
  * 2^19 triangles for mixed, about 2^22 for uniform).
  */
-const SOFTWARE_DRAW_LIMIT = 25_000;
+const SOFTWARE_DRAW_LIMIT = 12_000;
 const GPU_DRAW_LIMIT = 1 << 23;
 
 function drawLimitFor(renderer: FigureContext['renderer']): number {
@@ -310,7 +312,71 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     meshArrived = false;
     setBusy(true);
     const requestedMode = state.mode;
-    meshChannel.send({ kind: 'mesh', model: model.source, settings: settings(), camera: cameraSpec(), drawLimit }, (response) => onMeshResponse(response, requestedMode));
+    pool.stop();
+    const request = { model: model.source, settings: settings(), camera: cameraSpec() };
+    awaiting.edges = true;
+    awaiting.error = true;
+    meshChannel.send({ kind: 'mesh', ...request, drawLimit, poolMeasure: true }, (response) => {
+      if (response.kind === 'mesh' && request.settings.displacement) measureInPool(response.mesh, request, requestedMode);
+      onMeshResponse(response, requestedMode);
+    });
+  }
+
+  // ---- the measured error: from the mesh worker, or under displacement from the pool ----------
+  const pool = new MeasurePool();
+  /** What the shown mesh still waits for: its open edges (mesh worker) and its error (worker or pool). */
+  const awaiting = { edges: false, error: false };
+
+  function showMeasureProgress(fraction: number, workers: number): void {
+    const percent = `${Math.floor(fraction * 100)} %`;
+    set.maxError(`measuring… ${percent}`);
+    const across = workers > 1 ? ` across ${workers} workers` : '';
+    set.status(`Measuring the error against the displaced surface${across}: ${percent} of the triangles.`);
+  }
+
+  function showMeasured(error: { maxError: number; meanError: number; behindNearPlane: number; unit: ErrorUnit; triangleError: Float32Array }, mode: WorkbenchMode): void {
+    if (shown && !shown.preview) {
+      shown.triangleError = error.triangleError;
+      shown.maxError = error.maxError;
+      shown.unit = error.unit;
+      paint();
+    }
+    set.maxError(formatError(error.maxError));
+    // Not measured under displacement (NaN): a dash, not "NaN".
+    set.meanError(Number.isNaN(error.meanError) ? '—' : formatError(error.meanError));
+    if (error.behindNearPlane > 0) {
+      const count = error.behindNearPlane.toLocaleString('en-US');
+      set.note(`${meshNote} ${count} triangles reach the camera’s near plane and have no size in pixels there; the max error is of the others.`.trim());
+    }
+    awaiting.error = false;
+    current = { mode, triangles: shown ? triangleCount(shown.mesh) : 0, maxError: error.maxError, unit: error.unit };
+    chart.setCurrent(current);
+    finishIfDone();
+  }
+
+  function finishIfDone(): void {
+    if (awaiting.edges || awaiting.error) return;
+    set.status(`Done. Errors in ${state.pixels ? 'pixels' : 'world units'}.`);
+    setBusy(false);
+  }
+
+  /** Under displacement the dense measurement goes to the pool, one range of triangles per worker. */
+  function measureInPool(mesh: Mesh, request: { model: ModelSource; settings: TessellationSettings; camera: CameraSpec }, mode: WorkbenchMode): void {
+    const unit: ErrorUnit = request.settings.pixels ? 'pixels' : 'world units';
+    pool.measure(
+      { ...request, mesh },
+      (fraction) => showMeasureProgress(fraction, pool.workers),
+      (triangleError) => {
+        const { maxError, nonFinite } = finiteMaximum(triangleError);
+        showMeasured({ maxError, meanError: NaN, behindNearPlane: nonFinite, unit, triangleError }, mode);
+      },
+      (message) => {
+        showError(`Could not measure: ${message}`);
+        set.maxError('—');
+        awaiting.error = false;
+        finishIfDone();
+      },
+    );
   }
 
   function showStats({ triangles, vertices, ms }: MeshStats): void {
@@ -344,32 +410,15 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         startWaitingChart();
         return;
       }
-      case 'measure-progress': {
-        const percent = `${Math.floor(response.fraction * 100)} %`;
-        set.maxError(`measuring… ${percent}`);
-        set.status(`Measuring the error against the displaced surface: ${percent} of the triangles.`);
+      case 'measure-progress':
+        showMeasureProgress(response.fraction, 1);
         return;
-      }
       case 'measure': {
-        if (shown && !shown.preview) {
-          shown.triangleError = response.triangleError;
-          shown.maxError = response.maxError;
-          shown.unit = response.unit;
-          paint();
-        }
-        set.maxError(formatError(response.maxError));
-        // Not measured under displacement (NaN): a dash, not "NaN".
-        set.meanError(Number.isNaN(response.meanError) ? '—' : formatError(response.meanError));
         set.openEdges(response.openEdgeCount === null ? 'not counted (too many)' : response.openEdgeCount.toLocaleString('en-US'));
         setOpenEdgeLines(response.openEdgePairs);
-        set.status(`Done. Errors in ${response.unit}.`);
-        if (response.behindNearPlane > 0) {
-          const count = response.behindNearPlane.toLocaleString('en-US');
-          set.note(`${meshNote} ${count} triangles reach the camera’s near plane and have no size in pixels there; the max error is of the others.`.trim());
-        }
-        setBusy(false);
-        current = { mode, triangles: shown ? triangleCount(shown.mesh) : 0, maxError: response.maxError, unit: response.unit };
-        chart.setCurrent(current);
+        awaiting.edges = false;
+        if (!response.errorPending) showMeasured(response, mode);
+        else finishIfDone();
         return;
       }
       case 'failed':
@@ -542,6 +591,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       meshChannel.stop();
       chartChannel.stop();
       parseChannel.stop();
+      pool.stop();
       orbit.dispose();
       chart.dispose();
       disposeObject(scene);

@@ -30,6 +30,7 @@ import type {
   WorkbenchResponse,
 } from './workbench-protocol.ts';
 import { displayArrays, displayTransferables } from './workbench-display.ts';
+import { finiteMaximum } from './workbench-finite.ts';
 import { PROCEDURAL_MAP_SIZE, proceduralHeightField } from '../../tess/displacement/procedural-fields.ts';
 
 /** Accepted sub-rectangles at most: keeps one result within what a laptop's GPU draws smoothly. */
@@ -295,21 +296,6 @@ function openEdgePairs(mesh: Mesh): Float32Array {
   return pairs;
 }
 
-/**
- * The largest finite entry, and how many are not finite: in pixels, a triangle that reaches the
- * camera's near plane has no size on screen (worldToPixels gives Infinity), so it is counted apart.
- */
-export function finiteMaximum(values: Float32Array): { maxError: number; nonFinite: number } {
-  let maxError = 0;
-  let nonFinite = 0;
-  for (let k = 0; k < values.length; k++) {
-    const v = values[k]!;
-    if (!Number.isFinite(v)) nonFinite++;
-    else if (v > maxError) maxError = v;
-  }
-  return { maxError, nonFinite };
-}
-
 function messageOf(error: unknown): string {
   if (error instanceof TessInputError) return error.message;
   return `unexpected failure: ${error instanceof Error ? error.message : String(error)}`;
@@ -341,8 +327,12 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
         const kept: Mesh = { normals: new Float32Array(0), positions: mesh.positions.slice(), params: mesh.params.slice(), patchIds: mesh.patchIds.slice(), indices: mesh.indices.slice() };
         const display = displayArrays(mesh, request.drawLimit);
         post({ kind: 'mesh', id, final: false, mesh, display, triangleDepth, stats }, [...meshTransferables(mesh), ...displayTransferables(display), triangleDepth.buffer]);
-        // Under displacement the dense measurement takes seconds: say how far it is.
-        const error = measure(patches, kept, request.settings, camera, (fraction) => post({ kind: 'measure-progress', id, final: false, fraction }));
+        // Under displacement the dense measurement takes seconds: say how far it is, or leave it
+        // to the page's pool of workers.
+        const pooled = request.poolMeasure && request.settings.displacement !== null;
+        const error: ErrorMeasure = pooled
+          ? { maxError: 0, meanError: NaN, triangleMax: new Float32Array(0) }
+          : measure(patches, kept, request.settings, camera, (fraction) => post({ kind: 'measure-progress', id, final: false, fraction }));
         const unit: ErrorUnit = request.settings.pixels ? 'pixels' : 'world units';
         const { maxError, nonFinite } = finiteMaximum(error.triangleMax);
         const open = triangleCount(kept) <= OPEN_EDGE_TRIANGLE_LIMIT ? openEdgePairs(kept) : null;
@@ -358,11 +348,20 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
             behindNearPlane: nonFinite,
             unit,
             triangleError: error.triangleMax,
+            errorPending: pooled,
             openEdgeCount: open ? open.length / 6 : null,
             openEdgePairs: openEdgePairsArray,
           },
           [error.triangleMax.buffer as ArrayBuffer, openEdgePairsArray.buffer as ArrayBuffer],
         );
+        return;
+      }
+      case 'measure-part': {
+        const patches = patchesOf(request.model);
+        const error = measure(patches, request.mesh, request.settings, makeCamera(request.camera), (fraction) =>
+          post({ kind: 'measure-progress', id, final: false, fraction }),
+        );
+        post({ kind: 'measure-part', id, final: true, triangleError: error.triangleMax }, [error.triangleMax.buffer as ArrayBuffer]);
         return;
       }
       case 'chart': {

@@ -63,6 +63,30 @@ export interface MeshRequest {
   camera: CameraSpec;
   /** Draw at most this many triangles (a bigger mesh is decimated for drawing, never for the numbers). */
   drawLimit: number;
+  /**
+   * Under displacement, leave the dense measurement to the page's pool of workers (measure-part
+   * requests, one range of triangles each): the measure answer then has errorPending.
+   */
+  poolMeasure: boolean;
+}
+
+/** One range of a mesh's triangles to measure against the displaced surface (the page splits the mesh across a pool). */
+export interface MeasurePartRequest {
+  kind: 'measure-part';
+  id: number;
+  model: ModelSource;
+  settings: TessellationSettings;
+  camera: CameraSpec;
+  /** The whole mesh's vertices, with only this range's triangles in indices. */
+  mesh: Mesh;
+}
+
+export interface MeasurePartResponse {
+  kind: 'measure-part';
+  id: number;
+  final: true;
+  /** Per triangle of the range: its largest sampled deviation. */
+  triangleError: Float32Array;
 }
 
 export interface ChartRequest {
@@ -79,7 +103,7 @@ export interface ParseRequest {
   text: string;
 }
 
-export type WorkbenchRequest = MeshRequest | ChartRequest | ParseRequest;
+export type WorkbenchRequest = MeshRequest | MeasurePartRequest | ChartRequest | ParseRequest;
 
 export interface MeshStats {
   triangles: number;
@@ -127,6 +151,8 @@ export interface MeasureResponse {
   behindNearPlane: number;
   /** Per triangle: its largest sampled deviation. */
   triangleError: Float32Array;
+  /** The displaced error is being measured by the page's pool (the error fields are empty until it is done). */
+  errorPending: boolean;
   /**
    * Edges used by one triangle only after welding by position: cracks, and the model's own
    * openings. Null when the mesh is too big to check quickly.
@@ -203,5 +229,6 @@ export type WorkbenchResponse =
   | MeasureResponse
   | ChartProgressResponse
   | ChartResponse
+  | MeasurePartResponse
   | ParsedResponse
   | FailedResponse;

@@ -28,17 +28,17 @@ describe('workbench colouring', () => {
     paintTriangles(out, twoTriangles(), 'patch', PLAIN);
     for (const tri of [0, 1]) {
       const o = tri * 9;
-      expect([...out.slice(o + 3, o + 6)]).toEqual([...out.slice(o, o + 3)]);
-      expect([...out.slice(o + 6, o + 9)]).toEqual([...out.slice(o, o + 3)]);
+      expect(Array.from(out.slice(o + 3, o + 6))).toEqual(Array.from(out.slice(o, o + 3)));
+      expect(Array.from(out.slice(o + 6, o + 9))).toEqual(Array.from(out.slice(o, o + 3)));
     }
     // Different patches, different colours.
-    expect([...out.slice(0, 3)]).not.toEqual([...out.slice(9, 12)]);
+    expect(Array.from(out.slice(0, 3))).not.toEqual(Array.from(out.slice(9, 12)));
   });
 
   it('plain is the given colour; depth spans up to the deepest triangle', () => {
     const out = new Float32Array(18);
     paintTriangles(out, twoTriangles(), 'plain', PLAIN);
-    expect([...out.slice(9, 12)].map((v) => Number(v.toFixed(5)))).toEqual([0.1, 0.2, 0.3]);
+    expect(Array.from(out.slice(9, 12)).map((v) => Number(v.toFixed(5)))).toEqual([0.1, 0.2, 0.3]);
     expect(paintTriangles(out, twoTriangles(), 'depth', PLAIN)).toBe(3);
   });
 
@@ -53,7 +53,7 @@ describe('workbench colouring', () => {
     expect(legend.swatches).toHaveLength(5);
     const out = new Float32Array(18);
     paintTriangles(out, measured, 'error', PLAIN);
-    expect([...out.slice(0, 3)]).not.toEqual([...out.slice(9, 12)]);
+    expect(Array.from(out.slice(0, 3))).not.toEqual(Array.from(out.slice(9, 12)));
   });
 
   it('the legend names the patches (four swatches, then …) and the depths present', () => {

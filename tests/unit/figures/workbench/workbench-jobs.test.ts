@@ -4,7 +4,9 @@
  * the chart's sweeps, and bad input reported as a message.
  */
 import { describe, expect, it } from 'vitest';
-import { DEPTH_NOT_FOUND, finiteMaximum, runWorkbenchJob } from '../../../../src/figures/workbench/workbench-jobs.ts';
+import { DEPTH_NOT_FOUND, runWorkbenchJob } from '../../../../src/figures/workbench/workbench-jobs.ts';
+import { finiteMaximum } from '../../../../src/figures/workbench/workbench-finite.ts';
+import { triangleRanges } from '../../../../src/figures/workbench/workbench-measure-pool.ts';
 import { decimatedTriangles, displayArrays } from '../../../../src/figures/workbench/workbench-display.ts';
 import type { CameraSpec } from '../../../../src/tess/core/camera.ts';
 import type {
@@ -43,7 +45,7 @@ function run(request: WorkbenchRequest): { responses: WorkbenchResponse[]; trans
 }
 
 function meshJob(settings: Partial<TessellationSettings>, name: 'teapot' | 'flat' | 'wave' = 'teapot'): { mesh: MeshResponse; measure: MeasureResponse; transfers: Transferable[][] } {
-  const { responses, transfers } = run({ kind: 'mesh', id: 7, model: { kind: 'named', name }, settings: { ...SETTINGS, ...settings }, camera: CAMERA, drawLimit: 1 << 20 });
+  const { responses, transfers } = run({ kind: 'mesh', id: 7, model: { kind: 'named', name }, settings: { ...SETTINGS, ...settings }, camera: CAMERA, drawLimit: 1 << 20, poolMeasure: false });
   // Under displacement the measure is preceded by its progress (fractions rising to 1).
   const progress = responses.filter((r) => r.kind === 'measure-progress').map((r) => r.fraction);
   expect(progress.every((f, k) => k === 0 || f > progress[k - 1]!)).toBe(true);
@@ -140,7 +142,7 @@ describe('workbench jobs', () => {
     expect(parsed).toHaveLength(1);
     expect(parsed[0]!.kind).toBe('failed');
     expect((parsed[0] as { message: string }).message).toMatch(/^line 4: /);
-    const failed = run({ kind: 'mesh', id: 2, model: { kind: 'named', name: 'teapot' }, settings: { ...SETTINGS, tolerance: 0 }, camera: CAMERA, drawLimit: 1 << 20 }).responses;
+    const failed = run({ kind: 'mesh', id: 2, model: { kind: 'named', name: 'teapot' }, settings: { ...SETTINGS, tolerance: 0 }, camera: CAMERA, drawLimit: 1 << 20, poolMeasure: false }).responses;
     expect(failed.map((r) => r.kind)).toEqual(['failed']);
     expect((failed[0] as { message: string }).message).toContain('tolerance must be > 0');
   });
@@ -149,7 +151,7 @@ describe('workbench jobs', () => {
     const parsed = run({ kind: 'parse', id: 1, text: '1\n1 1\n0 0 0\n1 0 0\n0 1 0\n1 1 1\n' }).responses[0]!;
     expect(parsed.kind).toBe('parsed');
     const patches = parsed.kind === 'parsed' ? parsed.patches : [];
-    const { responses } = run({ kind: 'mesh', id: 2, model: { kind: 'patches', patches }, settings: { ...SETTINGS, mode: 'uniform', segments: 3 }, camera: CAMERA, drawLimit: 1 << 20 });
+    const { responses } = run({ kind: 'mesh', id: 2, model: { kind: 'patches', patches }, settings: { ...SETTINGS, mode: 'uniform', segments: 3 }, camera: CAMERA, drawLimit: 1 << 20, poolMeasure: false });
     expect((responses[0] as MeshStatsResponse).stats.triangles).toBe(18);
   });
 
@@ -166,7 +168,7 @@ describe('workbench jobs', () => {
     // The drawn corners are the mesh's own.
     const first = drawn[drawn.length - 1]!;
     const v = mesh.mesh.indices[first * 3]!;
-    expect([...display.positions.slice((drawn.length - 1) * 9, (drawn.length - 1) * 9 + 3)]).toEqual([...mesh.mesh.positions.slice(v * 3, v * 3 + 3)]);
+    expect(Array.from(display.positions.slice((drawn.length - 1) * 9, (drawn.length - 1) * 9 + 3))).toEqual(Array.from(mesh.mesh.positions.slice(v * 3, v * 3 + 3)));
     expect(displayArrays(mesh.mesh, triangles).drawn).toBeNull();
     expect(decimatedTriangles(100, 100)).toBeNull();
   });
@@ -182,6 +184,33 @@ describe('workbench jobs with displacement', () => {
     source: { kind: 'procedural', name, seed: 1 },
     amplitude,
     rule,
+  });
+
+  it('measured in parts (the page\'s pool), joined in order, gives the single worker\'s errors', { tags: ['slow'] }, () => {
+    const settings = { ...SETTINGS, mode: 'adaptive' as const, displacement: displaced('spike') };
+    const { mesh, measure } = meshJob(settings, 'wave');
+    const ranges = triangleRanges(mesh.stats.triangles, 3);
+    expect(ranges.length).toBeGreaterThanOrEqual(1);
+    expect(ranges[0]![0]).toBe(0);
+    expect(ranges.at(-1)![1]).toBe(mesh.stats.triangles);
+    const joined = new Float32Array(mesh.stats.triangles);
+    for (const [first, end] of ranges) {
+      const part = { ...mesh.mesh, indices: mesh.mesh.indices.slice(first * 3, end * 3) };
+      const answer = run({ kind: 'measure-part', id: 9, model: { kind: 'named', name: 'wave' }, settings, camera: CAMERA, mesh: part }).responses.at(-1)!;
+      expect(answer.kind).toBe('measure-part');
+      if (answer.kind === 'measure-part') joined.set(answer.triangleError, first);
+    }
+    expect(joined).toEqual(measure.triangleError);
+    // With the pool, the mesh worker leaves the error to it and says so.
+    const pooled = run({ kind: 'mesh', id: 8, model: { kind: 'named', name: 'wave' }, settings, camera: CAMERA, drawLimit: 1 << 20, poolMeasure: true }).responses.at(-1)!;
+    expect(pooled.kind === 'measure' && pooled.errorPending).toBe(true);
+    expect(pooled.kind === 'measure' && pooled.triangleError.length).toBe(0);
+  });
+
+  it('splits a mesh into at most one range per worker, none tiny', () => {
+    expect(triangleRanges(100, 8)).toEqual([[0, 100]]);
+    expect(triangleRanges(10_000, 4)).toEqual([[0, 2500], [2500, 5000], [5000, 7500], [7500, 10_000]]);
+    expect(triangleRanges(5000, 8)).toHaveLength(2);
   });
 
   it('refines more where the map has detail: adaptive with the mipmap rule, spike and bumps', { tags: ['slow'] }, () => {
