@@ -92,12 +92,12 @@ export interface Legend {
   decimation: string | null;
 }
 
-/** What the figure says when it draws only part of a big mesh. */
+/** What the figure says when it draws a coarser stand-in for a big mesh (workbench-display.ts). */
 export function decimationNote(shown: ColouredMesh): string | null {
   if (!shown.drawn) return null;
   const total = shown.mesh.indices.length / 3;
   const count = (n: number): string => n.toLocaleString('en-US');
-  return `Decimated preview: ${count(shown.drawn.length)} of ${count(total)} triangles drawn, in runs, so the page stays responsive; the numbers are of the whole mesh.`;
+  return `Preview: ${count(shown.drawn.length)} of ${count(total)} triangles drawn; the numbers are of all of them.`;
 }
 
 /** How many patch colours the legend shows before "…". */

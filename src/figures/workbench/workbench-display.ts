@@ -4,15 +4,11 @@
  * big meshes, so the page only uploads buffers; pure typed-array code, no three.js.
  *
  * A mesh bigger than the page can upload and draw without stalling (the software renderer of the
- * browser tests is the floor) is decimated for drawing: whole runs of consecutive triangles (a
- * leaf's or sub-patch's triangles are written together, so a run is a piece of surface) are kept
- * at a regular stride, and the figure says so. Counts and errors are always of the whole mesh.
+ * browser tests is the floor) is decimated for drawing by vertex clustering (decimate, below),
+ * and the figure says so. Counts and errors are always of the whole mesh.
  */
 import { triangleCount, type Mesh } from '../../tess/core/mesh.ts';
 import { meshEdgePairs } from '../../view/mesh-geometry.ts';
-
-/** Consecutive triangles kept or skipped together when decimating. */
-const DECIMATION_RUN = 64;
 
 export interface DisplayArrays {
   /** 9 floats per drawn triangle: its three corners. */
@@ -20,27 +16,70 @@ export interface DisplayArrays {
   normals: Float32Array;
   /** Every drawn triangle's edges as segment pairs, for the wireframe. */
   edgePairs: Float32Array;
-  /** The mesh triangle each drawn triangle is, when decimated; null when every triangle is drawn. */
+  /** The mesh triangle each drawn triangle stands for, when decimated; null when every triangle is drawn. */
   drawn: Uint32Array | null;
 }
 
-/** The mesh triangles to draw, at most `limit` of them, in runs; null for all of them. */
-export function decimatedTriangles(triangles: number, limit: number): Uint32Array | null {
+/** A decimated mesh for drawing: which mesh triangles are kept, and each corner's stand-in vertex. */
+export interface Decimation {
+  triangles: Uint32Array;
+  /** Per kept triangle, its three corners' representative vertices (3 per triangle). */
+  corners: Uint32Array;
+}
+
+/**
+ * Vertex clustering in each patch's (s, t) square: a G × G grid of cells per patch, every vertex
+ * moved to its cell's first vertex, and a triangle kept when its corners fall in three different
+ * cells (once per triple of cells). What remains is a coarse mesh made of the mesh's own
+ * triangles and vertices that still covers the surface, with G chosen so it has at most about
+ * `limit` triangles. Null when the mesh is within the limit already.
+ */
+export function decimate(mesh: Mesh, limit: number): Decimation | null {
+  const triangles = triangleCount(mesh);
   if (triangles <= limit) return null;
-  const runs = Math.ceil(triangles / DECIMATION_RUN);
-  const keptRuns = Math.max(1, Math.floor(limit / DECIMATION_RUN));
-  const stride = Math.ceil(runs / keptRuns);
-  const kept: number[] = [];
-  for (let run = 0; run < runs; run += stride) {
-    for (let tri = run * DECIMATION_RUN; tri < Math.min(triangles, (run + 1) * DECIMATION_RUN); tri++) kept.push(tri);
+  const { params, patchIds, indices } = mesh;
+  let patches = 0;
+  for (let v = 0; v < patchIds.length; v++) patches = Math.max(patches, patchIds[v]! + 1);
+  // A G × G grid makes at most 2 G² triangles per patch.
+  for (let grid = Math.max(1, Math.floor(Math.sqrt(limit / (2 * Math.max(1, patches))))); grid >= 1; grid = Math.floor(grid * 0.8)) {
+    const result = clusterAt(grid, params, patchIds, indices);
+    if (result.triangles.length <= limit || grid === 1) return result;
   }
-  return Uint32Array.from(kept);
+  return clusterAt(1, params, patchIds, indices);
+}
+
+function clusterAt(grid: number, params: Float32Array, patchIds: Uint32Array, indices: Uint32Array): Decimation {
+  const cellOf = new Float64Array(patchIds.length);
+  const representative = new Map<number, number>();
+  const rep = new Uint32Array(patchIds.length);
+  for (let v = 0; v < patchIds.length; v++) {
+    const i = Math.min(grid - 1, Math.floor(params[v * 2]! * grid));
+    const j = Math.min(grid - 1, Math.floor(params[v * 2 + 1]! * grid));
+    const cell = (patchIds[v]! * grid + i) * grid + j;
+    cellOf[v] = cell;
+    let r = representative.get(cell);
+    if (r === undefined) representative.set(cell, (r = v));
+    rep[v] = r;
+  }
+  const seen = new Set<string>();
+  const kept: number[] = [];
+  const corners: number[] = [];
+  for (let tri = 0; tri < indices.length / 3; tri++) {
+    const a = indices[tri * 3]!, b = indices[tri * 3 + 1]!, c = indices[tri * 3 + 2]!;
+    const ca = cellOf[a]!, cb = cellOf[b]!, cc = cellOf[c]!;
+    if (ca === cb || cb === cc || ca === cc) continue;
+    const key = [ca, cb, cc].toSorted((x, y) => x - y).join(',');
+    if (seen.has(key)) continue;
+    seen.add(key);
+    kept.push(tri);
+    corners.push(rep[a]!, rep[b]!, rep[c]!);
+  }
+  return { triangles: Uint32Array.from(kept), corners: Uint32Array.from(corners) };
 }
 
 export function displayArrays(mesh: Mesh, limit = Infinity): DisplayArrays {
-  const drawn = decimatedTriangles(triangleCount(mesh), limit);
-  const indices = drawn ? new Uint32Array(drawn.length * 3) : mesh.indices;
-  if (drawn) drawn.forEach((tri, k) => indices.set(mesh.indices.subarray(tri * 3, tri * 3 + 3), k * 3));
+  const decimation = decimate(mesh, limit);
+  const indices = decimation ? decimation.corners : mesh.indices;
   const corners = indices.length;
   const positions = new Float32Array(corners * 3);
   const normals = new Float32Array(corners * 3);
@@ -51,7 +90,7 @@ export function displayArrays(mesh: Mesh, limit = Infinity): DisplayArrays {
       normals[k * 3 + c] = mesh.normals[v + c]!;
     }
   }
-  return { positions, normals, edgePairs: meshEdgePairs({ ...mesh, indices }), drawn };
+  return { positions, normals, edgePairs: meshEdgePairs({ ...mesh, indices }), drawn: decimation?.triangles ?? null };
 }
 
 export function displayTransferables(display: DisplayArrays): ArrayBuffer[] {

@@ -7,7 +7,7 @@ import { describe, expect, it } from 'vitest';
 import { DEPTH_NOT_FOUND, runWorkbenchJob } from '../../../../src/figures/workbench/workbench-jobs.ts';
 import { finiteMaximum } from '../../../../src/figures/workbench/workbench-finite.ts';
 import { triangleRanges } from '../../../../src/figures/workbench/workbench-measure-pool.ts';
-import { decimatedTriangles, displayArrays } from '../../../../src/figures/workbench/workbench-display.ts';
+import { decimate, displayArrays } from '../../../../src/figures/workbench/workbench-display.ts';
 import type { CameraSpec } from '../../../../src/tess/core/camera.ts';
 import type {
   ChartResponse,
@@ -155,22 +155,23 @@ describe('workbench jobs', () => {
     expect((responses[0] as MeshStatsResponse).stats.triangles).toBe(18);
   });
 
-  it('decimates a mesh for drawing in whole runs of triangles, and says which triangles it drew', () => {
+  it('decimates a big mesh for drawing into a coarser mesh of its own triangles and vertices', () => {
     const { mesh } = meshJob({ mode: 'uniform', segments: 16 });
     const triangles = mesh.stats.triangles;
     const display = displayArrays(mesh.mesh, 3000);
-    expect(display.drawn).not.toBeNull();
     const drawn = display.drawn!;
     expect(drawn.length).toBeLessThanOrEqual(3000);
-    expect(drawn.length).toBeGreaterThan(1500);
+    expect(drawn.length).toBeGreaterThan(1000);
     expect(display.positions.length).toBe(drawn.length * 9);
     expect(drawn.every((tri, k) => tri < triangles && (k === 0 || tri > drawn[k - 1]!))).toBe(true);
-    // The drawn corners are the mesh's own.
-    const first = drawn[drawn.length - 1]!;
-    const v = mesh.mesh.indices[first * 3]!;
-    expect(Array.from(display.positions.slice((drawn.length - 1) * 9, (drawn.length - 1) * 9 + 3))).toEqual(Array.from(mesh.mesh.positions.slice(v * 3, v * 3 + 3)));
+    // Every drawn corner is one of the mesh's vertices, and every patch is still drawn.
+    const vertices = new Set<string>();
+    for (let v = 0; v < mesh.mesh.positions.length / 3; v++) vertices.add(Array.from(mesh.mesh.positions.slice(v * 3, v * 3 + 3)).join());
+    for (let k = 0; k < display.positions.length / 3; k++) expect(vertices.has(Array.from(display.positions.slice(k * 3, k * 3 + 3)).join())).toBe(true);
+    const patches = new Set(Array.from(drawn, (tri) => mesh.mesh.patchIds[mesh.mesh.indices[tri * 3]!]));
+    expect(patches.size).toBe(32);
     expect(displayArrays(mesh.mesh, triangles).drawn).toBeNull();
-    expect(decimatedTriangles(100, 100)).toBeNull();
+    expect(decimate(mesh.mesh, triangles)).toBeNull();
   });
 
   it('keeps the largest finite error apart from the triangles with no size in pixels', () => {
