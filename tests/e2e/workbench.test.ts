@@ -21,9 +21,11 @@ const WORKBENCH = '.workbench';
 const SLOW_TEST_MS = 150_000;
 const TRIANGLES = '[data-stat="triangles"]';
 
-/** Waits until the worker's answer (mesh and measured error) is on screen, then for a drawn frame. */
+/** Waits until the worker's answers (mesh, measured error, chart) are on screen, then for a drawn frame. */
 async function waitForResult(page: Page): Promise<void> {
   await page.waitForSelector(`${WORKBENCH}[data-workbench-state="done"]`, { timeout: 30_000 });
+  // The chart is computed after the mesh; the figure region is aria-busy until both are drawn.
+  await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy="true"]'), undefined, { timeout: 60_000 });
   await page.evaluate(() => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))));
 }
 

@@ -10,28 +10,12 @@
  *
  * This module orchestrates; the parts are: workbench-state.ts (state and worker settings),
  * workbench-controls.ts (controls, numbers, legend DOM), workbench-colouring.ts (colours and
- * legend, pure), workbench-framing.ts (camera framing), workbench-jobs.ts (the worker's jobs).
+ * legend, pure), workbench-framing.ts (camera framing), workbench-view.ts (the mesh in the view,
+ * the draw limit), workbench-measure-pool.ts (the displaced measurement across workers) and
+ * workbench-jobs.ts (the worker's jobs).
  */
-import {
-  AmbientLight,
-  BufferAttribute,
-  BufferGeometry,
-  Color,
-  DirectionalLight,
-  DoubleSide,
-  LineBasicMaterial,
-  LineSegments,
-  Mesh as ThreeMesh,
-  MeshLambertMaterial,
-  PerspectiveCamera,
-  Scene,
-  Group,
-  type Vector3,
-} from 'three';
+import { AmbientLight, DirectionalLight, Group, PerspectiveCamera, Scene, type Vector3 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { LineSegments2 } from 'three/addons/lines/LineSegments2.js';
-import { LineSegmentsGeometry } from 'three/addons/lines/LineSegmentsGeometry.js';
-import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
 import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
@@ -41,12 +25,11 @@ import { getModel, isModelName, type UpAxis } from '../../tess/patches/models/in
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import type { ViewRect } from '../../view/viewports.ts';
-import { ROLE } from '../../view/palette.ts';
 import { createErrorChart, formatError, type CurrentPoint } from './error-chart.ts';
 import { WorkbenchChannel } from './workbench-client.ts';
 import { displayArrays, type DisplayArrays } from './workbench-display.ts';
-import { effectiveColouring, legendOf, paintTriangles, type ColouredMesh } from './workbench-colouring.ts';
-import { createWorkbenchControls, drawLegend } from './workbench-controls.ts';
+import { createWorkbenchControls } from './workbench-controls.ts';
+import { createMeshView, drawLimitFor, type Look, type ShownMesh } from './workbench-view.ts';
 import { cameraSpecOf, placeCamera as placeCameraAt, standUpright, viewAnglesOf } from './workbench-framing.ts';
 import type { ErrorUnit, MeshStats, ModelSource, TessellationSettings, WorkbenchMode, WorkbenchResponse } from './workbench-protocol.ts';
 import { finiteMaximum } from './workbench-finite.ts';
@@ -57,9 +40,6 @@ const FOV_DEG = 35;
 /** Orbiting re-tessellates once the camera rests this long (pixel tolerances depend on the view). */
 const RETESSELLATE_DELAY_MS = 160;
 const CHART_DELAY_MS = 450;
-/** Up to this many triangles the wireframe is drawn at full strength, beyond it fainter. */
-const WIRE_FULL_TRIANGLES = 3000;
-const WIRE_OPACITY = 0.55;
 /** The instant preview (drawn while the worker starts) is a coarse uniform grid, if small enough. */
 const PREVIEW_SEGMENTS = 4;
 const PREVIEW_MAX_PATCHES = 4000;
@@ -82,27 +62,6 @@ interface ModelInfo {
   upAxis: UpAxis;
 }
 
-/** A mesh as the 3D view draws it: one vertex per triangle corner, so colours can be per triangle. */
-interface ShownMesh extends ColouredMesh {
-  mesh: Mesh;
-  mode: WorkbenchMode;
-}
-
-/**
- * Triangles drawn at most. The software renderer (no GPU, as in the browser tests) blocks the page
- * for seconds uploading and drawing more; a GPU draws every mesh the worker makes (its caps are
- * 2^19 triangles for mixed, about 2^22 for uniform).
- */
-const SOFTWARE_DRAW_LIMIT = 12_000;
-const GPU_DRAW_LIMIT = 1 << 23;
-
-function drawLimitFor(renderer: FigureContext['renderer']): number {
-  const gl = renderer.getContext();
-  const info = gl.getExtension('WEBGL_debug_renderer_info');
-  const name = String(info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER));
-  return /swiftshader|llvmpipe|softpipe|software/i.test(name) ? SOFTWARE_DRAW_LIMIT : GPU_DRAW_LIMIT;
-}
-
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
   let state = stateFrom(initial);
   const drawLimit = drawLimitFor(ctx.renderer);
@@ -121,19 +80,6 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   camera.add(headlight);
   const modelGroup = new Group();
   scene.add(modelGroup);
-  // The teapot's lid and body do not close, so the inside shows: both sides are drawn.
-  const surfaceMaterial = new MeshLambertMaterial({ vertexColors: true, side: DoubleSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 });
-  const surface = new ThreeMesh(new BufferGeometry(), surfaceMaterial);
-  // One-pixel GL lines: the same look as a 1 px LineMaterial, but one vertex pair per edge and no
-  // instanced quads, which the software renderer draws many times slower.
-  const wireMaterial = new LineBasicMaterial({ color: ROLE.wire, transparent: true, opacity: WIRE_OPACITY });
-  const wire = new LineSegments(new BufferGeometry(), wireMaterial);
-  // Edges only one triangle uses: with stitching off these are the cracks, drawn thick so a
-  // sub-pixel gap shows; the model's own openings (the teapot's lid rim, the spout's mouth) too.
-  const openEdgeLines = new LineSegments2(new LineSegmentsGeometry(), new LineMaterial({ color: ROLE.fail, linewidth: 3, worldUnits: false }));
-  openEdgeLines.visible = false;
-  modelGroup.add(surface, wire, openEdgeLines);
-
   const orbit = new OrbitControls(camera, ctx.canvas);
   orbit.enableDamping = false;
   // The elevation parameter's range (±85°): straight down, "up" would be parallel to the view.
@@ -210,64 +156,22 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const meshDependsOnView = () => dependsOnView(state);
 
   // ---- the mesh in the view -----------------------------------------------------------------
-  let shown: ShownMesh | null = null;
-
+  const view = createMeshView(modelGroup, legend);
+  const look = (): Look => ({ colour: state.colour, wireframe: state.wireframe, cracksPossible: state.mode !== 'uniform' && !state.stitch, patchCount: model.patches.length });
   function showMesh(next: ShownMesh, display: DisplayArrays): void {
-    shown = next;
-    const geometry = new BufferGeometry();
-    geometry.setAttribute('position', new BufferAttribute(display.positions, 3));
-    geometry.setAttribute('normal', new BufferAttribute(display.normals, 3));
-    geometry.setAttribute('color', new BufferAttribute(new Float32Array(display.positions.length), 3));
-    geometry.computeBoundingSphere();
-    surface.geometry.dispose();
-    surface.geometry = geometry;
-    const wireGeometry = new BufferGeometry();
-    wireGeometry.setAttribute('position', new BufferAttribute(display.edgePairs, 3));
-    wire.geometry.dispose();
-    wire.geometry = wireGeometry;
-    paint();
+    view.show(next, display, look());
+    ctx.requestRender();
   }
-
   function setOpenEdgeLines(pairs: Float32Array): void {
-    const geometry = new LineSegmentsGeometry();
-    if (pairs.length >= 6) geometry.setPositions(pairs);
-    openEdgeLines.geometry.dispose();
-    openEdgeLines.geometry = geometry;
-    openEdgePairCount = pairs.length / 6;
-    paint();
+    view.setOpenEdges(pairs, look());
+    ctx.requestRender();
   }
-  let openEdgePairCount = 0;
-
-  /** The cracks are shown when they can exist: adaptive or mixed with stitching off. */
-  function showsCracks(): boolean {
-    return state.mode !== 'uniform' && !state.stitch && openEdgePairCount > 0;
-  }
-
-  const plainColour = new Color(ROLE.surface); // linear floats, as the color attribute wants
-  /** Colours and wireframe for the current display settings (no new geometry). */
-  let painted: { shown: ShownMesh; colouring: string; error: Float32Array | null; colours: BufferAttribute } | null = null;
   function paint(): void {
-    if (!shown) return;
-    const colours = surface.geometry.getAttribute('color') as BufferAttribute | undefined;
-    if (!colours) return;
-    // Filling and uploading the colours costs time on a big mesh: only when they change.
-    const colouring = effectiveColouring(state.colour, shown);
-    const painting = { shown, colouring, error: colouring === 'error' ? shown.triangleError : null, colours };
-    if (!painted || Object.entries(painting).some(([key, value]) => painted![key as keyof typeof painting] !== value)) {
-      paintTriangles(colours.array as Float32Array, shown, colouring, [plainColour.r, plainColour.g, plainColour.b]);
-      colours.needsUpdate = true;
-      painted = painting;
-    }
-    const triangles = triangleCount(shown.mesh);
-    wire.visible = state.wireframe;
-    openEdgeLines.visible = showsCracks();
-    // Many small triangles would paint the surface in the wire's colour: fade the wire as they multiply.
-    wireMaterial.opacity = Math.min(WIRE_OPACITY, Math.max(0.12, WIRE_OPACITY * Math.sqrt(WIRE_FULL_TRIANGLES / Math.max(1, triangles))));
-    drawLegend(legend, legendOf(state.colour, shown, model.patches.length), showsCracks());
+    view.paint(look());
     ctx.requestRender();
   }
 
-// ---- jobs ---------------------------------------------------------------------------------
+  // ---- jobs ---------------------------------------------------------------------------------
   const meshChannel = new WorkbenchChannel();
   const chartChannel = new WorkbenchChannel();
   const parseChannel = new WorkbenchChannel();
@@ -335,6 +239,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   function showMeasured(error: { maxError: number; meanError: number; behindNearPlane: number; unit: ErrorUnit; triangleError: Float32Array }, mode: WorkbenchMode): void {
+    const shown = view.shown();
     if (shown && !shown.preview) {
       shown.triangleError = error.triangleError;
       shown.maxError = error.maxError;

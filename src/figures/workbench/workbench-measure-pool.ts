@@ -6,7 +6,7 @@
  * arrives about as many times sooner as there are free cores.
  */
 import { triangleCount, type Mesh } from '../../tess/core/mesh.ts';
-import { WorkerChannel } from './workbench-client.ts';
+import { WorkbenchChannel } from './workbench-client.ts';
 import type { MeasurePartRequest } from './workbench-protocol.ts';
 
 const MAX_POOL = 8;
@@ -29,7 +29,7 @@ export function triangleRanges(triangles: number, parts: number): [number, numbe
 export type MeasureJob = Omit<MeasurePartRequest, 'id' | 'kind' | 'mesh'> & { mesh: Mesh };
 
 export class MeasurePool {
-  private readonly channels: WorkerChannel[] = [];
+  private readonly channels: WorkbenchChannel[] = [];
   private generation = 0;
 
   constructor(private readonly size = poolSize()) {}
@@ -48,7 +48,7 @@ export class MeasurePool {
     const fractions = ranges.map(() => 0);
     let remaining = ranges.length;
     ranges.forEach(([first, end], k) => {
-      const channel = (this.channels[k] ??= new WorkerChannel());
+      const channel = (this.channels[k] ??= new WorkbenchChannel());
       const { positions, params, patchIds, indices } = job.mesh;
       const mesh: Mesh = { positions, params, patchIds, normals: new Float32Array(0), indices: indices.slice(first * 3, end * 3) };
       channel.send({ kind: 'measure-part', model: job.model, settings: job.settings, camera: job.camera, mesh }, (response) => {
