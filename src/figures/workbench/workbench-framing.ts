@@ -7,6 +7,7 @@ import { Matrix4, Vector3, type Object3D, type PerspectiveCamera } from 'three';
 import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import type { CameraSpec } from '../../tess/core/camera.ts';
 import type { UpAxis } from '../../tess/patches/models/index.ts';
+import { controlPointBox } from './workbench-bounds.ts';
 
 /** At zoom 1 the model's control points fill this fraction of the view. */
 const FRAME_FILL = 0.94;
@@ -27,18 +28,9 @@ export interface ViewAngles {
  * them fits the model snugly; a big file is sampled, not read whole.
  */
 export function standUpright(group: Object3D, patches: readonly BezierPatch[], upAxis: UpAxis): Vector3[] {
-  const lo = [Infinity, Infinity, Infinity];
-  const hi = [-Infinity, -Infinity, -Infinity];
-  for (const patch of patches) {
-    for (let k = 0; k < patch.points.length; k += 3) {
-      for (let c = 0; c < 3; c++) {
-        lo[c] = Math.min(lo[c]!, patch.points[k + c]!);
-        hi[c] = Math.max(hi[c]!, patch.points[k + c]!);
-      }
-    }
-  }
-  const centre = new Vector3((lo[0]! + hi[0]!) / 2, (lo[1]! + hi[1]!) / 2, (lo[2]! + hi[2]!) / 2);
-  const radius = Math.max(1e-9, Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!) / 2);
+  const { lo, hi } = controlPointBox(patches);
+  const centre = new Vector3((lo[0] + hi[0]) / 2, (lo[1] + hi[1]) / 2, (lo[2] + hi[2]) / 2);
+  const radius = Math.max(1e-9, Math.hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]) / 2);
   group.rotation.set(upAxis === 'z' ? -Math.PI / 2 : 0, 0, 0);
   group.scale.setScalar(1 / radius);
   group.position.set(0, 0, 0);

@@ -31,6 +31,7 @@ import type {
 } from './workbench-protocol.ts';
 import { displayArrays, displayTransferables } from './workbench-display.ts';
 import { finiteMaximum } from './workbench-finite.ts';
+import { boxDiagonal, controlPointBox } from './workbench-bounds.ts';
 import { PROCEDURAL_MAP_SIZE, proceduralHeightField } from '../../tess/displacement/procedural-fields.ts';
 
 /** Accepted sub-rectangles at most: keeps one result within what a laptop's GPU draws smoothly. */
@@ -222,17 +223,7 @@ const WORLD_SWEEP = [0.03, 0.01, 0.003, 0.001];
 const SUBPATCH_SWEEP = [64, 32, 16, 8];
 
 function boundingDiagonal(patches: readonly BezierPatch[]): number {
-  const lo = [Infinity, Infinity, Infinity];
-  const hi = [-Infinity, -Infinity, -Infinity];
-  for (const patch of patches) {
-    for (let k = 0; k < patch.points.length; k += 3) {
-      for (let c = 0; c < 3; c++) {
-        lo[c] = Math.min(lo[c]!, patch.points[k + c]!);
-        hi[c] = Math.max(hi[c]!, patch.points[k + c]!);
-      }
-    }
-  }
-  return Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!) || 1;
+  return boxDiagonal(controlPointBox(patches));
 }
 
 /**
