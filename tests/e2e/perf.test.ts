@@ -21,9 +21,10 @@ const lessons = compileLessons(readLessonFiles('lessons'));
 
 /**
  * The target is 2 s on a laptop; the bound asserted here is for the software renderer on a
- * shared 2-core machine, where even the tiling figure took 3 s under load.
+ * shared 2-core machine, where even the tiling figure took 3 s, and 15 s at a load average of 40.
+ * It still catches a page frozen for tens of seconds, as mixed mode at dice 16 was.
  */
-const DRAW_BOUND_MS = 20_000;
+const DRAW_BOUND_MS = 30_000;
 const LONG_TASK_MS = 200;
 /** The first load: JS the page runs before it asks for a figure (the shell and its contents). */
 const FIRST_LOAD_BUDGET_BYTES = 120 * 1024;
