@@ -234,7 +234,7 @@ function workbenchStep(params: ParamValues, change: Partial<TessellationSettings
     ...change,
   };
   const responses: WorkbenchResponse[] = [];
-  runWorkbenchJob({ kind: 'mesh', id: 1, model: { kind: 'named', name: model as 'teapot' }, settings, camera: WORKBENCH_CAMERA }, (m) => responses.push(m));
+  runWorkbenchJob({ kind: 'mesh', id: 1, model: { kind: 'named', name: model as 'teapot' }, settings, camera: WORKBENCH_CAMERA, drawLimit: Infinity, poolMeasure: false }, (m) => responses.push(m));
   return { mesh: responses.find((r): r is MeshResponse => r.kind === 'mesh')!, measure: responses.find((r): r is MeasureResponse => r.kind === 'measure')! };
 }
 const WORKBENCH_CAMERA: CameraSpec = { eye: [0, -9, 5], target: [0, 0, 1.5], up: [0, 0, 1], fovYDeg: 35, heightPx: 400 };
