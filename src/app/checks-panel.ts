@@ -5,7 +5,7 @@
  * seeded practice case (the seed goes into the link). Challenges are re-measured on every change
  * of the figure's state or its reported measurements; a met one is kept with its link.
  */
-import type { CompiledCheck, CompiledStep } from '../build/lesson-types.ts';
+import type { CompiledCheck, StepSummary } from '../build/lesson-types.ts';
 import type { FigureComputations } from '../figures/check-types.ts';
 import {
   drawPractice,
@@ -69,7 +69,7 @@ function practiceOf(check: CompiledCheck, computation: CheckComputation): Practi
 }
 
 /** The first practice generator among the step's checks: the one a link's seed is for. */
-function practiceCheck(table: ComputationTable, step: CompiledStep): PracticeGenerator | null {
+function practiceCheck(table: ComputationTable, step: StepSummary): PracticeGenerator | null {
   for (const check of step.checks) {
     const computation = table[step.figure]?.[check.computation];
     const practice = computation && computation.kind !== 'challenge' ? practiceOf(check, computation) : null;
@@ -79,7 +79,7 @@ function practiceCheck(table: ComputationTable, step: CompiledStep): PracticeGen
 }
 
 /** The figure parameters a practice seed stands for on this step, or null if the step has no practice. */
-export async function practiceParams(step: CompiledStep, seed: number): Promise<FigureParamChanges | null> {
+export async function practiceParams(step: StepSummary, seed: number): Promise<FigureParamChanges | null> {
   if (step.checks.length === 0) return null;
   const practice = practiceCheck(await loadComputations(), step);
   return practice ? drawPractice(practice, step.params, seed) : null;
@@ -94,7 +94,7 @@ function answerLabel(computation: CheckComputation, answer: string | number): st
 
 export function renderStepChecks(
   container: HTMLElement,
-  step: CompiledStep,
+  step: StepSummary,
   ids: { slug: string; stepIndex: number },
   host: LearningHost,
   progress: ProgressStore,

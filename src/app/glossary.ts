@@ -3,7 +3,6 @@
  * each lesson to its definition: a link to the glossary page with the definition as its
  * description (aria-describedby), shown on hover and on keyboard focus.
  */
-import type { CompiledLesson } from '../build/lesson-types.ts';
 
 export interface GlossaryTerm {
   id: string;
@@ -45,23 +44,21 @@ function prose(html: string): string {
 }
 
 /**
- * For each lesson, the step where each term is first used: terms[lesson][step] = term ids whose
- * first use in that lesson is in that step.
+ * For one lesson (the HTML of its steps, in order), the step where each term is first used:
+ * terms[step] = term ids whose first use in the lesson is in that step.
  */
-export function firstUses(lessons: readonly CompiledLesson[]): string[][][] {
-  return lessons.map((lesson) => {
-    const seen = new Set<string>();
-    return lesson.steps.map((step) => {
-      const text = prose(step.html);
-      const here: string[] = [];
-      for (const entry of GLOSSARY) {
-        if (!seen.has(entry.id) && entry.pattern.test(text)) {
-          seen.add(entry.id);
-          here.push(entry.id);
-        }
+export function firstUsesInLesson(stepHtml: readonly string[]): string[][] {
+  const seen = new Set<string>();
+  return stepHtml.map((html) => {
+    const text = prose(html);
+    const here: string[] = [];
+    for (const entry of GLOSSARY) {
+      if (!seen.has(entry.id) && entry.pattern.test(text)) {
+        seen.add(entry.id);
+        here.push(entry.id);
       }
-      return here;
-    });
+    }
+    return here;
   });
 }
 

@@ -3,11 +3,11 @@
  * where you left off" and the reset control, glossary links in the step text, and the pages that
  * are not steps (the course wrap-up and the glossary). app.ts calls in at a few points.
  */
-import type { CompiledLesson } from '../build/lesson-types.ts';
+import type { LessonSummary } from '../build/lesson-types.ts';
 import { formatRoute, type Route } from './route.ts';
 import type { ProgressStore } from './progress.ts';
 import { describeProgress, lessonProgress } from './lesson-progress.ts';
-import { firstUses, linkTerms, renderGlossary } from './glossary.ts';
+import { firstUsesInLesson, linkTerms, renderGlossary } from './glossary.ts';
 import { renderWrapUp } from './wrap-up.ts';
 
 export const PAGE_ROUTES = { 'wrap-up': '#/wrap-up', glossary: '#/glossary' } as const;
@@ -20,7 +20,7 @@ export function pageOfHash(hash: string): PageName | null {
 }
 
 export interface LearningShellOptions {
-  lessons: readonly CompiledLesson[];
+  lessons: readonly LessonSummary[];
   progress: ProgressStore;
   toc: HTMLElement;
   text: HTMLElement;
@@ -33,7 +33,8 @@ export interface LearningShell {
   /** The page on screen instead of a step, or null. */
   readonly page: PageName | null;
   /** After a step's text is in place: the element its checks go into (glossary links are added too). */
-  checksContainer(route: Route): HTMLElement;
+  /** Where the step's checks go, once the lesson's HTML (`stepHtml`, every step's) is in the text. */
+  checksContainer(route: Route, stepHtml: readonly string[]): HTMLElement;
   stepShown(route: Route): void;
   showPage(page: PageName): void;
   /** A step is about to show: undo what a page changed. */
@@ -42,7 +43,8 @@ export interface LearningShell {
 
 export function createLearningShell(options: LearningShellOptions): LearningShell {
   const { lessons, progress, toc, text } = options;
-  const uses = firstUses(lessons);
+  // Terms' first uses per lesson, found once its HTML has arrived (lessons load their text lazily).
+  const uses: (string[][] | undefined)[] = [];
   let page: PageName | null = null;
 
   // ---- contents: tools at the top, a progress line under each lesson's title
@@ -110,8 +112,9 @@ export function createLearningShell(options: LearningShellOptions): LearningShel
     get page() {
       return page;
     },
-    checksContainer(route) {
-      linkTerms(text, uses[route.lessonIndex]?.[route.stepIndex] ?? []);
+    checksContainer(route, stepHtml) {
+      const lessonUses = (uses[route.lessonIndex] ??= firstUsesInLesson(stepHtml));
+      linkTerms(text, lessonUses[route.stepIndex] ?? []);
       const container = document.createElement('div');
       container.className = 'step-checks';
       text.append(container);

@@ -1,5 +1,5 @@
 /** A lesson's progress as counts (steps seen, checks answered, its challenge), for the contents and the wrap-up. */
-import type { CompiledLesson } from '../build/lesson-types.ts';
+import type { LessonSummary } from '../build/lesson-types.ts';
 import type { ProgressStore } from './progress.ts';
 import { checkId } from './checks-panel.ts';
 
@@ -13,7 +13,7 @@ export interface LessonProgress {
 }
 
 /** A lesson's progress from the store: counts only, for the contents and the wrap-up. */
-export function lessonProgress(lesson: CompiledLesson, progress: ProgressStore): LessonProgress {
+export function lessonProgress(lesson: LessonSummary, progress: ProgressStore): LessonProgress {
   const state = progress.state;
   const out: LessonProgress = { visited: 0, steps: lesson.steps.length, checks: 0, answered: 0, firstTry: 0, challenge: null };
   lesson.steps.forEach((step, si) => {

@@ -2,7 +2,7 @@
  * The course wrap-up, after the last step: what the lessons covered, the student's own checks and
  * challenges (from this browser's progress), and where to read further.
  */
-import type { CompiledLesson } from '../build/lesson-types.ts';
+import type { LessonSummary } from '../build/lesson-types.ts';
 import { formatRoute } from './route.ts';
 import type { ProgressStore } from './progress.ts';
 import { describeProgress, lessonProgress } from './lesson-progress.ts';
@@ -30,7 +30,7 @@ function element<K extends keyof HTMLElementTagNameMap>(tag: K, text?: string): 
   return node;
 }
 
-export function renderWrapUp(container: HTMLElement, lessons: readonly CompiledLesson[], progress: ProgressStore): void {
+export function renderWrapUp(container: HTMLElement, lessons: readonly LessonSummary[], progress: ProgressStore): void {
   const totals = { checks: 0, answered: 0, firstTry: 0, challenges: 0, met: 0 };
   const covered = element('ol');
   covered.className = 'wrap-up-lessons';

@@ -29,3 +29,13 @@ export interface CompiledCheck {
   /** The question, rendered inline. */
   html: string;
 }
+
+/** A step without its text: what the shell needs before the lesson's HTML arrives. */
+export type StepSummary = Omit<CompiledStep, 'html'>;
+
+/** The contents' entry of a lesson (the first load carries these; the HTML comes with the lesson). */
+export interface LessonSummary {
+  slug: string;
+  title: string;
+  steps: StepSummary[];
+}

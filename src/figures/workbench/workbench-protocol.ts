@@ -61,6 +61,32 @@ export interface MeshRequest {
   model: ModelSource;
   settings: TessellationSettings;
   camera: CameraSpec;
+  /** Draw at most this many triangles (a bigger mesh is decimated for drawing, never for the numbers). */
+  drawLimit: number;
+  /**
+   * Under displacement, leave the dense measurement to the page's pool of workers (measure-part
+   * requests, one range of triangles each): the measure answer then has errorPending.
+   */
+  poolMeasure: boolean;
+}
+
+/** One range of a mesh's triangles to measure against the displaced surface (the page splits the mesh across a pool). */
+export interface MeasurePartRequest {
+  kind: 'measure-part';
+  id: number;
+  model: ModelSource;
+  settings: TessellationSettings;
+  camera: CameraSpec;
+  /** The whole mesh's vertices, with only this range's triangles in indices. */
+  mesh: Mesh;
+}
+
+export interface MeasurePartResponse {
+  kind: 'measure-part';
+  id: number;
+  final: true;
+  /** Per triangle of the range: its largest sampled deviation. */
+  triangleError: Float32Array;
 }
 
 export interface ChartRequest {
@@ -77,7 +103,7 @@ export interface ParseRequest {
   text: string;
 }
 
-export type WorkbenchRequest = MeshRequest | ChartRequest | ParseRequest;
+export type WorkbenchRequest = MeshRequest | MeasurePartRequest | ChartRequest | ParseRequest;
 
 export interface MeshStats {
   triangles: number;
@@ -88,7 +114,15 @@ export interface MeshStats {
   capNote: string | null;
 }
 
-/** First answer to a MeshRequest: the mesh, as soon as it exists. */
+/** First answer to a MeshRequest: its counts, as soon as the tessellation is done. */
+export interface MeshStatsResponse {
+  kind: 'mesh-stats';
+  id: number;
+  final: false;
+  stats: MeshStats;
+}
+
+/** Second answer: the mesh, ready to draw. */
 export interface MeshResponse {
   kind: 'mesh';
   id: number;
@@ -108,11 +142,17 @@ export interface MeasureResponse {
   kind: 'measure';
   id: number;
   final: true;
+  /** The largest finite error (triangles that reach the camera's near plane are counted apart). */
   maxError: number;
+  /** NaN when not measured (under displacement, or with triangles at the near plane). */
   meanError: number;
   unit: ErrorUnit;
+  /** In pixels: triangles that reach the camera's near plane, so have no size on screen (their error is Infinity). */
+  behindNearPlane: number;
   /** Per triangle: its largest sampled deviation. */
   triangleError: Float32Array;
+  /** The displaced error is being measured by the page's pool (the error fields are empty until it is done). */
+  errorPending: boolean;
   /**
    * Edges used by one triangle only after welding by position: cracks, and the model's own
    * openings. Null when the mesh is too big to check quickly.
@@ -146,6 +186,18 @@ export interface ChartResponse {
   series: ChartSeries[];
 }
 
+/** The chart's points so far, after each one (the sweep takes a few seconds in all). */
+export interface ChartProgressResponse {
+  kind: 'chart-progress';
+  id: number;
+  final: false;
+  unit: ErrorUnit;
+  series: ChartSeries[];
+  /** Sweep values done, of at most `total` (a sweep stops early at its triangle limit). */
+  done: number;
+  total: number;
+}
+
 export interface ParsedResponse {
   kind: 'parsed';
   id: number;
@@ -170,4 +222,13 @@ export interface FailedResponse {
   message: string;
 }
 
-export type WorkbenchResponse = MeshResponse | MeasureProgressResponse | MeasureResponse | ChartResponse | ParsedResponse | FailedResponse;
+export type WorkbenchResponse =
+  | MeshStatsResponse
+  | MeshResponse
+  | MeasureProgressResponse
+  | MeasureResponse
+  | ChartProgressResponse
+  | ChartResponse
+  | MeasurePartResponse
+  | ParsedResponse
+  | FailedResponse;
