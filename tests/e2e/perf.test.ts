@@ -182,7 +182,7 @@ describe.skipIf(!chromiumPath)('time to a first answer (software renderer)', { t
     const result = await measureLink(`#/surface-workbench/1?${query}`);
     console.log(`workbench ${query}: drawn in ${result.drawMs} ms, settled in ${result.settleMs} ms; longest task while computing ${Math.round(Math.max(0, ...result.longTasks))} ms`);
     expect(result.drawMs).toBeLessThanOrEqual(DRAW_BOUND_MS);
-    reportLongTasks(figure, result.longTasks);
+    reportLongTasks(`workbench ${query}`, result.longTasks);
   });
 
   it('reports the workbench: time to its counts, its chart, and a displaced measurement', async () => {
