@@ -9,7 +9,7 @@ import { navigationForKey, type NavigationAction } from './keys.ts';
 import { createStage, type Stage } from './stage.ts';
 import { FIGURE_CATALOG } from '../figures/catalog.ts';
 import { FIGURE_LOADERS } from '../figures/registry.ts';
-import type { FigureContext, FigureInstance } from '../figures/figure.ts';
+import type { FigureBounds, FigureContext, FigureInstance } from '../figures/figure.ts';
 
 interface MountedFigure {
   name: string;
@@ -22,9 +22,13 @@ interface MountedFigure {
 export interface TessLabDebug {
   webgl: boolean;
   ready: boolean;
+  /** 'start' on the course start page (lessonIndex and stepIndex are then -1). */
+  page: 'start' | 'step';
   figure: string | null;
   lessonIndex: number;
   stepIndex: number;
+  /** Where the figure's main object lies on screen, per view (CSS pixels, canvas origin); null if it does not say. */
+  mainBounds(): FigureBounds[] | null;
   memory(): { geometries: number; textures: number } | null;
   loseContext(): boolean;
   restoreContext(): boolean;
@@ -47,8 +51,12 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
   const elements = {
     toc: byId<HTMLElement>('toc'),
     tocToggle: document.querySelector<HTMLButtonElement>('.toc-toggle') as HTMLButtonElement,
-    layout: document.querySelector<HTMLElement>('.layout') as HTMLElement,
+    start: byId<HTMLElement>('course-start'),
+    startLessons: byId<HTMLElement>('course-lessons'),
+    startBegin: byId<HTMLAnchorElement>('course-begin'),
+    lesson: byId<HTMLElement>('lesson'),
     lessonTitle: byId<HTMLElement>('lesson-title'),
+    stepTitle: byId<HTMLElement>('step-title'),
     counter: byId<HTMLElement>('step-counter'),
     notice: byId<HTMLElement>('notice'),
     text: byId<HTMLElement>('step-text'),
@@ -85,10 +93,12 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
   const debug: TessLabDebug = {
     webgl: stage !== null,
     ready: false,
+    page: 'step',
     figure: null,
     lessonIndex: 0,
     stepIndex: 0,
     memory: () => (stage ? { ...stage.renderer.info.memory } : null),
+    mainBounds: () => mounted?.instance.mainBounds?.() ?? null,
     // three.js keeps the WEBGL_lose_context extension it got before the loss; a fresh lookup after it returns null.
     loseContext: () => {
       stage?.renderer.forceContextLoss();
@@ -125,12 +135,38 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     tocList.append(item);
   });
   elements.toc.append(tocList);
+
+  // The contents are a drawer: open on the start page, closed on a step (the figure gets the room).
+  function setDrawer(open: boolean): void {
+    document.body.classList.toggle('toc-open', open);
+    elements.tocToggle.setAttribute('aria-expanded', String(open));
+  }
   elements.tocToggle.addEventListener('click', () => {
-    const narrow = window.matchMedia('(max-width: 1000px)').matches;
-    const cls = narrow ? 'toc-open' : 'toc-hidden';
-    elements.layout.classList.toggle(cls);
-    const visible = narrow ? elements.layout.classList.contains('toc-open') : !elements.layout.classList.contains('toc-hidden');
-    elements.tocToggle.setAttribute('aria-expanded', String(visible));
+    const open = !document.body.classList.contains('toc-open');
+    setDrawer(open);
+    if (open) elements.toc.querySelector<HTMLElement>('[aria-current="step"]')?.scrollIntoView({ block: 'nearest' });
+  });
+  window.addEventListener('keydown', (event) => {
+    if (event.key !== 'Escape' || !document.body.classList.contains('toc-open') || debug.page === 'start') return;
+    setDrawer(false);
+    elements.tocToggle.focus();
+  });
+
+  // ---- course start page: one entry per lesson (a plain list others can extend, e.g. with progress)
+  elements.startBegin.href = formatRoute(lessons[0]!.slug, 0);
+  lessons.forEach((lesson, li) => {
+    const item = document.createElement('li');
+    item.className = 'course-lesson';
+    item.dataset.lesson = lesson.slug;
+    const link = document.createElement('a');
+    link.href = formatRoute(lesson.slug, 0);
+    link.textContent = lesson.title;
+    const steps = document.createElement('span');
+    steps.className = 'course-lesson-steps';
+    steps.textContent = `${lesson.steps.length} steps`;
+    item.append(link, ' ', steps);
+    item.value = li + 1;
+    elements.startLessons.append(item);
   });
 
   // ---- figure life cycle -------------------------------------------------------------------
@@ -263,17 +299,22 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     currentParams = parsed.values;
     const notices: string[] = [];
     if (route.notice) notices.push(route.notice);
-    if (parsed.problems.length > 0) notices.push(`Some figure settings in the link were changed: ${parsed.problems.join('; ')}.`);
+    if (parsed.problems.length > 0) {
+      notices.push(`Some figure settings in the link were changed: ${parsed.problems.join('; ')}.`);
+      // The address bar holds what is on screen: the clamped values, without the unknown keys.
+      const query = formatParams(schema, parsed.values, step.params);
+      history.replaceState(history.state, '', formatRoute(lesson.slug, route.stepIndex, query));
+    }
     showNotice(notices);
+    showPage('step');
 
     elements.lessonTitle.textContent = lesson.title;
     elements.counter.textContent = `Step ${route.stepIndex + 1} of ${lesson.steps.length}`;
     document.title = `${step.title} · ${lesson.title} · Tessellation Lab`;
-    const heading = document.createElement('h2');
-    heading.textContent = step.title;
+    elements.stepTitle.textContent = step.title;
     // Trusted: built from our own markdown with raw HTML turned off.
     elements.text.innerHTML = step.html;
-    elements.text.prepend(heading);
+    elements.text.scrollTop = 0;
 
     stepLinks[previous.lessonIndex]?.[previous.stepIndex]?.removeAttribute('aria-current');
     const link = stepLinks[route.lessonIndex]?.[route.stepIndex];
@@ -317,7 +358,35 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     location.hash = hash; // a history entry per step: back/forward walk the steps
   }
 
+  function showPage(page: 'start' | 'step'): void {
+    debug.page = page;
+    document.body.classList.toggle('view-start', page === 'start');
+    document.body.classList.toggle('view-step', page === 'step');
+    elements.start.hidden = page !== 'start';
+    elements.lesson.hidden = page !== 'step';
+    setDrawer(page === 'start');
+  }
+
+  function showStart(): void {
+    clearTimeout(pendingUrl);
+    showToken++;
+    disposeFigure();
+    showPage('start');
+    stepLinks[current.lessonIndex]?.[current.stepIndex]?.removeAttribute('aria-current');
+    elements.lessonTitle.textContent = '';
+    elements.counter.textContent = '';
+    document.title = 'Tessellation Lab';
+    debug.lessonIndex = -1;
+    debug.stepIndex = -1;
+    debug.ready = true;
+    markBusy({ loading: false });
+  }
+
   function navigate(action: NavigationAction): void {
+    if (debug.page === 'start') {
+      if (action === 'next') go({ lessonIndex: 0, stepIndex: 0, query: [] });
+      return;
+    }
     const flat = flatIndex(current);
     const lesson = lessons[current.lessonIndex]!;
     switch (action) {
@@ -347,7 +416,11 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
 
   function onHashChange(): void {
     const route = parseRoute(location.hash, lessonIndex);
-    if (route.notice || location.hash === '' || location.hash === '#' || location.hash === '#/') {
+    if (route.start) {
+      showStart();
+      return;
+    }
+    if (route.notice) {
       // Keep the notice, but put a real address in the bar so reload and sharing work.
       history.replaceState(history.state, '', formatRoute(lessons[route.lessonIndex]!.slug, route.stepIndex));
     }

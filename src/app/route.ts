@@ -2,6 +2,7 @@
  * Step addresses: `#/<lesson-slug>/<step>` (1-based) with optional figure parameters after `?`,
  * e.g. `#/parametric-surfaces/2?resolution=8`. Pure, so the rules are unit-tested in Node.
  *
+ * No hash, `#` or `#/` is the course start page.
  * Parsing never throws: an unknown or malformed hash resolves to the first step with a notice
  * that says what was wrong, so a mistyped link on a course page never shows a blank page.
  */
@@ -19,6 +20,8 @@ export interface Route {
   query: [string, string][];
   /** Set when the hash could not be honoured as written. */
   notice?: string;
+  /** The course start page (`#/` or no hash): the lesson list, no step shown. */
+  start?: true;
 }
 
 export const MAX_HASH_LENGTH = 2000;
@@ -58,7 +61,7 @@ function parseQuery(text: string): { pairs: [string, string][]; problem?: string
 }
 
 export function parseRoute(hash: string, lessons: readonly LessonIndexEntry[]): Route {
-  if (hash === '' || hash === '#' || hash === '#/') return firstStep();
+  if (hash === '' || hash === '#' || hash === '#/') return { lessonIndex: 0, stepIndex: 0, query: [], start: true };
   if (hash.length > MAX_HASH_LENGTH) return firstStep('That link is too long to be a step address.');
   const body = hash.startsWith('#') ? hash.slice(1) : hash;
   const qIndex = body.indexOf('?');

@@ -9,6 +9,7 @@
  */
 import type { WebGLRenderer } from 'three';
 import type { ParamValues } from './params.ts';
+import type { ViewRect } from '../view/viewports.ts';
 
 export interface FigureContext {
   readonly renderer: WebGLRenderer;
@@ -38,6 +39,14 @@ export interface FigureContext {
   setParams(values: Readonly<Record<string, ParamValues[string]>>): void;
 }
 
+/** A view of a figure and where its main object lands in it, both in CSS pixels from the canvas's top-left. */
+export interface FigureBounds {
+  /** The view's name, for messages ("surface", "square", "overhead"...). */
+  name: string;
+  view: ViewRect;
+  bounds: ViewRect;
+}
+
 export interface FigureInstance {
   /** The same figure, new step parameters. */
   update(params: ParamValues): void;
@@ -46,6 +55,11 @@ export interface FigureInstance {
   /** Advance an animation by dtMs; return true while more frames are wanted. */
   tick?(dtMs: number): boolean;
   resize?(width: number, height: number): void;
+  /**
+   * Where the main object of each view (the surface, the curve, the teapot) projects, so tests can
+   * check that every view frames its content. Reported by the figures that draw with a camera.
+   */
+  mainBounds?(): FigureBounds[];
   /** Free geometries, materials, textures, render targets, workers and timers. */
   dispose(): void;
 }

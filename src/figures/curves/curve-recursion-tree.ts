@@ -51,9 +51,11 @@ export function createRecursionTree(overlay: HTMLElement): RecursionTree {
       svg.setAttribute('viewBox', `0 0 ${rect.width} ${rect.height}`);
     },
     draw(spans, currentId, deepest) {
-      const padLeft = 66; // room for the depth captions
+      // Room for the depth captions, in the figure's own font size (it grows on a projector).
+      const font = parseFloat(getComputedStyle(svg).fontSize) || 14;
+      const padLeft = 4.8 * font;
       const padRight = 14;
-      const padTop = 18;
+      const padTop = 1.3 * font;
       const padBottom = 12;
       const rowHeight = Math.min(34, (rect.height - padTop - padBottom) / Math.max(1, deepest));
       const xOf = (s: TreeSpan): number => padLeft + ((s.t0 + s.t1) / 2) * (rect.width - padLeft - padRight);
@@ -62,7 +64,7 @@ export function createRecursionTree(overlay: HTMLElement): RecursionTree {
       const parts: SVGElement[] = [];
       // Row captions: depth d holds spans of width 2^-d.
       for (let d = 0; d <= deepest; d++) {
-        const label = element('text', { x: 4, y: padTop + d * rowHeight + 4, class: 'tree-depth' });
+        const label = element('text', { x: 4, y: padTop + d * rowHeight + 0.35 * font, class: 'tree-depth' });
         label.textContent = `depth ${d}`;
         parts.push(label);
       }

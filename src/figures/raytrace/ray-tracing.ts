@@ -418,7 +418,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         `${compactCount(s.nodesBuilt)} · ${compactCount(s.trianglesBuilt)}`, kilobytes(s.retainedBytes)];
     });
     table.replaceChildren();
-    table.style.fontSize = 'max(14px, 0.9rem)';
+    table.style.fontSize = '1em';
     table.style.borderCollapse = 'collapse';
     const caption = table.createCaption();
     caption.textContent = `The same rays, three ways (tolerance ${state.tolerance}). Tests per ray: boxes · triangles; built: nodes · triangles; kept: the memory left at the end.`;

@@ -95,8 +95,8 @@ describe('routes', () => {
     );
   });
 
-  it('an empty hash is the first step, with no notice', () => {
-    for (const hash of ['', '#', '#/']) expect(parseRoute(hash, lessons)).toEqual({ lessonIndex: 0, stepIndex: 0, query: [] });
+  it('an empty hash is the course start page, with no notice', () => {
+    for (const hash of ['', '#', '#/']) expect(parseRoute(hash, lessons)).toEqual({ lessonIndex: 0, stepIndex: 0, query: [], start: true });
     expect(parseRoute('#/parametric-surfaces', lessons)).toEqual({ lessonIndex: 1, stepIndex: 0, query: [] });
     expect(parseRoute('#/parametric-surfaces/', lessons)).toEqual({ lessonIndex: 1, stepIndex: 0, query: [] });
   });
