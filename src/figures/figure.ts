@@ -9,7 +9,7 @@
  */
 import type { WebGLRenderer } from 'three';
 import type { ParamValues } from './params.ts';
-import type { ViewRect } from '../view/viewports.ts';
+import type { ViewBounds } from '../view/viewports.ts';
 
 export interface FigureContext {
   readonly renderer: WebGLRenderer;
@@ -39,13 +39,8 @@ export interface FigureContext {
   setParams(values: Readonly<Record<string, ParamValues[string]>>): void;
 }
 
-/** A view of a figure and where its main object lands in it, both in CSS pixels from the canvas's top-left. */
-export interface FigureBounds {
-  /** The view's name, for messages ("surface", "square", "overhead"...). */
-  name: string;
-  view: ViewRect;
-  bounds: ViewRect;
-}
+/** A view of a figure and where its main object lands in it (CSS pixels, canvas origin). */
+export type FigureBounds = ViewBounds;
 
 export interface FigureInstance {
   /** The same figure, new step parameters. */

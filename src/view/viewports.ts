@@ -12,6 +12,14 @@ export interface ViewRect {
   height: number;
 }
 
+/** A view and where its main object lands in it, both in CSS pixels from the canvas's top-left. */
+export interface ViewBounds {
+  /** The view's name, for messages ("surface", "square", "overhead"...). */
+  name: string;
+  view: ViewRect;
+  bounds: ViewRect;
+}
+
 export function splitSideBySide(width: number, height: number, leftFraction: number, gap = 0): [ViewRect, ViewRect] {
   const leftWidth = Math.round(width * leftFraction);
   return [

@@ -16,9 +16,9 @@ async function stat(page: Page, name: string): Promise<string> {
   return (await page.locator(`[data-stat="${name}"]`).first().textContent()) ?? '';
 }
 
-/** Waits for the render to finish (the controls stop being aria-busy). Generous: two shared cores. */
+/** Waits for the render to finish (the figure stops being aria-busy). Generous: two shared cores. */
 async function rendered(page: Page): Promise<void> {
-  await page.waitForFunction(() => !document.querySelector('#figure-controls[aria-busy="true"]'), undefined, { timeout: 90_000 });
+  await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy="true"]'), undefined, { timeout: 90_000 });
   await waitForFigure(page);
 }
 
@@ -79,7 +79,7 @@ describe.skipIf(!chromiumPath)('ray tracing lesson in Chromium', () => {
     await page.goto(`${baseUrl}#/${SLUG}/5?width=192`);
     await waitForFigure(page);
     await page.getByRole('button', { name: 'Cancel' }).click();
-    await page.waitForFunction(() => !document.querySelector('#figure-controls[aria-busy="true"]'), undefined, { timeout: 10_000 });
+    await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy="true"]'), undefined, { timeout: 10_000 });
     expect(await stat(page, 'status')).toMatch(/^Cancelled after \d+ of 144 rows/);
 
     await page.goto(`${baseUrl}#/${SLUG}/4?width=32`);

@@ -22,13 +22,13 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
   const { openPage } = useBrowserSession(chromiumPath, baseUrl);
 
   it('walks every step of every lesson with the keyboard, drawing each figure without errors', async () => {
-    const { page, errors } = await openPage();
+    const { page, errors } = await openPage(`#/${lessons[0]!.slug}/1`);
     const keys = ['ArrowRight', 'PageDown', ' '];
     for (let i = 0; i < totalSteps; i++) {
       const where = await stepOf(page);
       const lesson = lessons[where.lesson]!;
       expect(page.url()).toContain(`#/${lesson.slug}/${where.step + 1}`);
-      await expect(page.locator('#step-text h2').textContent()).resolves.toBe(lesson.steps[where.step]!.title);
+      await expect(page.locator('#step-title').textContent()).resolves.toBe(lesson.steps[where.step]!.title);
       const ink = countInkPixels(await stageShot(page));
       expect(ink, `figure of ${lesson.slug} step ${where.step + 1} is blank`).toBeGreaterThan(2000);
       expect(await page.locator('[aria-current="step"]').textContent()).toBe(lesson.steps[where.step]!.title);
@@ -96,12 +96,43 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
       const { page, errors } = await openPage(hash);
       expect(await page.locator('#notice').isVisible()).toBe(true);
       expect((await page.locator('#notice').textContent())?.length).toBeGreaterThan(10);
-      expect(await page.locator('#step-text h2').textContent()).toBeTruthy();
+      expect(await page.locator('#step-title').textContent()).toBeTruthy();
       expect(countInkPixels(await stageShot(page))).toBeGreaterThan(2000);
       expect(errors).toEqual([]);
       await page.context().close();
     });
   }
+
+  it('opens on a start page that lists every lesson with the contents open; a step closes them', async () => {
+    const { page, errors } = await openPage();
+    expect(await page.evaluate(() => window.__tessLab!.page)).toBe('start');
+    expect(await page.locator('.course-lesson').count()).toBe(lessons.length);
+    expect(await page.locator('#toc').isVisible()).toBe(true);
+    await expect(page.locator('.toc-toggle').getAttribute('aria-expanded')).resolves.toBe('true');
+    await page.locator('.course-lesson a').nth(2).click();
+    await waitForFigure(page);
+    expect(await stepOf(page)).toEqual({ lesson: 2, step: 0 });
+    await expect.poll(() => page.locator('#toc').isVisible()).toBe(false);
+    await page.locator('.toc-toggle').click();
+    await expect.poll(() => page.locator('#toc').isVisible()).toBe(true);
+    await page.keyboard.press('Escape');
+    await expect.poll(() => page.locator('#toc').isVisible()).toBe(false);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('rewrites a link whose figure settings were clamped or unknown to what is on screen', async () => {
+    const slug = lessons[1]!.slug;
+    const { page, errors } = await openPage(`#/${slug}/5?resolution=999&nonsense=1`);
+    expect(await page.locator('#notice').isVisible()).toBe(true);
+    const url = new URL(page.url());
+    expect(url.hash).toMatch(new RegExp(`^#/${slug}/5\\?resolution=\\d+$`));
+    const max = Number(/resolution=(\d+)/.exec(url.hash)![1]);
+    expect(max).toBeLessThan(999);
+    expect(await page.getByLabel('Grid n').inputValue()).toBe(String(max));
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
 
   it('keys typed into a form control do not change the step', async () => {
     const { page } = await openPage(`#/${lessons[1]!.slug}/5`);

@@ -6,11 +6,12 @@
  *
  * Shared by the curve-subdivision and curve-rules figures; each adds its own layers to `scene`.
  */
-import { OrthographicCamera, Scene } from 'three';
+import { OrthographicCamera, Scene, Vector3 } from 'three';
+import { pointBounds } from '../../view/framing.ts';
 import type { FigureContext } from '../figure.ts';
 import { makeBezierCurve, evaluateCurve, type BezierCurve } from '../../tess/curves/bezier-curve.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
-import { containsPoint, type ViewRect } from '../../view/viewports.ts';
+import { containsPoint, type ViewBounds, type ViewRect } from '../../view/viewports.ts';
 import { ROLE } from '../../view/palette.ts';
 
 /** Control points stay inside |x| <= X_LIMIT, |y| <= Y_LIMIT (world units), so they never leave the view. */
@@ -43,6 +44,8 @@ export interface CurveEditor {
   worldPerPixel(): number;
   /** World (x, y) to CSS pixels from the canvas's top-left. */
   toCanvas(x: number, y: number): [number, number];
+  /** Where these x, y points (default: the whole curve) land in the view, for FigureInstance.mainBounds. */
+  bounds(name: string, xy?: readonly number[]): ViewBounds;
   /** Draw the curve fainter (when a figure's own layers should stand out). */
   setCurveStyle(style: { width: number; opacity: number }): void;
   dispose(): void;
@@ -218,6 +221,15 @@ export function createCurveEditor(ctx: FigureContext, initial: readonly number[]
     },
     worldPerPixel: () => (camera.top - camera.bottom) / Math.max(1, view.height),
     toCanvas,
+    bounds(name, xy) {
+      const points: Vector3[] = [];
+      if (xy) for (let k = 0; k + 1 < xy.length; k += 2) points.push(new Vector3(xy[k], xy[k + 1], 0));
+      else {
+        const samples = sampleCurve2D(curve, 0, 1, 64);
+        for (let k = 0; k < samples.length; k += 3) points.push(new Vector3(samples[k], samples[k + 1], 0));
+      }
+      return pointBounds(name, points, camera, view);
+    },
     setCurveStyle({ width, opacity }) {
       const material = curveLine.material;
       material.linewidth = width;

@@ -23,6 +23,7 @@ import { measurePolylineError } from '../../tess/curves/curve-error.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { createLabel, createLabelLayer } from '../../view/labels.ts';
 import { containsPoint, renderView, type ViewRect } from '../../view/viewports.ts';
+import { objectBounds } from '../../view/framing.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 import { addRange, addStat } from '../shared/controls.ts';
@@ -292,6 +293,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       cameraLabels.render(cameraScene, viewCamera, views[0]);
       overheadLabels.render(overheadScene, overheadCamera, views[1]);
     },
+    mainBounds: () => [objectBounds('camera view', curveLine, viewCamera, views[0]), objectBounds('overhead', overheadScene, overheadCamera, views[1])],
     dispose() {
       cameraLabels.dispose();
       overheadLabels.dispose();

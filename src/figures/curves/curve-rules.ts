@@ -308,6 +308,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       renderView(ctx.renderer, scene, editor.camera, view, height);
       labels.render(scene, editor.camera, view);
     },
+    mainBounds: () => [editor.bounds('curve')],
     dispose() {
       labels.dispose();
       editor.dispose();

@@ -226,6 +226,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   /** In a close-up, the view frames the current span, its test points and its tolerance circle. */
   function frameSpan(state: TraceState): void {
     const span = state.current;
+    framed = null;
     if (!closeUp || span === null) {
       editor.setWindow(null);
       return;
@@ -248,9 +249,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     editor.setWindow({
       cx: (Math.max(...xs) + Math.min(...xs)) / 2,
       cy: (Math.max(...ys) + Math.min(...ys)) / 2,
-      halfHeight: Math.max(0.25, halfHeight, halfWidth / aspect) * 1.7, // room for the legend and labels
+      // Room for the legend and labels; the floor only keeps a tiny span from a degenerate window.
+      halfHeight: Math.max(0.04, halfHeight, halfWidth / aspect) * 1.7,
     });
+    framed = xs.flatMap((x, k) => [x, ys[k]!]);
   }
+  /** In a close-up, the points it frames (the span, its chord and tolerance circle); null: the whole curve. */
+  let framed: number[] | null = null;
 
   function drawState(): void {
     const state = traceStateAt(events, index);
@@ -346,6 +351,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       renderView(ctx.renderer, scene, editor.camera, views[0], height);
       labels.render(scene, editor.camera, views[0]);
     },
+    mainBounds: () => [editor.bounds(framed ? 'span' : 'curve', framed ?? undefined)],
     dispose() {
       player.pause();
       labels.dispose();

@@ -274,8 +274,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   function setJobState(jobState: 'busy' | 'done' | 'error' | 'cancelled'): void {
     ctx.controls.dataset.jobState = jobState;
-    if (jobState === 'busy') ctx.controls.setAttribute('aria-busy', 'true');
-    else ctx.controls.removeAttribute('aria-busy');
+    ctx.setBusy(jobState === 'busy');
     panes.setBusy(jobState === 'busy');
   }
 
@@ -395,12 +394,16 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     draw();
   }
 
+  /** The points a close-up frames (the spike and the patch around it), or null for the whole patch. */
+  let closeUp: number[] | null = null;
+
   /**
    * The whole patch, except on the one-spike map outside the trace: a needle 1/128 of the patch
    * wide is invisible from afar, so the camera moves in on it, lower, to see it from the side.
    */
   function frameView(job: JobState): void {
     const patch = patchOf(job.patch);
+    closeUp = null;
     if (job.map === 'text' && !job.trace) {
       // Letters read from above, not from the low side the spike is seen from.
       stage.frame(patch.points, 0.95, TEXT_VIEW_FROM);
@@ -419,6 +422,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     evaluatePatch(patch, SPIKE_CENTER_S, SPIKE_CENTER_T, p);
     around.push(p[0]!, p[1]!, p[2]! + job.amplitude);
     stage.frame(around, 0.9, [0.9, -1.5, 0.7]);
+    closeUp = around;
   }
 
   function syncControls(): void {
@@ -533,6 +537,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     render() {
       panes.render(state.view);
     },
+    mainBounds: () => [stage.bounds('surface', closeUp ?? panes.surface)],
     dispose() {
       disposed = true;
       channel.stop();

@@ -29,6 +29,8 @@ const RELIEF_SUN_FROM = [-3, -2.2, 1.7] as const;
 export interface DisplacementPanes {
   readonly pyramid: PyramidView;
   readonly stage: PatchStage;
+  /** The displaced mesh in the 3D view (what that view frames). */
+  readonly surface: Mesh;
   /** A new result: the displaced mesh on the right, the same positions with the carried-over normals on the left. */
   setMesh(mesh: CoreMesh, carriedOverNormals: Float32Array): void;
   setWireVisible(visible: boolean): void;
@@ -110,6 +112,7 @@ export function createDisplacementPanes(ctx: FigureContext, onCancel: () => void
   return {
     pyramid,
     stage,
+    surface,
     setMesh(mesh, carriedOverNormals) {
       setSurfaceGeometry(surface, mesh); // disposes the old geometry, the wire's too
       wire.geometry = surface.geometry;
@@ -169,12 +172,14 @@ export function createDisplacementPanes(ctx: FigureContext, onCancel: () => void
       stage.setAspect(views[1].width, views[1].height);
       normalCaptions.forEach((div, k) => {
         div.style.left = `${views[k]!.x + 12}px`;
-        div.style.top = '10px';
+        div.style.top = `${views[k]!.y + 10}px`;
       });
       // Progress and failures sit over the 3D view, whose result they are about.
       for (const box of [badge, failure]) {
         box.style.left = `${views[1].x + 12}px`;
         box.style.maxWidth = `${Math.max(160, views[1].width - 24)}px`;
+        // A phone stacks the views: the badge follows the 3D view down.
+        box.style.marginTop = `${views[1].y}px`;
       }
     },
     render(view) {

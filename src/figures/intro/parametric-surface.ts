@@ -26,6 +26,7 @@ import { triangleCount } from '../../tess/core/mesh.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs, meshToGeometry } from '../../view/mesh-geometry.ts';
 import { containsPoint, frameSquare, renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
+import { fitCameraToBox, objectBounds } from '../../view/framing.ts';
 import { createLabel, createLabelLayer } from '../../view/labels.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { colourName, PALETTE, ROLE } from '../../view/palette.ts';
@@ -367,15 +368,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   /** Frame the whole surface (a new surface, or a new view shape), seen from the same direction. */
   function fitSurfaceCamera(): void {
-    const sphere = surfaceMesh.geometry.boundingSphere;
-    if (!sphere) return;
+    surfaceMesh.geometry.computeBoundingBox();
+    const box = surfaceMesh.geometry.boundingBox;
+    if (!box || box.isEmpty()) return;
     fittedSurface = state.surface;
-    const halfFov = (surfaceCamera.fov * Math.PI) / 360;
-    const fit = Math.min(halfFov, Math.atan(Math.tan(halfFov) * surfaceCamera.aspect));
-    const distance = (sphere.radius * 1.08) / Math.sin(fit);
-    orbit.target.copy(sphere.center);
-    surfaceCamera.position.copy(sphere.center).addScaledVector(viewDirection, distance);
-    surfaceCamera.updateProjectionMatrix();
+    orbit.target.copy(fitCameraToBox(surfaceCamera, box, viewDirection, 0.07));
     orbit.update();
   }
 
@@ -435,6 +432,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       squareLabels.render(squareScene, squareCamera, square);
       surfaceLabels.render(surfaceScene, surfaceCamera, surface);
     },
+    mainBounds: () => [objectBounds('square', squareOutline, squareCamera, views[0]), objectBounds('surface', surfaceMesh, surfaceCamera, views[1])],
     dispose() {
       orbit.dispose();
       squareLabels.dispose();

@@ -13,6 +13,7 @@ import {
   PlaneGeometry,
   Scene,
 } from 'three';
+import { objectBounds } from '../../view/framing.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import { type ParamValues, valuesOf } from '../params.ts';
 import { INTRO_FIGURE_CATALOG } from './intro-catalog.ts';
@@ -141,6 +142,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     render() {
       ctx.renderer.render(scene, camera);
     },
+    mainBounds: () => [objectBounds('tiling', outlines, camera, { x: 0, y: 0, ...ctx.size() })],
     dispose() {
       disposeObject(scene);
     },

@@ -10,13 +10,15 @@
  * Cancel or leaving the step stops the worker (worker-channel.ts: latest wins).
  */
 import {
-  DataTexture, Mesh, MeshBasicMaterial, NearestFilter, OrthographicCamera, PlaneGeometry, RGBAFormat, SRGBColorSpace, Scene,
-  type Texture, UnsignedByteType,
+  DataTexture, Mesh, MeshBasicMaterial, NearestFilter, OrthographicCamera, PerspectiveCamera, PlaneGeometry, RGBAFormat, SRGBColorSpace, Scene,
+  type Texture, UnsignedByteType, Vector3,
 } from 'three';
 import type { ParamValues } from '../params.ts';
 import type { RayStrategy } from '../../tess/raytrace/ray.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { renderView, type ViewRect } from '../../view/viewports.ts';
+import { fitCameraToBox, boxOfPoints, pointBounds } from '../../view/framing.ts';
+import { getModel } from '../../tess/patches/models/index.ts';
 import { addFieldset, addRange, addSelect, addStat } from '../shared/controls.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import { createParameterAtlas } from './ray-atlas.ts';
@@ -62,6 +64,34 @@ function stateFrom(params: ParamValues): State {
 
 const capitalised = (text: string): string => text.charAt(0).toUpperCase() + text.slice(1);
 const imageHeight = (width: number): number => Math.max(12, Math.round((width * 3) / 4));
+
+/** The teapot's control points: the surface lies inside their box, so framing them frames it. */
+const TEAPOT_POINTS = getModel('teapot').patches.flatMap((p) => [...p.points]);
+
+/**
+ * The tracer's camera: the lesson's viewing direction and field of view, moved to where the whole
+ * teapot (spout and handle included) fits a 4:3 picture.
+ */
+function framedRayCamera(): { eye: number[]; target: number[]; up: number[]; fovYDeg: number } {
+  const camera = new PerspectiveCamera(TEAPOT_RAY_VIEW.fovYDeg, 4 / 3);
+  camera.up.set(...TEAPOT_RAY_VIEW.up);
+  const [ex, ey, ez] = TEAPOT_RAY_VIEW.eye, [tx, ty, tz] = TEAPOT_RAY_VIEW.target;
+  const target = fitCameraToBox(camera, boxOfPoints(TEAPOT_POINTS), new Vector3(ex - tx, ey - ty, ez - tz), 0.05);
+  return { eye: camera.position.toArray(), target: target.toArray(), up: [...TEAPOT_RAY_VIEW.up], fovYDeg: TEAPOT_RAY_VIEW.fovYDeg };
+}
+const RAY_CAMERA = framedRayCamera();
+
+/** Where the teapot lands in a picture traced with RAY_CAMERA shown in `rect`. */
+function teapotBounds(name: string, rect: ViewRect): ReturnType<typeof pointBounds> {
+  const camera = new PerspectiveCamera(RAY_CAMERA.fovYDeg, rect.width / Math.max(1, rect.height));
+  camera.up.set(RAY_CAMERA.up[0]!, RAY_CAMERA.up[1]!, RAY_CAMERA.up[2]!);
+  camera.position.fromArray(RAY_CAMERA.eye);
+  camera.lookAt(new Vector3().fromArray(RAY_CAMERA.target));
+  camera.updateProjectionMatrix();
+  const points: Vector3[] = [];
+  for (let k = 0; k < TEAPOT_POINTS.length; k += 3) points.push(new Vector3(TEAPOT_POINTS[k], TEAPOT_POINTS[k + 1], TEAPOT_POINTS[k + 2]));
+  return pointBounds(name, points, camera, rect);
+}
 
 /** One picture in the canvas: a textured unit square under its own orthographic camera, with a title above. */
 interface Panel {
@@ -317,7 +347,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     note.textContent = legendText();
     setBusy(true);
     status.textContent = 'Tracing…';
-    const camera = { eye: [...TEAPOT_RAY_VIEW.eye], target: [...TEAPOT_RAY_VIEW.target], up: [...TEAPOT_RAY_VIEW.up], fovYDeg: TEAPOT_RAY_VIEW.fovYDeg, heightPx: height };
+    const camera = { ...RAY_CAMERA, heightPx: height };
     const request = state.view === 'compare'
       ? { kind: 'compare' as const, width, height, tolerance: state.tolerance, coarseSegments: state.coarse, camera }
       : { kind: 'trace' as const, strategy: state.strategy, width, height, tolerance: state.tolerance, nodeBudget: state.budget, camera };
@@ -372,8 +402,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   function setBusy(busy: boolean): void {
-    if (busy) ctx.controls.setAttribute('aria-busy', 'true');
-    else ctx.controls.removeAttribute('aria-busy');
+    ctx.setBusy(busy);
     cancel.disabled = !busy;
   }
 
@@ -499,11 +528,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       renderer.clear();
       for (const panel of panels) renderView(renderer, panel.scene, panel.camera, panel.rect, canvasSize.height);
     },
+    mainBounds: () => panels.filter((panel) => panel.data !== null).map((panel) => teapotBounds(panel.title.textContent ?? 'picture', panel.rect)),
     dispose() {
       channel.stop();
       disposePanels();
       atlas.dispose();
-      ctx.controls.removeAttribute('aria-busy');
     },
   };
 }

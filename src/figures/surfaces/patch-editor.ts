@@ -404,7 +404,7 @@ export function createFullViewPatchEditor(
   params: ParamValues,
   onChange: (patch: BezierPatch) => void,
   options: { labelPoints?: boolean } = {},
-): { editor: EditablePatch } & Required<Pick<FigureInstance, 'resize' | 'render' | 'dispose'>> {
+): { editor: EditablePatch } & Required<Pick<FigureInstance, 'resize' | 'render' | 'dispose' | 'mainBounds'>> {
   let view: ViewRect = { x: 0, y: 0, width: 1, height: 1 };
   const resize = (width: number, height: number): void => {
     view = { x: 0, y: 0, width, height };
@@ -426,6 +426,7 @@ export function createFullViewPatchEditor(
       stage.render(view, ctx.size().height);
       editor.place();
     },
+    mainBounds: () => [stage.bounds('patch', editor.patch.points)],
     dispose() {
       editor.dispose();
       stage.dispose();

@@ -12,15 +12,16 @@ import {
   MeshLambertMaterial,
   PerspectiveCamera,
   Scene,
-  Sphere,
   Vector3,
+  type Object3D,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import type { FigureContext } from '../figure.ts';
 import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import { createLabelLayer, type LabelLayer } from '../../view/labels.ts';
 import { meshToGeometry } from '../../view/mesh-geometry.ts';
-import { renderView, type ViewRect } from '../../view/viewports.ts';
+import { renderView, type ViewBounds, type ViewRect } from '../../view/viewports.ts';
+import { boxOfPoints, fitCameraToBox, objectBounds, pointBounds } from '../../view/framing.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { ROLE } from '../../view/palette.ts';
 
@@ -29,8 +30,14 @@ export interface PatchStage {
   readonly camera: PerspectiveCamera;
   readonly orbit: OrbitControls;
   readonly labels: LabelLayer;
-  /** Frames the camera on these points (x, y, z triples), keeping the viewing direction unless one is given. */
+  /**
+   * Frames the camera on these points (x, y, z triples), keeping the viewing direction unless one
+   * is given; `margin` > 1 leaves that much more room. Framed again when the view changes shape,
+   * until the student turns the view.
+   */
   frame(points: ArrayLike<number>, margin?: number, direction?: readonly [number, number, number]): void;
+  /** Where an object, or x, y, z triples, land in the view last rendered (for FigureInstance.mainBounds). */
+  bounds(name: string, what: Object3D | ArrayLike<number>): ViewBounds;
   setAspect(width: number, height: number): void;
   render(rect: ViewRect, canvasHeight: number): void;
   dispose(): void;
@@ -54,8 +61,19 @@ export function createPatchStage(ctx: FigureContext): PatchStage {
   orbit.addEventListener('change', () => ctx.requestRender());
   const labels = createLabelLayer(ctx.overlay);
   const box = new Box3();
-  const sphere = new Sphere();
-  const point = new Vector3();
+  let lastRect: ViewRect = { x: 0, y: 0, width: 1, height: 1 };
+  // The last framing, redone when the aspect changes, until the student orbits or zooms.
+  let framed: { margin: number; direction: Vector3 } | null = null;
+  orbit.addEventListener('start', () => (framed = null));
+
+  function applyFrame(): void {
+    if (!framed || box.isEmpty()) return;
+    // margin 1.15 (the figures' habit) keeps about 13 % of the half-view free.
+    const free = Math.min(0.6, Math.max(0.04, 1 - 1 / framed.margin));
+    const target = fitCameraToBox(camera, box, framed.direction, free);
+    orbit.target.copy(target);
+    orbit.update();
+  }
 
   return {
     scene,
@@ -63,26 +81,27 @@ export function createPatchStage(ctx: FigureContext): PatchStage {
     orbit,
     labels,
     frame(points, margin = 1.15, viewFrom) {
-      box.makeEmpty();
-      for (let k = 0; k + 2 < points.length; k += 3) box.expandByPoint(point.set(points[k]!, points[k + 1]!, points[k + 2]!));
-      box.getBoundingSphere(sphere);
-      const fov = (camera.fov * Math.PI) / 180;
-      const fit = Math.min(fov, 2 * Math.atan(Math.tan(fov / 2) * camera.aspect));
-      const distance = (Math.max(sphere.radius, 1e-3) * margin) / Math.sin(fit / 2);
+      boxOfPoints(points, box);
       const direction = viewFrom ? new Vector3(...viewFrom).normalize() : camera.position.clone().sub(orbit.target).normalize();
       if (!Number.isFinite(direction.x) || direction.lengthSq() === 0) direction.copy(VIEW_DIRECTION);
-      orbit.target.copy(sphere.center);
-      camera.position.copy(sphere.center).addScaledVector(direction, distance);
-      camera.near = distance / 100;
-      camera.far = distance * 10;
-      camera.updateProjectionMatrix();
-      orbit.update();
+      framed = { margin, direction };
+      applyFrame();
+    },
+    bounds(name, what) {
+      if ('isObject3D' in what) return objectBounds(name, what, camera, lastRect);
+      const points: Vector3[] = [];
+      for (let k = 0; k + 2 < what.length; k += 3) points.push(new Vector3(what[k], what[k + 1], what[k + 2]));
+      return pointBounds(name, points, camera, lastRect);
     },
     setAspect(width, height) {
-      camera.aspect = width / Math.max(1, height);
+      const aspect = width / Math.max(1, height);
+      if (aspect === camera.aspect) return;
+      camera.aspect = aspect;
       camera.updateProjectionMatrix();
+      applyFrame();
     },
     render(rect, canvasHeight) {
+      lastRect = rect;
       renderView(ctx.renderer, scene, camera, rect, canvasHeight);
       labels.render(scene, camera, rect);
     },

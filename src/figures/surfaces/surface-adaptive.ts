@@ -28,6 +28,7 @@ import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts
 import { createCrossMarker, createRingMarker, faceCamera } from '../../view/surface-markers.ts';
 import { createLabel, createLabelLayer, setLabelText } from '../../view/labels.ts';
 import { frameSquare, renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
+import { objectBounds } from '../../view/framing.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 
@@ -421,6 +422,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       squareLabels.render(squareScene, squareCamera, views[0]);
       stage.render(views[1], height);
     },
+    mainBounds: () => [objectBounds('square', squareScene, squareCamera, views[0]), stage.bounds('surface', surface)],
     dispose() {
       player.pause();
       source.dispose();

@@ -22,7 +22,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const surface = createSurfaceMesh();
   stage.scene.add(surface);
   let onPatch: (patch: BezierPatch) => void = () => {};
-  const { editor, resize, render, dispose } = createFullViewPatchEditor(ctx, stage, initial, (patch) => onPatch(patch), { labelPoints: true });
+  const { editor, resize, render, dispose, mainBounds } = createFullViewPatchEditor(ctx, stage, initial, (patch) => onPatch(patch), { labelPoints: true });
   const surfaceBox = addCheckbox(ctx.controls, 'Show the surface', showSurface, (on) => {
     showSurface = on;
     ctx.setParams({ surface: on });
@@ -57,6 +57,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     resize,
     render,
+    mainBounds,
     dispose,
   };
 }

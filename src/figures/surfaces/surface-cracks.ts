@@ -282,6 +282,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       surface.material = doubleSided;
       ctx.renderer.setClearColor(0xffffff, 1);
     },
+    mainBounds: () => [stage.bounds('surface', surface)],
     dispose() {
       frontOnly.dispose();
       stage.dispose();

@@ -105,7 +105,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   stage.scene.add(surface, hulls, cuts);
   // The editor reports its first patch while it is built, before the controls below exist.
   let ready = false;
-  const { editor, resize, render, dispose } = createFullViewPatchEditor(ctx, stage, initial, (p) => {
+  const { editor, resize, render, dispose, mainBounds } = createFullViewPatchEditor(ctx, stage, initial, (p) => {
     if (ready) show(p);
   });
   const hullBox = addCheckbox(ctx.controls, 'Show the hull', showHull, (on) => {
@@ -183,6 +183,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     resize,
     render,
+    mainBounds,
     dispose,
   };
 }

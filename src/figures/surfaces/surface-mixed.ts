@@ -193,6 +193,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     render() {
       stage.render(view, ctx.size().height);
     },
+    mainBounds: () => [stage.bounds('surface', surface)],
     dispose() {
       clearTimeout(pending);
       stage.dispose();

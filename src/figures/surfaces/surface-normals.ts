@@ -245,6 +245,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       handle.style.left = `${((scratch.x + 1) / 2) * view.width}px`;
       handle.style.top = `${((1 - scratch.y) / 2) * view.height}px`;
     },
+    mainBounds: () => [stage.bounds('surface', surface)],
     dispose() {
       handle.remove();
       stage.dispose();

@@ -20,6 +20,7 @@ import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts
 import { meshEdgePairs } from '../../view/mesh-geometry.ts';
 import { createLabel, createLabelLayer } from '../../view/labels.ts';
 import { frameSquare, renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
+import { objectBounds } from '../../view/framing.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE, cssColor } from '../../view/palette.ts';
 
@@ -224,6 +225,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       squareLabels.render(squareScene, squareCamera, views[0]);
       stage.render(views[1], height);
     },
+    mainBounds: () => [objectBounds('square', squareCells, squareCamera, views[0]), stage.bounds('surface', surface)],
     dispose() {
       squareLabels.dispose();
       disposeObject(squareScene);

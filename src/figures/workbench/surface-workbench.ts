@@ -41,6 +41,7 @@ import { disposeObject } from '../../view/dispose.ts';
 import type { ViewRect } from '../../view/viewports.ts';
 import { ROLE, cssColor } from '../../view/palette.ts';
 import { CATEGORY_HEX, categoryColour, levelAmount, sequentialColour, sequentialCss } from '../../view/colour-ramps.ts';
+import { objectBounds } from '../../view/framing.ts';
 import { addCheckbox, addFieldset, addRange, addSelect, addStat } from '../shared/controls.ts';
 import { createErrorChart, formatError, type CurrentPoint } from './error-chart.ts';
 import { WorkbenchChannel } from './workbench-client.ts';
@@ -947,6 +948,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       fitCamera(width, height);
       placeCamera();
       if (meshDependsOnView()) scheduleMesh(RETESSELLATE_DELAY_MS);
+    },
+    mainBounds() {
+      // Projected over the whole canvas (the camera's view offset), checked against the part above the panel.
+      const { width, height } = ctx.size();
+      return [{ ...objectBounds('model', surface, camera, { x: 0, y: 0, width, height }), view: viewRect(width, height) }];
     },
     dispose() {
       clearTimeout(meshTimer);
