@@ -100,6 +100,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   overheadScene.add(eyeLabel, frustumLabel, distanceLabel);
 
   const cameraLabels = createLabelLayer(ctx.overlay);
+  /** Part of the curve is at or behind the camera (its error is infinite). */
+  let reachesCamera = false;
   const overheadLabels = createLabelLayer(ctx.overlay);
   const captions = ['What the camera sees', 'Seen from above: the camera (left) looks right'].map((text) => {
     const caption = document.createElement('p');
@@ -195,6 +197,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     distanceLabel.element.textContent = `distance ${formatDistance(distance)}`;
 
     const error = measurePolylineError(curve, result.params, result.points, { camera: CAMERA, samplesPerSegment: 64 });
+    reachesCamera = !Number.isFinite(error.maxError);
     setSegments(String(result.segments) + (result.maxDepthReached ? ' (depth cap reached)' : ''));
     setError(
       Number.isFinite(error.maxError)
@@ -293,7 +296,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       cameraLabels.render(cameraScene, viewCamera, views[0]);
       overheadLabels.render(overheadScene, overheadCamera, views[1]);
     },
-    mainBounds: () => [objectBounds('camera view', curveLine, viewCamera, views[0]), objectBounds('overhead', overheadScene, overheadCamera, views[1])],
+    mainBounds: () => [
+      // A curve that reaches the camera's plane cannot fit any picture: then only the overhead view frames it.
+      ...(reachesCamera ? [] : [objectBounds('camera view', curveLine, viewCamera, views[0])]),
+      objectBounds('overhead', overheadCurve, overheadCamera, views[1]),
+      objectBounds('overhead camera', eyeMarker, overheadCamera, views[1]),
+    ],
     dispose() {
       cameraLabels.dispose();
       overheadLabels.dispose();

@@ -314,7 +314,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ];
     editor.setView(views[0]);
     tree.setRect(views[1]);
-    legend.style.top = `${treeTop - 28}px`;
+    // Anchored by its bottom: on a narrow figure the legend wraps and grows upwards, not into the tree.
+    legend.style.bottom = `${height - treeTop + 2}px`;
   }
 
   const size = ctx.size();

@@ -12,8 +12,9 @@ import {
   OrthographicCamera,
   PlaneGeometry,
   Scene,
+  Vector3,
 } from 'three';
-import { objectBounds } from '../../view/framing.ts';
+import { pointBounds } from '../../view/framing.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import { type ParamValues, valuesOf } from '../params.ts';
 import { INTRO_FIGURE_CATALOG } from './intro-catalog.ts';
@@ -102,8 +103,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.signal,
   );
 
+  /** The square the tiling is meant to cover and is measured on (the tiles run past it, to the edges). */
+  let coveredSquare: Vector3[] = [];
   function apply(kind: TilingKind): TilingKind {
     const tiling = makeTiling(kind);
+    coveredSquare = [-1, 1].flatMap((x) => [-1, 1].map((y) => new Vector3(x * tiling.half, y * tiling.half, 0)));
     const overlapping = kind === 'overlaps';
     fill.geometry.dispose();
     fill.geometry = tileFill(tiling.tiles, overlapping);
@@ -142,7 +146,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     render() {
       ctx.renderer.render(scene, camera);
     },
-    mainBounds: () => [objectBounds('tiling', outlines, camera, { x: 0, y: 0, ...ctx.size() })],
+    mainBounds: () => [pointBounds('measured square', coveredSquare, camera, { x: 0, y: 0, ...ctx.size() })],
     dispose() {
       disposeObject(scene);
     },

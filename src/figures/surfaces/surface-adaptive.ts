@@ -233,6 +233,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const source = createSourceView(ctx.controls, SOURCE_PATH, adaptiveSource);
   /** The rectangle the camera was last framed on (follow mode re-frames once per rectangle). */
   let framedVisit = -1;
+  /** What the camera follows (the current rectangle and its test points), for mainBounds. */
+  let followed: number[] | null = null;
 
   // ---- drawing ---------------------------------------------------------------------------------
   const p00 = new Float64Array(3), p10 = new Float64Array(3), p01 = new Float64Array(3), p11 = new Float64Array(3);
@@ -307,6 +309,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       for (const test of f.tests) around.push(...test.surface);
       stage.frame(around, 1.5);
       framedVisit = c.id;
+      followed = around;
     }
     const gapPairs: number[] = [];
     const midpointTests = f.tests.filter((t) => t.rule === 'midpoint');
@@ -422,7 +425,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       squareLabels.render(squareScene, squareCamera, views[0]);
       stage.render(views[1], height);
     },
-    mainBounds: () => [objectBounds('square', squareScene, squareCamera, views[0]), stage.bounds('surface', surface)],
+    mainBounds: () => [objectBounds('square', squareScene, squareCamera, views[0]), stage.bounds(state.follow ? 'current rectangle' : 'surface', state.follow && followed ? followed : surface)],
     dispose() {
       player.pause();
       source.dispose();
