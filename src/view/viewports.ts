@@ -20,7 +20,19 @@ export interface ViewBounds {
   bounds: ViewRect;
 }
 
+/**
+ * Two views of one figure: side by side, the first taking `leftFraction` of the width; on a
+ * portrait figure (a phone) one above the other instead, the first taking that share of the
+ * height, so neither view is a sliver.
+ */
 export function splitSideBySide(width: number, height: number, leftFraction: number, gap = 0): [ViewRect, ViewRect] {
+  if (height > width * 1.1) {
+    const topHeight = Math.round(height * leftFraction);
+    return [
+      { x: 0, y: 0, width, height: topHeight - gap / 2 },
+      { x: 0, y: topHeight + gap / 2, width, height: height - topHeight - gap / 2 },
+    ];
+  }
   const leftWidth = Math.round(width * leftFraction);
   return [
     { x: 0, y: 0, width: leftWidth - gap / 2, height },

@@ -50,7 +50,7 @@ interface Rect {
 function measure(): StepReport {
   const figure = document.querySelector('section.figure')!;
   const stage = document.getElementById('figure-stage')!.getBoundingClientRect();
-  type Box = { r: DOMRect; text: string; inStage: boolean };
+  type Box = { r: DOMRect; text: string; node: number };
   const boxes: Box[] = [];
   let smallest: { px: number; text: string } | null = null;
   const visibleIn = (element: Element, r: DOMRect): DOMRect | null => {
@@ -68,7 +68,9 @@ function measure(): StepReport {
   };
   const walker = document.createTreeWalker(figure, NodeFilter.SHOW_TEXT);
   const range = document.createRange();
+  let nodeIndex = 0;
   for (let node = walker.nextNode(); node; node = walker.nextNode()) {
+    nodeIndex++;
     const text = node.textContent?.trim() ?? '';
     const parent = node.parentElement;
     if (!text || !parent || parent.closest('option, select, script, style')) continue;
@@ -79,8 +81,7 @@ function measure(): StepReport {
       const visible = visibleIn(parent, r);
       if (!visible) continue;
       shown = true;
-      const inStage = stage.left <= r.left + 1 && r.right - 1 <= stage.right && stage.top <= r.top + 1 && r.bottom - 1 <= stage.bottom;
-      boxes.push({ r: visible, text: text.slice(0, 40), inStage: parent.closest('#figure-stage') !== null && inStage });
+      boxes.push({ r: visible, text: text.slice(0, 40), node: nodeIndex });
     }
     if (!shown) continue;
     let px = parseFloat(getComputedStyle(parent).fontSize);
@@ -92,6 +93,7 @@ function measure(): StepReport {
   const overlaps: string[] = [];
   for (let i = 0; i < boxes.length; i++) {
     for (let j = i + 1; j < boxes.length; j++) {
+      if (boxes[i]!.node === boxes[j]!.node) continue; // the lines of one text never collide
       const a = boxes[i]!.r, b = boxes[j]!.r;
       const w = Math.min(a.right, b.right) - Math.max(a.left, b.left);
       const h = Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top);
@@ -119,29 +121,17 @@ function measure(): StepReport {
     if (!onTop) navOutOfView.push(id);
   }
   const fr = figure.getBoundingClientRect();
-  // Characters per full line (the last line of each paragraph left out) over the step's paragraphs.
+  // Characters a line of prose: the paragraphs' width over their text's mean character width.
   let charsPerLine: number | null = null;
-  const perLine = new Map<string, number>();
-  for (const [k, paragraph] of [...document.querySelectorAll('#step-text > p')].entries()) {
-    const letters = document.createTreeWalker(paragraph, NodeFilter.SHOW_TEXT);
-    for (let node = letters.nextNode(); node; node = letters.nextNode()) {
-      if (node.parentElement?.closest('.katex')) continue;
-      const text = node.textContent ?? '';
-      for (let i = 0; i < text.length; i++) {
-        range.setStart(node, i);
-        range.setEnd(node, i + 1);
-        const r = range.getClientRects()[0];
-        if (r) perLine.set(`${k}:${Math.round(r.bottom / 4)}`, (perLine.get(`${k}:${Math.round(r.bottom / 4)}`) ?? 0) + 1);
-      }
-    }
+  const paragraph = [...document.querySelectorAll<HTMLElement>('#step-text > p')].find((p) => (p.textContent?.length ?? 0) > 120);
+  if (paragraph) {
+    const style = getComputedStyle(paragraph);
+    const context = document.createElement('canvas').getContext('2d')!;
+    context.font = `${style.fontWeight} ${style.fontSize} ${style.fontFamily}`;
+    const text = paragraph.textContent ?? '';
+    const lineWidth = paragraph.clientWidth - parseFloat(style.paddingLeft) - parseFloat(style.paddingRight);
+    charsPerLine = lineWidth / (context.measureText(text).width / text.length);
   }
-  const byParagraph = new Map<string, number[]>();
-  for (const [key, count] of perLine) {
-    const k = key.split(':')[0]!;
-    byParagraph.set(k, [...(byParagraph.get(k) ?? []), count]);
-  }
-  const full = [...byParagraph.values()].flatMap((counts) => counts.slice(0, -1)).filter((n) => n > 20);
-  if (full.length >= 3) charsPerLine = full.reduce((a, b) => a + b, 0) / full.length;
   return {
     overlaps,
     clipped,
