@@ -55,7 +55,7 @@ export function createRecursionTree(overlay: HTMLElement): RecursionTree {
       const font = parseFloat(getComputedStyle(svg).fontSize) || 14;
       const padLeft = 4.8 * font;
       const padRight = 14;
-      const padTop = 1.3 * font;
+      const padTop = 1.7 * font; // room for the ▼ over a depth-0 node
       const padBottom = 12;
       const rowHeight = Math.min(34, (rect.height - padTop - padBottom) / Math.max(1, deepest));
       const xOf = (s: TreeSpan): number => padLeft + ((s.t0 + s.t1) / 2) * (rect.width - padLeft - padRight);

@@ -467,7 +467,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       state.view === 'trace'
         ? 'The trace of this state is not recorded yet: it is computed in the background, or was cancelled (change a setting to compute it).'
         : state.view === 'normals'
-          ? `The same ${r.triangles.toLocaleString('en')} triangles, lit twice. Left: the flat patch's normals, carried over: the light cannot see the ${job.map === 'custom' ? 'image' : job.map}. Right: normals of the displaced surface.`
+          ? `The same ${r.triangles.toLocaleString('en')} triangles, lit twice. Base normals: the flat patch's, carried over: the light cannot see the ${job.map === 'custom' ? 'image' : job.map}. Recomputed: normals of the displaced surface.`
           : job.displace
             ? `Map ${title}. Subdivision: ${RULE_WORDS[job.rule]}.${error > job.tolerance ? ' The red bar is the largest miss.' : ' Within the tolerance everywhere.'}`
             : 'Displacement off: the patch alone, split by the midpoint rule.';

@@ -96,7 +96,7 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       model: { type: 'enum', default: 'bump', values: ['bump', 'teapot'], label: 'Model' },
       tolerance: { type: 'number', default: 0.05, min: 0.01, max: 0.3, label: 'Tolerance' },
       stitch: { type: 'bool', default: false, label: 'Stitch T-junctions' },
-      zoom: { type: 'int', default: 8, min: 2, max: 40, label: 'Magnification of the right view' },
+      zoom: { type: 'int', default: 8, min: 2, max: 40, label: 'Magnification of the close-up view' },
     } satisfies ParamSchema,
   },
   'surface-mixed': {
