@@ -223,7 +223,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     drawState();
   }
 
-  /** In a close-up, the view frames the current span, its test points and its tolerance circle. */
+  /** In a close-up, the view frames the current test (its two midpoints and tolerance circle), else the current span. */
   function frameSpan(state: TraceState): void {
     const span = state.current;
     framed = null;
@@ -231,17 +231,23 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       editor.setWindow(null);
       return;
     }
-    const xs = [span.p0[0]!, span.p1[0]!];
-    const ys = [span.p0[1]!, span.p1[1]!];
-    const samples = sampleCurve2D(editor.curve(), span.t0, span.t1, 16);
-    for (let i = 0; i < samples.length; i += 3) {
-      xs.push(samples[i]!);
-      ys.push(samples[i + 1]!);
-    }
+    const xs: number[] = [];
+    const ys: number[] = [];
     const h = state.test?.chordPoints[0];
-    if (h) {
-      xs.push(h[0]! - tolerance, h[0]! + tolerance);
-      ys.push(h[1]! - tolerance, h[1]! + tolerance);
+    const c = state.test?.curvePoints[0];
+    if (h && c) {
+      // A test: the close-up is of what it compares, the two midpoints and the tolerance circle
+      // (the span's ends may leave the view; its halo shows where it runs).
+      xs.push(h[0]! - tolerance, h[0]! + tolerance, c[0]!);
+      ys.push(h[1]! - tolerance, h[1]! + tolerance, c[1]!);
+    } else {
+      xs.push(span.p0[0]!, span.p1[0]!);
+      ys.push(span.p0[1]!, span.p1[1]!);
+      const samples = sampleCurve2D(editor.curve(), span.t0, span.t1, 16);
+      for (let i = 0; i < samples.length; i += 3) {
+        xs.push(samples[i]!);
+        ys.push(samples[i + 1]!);
+      }
     }
     const aspect = views[0].width / Math.max(1, views[0].height);
     const halfWidth = (Math.max(...xs) - Math.min(...xs)) / 2;
@@ -254,7 +260,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     });
     framed = xs.flatMap((x, k) => [x, ys[k]!]);
   }
-  /** In a close-up, the points it frames (the span, its chord and tolerance circle); null: the whole curve. */
+  /** In a close-up, the points it frames (see frameSpan); null: the whole curve. */
   let framed: number[] | null = null;
 
   function drawState(): void {
