@@ -12,6 +12,7 @@ import type { Page } from 'playwright-core';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
 import { useBrowserSession } from './browser-session.ts';
+import { countChangedPixels } from './support.ts';
 
 const chromiumPath = inject('chromiumPath');
 const baseUrl = inject('baseUrl');
@@ -220,6 +221,51 @@ describe.skipIf(!chromiumPath)('layout of every step', () => {
       await page.context().close();
     }, 900_000);
   }
+
+  // Tiling is changed with its menu and the ray tracer's pictures with its controls: no canvas gesture.
+  const NO_CANVAS_GESTURE = new Set(['tiling', 'ray-tracing']);
+  const firstStepOf = new Map<string, string>();
+  for (const lesson of lessons) lesson.steps.forEach((step, k) => firstStepOf.has(step.figure) || firstStepOf.set(step.figure, `#/${lesson.slug}/${k + 1}`));
+
+  it('every figure answers a finger on a phone: a touch drag moves a handle or turns the view', async () => {
+    const { page, errors } = await openPage('', { viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
+    const cdp = await page.context().newCDPSession(page);
+    const unmoved: string[] = [];
+    for (const [figure, hash] of firstStepOf) {
+      if (NO_CANVAS_GESTURE.has(figure)) continue;
+      await settle(page, hash);
+      await page.locator('#figure-stage').scrollIntoViewIfNeeded();
+      const starts = await page.evaluate(() => {
+        const stage = document.getElementById('figure-stage')!.getBoundingClientRect();
+        const handle = document.querySelector<HTMLElement>('.curve-handle[data-point="1"], .point-handle, .surface-point-handle');
+        const points: [number, number][] = [];
+        if (handle) {
+          const r = handle.getBoundingClientRect();
+          points.push([r.left + r.width / 2, r.top + r.height / 2]);
+        }
+        for (const fy of [0.5, 0.8, 0.3]) points.push([stage.left + stage.width * 0.5, stage.top + stage.height * fy]);
+        return points;
+      });
+      let moved = false;
+      for (const [x, y] of starts) {
+        const before = await page.locator('#figure-stage').screenshot();
+        const url = page.url();
+        await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x, y }] });
+        for (let k = 1; k <= 8; k++) await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: x + 7 * k, y: y + 5 * k }] });
+        await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+        await page.waitForFunction(() => !document.querySelector('[aria-busy="true"]'), undefined, { timeout: SETTLE_BOUND_MS });
+        await page.waitForTimeout(250); // links are written once a drag settles
+        if (countChangedPixels(before, await page.locator('#figure-stage').screenshot()) > 300 || page.url() !== url) {
+          moved = true;
+          break;
+        }
+      }
+      if (!moved) unmoved.push(`${figure} (${hash})`);
+    }
+    expect(unmoved).toEqual([]);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 600_000);
 
   it('figure text grows on a projector', async () => {
     const sizes: number[] = [];
