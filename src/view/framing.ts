@@ -21,10 +21,11 @@ export function boxOfPoints(points: ArrayLike<number>, into = new Box3()): Box3 
  * Moves `camera` along `direction` (from the target towards the eye) to the nearest distance at
  * which every corner of `box` lies inside the view with `margin` (a fraction of the half-size
  * kept free on each side), aimed at the box's centre. Uses camera.aspect, so call it after the
- * view's size is known, and again when it changes. Returns the target.
+ * view's size is known, and again when it changes. Aims at `aimAt` when given (a point of
+ * interest off the box's centre), else at the centre. Returns the target.
  */
-export function fitCameraToBox(camera: PerspectiveCamera, box: Box3, direction: Vector3, margin = 0.08): Vector3 {
-  const target = box.getCenter(new Vector3());
+export function fitCameraToBox(camera: PerspectiveCamera, box: Box3, direction: Vector3, margin = 0.08, aimAt?: Vector3): Vector3 {
+  const target = aimAt ? aimAt.clone() : box.getCenter(new Vector3());
   const back = direction.clone().normalize();
   // The camera's axes for this direction (its up kept as close to camera.up as possible).
   right.crossVectors(camera.up, back);

@@ -18,8 +18,8 @@ const chromiumPath = inject('chromiumPath');
 const baseUrl = inject('baseUrl');
 const lessons = compileLessons(readLessonFiles('lessons'));
 
-/** The longest a step may take to settle under the software renderer (ray tracing included). */
-export const SETTLE_BOUND_MS = 30_000;
+/** The longest a step may take to settle under the software renderer (ray tracing and the displacement worker included; about 8 s on an idle machine, up to 29 s on a shared one). */
+export const SETTLE_BOUND_MS = 45_000;
 /** Smallest text inside a figure at 1280×800. */
 const MIN_FIGURE_TEXT_PX = 14;
 

@@ -35,7 +35,7 @@ export interface PatchStage {
    * is given; `margin` > 1 leaves that much more room. Framed again when the view changes shape,
    * until the student turns the view.
    */
-  frame(points: ArrayLike<number>, margin?: number, direction?: readonly [number, number, number]): void;
+  frame(points: ArrayLike<number>, margin?: number, direction?: readonly [number, number, number], aimAt?: readonly [number, number, number]): void;
   /** Where an object, or x, y, z triples, land in the view last rendered (for FigureInstance.mainBounds). */
   bounds(name: string, what: Object3D | ArrayLike<number>): ViewBounds;
   setAspect(width: number, height: number): void;
@@ -63,14 +63,14 @@ export function createPatchStage(ctx: FigureContext): PatchStage {
   const box = new Box3();
   let lastRect: ViewRect = { x: 0, y: 0, width: 1, height: 1 };
   // The last framing, redone when the aspect changes, until the student orbits or zooms.
-  let framed: { margin: number; direction: Vector3 } | null = null;
+  let framed: { margin: number; direction: Vector3; aimAt?: Vector3 } | null = null;
   orbit.addEventListener('start', () => (framed = null));
 
   function applyFrame(): void {
     if (!framed || box.isEmpty()) return;
     // margin 1.15 (the figures' habit) keeps about 13 % of the half-view free.
     const free = Math.min(0.6, Math.max(0.04, 1 - 1 / framed.margin));
-    const target = fitCameraToBox(camera, box, framed.direction, free);
+    const target = fitCameraToBox(camera, box, framed.direction, free, framed.aimAt);
     orbit.target.copy(target);
     orbit.update();
   }
@@ -80,11 +80,11 @@ export function createPatchStage(ctx: FigureContext): PatchStage {
     camera,
     orbit,
     labels,
-    frame(points, margin = 1.15, viewFrom) {
+    frame(points, margin = 1.15, viewFrom, aimAt) {
       boxOfPoints(points, box);
       const direction = viewFrom ? new Vector3(...viewFrom).normalize() : camera.position.clone().sub(orbit.target).normalize();
       if (!Number.isFinite(direction.x) || direction.lengthSq() === 0) direction.copy(VIEW_DIRECTION);
-      framed = { margin, direction };
+      framed = aimAt ? { margin, direction, aimAt: new Vector3(...aimAt) } : { margin, direction };
       applyFrame();
     },
     bounds(name, what) {

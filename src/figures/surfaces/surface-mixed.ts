@@ -20,7 +20,7 @@ import { PALETTE, ROLE } from '../../view/palette.ts';
 type ModelChoice = 'bump' | 'teapot';
 type ViewChoice = 'front' | 'spout';
 /** Close to the spout, looking past it at the body: the spout is near, the handle far. */
-const SPOUT_VIEW = { direction: [0.85, -1, 0.45] as const, target: [0.5, 0, 1.3] as const, distance: 7.8 };
+const SPOUT_VIEW = { direction: [0.85, -1, 0.45] as const, target: [0.5, 0, 1.3] as const };
 /** Parts of the Newell teapot, by patch index: two parts of about the same size, far apart. */
 const TEAPOT_PARTS = { handle: [12, 16], spout: [16, 20] } as const;
 /** Neighbouring subpatches get different colours; their borders are what matters, not the hue. */
@@ -87,12 +87,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       const all: number[] = [];
       for (const patch of model.patches) all.push(...patch.points);
       if (state.model === 'teapot' && state.view === 'spout') {
-        stage.frame(all, 0.8, SPOUT_VIEW.direction);
-        const [dx, dy, dz] = SPOUT_VIEW.direction;
-        const scale = SPOUT_VIEW.distance / Math.hypot(dx, dy, dz);
-        stage.orbit.target.set(...SPOUT_VIEW.target);
-        stage.camera.position.set(SPOUT_VIEW.target[0] + dx * scale, SPOUT_VIEW.target[1] + dy * scale, SPOUT_VIEW.target[2] + dz * scale);
-        stage.orbit.update();
+        // Aimed at the spout, as near as the whole teapot still fits (refitted when the view changes shape).
+        stage.frame(all, 0.8, SPOUT_VIEW.direction, SPOUT_VIEW.target);
       } else stage.frame(all, state.model === 'teapot' ? 0.8 : 1.0, DEFAULT_VIEW_FROM);
       // Never into the model: a camera inside it would ask for endless splits at the near plane.
       stage.orbit.minDistance = stage.camera.position.distanceTo(stage.orbit.target) * 0.35;
