@@ -65,7 +65,8 @@ function measure(): StepReport {
         x0 = Math.max(x0, c.left); y0 = Math.max(y0, c.top); x1 = Math.min(x1, c.right); y1 = Math.min(y1, c.bottom);
       }
     }
-    return x1 - x0 > 1 && y1 - y0 > 1 ? new DOMRect(x0, y0, x1 - x0, y1 - y0) : null;
+    // A line scrolled half out of its panel is not read: only boxes mostly in view count.
+    return x1 - x0 > 1 && y1 - y0 > r.height * 0.5 ? new DOMRect(x0, y0, x1 - x0, y1 - y0) : null;
   };
   const walker = document.createTreeWalker(figure, NodeFilter.SHOW_TEXT);
   const range = document.createRange();
