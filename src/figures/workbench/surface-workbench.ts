@@ -25,6 +25,7 @@ import { getModel, isModelName, type UpAxis } from '../../tess/patches/models/in
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import type { ViewRect } from '../../view/viewports.ts';
+import { objectBounds } from '../../view/framing.ts';
 import { createErrorChart, formatError, type CurrentPoint } from './error-chart.ts';
 import { WorkbenchChannel } from './workbench-client.ts';
 import { displayArrays, type DisplayArrays } from './workbench-display.ts';
@@ -491,6 +492,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       fitCamera(width, height);
       placeCamera();
       if (meshDependsOnView()) scheduleMesh(RETESSELLATE_DELAY_MS);
+    },
+    mainBounds() {
+      // Projected over the whole canvas (the camera's view offset), checked against the part above the panel.
+      const { width, height } = ctx.size();
+      return [{ ...objectBounds('model', modelGroup, camera, { x: 0, y: 0, width, height }), view: viewRect(width, height) }];
     },
     dispose() {
       clearTimeout(meshTimer);
