@@ -15,7 +15,8 @@
  *     Prose with $x = f(s, t)$ ...
  *
  * One `#` title, then one `##` per step, each with exactly one ```figure block whose first word is a
- * registered figure and whose other words are key=value parameters (the same syntax as a link).
+ * registered figure and whose other words are key=value parameters (the same syntax as a link),
+ * and at most one ```notes block: speaker notes in markdown, for the presenter window only.
  * Runs in Node (Vite plugin, unit tests), never in the browser.
  */
 import MarkdownIt from 'markdown-it';
@@ -79,6 +80,16 @@ function parseFigureBlock(source: string, where: string): { figure: string; para
   return { figure, params: values };
 }
 
+/** Markdown to HTML; math KaTeX cannot render is an error naming `where`, not a red span in class. */
+function renderChecked(md: Markdown, markdown: string, where: string): string {
+  const html = md.render(markdown);
+  if (html.includes('katex-error')) {
+    const detail = /title="([^"]*)"/.exec(html.slice(html.indexOf('katex-error')))?.[1] ?? '';
+    throw new LessonError(`${where} has math KaTeX cannot render: ${detail}`);
+  }
+  return html;
+}
+
 /** Compiles one lesson's markdown. Throws LessonError with file and line for anything malformed. */
 export function compileLesson(fileName: string, markdown: string): CompiledLesson {
   const { slug } = lessonSlugFromFile(fileName);
@@ -92,46 +103,47 @@ export function compileLesson(fileName: string, markdown: string): CompiledLesso
     body: string[];
     figure?: { figure: string; params: Record<string, ParamValue> };
     checks: RawCheckBlock[];
+    notes?: { line: number; markdown: string };
   }
   const steps: RawStep[] = [];
-  let inFence = false;
-  let fenceIsFigure = false;
-  let fenceIsCheck = false;
-  let fenceStart = 0;
-  let figureLines: string[] = [];
+  let fence: { kind: 'figure' | 'notes' | 'check' | 'other'; start: number; lines: string[] } | undefined;
 
   lines.forEach((line, i) => {
     const lineNo = i + 1;
     const where = `${fileName}:${lineNo}`;
-    const fence = /^(```|~~~)\s*(\S*)/.exec(line);
-    if (fence) {
-      if (!inFence) {
-        inFence = true;
-        fenceIsFigure = fence[2] === 'figure';
-        fenceIsCheck = fence[2] === 'check';
-        fenceStart = lineNo;
-        figureLines = [];
-        if (!fenceIsFigure && !fenceIsCheck) steps.at(-1)?.body.push(line);
+    const fenceMatch = /^(```|~~~)\s*(\S*)/.exec(line);
+    if (fenceMatch) {
+      if (!fence) {
+        const info = fenceMatch[2];
+        const kind = info === 'figure' || info === 'notes' || info === 'check' ? info : 'other';
+        fence = { kind, start: lineNo, lines: [] };
+        if (kind === 'other') steps.at(-1)?.body.push(line);
         return;
       }
-      inFence = false;
-      if (fenceIsFigure) {
-        const step = steps.at(-1);
-        if (!step) throw new LessonError(`${fileName}:${fenceStart}: a figure block must sit inside a ## step`);
-        if (step.figure) throw new LessonError(`${fileName}:${fenceStart}: step "${step.title}" already has a figure`);
-        step.figure = parseFigureBlock(figureLines.join(' '), `${fileName}:${fenceStart}`);
-      } else if (fenceIsCheck) {
-        const step = steps.at(-1);
-        if (!step) throw new LessonError(`${fileName}:${fenceStart}: a check block must sit inside a ## step`);
-        step.checks.push({ line: fenceStart, lines: figureLines });
-      } else {
+      const closed = fence;
+      fence = undefined;
+      if (closed.kind === 'other') {
         steps.at(-1)?.body.push(line);
+        return;
+      }
+      const at = `${fileName}:${closed.start}`;
+      const step = steps.at(-1);
+      if (!step) throw new LessonError(`${at}: a ${closed.kind} block must sit inside a ## step`);
+      if (closed.kind === 'figure') {
+        if (step.figure) throw new LessonError(`${at}: step "${step.title}" already has a figure`);
+        step.figure = parseFigureBlock(closed.lines.join(' '), at);
+      } else if (closed.kind === 'check') {
+        step.checks.push({ line: closed.start, lines: closed.lines });
+      } else {
+        if (step.notes) throw new LessonError(`${at}: step "${step.title}" already has a notes block`);
+        if (closed.lines.every((l) => l.trim() === '')) throw new LessonError(`${at}: the notes block is empty`);
+        step.notes = { line: closed.start, markdown: closed.lines.join('\n') };
       }
       return;
     }
-    if (inFence) {
-      if (fenceIsFigure || fenceIsCheck) figureLines.push(line);
-      else steps.at(-1)?.body.push(line);
+    if (fence) {
+      if (fence.kind === 'other') steps.at(-1)?.body.push(line);
+      else fence.lines.push(line);
       return;
     }
     const heading = /^(#{1,6})\s+(.*?)\s*#*\s*$/.exec(line);
@@ -153,7 +165,7 @@ export function compileLesson(fileName: string, markdown: string): CompiledLesso
     step.body.push(line);
   });
 
-  if (inFence) throw new LessonError(`${fileName}:${fenceStart}: this code block is never closed`);
+  if (fence) throw new LessonError(`${fileName}:${fence.start}: this code block is never closed`);
   if (title === undefined || title === '') throw new LessonError(`${fileName}: the lesson needs a # title`);
   if (steps.length === 0) throw new LessonError(`${fileName}: the lesson needs at least one ## step`);
 
@@ -164,15 +176,14 @@ export function compileLesson(fileName: string, markdown: string): CompiledLesso
       if (!step.figure) {
         throw new LessonError(`${fileName}:${step.line}: step "${step.title}" needs a \`\`\`figure block`);
       }
-      const html = md.render(step.body.join('\n'));
-      if (html.includes('katex-error')) {
-        const detail = /title="([^"]*)"/.exec(html.slice(html.indexOf('katex-error')))?.[1] ?? '';
-        throw new LessonError(`${fileName}:${step.line}: step "${step.title}" has math KaTeX cannot render: ${detail}`);
-      }
+      const html = renderChecked(md, step.body.join('\n'), `${fileName}:${step.line}: step "${step.title}"`);
+      const notesHtml = step.notes
+        ? renderChecked(md, step.notes.markdown, `${fileName}:${step.notes.line}: the notes of step "${step.title}"`)
+        : undefined;
       const { figure, params } = step.figure;
       const fail = (line: number, message: string): LessonError => new LessonError(`${fileName}:${line}: ${message}`);
       const checks = step.checks.map((block) => compileCheckBlock(block, figure, params, md, fail));
-      return { title: step.title, html, figure, params, checks };
+      return { title: step.title, html, ...(notesHtml === undefined ? {} : { notesHtml }), figure, params, checks };
     }),
   };
 }

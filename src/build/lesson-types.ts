@@ -4,6 +4,8 @@ import type { ParamValue } from '../figures/params.ts';
 export interface CompiledStep {
   title: string;
   html: string;
+  /** Speaker notes from the step's ```notes block, rendered like the prose; absent without one. */
+  notesHtml?: string;
   figure: string;
   /** The step's figure parameters: defaults with the step's overrides, complete and valid. */
   params: Record<string, ParamValue>;

@@ -41,6 +41,18 @@ describe('the lessons in lessons/', () => {
   });
 });
 
+describe('speaker notes', () => {
+  it('a ```notes block becomes notesHtml, rendered like the prose and kept out of it', () => {
+    const lesson = compileLesson('01-n.md', '# T\n## S\n```notes\nAsk the room about $x^2$ and **wait**.\n```\n```figure\ntiling\n```\nProse.\n## U\n```figure\ntiling\n```\n');
+    const [first, second] = lesson.steps;
+    expect(first!.notesHtml).toContain('<strong>wait</strong>');
+    expect(first!.notesHtml).toContain('class="katex"');
+    expect(first!.html).not.toContain('Ask the room');
+    expect(first!.html).toContain('Prose.');
+    expect(second!.notesHtml).toBeUndefined();
+  });
+});
+
 describe('the figure registry', () => {
   it('lists exactly the figures of the catalog', () => {
     expect(Object.keys(FIGURE_LOADERS).toSorted()).toEqual(Object.keys(FIGURE_CATALOG).toSorted());
@@ -59,6 +71,10 @@ describe('lesson errors name the file, the line and the rule', () => {
     ['01-x.md', '# T\n## S\n```figure\ntiling\n', /never closed/],
     ['01-x.md', '# T\n## S\n```figure\ntiling\n```\n$\\frac{1}{$\n', /KaTeX cannot render/],
     ['01-x.md', '# T\nstray text\n## S\n', /no step to belong to/],
+    ['01-x.md', '# T\n```notes\nsay hi\n```\n## S\n```figure\ntiling\n```\n', /01-x\.md:2: a notes block must sit inside a ## step/],
+    ['01-x.md', '# T\n## S\n```figure\ntiling\n```\n```notes\na\n```\n```notes\nb\n```\n', /01-x\.md:9: step "S" already has a notes block/],
+    ['01-x.md', '# T\n## S\n```figure\ntiling\n```\n```notes\n\n```\n', /01-x\.md:6: the notes block is empty/],
+    ['01-x.md', '# T\n## S\n```figure\ntiling\n```\n```notes\n$\\frac{1}{$\n```\n', /01-x\.md:6: the notes of step "S" has math KaTeX cannot render/],
   ];
   for (const [name, text, pattern] of cases) {
     it(`${name}: ${pattern.source}`, () => {
