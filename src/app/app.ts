@@ -14,6 +14,7 @@ import type { FigureReport } from '../figures/check-types.ts';
 import { practiceParams, renderStepChecks, type StepChecks } from './checks-panel.ts';
 import { browserStorage, createProgressStore } from './progress.ts';
 import { createLearningShell, pageOfHash, PAGE_ROUTES } from './learning.ts';
+import { installClassroom, type Classroom } from './classroom.ts';
 
 interface MountedFigure {
   name: string;
@@ -63,6 +64,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     figure: document.querySelector<HTMLElement>('section.figure') as HTMLElement,
     prev: byId<HTMLButtonElement>('prev-step'),
     next: byId<HTMLButtonElement>('next-step'),
+    classroomTools: byId<HTMLElement>('classroom-tools'),
   };
   const reducedMotion = window.matchMedia('(prefers-reduced-motion: reduce)').matches;
   const stage: Stage | null = createStage(elements.canvas);
@@ -185,6 +187,44 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     return formatRoute(lessons[current.lessonIndex]!.slug, current.stepIndex, query);
   }
 
+  /** Set while the other window's parameters are applied, so the figure's own echo is not sent back. */
+  let applyingRemoteParams = false;
+  function applyLink(link: string): void {
+    const route = parseRoute(link, lessonIndex);
+    if (route.notice) return;
+    if (route.lessonIndex !== current.lessonIndex || route.stepIndex !== current.stepIndex) {
+      location.hash = link;
+      return;
+    }
+    const step = stepAt(route);
+    // A practice seed stands for drawn parameters: a link that changes it shows the step afresh.
+    const seedText = route.query.find(([key]) => key === 'seed')?.[1];
+    if ((seedText ?? null) !== (practiceSeed === null ? null : String(practiceSeed))) {
+      location.hash = link;
+      return;
+    }
+    const figureQuery = route.query.filter(([key]) => key !== 'seed');
+    const parsed = parseParams(FIGURE_CATALOG[step.figure]?.params ?? {}, figureQuery, step.params);
+    if (parsed.problems.length > 0 || link === currentLink()) return;
+    currentParams = parsed.values;
+    clearTimeout(pendingUrl);
+    writeParamsToUrl();
+    if (!mounted) return;
+    applyingRemoteParams = true;
+    try {
+      mounted.instance.update(currentParams);
+    } finally {
+      applyingRemoteParams = false;
+    }
+    stage?.requestRender();
+  }
+
+  function remountFigure(): void {
+    disposeFigure();
+    showMessage(null);
+    void showFigure(stepAt(current), currentParams, ++showToken);
+  }
+
   async function showFigure(step: CompiledStep, params: ParamValues, token: number): Promise<void> {
     const entry = FIGURE_CATALOG[step.figure];
     const title = entry?.title ?? step.figure;
@@ -228,7 +268,9 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
       requestRender: () => stage.requestRender(),
       animate: () => stage.animate(),
       setParams: (values) => {
-        if (!controller.signal.aborted) replaceParams(values);
+        if (controller.signal.aborted) return;
+        replaceParams(values);
+        if (!applyingRemoteParams) classroom.stateChanged();
       },
       setBusy: (computing) => {
         if (!controller.signal.aborted) markBusy({ computing });
@@ -257,10 +299,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
       return;
     }
     // Every GPU resource died with the context: the simplest correct recovery is a fresh mount.
-    const step = stepAt(current);
-    disposeFigure();
-    showMessage(null);
-    void showFigure(step, currentParams, ++showToken);
+    remountFigure();
   });
 
   // ---- steps -------------------------------------------------------------------------------
@@ -336,6 +375,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
       debug.ready = true;
       markBusy({ loading: false });
     });
+    classroom.stepShown(route);
   }
 
   const totalSteps = lessons.reduce((n, l) => n + l.steps.length, 0);
@@ -385,10 +425,24 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
   elements.prev.addEventListener('click', () => navigate('previous'));
   elements.next.addEventListener('click', () => navigate('next'));
   window.addEventListener('keydown', (event) => {
+    if (classroom.role === 'preview') return;
     const action = navigationForKey(event, event.target instanceof HTMLElement ? event.target : null);
     if (!action) return;
     event.preventDefault();
     navigate(action);
+  });
+
+  const classroom: Classroom = installClassroom({
+    lessons,
+    layout: elements.layout,
+    figure: elements.figure,
+    toolbar: elements.classroomTools,
+    current: () => current,
+    link: currentLink,
+    go,
+    applyLink,
+    remountFigure,
+    showNotice,
   });
 
   function onHashChange(): void {

@@ -24,14 +24,18 @@ export interface TargetLike {
   closest?(selector: string): unknown;
 }
 
+/** True when the key belongs to what has focus (a form control, a figure's widget), not to the shell. */
+export function keyBelongsToTarget(event: KeyLike, target: TargetLike | null): boolean {
+  if (event.defaultPrevented || event.ctrlKey || event.altKey || event.metaKey) return true;
+  if (!target) return false;
+  if (TYPING_TAGS.has(target.tagName) || target.isContentEditable) return true;
+  // A figure's own keyboard widget (a draggable point, a scrubber) keeps its keys.
+  if (target.closest?.('[data-owns-keys]')) return true;
+  return (event.key === ' ' || event.key === 'Enter') && PRESSABLE_TAGS.has(target.tagName);
+}
+
 export function navigationForKey(event: KeyLike, target: TargetLike | null): NavigationAction | null {
-  if (event.defaultPrevented || event.ctrlKey || event.altKey || event.metaKey) return null;
-  if (target) {
-    if (TYPING_TAGS.has(target.tagName) || target.isContentEditable) return null;
-    // A figure's own keyboard widget (a draggable point, a scrubber) keeps its keys.
-    if (target.closest?.('[data-owns-keys]')) return null;
-    if (event.key === ' ' && PRESSABLE_TAGS.has(target.tagName)) return null;
-  }
+  if (keyBelongsToTarget(event, target)) return null;
   switch (event.key) {
     case 'ArrowRight':
     case 'PageDown':

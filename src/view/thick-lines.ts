@@ -6,6 +6,7 @@
 import { LineSegments2 } from 'three/addons/lines/LineSegments2.js';
 import { LineSegmentsGeometry } from 'three/addons/lines/LineSegmentsGeometry.js';
 import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
+import { lineWidthScale } from './figure-theme.ts';
 
 export interface LineStyle {
   color: number;
@@ -19,7 +20,7 @@ export interface LineStyle {
 export function createThickSegments(pairs: ArrayLike<number>, style: LineStyle): LineSegments2 {
   const material = new LineMaterial({
     color: style.color,
-    linewidth: style.width,
+    linewidth: style.width * lineWidthScale(),
     worldUnits: false,
     dashed: style.dashed ?? false,
     dashSize: 0.04,

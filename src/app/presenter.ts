@@ -1,0 +1,139 @@
+/**
+ * The presenter window: the same shell (figure, text, step buttons) plus the current step's
+ * speaker notes, a live preview of the next step, the elapsed time and the clock. It is this page
+ * opened with ?view=presenter; the preview is this page again in a frame with ?view=preview,
+ * which shows only the figure and joins no channel.
+ */
+import type { CompiledLesson } from '../build/lesson-types.ts';
+import { formatRoute, type Route } from './route.ts';
+
+export type WindowRole = 'audience' | 'presenter' | 'preview';
+
+const PRESENTER_WINDOW_NAME = 'tessellation-lab-presenter';
+
+export function windowRole(): WindowRole {
+  const view = new URLSearchParams(location.search).get('view');
+  return view === 'presenter' || view === 'preview' ? view : 'audience';
+}
+
+/** This page with another ?view=, keeping the path so a sub-path deployment works. */
+export function viewUrl(view: WindowRole, hash: string): string {
+  const url = new URL(location.href);
+  if (view === 'audience') url.searchParams.delete('view');
+  else url.searchParams.set('view', view);
+  url.hash = hash;
+  return url.href;
+}
+
+/** Opens (or takes over) the presenter window. Returns a sentence for the room when the browser blocks it. */
+export function openPresenterWindow(link: string): string | null {
+  const opened = window.open(viewUrl('presenter', link), PRESENTER_WINDOW_NAME, 'popup,width=1280,height=800');
+  if (opened) {
+    opened.focus();
+    return null;
+  }
+  return (
+    'The browser blocked the presenter window. Allow pop-ups for this site (the blocked-pop-up ' +
+    'icon at the right end of the address bar, or the site settings), then press S again.'
+  );
+}
+
+function pad(n: number): string {
+  return String(n).padStart(2, '0');
+}
+
+export function formatElapsed(ms: number): string {
+  const seconds = Math.max(0, Math.floor(ms / 1000));
+  const h = Math.floor(seconds / 3600);
+  const m = Math.floor((seconds % 3600) / 60);
+  return h > 0 ? `${h}:${pad(m)}:${pad(seconds % 60)}` : `${pad(m)}:${pad(seconds % 60)}`;
+}
+
+export interface PresenterPanel {
+  stepShown(route: Route): void;
+  replaced(): void;
+}
+
+export function installPresenterPanel(lessons: readonly CompiledLesson[], layout: HTMLElement): PresenterPanel {
+  const panel = document.createElement('aside');
+  panel.className = 'presenter-panel';
+  panel.setAttribute('aria-label', 'Presenter');
+
+  const clocks = document.createElement('div');
+  clocks.className = 'presenter-clocks';
+  const elapsed = document.createElement('p');
+  elapsed.className = 'presenter-elapsed';
+  const reset = document.createElement('button');
+  reset.type = 'button';
+  reset.textContent = 'Reset timer';
+  const clock = document.createElement('p');
+  clock.className = 'presenter-clock';
+  clocks.append(elapsed, reset, clock);
+
+  const notesHeading = document.createElement('h2');
+  notesHeading.textContent = 'Notes';
+  const notes = document.createElement('div');
+  notes.className = 'presenter-notes';
+
+  const nextHeading = document.createElement('h2');
+  const preview = document.createElement('iframe');
+  preview.className = 'presenter-preview';
+  preview.title = 'Preview of the next step';
+  preview.tabIndex = -1;
+  const lastStep = document.createElement('p');
+  lastStep.className = 'presenter-last';
+  lastStep.textContent = 'This is the last step of the course.';
+
+  panel.append(clocks, notesHeading, notes, nextHeading, preview, lastStep);
+  layout.append(panel);
+
+  let start = Date.now();
+  reset.addEventListener('click', () => {
+    start = Date.now();
+    tick();
+  });
+  function tick(): void {
+    elapsed.textContent = `Elapsed ${formatElapsed(Date.now() - start)}`;
+    const now = new Date();
+    clock.textContent = `Clock ${pad(now.getHours())}:${pad(now.getMinutes())}`;
+  }
+  tick();
+  setInterval(tick, 1000);
+
+  function nextRoute(route: Route): { lesson: CompiledLesson; stepIndex: number } | null {
+    const lesson = lessons[route.lessonIndex]!;
+    if (route.stepIndex + 1 < lesson.steps.length) return { lesson, stepIndex: route.stepIndex + 1 };
+    const following = lessons[route.lessonIndex + 1];
+    return following ? { lesson: following, stepIndex: 0 } : null;
+  }
+
+  return {
+    stepShown(route) {
+      const step = lessons[route.lessonIndex]!.steps[route.stepIndex]!;
+      // Trusted: built from our own markdown with raw HTML turned off.
+      if (step.notesHtml) notes.innerHTML = step.notesHtml;
+      else notes.textContent = 'No notes for this step.';
+      const next = nextRoute(route);
+      preview.hidden = next === null;
+      lastStep.hidden = next !== null;
+      if (!next) {
+        nextHeading.textContent = 'Next';
+        return;
+      }
+      nextHeading.textContent = `Next: ${next.lesson.steps[next.stepIndex]!.title}`;
+      const hash = formatRoute(next.lesson.slug, next.stepIndex);
+      // Same origin: move the loaded preview by its hash instead of loading the whole app again.
+      const framed = preview.contentWindow;
+      if (preview.src !== '' && framed && framed.location.href !== 'about:blank') framed.location.hash = hash;
+      else preview.src = viewUrl('preview', hash);
+    },
+    replaced() {
+      panel.replaceChildren();
+      const message = document.createElement('p');
+      message.className = 'presenter-replaced';
+      message.textContent = 'A newer presenter window took over; this one can be closed.';
+      panel.append(message);
+      window.close();
+    },
+  };
+}
