@@ -6,8 +6,6 @@
  * would otherwise pull a window back to a step it has already left.
  */
 const CHANNEL = 'tessellation-lab.windows';
-/** Links applied from the other window recently; a show() caused by one of them is not re-sent. */
-const REMEMBERED_REMOTE_LINKS = 8;
 
 export type WindowMessage =
   | { kind: 'state'; from: string; link: string }
@@ -31,15 +29,15 @@ export function connectWindows(handlers: WindowSyncHandlers): WindowSync | null 
   if (typeof BroadcastChannel === 'undefined') return null;
   const id = crypto.randomUUID();
   const channel = new BroadcastChannel(CHANNEL);
-  const remoteLinks: string[] = [];
+  /** The link last applied from the other window: the show() it causes is not sent back. */
+  let pendingEcho: string | null = null;
   let lastSent = '';
 
   channel.addEventListener('message', (event: MessageEvent<WindowMessage>) => {
     const message = event.data;
     if (typeof message !== 'object' || message === null || message.from === id) return;
     if (message.kind === 'state' && typeof message.link === 'string') {
-      remoteLinks.push(message.link);
-      if (remoteLinks.length > REMEMBERED_REMOTE_LINKS) remoteLinks.shift();
+      pendingEcho = message.link;
       lastSent = message.link;
       handlers.applyLink(message.link);
     } else if (message.kind === 'presenter-opened') {
@@ -50,13 +48,9 @@ export function connectWindows(handlers: WindowSyncHandlers): WindowSync | null 
   return {
     id,
     send(link) {
-      if (link === lastSent) return;
-      const echo = remoteLinks.indexOf(link);
-      if (echo >= 0) {
-        remoteLinks.splice(0, echo + 1);
-        lastSent = link;
-        return;
-      }
+      const echo = link === pendingEcho;
+      pendingEcho = null;
+      if (echo || link === lastSent) return;
       lastSent = link;
       channel.postMessage({ kind: 'state', from: id, link } satisfies WindowMessage);
     },

@@ -1,0 +1,163 @@
+/**
+ * Classroom mode in real Chromium: the presenter window and the audience window in step, the
+ * room keys, the projector theme, exports and the offline copy.
+ */
+import { useBrowserSession } from './browser-session.ts';
+import { describe, expect, inject, it } from 'vitest';
+import type { Page } from 'playwright-core';
+import { PNG } from 'pngjs';
+import { compileLessons } from '../../src/build/lesson-markdown.ts';
+import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
+import { collectErrors, countInkPixels, stageShot, waitForFigure } from './support.ts';
+
+const chromiumPath = inject('chromiumPath');
+const baseUrl = inject('baseUrl');
+const lessons = compileLessons(readLessonFiles('lessons'));
+const surfaces = lessons.findIndex((l) => l.slug === 'parametric-surfaces');
+
+async function stepOf(page: Page): Promise<{ lesson: number; step: number }> {
+  return page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }));
+}
+
+async function untilStep(page: Page, lesson: number, step: number): Promise<void> {
+  await page.waitForFunction(
+    ([l, s]) => window.__tessLab?.lessonIndex === l && window.__tessLab.stepIndex === s && window.__tessLab.ready,
+    [lesson, step] as const,
+    { timeout: 10_000 },
+  );
+  await waitForFigure(page);
+}
+
+describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
+  const { openPage } = useBrowserSession(chromiumPath, baseUrl);
+
+  it('the audience window follows the presenter: steps, a slider, and survives the presenter closing', async () => {
+    const { page: audience, errors } = await openPage(`#/${lessons[surfaces]!.slug}/4`);
+    const presenter = await audience.context().newPage();
+    const presenterErrors = collectErrors(presenter);
+    await presenter.goto(`${baseUrl}?view=presenter#/${lessons[surfaces]!.slug}/4`);
+    await waitForFigure(presenter);
+    await expect(presenter.locator('.presenter-notes').textContent()).resolves.toContain('NURBS');
+    await expect(presenter.locator('.presenter-panel h2', { hasText: 'Next:' }).textContent()).resolves.toContain(
+      lessons[surfaces]!.steps[4]!.title,
+    );
+    await expect(presenter.locator('.presenter-elapsed').textContent()).resolves.toMatch(/Elapsed \d\d:\d\d/);
+    await expect(presenter.locator('.presenter-clock').textContent()).resolves.toMatch(/Clock \d\d:\d\d/);
+
+    await presenter.keyboard.press('PageDown');
+    await untilStep(audience, surfaces, 4);
+    expect(await stepOf(presenter)).toEqual({ lesson: surfaces, step: 4 });
+
+    const before = await audience.locator('[data-stat="triangles"]').textContent();
+    const slider = presenter.getByLabel('Grid n');
+    await slider.focus();
+    await presenter.keyboard.press('ArrowRight');
+    await audience.waitForFunction(() => location.hash.includes('resolution=5'), undefined, { timeout: 5000 });
+    await expect(audience.locator('[data-stat="triangles"]').textContent()).resolves.not.toBe(before);
+    expect(await audience.locator('[data-stat="triangles"]').textContent()).toBe(
+      await presenter.locator('[data-stat="triangles"]').textContent(),
+    );
+    expect(await audience.getByLabel('Grid n').inputValue()).toBe('5');
+
+    // The audience can drive too.
+    await audience.keyboard.press('PageUp');
+    await untilStep(presenter, surfaces, 3);
+
+    await presenter.close();
+    await audience.keyboard.press('PageDown');
+    await untilStep(audience, surfaces, 4);
+    expect(errors).toEqual([]);
+    expect(presenterErrors).toEqual([]);
+    await audience.context().close();
+  });
+
+  it('a second presenter window replaces the first', async () => {
+    const { page: audience } = await openPage(`#/${lessons[0]!.slug}/1`);
+    const first = await audience.context().newPage();
+    await first.goto(`${baseUrl}?view=presenter#/${lessons[0]!.slug}/1`);
+    await waitForFigure(first);
+    const second = await audience.context().newPage();
+    await second.goto(`${baseUrl}?view=presenter#/${lessons[0]!.slug}/1`);
+    await waitForFigure(second);
+    await first.waitForSelector('.presenter-replaced', { timeout: 5000 }).catch(() => undefined);
+    expect(first.isClosed() || (await first.locator('.presenter-replaced').count()) === 1).toBe(true);
+    await second.keyboard.press('PageDown');
+    await untilStep(audience, 0, 1);
+    await audience.context().close();
+  });
+
+  it('F, B, O, G, T and ? do what the key map says, and keys typed into a control do not', async () => {
+    const { page, errors } = await openPage(`#/${lessons[surfaces]!.slug}/1`);
+    // F: the figure fills the screen under the step title; Esc leaves.
+    await page.keyboard.press('f');
+    await expect(page.locator('body').getAttribute('class')).resolves.toContain('stage-mode');
+    await expect(page.locator('#step-text').isVisible()).resolves.toBe(false);
+    await expect(page.locator('.stage-title').textContent()).resolves.toBe(lessons[surfaces]!.steps[0]!.title);
+    const box = (await page.locator('#figure-stage').boundingBox())!;
+    expect(box.width).toBeGreaterThan(1270);
+    expect(box.height).toBeGreaterThan(700);
+    await page.keyboard.press('Escape');
+    await page.waitForFunction(() => !document.body.classList.contains('stage-mode'));
+    await expect(page.locator('#step-text').isVisible()).resolves.toBe(true);
+
+    // B and .: black, and back.
+    for (const key of ['b', '.']) {
+      await page.keyboard.press(key);
+      const shot = PNG.sync.read(await page.screenshot());
+      let lit = 0;
+      for (let i = 0; i < shot.data.length; i += 4) if (shot.data[i]! + shot.data[i + 1]! + shot.data[i + 2]! > 0) lit++;
+      expect(lit, `${key} blanks to black`).toBe(0);
+      await page.keyboard.press(key);
+      expect(countInkPixels(await page.screenshot())).toBeGreaterThan(10_000);
+    }
+
+    // O: an overview of the lesson's steps, titled; clicking one goes there.
+    await page.keyboard.press('o');
+    const overview = page.locator('dialog.overview');
+    await expect(page.getByRole('dialog', { name: /Steps of/ }).count()).resolves.toBe(1);
+    await expect(overview.isVisible()).resolves.toBe(true);
+    const titles = await overview.locator('.overview-steps a').allTextContents();
+    expect(titles).toEqual(lessons[surfaces]!.steps.map((s) => s.title));
+    await overview.getByRole('button', { name: 'Whole course' }).click();
+    expect(await overview.locator('.overview-steps a').count()).toBe(lessons.reduce((n, l) => n + l.steps.length, 0));
+    await overview.getByRole('button', { name: 'Only this lesson' }).click();
+    await overview.locator('.overview-steps a').nth(2).click();
+    await untilStep(page, surfaces, 2);
+    await expect(overview.isVisible()).resolves.toBe(false);
+
+    // G 5 Enter: step 5 of the lesson.
+    await page.keyboard.press('g');
+    await page.keyboard.press('5');
+    await expect(page.locator('.goto-readout').textContent()).resolves.toContain('Go to step: 5');
+    await page.keyboard.press('Enter');
+    await untilStep(page, surfaces, 4);
+
+    // ?: the key map.
+    await page.keyboard.press('?');
+    const keyMap = page.getByRole('dialog', { name: 'Keys' });
+    await expect(keyMap.textContent()).resolves.toContain('stage mode');
+    await page.keyboard.press('Escape');
+    await expect(keyMap.isVisible()).resolves.toBe(false);
+
+    // T: the projector theme, remembered after a reload.
+    const plain = await page.evaluate(() => getComputedStyle(document.documentElement).fontSize);
+    await page.keyboard.press('t');
+    await waitForFigure(page);
+    await expect(page.locator('html').getAttribute('data-theme')).resolves.toBe('projector');
+    expect(await page.evaluate(() => getComputedStyle(document.documentElement).fontSize)).not.toBe(plain);
+    await page.reload();
+    await waitForFigure(page);
+    await expect(page.locator('html').getAttribute('data-theme')).resolves.toBe('projector');
+    await page.keyboard.press('t');
+    await expect(page.locator('html').getAttribute('data-theme')).resolves.toBeNull();
+
+    // Typed into a control, the same letters do nothing.
+    await page.getByLabel('Grid n').focus();
+    await page.keyboard.press('f');
+    await page.keyboard.press('b');
+    expect(await page.locator('body').getAttribute('class')).not.toContain('stage-mode');
+    await expect(page.locator('.blank-screen').isVisible()).resolves.toBe(false);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+});
