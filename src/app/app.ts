@@ -219,6 +219,20 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     stage?.requestRender();
   }
 
+  /** The step's figure mounted and not busy (loading, computing, animating), or false after the timeout. */
+  function settled(lessonIndex: number, stepIndex: number, timeoutMs: number): Promise<boolean> {
+    const deadline = performance.now() + timeoutMs;
+    return new Promise((resolve) => {
+      const check = (): void => {
+        const here = current.lessonIndex === lessonIndex && current.stepIndex === stepIndex;
+        if (here && debug.ready && !busy.loading && !busy.computing && !busy.animating) resolve(true);
+        else if (performance.now() > deadline) resolve(false);
+        else requestAnimationFrame(check);
+      };
+      check();
+    });
+  }
+
   function remountFigure(): void {
     disposeFigure();
     showMessage(null);
@@ -443,6 +457,9 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     applyLink,
     remountFigure,
     showNotice,
+    settled,
+    capture: (scale) => (stage && mounted ? stage.capture(scale) : null),
+    exportMesh: () => mounted?.instance.exportMesh?.() ?? null,
   });
 
   function onHashChange(): void {

@@ -3,11 +3,21 @@
  * presenter window and its synchronisation with the audience window.
  */
 import type { CompiledLesson } from '../build/lesson-types.ts';
-import type { Route } from './route.ts';
+import type { ExportedMesh } from '../figures/figure.ts';
+import { formatRoute, type Route } from './route.ts';
+import { installExportMenu } from './figure-export.ts';
+import { buildHandout } from './handout.ts';
 import { installRoom, type Room } from './room.ts';
 import { restoreTheme } from './theme.ts';
 import { connectWindows, type WindowSync } from './window-sync.ts';
-import { installPresenterPanel, openPresenterWindow, windowRole, type PresenterPanel, type WindowRole } from './presenter.ts';
+import {
+  installPresenterPanel,
+  openPresenterWindow,
+  viewUrl,
+  windowRole,
+  type PresenterPanel,
+  type WindowRole,
+} from './presenter.ts';
 
 export interface ClassroomShell {
   readonly lessons: readonly CompiledLesson[];
@@ -22,6 +32,9 @@ export interface ClassroomShell {
   applyLink(link: string): void;
   remountFigure(): void;
   showNotice(lines: string[]): void;
+  settled(lessonIndex: number, stepIndex: number, timeoutMs: number): Promise<boolean>;
+  capture(scale: number): HTMLCanvasElement | null;
+  exportMesh(): ExportedMesh | null;
 }
 
 export interface Classroom {
@@ -37,6 +50,18 @@ export function installClassroom(shell: ClassroomShell): Classroom {
   restoreTheme();
   if (role === 'preview') {
     return { role, stateChanged: () => undefined, stepShown: () => undefined };
+  }
+  if (role === 'handout') {
+    let started = false;
+    return {
+      role,
+      stateChanged: () => undefined,
+      stepShown: () => {
+        if (started) return;
+        started = true;
+        void buildHandout(shell);
+      },
+    };
   }
 
   let panel: PresenterPanel | null = null;
@@ -80,6 +105,23 @@ export function installClassroom(shell: ClassroomShell): Classroom {
     button.addEventListener('click', openPresenter);
     shell.toolbar.append(button);
   }
+  installExportMenu(
+    shell.toolbar,
+    {
+      stepTitle: () => {
+        const { lessonIndex, stepIndex } = shell.current();
+        return shell.lessons[lessonIndex]!.steps[stepIndex]!.title;
+      },
+      capture: (scale) => shell.capture(scale),
+      mesh: () => shell.exportMesh(),
+      url: () => viewUrl('audience', shell.link()),
+      say: (message) => shell.showNotice([message]),
+    },
+    () => {
+      const lesson = shell.lessons[shell.current().lessonIndex]!;
+      window.open(viewUrl('handout', formatRoute(lesson.slug, 0)), '_blank');
+    },
+  );
 
   return {
     role,

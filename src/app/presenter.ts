@@ -7,13 +7,13 @@
 import type { CompiledLesson } from '../build/lesson-types.ts';
 import { formatRoute, type Route } from './route.ts';
 
-export type WindowRole = 'audience' | 'presenter' | 'preview';
+export type WindowRole = 'audience' | 'presenter' | 'preview' | 'handout';
 
 const PRESENTER_WINDOW_NAME = 'tessellation-lab-presenter';
 
 export function windowRole(): WindowRole {
   const view = new URLSearchParams(location.search).get('view');
-  return view === 'presenter' || view === 'preview' ? view : 'audience';
+  return view === 'presenter' || view === 'preview' || view === 'handout' ? view : 'audience';
 }
 
 /** This page with another ?view=, keeping the path so a sub-path deployment works. */

@@ -26,6 +26,8 @@ export interface Stage {
   onContextChange(listener: (lost: boolean) => void): void;
   /** Told when the figure starts or stops animating (its tick loop), so the shell can mark it busy. */
   onAnimatingChange(listener: (animating: boolean) => void): void;
+  /** The figure drawn once at `scale` device pixels per CSS pixel, copied out (Save image, the handout). */
+  capture(scale: number): HTMLCanvasElement;
 }
 
 function canvasSize(canvas: HTMLCanvasElement): { width: number; height: number } {
@@ -154,6 +156,25 @@ export function createStage(canvas: HTMLCanvasElement): Stage | null {
     },
     onAnimatingChange(listener) {
       animatingListeners.push(listener);
+    },
+    capture(scale) {
+      const size = canvasSize(canvas);
+      const ratio = renderer.getPixelRatio();
+      renderer.setPixelRatio(scale);
+      renderer.setSize(size.width, size.height, false);
+      renderer.setScissorTest(false);
+      renderer.clear();
+      client?.render();
+      // Copied in the same task as the draw: the drawing buffer is not preserved past it.
+      const copy = document.createElement('canvas');
+      copy.width = canvas.width;
+      copy.height = canvas.height;
+      copy.getContext('2d')?.drawImage(canvas, 0, 0);
+      renderer.setPixelRatio(ratio);
+      renderer.setSize(size.width, size.height, false);
+      dirty = true;
+      ensureLoop();
+      return copy;
     },
   };
 }

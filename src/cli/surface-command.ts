@@ -45,7 +45,7 @@ import {
   parseNumberFlag,
   subdivisionOptionsFromFlags,
 } from './args.ts';
-import { objChunks } from './obj-file.ts';
+import { objChunks } from '../tess/core/mesh-obj.ts';
 import { requireWritableTarget, writeFileAtomically } from './output-file.ts';
 import { createProgress } from './progress.ts';
 import { DISPLACEMENT_FLAGS, DISPLACEMENT_USAGE, displacementFromFlags, requireDisplacementReach } from './height-map-file.ts';
@@ -98,7 +98,7 @@ export function loadModelPatches(model: string): readonly BezierPatch[] {
   }
 }
 
-export { meshToObj } from './obj-file.ts';
+export { meshToObj } from '../tess/core/mesh-obj.ts';
 
 /**
  * Output and work limits of the command, so every legal command line ends in well under a minute

@@ -10,6 +10,7 @@
 import type { WebGLRenderer } from 'three';
 import type { ParamValues } from './params.ts';
 import type { FigureReport } from './check-types.ts';
+import type { Mesh } from '../tess/core/mesh.ts';
 
 export interface FigureContext {
   readonly renderer: WebGLRenderer;
@@ -52,8 +53,19 @@ export interface FigureInstance {
   /** Advance an animation by dtMs; return true while more frames are wanted. */
   tick?(dtMs: number): boolean;
   resize?(width: number, height: number): void;
+  /** The triangle mesh on screen, whose count the figure shows; figures without one leave this out. */
+  exportMesh?(): ExportedMesh | null;
   /** Free geometries, materials, textures, render targets, workers and timers. */
   dispose(): void;
+}
+
+/** A mesh as the figure shows it, for "Export mesh" (OBJ with the CLI's writer, glTF). */
+export interface ExportedMesh {
+  mesh: Mesh;
+  /** How many patches the mesh's patchIds count: one OBJ group each. */
+  patchCount: number;
+  /** Names the downloaded file, e.g. "teapot-uniform-8". */
+  name: string;
 }
 
 export type MountFigure = (ctx: FigureContext, params: ParamValues) => FigureInstance;

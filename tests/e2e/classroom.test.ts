@@ -5,6 +5,7 @@
 import { useBrowserSession } from './browser-session.ts';
 import { describe, expect, inject, it } from 'vitest';
 import type { Page } from 'playwright-core';
+import { readFile } from 'node:fs/promises';
 import { PNG } from 'pngjs';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
@@ -160,4 +161,97 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     expect(errors).toEqual([]);
     await page.context().close();
   });
+
+  async function exported(page: Page, item: string): Promise<{ name: string; data: Buffer }> {
+    await page.locator('.export-menu summary').click();
+    const [file] = await Promise.all([page.waitForEvent('download'), page.getByRole('button', { name: item }).click()]);
+    return { name: file.suggestedFilename(), data: await readFile((await file.path())!) };
+  }
+
+  function trianglesShown(text: string | null): number {
+    return Number(/^[\d,]+/.exec(text ?? '')![0].replaceAll(',', ''));
+  }
+
+  it('exports the figure as a PNG at twice its size, and its mesh as OBJ and glTF with the count it shows', async () => {
+    const slug = lessons[surfaces]!.slug;
+    const { page, errors } = await openPage(`#/${slug}/5?resolution=6`);
+    const size = await page.evaluate(() => {
+      const canvas = document.querySelector<HTMLCanvasElement>('#figure-canvas')!;
+      return { width: canvas.clientWidth, height: canvas.clientHeight };
+    });
+    const png = await exported(page, 'Save image (PNG)');
+    expect(png.name).toBe('from-grid-to-triangles.png');
+    const image = PNG.sync.read(png.data);
+    expect(image.width).toBe(size.width * 2);
+    expect(image.height).toBeGreaterThan(size.height * 2); // the caption strip below
+    expect(countInkPixels(png.data)).toBeGreaterThan(20_000);
+
+    const triangles = trianglesShown(await page.locator('[data-stat="triangles"]').textContent());
+    expect(triangles).toBe(72);
+    const obj = (await exported(page, 'Export mesh (OBJ)')).data.toString('utf8');
+    const lines = obj.split('\n');
+    const count = (prefix: string): number => lines.filter((l) => l.startsWith(prefix)).length;
+    expect(count('f ')).toBe(triangles);
+    expect(count('g patch-')).toBe(1);
+    expect(count('vt ')).toBe(count('v '));
+    expect(count('vn ')).toBe(count('v '));
+    const gltf = JSON.parse((await exported(page, 'Export mesh (glTF)')).data.toString('utf8')) as {
+      asset: { version: string };
+      meshes: { primitives: { indices: number; attributes: Record<string, number> }[] }[];
+      accessors: { count: number }[];
+    };
+    expect(gltf.asset.version).toBe('2.0');
+    const primitive = gltf.meshes[0]!.primitives[0]!;
+    expect(gltf.accessors[primitive.indices]!.count / 3).toBe(triangles);
+    expect(Object.keys(primitive.attributes).toSorted()).toEqual(['NORMAL', 'POSITION', 'TEXCOORD_0']);
+
+    // A figure without a mesh (the tilings) does not offer one.
+    await page.goto(`${baseUrl}#/${lessons[0]!.slug}/1`);
+    await waitForFigure(page);
+    await page.locator('.export-menu summary').click();
+    await expect(page.getByRole('button', { name: 'Export mesh (OBJ)' }).isVisible()).resolves.toBe(false);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  });
+
+  it('the workbench mesh exports with the triangle count it shows', async () => {
+    const workbench = lessons.findIndex((l) => l.steps.some((s) => s.figure === 'surface-workbench'));
+    const step = lessons[workbench]!.steps.findIndex((s) => s.figure === 'surface-workbench');
+    const { page } = await openPage(`#/${lessons[workbench]!.slug}/${step + 1}?mode=uniform&segments=4`);
+    await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy]'), undefined, { timeout: 60_000 });
+    const triangles = trianglesShown(await page.locator('[data-stat="triangles"]').textContent());
+    const obj = (await exported(page, 'Export mesh (OBJ)')).data.toString('utf8');
+    expect(obj.split('\n').filter((l) => l.startsWith('f ')).length).toBe(triangles);
+    expect(obj.split('\n').filter((l) => l.startsWith('g patch-')).length).toBe(32); // the teapot's patches
+    await page.context().close();
+  });
+
+  it('the handout has one section per step with its KaTeX text and a still of its figure', async () => {
+    const lesson = lessons[surfaces]!;
+    const { page, errors } = await openPage(`?view=handout#/${lesson.slug}/1`);
+    await page.waitForSelector('body.handout-ready', { timeout: 180_000 });
+    const sections = page.locator('.handout-step');
+    expect(await sections.count()).toBe(lesson.steps.length);
+    expect(await page.locator('.handout-step h2').allTextContents()).toEqual(lesson.steps.map((s, i) => `${i + 1}. ${s.title}`));
+    expect(await page.locator('.handout .katex').count()).toBeGreaterThan(3);
+    const inkPerStill = await page.evaluate(() =>
+      [...document.querySelectorAll<HTMLImageElement>('.handout-figure')].map((image) => {
+        const canvas = document.createElement('canvas');
+        canvas.width = image.naturalWidth;
+        canvas.height = image.naturalHeight;
+        const g = canvas.getContext('2d')!;
+        g.drawImage(image, 0, 0);
+        const data = g.getImageData(0, 0, canvas.width, canvas.height).data;
+        let ink = 0;
+        for (let i = 0; i < data.length; i += 4) if (data[i]! + data[i + 1]! + data[i + 2]! < 3 * 230) ink++;
+        return ink;
+      }),
+    );
+    expect(inkPerStill.length).toBe(lesson.steps.length);
+    for (const ink of inkPerStill) expect(ink).toBeGreaterThan(2000);
+    await page.emulateMedia({ media: 'print' });
+    await expect(page.locator('.handout-print').isVisible()).resolves.toBe(false);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 240_000);
 });

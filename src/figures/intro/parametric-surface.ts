@@ -22,7 +22,7 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
 import { PARAMETRIC_SURFACES, sampleIsoLine, tessellateParametricGrid, type SurfaceFunction } from '../../tess/patches/parametric-surfaces.ts';
-import { triangleCount } from '../../tess/core/mesh.ts';
+import { triangleCount, type Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs, meshToGeometry } from '../../view/mesh-geometry.ts';
 import { containsPoint, frameSquare, renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
@@ -275,10 +275,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     return (PARAMETRIC_SURFACES[state.surface] ?? PARAMETRIC_SURFACES.wave!).evaluate;
   }
 
+  let shownMesh: CoreMesh | null = null;
   function rebuildSurface(): void {
     const fn = surfaceFn();
     const n = state.resolution;
     const mesh = tessellateParametricGrid(fn, n, n);
+    shownMesh = mesh;
     surfaceMesh.geometry.dispose();
     surfaceMesh.geometry = meshToGeometry(mesh);
     if (fittedSurface !== state.surface) fitSurfaceCamera();
@@ -396,6 +398,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   fitCameras(initialSize.width, initialSize.height);
 
   return {
+    exportMesh: () => (shownMesh ? { mesh: shownMesh, patchCount: 1, name: `${state.surface}-grid-${state.resolution}` } : null),
     update(params) {
       const next = stateFrom(params);
       const rebuild = next.surface !== state.surface || next.resolution !== state.resolution || next.show !== state.show;

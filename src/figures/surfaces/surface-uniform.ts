@@ -151,10 +151,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     rebuild(reframe);
   }
 
+  let shownMesh: CoreMesh | null = null;
   function rebuild(reframe: boolean): void {
     const patch = patchFromParams(state.preset, state.points);
     if (reframe) stage.frame(patch.points, 1.0, VIEW_FROM);
     const { mesh, maxError, verdicts } = uniformVerdicts(patch, state.n, state.tolerance);
+    shownMesh = mesh;
     const colours = verdicts.map((v) => (state.colour ? VERDICT_COLOUR[v] : NEUTRAL));
     const coarse = verdicts.flatMap((v, k) => (v === 'coarse' ? [k] : []));
     surface.geometry.dispose();
@@ -211,6 +213,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   rebuild(true);
 
   return {
+    exportMesh: () => (shownMesh ? { mesh: shownMesh, patchCount: 1, name: `${state.preset}-uniform-${state.n}` } : null),
     update(params) {
       const next = stateFrom(params);
       const reframe = next.preset !== state.preset || next.points.join() !== state.points.join();

@@ -935,6 +935,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   requestChart();
 
   return {
+    exportMesh: () =>
+      shown ? { mesh: shown.mesh, patchCount: model.patches.length, name: `${state.model}-${shown.mode}` } : null,
     update(params) {
       const previous = state;
       state = stateFrom(params);

@@ -8,7 +8,7 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import { formatFloat32 } from '../../../src/cli/obj-file.ts';
+import { formatFloat32 } from '../../../src/tess/core/mesh-obj.ts';
 import { createProgress } from '../../../src/cli/progress.ts';
 import { MAX_PATCH_FILE_BYTES, parsePatchFile } from '../../../src/tess/patches/models/patch-formats.ts';
 import { runCli, startCli } from './cli-runner.ts';

@@ -2,7 +2,7 @@ import { mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { describe, expect, it } from 'vitest';
-import { meshToObj } from '../../../src/cli/surface-command.ts';
+import { meshToObj } from '../../../src/tess/core/mesh-obj.ts';
 import { runTess } from '../../../src/cli/tess.ts';
 import { problems, runCli, spawnCli } from './cli-runner.ts';
 import { getModel } from '../../../src/tess/patches/models/index.ts';

@@ -1,9 +1,10 @@
 /**
  * Wavefront OBJ of a surface mesh, produced in chunks so the largest meshes stream to disk instead
  * of being built as one string (a 2-million-triangle mesh took 2.4 GB that way): one group
- * `g patch-<index>` per patch, v/vt/vn with the same index per corner.
+ * `g patch-<index>` per patch, v/vt/vn with the same index per corner. Shared by the command line
+ * (`tess surface --out`) and the browser's "Export mesh", so both write the same file.
  */
-import type { Mesh } from '../tess/core/mesh.ts';
+import type { Mesh } from './mesh.ts';
 
 /** Exact powers of ten (10^k is exact in a double for k <= 22). */
 const POW10 = Array.from({ length: 23 }, (_, k) => 10 ** k);
