@@ -1,10 +1,29 @@
 import { defineConfig } from 'vitest/config';
+import { VitePWA } from 'vite-plugin-pwa';
 import { lessonsPlugin } from './src/build/vite-plugin-lessons.ts';
 
 export default defineConfig({
   // Relative asset paths, so dist/ works from any sub-path a course website hosts it under.
   base: './',
-  plugins: [lessonsPlugin({ dir: 'lessons' })],
+  plugins: [
+    lessonsPlugin({ dir: 'lessons' }),
+    // Offline after one visit (a lecture hall's Wi-Fi fails): Workbox precaches the whole build.
+    // 'prompt': a newer deployment waits until the user chooses to reload, never mid-lesson.
+    VitePWA({
+      registerType: 'prompt',
+      injectRegister: false,
+      manifest: false,
+      workbox: {
+        // Every lesson, figure chunk, worker, style, height map and KaTeX font (woff2: every
+        // browser with service workers reads it, so the older formats would only cost space).
+        globPatterns: ['**/*.{html,js,css,woff2,png,json}'],
+        globIgnores: ['readme/**'],
+        maximumFileSizeToCacheInBytes: 4 * 1024 * 1024,
+        navigateFallback: 'index.html',
+        cleanupOutdatedCaches: true,
+      },
+    }),
+  ],
   build: {
     target: 'es2022',
     chunkSizeWarningLimit: 900,

@@ -7,6 +7,7 @@ import type { ExportedMesh } from '../figures/figure.ts';
 import { formatRoute, type Route } from './route.ts';
 import { installExportMenu } from './figure-export.ts';
 import { buildHandout } from './handout.ts';
+import { installOffline } from './offline.ts';
 import { installRoom, type Room } from './room.ts';
 import { restoreTheme } from './theme.ts';
 import { connectWindows, type WindowSync } from './window-sync.ts';
@@ -51,6 +52,7 @@ export function installClassroom(shell: ClassroomShell): Classroom {
   if (role === 'preview') {
     return { role, stateChanged: () => undefined, stepShown: () => undefined };
   }
+  installOffline(shell.toolbar);
   if (role === 'handout') {
     let started = false;
     return {

@@ -7,6 +7,7 @@ import { describe, expect, inject, it } from 'vitest';
 import type { Page } from 'playwright-core';
 import { readFile } from 'node:fs/promises';
 import { PNG } from 'pngjs';
+import AxeBuilder from '@axe-core/playwright';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
 import { collectErrors, countInkPixels, stageShot, waitForFigure } from './support.ts';
@@ -254,4 +255,55 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     expect(errors).toEqual([]);
     await page.context().close();
   }, 240_000);
+
+  it('after one visit, every lesson opens and draws with the network off', async () => {
+    const { page, errors } = await openPage(`#/${lessons[0]!.slug}/1`);
+    // The service worker has precached the build once it is active.
+    await page.evaluate(async () => {
+      await navigator.serviceWorker.ready;
+    });
+    await page.context().setOffline(true);
+    await page.reload();
+    await waitForFigure(page);
+    expect(await page.evaluate(() => navigator.serviceWorker.controller !== null)).toBe(true);
+    for (const [li, lesson] of lessons.entries()) {
+      for (const [si, step] of lesson.steps.entries()) {
+        // Every figure of every lesson: each is its own chunk, some start a worker or load a height map.
+        if (si > 0 && lesson.steps.slice(0, si).some((s) => s.figure === step.figure)) continue;
+        await page.evaluate((hash) => (location.hash = hash), `#/${lesson.slug}/${si + 1}`);
+        await untilStep(page, li, si);
+        await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy]'), undefined, { timeout: 90_000 });
+        await expect(page.locator('#figure-message').isVisible(), `${lesson.slug}/${si + 1}`).resolves.toBe(false);
+        expect(countInkPixels(await stageShot(page)), `${lesson.slug}/${si + 1} draws`).toBeGreaterThan(2000);
+      }
+    }
+    // KaTeX's fonts came from the cache too.
+    expect(await page.evaluate(() => document.fonts.check('16px KaTeX_Main'))).toBe(true);
+    expect(errors.filter((e) => !e.includes('ERR_INTERNET_DISCONNECTED'))).toEqual([]);
+    await page.context().close();
+  }, 600_000);
+
+  it('every step has speaker notes, and passes axe in both themes', async () => {
+    const missing = lessons.flatMap((l) => l.steps.filter((s) => !s.notesHtml).map((s) => `${l.slug}: ${s.title}`));
+    const { page } = await openPage();
+    for (const theme of ['default', 'projector']) {
+      if (theme === 'projector') {
+        await page.keyboard.press('t');
+        await expect(page.locator('html').getAttribute('data-theme')).resolves.toBe('projector');
+      }
+      for (const lesson of lessons) {
+        for (let si = 0; si < lesson.steps.length; si++) {
+          await page.evaluate((hash) => (location.hash = hash), `#/${lesson.slug}/${si + 1}`);
+          await page.waitForFunction(() => window.__tessLab?.ready && !document.querySelector('section.figure[aria-busy]'), undefined, {
+            timeout: 90_000,
+          });
+          const results = await new AxeBuilder({ page }).withTags(['wcag2a', 'wcag2aa']).analyze();
+          const bad = results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+          expect(bad.map((v) => `${theme} ${lesson.slug}/${si + 1}: ${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`)).toEqual([]);
+        }
+      }
+    }
+    await page.context().close();
+    expect(missing, 'steps without a ```notes block').toEqual([]);
+  }, 1_800_000);
 });
