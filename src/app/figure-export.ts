@@ -29,6 +29,7 @@ export function fileStem(title: string): string {
   const stem = title
     .toLowerCase()
     .normalize('NFKD')
+    .replace(/\p{M}/gu, '') // é -> e, not e-
     .replace(/[^a-z0-9]+/g, '-')
     .replace(/^-+|-+$/g, '');
   return stem.slice(0, 60) || 'figure';

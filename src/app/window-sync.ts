@@ -32,6 +32,11 @@ export function connectWindows(handlers: WindowSyncHandlers): WindowSync | null 
   /** The link last applied from the other window: the show() it causes is not sent back. */
   let pendingEcho: string | null = null;
   let lastSent = '';
+  function post(message: WindowMessage): void {
+    // A BroadcastChannel only reaches this origin's pages: it has no targetOrigin to give.
+    // oxlint-disable-next-line unicorn/require-post-message-target-origin
+    channel.postMessage(message);
+  }
 
   channel.addEventListener('message', (event: MessageEvent<WindowMessage>) => {
     const message = event.data;
@@ -52,10 +57,10 @@ export function connectWindows(handlers: WindowSyncHandlers): WindowSync | null 
       pendingEcho = null;
       if (echo || link === lastSent) return;
       lastSent = link;
-      channel.postMessage({ kind: 'state', from: id, link } satisfies WindowMessage);
+      post({ kind: 'state', from: id, link });
     },
     presenterOpened() {
-      channel.postMessage({ kind: 'presenter-opened', from: id } satisfies WindowMessage);
+      post({ kind: 'presenter-opened', from: id });
     },
     close: () => channel.close(),
   };
