@@ -9,7 +9,7 @@ import { navigationForKey, type NavigationAction } from './keys.ts';
 import { createStage, type Stage } from './stage.ts';
 import { FIGURE_CATALOG } from '../figures/catalog.ts';
 import { FIGURE_LOADERS } from '../figures/registry.ts';
-import type { FigureContext, FigureInstance } from '../figures/figure.ts';
+import type { FigureContext, FigureInstance, SharedView } from '../figures/figure.ts';
 import type { FigureReport } from '../figures/check-types.ts';
 import { practiceParams, renderStepChecks, type StepChecks } from './checks-panel.ts';
 import { browserStorage, createProgressStore } from './progress.ts';
@@ -21,6 +21,8 @@ interface MountedFigure {
   lessonIndex: number;
   instance: FigureInstance;
   controller: AbortController;
+  /** A camera the figure shares with the other window (ctx.shareView), if any. */
+  view?: SharedView;
 }
 
 /** What the browser tests read; a stable, small surface instead of poking at internals. */
@@ -233,6 +235,12 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     });
   }
 
+  /** The other window turned or zoomed the same step's camera. */
+  function applyView(lessonIndex: number, stepIndex: number, values: readonly number[]): void {
+    if (current.lessonIndex !== lessonIndex || current.stepIndex !== stepIndex) return;
+    mounted?.view?.apply(values);
+  }
+
   function remountFigure(): void {
     disposeFigure();
     showMessage(null);
@@ -294,9 +302,19 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
         lastReport = { ...measurements };
         stepChecks?.reported();
       },
+      shareView: (view) => {
+        sharedView = view;
+        return {
+          changed: () => {
+            if (!controller.signal.aborted) classroom.viewChanged(view.read());
+          },
+        };
+      },
     };
+    let sharedView: SharedView | undefined;
     const instance = module.mount(ctx, params);
     mounted = { name: step.figure, lessonIndex: current.lessonIndex, instance, controller };
+    if (sharedView) mounted.view = sharedView;
     stage.setClient(instance);
     showMessage(contextLost ? contextLostText : null);
     debug.figure = step.figure;
@@ -455,6 +473,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     link: currentLink,
     go,
     applyLink,
+    applyView,
     remountFigure,
     showNotice,
     settled,

@@ -31,6 +31,7 @@ export interface ClassroomShell {
   go(route: Route): void;
   /** Show the other window's state: another step, or this step with other parameters. */
   applyLink(link: string): void;
+  applyView(lessonIndex: number, stepIndex: number, values: readonly number[]): void;
   remountFigure(): void;
   showNotice(lines: string[]): void;
   settled(lessonIndex: number, stepIndex: number, timeoutMs: number): Promise<boolean>;
@@ -42,6 +43,8 @@ export interface Classroom {
   readonly role: WindowRole;
   /** The shell showed a step, or a figure changed its parameters. */
   stateChanged(): void;
+  /** The figure's shared camera moved under the user's hand. */
+  viewChanged(values: number[]): void;
   stepShown(route: Route): void;
 }
 
@@ -50,7 +53,7 @@ export function installClassroom(shell: ClassroomShell): Classroom {
   document.body.classList.add(`view-${role}`);
   restoreTheme();
   if (role === 'preview') {
-    return { role, stateChanged: () => undefined, stepShown: () => undefined };
+    return { role, stateChanged: () => undefined, viewChanged: () => undefined, stepShown: () => undefined };
   }
   installOffline(shell.toolbar);
   if (role === 'handout') {
@@ -58,6 +61,7 @@ export function installClassroom(shell: ClassroomShell): Classroom {
     return {
       role,
       stateChanged: () => undefined,
+      viewChanged: () => undefined,
       stepShown: () => {
         if (started) return;
         started = true;
@@ -70,6 +74,7 @@ export function installClassroom(shell: ClassroomShell): Classroom {
   let sync: WindowSync | null = null;
   sync = connectWindows({
     applyLink: (link) => shell.applyLink(link),
+    applyView: (step, values) => shell.applyView(step.lessonIndex, step.stepIndex, values),
     presenterReplaced: () => {
       if (role !== 'presenter') return;
       sync?.close();
@@ -129,6 +134,10 @@ export function installClassroom(shell: ClassroomShell): Classroom {
     role,
     stateChanged() {
       sync?.send(shell.link());
+    },
+    viewChanged(values) {
+      const { lessonIndex, stepIndex } = shell.current();
+      sync?.sendView({ lessonIndex, stepIndex }, values);
     },
     stepShown(route) {
       room.stepShown(route);

@@ -9,18 +9,27 @@ const CHANNEL = 'tessellation-lab.windows';
 
 export type WindowMessage =
   | { kind: 'state'; from: string; link: string }
+  | { kind: 'view'; from: string; step: StepAddress; values: number[] }
   | { kind: 'presenter-opened'; from: string };
+
+export interface StepAddress {
+  lessonIndex: number;
+  stepIndex: number;
+}
 
 export interface WindowSync {
   readonly id: string;
   /** Tell the other window what this one now shows, unless it is what that window just told us. */
   send(link: string): void;
+  /** A camera's numbers, sent as often as it moves; not part of the link. */
+  sendView(step: StepAddress, values: number[]): void;
   presenterOpened(): void;
   close(): void;
 }
 
 export interface WindowSyncHandlers {
   applyLink(link: string): void;
+  applyView(step: StepAddress, values: readonly number[]): void;
   /** Another presenter window opened; only presenters care. */
   presenterReplaced?(): void;
 }
@@ -45,6 +54,8 @@ export function connectWindows(handlers: WindowSyncHandlers): WindowSync | null 
       pendingEcho = message.link;
       lastSent = message.link;
       handlers.applyLink(message.link);
+    } else if (message.kind === 'view' && Array.isArray(message.values) && typeof message.step === 'object') {
+      handlers.applyView(message.step, message.values);
     } else if (message.kind === 'presenter-opened') {
       handlers.presenterReplaced?.();
     }
@@ -58,6 +69,9 @@ export function connectWindows(handlers: WindowSyncHandlers): WindowSync | null 
       if (echo || link === lastSent) return;
       lastSent = link;
       post({ kind: 'state', from: id, link });
+    },
+    sendView(step, values) {
+      post({ kind: 'view', from: id, step, values });
     },
     presenterOpened() {
       post({ kind: 'presenter-opened', from: id });

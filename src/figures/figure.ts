@@ -43,6 +43,17 @@ export interface FigureContext {
   report?(measurements: FigureReport): void;
   /** Mirror figure state into the link (history.replaceState), so a copied URL reproduces it. */
   setParams(values: Readonly<Record<string, ParamValues[string]>>): void;
+  /**
+   * Share a continuous view (a camera's orbit and zoom) with the other window of a presenter and
+   * audience pair, many times a second, without writing it into the link. Call `changed()` after
+   * every change the user makes; `apply` receives the other window's numbers from `read`.
+   */
+  shareView(view: SharedView): { changed(): void };
+}
+
+export interface SharedView {
+  read(): number[];
+  apply(values: readonly number[]): void;
 }
 
 export interface FigureInstance {

@@ -10,7 +10,7 @@ import { PNG } from 'pngjs';
 import AxeBuilder from '@axe-core/playwright';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
-import { collectErrors, countInkPixels, stageShot, waitForFigure } from './support.ts';
+import { collectErrors, countChangedPixels, countInkPixels, stageShot, waitForFigure } from './support.ts';
 
 const chromiumPath = inject('chromiumPath');
 const baseUrl = inject('baseUrl');
@@ -60,6 +60,16 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
       await presenter.locator('[data-stat="triangles"]').textContent(),
     );
     expect(await audience.getByLabel('Grid n').inputValue()).toBe('5');
+
+    // Turning the surface in the presenter turns it in the audience while the drag goes on.
+    const beforeTurn = await stageShot(audience);
+    const canvas = (await presenter.locator('#figure-canvas').boundingBox())!;
+    await presenter.mouse.move(canvas.x + canvas.width * 0.75, canvas.y + canvas.height * 0.5);
+    await presenter.mouse.down();
+    await presenter.mouse.move(canvas.x + canvas.width * 0.9, canvas.y + canvas.height * 0.4, { steps: 8 });
+    await audience.waitForTimeout(300);
+    expect(countChangedPixels(beforeTurn, await stageShot(audience))).toBeGreaterThan(3000);
+    await presenter.mouse.up();
 
     // The audience can drive too.
     await audience.keyboard.press('PageUp');

@@ -19,6 +19,7 @@ import {
   CircleGeometry,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { shareOrbit } from '../shared/orbit-share.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
 import { PARAMETRIC_SURFACES, sampleIsoLine, tessellateParametricGrid, type SurfaceFunction } from '../../tess/patches/parametric-surfaces.ts';
@@ -144,6 +145,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   orbit.target.set(0, 0, 0);
   orbit.enableDamping = false;
   orbit.addEventListener('change', () => ctx.requestRender());
+  shareOrbit(ctx, orbit, surfaceCamera);
 
   const squareLabels = createLabelLayer(ctx.overlay);
   const surfaceLabels = createLabelLayer(ctx.overlay);

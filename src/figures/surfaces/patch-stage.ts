@@ -16,6 +16,7 @@ import {
   Vector3,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { shareOrbit } from '../shared/orbit-share.ts';
 import type { FigureContext } from '../figure.ts';
 import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import { createLabelLayer, type LabelLayer } from '../../view/labels.ts';
@@ -52,6 +53,7 @@ export function createPatchStage(ctx: FigureContext): PatchStage {
   const orbit = new OrbitControls(camera, ctx.canvas);
   orbit.enableDamping = false;
   orbit.addEventListener('change', () => ctx.requestRender());
+  shareOrbit(ctx, orbit, camera);
   const labels = createLabelLayer(ctx.overlay);
   const box = new Box3();
   const sphere = new Sphere();

@@ -24,6 +24,7 @@ import {
   Vector3,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { shareOrbit } from '../shared/orbit-share.ts';
 import { LineSegments2 } from 'three/addons/lines/LineSegments2.js';
 import { LineSegmentsGeometry } from 'three/addons/lines/LineSegmentsGeometry.js';
 import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
@@ -206,6 +207,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   const orbit = new OrbitControls(camera, ctx.canvas);
   orbit.enableDamping = false;
+  shareOrbit(ctx, orbit, camera);
   // The elevation parameter's range (±85°): straight down, "up" would be parallel to the view.
   orbit.minPolarAngle = (5 * Math.PI) / 180;
   orbit.maxPolarAngle = (175 * Math.PI) / 180;
