@@ -12,7 +12,7 @@
  * looks at it face-on instead.
  */
 import { BufferAttribute, BufferGeometry, DoubleSide, FrontSide, Mesh, MeshBasicMaterial, MeshLambertMaterial, PerspectiveCamera, Vector3, type Material } from 'three';
-import type { FigureContext, FigureInstance } from '../figure.ts';
+import type { ExportedMesh, FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
 import { tessellateAdaptive } from '../../tess/surfaces/adaptive-tessellate.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
@@ -169,12 +169,15 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   let framedModel: ModelChoice | null = null;
+  /** The mesh on screen, for Export mesh. */
+  let shown: ExportedMesh | null = null;
   function rebuild(refocus: boolean): void {
     const model = getModel(state.model);
     const mesh = tessellateAdaptive(model.patches, { tolerance: state.tolerance, stitch: state.stitch }).mesh;
     // Counted by the core's crack report on exactly the mesh that is uploaded below.
     const { openEdges: open, crackEdges: cracks } = findCracks(model.patches, mesh);
     setSurfaceGeometry(surface, mesh);
+    shown = { mesh, patchCount: model.patches.length, name: `${state.model}-adaptive-${state.stitch ? 'stitched' : 'unstitched'}` };
     setThickSegments(wire, meshEdgePairs(mesh));
     setThickSegments(crackLines, edgePairs(mesh, cracks));
     const holeGaps = gapsOf(mesh, cracks);
@@ -254,6 +257,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   rebuild(true);
 
   return {
+    exportMesh: () => shown,
     update(params) {
       const next = stateFrom(params);
       const refocus = next.model !== state.model || next.tolerance !== state.tolerance;

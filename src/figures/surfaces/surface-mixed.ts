@@ -5,7 +5,7 @@
  * apart), the diced grid thin. Orbiting or zooming re-tessellates when the camera comes to rest,
  * so near parts get more subpatches than far ones.
  */
-import type { FigureContext, FigureInstance } from '../figure.ts';
+import type { ExportedMesh, FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
 import { tessellateMixed } from '../../tess/surfaces/mixed-tessellate.ts';
 import { makeCamera } from '../../tess/core/camera.ts';
@@ -81,6 +81,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const point = new Float64Array(3);
   let view = { x: 0, y: 0, width: 1, height: 1 };
   let framed: ModelChoice | null = null;
+  /** The mesh on screen, for Export mesh. */
+  let shown: ExportedMesh | null = null;
   function rebuild(reframe: boolean): void {
     const model = getModel(state.model);
     if (reframe || framed !== state.model) {
@@ -138,6 +140,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       },
     });
     setSurfaceGeometry(surface, result.mesh);
+    shown = { mesh: result.mesh, patchCount: model.patches.length, name: `${state.model}-mixed-${state.pixels}px-k${state.dice}` };
     setThickSegments(grid, result.mesh.indices.length / 3 <= MAX_GRID_TRIANGLES ? meshEdgePairs(result.mesh) : []);
     borders.forEach((line, k) => setThickSegments(line, bordersBySlot[k]!));
     const triangles = result.mesh.indices.length / 3;
@@ -181,6 +184,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   rebuild(true);
 
   return {
+    exportMesh: () => shown,
     update(params) {
       const next = stateFrom(params);
       const reframe = next.model !== state.model || next.view !== state.view;
