@@ -478,6 +478,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     showNotice,
     settled,
     capture: (scale) => (stage && mounted ? stage.capture(scale) : null),
+    overlay: () => ({ element: elements.overlay, origin: elements.canvas.getBoundingClientRect() }),
     exportMesh: () => mounted?.instance.exportMesh?.() ?? null,
   });
 

@@ -5,7 +5,7 @@
 import type { CompiledLesson } from '../build/lesson-types.ts';
 import type { ExportedMesh } from '../figures/figure.ts';
 import { formatRoute, type Route } from './route.ts';
-import { installExportMenu } from './figure-export.ts';
+import { installExportMenu, type FigureOverlay } from './figure-export.ts';
 import { buildHandout } from './handout.ts';
 import { installOffline } from './offline.ts';
 import { installRoom, type Room } from './room.ts';
@@ -36,6 +36,7 @@ export interface ClassroomShell {
   showNotice(lines: string[]): void;
   settled(lessonIndex: number, stepIndex: number, timeoutMs: number): Promise<boolean>;
   capture(scale: number): HTMLCanvasElement | null;
+  overlay(): FigureOverlay | null;
   exportMesh(): ExportedMesh | null;
 }
 
@@ -120,6 +121,7 @@ export function installClassroom(shell: ClassroomShell): Classroom {
         return shell.lessons[lessonIndex]!.steps[stepIndex]!.title;
       },
       capture: (scale) => shell.capture(scale),
+      overlay: () => shell.overlay(),
       mesh: () => shell.exportMesh(),
       url: () => viewUrl('audience', shell.link()),
       say: (message) => shell.showNotice([message]),

@@ -35,8 +35,54 @@ export function fileStem(title: string): string {
   return stem.slice(0, 60) || 'figure';
 }
 
-/** The figure's pixels with a caption strip under them, as a PNG. */
-export async function captionedPng(figure: HTMLCanvasElement, caption: string, scale: number): Promise<Blob> {
+/**
+ * The figure's HTML labels (axis names, point names, verdicts) painted over its pixels: they live
+ * in the overlay, not in the WebGL canvas, and a figure without them would not say what it shows.
+ */
+function paintOverlayText(g: CanvasRenderingContext2D, overlay: HTMLElement, origin: DOMRect, scale: number): void {
+  for (const node of overlay.querySelectorAll<HTMLElement>('*')) {
+    if (node.children.length > 0 || !node.textContent?.trim()) continue;
+    const box = node.getBoundingClientRect();
+    if (box.width === 0 || box.height === 0) continue;
+    const style = getComputedStyle(node);
+    if (style.visibility === 'hidden' || style.display === 'none') continue;
+    const x = (box.left - origin.left) * scale;
+    const y = (box.top - origin.top) * scale;
+    g.fillStyle = style.backgroundColor;
+    g.fillRect(x, y, box.width * scale, box.height * scale);
+    g.fillStyle = style.color;
+    g.font = `${style.fontWeight} ${Number.parseFloat(style.fontSize) * scale}px ${style.fontFamily}`;
+    g.textBaseline = 'middle';
+    g.textAlign = style.textAlign === 'center' ? 'center' : 'left';
+    const padding = Number.parseFloat(style.paddingLeft) * scale;
+    const tx = g.textAlign === 'center' ? x + (box.width * scale) / 2 : x + padding;
+    g.fillText(node.textContent.trim(), tx, y + (box.height * scale) / 2, box.width * scale);
+  }
+  g.textAlign = 'left';
+}
+
+export interface FigureOverlay {
+  element: HTMLElement;
+  /** Where the canvas sits on the page: the overlay's labels are placed relative to it. */
+  origin: DOMRect;
+}
+
+/** The figure's pixels with its overlay's labels painted on, on white. */
+export function composeFigure(figure: HTMLCanvasElement, overlay: FigureOverlay | null, scale: number): HTMLCanvasElement {
+  const out = document.createElement('canvas');
+  out.width = figure.width;
+  out.height = figure.height;
+  const g = out.getContext('2d');
+  if (!g) throw new Error('this browser cannot compose the image (no 2D canvas)');
+  g.fillStyle = '#ffffff';
+  g.fillRect(0, 0, out.width, out.height);
+  g.drawImage(figure, 0, 0);
+  if (overlay) paintOverlayText(g, overlay.element, overlay.origin, scale);
+  return out;
+}
+
+/** The composed figure with a caption strip under it, as a PNG. */
+export async function captionedPng(figure: HTMLCanvasElement, overlay: FigureOverlay | null, caption: string, scale: number): Promise<Blob> {
   const strip = Math.round(CAPTION_CSS_PX * 2 * scale);
   const out = document.createElement('canvas');
   out.width = figure.width;
@@ -45,7 +91,7 @@ export async function captionedPng(figure: HTMLCanvasElement, caption: string, s
   if (!g) throw new Error('this browser cannot draw the caption (no 2D canvas)');
   g.fillStyle = '#ffffff';
   g.fillRect(0, 0, out.width, out.height);
-  g.drawImage(figure, 0, 0);
+  g.drawImage(composeFigure(figure, overlay, scale), 0, 0);
   g.fillStyle = '#000000';
   g.font = `600 ${Math.round(CAPTION_CSS_PX * scale)}px system-ui, sans-serif`;
   g.textBaseline = 'middle';
@@ -79,6 +125,8 @@ export interface ExportSource {
   stepTitle(): string;
   /** Null when there is no figure to draw (no WebGL, or it failed to start). */
   capture(scale: number): HTMLCanvasElement | null;
+  /** The figure's HTML overlay and the canvas's place on the page. */
+  overlay(): FigureOverlay | null;
   mesh(): ExportedMesh | null;
   /** The full address of what is on screen. */
   url(): string;
@@ -113,7 +161,8 @@ export function installExportMenu(toolbar: HTMLElement, source: ExportSource, pr
   item('Save image (PNG)', async () => {
     const shot = source.capture(IMAGE_SCALE);
     if (!shot) throw new Error('this step has no figure drawn');
-    download(`${fileStem(source.stepTitle())}.png`, await captionedPng(shot, source.stepTitle(), IMAGE_SCALE));
+    const png = await captionedPng(shot, source.overlay(), source.stepTitle(), IMAGE_SCALE);
+    download(`${fileStem(source.stepTitle())}.png`, png);
   });
   const obj = item('Export mesh (OBJ)', () => {
     const mesh = source.mesh();

@@ -5,6 +5,7 @@
  */
 import type { CompiledLesson } from '../build/lesson-types.ts';
 import type { Route } from './route.ts';
+import { composeFigure, type FigureOverlay } from './figure-export.ts';
 
 export interface HandoutShell {
   readonly lessons: readonly CompiledLesson[];
@@ -13,6 +14,7 @@ export interface HandoutShell {
   /** Resolves once the step's figure is mounted and not busy, or after `timeoutMs`. */
   settled(lessonIndex: number, stepIndex: number, timeoutMs: number): Promise<boolean>;
   capture(scale: number): HTMLCanvasElement | null;
+  overlay(): FigureOverlay | null;
 }
 
 const SETTLE_TIMEOUT_MS = 20_000;
@@ -50,8 +52,9 @@ export async function buildHandout(shell: HandoutShell): Promise<void> {
     // Trusted: built from our own markdown with raw HTML turned off.
     text.innerHTML = step.html;
     section.append(title, text);
-    const still = shell.capture(1);
-    if (still) {
+    const shot = shell.capture(1);
+    if (shot) {
+      const still = composeFigure(shot, shell.overlay(), 1);
       const image = document.createElement('img');
       image.className = 'handout-figure';
       image.src = still.toDataURL('image/png');
