@@ -21,8 +21,8 @@ interface MountedFigure {
   lessonIndex: number;
   instance: FigureInstance;
   controller: AbortController;
-  /** A camera the figure shares with the other window (ctx.shareView), if any. */
-  view?: SharedView;
+  /** Live state the figure shares with the other window (ctx.shareView), by key. */
+  views: Map<string, SharedView>;
 }
 
 /** What the browser tests read; a stable, small surface instead of poking at internals. */
@@ -235,10 +235,10 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     });
   }
 
-  /** The other window turned or zoomed the same step's camera. */
-  function applyView(lessonIndex: number, stepIndex: number, values: readonly number[]): void {
+  /** The other window turned the same step's camera, or played or paused its replay. */
+  function applyView(lessonIndex: number, stepIndex: number, key: string, values: readonly number[]): void {
     if (current.lessonIndex !== lessonIndex || current.stepIndex !== stepIndex) return;
-    mounted?.view?.apply(values);
+    mounted?.views.get(key)?.apply(values);
   }
 
   function remountFigure(): void {
@@ -302,19 +302,18 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
         lastReport = { ...measurements };
         stepChecks?.reported();
       },
-      shareView: (view) => {
-        sharedView = view;
+      shareView: (key, view) => {
+        views.set(key, view);
         return {
           changed: () => {
-            if (!controller.signal.aborted) classroom.viewChanged(view.read());
+            if (!controller.signal.aborted) classroom.viewChanged(key, view.read());
           },
         };
       },
     };
-    let sharedView: SharedView | undefined;
+    const views = new Map<string, SharedView>();
     const instance = module.mount(ctx, params);
-    mounted = { name: step.figure, lessonIndex: current.lessonIndex, instance, controller };
-    if (sharedView) mounted.view = sharedView;
+    mounted = { name: step.figure, lessonIndex: current.lessonIndex, instance, controller, views };
     stage.setClient(instance);
     showMessage(contextLost ? contextLostText : null);
     debug.figure = step.figure;

@@ -31,7 +31,7 @@ export interface ClassroomShell {
   go(route: Route): void;
   /** Show the other window's state: another step, or this step with other parameters. */
   applyLink(link: string): void;
-  applyView(lessonIndex: number, stepIndex: number, values: readonly number[]): void;
+  applyView(lessonIndex: number, stepIndex: number, key: string, values: readonly number[]): void;
   remountFigure(): void;
   showNotice(lines: string[]): void;
   settled(lessonIndex: number, stepIndex: number, timeoutMs: number): Promise<boolean>;
@@ -44,8 +44,8 @@ export interface Classroom {
   readonly role: WindowRole;
   /** The shell showed a step, or a figure changed its parameters. */
   stateChanged(): void;
-  /** The figure's shared camera moved under the user's hand. */
-  viewChanged(values: number[]): void;
+  /** State the figure shares outside the link changed under the user's hand (a camera, playback). */
+  viewChanged(key: string, values: number[]): void;
   stepShown(route: Route): void;
 }
 
@@ -75,7 +75,7 @@ export function installClassroom(shell: ClassroomShell): Classroom {
   let sync: WindowSync | null = null;
   sync = connectWindows({
     applyLink: (link) => shell.applyLink(link),
-    applyView: (step, values) => shell.applyView(step.lessonIndex, step.stepIndex, values),
+    applyView: (step, key, values) => shell.applyView(step.lessonIndex, step.stepIndex, key, values),
     presenterReplaced: () => {
       if (role !== 'presenter') return;
       sync?.close();
@@ -137,9 +137,9 @@ export function installClassroom(shell: ClassroomShell): Classroom {
     stateChanged() {
       sync?.send(shell.link());
     },
-    viewChanged(values) {
+    viewChanged(key, values) {
       const { lessonIndex, stepIndex } = shell.current();
-      sync?.sendView({ lessonIndex, stepIndex }, values);
+      sync?.sendView({ lessonIndex, stepIndex }, key, values);
     },
     stepShown(route) {
       room.stepShown(route);

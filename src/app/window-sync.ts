@@ -9,7 +9,7 @@ const CHANNEL = 'tessellation-lab.windows';
 
 export type WindowMessage =
   | { kind: 'state'; from: string; link: string }
-  | { kind: 'view'; from: string; step: StepAddress; values: number[] }
+  | { kind: 'view'; from: string; step: StepAddress; key: string; values: number[] }
   | { kind: 'presenter-opened'; from: string };
 
 export interface StepAddress {
@@ -22,14 +22,14 @@ export interface WindowSync {
   /** Tell the other window what this one now shows, unless it is what that window just told us. */
   send(link: string): void;
   /** A camera's numbers, sent as often as it moves; not part of the link. */
-  sendView(step: StepAddress, values: number[]): void;
+  sendView(step: StepAddress, key: string, values: number[]): void;
   presenterOpened(): void;
   close(): void;
 }
 
 export interface WindowSyncHandlers {
   applyLink(link: string): void;
-  applyView(step: StepAddress, values: readonly number[]): void;
+  applyView(step: StepAddress, key: string, values: readonly number[]): void;
   /** Another presenter window opened; only presenters care. */
   presenterReplaced?(): void;
 }
@@ -55,7 +55,7 @@ export function connectWindows(handlers: WindowSyncHandlers): WindowSync | null 
       lastSent = message.link;
       handlers.applyLink(message.link);
     } else if (message.kind === 'view' && Array.isArray(message.values) && typeof message.step === 'object') {
-      handlers.applyView(message.step, message.values);
+      handlers.applyView(message.step, String(message.key), message.values);
     } else if (message.kind === 'presenter-opened') {
       handlers.presenterReplaced?.();
     }
@@ -70,8 +70,8 @@ export function connectWindows(handlers: WindowSyncHandlers): WindowSync | null 
       lastSent = link;
       post({ kind: 'state', from: id, link });
     },
-    sendView(step, values) {
-      post({ kind: 'view', from: id, step, values });
+    sendView(step, key, values) {
+      post({ kind: 'view', from: id, step, key, values });
     },
     presenterOpened() {
       post({ kind: 'presenter-opened', from: id });

@@ -44,11 +44,12 @@ export interface FigureContext {
   /** Mirror figure state into the link (history.replaceState), so a copied URL reproduces it. */
   setParams(values: Readonly<Record<string, ParamValues[string]>>): void;
   /**
-   * Share a continuous view (a camera's orbit and zoom) with the other window of a presenter and
-   * audience pair, many times a second, without writing it into the link. Call `changed()` after
-   * every change the user makes; `apply` receives the other window's numbers from `read`.
+   * Share live state that is not in the link (a camera's orbit and zoom, whether a replay is
+   * playing) with the other window of a presenter and audience pair, as often as it changes.
+   * `key` tells a figure's shared views apart. Call `changed()` after every change the user makes;
+   * `apply` receives the other window's numbers from `read`.
    */
-  shareView(view: SharedView): { changed(): void };
+  shareView(key: string, view: SharedView): { changed(): void };
 }
 
 export interface SharedView {

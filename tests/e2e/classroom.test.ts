@@ -83,6 +83,26 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await audience.context().close();
   });
 
+  it('the audience follows the presenter's replay: playing state and events', async () => {
+    const curves = lessons.findIndex((l) => l.slug === 'recursive-curve-tessellation');
+    const hash = `#/${lessons[curves]!.slug}/3`;
+    const { page: audience, errors } = await openPage(hash);
+    const presenter = await audience.context().newPage();
+    await presenter.goto(`${baseUrl}?view=presenter${hash}`);
+    await waitForFigure(presenter);
+    await presenter.getByRole('button', { name: 'Play' }).click();
+    await audience.getByRole('button', { name: 'Pause' }).waitFor({ timeout: 5000 });
+    await audience.waitForFunction(() => /event=[1-9]/.test(location.hash), undefined, { timeout: 10_000 });
+    // Pausing in the audience stops the presenter's replay.
+    await audience.getByRole('button', { name: 'Pause' }).click();
+    await presenter.getByRole('button', { name: 'Play' }).waitFor({ timeout: 5000 });
+    const stopped = await presenter.evaluate(() => location.hash);
+    await presenter.waitForTimeout(1200);
+    expect(await presenter.evaluate(() => location.hash)).toBe(stopped);
+    expect(errors).toEqual([]);
+    await audience.context().close();
+  });
+
   it('a second presenter window replaces the first', async () => {
     const { page: audience } = await openPage(`#/${lessons[0]!.slug}/1`);
     const first = await audience.context().newPage();

@@ -10,7 +10,7 @@ import type { FigureContext } from '../figure.ts';
 export function shareOrbit(ctx: FigureContext, orbit: OrbitControls, camera: PerspectiveCamera | OrthographicCamera): void {
   let applying = false;
   let dragging = false;
-  const shared = ctx.shareView({
+  const shared = ctx.shareView('camera', {
     read: () => [...camera.position.toArray(), ...orbit.target.toArray(), camera.zoom],
     apply(values) {
       if (values.length !== 7 || !values.every(Number.isFinite)) return;

@@ -4,6 +4,10 @@
  * stepping forward then back lands on exactly the same picture.
  *
  * With prefers-reduced-motion, Play jumps straight to the last event instead of animating.
+ *
+ * Playback is shared with the other window of a presenter pair (ctx.shareView): the window
+ * that pressed Play drives, and its events arrive through the link's parameters; the other one
+ * only shows that it plays (its own clock would race the driver's), and its Pause stops both.
  */
 import type { FigureContext } from '../figure.ts';
 import { addRange } from './controls.ts';
@@ -48,6 +52,8 @@ export function createTracePlayer(ctx: FigureContext, options: TracePlayerOption
   let index = clampIndex(options.index);
   let speed = options.speed;
   let playing = false;
+  /** The other window is playing this replay; its events arrive through update(). */
+  let playingElsewhere = false;
   let elapsed = 0;
 
   const row = document.createElement('div');
@@ -56,7 +62,14 @@ export function createTracePlayer(ctx: FigureContext, options: TracePlayerOption
   settingsRow.className = 'trace-player-settings';
   ctx.controls.append(row, settingsRow);
   const back = button(row, '◀ Back', 'Step back', () => go(index - 1), ctx.signal);
-  const playButton = button(row, '▶ Play', 'Play', () => (playing ? player.pause() : player.play()), ctx.signal);
+  const playButton = button(row, '▶ Play', 'Play', () => {
+    if (playingElsewhere) {
+      playingElsewhere = false;
+      sync();
+      shared.changed();
+    } else if (playing) player.pause();
+    else player.play();
+  }, ctx.signal);
   const forward = button(row, 'Step ▶', 'Step forward', () => go(index + 1), ctx.signal);
   const scrub = addRange(row, 'Event', { min: 0, max: count - 1, step: 1 }, index, (value) => {
     player.pause();
@@ -79,9 +92,18 @@ export function createTracePlayer(ctx: FigureContext, options: TracePlayerOption
     scrub.output.textContent = `${index + 1} / ${count}`;
     back.disabled = index === 0;
     forward.disabled = index === count - 1;
-    playButton.textContent = playing ? '❚❚ Pause' : '▶ Play';
-    playButton.setAttribute('aria-label', playing ? 'Pause' : 'Play');
+    const shownPlaying = playing || playingElsewhere;
+    playButton.textContent = shownPlaying ? '❚❚ Pause' : '▶ Play';
+    playButton.setAttribute('aria-label', shownPlaying ? 'Pause' : 'Play');
   }
+  const shared = ctx.shareView('trace-player', {
+    read: () => [playing || playingElsewhere ? 1 : 0],
+    apply([on]) {
+      playingElsewhere = on === 1;
+      if (playingElsewhere) playing = false; // one clock: the window that pressed Play
+      sync();
+    },
+  });
   function go(i: number): void {
     const next = clampIndex(i);
     if (next === index) return;
@@ -112,14 +134,17 @@ export function createTracePlayer(ctx: FigureContext, options: TracePlayerOption
       }
       if (index === count - 1) go(0);
       playing = true;
+      playingElsewhere = false;
       elapsed = 0;
       sync();
+      shared.changed();
       ctx.animate();
     },
     pause() {
       if (!playing) return;
       playing = false;
       sync();
+      shared.changed();
     },
     settingsRow,
     get playing() {
@@ -135,6 +160,7 @@ export function createTracePlayer(ctx: FigureContext, options: TracePlayerOption
         if (index === count - 1) {
           playing = false;
           sync();
+          shared.changed();
         }
       }
       return playing;
