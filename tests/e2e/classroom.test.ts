@@ -83,7 +83,7 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await audience.context().close();
   });
 
-  it('the audience follows the presenter's replay: playing state and events', async () => {
+  it('the audience follows the presenter’s replay: playing state and events', async () => {
     const curves = lessons.findIndex((l) => l.slug === 'recursive-curve-tessellation');
     const hash = `#/${lessons[curves]!.slug}/3`;
     const { page: audience, errors } = await openPage(hash);
