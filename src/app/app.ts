@@ -468,6 +468,7 @@ export function startApp(lessons: readonly CompiledLesson[]): void {
     layout: elements.layout,
     figure: elements.figure,
     toolbar: elements.classroomTools,
+    text: elements.text,
     current: () => current,
     link: currentLink,
     go,

@@ -9,7 +9,7 @@ import { installExportMenu, type FigureOverlay } from './figure-export.ts';
 import { buildHandout } from './handout.ts';
 import { installOffline } from './offline.ts';
 import { installRoom, type Room } from './room.ts';
-import { restoreTheme } from './theme.ts';
+import { markScrollableMath, restoreTheme } from './theme.ts';
 import { connectWindows, type WindowSync } from './window-sync.ts';
 import {
   installPresenterPanel,
@@ -25,6 +25,8 @@ export interface ClassroomShell {
   readonly layout: HTMLElement;
   readonly figure: HTMLElement;
   readonly toolbar: HTMLElement;
+  /** The step's prose. */
+  readonly text: HTMLElement;
   current(): Route;
   /** The link of what is on screen, figure parameters included. */
   link(): string;
@@ -95,7 +97,10 @@ export function installClassroom(shell: ClassroomShell): Classroom {
       lessons: shell.lessons,
       current: () => shell.current(),
       go: (route) => shell.go(route),
-      themeChanged: () => shell.remountFigure(),
+      themeChanged: () => {
+        shell.remountFigure();
+        markScrollableMath(shell.text);
+      },
       openPresenter,
     },
     shell.figure,
@@ -142,6 +147,7 @@ export function installClassroom(shell: ClassroomShell): Classroom {
       sync?.sendView({ lessonIndex, stepIndex }, key, values);
     },
     stepShown(route) {
+      markScrollableMath(shell.text);
       room.stepShown(route);
       panel?.stepShown(route);
       sync?.send(shell.link());

@@ -41,6 +41,25 @@ export function currentTheme(): FigureTheme {
   return document.documentElement.dataset['theme'] === 'projector' ? 'projector' : 'default';
 }
 
+/**
+ * A displayed equation wider than its column scrolls sideways; a keyboard user can only scroll it
+ * if it takes focus. Which ones overflow depends on the theme's text size, so this runs after
+ * every step shown and every theme change.
+ */
+export function markScrollableMath(root: HTMLElement): void {
+  for (const display of root.querySelectorAll<HTMLElement>('.katex-display')) {
+    if (display.scrollWidth > display.clientWidth + 1) {
+      display.tabIndex = 0;
+      display.setAttribute('role', 'group');
+      display.setAttribute('aria-label', 'Equation (scrolls sideways)');
+    } else if (display.hasAttribute('tabindex')) {
+      display.removeAttribute('tabindex');
+      display.removeAttribute('role');
+      display.removeAttribute('aria-label');
+    }
+  }
+}
+
 export function setTheme(theme: FigureTheme): void {
   applyTheme(theme);
   store(theme);
