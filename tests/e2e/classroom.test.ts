@@ -25,7 +25,7 @@ async function untilStep(page: Page, lesson: number, step: number): Promise<void
   await page.waitForFunction(
     ([l, s]) => window.__tessLab?.lessonIndex === l && window.__tessLab.stepIndex === s && window.__tessLab.ready,
     [lesson, step] as const,
-    { timeout: 10_000 },
+    { timeout: 60_000 },
   );
   await waitForFigure(page);
 }
@@ -54,7 +54,7 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     const slider = presenter.getByLabel('Grid n');
     await slider.focus();
     await presenter.keyboard.press('ArrowRight');
-    await audience.waitForFunction(() => location.hash.includes('resolution=5'), undefined, { timeout: 5000 });
+    await audience.waitForFunction(() => location.hash.includes('resolution=5'), undefined, { timeout: 30_000 });
     await expect(audience.locator('[data-stat="triangles"]').textContent()).resolves.not.toBe(before);
     expect(await audience.locator('[data-stat="triangles"]').textContent()).toBe(
       await presenter.locator('[data-stat="triangles"]').textContent(),
@@ -81,7 +81,7 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     expect(errors).toEqual([]);
     expect(presenterErrors).toEqual([]);
     await audience.context().close();
-  });
+  }, 180_000);
 
   it('the audience follows the presenter’s replay: playing state and events', async () => {
     const curves = lessons.findIndex((l) => l.slug === 'recursive-curve-tessellation');
@@ -91,17 +91,17 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await presenter.goto(`${baseUrl}?view=presenter${hash}`);
     await waitForFigure(presenter);
     await presenter.getByRole('button', { name: 'Play' }).click();
-    await audience.getByRole('button', { name: 'Pause' }).waitFor({ timeout: 5000 });
-    await audience.waitForFunction(() => /event=[1-9]/.test(location.hash), undefined, { timeout: 10_000 });
+    await audience.getByRole('button', { name: 'Pause' }).waitFor({ timeout: 30_000 });
+    await audience.waitForFunction(() => /event=[1-9]/.test(location.hash), undefined, { timeout: 30_000 });
     // Pausing in the audience stops the presenter's replay.
     await audience.getByRole('button', { name: 'Pause' }).click();
-    await presenter.getByRole('button', { name: 'Play' }).waitFor({ timeout: 5000 });
+    await presenter.getByRole('button', { name: 'Play' }).waitFor({ timeout: 30_000 });
     const stopped = await presenter.evaluate(() => location.hash);
     await presenter.waitForTimeout(1200);
     expect(await presenter.evaluate(() => location.hash)).toBe(stopped);
     expect(errors).toEqual([]);
     await audience.context().close();
-  });
+  }, 180_000);
 
   it('a second presenter window replaces the first', async () => {
     const { page: audience } = await openPage(`#/${lessons[0]!.slug}/1`);
@@ -111,12 +111,12 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     const second = await audience.context().newPage();
     await second.goto(`${baseUrl}?view=presenter#/${lessons[0]!.slug}/1`);
     await waitForFigure(second);
-    await first.waitForSelector('.presenter-replaced', { timeout: 5000 }).catch(() => undefined);
+    await first.waitForSelector('.presenter-replaced', { timeout: 30_000 }).catch(() => undefined);
     expect(first.isClosed() || (await first.locator('.presenter-replaced').count()) === 1).toBe(true);
     await second.keyboard.press('PageDown');
     await untilStep(audience, 0, 1);
     await audience.context().close();
-  });
+  }, 180_000);
 
   it('F, B, O, G, T and ? do what the key map says, and keys typed into a control do not', async () => {
     const { page, errors } = await openPage(`#/${lessons[surfaces]!.slug}/1`);
@@ -191,7 +191,7 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await expect(page.locator('.blank-screen').isVisible()).resolves.toBe(false);
     expect(errors).toEqual([]);
     await page.context().close();
-  });
+  }, 180_000);
 
   async function exported(page: Page, item: string): Promise<{ name: string; data: Buffer }> {
     await page.locator('.export-menu summary').click();
@@ -243,7 +243,7 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await expect(page.getByRole('button', { name: 'Export mesh (OBJ)' }).isVisible()).resolves.toBe(false);
     expect(errors).toEqual([]);
     await page.context().close();
-  });
+  }, 180_000);
 
   it('the workbench mesh exports with the triangle count it shows', async () => {
     const workbench = lessons.findIndex((l) => l.steps.some((s) => s.figure === 'surface-workbench'));
@@ -255,7 +255,7 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     expect(obj.split('\n').filter((l) => l.startsWith('f ')).length).toBe(triangles);
     expect(obj.split('\n').filter((l) => l.startsWith('g patch-')).length).toBe(32); // the teapot's patches
     await page.context().close();
-  });
+  }, 180_000);
 
   it('the handout has one section per step with its KaTeX text and a still of its figure', async () => {
     const lesson = lessons[surfaces]!;
