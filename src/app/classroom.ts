@@ -8,6 +8,7 @@ import { formatRoute, type Route } from './route.ts';
 import { installExportMenu, type FigureOverlay } from './figure-export.ts';
 import { buildHandout } from './handout.ts';
 import { installOffline } from './offline.ts';
+import { textButton } from './dom.ts';
 import { installRoom, type Room } from './room.ts';
 import { markScrollableMath, restoreTheme } from './theme.ts';
 import { connectWindows, type WindowSync } from './window-sync.ts';
@@ -110,12 +111,8 @@ export function installClassroom(shell: ClassroomShell): Classroom {
     panel = installPresenterPanel(shell.lessons, shell.layout);
     sync?.presenterOpened();
   } else {
-    const button = document.createElement('button');
-    button.type = 'button';
-    button.className = 'open-presenter';
-    button.textContent = 'Presenter view';
+    const button = textButton('open-presenter', 'Presenter view', openPresenter);
     button.title = 'Open the presenter window (S)';
-    button.addEventListener('click', openPresenter);
     shell.toolbar.append(button);
   }
   installExportMenu(

@@ -7,6 +7,7 @@ import { MeshStandardMaterial, Mesh as ThreeMesh } from 'three';
 import type { ExportedMesh } from '../figures/figure.ts';
 import { objChunks } from '../tess/core/mesh-obj.ts';
 import { meshToGeometry } from '../view/mesh-geometry.ts';
+import { element, textButton } from './dom.ts';
 
 export const IMAGE_SCALE = 2;
 const CAPTION_CSS_PX = 22;
@@ -135,20 +136,13 @@ export interface ExportSource {
 
 /** The Export menu: Save image, OBJ, glTF, Copy link, Print handout. */
 export function installExportMenu(toolbar: HTMLElement, source: ExportSource, printHandout: () => void): void {
-  const menu = document.createElement('details');
-  menu.className = 'export-menu';
-  const summary = document.createElement('summary');
-  summary.textContent = 'Export';
-  const items = document.createElement('div');
-  items.className = 'export-items';
-  menu.append(summary, items);
+  const menu = element('details', 'export-menu');
+  const items = element('div', 'export-items');
+  menu.append(element('summary', '', 'Export'), items);
   toolbar.append(menu);
 
   function item(label: string, run: () => Promise<void> | void): HTMLButtonElement {
-    const button = document.createElement('button');
-    button.type = 'button';
-    button.textContent = label;
-    button.addEventListener('click', () => {
+    const button = textButton('', label, () => {
       menu.open = false;
       Promise.resolve()
         .then(run)

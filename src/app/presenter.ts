@@ -6,6 +6,7 @@
  */
 import type { CompiledLesson } from '../build/lesson-types.ts';
 import { formatRoute, type Route } from './route.ts';
+import { element, textButton } from './dom.ts';
 
 export type WindowRole = 'audience' | 'presenter' | 'preview' | 'handout';
 
@@ -55,43 +56,29 @@ export interface PresenterPanel {
 }
 
 export function installPresenterPanel(lessons: readonly CompiledLesson[], layout: HTMLElement): PresenterPanel {
-  const panel = document.createElement('aside');
-  panel.className = 'presenter-panel';
+  const panel = element('aside', 'presenter-panel');
   panel.setAttribute('aria-label', 'Presenter');
 
-  const clocks = document.createElement('div');
-  clocks.className = 'presenter-clocks';
-  const elapsed = document.createElement('p');
-  elapsed.className = 'presenter-elapsed';
-  const reset = document.createElement('button');
-  reset.type = 'button';
-  reset.textContent = 'Reset timer';
-  const clock = document.createElement('p');
-  clock.className = 'presenter-clock';
-  clocks.append(elapsed, reset, clock);
-
-  const notesHeading = document.createElement('h2');
-  notesHeading.textContent = 'Notes';
-  const notes = document.createElement('div');
-  notes.className = 'presenter-notes';
-
-  const nextHeading = document.createElement('h2');
-  const preview = document.createElement('iframe');
-  preview.className = 'presenter-preview';
-  preview.title = 'Preview of the next step';
-  preview.tabIndex = -1;
-  const lastStep = document.createElement('p');
-  lastStep.className = 'presenter-last';
-  lastStep.textContent = 'This is the last step of the course.';
-
-  panel.append(clocks, notesHeading, notes, nextHeading, preview, lastStep);
-  layout.append(panel);
-
   let start = Date.now();
-  reset.addEventListener('click', () => {
+  const elapsed = element('p', 'presenter-elapsed');
+  const reset = textButton('', 'Reset timer', () => {
     start = Date.now();
     tick();
   });
+  const clock = element('p', 'presenter-clock');
+  const clocks = element('div', 'presenter-clocks');
+  clocks.append(elapsed, reset, clock);
+
+  const notes = element('div', 'presenter-notes');
+  const nextHeading = element('h2', '');
+  const preview = element('iframe', 'presenter-preview');
+  preview.title = 'Preview of the next step';
+  preview.tabIndex = -1;
+  const lastStep = element('p', 'presenter-last', 'This is the last step of the course.');
+
+  panel.append(clocks, element('h2', '', 'Notes'), notes, nextHeading, preview, lastStep);
+  layout.append(panel);
+
   function tick(): void {
     elapsed.textContent = `Elapsed ${formatElapsed(Date.now() - start)}`;
     const now = new Date();
@@ -128,11 +115,7 @@ export function installPresenterPanel(lessons: readonly CompiledLesson[], layout
       else preview.src = viewUrl('preview', hash);
     },
     replaced() {
-      panel.replaceChildren();
-      const message = document.createElement('p');
-      message.className = 'presenter-replaced';
-      message.textContent = 'A newer presenter window took over; this one can be closed.';
-      panel.append(message);
+      panel.replaceChildren(element('p', 'presenter-replaced', 'A newer presenter window took over; this one can be closed.'));
       window.close();
     },
   };

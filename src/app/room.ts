@@ -6,6 +6,7 @@ import type { CompiledLesson } from '../build/lesson-types.ts';
 import { formatRoute, type Route } from './route.ts';
 import { readGotoKey, roomCommandForKey, ROOM_KEYS, type GotoState, type RoomCommand } from './room-keys.ts';
 import { currentTheme, setTheme } from './theme.ts';
+import { element, textButton } from './dom.ts';
 
 export interface RoomHost {
   readonly lessons: readonly CompiledLesson[];
@@ -22,12 +23,6 @@ export interface Room {
   run(command: RoomCommand): void;
 }
 
-function element<K extends keyof HTMLElementTagNameMap>(tag: K, className: string, text?: string): HTMLElementTagNameMap[K] {
-  const node = document.createElement(tag);
-  node.className = className;
-  if (text !== undefined) node.textContent = text;
-  return node;
-}
 
 export function installRoom(host: RoomHost, figure: HTMLElement): Room {
   const stageTitle = element('p', 'stage-title');
@@ -53,10 +48,7 @@ export function installRoom(host: RoomHost, figure: HTMLElement): Room {
   let gotoState: GotoState = { reading: false };
 
   function closeButton(dialog: HTMLDialogElement): HTMLButtonElement {
-    const button = element('button', 'dialog-close', 'Close');
-    button.type = 'button';
-    button.addEventListener('click', () => dialog.close());
-    return button;
+    return textButton('dialog-close', 'Close', () => dialog.close());
   }
 
   function fillOverview(): void {
@@ -64,9 +56,7 @@ export function installRoom(host: RoomHost, figure: HTMLElement): Room {
     const lesson = host.lessons[route.lessonIndex]!;
     const title = element('h2', '', courseWide ? 'All lessons' : `Steps of “${lesson.title}”`);
     title.id = 'overview-title';
-    const scope = element('button', 'overview-scope', courseWide ? 'Only this lesson' : 'Whole course');
-    scope.type = 'button';
-    scope.addEventListener('click', () => {
+    const scope = textButton('overview-scope', courseWide ? 'Only this lesson' : 'Whole course', () => {
       courseWide = !courseWide;
       fillOverview();
     });
