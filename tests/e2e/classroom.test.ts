@@ -313,24 +313,21 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await page.context().close();
   }, 600_000);
 
-  it('every step has speaker notes, and passes axe in both themes', async () => {
+  // The default theme is checked on every step by shell.test.ts; this walks the projector theme.
+  it('every step has speaker notes, and passes axe in the projector theme', async () => {
     const missing = lessons.flatMap((l) => l.steps.filter((s) => !s.notesHtml).map((s) => `${l.slug}: ${s.title}`));
     const { page } = await openPage();
-    for (const theme of ['default', 'projector']) {
-      if (theme === 'projector') {
-        await page.keyboard.press('t');
-        await expect(page.locator('html').getAttribute('data-theme')).resolves.toBe('projector');
-      }
-      for (const lesson of lessons) {
-        for (let si = 0; si < lesson.steps.length; si++) {
-          await page.evaluate((hash) => (location.hash = hash), `#/${lesson.slug}/${si + 1}`);
-          await page.waitForFunction(() => window.__tessLab?.ready && !document.querySelector('section.figure[aria-busy]'), undefined, {
-            timeout: 90_000,
-          });
-          const results = await new AxeBuilder({ page }).withTags(['wcag2a', 'wcag2aa']).analyze();
-          const bad = results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
-          expect(bad.map((v) => `${theme} ${lesson.slug}/${si + 1}: ${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`)).toEqual([]);
-        }
+    await page.keyboard.press('t');
+    await expect(page.locator('html').getAttribute('data-theme')).resolves.toBe('projector');
+    for (const lesson of lessons) {
+      for (let si = 0; si < lesson.steps.length; si++) {
+        await page.evaluate((hash) => (location.hash = hash), `#/${lesson.slug}/${si + 1}`);
+        await page.waitForFunction(() => window.__tessLab?.ready && !document.querySelector('section.figure[aria-busy]'), undefined, {
+          timeout: 90_000,
+        });
+        const results = await new AxeBuilder({ page }).analyze();
+        const bad = results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
+        expect(bad.map((v) => `projector ${lesson.slug}/${si + 1}: ${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`)).toEqual([]);
       }
     }
     await page.context().close();
