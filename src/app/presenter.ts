@@ -97,6 +97,7 @@ export function installPresenterPanel(lessons: readonly CompiledLesson[], layout
   return {
     stepShown(route) {
       const step = lessons[route.lessonIndex]!.steps[route.stepIndex]!;
+      document.title = `Presenter: ${document.title}`; // tells the two windows apart in the taskbar
       // Trusted: built from our own markdown with raw HTML turned off.
       if (step.notesHtml) notes.innerHTML = step.notesHtml;
       else notes.textContent = 'No notes for this step.';
