@@ -156,6 +156,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   // A narrow screen scrolls the comparison table inside its own box, never the page.
   const tableBox = document.createElement('div');
   tableBox.className = 'ray-compare-box';
+  // It scrolls sideways when the table is wider than the panel (the projector theme's larger
+  // text): a keyboard user can only scroll a region that takes focus.
+  tableBox.tabIndex = 0;
+  tableBox.setAttribute('role', 'region');
+  tableBox.setAttribute('aria-label', 'Comparison of the three strategies');
   stats.append(tableBox);
   const table = statElement(tableBox, 'table', 'workbench-note ray-compare', 'compare');
   const note = statElement(stats, 'p', 'workbench-note', 'note');
