@@ -10,17 +10,20 @@ import { navigationForKey, type NavigationAction } from './keys.ts';
 import type { Stage } from './stage.ts';
 import { FIGURE_CATALOG } from '../figures/catalog.ts';
 import { FIGURE_LOADERS } from '../figures/registry.ts';
-import type { FigureBounds, FigureContext, FigureInstance } from '../figures/figure.ts';
+import type { FigureBounds, FigureContext, FigureInstance, SharedView } from '../figures/figure.ts';
 import type { FigureReport } from '../figures/check-types.ts';
 import { practiceParams, renderStepChecks, type StepChecks } from './checks-panel.ts';
 import { browserStorage, createProgressStore } from './progress.ts';
 import { createLearningShell, pageOfHash, PAGE_ROUTES } from './learning.ts';
+import { installClassroom, type Classroom } from './classroom.ts';
 
 interface MountedFigure {
   name: string;
   lessonIndex: number;
   instance: FigureInstance;
   controller: AbortController;
+  /** Live state the figure shares with the other window (ctx.shareView), by key. */
+  views: Map<string, SharedView>;
 }
 
 /** What the browser tests read; a stable, small surface instead of poking at internals. */
@@ -72,6 +75,7 @@ export function startApp(lessons: readonly LessonSummary[], loadLessonHtml: (les
     figure: document.querySelector<HTMLElement>('section.figure') as HTMLElement,
     prev: byId<HTMLButtonElement>('prev-step'),
     next: byId<HTMLButtonElement>('next-step'),
+    classroomTools: byId<HTMLElement>('classroom-tools'),
   };
   const reducedMotion = window.matchMedia('(prefers-reduced-motion: reduce)').matches;
   // three.js and the renderer load beside the lesson text, not before it: the text needs neither.
@@ -238,6 +242,64 @@ export function startApp(lessons: readonly LessonSummary[], loadLessonHtml: (les
     return formatRoute(lessons[current.lessonIndex]!.slug, current.stepIndex, query);
   }
 
+  /** Set while the other window's parameters are applied, so the figure's own echo is not sent back. */
+  let applyingRemoteParams = false;
+  function applyLink(link: string): void {
+    const route = parseRoute(link, lessonIndex);
+    if (route.notice) return;
+    if (route.lessonIndex !== current.lessonIndex || route.stepIndex !== current.stepIndex) {
+      location.hash = link;
+      return;
+    }
+    const step = stepAt(route);
+    // A practice seed stands for drawn parameters: a link that changes it shows the step afresh.
+    const seedText = route.query.find(([key]) => key === 'seed')?.[1];
+    if ((seedText ?? null) !== (practiceSeed === null ? null : String(practiceSeed))) {
+      location.hash = link;
+      return;
+    }
+    const figureQuery = route.query.filter(([key]) => key !== 'seed');
+    const parsed = parseParams(FIGURE_CATALOG[step.figure]?.params ?? {}, figureQuery, step.params);
+    if (parsed.problems.length > 0 || link === currentLink()) return;
+    currentParams = parsed.values;
+    clearTimeout(pendingUrl);
+    writeParamsToUrl();
+    if (!mounted) return;
+    applyingRemoteParams = true;
+    try {
+      mounted.instance.update(currentParams);
+    } finally {
+      applyingRemoteParams = false;
+    }
+    stage?.requestRender();
+  }
+
+  /** The step's figure mounted and not busy (loading, computing, animating), or false after the timeout. */
+  function settled(lessonIndex: number, stepIndex: number, timeoutMs: number): Promise<boolean> {
+    const deadline = performance.now() + timeoutMs;
+    return new Promise((resolve) => {
+      const check = (): void => {
+        const here = current.lessonIndex === lessonIndex && current.stepIndex === stepIndex;
+        if (here && debug.ready && !busy.loading && !busy.computing && !busy.animating) resolve(true);
+        else if (performance.now() > deadline) resolve(false);
+        else requestAnimationFrame(check);
+      };
+      check();
+    });
+  }
+
+  /** The other window turned the same step's camera, or played or paused its replay. */
+  function applyView(lessonIndex: number, stepIndex: number, key: string, values: readonly number[]): void {
+    if (current.lessonIndex !== lessonIndex || current.stepIndex !== stepIndex) return;
+    mounted?.views.get(key)?.apply(values);
+  }
+
+  function remountFigure(): void {
+    disposeFigure();
+    showMessage(null);
+    void showFigure(stepAt(current), currentParams, ++showToken);
+  }
+
   async function showFigure(step: StepSummary, params: ParamValues, token: number): Promise<void> {
     const stage = await stageReady;
     if (token !== showToken) return;
@@ -283,7 +345,9 @@ export function startApp(lessons: readonly LessonSummary[], loadLessonHtml: (les
       requestRender: () => stage.requestRender(),
       animate: () => stage.animate(),
       setParams: (values) => {
-        if (!controller.signal.aborted) replaceParams(values);
+        if (controller.signal.aborted) return;
+        replaceParams(values);
+        if (!applyingRemoteParams) classroom.stateChanged();
       },
       setBusy: (computing) => {
         if (!controller.signal.aborted) markBusy({ computing });
@@ -293,9 +357,18 @@ export function startApp(lessons: readonly LessonSummary[], loadLessonHtml: (les
         lastReport = { ...measurements };
         stepChecks?.reported();
       },
+      shareView: (key, view) => {
+        views.set(key, view);
+        return {
+          changed: () => {
+            if (!controller.signal.aborted) classroom.viewChanged(key, view.read());
+          },
+        };
+      },
     };
+    const views = new Map<string, SharedView>();
     const instance = module.mount(ctx, params);
-    mounted = { name: step.figure, lessonIndex: current.lessonIndex, instance, controller };
+    mounted = { name: step.figure, lessonIndex: current.lessonIndex, instance, controller, views };
     stage.setClient(instance);
     showMessage(contextLost ? contextLostText : null);
     debug.figure = step.figure;
@@ -312,10 +385,7 @@ export function startApp(lessons: readonly LessonSummary[], loadLessonHtml: (les
       return;
     }
     // Every GPU resource died with the context: the simplest correct recovery is a fresh mount.
-    const step = stepAt(current);
-    disposeFigure();
-    showMessage(null);
-    void showFigure(step, currentParams, ++showToken);
+    remountFigure();
   }
 
   // ---- steps -------------------------------------------------------------------------------
@@ -396,10 +466,14 @@ export function startApp(lessons: readonly LessonSummary[], loadLessonHtml: (les
       debug.ready = true;
       markBusy({ loading: false });
     });
+    classroom.stepShown(route);
   }
 
   // Each lesson's HTML is its own module: fetched when the lesson is first shown, then kept.
   const lessonHtml: (readonly string[] | undefined)[] = [];
+  async function htmlOfLesson(index: number): Promise<readonly string[]> {
+    return (lessonHtml[index] ??= await loadLessonHtml(index));
+  }
   function showStepText(route: Route, step: StepSummary, onFilled: (stepHtml: readonly string[]) => void): void {
     // The title sits above the figure, out of the text, so it shows at once.
     elements.stepTitle.textContent = step.title;
@@ -503,10 +577,31 @@ export function startApp(lessons: readonly LessonSummary[], loadLessonHtml: (les
   elements.prev.addEventListener('click', () => navigate('previous'));
   elements.next.addEventListener('click', () => navigate('next'));
   window.addEventListener('keydown', (event) => {
+    if (classroom.role === 'preview') return;
     const action = navigationForKey(event, event.target instanceof HTMLElement ? event.target : null);
     if (!action) return;
     event.preventDefault();
     navigate(action);
+  });
+
+  const classroom: Classroom = installClassroom({
+    lessons,
+    lessonHtml: htmlOfLesson,
+    layout: document.querySelector<HTMLElement>('.layout') ?? document.body,
+    figure: elements.figure,
+    toolbar: elements.classroomTools,
+    text: elements.text,
+    current: () => current,
+    link: currentLink,
+    go,
+    applyLink,
+    applyView,
+    remountFigure,
+    showNotice,
+    settled,
+    capture: (scale) => (stage && mounted ? stage.capture(scale) : null),
+    overlay: () => ({ element: elements.overlay, origin: elements.canvas.getBoundingClientRect() }),
+    exportMesh: () => mounted?.instance.exportMesh?.() ?? null,
   });
 
   function onHashChange(): void {

@@ -11,6 +11,7 @@ import type { WebGLRenderer } from 'three';
 import type { ParamValues } from './params.ts';
 import type { FigureReport } from './check-types.ts';
 import type { ViewBounds } from '../view/viewports.ts';
+import type { Mesh } from '../tess/core/mesh.ts';
 
 export interface FigureContext {
   readonly renderer: WebGLRenderer;
@@ -43,6 +44,18 @@ export interface FigureContext {
   report?(measurements: FigureReport): void;
   /** Mirror figure state into the link (history.replaceState), so a copied URL reproduces it. */
   setParams(values: Readonly<Record<string, ParamValues[string]>>): void;
+  /**
+   * Share live state that is not in the link (a camera's orbit and zoom, whether a replay is
+   * playing) with the other window of a presenter and audience pair, as often as it changes.
+   * `key` tells a figure's shared views apart. Call `changed()` after every change the user makes;
+   * `apply` receives the other window's numbers from `read`.
+   */
+  shareView(key: string, view: SharedView): { changed(): void };
+}
+
+export interface SharedView {
+  read(): number[];
+  apply(values: readonly number[]): void;
 }
 
 /** A view of a figure and where its main object lands in it (CSS pixels, canvas origin). */
@@ -61,8 +74,19 @@ export interface FigureInstance {
    * check that every view frames its content. Reported by the figures that draw with a camera.
    */
   mainBounds?(): FigureBounds[];
+  /** The triangle mesh on screen, whose count the figure shows; figures without one leave this out. */
+  exportMesh?(): ExportedMesh | null;
   /** Free geometries, materials, textures, render targets, workers and timers. */
   dispose(): void;
+}
+
+/** A mesh as the figure shows it, for "Export mesh" (OBJ with the CLI's writer, glTF). */
+export interface ExportedMesh {
+  mesh: Mesh;
+  /** How many patches the mesh's patchIds count: one OBJ group each. */
+  patchCount: number;
+  /** Names the downloaded file, e.g. "teapot-uniform-8". */
+  name: string;
 }
 
 export type MountFigure = (ctx: FigureContext, params: ParamValues) => FigureInstance;

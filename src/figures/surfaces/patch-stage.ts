@@ -16,6 +16,7 @@ import {
   type Object3D,
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { shareOrbit } from '../shared/orbit-share.ts';
 import type { FigureContext } from '../figure.ts';
 import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import { createLabelLayer, type LabelLayer } from '../../view/labels.ts';
@@ -59,6 +60,7 @@ export function createPatchStage(ctx: FigureContext): PatchStage {
   const orbit = new OrbitControls(camera, ctx.canvas);
   orbit.enableDamping = false;
   orbit.addEventListener('change', () => ctx.requestRender());
+  shareOrbit(ctx, orbit, camera);
   const labels = createLabelLayer(ctx.overlay);
   const box = new Box3();
   let lastRect: ViewRect = { x: 0, y: 0, width: 1, height: 1 };

@@ -16,6 +16,7 @@
  */
 import { AmbientLight, DirectionalLight, Group, PerspectiveCamera, Scene, type Vector3 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { shareOrbit } from '../shared/orbit-share.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
 import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
@@ -83,6 +84,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   scene.add(modelGroup);
   const orbit = new OrbitControls(camera, ctx.canvas);
   orbit.enableDamping = false;
+  shareOrbit(ctx, orbit, camera);
   // The elevation parameter's range (±85°): straight down, "up" would be parallel to the view.
   orbit.minPolarAngle = (5 * Math.PI) / 180;
   orbit.maxPolarAngle = (175 * Math.PI) / 180;
@@ -479,6 +481,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   requestChart();
 
   return {
+    exportMesh: () => {
+      // The real mesh only: not the quick preview drawn while the first job runs.
+      const shown = view.shown();
+      return shown && !shown.preview ? { mesh: shown.mesh, patchCount: model.patches.length, name: `${state.model}-${shown.mode}` } : null;
+    },
     update(params) {
       const previous = state;
       state = stateFrom(params);
