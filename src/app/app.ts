@@ -54,7 +54,15 @@ function byId<T extends HTMLElement>(id: string): T {
   return element as T;
 }
 
-export function startApp(lessons: readonly LessonSummary[], loadLessonHtml: (lessonIndex: number) => Promise<readonly string[]>): void {
+/** How the shell gets a lesson's text and speaker notes: each lesson is a module of its own, loaded on demand. */
+export interface LessonLoaders {
+  html(lessonIndex: number): Promise<readonly string[]>;
+  notes(lessonIndex: number): Promise<readonly (string | null)[]>;
+}
+
+export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoaders): void {
+  const loadLessonHtml = loaders.html;
+  const loadLessonNotes = loaders.notes;
   if (lessons.length === 0) throw new Error('no lessons were compiled');
   const elements = {
     toc: byId<HTMLElement>('toc'),
@@ -587,6 +595,7 @@ export function startApp(lessons: readonly LessonSummary[], loadLessonHtml: (les
   const classroom: Classroom = installClassroom({
     lessons,
     lessonHtml: htmlOfLesson,
+    lessonNotes: loadLessonNotes,
     layout: document.querySelector<HTMLElement>('.layout') ?? document.body,
     figure: elements.figure,
     toolbar: elements.classroomTools,

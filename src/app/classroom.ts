@@ -25,6 +25,8 @@ export interface ClassroomShell {
   readonly lessons: readonly LessonSummary[];
   /** The HTML of every step of a lesson (lessons load their text lazily). */
   lessonHtml(lessonIndex: number): Promise<readonly string[]>;
+  /** The speaker notes of every step of a lesson (HTML, or null). */
+  lessonNotes(lessonIndex: number): Promise<readonly (string | null)[]>;
   readonly layout: HTMLElement;
   readonly figure: HTMLElement;
   readonly toolbar: HTMLElement;
@@ -110,7 +112,7 @@ export function installClassroom(shell: ClassroomShell): Classroom {
   );
 
   if (role === 'presenter') {
-    panel = installPresenterPanel(shell.lessons, shell.layout);
+    panel = installPresenterPanel(shell.lessons, shell.layout, shell.lessonNotes);
     sync?.presenterOpened();
   } else {
     const button = textButton('open-presenter', 'Presenter view', openPresenter);

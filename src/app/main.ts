@@ -1,6 +1,6 @@
 import 'katex/dist/katex.min.css';
 import './styles.css';
-import { LESSONS, loadLessonHtml } from 'virtual:lessons';
+import { LESSONS, loadLessonHtml, loadLessonNotes } from 'virtual:lessons';
 import { startApp } from './app.ts';
 
-startApp(LESSONS, loadLessonHtml);
+startApp(LESSONS, { html: loadLessonHtml, notes: loadLessonNotes });

@@ -55,7 +55,11 @@ export interface PresenterPanel {
   replaced(): void;
 }
 
-export function installPresenterPanel(lessons: readonly LessonSummary[], layout: HTMLElement): PresenterPanel {
+export function installPresenterPanel(
+  lessons: readonly LessonSummary[],
+  layout: HTMLElement,
+  loadNotes: (lessonIndex: number) => Promise<readonly (string | null)[]>,
+): PresenterPanel {
   const panel = element('aside', 'presenter-panel');
   panel.setAttribute('aria-label', 'Presenter');
 
@@ -96,11 +100,20 @@ export function installPresenterPanel(lessons: readonly LessonSummary[], layout:
 
   return {
     stepShown(route) {
-      const step = lessons[route.lessonIndex]!.steps[route.stepIndex]!;
       document.title = `Presenter: ${document.title}`; // tells the two windows apart in the taskbar
-      // Trusted: built from our own markdown with raw HTML turned off.
-      if (step.notesHtml) notes.innerHTML = step.notesHtml;
-      else notes.textContent = 'No notes for this step.';
+      // The notes come with the lesson's text, on demand.
+      notes.textContent = 'Loading the notes…';
+      loadNotes(route.lessonIndex).then(
+        (lessonNotes) => {
+          const html = lessonNotes[route.stepIndex];
+          // Trusted: built from our own markdown with raw HTML turned off.
+          if (html) notes.innerHTML = html;
+          else notes.textContent = 'No notes for this step.';
+        },
+        () => {
+          notes.textContent = 'The notes failed to load; reload the presenter window.';
+        },
+      );
       const next = nextRoute(route);
       preview.hidden = next === null;
       lastStep.hidden = next !== null;

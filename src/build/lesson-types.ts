@@ -32,8 +32,8 @@ export interface CompiledCheck {
   html: string;
 }
 
-/** A step without its text: what the shell needs before the lesson's HTML arrives. */
-export type StepSummary = Omit<CompiledStep, 'html'>;
+/** A step without its text and notes: what the shell needs before the lesson's HTML arrives. */
+export type StepSummary = Omit<CompiledStep, 'html' | 'notesHtml'>;
 
 /** The contents' entry of a lesson (the first load carries these; the HTML comes with the lesson). */
 export interface LessonSummary {

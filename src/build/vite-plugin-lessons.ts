@@ -29,14 +29,16 @@ export function lessonIndexModule(lessons: readonly CompiledLesson[]): string {
   const summaries: LessonSummary[] = lessons.map((lesson) => ({
     slug: lesson.slug,
     title: lesson.title,
-    steps: lesson.steps.map(({ html: _html, ...summary }) => summary),
+    steps: lesson.steps.map(({ html: _html, notesHtml: _notes, ...summary }) => summary),
   }));
-  const loaders = lessons.map((_, k) => `  () => import(${JSON.stringify(`${HTML_PREFIX}lesson-${k}`)}).then((m) => m.default),`).join('\n');
+  const loaders = lessons.map((_, k) => `  () => import(${JSON.stringify(`${HTML_PREFIX}lesson-${k}`)}),`).join('\n');
   return [
     `export const LESSONS = ${JSON.stringify(summaries)};`,
     `const LOADERS = [\n${loaders}\n];`,
     '/** The HTML of each step of lesson k, in order. */',
-    'export function loadLessonHtml(k) { return LOADERS[k](); }',
+    'export function loadLessonHtml(k) { return LOADERS[k]().then((m) => m.default); }',
+    '/** The speaker notes (HTML, or null) of each step of lesson k, in order. */',
+    'export function loadLessonNotes(k) { return LOADERS[k]().then((m) => m.notes); }',
   ].join('\n');
 }
 
@@ -66,7 +68,10 @@ export function lessonsPlugin(options: { dir: string }): Plugin {
         const name = id.slice(RESOLVED_HTML_PREFIX.length);
         const lesson = lessons()[Number(name.replace('lesson-', ''))];
         if (!lesson) throw new Error(`no lesson module ${name}`);
-        return `export default ${JSON.stringify(lesson.steps.map((step) => step.html))};`;
+        return [
+          `export default ${JSON.stringify(lesson.steps.map((step) => step.html))};`,
+          `export const notes = ${JSON.stringify(lesson.steps.map((step) => step.notesHtml ?? null))};`,
+        ].join('\n');
       }
       return undefined;
     },
