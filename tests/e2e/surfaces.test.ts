@@ -240,9 +240,10 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     const root = page.locator('.surface-mixed');
     const spout = Number(await root.getAttribute('data-spout'));
     const handle = Number(await root.getAttribute('data-handle'));
-    // The lesson says "two to three times as many" (2.0 at 1280 × 800, 2.7 at 1920 × 1080).
-    expect(spout).toBeGreaterThan(1.8 * handle);
-    expect(spout).toBeLessThan(3.2 * handle);
+    // The lesson says "about twice as many": with the framed camera 39 / 22 = 1.8 at 1280 × 800,
+    // 73 / 33 = 2.2 at 1920 × 1080, 17 / 8 = 2.1 on a phone.
+    expect(spout).toBeGreaterThan(1.6 * handle);
+    expect(spout).toBeLessThan(2.6 * handle);
     expect(await stat(page, 'near-far')).toBe(`spout ${spout} subpatches, handle ${handle} (four patches each)`);
     expect(errors).toEqual([]);
     await page.context().close();
