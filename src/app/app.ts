@@ -552,6 +552,7 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     document.title = 'Tessellation Lab';
     debug.lessonIndex = -1;
     debug.stepIndex = -1;
+    textReady = true; // the start page's text is its own, nothing to wait for
     debug.ready = true;
     markBusy({ loading: false });
   }
@@ -629,6 +630,7 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
       stepLinks[current.lessonIndex]?.[current.stepIndex]?.removeAttribute('aria-current');
       elements.prev.disabled = page !== 'wrap-up';
       elements.next.disabled = true;
+      textReady = true; // the glossary and the wrap-up are built here, nothing to load
       debug.ready = true;
       markBusy({ loading: false });
       return;

@@ -144,7 +144,7 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     await page.keyboard.press(' ');
     expect(await stepOf(page)).toEqual({ lesson: 1, step: 4 });
     expect(await page.locator('[data-stat="triangles"]').textContent()).not.toBe(before);
-    await page.getByLabel('Show').focus();
+    await page.getByRole('combobox', { name: /^Show/ }).focus();
     await page.keyboard.press('ArrowLeft');
     expect(await stepOf(page)).toEqual({ lesson: 1, step: 4 });
     await page.context().close();
