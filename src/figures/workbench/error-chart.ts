@@ -183,7 +183,10 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
       const x = px(10 ** e);
       axes.append(svgElement('line', { x1: x, x2: x, y1: MARGIN.top, y2: MARGIN.top + plotH, stroke: '#ddd' }));
       if ((e - x0) % xLabelEvery !== 0) continue;
-      const label = svgElement('text', { x, y: MARGIN.top + plotH + 1.15 * em, 'text-anchor': 'middle' });
+      // The first and last labels start and end at the plot's edges: the first keeps clear of the
+      // bottom error label in the corner, the last stays inside the figure.
+      const anchor = e === x0 ? 'start' : e === x1 ? 'end' : 'middle';
+      const label = svgElement('text', { x, y: MARGIN.top + plotH + 1.15 * em, 'text-anchor': anchor });
       label.textContent = countLabel(e);
       axes.append(label);
     }
