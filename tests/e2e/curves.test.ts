@@ -163,7 +163,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     await page.mouse.up();
     await waitForFigure(page);
     expect(await handle.getAttribute('aria-label')).not.toBe(labelBefore);
-    expect(await page.getByLabel('Curve').inputValue()).toBe('custom');
+    expect(await page.getByRole('combobox', { name: /^Curve/ }).inputValue()).toBe('custom');
     // Once P1 + P2 no longer equals P0 + P3, the midpoint rule is no longer fooled: it splits.
     expect(Number(await stat(page, 'segments'))).toBeGreaterThan(1);
     expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(200);
@@ -212,7 +212,7 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
 
   it('the fooled preset: over the tolerance with the midpoint rule alone, within it once the quarter rule is on', async () => {
     const { page, errors } = await openPage(`#/${RULES}/2`);
-    expect(await page.getByLabel('Curve').inputValue()).toBe('s-curve');
+    expect(await page.getByRole('combobox', { name: /^Curve/ }).inputValue()).toBe('s-curve');
     expect(await stat(page, 'segments')).toBe('1');
     const [fooledError, fooledRatio] = parseError(await stat(page, 'error'));
     expect(fooledRatio).toBeGreaterThan(1);
