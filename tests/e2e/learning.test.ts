@@ -47,6 +47,8 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     expect(stored.checks['recursive-curve-tessellation/0/0']).toEqual({ firstTry: false, solved: true });
 
     page.once('dialog', (dialog) => void dialog.accept());
+    // On a step the contents are a closed drawer: open it to reach the reset.
+    await page.locator('.toc-toggle').click();
     await page.getByRole('button', { name: 'Reset progress' }).click();
     expect(await page.evaluate(() => localStorage.getItem('tessellation-lab.progress.v1'))).toBeNull();
     await expect(page.locator('.toc-progress:not([hidden])').count()).resolves.toBe(0);
