@@ -106,7 +106,7 @@ describe.skipIf(!chromiumPath)('lessons 1–8: the figure shows what the text sa
 
   it('lesson 5 shows the core\'s counts: more when closer, the near half cut finer, fewer far away', async () => {
     const { page, errors } = await openPage('#/pixel-based-error/3', { reducedMotion: 'reduce' });
-    const close = pixelOutcome(5, 1);
+    const close = pixelOutcome(6, 1); // the step's distance
     expect(Number(await stat(page, 'segments'))).toBe(close.result.segments);
     expect(await stat(page, 'halves')).toBe(
       `${close.near.segments} / ${close.far.segments} segments, ${close.near.meanLength.toFixed(2)} / ${close.far.meanLength.toFixed(2)} long on average`,

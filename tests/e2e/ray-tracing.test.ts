@@ -76,8 +76,8 @@ describe.skipIf(!chromiumPath)('ray tracing lesson in Chromium', () => {
     expect(Math.max(...cells)).toBeLessThan(1.9);
     expect(await stat(page, 'note')).toMatch(/largest gap \d+\.\d+ px/);
 
+    // Cancel while the render runs (waiting for the figure to settle would wait for the render to end).
     await page.goto(`${baseUrl}#/${SLUG}/5?width=192`);
-    await waitForFigure(page);
     await page.getByRole('button', { name: 'Cancel' }).click();
     await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy="true"]'), undefined, { timeout: 10_000 });
     expect(await stat(page, 'status')).toMatch(/^Cancelled after \d+ of 144 rows/);
