@@ -64,7 +64,7 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     await page.keyboard.press('Enter'); // within 0: 127 is wrong
     expect(await feedback(page)).toMatch(/^Not this time: the answer is 128\. An 8 × 8 grid has 64/);
     await waitForFigure(page);
-    expect(page.url()).toMatch(/resolution=8/);
+    await expect.poll(() => page.url()).toMatch(/resolution=8/); // the link is written once the state settles
     await form.locator('input[type="text"]').fill('');
     await form.locator('input[type="text"]').focus();
     await page.keyboard.type('128');
@@ -73,6 +73,7 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     expect(await feedback(page)).toMatch(/^Right\./);
     // A choice with arrows and Space: lesson 4's S-curve question.
     await page.goto(`${baseUrl}#/subdivision-rules/2`);
+    await expect.poll(() => page.locator('#step-title').textContent(), { timeout: 20_000 }).toBe('A lucky midpoint');
     await waitForFigure(page);
     const choice = page.locator('form.check').first();
     await choice.locator('input[type="radio"]').first().focus();

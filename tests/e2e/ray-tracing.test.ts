@@ -76,9 +76,15 @@ describe.skipIf(!chromiumPath)('ray tracing lesson in Chromium', () => {
     expect(Math.max(...cells)).toBeLessThan(1.9);
     expect(await stat(page, 'note')).toMatch(/largest gap \d+\.\d+ px/);
 
-    // Cancel while the render runs (waiting for the figure to settle would wait for the render to end).
+    // Cancel while the render runs. The click is made in the page in the same frame that finds the
+    // button enabled: on a loaded machine a round trip from the test could arrive after the last row.
     await page.goto(`${baseUrl}#/${SLUG}/5?width=192`);
-    await page.getByRole('button', { name: 'Cancel' }).click();
+    await page.waitForFunction(() => {
+      const cancel = [...document.querySelectorAll('button')].find((b) => b.textContent === 'Cancel');
+      if (!cancel || cancel.disabled) return false;
+      cancel.click();
+      return true;
+    }, undefined, { polling: 'raf', timeout: 30_000 });
     await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy="true"]'), undefined, { timeout: 10_000 });
     expect(await stat(page, 'status')).toMatch(/^Cancelled after \d+ of 144 rows/);
 

@@ -178,7 +178,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   fileInput.dataset.role = 'height-image';
   fileLabel.append(fileInput);
   const imageStatus = document.createElement('p');
-  imageStatus.className = 'surface-caption';
+  imageStatus.className = 'surface-caption reserved-status';
   imageStatus.dataset.stat = 'image-status';
   imageStatus.setAttribute('role', 'status');
   // What the worker is doing or did, in words (the badge says it over the figure too).

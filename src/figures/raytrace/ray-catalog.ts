@@ -8,7 +8,7 @@ export const RAY_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = 
   'ray-tracing': {
     title: 'Ray tracing the teapot: pre-tessellation, lazy evaluation and direct intersection',
     params: {
-      // The names of src/tess/ray.ts (RAY_STRATEGIES), written out to keep the catalog data-only.
+      // The names of src/tess/raytrace/ray.ts (RAY_STRATEGIES), written out to keep the catalog data-only.
       strategy: { type: 'enum', default: 'lazy', values: ['pretessellate', 'lazy', 'direct'], label: 'Strategy' },
       view: { type: 'enum', default: 'image', values: ['image', 'compare'], label: 'View' },
       width: { type: 'int', default: 96, min: 16, max: 192, label: 'Image width in pixels (the height is 3/4 of it)' },
