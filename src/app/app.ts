@@ -439,7 +439,13 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     stepChecks = null;
     // The checks and the glossary links go into the text, so they wait for the lesson's HTML.
     showStepText(route, step, (stepHtml) => {
-      stepChecks = renderStepChecks(learning.checksContainer(route, stepHtml), step, { slug: lesson.slug, stepIndex: route.stepIndex }, learningHost, progress);
+      stepChecks = renderStepChecks(
+        learning.checksContainer(route, stepHtml),
+        step,
+        { slug: lesson.slug, stepIndex: route.stepIndex },
+        learningHost,
+        progress,
+      );
     });
     learning.stepShown(route);
 
@@ -503,7 +509,9 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
       },
       (error: unknown) => {
         if (current !== route) return;
-        elements.text.append(`This lesson's text failed to load (${error instanceof Error ? error.message : String(error)}). Reload the page to try again.`);
+        elements.text.append(
+          `This lesson's text failed to load (${error instanceof Error ? error.message : String(error)}). Reload the page to try again.`,
+        );
         textReady = true;
       },
     );
@@ -660,7 +668,15 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     },
     report: () => lastReport,
   };
-  const learning = createLearningShell({ lessons, progress, toc: elements.toc, text: elements.text, figure: elements.figure, lessonTitle: elements.lessonTitle, counter: elements.counter });
+  const learning = createLearningShell({
+    lessons,
+    progress,
+    toc: elements.toc,
+    text: elements.text,
+    figure: elements.figure,
+    lessonTitle: elements.lessonTitle,
+    counter: elements.counter,
+  });
   window.addEventListener('hashchange', onHashChange);
   onHashChange();
 }

@@ -54,7 +54,11 @@ export function checkId(slug: string, stepIndex: number, k: number): string {
   return `${slug}/${stepIndex}/${k}`;
 }
 
-function computationOf(table: ComputationTable, figure: string, check: CompiledCheck): CheckComputation | ChallengeComputation {
+function computationOf(
+  table: ComputationTable,
+  figure: string,
+  check: CompiledCheck,
+): CheckComputation | ChallengeComputation {
   const computation = table[figure]?.[check.computation];
   if (!computation) throw new Error(`figure ${figure} has no computation ${check.computation}`);
   return computation;
@@ -116,7 +120,8 @@ export function renderStepChecks(
       step.checks.forEach((check, k) => {
         const id = checkId(ids.slug, ids.stepIndex, k);
         const computation = computationOf(table, step.figure, check);
-        if (computation.kind === 'challenge') challenges.push(renderChallenge(container, check, computation, id, host, progress));
+        if (computation.kind === 'challenge')
+          challenges.push(renderChallenge(container, check, computation, id, host, progress));
         else renderCheck(container, check, computation, id, host, progress, later);
       });
       for (const measure of challenges) measure();
@@ -262,7 +267,10 @@ function renderCheck(
         return;
       }
       const within = check.within ?? (computation.kind === 'number' ? computation.within : 0);
-      const correct = computation.kind === 'number' ? Math.abs(Number(answer) - Number(outcome.answer)) <= within + 1e-9 : answer === outcome.answer;
+      const correct =
+        computation.kind === 'number'
+          ? Math.abs(Number(answer) - Number(outcome.answer)) <= within + 1e-9
+          : answer === outcome.answer;
       progress.answer(id, correct);
       form.classList.toggle('check-right', correct);
       form.classList.toggle('check-wrong', !correct);

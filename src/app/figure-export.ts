@@ -69,7 +69,11 @@ export interface FigureOverlay {
 }
 
 /** The figure's pixels with its overlay's labels painted on, on white. */
-export function composeFigure(figure: HTMLCanvasElement, overlay: FigureOverlay | null, scale: number): HTMLCanvasElement {
+export function composeFigure(
+  figure: HTMLCanvasElement,
+  overlay: FigureOverlay | null,
+  scale: number,
+): HTMLCanvasElement {
   const out = document.createElement('canvas');
   out.width = figure.width;
   out.height = figure.height;
@@ -83,7 +87,12 @@ export function composeFigure(figure: HTMLCanvasElement, overlay: FigureOverlay 
 }
 
 /** The composed figure with a caption strip under it, as a PNG. */
-export async function captionedPng(figure: HTMLCanvasElement, overlay: FigureOverlay | null, caption: string, scale: number): Promise<Blob> {
+export async function captionedPng(
+  figure: HTMLCanvasElement,
+  overlay: FigureOverlay | null,
+  caption: string,
+  scale: number,
+): Promise<Blob> {
   const strip = Math.round(CAPTION_CSS_PX * 2 * scale);
   const out = document.createElement('canvas');
   out.width = figure.width;
@@ -103,7 +112,9 @@ export async function captionedPng(figure: HTMLCanvasElement, overlay: FigureOve
 }
 
 export function objBlob(exported: ExportedMesh): Blob {
-  return new Blob([...objChunks(exported.mesh, exported.patchCount, `Tessellation Lab: ${exported.name}`)], { type: 'model/obj' });
+  return new Blob([...objChunks(exported.mesh, exported.patchCount, `Tessellation Lab: ${exported.name}`)], {
+    type: 'model/obj',
+  });
 }
 
 /** glTF 2.0 (JSON with embedded buffers): positions, normals, (s, t) as TEXCOORD_0, the same indices. */
@@ -146,7 +157,9 @@ export function installExportMenu(toolbar: HTMLElement, source: ExportSource, pr
       menu.open = false;
       Promise.resolve()
         .then(run)
-        .catch((error: unknown) => source.say(`${label} failed: ${error instanceof Error ? error.message : String(error)}`));
+        .catch((error: unknown) =>
+          source.say(`${label} failed: ${error instanceof Error ? error.message : String(error)}`),
+        );
     });
     items.append(button);
     return button;

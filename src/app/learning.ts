@@ -63,7 +63,8 @@ export function createLearningShell(options: LearningShellOptions): LearningShel
   reset.className = 'progress-reset';
   reset.textContent = 'Reset progress';
   reset.addEventListener('click', () => {
-    if (window.confirm('Forget every visited step, answered check and met challenge in this browser?')) progress.reset();
+    if (window.confirm('Forget every visited step, answered check and met challenge in this browser?'))
+      progress.reset();
   });
   const kept = document.createElement('p');
   kept.className = 'progress-kept';

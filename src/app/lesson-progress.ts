@@ -15,7 +15,14 @@ export interface LessonProgress {
 /** A lesson's progress from the store: counts only, for the contents and the wrap-up. */
 export function lessonProgress(lesson: LessonSummary, progress: ProgressStore): LessonProgress {
   const state = progress.state;
-  const out: LessonProgress = { visited: 0, steps: lesson.steps.length, checks: 0, answered: 0, firstTry: 0, challenge: null };
+  const out: LessonProgress = {
+    visited: 0,
+    steps: lesson.steps.length,
+    checks: 0,
+    answered: 0,
+    firstTry: 0,
+    challenge: null,
+  };
   lesson.steps.forEach((step, si) => {
     if (state.visited.includes(`${lesson.slug}/${si}`)) out.visited++;
     step.checks.forEach((check, k) => {
@@ -40,4 +47,3 @@ export function describeProgress(p: LessonProgress): string {
   if (p.challenge) parts.push(p.challenge.met ? 'challenge met' : 'challenge open');
   return parts.join(', ');
 }
-

@@ -129,7 +129,9 @@ export function installPresenterPanel(
       else preview.src = viewUrl('preview', hash);
     },
     replaced() {
-      panel.replaceChildren(element('p', 'presenter-replaced', 'A newer presenter window took over; this one can be closed.'));
+      panel.replaceChildren(
+        element('p', 'presenter-replaced', 'A newer presenter window took over; this one can be closed.'),
+      );
       window.close();
     },
   };

@@ -48,17 +48,20 @@ export function parseProgress(text: string | null): ProgressState {
   }
   if (typeof raw !== 'object' || raw === null) return state;
   const r = raw as Record<string, unknown>;
-  if (Array.isArray(r.visited)) state.visited = r.visited.filter((v): v is string => typeof v === 'string').slice(0, MAX_ENTRIES);
+  if (Array.isArray(r.visited))
+    state.visited = r.visited.filter((v): v is string => typeof v === 'string').slice(0, MAX_ENTRIES);
   if (typeof r.checks === 'object' && r.checks !== null) {
     for (const [id, value] of Object.entries(r.checks as Record<string, unknown>).slice(0, MAX_ENTRIES)) {
       const v = value as Partial<CheckRecord> | null;
-      if (v && typeof v.firstTry === 'boolean' && typeof v.solved === 'boolean') state.checks[id] = { firstTry: v.firstTry, solved: v.solved };
+      if (v && typeof v.firstTry === 'boolean' && typeof v.solved === 'boolean')
+        state.checks[id] = { firstTry: v.firstTry, solved: v.solved };
     }
   }
   if (typeof r.challenges === 'object' && r.challenges !== null) {
     for (const [id, value] of Object.entries(r.challenges as Record<string, unknown>).slice(0, MAX_ENTRIES)) {
       const v = value as Partial<ChallengeRecord> | null;
-      if (v && typeof v.link === 'string' && v.link.startsWith('#/') && typeof v.measured === 'string') state.challenges[id] = { link: v.link, measured: v.measured };
+      if (v && typeof v.link === 'string' && v.link.startsWith('#/') && typeof v.measured === 'string')
+        state.challenges[id] = { link: v.link, measured: v.measured };
     }
   }
   if (typeof r.last === 'string' && r.last.startsWith('#/')) state.last = r.last;
@@ -126,7 +129,9 @@ export function createProgressStore(storage: Storage | null): ProgressStore {
     },
     answer(checkId, correct) {
       const before = state.checks[checkId];
-      state.checks[checkId] = before ? { firstTry: before.firstTry, solved: before.solved || correct } : { firstTry: correct, solved: correct };
+      state.checks[checkId] = before
+        ? { firstTry: before.firstTry, solved: before.solved || correct }
+        : { firstTry: correct, solved: correct };
       save();
     },
     meet(challengeId, link, measured) {

@@ -23,7 +23,6 @@ export interface Room {
   run(command: RoomCommand): void;
 }
 
-
 export function installRoom(host: RoomHost, figure: HTMLElement): Room {
   const stageTitle = element('p', 'stage-title');
   stageTitle.setAttribute('aria-hidden', 'true'); // the step's h2 says it already for screen readers

@@ -85,7 +85,12 @@ export function parseRoute(hash: string, lessons: readonly LessonIndexEntry[]): 
   let notice: string | undefined;
   if (stepText !== '') {
     if (!/^\d{1,4}$/.test(stepText)) {
-      return { lessonIndex, stepIndex: 0, query: [], notice: `"${stepText.slice(0, 20)}" is not a step number; showing step 1.` };
+      return {
+        lessonIndex,
+        stepIndex: 0,
+        query: [],
+        notice: `"${stepText.slice(0, 20)}" is not a step number; showing step 1.`,
+      };
     }
     const stepNumber = Number(stepText);
     if (stepNumber < 1 || stepNumber > lesson.stepCount) {
@@ -101,10 +106,16 @@ export function parseRoute(hash: string, lessons: readonly LessonIndexEntry[]): 
 
   const { pairs, problem } = parseQuery(queryText);
   if (problem) notice = `Figure settings ignored: ${problem}.`;
-  return notice === undefined ? { lessonIndex, stepIndex, query: pairs } : { lessonIndex, stepIndex, query: pairs, notice };
+  return notice === undefined
+    ? { lessonIndex, stepIndex, query: pairs }
+    : { lessonIndex, stepIndex, query: pairs, notice };
 }
 
-export function formatRoute(slug: string, stepIndex: number, query: readonly (readonly [string, string])[] = []): string {
+export function formatRoute(
+  slug: string,
+  stepIndex: number,
+  query: readonly (readonly [string, string])[] = [],
+): string {
   const base = `#/${slug}/${stepIndex + 1}`;
   if (query.length === 0) return base;
   const text = query.map(([k, v]) => `${encodeURIComponent(k)}=${encodeURIComponent(v)}`).join('&');

@@ -42,16 +42,30 @@ export function compileCheckBlock(
   fail: Fail,
 ): CompiledCheck {
   const [head = '', ...questionLines] = block.lines;
-  const words = head.trim().split(/\s+/).filter((w) => w !== '');
+  const words = head
+    .trim()
+    .split(/\s+/)
+    .filter((w) => w !== '');
   const [kind, name, ...rest] = words;
-  if (kind === undefined) throw fail(block.line, 'the check block is empty; start it with a kind (choice, number or challenge) and a computation');
+  if (kind === undefined)
+    throw fail(
+      block.line,
+      'the check block is empty; start it with a kind (choice, number or challenge) and a computation',
+    );
   if (!isCheckKind(kind)) throw fail(block.line, `unknown check kind "${kind}"; kinds are ${CHECK_KINDS.join(', ')}`);
   const available = FIGURE_COMPUTATIONS[figure] ?? {};
   const names = Object.keys(available).filter((key) => available[key]!.kind === kind);
-  if (name === undefined) throw fail(block.line, `the check names no computation; figure ${figure} has ${kind} computations: ${names.join(', ') || 'none'}`);
+  if (name === undefined)
+    throw fail(
+      block.line,
+      `the check names no computation; figure ${figure} has ${kind} computations: ${names.join(', ') || 'none'}`,
+    );
   const computation = available[name];
   if (!computation || computation.kind !== kind) {
-    throw fail(block.line, `figure ${figure} has no ${kind} computation "${name}"; it has: ${names.join(', ') || 'none'}`);
+    throw fail(
+      block.line,
+      `figure ${figure} has no ${kind} computation "${name}"; it has: ${names.join(', ') || 'none'}`,
+    );
   }
 
   let within: number | undefined;
@@ -59,13 +73,16 @@ export function compileCheckBlock(
   for (const word of rest) {
     const eq = word.indexOf('=');
     if (eq <= 0) throw fail(block.line, `"${word}" should be key=value`);
-    const key = word.slice(0, eq), value = word.slice(eq + 1);
+    const key = word.slice(0, eq),
+      value = word.slice(eq + 1);
     if (key === 'within') {
       within = Number(value);
-      if (kind !== 'number' || !Number.isFinite(within) || within < 0) throw fail(block.line, `within= is for number checks and needs a number >= 0, got "${value}"`);
+      if (kind !== 'number' || !Number.isFinite(within) || within < 0)
+        throw fail(block.line, `within= is for number checks and needs a number >= 0, got "${value}"`);
       continue;
     }
-    if (!(key in (FIGURE_CATALOG[figure]?.params ?? {}))) throw fail(block.line, `figure ${figure} has no parameter "${key}"`);
+    if (!(key in (FIGURE_CATALOG[figure]?.params ?? {})))
+      throw fail(block.line, `figure ${figure} has no parameter "${key}"`);
     pairs.push([key, value]);
   }
   const schema = FIGURE_CATALOG[figure]?.params ?? {};
@@ -81,7 +98,10 @@ export function compileCheckBlock(
     if (computation.kind === 'challenge') computation.evaluate(parsed.values, null);
     else computation.compute(parsed.values);
   } catch (error) {
-    throw fail(block.line, `check ${name} failed on this step's figure state: ${error instanceof Error ? error.message : String(error)}`);
+    throw fail(
+      block.line,
+      `check ${name} failed on this step's figure state: ${error instanceof Error ? error.message : String(error)}`,
+    );
   }
 
   return {

@@ -60,7 +60,10 @@ const katexPlugin: typeof markdownItKatex =
   (markdownItKatex as unknown as { default?: typeof markdownItKatex }).default ?? markdownItKatex;
 
 function parseFigureBlock(source: string, where: string): { figure: string; params: Record<string, ParamValue> } {
-  const words = source.trim().split(/\s+/).filter((w) => w !== '');
+  const words = source
+    .trim()
+    .split(/\s+/)
+    .filter((w) => w !== '');
   const figure = words[0];
   if (figure === undefined) throw new LessonError(`${where}: the figure block is empty; name a figure`);
   const entry = FIGURE_CATALOG[figure];
@@ -191,9 +194,7 @@ export function compileLesson(fileName: string, markdown: string): CompiledLesso
 /** Compiles a set of lesson files, ordered by their NN prefix; slugs and orders must be unique. */
 export function compileLessons(files: readonly { name: string; text: string }[]): CompiledLesson[] {
   const seen = new Map<string, string>();
-  const ordered = files
-    .map((f) => ({ ...f, ...lessonSlugFromFile(f.name) }))
-    .toSorted((a, b) => a.order - b.order);
+  const ordered = files.map((f) => ({ ...f, ...lessonSlugFromFile(f.name) })).toSorted((a, b) => a.order - b.order);
   for (const f of ordered) {
     for (const key of [`order ${f.order}`, `slug ${f.slug}`]) {
       const other = seen.get(key);

@@ -96,7 +96,8 @@ export function requireWithin(what: string, value: number, limit = COORDINATE_LI
 /** parseFlags for a command that takes no positional arguments: a stray one names the usage. */
 export function parseCommandFlags(argv: readonly string[], spec: FlagSpec, usage: string): ParsedArgs {
   const args = parseFlags(argv, spec);
-  if (args.positionals.length > 0) throw new CliUsageError(`unexpected argument "${args.positionals[0] ?? ''}" (usage: ${usage})`);
+  if (args.positionals.length > 0)
+    throw new CliUsageError(`unexpected argument "${args.positionals[0] ?? ''}" (usage: ${usage})`);
   return args;
 }
 
@@ -159,7 +160,8 @@ export function cameraFromFlags(args: ParsedArgs): Camera | null {
   if (!(camera.fovYDeg >= minFovDeg && camera.fovYDeg <= maxFovDeg)) {
     throw new CliUsageError(`--camera fov must be from ${minFovDeg} to ${maxFovDeg} degrees, got ${camera.fovYDeg}`);
   }
-  if (camera.heightPx > maxHeightPx) throw new CliUsageError(`--camera height must be at most ${maxHeightPx} pixels, got ${camera.heightPx}`);
+  if (camera.heightPx > maxHeightPx)
+    throw new CliUsageError(`--camera height must be at most ${maxHeightPx} pixels, got ${camera.heightPx}`);
   if (!(camera.near >= minNear && camera.near <= COORDINATE_LIMIT)) {
     throw new CliUsageError(`--camera near must be from ${minNear} to ${COORDINATE_LIMIT}, got ${camera.near}`);
   }
@@ -179,7 +181,9 @@ export function subdivisionOptionsFromFlags(args: ParsedArgs): SubdivisionOption
     throw new CliUsageError('give --tolerance (world units) or --pixels (with --camera), not both');
   }
   if (tolerance === undefined && pixels === undefined) {
-    throw new CliUsageError('give --tolerance T (world units) or --pixels P with --camera "eye=x,y,z target=x,y,z fov=DEG height=PX"');
+    throw new CliUsageError(
+      'give --tolerance T (world units) or --pixels P with --camera "eye=x,y,z target=x,y,z fov=DEG height=PX"',
+    );
   }
   const options: SubdivisionOptions = {};
   if (tolerance !== undefined) options.tolerance = parseNumberFlag('tolerance', tolerance);
@@ -187,7 +191,9 @@ export function subdivisionOptionsFromFlags(args: ParsedArgs): SubdivisionOption
     options.pixelTolerance = parseNumberFlag('pixels', pixels);
     const camera = cameraFromFlags(args);
     if (camera === null) {
-      throw new CliUsageError('--pixels needs --camera "eye=x,y,z target=x,y,z fov=DEG height=PX" to convert pixels to distances');
+      throw new CliUsageError(
+        '--pixels needs --camera "eye=x,y,z target=x,y,z fov=DEG height=PX" to convert pixels to distances',
+      );
     }
     options.camera = camera;
   }
@@ -204,7 +210,8 @@ export function subdivisionOptionsFromFlags(args: ParsedArgs): SubdivisionOption
   const maxRatio = f.get('max-ratio');
   if (maxRatio !== undefined) options.maxRatio = parseNumberFlag('max-ratio', maxRatio);
   const maxSegments = f.get('max-segments');
-  if (maxSegments !== undefined) options.maxSegments = parseIntegerFlag('max-segments', maxSegments, 1, MAX_SEGMENTS_HARD_CAP);
+  if (maxSegments !== undefined)
+    options.maxSegments = parseIntegerFlag('max-segments', maxSegments, 1, MAX_SEGMENTS_HARD_CAP);
   return options;
 }
 

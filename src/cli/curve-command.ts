@@ -8,7 +8,11 @@
  * the curve lies at or behind the camera's near plane (an infinite pixel error).
  */
 import { type BezierCurve, MAX_BEZIER_DEGREE, bezierCurveFromPoints } from '../tess/curves/bezier-curve.ts';
-import { DEFAULT_ERROR_SAMPLES_PER_SEGMENT, MAX_ERROR_SAMPLES, measurePolylineError } from '../tess/curves/curve-error.ts';
+import {
+  DEFAULT_ERROR_SAMPLES_PER_SEGMENT,
+  MAX_ERROR_SAMPLES,
+  measurePolylineError,
+} from '../tess/curves/curve-error.ts';
 import { tessellateCurve } from '../tess/curves/curve-tessellate.ts';
 import { TessInputError } from '../tess/core/errors.ts';
 import {
@@ -30,7 +34,9 @@ export function parseControlPoints(text: string): BezierCurve {
     .split(/[\s;]+/)
     .filter((s) => s !== '');
   if (tokens.length < 2) {
-    throw new CliUsageError(`--control needs at least 2 points "x,y x,y ..." (at most ${MAX_BEZIER_DEGREE + 1}), got ${tokens.length}`);
+    throw new CliUsageError(
+      `--control needs at least 2 points "x,y x,y ..." (at most ${MAX_BEZIER_DEGREE + 1}), got ${tokens.length}`,
+    );
   }
   const points = tokens.map((token, i) => {
     const parts = token.split(',');
@@ -68,7 +74,10 @@ export const curveCommand: CliCommand = {
 
     const result = tessellateCurve(curve, options);
     // 64 samples per segment, fewer for huge outputs so the measurement stays within its cap
-    const samplesPerSegment = Math.max(2, Math.min(DEFAULT_ERROR_SAMPLES_PER_SEGMENT, Math.floor(MAX_ERROR_SAMPLES / result.segments)));
+    const samplesPerSegment = Math.max(
+      2,
+      Math.min(DEFAULT_ERROR_SAMPLES_PER_SEGMENT, Math.floor(MAX_ERROR_SAMPLES / result.segments)),
+    );
     const error = measurePolylineError(curve, result.params, result.points, {
       samplesPerSegment,
       ...(options.camera ? { camera: options.camera } : {}),
@@ -88,12 +97,15 @@ export const curveCommand: CliCommand = {
     const CHUNK = 65_536;
     io.stdout('{"params":[');
     for (let i = 0; i < count; i += CHUNK) {
-      io.stdout(`${i > 0 ? ',' : ''}${Array.from(result.params.subarray(i, Math.min(count, i + CHUNK)), String).join(',')}`);
+      io.stdout(
+        `${i > 0 ? ',' : ''}${Array.from(result.params.subarray(i, Math.min(count, i + CHUNK)), String).join(',')}`,
+      );
     }
     io.stdout('],"points":[');
     for (let i = 0; i < count; i += CHUNK) {
       const part: string[] = [];
-      for (let k = i; k < Math.min(count, i + CHUNK); k++) part.push(`[${Array.from(result.points.subarray(k * d, (k + 1) * d), String).join(',')}]`);
+      for (let k = i; k < Math.min(count, i + CHUNK); k++)
+        part.push(`[${Array.from(result.points.subarray(k * d, (k + 1) * d), String).join(',')}]`);
       io.stdout(`${i > 0 ? ',' : ''}${part.join(',')}`);
     }
     io.stdout(`],${JSON.stringify(rest).slice(1)}\n`);

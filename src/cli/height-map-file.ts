@@ -14,7 +14,12 @@ import { PNG } from 'pngjs';
 import { type DisplacementOptions, resolveDisplacementOptions } from '../tess/displacement/displaced-surface.ts';
 import { type DisplacementRule, parseDisplacementRule } from '../tess/displacement/displaced-tessellation.ts';
 import { TessInputError } from '../tess/core/errors.ts';
-import { type HeightField, type HeightMap, heightMapFromRgba, requireHeightMapSize } from '../tess/displacement/height-map.ts';
+import {
+  type HeightField,
+  type HeightMap,
+  heightMapFromRgba,
+  requireHeightMapSize,
+} from '../tess/displacement/height-map.ts';
 import { heightFieldFromMap } from '../tess/displacement/minmax-mipmap.ts';
 import { createProceduralField, parseHeightSourceSpec } from '../tess/displacement/procedural-maps.ts';
 import { COORDINATE_LIMIT, CliUsageError, type FlagSpec, type ParsedArgs, limitText, parseNumberFlag } from './args.ts';
@@ -41,7 +46,9 @@ export function pngHeaderSize(bytes: Uint8Array): { width: number; height: numbe
 /** Decodes PNG bytes into a height map (see the header). `label` names the source in messages. */
 export function decodeHeightMapPng(bytes: Uint8Array, label = 'the image'): HeightMap {
   if (!hasPngSignature(bytes)) {
-    throw new TessInputError(`${label} is not a PNG image (it does not start with the PNG signature); give a .png height map or procedural:NAME`);
+    throw new TessInputError(
+      `${label} is not a PNG image (it does not start with the PNG signature); give a .png height map or procedural:NAME`,
+    );
   }
   const size = pngHeaderSize(bytes);
   if (!size) throw new TessInputError(`${label} is a damaged PNG: its header (IHDR) is missing`);
@@ -53,9 +60,13 @@ export function decodeHeightMapPng(bytes: Uint8Array, label = 'the image'): Heig
   }
   let png: { width: number; height: number; depth: number; colorType: number; data: ArrayLike<number> };
   try {
-    png = PNG.sync.read(Buffer.from(bytes.buffer, bytes.byteOffset, bytes.byteLength), { skipRescale: true }) as unknown as typeof png;
+    png = PNG.sync.read(Buffer.from(bytes.buffer, bytes.byteOffset, bytes.byteLength), {
+      skipRescale: true,
+    }) as unknown as typeof png;
   } catch (error) {
-    throw new TessInputError(`${label} could not be decoded as a PNG (${error instanceof Error ? error.message : String(error)})`);
+    throw new TessInputError(
+      `${label} could not be decoded as a PNG (${error instanceof Error ? error.message : String(error)})`,
+    );
   }
   // Palette images come out as 8-bit RGBA; others keep their own bit depth with skipRescale.
   return heightMapFromRgba(png.data, png.width, png.height, png.colorType === 3 ? 255 : 2 ** png.depth - 1);
@@ -68,13 +79,17 @@ export function readHeightMapFile(path: string): HeightMap {
     const stat = statSync(path);
     if (!stat.isFile()) throw new TessInputError(`height map "${path}" is not a file`);
     if (stat.size > MAX_HEIGHT_MAP_FILE_BYTES) {
-      throw new TessInputError(`height map "${path}" is ${stat.size} bytes, more than the ${MAX_HEIGHT_MAP_FILE_BYTES} allowed; scale the image down`);
+      throw new TessInputError(
+        `height map "${path}" is ${stat.size} bytes, more than the ${MAX_HEIGHT_MAP_FILE_BYTES} allowed; scale the image down`,
+      );
     }
     bytes = readFileSync(path);
   } catch (error) {
     if (error instanceof TessInputError) throw error;
     const code = (error as NodeJS.ErrnoException).code;
-    throw new TessInputError(`cannot read height map "${path}"${code === 'ENOENT' ? ': no such file' : code ? ` (${code})` : ''}`);
+    throw new TessInputError(
+      `cannot read height map "${path}"${code === 'ENOENT' ? ': no such file' : code ? ` (${code})` : ''}`,
+    );
   }
   return decodeHeightMapPng(bytes, `height map "${path}"`);
 }
@@ -142,7 +157,8 @@ export function displacementFromFlags(args: ParsedArgs): DisplacementFromFlags |
     return null;
   }
   const amplitudeText = flags.get('amplitude');
-  if (amplitudeText === undefined) throw new CliUsageError('--displace needs --amplitude A (world units per unit of height)');
+  if (amplitudeText === undefined)
+    throw new CliUsageError('--displace needs --amplitude A (world units per unit of height)');
   const options: DisplacementOptions = { amplitude: parseNumberFlag('amplitude', amplitudeText, COORDINATE_LIMIT) };
   const offset = flags.get('displace-offset');
   if (offset !== undefined) options.offset = parseNumberFlag('displace-offset', offset, COORDINATE_LIMIT);
@@ -176,7 +192,9 @@ export function requireDisplacementReach(patches: readonly BezierPatch[], option
       }
     }
   }
-  const factor = Math.abs(options.amplitude) + (Math.abs(options.tangentS ?? 0) + Math.abs(options.tangentT ?? 0)) * derivative * Math.sqrt(3);
+  const factor =
+    Math.abs(options.amplitude) +
+    (Math.abs(options.tangentS ?? 0) + Math.abs(options.tangentT ?? 0)) * derivative * Math.sqrt(3);
   const reach = (1 + Math.abs(options.offset ?? 0)) * factor;
   if (!(reach <= COORDINATE_LIMIT)) {
     throw new CliUsageError(

@@ -19,7 +19,10 @@ export const DEFAULT_HEIGHT_MAP_DIR = 'public/heightmaps';
 
 /** The maps the script writes, by file name. */
 export function projectHeightMaps(): Array<{ file: string; map: HeightMap }> {
-  return PROCEDURAL_HEIGHT_NAMES.map((name) => ({ file: `${name}.png`, map: proceduralHeightMap(name, HEIGHT_MAP_FILE_SIZE) }));
+  return PROCEDURAL_HEIGHT_NAMES.map((name) => ({
+    file: `${name}.png`,
+    map: proceduralHeightMap(name, HEIGHT_MAP_FILE_SIZE),
+  }));
 }
 
 export function writeProjectHeightMaps(dir = DEFAULT_HEIGHT_MAP_DIR): string[] {

@@ -19,7 +19,9 @@ export function requireWritableTarget(flag: string, path: string): void {
     accessSync(folder, constants.W_OK);
   } catch (error) {
     if (error instanceof CliUsageError) throw error;
-    throw new CliUsageError(`--${flag} "${path}" cannot be written (${(error as { code?: string }).code ?? 'error'} on its folder)`);
+    throw new CliUsageError(
+      `--${flag} "${path}" cannot be written (${(error as { code?: string }).code ?? 'error'} on its folder)`,
+    );
   }
   let isFolder = false;
   try {
@@ -39,7 +41,12 @@ function turn(): Promise<void> {
  * Writes the chunks to `path` atomically (see the header). `onProgress(bytes)` hears after each
  * chunk. Write errors become a one-line CliUsageError naming `flag`.
  */
-export async function writeFileAtomically(flag: string, path: string, chunks: Iterable<string>, onProgress?: (bytes: number) => void): Promise<void> {
+export async function writeFileAtomically(
+  flag: string,
+  path: string,
+  chunks: Iterable<string>,
+  onProgress?: (bytes: number) => void,
+): Promise<void> {
   const temporary = join(dirname(path), `.${basename(path)}.${process.pid}.${Date.now().toString(36)}.tmp`);
   let fd: number | null = null;
   const cleanUp = (): void => {

@@ -10,7 +10,11 @@ export interface Progress {
   report(stage: string, fraction?: number): void;
 }
 
-export function createProgress(prefix: string, write: ((text: string) => void) | undefined, now: () => number = () => performance.now()): Progress {
+export function createProgress(
+  prefix: string,
+  write: ((text: string) => void) | undefined,
+  now: () => number = () => performance.now(),
+): Progress {
   const start = now();
   let lastStage = '';
   let lastAt = -Infinity;

@@ -19,12 +19,25 @@ import { PNG } from 'pngjs';
 import { type CameraSpec, makeCamera } from '../tess/core/camera.ts';
 import type { BezierPatch } from '../tess/patches/bezier-patch.ts';
 import { type UpAxis, getModel, isModelName } from '../tess/patches/models/index.ts';
-import { MAX_IMAGE_SIDE, MIN_NODE_BUDGET, type PixelHits, type RayStrategy, createPixelHits } from '../tess/raytrace/ray.ts';
+import {
+  MAX_IMAGE_SIDE,
+  MIN_NODE_BUDGET,
+  type PixelHits,
+  type RayStrategy,
+  createPixelHits,
+} from '../tess/raytrace/ray.ts';
 import { MAX_LAZY_NODES } from '../tess/raytrace/ray-lazy.ts';
 import { type RenderShare, type RenderShareJob, mergeShareRows, renderShare } from '../tess/raytrace/ray-render.ts';
 import { shadeRows } from '../tess/raytrace/ray-shading.ts';
 import { tessellateUniform } from '../tess/surfaces/uniform-tessellate.ts';
-import { type CliCommand, CliUsageError, cameraFromFlags, parseCommandFlags, parseIntegerFlag, parseNumberFlag } from './args.ts';
+import {
+  type CliCommand,
+  CliUsageError,
+  cameraFromFlags,
+  parseCommandFlags,
+  parseIntegerFlag,
+  parseNumberFlag,
+} from './args.ts';
 import { loadModelPatches, median } from './surface-command.ts';
 
 const USAGE =
@@ -32,8 +45,15 @@ const USAGE =
   '[--camera "eye=x,y,z target=x,y,z fov=DEG [up=x,y,z] [near=N]"] [--tolerance T] [--budget NODES] [--workers N] [--repeat N] --out image.png';
 
 const FLAGS = {
-  model: 'value', strategy: 'value', size: 'value', camera: 'value', tolerance: 'value', budget: 'value',
-  workers: 'value', repeat: 'value', out: 'value',
+  model: 'value',
+  strategy: 'value',
+  size: 'value',
+  camera: 'value',
+  tolerance: 'value',
+  budget: 'value',
+  workers: 'value',
+  repeat: 'value',
+  out: 'value',
 } as const;
 
 const STRATEGIES: Readonly<Record<string, RayStrategy>> = { pre: 'pretessellate', lazy: 'lazy', direct: 'direct' };
@@ -43,9 +63,12 @@ const DEFAULT_TOLERANCE = 0.01;
 
 function parseSize(text: string): [number, number] {
   const match = /^(\d{1,5})x(\d{1,5})$/.exec(text.trim());
-  const width = match ? Number(match[1]) : NaN, height = match ? Number(match[2]) : NaN;
+  const width = match ? Number(match[1]) : NaN,
+    height = match ? Number(match[2]) : NaN;
   if (!(width >= 1 && width <= MAX_IMAGE_SIDE && height >= 1 && height <= MAX_IMAGE_SIDE)) {
-    throw new CliUsageError(`--size must be WxH, whole numbers from 1 to ${MAX_IMAGE_SIDE}, e.g. 320x240; got "${text}"`);
+    throw new CliUsageError(
+      `--size must be WxH, whole numbers from 1 to ${MAX_IMAGE_SIDE}, e.g. 320x240; got "${text}"`,
+    );
   }
   return [width, height];
 }
@@ -57,12 +80,20 @@ function checkOutPath(out: string): string {
   const problem = (() => {
     if (existsSync(path)) {
       if (statSync(path).isDirectory()) return 'it is a folder';
-      try { accessSync(path, constants.W_OK); } catch { return 'it is not writable'; }
+      try {
+        accessSync(path, constants.W_OK);
+      } catch {
+        return 'it is not writable';
+      }
       return null;
     }
     const folder = dirname(path);
     if (!existsSync(folder) || !statSync(folder).isDirectory()) return `folder "${folder}" does not exist`;
-    try { accessSync(folder, constants.W_OK); } catch { return `folder "${folder}" is not writable`; }
+    try {
+      accessSync(folder, constants.W_OK);
+    } catch {
+      return `folder "${folder}" is not writable`;
+    }
     return null;
   })();
   if (problem !== null) throw new CliUsageError(`--out "${out}": cannot write there (${problem})`);
@@ -75,8 +106,14 @@ function checkOutPath(out: string): string {
  * (sampled on a grid, with a margin) is inside the field of view.
  */
 const FRAMING_SEGMENTS = 12;
-export function framingCamera(patches: readonly BezierPatch[], upAxis: UpAxis, width: number, height: number): CameraSpec {
-  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+export function framingCamera(
+  patches: readonly BezierPatch[],
+  upAxis: UpAxis,
+  width: number,
+  height: number,
+): CameraSpec {
+  const lo = [Infinity, Infinity, Infinity],
+    hi = [-Infinity, -Infinity, -Infinity];
   for (const p of patches) {
     for (let k = 0; k < p.points.length; k++) {
       lo[k % 3] = Math.min(lo[k % 3]!, p.points[k]!);
@@ -89,8 +126,15 @@ export function framingCamera(patches: readonly BezierPatch[], upAxis: UpAxis, w
   const direction = upAxis === 'z' ? zUp : [zUp[0]!, zUp[2]!, -zUp[1]!];
   const up = upAxis === 'z' ? [0, 0, 1] : [0, 1, 0];
   const fovYDeg = 36;
-  const tanY = Math.tan((fovYDeg * Math.PI) / 360), tanX = tanY * (width / height);
-  const frame = makeCamera({ eye: centre.map((c, a) => c + direction[a]!), target: centre, up, fovYDeg, heightPx: height });
+  const tanY = Math.tan((fovYDeg * Math.PI) / 360),
+    tanX = tanY * (width / height);
+  const frame = makeCamera({
+    eye: centre.map((c, a) => c + direction[a]!),
+    target: centre,
+    up,
+    fovYDeg,
+    heightPx: height,
+  });
   const dot = (v: readonly number[], w: readonly number[]): number => v[0]! * w[0]! + v[1]! * w[1]! + v[2]! * w[2]!;
   // Points of the surface itself (a coarse uniform grid: it lies within a few per cent of the
   // surface) rather than the box's corners, which stand far off the model.
@@ -100,16 +144,27 @@ export function framingCamera(patches: readonly BezierPatch[], upAxis: UpAxis, w
     const offset = [points[k]! - centre[0]!, points[k + 1]! - centre[1]!, points[k + 2]! - centre[2]!];
     // A point at depth (distance − towards the eye) must satisfy |right| ≤ depth · tanX and |up| ≤ depth · tanY.
     const towards = -dot(offset, frame.forward);
-    distance = Math.max(distance, towards + Math.abs(dot(offset, frame.right)) / tanX, towards + Math.abs(dot(offset, frame.screenUp)) / tanY);
+    distance = Math.max(
+      distance,
+      towards + Math.abs(dot(offset, frame.right)) / tanX,
+      towards + Math.abs(dot(offset, frame.screenUp)) / tanY,
+    );
   }
   distance *= 1.08;
   const eye = centre.map((c, a) => c - frame.forward[a]! * distance);
   return { eye, target: centre, up, fovYDeg, heightPx: height };
 }
 
-function cameraOf(text: string | undefined, patches: readonly BezierPatch[], upAxis: UpAxis, width: number, height: number): CameraSpec {
+function cameraOf(
+  text: string | undefined,
+  patches: readonly BezierPatch[],
+  upAxis: UpAxis,
+  width: number,
+  height: number,
+): CameraSpec {
   if (text === undefined) return framingCamera(patches, upAxis, width, height);
-  if (/(^|\s)height=/.test(text)) throw new CliUsageError('--camera: leave out height=, the image height comes from --size');
+  if (/(^|\s)height=/.test(text))
+    throw new CliUsageError('--camera: leave out height=, the image height comes from --size');
   // The shared --camera parsing and limits, with the height of --size.
   const c = cameraFromFlags({ flags: new Map([['camera', `${text} height=${height}`]]), positionals: [] })!;
   return { eye: [...c.eye], target: [...c.target], up: [...c.up], fovYDeg: c.fovYDeg, heightPx: height, near: c.near };
@@ -129,13 +184,18 @@ export class RenderPool {
   /** One render of the whole image, the rows split over the pool. */
   async render(job: Omit<RenderShareJob, 'rowStart' | 'rowStep'>): Promise<RenderOutcome> {
     const started = performance.now();
-    const shares = await Promise.all(this.workers.map((worker, k) => new Promise<RenderShare>((resolveShare, reject) => {
-      worker.once('message', resolveShare);
-      worker.once('error', reject);
-      // A worker_threads Worker, not a window: postMessage takes no target origin.
-      // oxlint-disable-next-line unicorn/require-post-message-target-origin
-      worker.postMessage({ ...job, rowStart: k, rowStep: this.size } satisfies RenderShareJob);
-    })));
+    const shares = await Promise.all(
+      this.workers.map(
+        (worker, k) =>
+          new Promise<RenderShare>((resolveShare, reject) => {
+            worker.once('message', resolveShare);
+            worker.once('error', reject);
+            // A worker_threads Worker, not a window: postMessage takes no target origin.
+            // oxlint-disable-next-line unicorn/require-post-message-target-origin
+            worker.postMessage({ ...job, rowStart: k, rowStep: this.size } satisfies RenderShareJob);
+          }),
+      ),
+    );
     for (const worker of this.workers) worker.removeAllListeners('error');
     const image = createPixelHits(job.width, job.camera.heightPx);
     shares.forEach((share, k) => mergeShareRows(image, share.hits, k, this.size));
@@ -160,7 +220,6 @@ export function renderImage(job: Omit<RenderShareJob, 'rowStart' | 'rowStep'>): 
   return { image: share.hits, shares: [share], ms: performance.now() - started };
 }
 
-
 const round = (ms: number): number => Math.round(ms * 100) / 100;
 
 export const renderCommand: CliCommand = {
@@ -172,7 +231,8 @@ export const renderCommand: CliCommand = {
     if (model === undefined) throw new CliUsageError('give --model teapot, teacup, teaspoon or a patch file');
     const strategyName = f.get('strategy');
     const strategy = strategyName === undefined ? undefined : STRATEGIES[strategyName];
-    if (strategy === undefined) throw new CliUsageError(`--strategy must be pre, lazy or direct, got "${strategyName ?? ''}"`);
+    if (strategy === undefined)
+      throw new CliUsageError(`--strategy must be pre, lazy or direct, got "${strategyName ?? ''}"`);
     const sizeText = f.get('size');
     if (sizeText === undefined) throw new CliUsageError('give --size WxH, e.g. --size 320x240');
     const [width, height] = parseSize(sizeText);
@@ -181,8 +241,10 @@ export const renderCommand: CliCommand = {
     const tolerance = f.has('tolerance') ? parseNumberFlag('tolerance', f.get('tolerance')!) : DEFAULT_TOLERANCE;
     if (!(tolerance > 0)) throw new CliUsageError(`--tolerance must be above 0, got "${f.get('tolerance') ?? ''}"`);
     const budgetText = f.get('budget');
-    if (budgetText !== undefined && strategy !== 'lazy') throw new CliUsageError('--budget is a node budget of --strategy lazy only');
-    const nodeBudget = budgetText === undefined ? undefined : parseIntegerFlag('budget', budgetText, MIN_NODE_BUDGET, MAX_LAZY_NODES);
+    if (budgetText !== undefined && strategy !== 'lazy')
+      throw new CliUsageError('--budget is a node budget of --strategy lazy only');
+    const nodeBudget =
+      budgetText === undefined ? undefined : parseIntegerFlag('budget', budgetText, MIN_NODE_BUDGET, MAX_LAZY_NODES);
     const workers = f.has('workers') ? parseIntegerFlag('workers', f.get('workers')!, 1, MAX_RENDER_WORKERS) : 1;
     const repeat = f.has('repeat') ? parseIntegerFlag('repeat', f.get('repeat')!, 1, MAX_REPEAT) : 1;
     const out = checkOutPath(outText);
@@ -201,7 +263,10 @@ export const renderCommand: CliCommand = {
     const last = runs.at(-1)!;
     const sum = (pick: (s: RenderShare) => number): number => last.shares.reduce((total, s) => total + pick(s), 0);
     // Workers run side by side: a render waits for the slowest one.
-    const slowest = (pick: (s: RenderShare) => number) => (run: RenderOutcome): number => Math.max(...run.shares.map(pick));
+    const slowest =
+      (pick: (s: RenderShare) => number) =>
+      (run: RenderOutcome): number =>
+        Math.max(...run.shares.map(pick));
 
     const rgba = new Uint8Array(width * height * 4);
     shadeRows(last.image, makeCamera(camera), 0, height, rgba);
@@ -210,13 +275,23 @@ export const renderCommand: CliCommand = {
     try {
       writeFileSync(out, PNG.sync.write(png));
     } catch (error) {
-      throw new CliUsageError(`--out "${outText}": cannot write there (${(error as { code?: string }).code ?? String(error)})`);
+      throw new CliUsageError(
+        `--out "${outText}": cannot write there (${(error as { code?: string }).code ?? String(error)})`,
+      );
     }
     const stats: Record<string, unknown> = {
-      model, strategy: strategyName, width, height, workers, repeat,
-      rays: sum((s) => s.counters.rays), hits: sum((s) => s.counters.hits),
-      boxTests: sum((s) => s.counters.boxTests), triangleTests: sum((s) => s.counters.triangleTests),
-      nodes: sum((s) => s.peakNodes), bytes: sum((s) => s.peakBytes),
+      model,
+      strategy: strategyName,
+      width,
+      height,
+      workers,
+      repeat,
+      rays: sum((s) => s.counters.rays),
+      hits: sum((s) => s.counters.hits),
+      boxTests: sum((s) => s.counters.boxTests),
+      triangleTests: sum((s) => s.counters.triangleTests),
+      nodes: sum((s) => s.peakNodes),
+      bytes: sum((s) => s.peakBytes),
       setupMs: round(median(runs.map(slowest((s) => s.setupMs)))),
       bvhMs: round(median(runs.map(slowest((s) => s.bvhMs)))),
       traceMs: round(median(runs.map(slowest((s) => s.traceMs)))),

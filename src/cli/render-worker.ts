@@ -9,6 +9,8 @@ import { type RenderShareJob, renderShare } from '../tess/raytrace/ray-render.ts
 parentPort?.on('message', (job: RenderShareJob) => {
   const share = renderShare(job);
   const h = share.hits;
-  const buffers = [h.distance, h.s, h.t, h.patch, h.normal, h.newtonSteps, h.boxTests].map((a) => a.buffer as ArrayBuffer);
+  const buffers = [h.distance, h.s, h.t, h.patch, h.normal, h.newtonSteps, h.boxTests].map(
+    (a) => a.buffer as ArrayBuffer,
+  );
   parentPort?.postMessage(share, buffers);
 });

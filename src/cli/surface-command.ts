@@ -23,7 +23,11 @@
  * (meanError is null: the displaced measure has none), and the stats add a "displacement" entry.
  */
 import { readFileSync, statSync } from 'node:fs';
-import { type AdaptiveSurfaceOptions, MAX_LEAVES_HARD_CAP, tessellateAdaptive } from '../tess/surfaces/adaptive-tessellate.ts';
+import {
+  type AdaptiveSurfaceOptions,
+  MAX_LEAVES_HARD_CAP,
+  tessellateAdaptive,
+} from '../tess/surfaces/adaptive-tessellate.ts';
 import type { BezierPatch } from '../tess/patches/bezier-patch.ts';
 import { displacedPatches } from '../tess/displacement/displaced-patch.ts';
 import type { SurfaceDisplacement } from '../tess/displacement/displaced-tessellation.ts';
@@ -48,7 +52,12 @@ import {
 import { objChunks } from '../tess/core/mesh-obj.ts';
 import { requireWritableTarget, writeFileAtomically } from './output-file.ts';
 import { createProgress } from './progress.ts';
-import { DISPLACEMENT_FLAGS, DISPLACEMENT_USAGE, displacementFromFlags, requireDisplacementReach } from './height-map-file.ts';
+import {
+  DISPLACEMENT_FLAGS,
+  DISPLACEMENT_USAGE,
+  displacementFromFlags,
+  requireDisplacementReach,
+} from './height-map-file.ts';
 
 const USAGE =
   'surface --model teapot|teacup|teaspoon|FILE --mode uniform|adaptive|mixed [--segments N] ' +
@@ -82,13 +91,17 @@ export function loadModelPatches(model: string): readonly BezierPatch[] {
     const stat = statSync(model);
     if (!stat.isFile()) throw new CliUsageError(`--model "${model}" is not a file`);
     if (stat.size > MAX_PATCH_FILE_BYTES) {
-      throw new CliUsageError(`--model "${model}" is ${stat.size} bytes, more than the ${MAX_PATCH_FILE_BYTES} the largest legal model needs`);
+      throw new CliUsageError(
+        `--model "${model}" is ${stat.size} bytes, more than the ${MAX_PATCH_FILE_BYTES} the largest legal model needs`,
+      );
     }
     text = readFileSync(model, 'utf8');
   } catch (error) {
     if (error instanceof CliUsageError) throw error;
     const code = (error as { code?: string }).code ?? 'unreadable';
-    throw new CliUsageError(`--model "${model}" is neither a model (${MODEL_NAMES.join(', ')}) nor a readable file (${code})`);
+    throw new CliUsageError(
+      `--model "${model}" is neither a model (${MODEL_NAMES.join(', ')}) nor a readable file (${code})`,
+    );
   }
   try {
     return parsePatchFile(text);
@@ -135,8 +148,12 @@ function displacedErrorSpacing(mesh: Mesh, kMin: number, halfTexel: number): num
   for (let spacing = halfTexel; ; spacing *= 2) {
     let samples = 0;
     for (let k = 0; k < I.length && samples <= SURFACE_LIMITS.maxDisplacedErrorSamples; k += 3) {
-      const a = I[k]! * 2, b = I[k + 1]! * 2, c = I[k + 2]! * 2;
-      samples += gridSamples(displacedSamplesPerEdge(ST[a]!, ST[a + 1]!, ST[b]!, ST[b + 1]!, ST[c]!, ST[c + 1]!, kMin, spacing));
+      const a = I[k]! * 2,
+        b = I[k + 1]! * 2,
+        c = I[k + 2]! * 2;
+      samples += gridSamples(
+        displacedSamplesPerEdge(ST[a]!, ST[a + 1]!, ST[b]!, ST[b + 1]!, ST[c]!, ST[c + 1]!, kMin, spacing),
+      );
     }
     if (samples <= SURFACE_LIMITS.maxDisplacedErrorSamples || spacing > 1) return spacing;
   }
@@ -160,13 +177,32 @@ function measureDisplaced(
   samplesPerEdge: number,
   camera: ReturnType<typeof cameraFromFlags> | undefined,
   onProgress: (fraction: number) => void,
-): { maxError: number; meanError: number; triangles: number; vertices: number; errorSpacing: number; errorSamples: number } {
+): {
+  maxError: number;
+  meanError: number;
+  triangles: number;
+  vertices: number;
+  errorSpacing: number;
+  errorSamples: number;
+} {
   const map = (displacement.field as { mipmap?: MinMaxMipmap }).mipmap?.map;
   const kMin = plainErrorSamples(mesh.indices.length / 3, samplesPerEdge, SURFACE_LIMITS.maxDisplacedErrorSamples);
   const spacing = displacedErrorSpacing(mesh, kMin, 0.5 / (map ? Math.max(map.width, map.height) : 256));
   const surfaces = displacedPatches(patches, displacement.field, displacement);
-  const report = measureDisplacedError(surfaces, mesh, { maxParamSpacing: spacing, samplesPerEdge: kMin, onProgress, ...(camera ? { camera } : {}) });
-  return { maxError: report.maxError, meanError: NaN, triangles: mesh.indices.length / 3, vertices: mesh.positions.length / 3, errorSpacing: spacing, errorSamples: kMin };
+  const report = measureDisplacedError(surfaces, mesh, {
+    maxParamSpacing: spacing,
+    samplesPerEdge: kMin,
+    onProgress,
+    ...(camera ? { camera } : {}),
+  });
+  return {
+    maxError: report.maxError,
+    meanError: NaN,
+    triangles: mesh.indices.length / 3,
+    vertices: mesh.positions.length / 3,
+    errorSpacing: spacing,
+    errorSamples: kMin,
+  };
 }
 
 export const surfaceCommand: CliCommand = {
@@ -196,10 +232,16 @@ export const surfaceCommand: CliCommand = {
     if (displaceFlags) {
       requireDisplacementReach(patches, displaceFlags.options);
       displacement = { field: displaceFlags.field, ...displaceFlags.options, rule: displaceFlags.rule };
-      if (mode === 'uniform' && f.has('displace-rule')) throw new CliUsageError('--displace-rule is used only with --mode adaptive or mixed (uniform samples the map where its grid falls)');
+      if (mode === 'uniform' && f.has('displace-rule'))
+        throw new CliUsageError(
+          '--displace-rule is used only with --mode adaptive or mixed (uniform samples the map where its grid falls)',
+        );
       if (displaceFlags.rule === 'subpixel') {
         const camera = cameraFromFlags(args);
-        if (!camera) throw new CliUsageError('--displace-rule subpixel needs --camera "eye=x,y,z target=x,y,z fov=DEG height=PX" (it dices to triangles under one pixel)');
+        if (!camera)
+          throw new CliUsageError(
+            '--displace-rule subpixel needs --camera "eye=x,y,z target=x,y,z fov=DEG height=PX" (it dices to triangles under one pixel)',
+          );
         displacement.camera = camera;
       }
     }
@@ -208,7 +250,23 @@ export const surfaceCommand: CliCommand = {
     let errorCamera = undefined as ReturnType<typeof cameraFromFlags> | undefined;
     const details: Record<string, unknown> = { mode };
     if (mode === 'uniform') {
-      only(['tolerance', 'pixels', 'rules', 'min-depth', 'max-depth', 'max-angle', 'max-ratio', 'max-leaves', 'centre-only', 'no-stitch', 'camera', 'displace-rule'], 'adaptive or mixed');
+      only(
+        [
+          'tolerance',
+          'pixels',
+          'rules',
+          'min-depth',
+          'max-depth',
+          'max-angle',
+          'max-ratio',
+          'max-leaves',
+          'centre-only',
+          'no-stitch',
+          'camera',
+          'displace-rule',
+        ],
+        'adaptive or mixed',
+      );
       only(['subpatch-pixels', 'subpatch-size', 'dice'], 'mixed');
       const segments = parseIntegerFlag('segments', f.get('segments') ?? '16', 1, MAX_UNIFORM_SEGMENTS);
       const triangles = patches.length * 2 * segments * segments;
@@ -226,11 +284,15 @@ export const surfaceCommand: CliCommand = {
       const options: AdaptiveSurfaceOptions = { ...subdivisionOptionsFromFlags(args), stitch };
       if (displacement) options.displacement = displacement;
       const maxLeaves = f.get('max-leaves');
-      const leavesLimit = Math.min(MAX_LEAVES_HARD_CAP, displacement ? SURFACE_LIMITS.maxDisplacedLeaves : SURFACE_LIMITS.maxLeaves);
+      const leavesLimit = Math.min(
+        MAX_LEAVES_HARD_CAP,
+        displacement ? SURFACE_LIMITS.maxDisplacedLeaves : SURFACE_LIMITS.maxLeaves,
+      );
       if (maxLeaves !== undefined) options.maxLeaves = parseIntegerFlag('max-leaves', maxLeaves, 1, leavesLimit);
       const centreOnly = f.get('centre-only');
       if (centreOnly !== undefined) {
-        if (centreOnly !== 'both' && centreOnly !== 'larger-edge') throw new CliUsageError(`--centre-only must be both or larger-edge, got "${centreOnly}"`);
+        if (centreOnly !== 'both' && centreOnly !== 'larger-edge')
+          throw new CliUsageError(`--centre-only must be both or larger-edge, got "${centreOnly}"`);
         options.centreOnly = centreOnly;
       }
       errorCamera = options.camera;
@@ -251,13 +313,16 @@ export const surfaceCommand: CliCommand = {
       const px = f.get('subpatch-pixels');
       const size = f.get('subpatch-size');
       if (px !== undefined) {
-        if (!camera) throw new CliUsageError('--subpatch-pixels needs --camera "eye=x,y,z target=x,y,z fov=DEG height=PX"');
+        if (!camera)
+          throw new CliUsageError('--subpatch-pixels needs --camera "eye=x,y,z target=x,y,z fov=DEG height=PX"');
         options.subpatchPixels = parseNumberFlag('subpatch-pixels', px);
       } else if (size !== undefined) {
         if (camera) throw new CliUsageError('--subpatch-size is in world units; with --camera give --subpatch-pixels');
         options.subpatchSize = parseNumberFlag('subpatch-size', size);
       } else if (!camera) {
-        throw new CliUsageError('mixed mode needs --subpatch-pixels P with --camera, or --subpatch-size W (world units)');
+        throw new CliUsageError(
+          'mixed mode needs --subpatch-pixels P with --camera, or --subpatch-size W (world units)',
+        );
       }
       const dice = f.get('dice');
       if (dice !== undefined) options.dice = parseIntegerFlag('dice', dice, 1, MAX_DICE);
@@ -291,16 +356,27 @@ export const surfaceCommand: CliCommand = {
     progress.report(`measuring the error of ${triangleCount} triangles`);
     let measured: { maxError: number; meanError: number; triangles: number; vertices: number };
     if (displacement) {
-      const report = measureDisplaced(patches, displacement, mesh, errorSamples, errorCamera, (fraction) => progress.report('measuring the error', fraction));
+      const report = measureDisplaced(patches, displacement, mesh, errorSamples, errorCamera, (fraction) =>
+        progress.report('measuring the error', fraction),
+      );
       details.errorSamples = report.errorSamples;
       details.errorSpacing = report.errorSpacing;
       measured = report;
     } else {
       const samplesPerEdge = plainErrorSamples(triangleCount, errorSamples);
       details.errorSamples = samplesPerEdge;
-      measured = measureSurfaceError(patches, mesh, errorCamera ? { camera: errorCamera, samplesPerEdge } : { samplesPerEdge });
+      measured = measureSurfaceError(
+        patches,
+        mesh,
+        errorCamera ? { camera: errorCamera, samplesPerEdge } : { samplesPerEdge },
+      );
     }
-    if (displaceFlags) details.displacement = { source: f.get('displace'), amplitude: displaceFlags.options.amplitude, rule: displaceFlags.rule };
+    if (displaceFlags)
+      details.displacement = {
+        source: f.get('displace'),
+        amplitude: displaceFlags.options.amplitude,
+        rule: displaceFlags.rule,
+      };
     if (out !== undefined) {
       const written = mesh;
       const vertices = written.positions.length / 3;

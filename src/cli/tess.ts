@@ -60,17 +60,17 @@ export async function runTess(argv: readonly string[], io: CliIo, stderr: (text:
       stderr(`tess ${name}: ${error.message.replace(/\s*\n\s*/g, ' ')}\n`);
       return EXIT_USAGE;
     }
-    stderr(`tess ${name}: unexpected failure (a bug)\n${error instanceof Error ? (error.stack ?? error.message) : String(error)}\n`);
+    stderr(
+      `tess ${name}: unexpected failure (a bug)\n${error instanceof Error ? (error.stack ?? error.message) : String(error)}\n`,
+    );
     return 1;
   }
 }
 
 const isEntryPoint = process.argv[1] !== undefined && import.meta.url === pathToFileURL(process.argv[1]).href;
 if (isEntryPoint) {
-  const status = await runTess(
-    process.argv.slice(2),
-    { stdout: (text) => process.stdout.write(text) },
-    (text) => process.stderr.write(text),
+  const status = await runTess(process.argv.slice(2), { stdout: (text) => process.stdout.write(text) }, (text) =>
+    process.stderr.write(text),
   );
   process.exitCode = status;
 }

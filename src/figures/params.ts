@@ -71,7 +71,8 @@ function fitsSpec(spec: ParamSpec, value: ParamValue | undefined): boolean {
  */
 export function valuesOf<S extends ParamSchema>(schema: S, params: ParamValues): ValuesOf<S> {
   for (const [key, spec] of Object.entries(schema)) {
-    if (!fitsSpec(spec, params[key])) throw new Error(`figure parameter ${key} = ${String(params[key])} does not fit its ${spec.type} schema`);
+    if (!fitsSpec(spec, params[key]))
+      throw new Error(`figure parameter ${key} = ${String(params[key])} does not fit its ${spec.type} schema`);
   }
   return params as ValuesOf<S>;
 }
@@ -114,11 +115,7 @@ function clamp(value: number, min: number, max: number): number {
  * Parses one raw string against its spec. Returns the value, or a problem message. Out-of-range
  * numbers are clamped (and reported), so a link made for a bigger screen still opens.
  */
-export function parseParam(
-  key: string,
-  spec: ParamSpec,
-  raw: string,
-): { value: ParamValue; problem?: string } {
+export function parseParam(key: string, spec: ParamSpec, raw: string): { value: ParamValue; problem?: string } {
   if (raw.length > MAX_RAW_PARAM_LENGTH) {
     return { value: spec.default, problem: `${key}: value is too long, using the default` };
   }
@@ -131,7 +128,10 @@ export function parseParam(
       }
       let value = spec.type === 'int' ? Math.round(parsed) : parsed;
       if (spec.type === 'int' && value !== parsed) {
-        return { value: clamp(value, spec.min, spec.max), problem: `${key}: must be a whole number, rounded to ${value}` };
+        return {
+          value: clamp(value, spec.min, spec.max),
+          problem: `${key}: must be a whole number, rounded to ${value}`,
+        };
       }
       const clamped = clamp(value, spec.min, spec.max);
       if (clamped !== value) {

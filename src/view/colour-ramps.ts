@@ -10,7 +10,16 @@ import { PALETTE } from './palette.ts';
 
 /** viridis at 0, 0.2, …, 1 (sRGB hex). */
 export const SEQUENTIAL_HEX = [0x440154, 0x414487, 0x2a788e, 0x22a884, 0x7ad151, 0xfde725] as const;
-export const CATEGORY_HEX = [PALETTE.skyBlue, PALETTE.orange, PALETTE.green, PALETTE.yellow, PALETTE.blue, PALETTE.vermillion, PALETTE.purple, PALETTE.grey] as const;
+export const CATEGORY_HEX = [
+  PALETTE.skyBlue,
+  PALETTE.orange,
+  PALETTE.green,
+  PALETTE.yellow,
+  PALETTE.blue,
+  PALETTE.vermillion,
+  PALETTE.purple,
+  PALETTE.grey,
+] as const;
 
 /** How much of viridis the ramp spans, from its yellow end. */
 const RAMP_SPAN = 0.8;
@@ -26,7 +35,8 @@ export function sequentialColour(u: number, out: Float32Array, offset: number): 
   const x = (1 - RAMP_SPAN * amount) * (sequential.length - 1);
   const k = Math.min(sequential.length - 2, Math.floor(x));
   const f = x - k;
-  const a = sequential[k]!, b = sequential[k + 1]!;
+  const a = sequential[k]!,
+    b = sequential[k + 1]!;
   out[offset] = a.r + (b.r - a.r) * f;
   out[offset + 1] = a.g + (b.g - a.g) * f;
   out[offset + 2] = a.b + (b.b - a.b) * f;

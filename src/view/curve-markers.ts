@@ -45,7 +45,10 @@ export function discsGeometry(points: ArrayLike<number>, r: number, z = 0, sides
     for (let i = 0; i < sides; i++) {
       const a0 = (i / sides) * Math.PI * 2;
       const a1 = ((i + 1) / sides) * Math.PI * 2;
-      positions.set([x, y, z, x + r * Math.cos(a0), y + r * Math.sin(a0), z, x + r * Math.cos(a1), y + r * Math.sin(a1), z], o);
+      positions.set(
+        [x, y, z, x + r * Math.cos(a0), y + r * Math.sin(a0), z, x + r * Math.cos(a1), y + r * Math.sin(a1), z],
+        o,
+      );
       o += 9;
     }
   }

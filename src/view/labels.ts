@@ -39,7 +39,9 @@ export interface LabelPlacement {
 const GAP = 2;
 
 function overlaps(a: LabelBox, b: LabelBox): boolean {
-  return a.x < b.x + b.width - 0.5 && b.x < a.x + a.width - 0.5 && a.y < b.y + b.height - 0.5 && b.y < a.y + a.height - 0.5;
+  return (
+    a.x < b.x + b.width - 0.5 && b.x < a.x + a.width - 0.5 && a.y < b.y + b.height - 0.5 && b.y < a.y + a.height - 0.5
+  );
 }
 
 /**
@@ -47,7 +49,11 @@ function overlaps(a: LabelBox, b: LabelBox): boolean {
  * its box (in place, then above, below, right, left, the diagonals, then twice as far) and keep
  * the first inside `bounds` that overlaps neither a placed label nor an obstacle.
  */
-export function placeLabels(requests: readonly LabelRequest[], bounds: LabelBox, obstacles: readonly LabelBox[] = []): LabelPlacement[] {
+export function placeLabels(
+  requests: readonly LabelRequest[],
+  bounds: LabelBox,
+  obstacles: readonly LabelBox[] = [],
+): LabelPlacement[] {
   const order = requests.map((_, i) => i).toSorted((a, b) => requests[b]!.priority - requests[a]!.priority || a - b);
   const taken: LabelBox[] = [...obstacles];
   const result: LabelPlacement[] = requests.map(() => ({ offset: null }));
@@ -59,17 +65,35 @@ export function placeLabels(requests: readonly LabelRequest[], bounds: LabelBox,
     const h = box.height + GAP;
     const w = box.width / 2 + GAP;
     const steps: [number, number][] = [
-      [0, 0], [0, -h], [0, h], [w, 0], [-w, 0], [w, -h], [-w, -h], [w, h], [-w, h],
-      [0, -2 * h], [0, 2 * h], [2 * w, 0], [-2 * w, 0], [2 * w, -h], [-2 * w, -h], [2 * w, h], [-2 * w, h],
-      [0, -3 * h], [0, 3 * h],
+      [0, 0],
+      [0, -h],
+      [0, h],
+      [w, 0],
+      [-w, 0],
+      [w, -h],
+      [-w, -h],
+      [w, h],
+      [-w, h],
+      [0, -2 * h],
+      [0, 2 * h],
+      [2 * w, 0],
+      [-2 * w, 0],
+      [2 * w, -h],
+      [-2 * w, -h],
+      [2 * w, h],
+      [-2 * w, h],
+      [0, -3 * h],
+      [0, 3 * h],
     ];
     for (const [sx, sy] of steps) {
       const dx = inX + sx;
       const dy = inY + sy;
       const moved = { x: box.x + dx, y: box.y + dy, width: box.width, height: box.height };
       const inside =
-        moved.x >= bounds.x - 0.5 && moved.y >= bounds.y - 0.5 &&
-        moved.x + moved.width <= bounds.x + bounds.width + 0.5 && moved.y + moved.height <= bounds.y + bounds.height + 0.5;
+        moved.x >= bounds.x - 0.5 &&
+        moved.y >= bounds.y - 0.5 &&
+        moved.x + moved.width <= bounds.x + bounds.width + 0.5 &&
+        moved.y + moved.height <= bounds.y + bounds.height + 0.5;
       if (!inside || taken.some((t) => overlaps(t, moved))) continue;
       taken.push(moved);
       result[i] = { offset: { dx, dy } };
@@ -88,7 +112,10 @@ function overlayObstacles(overlay: HTMLElement, origin: DOMRect): LabelBox[] {
   const boxes: LabelBox[] = [];
   const walker = document.createTreeWalker(overlay, NodeFilter.SHOW_TEXT, {
     acceptNode: (node) =>
-      node.textContent?.trim() && node.parentElement && !node.parentElement.closest('.label-layer') && getComputedStyle(node.parentElement).visibility === 'visible'
+      node.textContent?.trim() &&
+      node.parentElement &&
+      !node.parentElement.closest('.label-layer') &&
+      getComputedStyle(node.parentElement).visibility === 'visible'
         ? NodeFilter.FILTER_ACCEPT
         : NodeFilter.FILTER_REJECT,
   });
@@ -96,7 +123,8 @@ function overlayObstacles(overlay: HTMLElement, origin: DOMRect): LabelBox[] {
   for (let node = walker.nextNode(); node; node = walker.nextNode()) {
     range.selectNodeContents(node);
     for (const r of range.getClientRects()) {
-      if (r.width > 0 && r.height > 0) boxes.push({ x: r.left - origin.left, y: r.top - origin.top, width: r.width, height: r.height });
+      if (r.width > 0 && r.height > 0)
+        boxes.push({ x: r.left - origin.left, y: r.top - origin.top, width: r.width, height: r.height });
     }
   }
   return boxes;
@@ -114,7 +142,11 @@ export function createLabelLayer(overlay: HTMLElement): LabelLayer {
 
   function layOut(rect: ViewRect): void {
     const shown = [...element.children].filter(
-      (child): child is HTMLElement => child instanceof HTMLElement && !child.classList.contains('label-leader') && child.style.display !== 'none' && hasText(child),
+      (child): child is HTMLElement =>
+        child instanceof HTMLElement &&
+        !child.classList.contains('label-leader') &&
+        child.style.display !== 'none' &&
+        hasText(child),
     );
     for (const label of shown) label.style.visibility = '';
     if (shown.length === 0) {
@@ -143,7 +175,9 @@ export function createLabelLayer(overlay: HTMLElement): LabelLayer {
       // A leader from where the label was (its anchor side) to where it is now.
       const box = requests[i]!.box;
       if (Math.hypot(offset.dx, offset.dy) < box.height * 0.9) return;
-      const leader = leaders[leaderCount] ?? element.appendChild(Object.assign(document.createElement('div'), { className: 'label-leader' }));
+      const leader =
+        leaders[leaderCount] ??
+        element.appendChild(Object.assign(document.createElement('div'), { className: 'label-leader' }));
       leaders[leaderCount++] = leader;
       const fromX = box.x + box.width / 2;
       const fromY = box.y + box.height / 2;

@@ -2,7 +2,17 @@
  * Point markers for 3D views. Each marker shape carries meaning besides its colour (the lessons'
  * pass/fail markers are a ring and a cross), so a verdict reads in greyscale too.
  */
-import { BoxGeometry, ConeGeometry, Group, Mesh, MeshBasicMaterial, SphereGeometry, TorusGeometry, Vector3, type Object3D } from 'three';
+import {
+  BoxGeometry,
+  ConeGeometry,
+  Group,
+  Mesh,
+  MeshBasicMaterial,
+  SphereGeometry,
+  TorusGeometry,
+  Vector3,
+  type Object3D,
+} from 'three';
 import { createThickSegments, setThickSegments } from './thick-lines.ts';
 
 /** A solid ball of the given radius (world units). */
@@ -57,12 +67,25 @@ export function createArrow(color: number, options: { width?: number; dashed?: b
       group.visible = length > 1e-12;
       if (!group.visible) return;
       const head0 = Math.min(headLength, length * 0.5);
-      const tipX = from[0]! + vector[0]!, tipY = from[1]! + vector[1]!, tipZ = from[2]! + vector[2]!;
+      const tipX = from[0]! + vector[0]!,
+        tipY = from[1]! + vector[1]!,
+        tipZ = from[2]! + vector[2]!;
       direction.divideScalar(length);
-      setThickSegments(shaft, [from[0]!, from[1]!, from[2]!, tipX - direction.x * head0 * 0.8, tipY - direction.y * head0 * 0.8, tipZ - direction.z * head0 * 0.8]);
+      setThickSegments(shaft, [
+        from[0]!,
+        from[1]!,
+        from[2]!,
+        tipX - direction.x * head0 * 0.8,
+        tipY - direction.y * head0 * 0.8,
+        tipZ - direction.z * head0 * 0.8,
+      ]);
       head.scale.set(head0, head0, head0);
       head.quaternion.setFromUnitVectors(UP, direction);
-      head.position.set(tipX - direction.x * head0 * 0.5, tipY - direction.y * head0 * 0.5, tipZ - direction.z * head0 * 0.5);
+      head.position.set(
+        tipX - direction.x * head0 * 0.5,
+        tipY - direction.y * head0 * 0.5,
+        tipZ - direction.z * head0 * 0.5,
+      );
     },
   };
 }

@@ -55,7 +55,13 @@ export function frameSquare(camera: OrthographicCamera, view: ViewRect, cx: numb
   camera.updateProjectionMatrix();
 }
 
-export function renderView(renderer: WebGLRenderer, scene: Scene, camera: Camera, rect: ViewRect, canvasHeight: number): void {
+export function renderView(
+  renderer: WebGLRenderer,
+  scene: Scene,
+  camera: Camera,
+  rect: ViewRect,
+  canvasHeight: number,
+): void {
   // three.js viewports count y from the bottom.
   const y = canvasHeight - rect.y - rect.height;
   renderer.setViewport(rect.x, y, rect.width, rect.height);

@@ -19,7 +19,8 @@ import { TEAPOT_RAY_VIEW } from '../../src/figures/raytrace/ray-protocol.ts';
 import { formatRatio, timePair } from './pairs.ts';
 
 const TOLERANCE = 0.01;
-const WIDTH = 128, HEIGHT = 96;
+const WIDTH = 128,
+  HEIGHT = 96;
 
 export default async function benchBvh(): Promise<void> {
   const tracer = new PretessellatedTracer(getModel('teapot').patches, { kind: 'adaptive', tolerance: TOLERANCE });
@@ -31,10 +32,17 @@ export default async function benchBvh(): Promise<void> {
     g.setIndex(new BufferAttribute(mesh.indices.slice(), 1));
     return g;
   };
-  console.log(`\nBVH of the teapot's certified mesh (tolerance ${TOLERANCE}, ${triangles} triangles) vs three-mesh-bvh; ratio = its time / ours, per round`);
+  console.log(
+    `\nBVH of the teapot's certified mesh (tolerance ${TOLERANCE}, ${triangles} triangles) vs three-mesh-bvh; ratio = its time / ours, per round`,
+  );
 
-  const build = timePair(() => buildBvh(mesh), () => new MeshBVH(geometryWithFreshIndex()));
-  console.log(`  build: ours ${build.subjectMs.toFixed(2)} ms, MeshBVH ${build.referenceMs.toFixed(2)} ms: ${formatRatio(build)}  (target ≥ 1)`);
+  const build = timePair(
+    () => buildBvh(mesh),
+    () => new MeshBVH(geometryWithFreshIndex()),
+  );
+  console.log(
+    `  build: ours ${build.subjectMs.toFixed(2)} ms, MeshBVH ${build.referenceMs.toFixed(2)} ms: ${formatRatio(build)}  (target ≥ 1)`,
+  );
 
   // The same rays for both.
   const camera = makeCamera({ ...TEAPOT_RAY_VIEW, heightPx: HEIGHT });
@@ -47,13 +55,20 @@ export default async function benchBvh(): Promise<void> {
   const theirs = new MeshBVH(geometryWithFreshIndex());
   const threeRay = new Ray(new Vector3(), new Vector3());
   const hit = createRayHit();
-  const ourHits = new Uint8Array(WIDTH * HEIGHT), theirHits = new Uint8Array(WIDTH * HEIGHT);
+  const ourHits = new Uint8Array(WIDTH * HEIGHT),
+    theirHits = new Uint8Array(WIDTH * HEIGHT);
   const traceOurs = (): void => {
     for (let k = 0; k < WIDTH * HEIGHT; k++) {
       const o = k * 6;
-      ray.ox = rays[o]!; ray.oy = rays[o + 1]!; ray.oz = rays[o + 2]!;
-      ray.dx = rays[o + 3]!; ray.dy = rays[o + 4]!; ray.dz = rays[o + 5]!;
-      ray.ix = 1 / ray.dx; ray.iy = 1 / ray.dy; ray.iz = 1 / ray.dz;
+      ray.ox = rays[o]!;
+      ray.oy = rays[o + 1]!;
+      ray.oz = rays[o + 2]!;
+      ray.dx = rays[o + 3]!;
+      ray.dy = rays[o + 4]!;
+      ray.dz = rays[o + 5]!;
+      ray.ix = 1 / ray.dx;
+      ray.iy = 1 / ray.dy;
+      ray.iz = 1 / ray.dz;
       ourHits[k] = tracer.intersect(ray, hit) ? 1 : 0;
     }
   };
@@ -70,7 +85,7 @@ export default async function benchBvh(): Promise<void> {
   for (let k = 0; k < WIDTH * HEIGHT; k++) if (ourHits[k] !== theirHits[k]) disagree++;
   const raysPerSecond = (ms: number): string => `${((WIDTH * HEIGHT) / ms / 1000).toFixed(2)} M rays/s`;
   console.log(
-    `  trace ${WIDTH}×${HEIGHT}: ours ${raysPerSecond(trace.subjectMs)}, raycastFirst ${raysPerSecond(trace.referenceMs)}: `
-      + `${formatRatio(trace)}  (target ≥ 1.3); pixels that disagree on hit or miss: ${disagree}`,
+    `  trace ${WIDTH}×${HEIGHT}: ours ${raysPerSecond(trace.subjectMs)}, raycastFirst ${raysPerSecond(trace.referenceMs)}: ` +
+      `${formatRatio(trace)}  (target ≥ 1.3); pixels that disagree on hit or miss: ${disagree}`,
   );
 }

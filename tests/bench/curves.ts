@@ -7,12 +7,7 @@
  * 2. Where certified recursive halving lands against Wang (the literature says near 0.7x).
  * 3. Throughput in segments per second, with and without the trace.
  */
-import {
-  type BezierCurve,
-  curveSize,
-  makeBezierCurve,
-  wangSegmentCount,
-} from '../../src/tess/curves/bezier-curve.ts';
+import { type BezierCurve, curveSize, makeBezierCurve, wangSegmentCount } from '../../src/tess/curves/bezier-curve.ts';
 import { measurePolylineError } from '../../src/tess/curves/curve-error.ts';
 import { LESSON_CUBICS } from '../../src/tess/curves/curve-presets.ts';
 import { type CurveTraceEvent, tessellateCurve } from '../../src/tess/curves/curve-tessellate.ts';
@@ -65,7 +60,9 @@ function geometricMean(values: readonly number[]): number {
 
 export default async function runCurveBenchmarks(): Promise<void> {
   const curves = benchmarkCurves();
-  console.log(`\nCurve tessellation: ${curves.length} curves (${Object.keys(LESSON_CUBICS).join(', ')}, 12 seeded random of degree 2/3/5/7)`);
+  console.log(
+    `\nCurve tessellation: ${curves.length} curves (${Object.keys(LESSON_CUBICS).join(', ')}, 12 seeded random of degree 2/3/5/7)`,
+  );
   console.log(
     'tolerance = relative x curve size; "err/tol" = worst measured error over the curves / tolerance (<= 1 keeps the promise); ' +
       '"curves over tol" = how many curves broke it',
@@ -98,7 +95,13 @@ export default async function runCurveBenchmarks(): Promise<void> {
         'hit maxDepth': depthCapped,
       };
     }
-    rows['Wang uniform (certified)'] = { segments: wangTotal, 'x Wang': '1.00', 'err/tol': '<= 1', 'curves over tol': 0, 'hit maxDepth': 0 };
+    rows['Wang uniform (certified)'] = {
+      segments: wangTotal,
+      'x Wang': '1.00',
+      'err/tol': '<= 1',
+      'curves over tol': 0,
+      'hit maxDepth': 0,
+    };
     console.log(`\ntolerance ${relative} x size`);
     console.table(rows);
   }
@@ -131,7 +134,12 @@ export default async function runCurveBenchmarks(): Promise<void> {
 
   // 3. throughput
   const throughput: Record<string, Record<string, string>> = {};
-  for (const rules of [['midpoint'], ['midpoint', 'quarter'], ['bound'], RULE_SETS[RULE_SETS.length - 1] ?? []] as const) {
+  for (const rules of [
+    ['midpoint'],
+    ['midpoint', 'quarter'],
+    ['bound'],
+    RULE_SETS[RULE_SETS.length - 1] ?? [],
+  ] as const) {
     const row: Record<string, string> = {};
     for (const traced of [false, true]) {
       let segments = 0;

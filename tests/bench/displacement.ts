@@ -34,7 +34,8 @@ export default async function benchDisplacement(): Promise<void> {
   const patches = [flatPatch()];
   const field = heightFieldFromMap(proceduralHeightMap('spikes', 256), 'spikes');
   const surfaces = displacedPatches(patches, field, { amplitude: AMPLITUDE });
-  const errorOf = (mesh: Mesh): number => measureDisplacedError(surfaces, mesh, { maxParamSpacing: 0.5 / 256, samplesPerEdge: 2 }).maxError;
+  const errorOf = (mesh: Mesh): number =>
+    measureDisplacedError(surfaces, mesh, { maxParamSpacing: 0.5 / 256, samplesPerEdge: 2 }).maxError;
   const timed = (make: () => Mesh, big: boolean): { mesh: Mesh; ms: number } => {
     let mesh = make();
     const ms = big ? timeMedian(() => void (mesh = make()), 1, 0, 0) : timeMedian(() => void (mesh = make()));
@@ -47,28 +48,68 @@ export default async function benchDisplacement(): Promise<void> {
     let run = subpixelRuns.get(heightPx);
     if (!run) {
       const camera = makeCamera({ eye: [0, 0, 4], target: [0, 0, 0], fovYDeg: 30, heightPx });
-      const r = timed(() => tessellateAdaptive(patches, { tolerance: 1, displacement: { field, amplitude: AMPLITUDE, rule: 'subpixel', camera } }).mesh, heightPx > 80);
-      run = { setting: `${heightPx} px camera`, triangles: r.mesh.indices.length / 3, error: errorOf(r.mesh), ms: r.ms };
+      const r = timed(
+        () =>
+          tessellateAdaptive(patches, {
+            tolerance: 1,
+            displacement: { field, amplitude: AMPLITUDE, rule: 'subpixel', camera },
+          }).mesh,
+        heightPx > 80,
+      );
+      run = {
+        setting: `${heightPx} px camera`,
+        triangles: r.mesh.indices.length / 3,
+        error: errorOf(r.mesh),
+        ms: r.ms,
+      };
       subpixelRuns.set(heightPx, run);
     }
     return run;
   };
 
-  console.log(`\nDisplacement: 7 one-texel spikes on a 256² map, flat 2 × 2 patch, amplitude ${AMPLITUDE}; error measured against the displaced surface`);
-  console.log(`${'target'.padStart(8)} ${'rule'.padStart(9)} ${'setting'.padStart(16)} ${'triangles'.padStart(10)} ${'max error'.padStart(10)} ${'ms'.padStart(9)}  ×mipmap triangles  ×mipmap ms`);
+  console.log(
+    `\nDisplacement: 7 one-texel spikes on a 256² map, flat 2 × 2 patch, amplitude ${AMPLITUDE}; error measured against the displaced surface`,
+  );
+  console.log(
+    `${'target'.padStart(8)} ${'rule'.padStart(9)} ${'setting'.padStart(16)} ${'triangles'.padStart(10)} ${'max error'.padStart(10)} ${'ms'.padStart(9)}  ×mipmap triangles  ×mipmap ms`,
+  );
   for (const target of TARGETS) {
     const rows: Array<[string, Outcome]> = [];
-    const mip = timed(() => tessellateAdaptive(patches, { tolerance: target, displacement: { field, amplitude: AMPLITUDE, rule: 'mipmap' } }).mesh, false);
-    const mipmap: Outcome = { setting: `tolerance ${target}`, triangles: mip.mesh.indices.length / 3, error: errorOf(mip.mesh), ms: mip.ms, met: false };
+    const mip = timed(
+      () =>
+        tessellateAdaptive(patches, {
+          tolerance: target,
+          displacement: { field, amplitude: AMPLITUDE, rule: 'mipmap' },
+        }).mesh,
+      false,
+    );
+    const mipmap: Outcome = {
+      setting: `tolerance ${target}`,
+      triangles: mip.mesh.indices.length / 3,
+      error: errorOf(mip.mesh),
+      ms: mip.ms,
+      met: false,
+    };
     mipmap.met = mipmap.error <= target;
     rows.push(['mipmap', mipmap]);
 
     let midpoint: Outcome | null = null;
     for (let k = 0; k <= 10; k++) {
       const tolerance = target * 0.5 ** k;
-      const run = timed(() => tessellateAdaptive(patches, { tolerance, displacement: { field, amplitude: AMPLITUDE, rule: 'midpoint' } }).mesh, false);
+      const run = timed(
+        () =>
+          tessellateAdaptive(patches, { tolerance, displacement: { field, amplitude: AMPLITUDE, rule: 'midpoint' } })
+            .mesh,
+        false,
+      );
       const error = errorOf(run.mesh);
-      midpoint = { setting: `tolerance ${tolerance.toPrecision(2)}`, triangles: run.mesh.indices.length / 3, error, ms: run.ms, met: error <= target };
+      midpoint = {
+        setting: `tolerance ${tolerance.toPrecision(2)}`,
+        triangles: run.mesh.indices.length / 3,
+        error,
+        ms: run.ms,
+        met: error <= target,
+      };
       if (midpoint.met) break;
     }
     rows.push(['midpoint', midpoint!]);

@@ -69,7 +69,9 @@ export function timePair(subject: () => unknown, reference: () => unknown, optio
   const wall = options.wall ?? false;
   const subjectCalls = callsPerSample(subject, minSampleMs);
   const referenceCalls = callsPerSample(reference, minSampleMs);
-  const ratios: number[] = [], subjectTimes: number[] = [], referenceTimes: number[] = [];
+  const ratios: number[] = [],
+    subjectTimes: number[] = [],
+    referenceTimes: number[] = [];
   for (let round = 0; round < rounds; round++) {
     let s: number, r: number;
     if (round % 2 === 0) {
@@ -84,10 +86,20 @@ export function timePair(subject: () => unknown, reference: () => unknown, optio
     ratios.push(r / Math.max(s, 1e-9));
   }
   const sorted = ratios.toSorted((a, b) => a - b);
-  const median = (xs: number[]): number => quantile(xs.toSorted((a, b) => a - b), 0.5);
+  const median = (xs: number[]): number =>
+    quantile(
+      xs.toSorted((a, b) => a - b),
+      0.5,
+    );
   return {
-    ratio: quantile(sorted, 0.5), q1: quantile(sorted, 0.25), q3: quantile(sorted, 0.75), min: sorted[0]!, max: sorted.at(-1)!,
-    subjectMs: median(subjectTimes), referenceMs: median(referenceTimes), rounds,
+    ratio: quantile(sorted, 0.5),
+    q1: quantile(sorted, 0.25),
+    q3: quantile(sorted, 0.75),
+    min: sorted[0]!,
+    max: sorted.at(-1)!,
+    subjectMs: median(subjectTimes),
+    referenceMs: median(referenceTimes),
+    rounds,
   };
 }
 

@@ -49,7 +49,8 @@ export function timeMedian(fn: () => void, minRuns = 7, minMs = 300, warmUps = 5
 }
 
 function bboxDiagonal(patches: readonly BezierPatch[]): number {
-  const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+  const lo = [Infinity, Infinity, Infinity],
+    hi = [-Infinity, -Infinity, -Infinity];
   for (const p of patches) {
     for (let k = 0; k < p.points.length; k++) {
       lo[k % 3] = Math.min(lo[k % 3]!, p.points[k]!);
@@ -65,23 +66,38 @@ function triangles(mesh: Mesh): number {
 
 /** Rows of side-by-side pairs (pairs.ts): per-round ratios, median and spread. */
 function uniformPairs(teapot: readonly BezierPatch[]): void {
-  console.log('\nUniform dicing of the teapot, side by side (ratio = their time / ours per round, per vertex; median, IQR, range)');
+  console.log(
+    '\nUniform dicing of the teapot, side by side (ratio = their time / ours per round, per vertex; median, IQR, range)',
+  );
   for (const n of [32, 64]) {
     const ours = tessellateUniform(teapot, n);
     const limit = uniformReference(teapot, n);
     let same = ours.indices.length === limit.indices.length;
     for (const key of ['positions', 'normals', 'params', 'patchIds', 'indices'] as const) {
-      const x = ours[key], y = limit[key];
+      const x = ours[key],
+        y = limit[key];
       for (let k = 0; k < x.length && same; k++) same = Object.is(x[k], y[k]);
     }
-    const vsLimit = timePair(() => tessellateUniform(teapot, n), () => uniformReference(teapot, n), { rounds: 9 });
-    console.log(`  ${pad(n, 3)} segments vs the tight-loop limit:  ours ${vsLimit.subjectMs.toFixed(2)} ms, limit ${vsLimit.referenceMs.toFixed(2)} ms: ${formatRatio(vsLimit)}  (target ≥ 0.8; bit-identical: ${same ? 'yes' : 'NO'})`);
+    const vsLimit = timePair(
+      () => tessellateUniform(teapot, n),
+      () => uniformReference(teapot, n),
+      { rounds: 9 },
+    );
+    console.log(
+      `  ${pad(n, 3)} segments vs the tight-loop limit:  ours ${vsLimit.subjectMs.toFixed(2)} ms, limit ${vsLimit.referenceMs.toFixed(2)} ms: ${formatRatio(vsLimit)}  (target ≥ 0.8; bit-identical: ${same ? 'yes' : 'NO'})`,
+    );
     const ourVertices = ours.positions.length / 3;
     const probe = new TeapotGeometry(1, n);
     const threeVertices = probe.getAttribute('position').count;
     probe.dispose();
-    const vsThree = timePair(() => tessellateUniform(teapot, n), () => new TeapotGeometry(1, n).dispose(), { rounds: 5 });
-    console.log(`  ${pad(n, 3)} segments vs three.js TeapotGeometry: ours ${vsThree.subjectMs.toFixed(2)} ms, three ${vsThree.referenceMs.toFixed(2)} ms: ${formatRatio(vsThree, ourVertices / threeVertices)} the vertices per second`);
+    const vsThree = timePair(
+      () => tessellateUniform(teapot, n),
+      () => new TeapotGeometry(1, n).dispose(),
+      { rounds: 5 },
+    );
+    console.log(
+      `  ${pad(n, 3)} segments vs three.js TeapotGeometry: ours ${vsThree.subjectMs.toFixed(2)} ms, three ${vsThree.referenceMs.toFixed(2)} ms: ${formatRatio(vsThree, ourVertices / threeVertices)} the vertices per second`,
+    );
   }
 }
 
@@ -94,8 +110,12 @@ function mixedVersusUniform(teapot: readonly BezierPatch[]): void {
   const uniformTriangles = triangles(tessellateUniform(teapot, n));
   const pair = timePair(mixed, () => tessellateUniform(teapot, n), { rounds: 5 });
   const rate = (tris: number, ms: number): string => `${(tris / ms / 1000).toFixed(1)} M tri/s`;
-  console.log(`\nMixed (20 px subpatches, dice ${DEFAULT_DICE}, 1280×720) vs uniform ${n}×${n}: ${mixedTriangles} vs ${uniformTriangles} triangles`);
-  console.log(`  mixed ${pair.subjectMs.toFixed(1)} ms (${rate(mixedTriangles, pair.subjectMs)}), uniform ${pair.referenceMs.toFixed(1)} ms (${rate(uniformTriangles, pair.referenceMs)}): mixed makes ${formatRatio(pair, mixedTriangles / uniformTriangles)} uniform's triangles per second  (target ≥ 0.5)`);
+  console.log(
+    `\nMixed (20 px subpatches, dice ${DEFAULT_DICE}, 1280×720) vs uniform ${n}×${n}: ${mixedTriangles} vs ${uniformTriangles} triangles`,
+  );
+  console.log(
+    `  mixed ${pair.subjectMs.toFixed(1)} ms (${rate(mixedTriangles, pair.subjectMs)}), uniform ${pair.referenceMs.toFixed(1)} ms (${rate(uniformTriangles, pair.referenceMs)}): mixed makes ${formatRatio(pair, mixedTriangles / uniformTriangles)} uniform's triangles per second  (target ≥ 0.5)`,
+  );
 }
 
 function maxErrorOf(patches: readonly BezierPatch[], mesh: Mesh): number {
@@ -104,7 +124,8 @@ function maxErrorOf(patches: readonly BezierPatch[], mesh: Mesh): number {
 
 /** Smallest uniform segment count whose measured max error is ≤ target (binary search). */
 function uniformForError(patches: readonly BezierPatch[], target: number): { n: number; mesh: Mesh; error: number } {
-  let lo = 1, hi = 2;
+  let lo = 1,
+    hi = 2;
   while (maxErrorOf(patches, tessellateUniform(patches, hi)) > target && hi < 1024) {
     lo = hi;
     hi = Math.min(1024, hi * 2);
@@ -149,7 +170,9 @@ function adaptiveForError(
 function adaptiveVersusUniform(teapot: readonly BezierPatch[]): void {
   const diagonal = bboxDiagonal(teapot);
   console.log(`\nAdaptive vs uniform at equal measured max error on the teapot (bbox diagonal ${diagonal.toFixed(3)})`);
-  console.log('  (midpoint: the lecture\'s rule and table; larger-edge: centreOnly "larger-edge", one split when only the centre fails)');
+  console.log(
+    '  (midpoint: the lecture\'s rule and table; larger-edge: centreOnly "larger-edge", one split when only the centre fails)',
+  );
   console.log(
     `${pad('target', 10)} ${pad('uniform n', 10)} ${pad('uniform tris', 13)} ${pad('bound tris', 11)} ${pad('ratio', 6)} ${pad('midpoint tris', 14)} ${pad('ratio', 6)} ${pad('larger-edge tris', 17)} ${pad('ratio', 6)}`,
   );
@@ -160,8 +183,11 @@ function adaptiveVersusUniform(teapot: readonly BezierPatch[]): void {
     const m = adaptiveForError(teapot, target, ['midpoint']);
     const e = adaptiveForError(teapot, target, ['midpoint'], 'larger-edge');
     const ut = triangles(u.mesh);
-    const cell = (mesh: Mesh, width: number): string => `${pad(triangles(mesh), width)} ${pad((triangles(mesh) / ut).toFixed(2), 6)}`;
-    console.log(`${pad(target.toExponential(2), 10)} ${pad(u.n, 10)} ${pad(ut, 13)} ${cell(b.mesh, 11)} ${cell(m.mesh, 14)} ${cell(e.mesh, 17)}`);
+    const cell = (mesh: Mesh, width: number): string =>
+      `${pad(triangles(mesh), width)} ${pad((triangles(mesh) / ut).toFixed(2), 6)}`;
+    console.log(
+      `${pad(target.toExponential(2), 10)} ${pad(u.n, 10)} ${pad(ut, 13)} ${cell(b.mesh, 11)} ${cell(m.mesh, 14)} ${cell(e.mesh, 17)}`,
+    );
   }
 }
 
@@ -172,13 +198,23 @@ function interactive(teapot: readonly BezierPatch[]): void {
   console.log(`  one teapot patch, adaptive at 0.005:          ${single.toFixed(3)} ms  (target ≤ 1 ms)`);
   const camera = makeCamera({ eye: [6, -6, 4], target: [0, 0, 1.5], up: [0, 0, 1], fovYDeg: 45, heightPx: 720 });
   let tris = 0;
-  const pixel = timeMedian(() => {
-    tris = triangles(tessellateAdaptive(teapot, { pixelTolerance: 1, camera }).mesh);
-  }, 3, 200);
-  console.log(`  whole teapot, adaptive at 1 px, 1280×720:     ${pixel.toFixed(1)} ms, ${tris} triangles  (target ≤ 16 ms)`);
-  const mixed = timeMedian(() => {
-    tris = triangles(tessellateMixed(teapot, { camera, subpatchPixels: 10, dice: 4 }).mesh);
-  }, 3, 200);
+  const pixel = timeMedian(
+    () => {
+      tris = triangles(tessellateAdaptive(teapot, { pixelTolerance: 1, camera }).mesh);
+    },
+    3,
+    200,
+  );
+  console.log(
+    `  whole teapot, adaptive at 1 px, 1280×720:     ${pixel.toFixed(1)} ms, ${tris} triangles  (target ≤ 16 ms)`,
+  );
+  const mixed = timeMedian(
+    () => {
+      tris = triangles(tessellateMixed(teapot, { camera, subpatchPixels: 10, dice: 4 }).mesh);
+    },
+    3,
+    200,
+  );
   console.log(`  whole teapot, mixed 10 px subpatches, dice 4: ${mixed.toFixed(1)} ms, ${tris} triangles`);
 }
 

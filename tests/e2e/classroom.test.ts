@@ -61,7 +61,6 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     );
     expect(await audience.getByLabel('Grid n').inputValue()).toBe('5');
 
-
     // The audience can drive too.
     await audience.keyboard.press('PageUp');
     await untilStep(presenter, surfaces, 3);
@@ -76,26 +75,33 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
 
   // Known bug, open in the classroom issue: since the layout merge the audience no longer turns with
   // the presenter's orbit. it.fails keeps the check running and turns red once it works again.
-  it.fails('the audience turns with the presenter while an orbit drag goes on', async () => {
-    const { page: audience } = await openPage(`#/${lessons[surfaces]!.slug}/5`);
-    const presenter = await audience.context().newPage();
-    await presenter.goto(`${baseUrl}?view=presenter#/${lessons[surfaces]!.slug}/5`);
-    await waitForFigure(presenter);
-    // Turning the surface in the presenter turns it in the audience while the drag goes on.
-    const beforeTurn = await stageShot(audience);
-    // Drag inside the surface's own view (beside the square on a wide figure, under it on a tall one).
-    const canvas = (await presenter.locator('#figure-canvas').boundingBox())!;
-    const views = (await presenter.evaluate(() => window.__tessLab!.mainBounds()))!;
-    const view = views.find((v) => v.name === 'surface')!.view;
-    const at = (fx: number, fy: number): [number, number] => [canvas.x + view.x + view.width * fx, canvas.y + view.y + view.height * fy];
-    await presenter.mouse.move(...at(0.5, 0.5));
-    await presenter.mouse.down();
-    await presenter.mouse.move(...at(0.8, 0.4), { steps: 8 });
-    await audience.waitForTimeout(300);
-    expect(countChangedPixels(beforeTurn, await stageShot(audience))).toBeGreaterThan(3000);
-    await presenter.mouse.up();
-    await audience.context().close();
-  }, 180_000);
+  it.fails(
+    'the audience turns with the presenter while an orbit drag goes on',
+    async () => {
+      const { page: audience } = await openPage(`#/${lessons[surfaces]!.slug}/5`);
+      const presenter = await audience.context().newPage();
+      await presenter.goto(`${baseUrl}?view=presenter#/${lessons[surfaces]!.slug}/5`);
+      await waitForFigure(presenter);
+      // Turning the surface in the presenter turns it in the audience while the drag goes on.
+      const beforeTurn = await stageShot(audience);
+      // Drag inside the surface's own view (beside the square on a wide figure, under it on a tall one).
+      const canvas = (await presenter.locator('#figure-canvas').boundingBox())!;
+      const views = (await presenter.evaluate(() => window.__tessLab!.mainBounds()))!;
+      const view = views.find((v) => v.name === 'surface')!.view;
+      const at = (fx: number, fy: number): [number, number] => [
+        canvas.x + view.x + view.width * fx,
+        canvas.y + view.y + view.height * fy,
+      ];
+      await presenter.mouse.move(...at(0.5, 0.5));
+      await presenter.mouse.down();
+      await presenter.mouse.move(...at(0.8, 0.4), { steps: 8 });
+      await audience.waitForTimeout(300);
+      expect(countChangedPixels(beforeTurn, await stageShot(audience))).toBeGreaterThan(3000);
+      await presenter.mouse.up();
+      await audience.context().close();
+    },
+    180_000,
+  );
 
   it('the audience follows the presenter’s replay: playing state and events', async () => {
     const curves = lessons.findIndex((l) => l.slug === 'recursive-curve-tessellation');
@@ -153,7 +159,8 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
       await page.keyboard.press(key);
       const shot = PNG.sync.read(await page.screenshot());
       let lit = 0;
-      for (let i = 0; i < shot.data.length; i += 4) if (shot.data[i]! + shot.data[i + 1]! + shot.data[i + 2]! > 0) lit++;
+      for (let i = 0; i < shot.data.length; i += 4)
+        if (shot.data[i]! + shot.data[i + 1]! + shot.data[i + 2]! > 0) lit++;
       expect(lit, `${key} blanks to black`).toBe(0);
       await page.keyboard.press(key);
       expect(countInkPixels(await page.screenshot())).toBeGreaterThan(10_000);
@@ -265,7 +272,9 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     const workbench = lessons.findIndex((l) => l.steps.some((s) => s.figure === 'surface-workbench'));
     const step = lessons[workbench]!.steps.findIndex((s) => s.figure === 'surface-workbench');
     const { page } = await openPage(`#/${lessons[workbench]!.slug}/${step + 1}?mode=uniform&segments=4`);
-    await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy]'), undefined, { timeout: 60_000 });
+    await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy]'), undefined, {
+      timeout: 60_000,
+    });
     const triangles = trianglesShown(await page.locator('[data-stat="triangles"]').textContent());
     const obj = (await exported(page, 'Export mesh (OBJ)')).data.toString('utf8');
     expect(obj.split('\n').filter((l) => l.startsWith('f ')).length).toBe(triangles);
@@ -279,7 +288,9 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await page.waitForSelector('body.handout-ready', { timeout: 180_000 });
     const sections = page.locator('.handout-step');
     expect(await sections.count()).toBe(lesson.steps.length);
-    expect(await page.locator('.handout-step h2').allTextContents()).toEqual(lesson.steps.map((s, i) => `${i + 1}. ${s.title}`));
+    expect(await page.locator('.handout-step h2').allTextContents()).toEqual(
+      lesson.steps.map((s, i) => `${i + 1}. ${s.title}`),
+    );
     expect(await page.locator('.handout .katex').count()).toBeGreaterThan(3);
     const inkPerStill = await page.evaluate(() =>
       [...document.querySelectorAll<HTMLImageElement>('.handout-figure')].map((image) => {
@@ -318,7 +329,9 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
         if (si > 0 && lesson.steps.slice(0, si).some((s) => s.figure === step.figure)) continue;
         await page.evaluate((hash) => (location.hash = hash), `#/${lesson.slug}/${si + 1}`);
         await untilStep(page, li, si);
-        await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy]'), undefined, { timeout: 90_000 });
+        await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy]'), undefined, {
+          timeout: 90_000,
+        });
         await expect(page.locator('#figure-message').isVisible(), `${lesson.slug}/${si + 1}`).resolves.toBe(false);
         expect(countInkPixels(await stageShot(page)), `${lesson.slug}/${si + 1} draws`).toBeGreaterThan(2000);
       }
@@ -338,12 +351,20 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     for (const lesson of lessons) {
       for (let si = 0; si < lesson.steps.length; si++) {
         await page.evaluate((hash) => (location.hash = hash), `#/${lesson.slug}/${si + 1}`);
-        await page.waitForFunction(() => window.__tessLab?.ready && !document.querySelector('section.figure[aria-busy]'), undefined, {
-          timeout: 90_000,
-        });
+        await page.waitForFunction(
+          () => window.__tessLab?.ready && !document.querySelector('section.figure[aria-busy]'),
+          undefined,
+          {
+            timeout: 90_000,
+          },
+        );
         const results = await new AxeBuilder({ page }).analyze();
         const bad = results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
-        expect(bad.map((v) => `projector ${lesson.slug}/${si + 1}: ${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`)).toEqual([]);
+        expect(
+          bad.map(
+            (v) => `projector ${lesson.slug}/${si + 1}: ${v.id}: ${v.nodes.map((n) => n.target.join(' ')).join(', ')}`,
+          ),
+        ).toEqual([]);
       }
     }
     await page.context().close();

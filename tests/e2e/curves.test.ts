@@ -18,8 +18,11 @@ const baseUrl = inject('baseUrl');
 const RECURSION = 'recursive-curve-tessellation';
 const RULES = 'subdivision-rules';
 const PIXELS = 'pixel-based-error';
-const CURVE_LESSONS = compileLessons(readLessonFiles('lessons')).filter((l) => [RECURSION, RULES, PIXELS].includes(l.slug));
-if (CURVE_LESSONS.length !== 3) throw new Error(`expected the three curve lessons, found ${CURVE_LESSONS.map((l) => l.slug).join(', ')}`);
+const CURVE_LESSONS = compileLessons(readLessonFiles('lessons')).filter((l) =>
+  [RECURSION, RULES, PIXELS].includes(l.slug),
+);
+if (CURVE_LESSONS.length !== 3)
+  throw new Error(`expected the three curve lessons, found ${CURVE_LESSONS.map((l) => l.slug).join(', ')}`);
 const RULE_NAMES = ['midpoint', 'quarter', 'angle', 'curvature', 'ratio', 'bound'] as const;
 
 /** "0.693 = 6.93 × tolerance (✗ over)" -> [0.693, 6.93]. */
@@ -104,7 +107,10 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     const { page, errors } = await openPage(`#/${RECURSION}/3`, { reducedMotion: 'reduce' });
     await page.getByRole('button', { name: 'Play' }).click();
     await waitForFigure(page);
-    const [shown, total] = /^(\d+) of (\d+), emit$/.exec(await stat(page, 'event'))!.slice(1).map(Number);
+    const [shown, total] = /^(\d+) of (\d+), emit$/
+      .exec(await stat(page, 'event'))!
+      .slice(1)
+      .map(Number);
     expect(shown).toBe(total);
     expect(await stat(page, 'segments')).toMatch(/^(\d+) in the end \(\1 so far\)$/);
     await page.context().close();
@@ -195,7 +201,10 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
       await waitForFigure(page);
       const after = await stageShot(page);
       const labelsAfter = await page.locator('.curve-split-label').allTextContents();
-      expect(countChangedPixels(before, after), `turning ${rule} ${rule === 'midpoint' ? 'off' : 'on'} changed nothing`).toBeGreaterThan(50);
+      expect(
+        countChangedPixels(before, after),
+        `turning ${rule} ${rule === 'midpoint' ? 'off' : 'on'} changed nothing`,
+      ).toBeGreaterThan(50);
       expect(labelsAfter, rule).not.toEqual(labelsBefore);
       await box.click();
       await waitForFigure(page);
@@ -234,7 +243,9 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
     await expect.poll(() => page.locator('[data-stat="certified"]').isVisible()).toBe(false);
     await page.locator('input[data-rule="bound"]').check();
     await waitForFigure(page);
-    expect(await stat(page, 'certified')).toMatch(/^\d+ segments with B alone, every one within the tolerance by proof; M alone: 1, measured error [\d.]+ × tolerance$/);
+    expect(await stat(page, 'certified')).toMatch(
+      /^\d+ segments with B alone, every one within the tolerance by proof; M alone: 1, measured error [\d.]+ × tolerance$/,
+    );
     expect(errors).toEqual([]);
     await page.context().close();
   });
@@ -299,7 +310,9 @@ describe.skipIf(!chromiumPath)('curve lessons in Chromium', () => {
         await waitForFigure(page);
       }
     }
-    expect(await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }))).toEqual({
+    expect(
+      await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex })),
+    ).toEqual({
       lesson: 2,
       step: 0,
     });

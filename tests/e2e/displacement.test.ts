@@ -76,7 +76,9 @@ describe.skipIf(!chromiumPath)('displacement lesson in Chromium', () => {
     expect(triangles).toBeLessThan(1000);
     const [error, tolerance] = (await stat(page, 'error')).match(/[\d.]+/g)!.map(Number);
     expect(error!).toBeLessThanOrEqual(tolerance!);
-    expect(await stat(page, 'job-status')).toMatch(/Computed in the background: tessellation [\d.]+ s, error measurement [\d.]+ s/);
+    expect(await stat(page, 'job-status')).toMatch(
+      /Computed in the background: tessellation [\d.]+ s, error measurement [\d.]+ s/,
+    );
     expect(await page.locator('[data-stat="progress"]').isVisible()).toBe(false);
     expect(countInkPixels(await stageShot(page))).toBeGreaterThan(2000);
     expect(errors).toEqual([]);
@@ -95,8 +97,14 @@ describe.skipIf(!chromiumPath)('displacement lesson in Chromium', () => {
     // Busy first, with the old result's 2 triangles still shown and a stage in the badge; then done.
     const busy = seen.filter((e) => e.startsWith('busy|'));
     expect(busy.length, seen.join('\n')).toBeGreaterThan(0);
-    expect(busy.every((e) => e.startsWith('busy|2|')), seen.join('\n')).toBe(true);
-    expect(busy.some((e) => /Tessellating…|Measuring error… \d+ %/.test(e)), seen.join('\n')).toBe(true);
+    expect(
+      busy.every((e) => e.startsWith('busy|2|')),
+      seen.join('\n'),
+    ).toBe(true);
+    expect(
+      busy.some((e) => /Tessellating…|Measuring error… \d+ %/.test(e)),
+      seen.join('\n'),
+    ).toBe(true);
     expect(seen.at(-1)).toMatch(/^done\|/);
     expect(count(await stat(page, 'triangles'))).toBeGreaterThan(20_000);
     expect(countChangedPixels(before, await stageShot(page))).toBeGreaterThan(2000);
@@ -158,7 +166,11 @@ describe.skipIf(!chromiumPath)('displacement lesson in Chromium', () => {
     const map = await page.getByRole('combobox', { name: /^Height map/ }).inputValue();
     const before = await stageShot(page);
     const input = page.locator('input[type="file"]');
-    await input.setInputFiles({ name: 'notes.png', mimeType: 'image/png', buffer: Buffer.from('these are my notes, not a picture') });
+    await input.setInputFiles({
+      name: 'notes.png',
+      mimeType: 'image/png',
+      buffer: Buffer.from('these are my notes, not a picture'),
+    });
     await expect.poll(() => stat(page, 'image-status')).toMatch(/notes\.png.*is not an image.*not changed/);
     await waitForFigure(page);
     expect(await stat(page, 'triangles')).toBe(triangles);
@@ -204,7 +216,8 @@ describe.skipIf(!chromiumPath)('displacement lesson in Chromium', () => {
       await waitForResult(page);
       expect(countInkPixels(await stageShot(page)), `step ${step} is blank`).toBeGreaterThan(2000);
       const results = await new AxeBuilder({ page }).analyze();
-      for (const v of results.violations) if (v.impact === 'serious' || v.impact === 'critical') bad.push(`${step}: ${v.id}: ${v.help}`);
+      for (const v of results.violations)
+        if (v.impact === 'serious' || v.impact === 'critical') bad.push(`${step}: ${v.id}: ${v.help}`);
     }
     expect(bad).toEqual([]);
     expect(errors).toEqual([]);

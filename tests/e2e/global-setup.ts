@@ -18,7 +18,8 @@ declare module 'vitest' {
 export default async function setup(project: TestProject): Promise<(() => Promise<void>) | undefined> {
   const chromiumPath = findChromium();
   if (!chromiumPath) {
-    if (process.env.CI === 'true') throw new Error(`CI=true but ${INSTALL_HINT.replace('Browser tests skipped: ', '')}`);
+    if (process.env.CI === 'true')
+      throw new Error(`CI=true but ${INSTALL_HINT.replace('Browser tests skipped: ', '')}`);
     console.log(INSTALL_HINT);
     project.provide('chromiumPath', '');
     project.provide('baseUrl', '');

@@ -56,13 +56,19 @@ function measure(): StepReport {
   let smallest: { px: number; text: string } | null = null;
   const visibleIn = (element: Element, r: DOMRect): DOMRect | null => {
     // Clip by every scrolling or clipping ancestor: text scrolled out of a panel is not on screen.
-    let x0 = r.left, y0 = r.top, x1 = r.right, y1 = r.bottom;
+    let x0 = r.left,
+      y0 = r.top,
+      x1 = r.right,
+      y1 = r.bottom;
     for (let e: Element | null = element; e && e !== document.body; e = e.parentElement) {
       const style = getComputedStyle(e);
       if (style.opacity === '0' || style.visibility !== 'visible') return null;
       if (style.overflow !== 'visible') {
         const c = e.getBoundingClientRect();
-        x0 = Math.max(x0, c.left); y0 = Math.max(y0, c.top); x1 = Math.min(x1, c.right); y1 = Math.min(y1, c.bottom);
+        x0 = Math.max(x0, c.left);
+        y0 = Math.max(y0, c.top);
+        x1 = Math.min(x1, c.right);
+        y1 = Math.min(y1, c.bottom);
       }
     }
     // A line scrolled half out of its panel is not read: only boxes mostly in view count.
@@ -96,7 +102,8 @@ function measure(): StepReport {
   for (let i = 0; i < boxes.length; i++) {
     for (let j = i + 1; j < boxes.length; j++) {
       if (boxes[i]!.node === boxes[j]!.node) continue; // the lines of one text never collide
-      const a = boxes[i]!.r, b = boxes[j]!.r;
+      const a = boxes[i]!.r,
+        b = boxes[j]!.r;
       const w = Math.min(a.right, b.right) - Math.max(a.left, b.left);
       const h = Math.min(a.bottom, b.bottom) - Math.max(a.top, b.top);
       // Glyph boxes include line spacing: a couple of pixels of shared leading is not a collision.
@@ -125,7 +132,9 @@ function measure(): StepReport {
   const fr = figure.getBoundingClientRect();
   // Characters a line of prose: the paragraphs' width over their text's mean character width.
   let charsPerLine: number | null = null;
-  const paragraph = [...document.querySelectorAll<HTMLElement>('#step-text > p')].find((p) => (p.textContent?.length ?? 0) > 120);
+  const paragraph = [...document.querySelectorAll<HTMLElement>('#step-text > p')].find(
+    (p) => (p.textContent?.length ?? 0) > 120,
+  );
   if (paragraph) {
     const style = getComputedStyle(paragraph);
     const context = document.createElement('canvas').getContext('2d')!;
@@ -151,13 +160,18 @@ async function settle(page: Page, hash: string): Promise<number> {
   const started = Date.now();
   await page.evaluate((h) => (location.hash = h), hash);
   await page.waitForFunction(
-    (h) => location.hash.startsWith(h.split('?')[0]!) && window.__tessLab?.ready === true && !document.querySelector('[aria-busy="true"]'),
+    (h) =>
+      location.hash.startsWith(h.split('?')[0]!) &&
+      window.__tessLab?.ready === true &&
+      !document.querySelector('[aria-busy="true"]'),
     hash,
     { timeout: SETTLE_BOUND_MS, polling: 50 },
   );
   const elapsed = Date.now() - started;
   // Two frames so the last state is drawn and the labels are laid out.
-  await page.evaluate(() => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))));
+  await page.evaluate(
+    () => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))),
+  );
   return elapsed;
 }
 
@@ -182,7 +196,10 @@ describe.skipIf(!chromiumPath)('layout of every step', () => {
         isMobile: size.touch,
       });
       const problems: string[] = [];
-      const start = await page.evaluate(() => ({ page: window.__tessLab!.page, sideways: document.documentElement.scrollWidth - innerWidth }));
+      const start = await page.evaluate(() => ({
+        page: window.__tessLab!.page,
+        sideways: document.documentElement.scrollWidth - innerWidth,
+      }));
       expect(start.page).toBe('start');
       if (start.sideways > 0) problems.push(`start page: scrolls sideways by ${start.sideways} px`);
       let slowest = { ms: 0, where: '' };
@@ -205,12 +222,18 @@ describe.skipIf(!chromiumPath)('layout of every step', () => {
           if (report.playing) problems.push(`${where}: opens playing`);
           if (!report.bounds) problems.push(`${where}: the figure does not report mainBounds`);
           for (const b of report.bounds ?? []) {
-            if (outside(b.bounds, b.view)) problems.push(`${where}: ${b.name} reaches outside its view: ${JSON.stringify(b.bounds)} in ${JSON.stringify(b.view)}`);
+            if (outside(b.bounds, b.view))
+              problems.push(
+                `${where}: ${b.name} reaches outside its view: ${JSON.stringify(b.bounds)} in ${JSON.stringify(b.view)}`,
+              );
           }
           if (size.width === 1280 && report.smallestText && report.smallestText.px < MIN_FIGURE_TEXT_PX - 0.01) {
-            problems.push(`${where}: figure text of ${report.smallestText.px.toFixed(1)} px: "${report.smallestText.text}"`);
+            problems.push(
+              `${where}: figure text of ${report.smallestText.px.toFixed(1)} px: "${report.smallestText.text}"`,
+            );
           }
-          if (!size.touch && report.figureArea < 0.5) problems.push(`${where}: the figure has ${(report.figureArea * 100).toFixed(0)} % of the window`);
+          if (!size.touch && report.figureArea < 0.5)
+            problems.push(`${where}: the figure has ${(report.figureArea * 100).toFixed(0)} % of the window`);
           if (!size.touch && report.charsPerLine !== null && (report.charsPerLine < 55 || report.charsPerLine > 80)) {
             problems.push(`${where}: ${report.charsPerLine.toFixed(0)} characters a line`);
           }
@@ -226,10 +249,17 @@ describe.skipIf(!chromiumPath)('layout of every step', () => {
   // Tiling is changed with its menu and the ray tracer's pictures with its controls: no canvas gesture.
   const NO_CANVAS_GESTURE = new Set(['tiling', 'ray-tracing']);
   const firstStepOf = new Map<string, string>();
-  for (const lesson of lessons) lesson.steps.forEach((step, k) => firstStepOf.has(step.figure) || firstStepOf.set(step.figure, `#/${lesson.slug}/${k + 1}`));
+  for (const lesson of lessons)
+    lesson.steps.forEach(
+      (step, k) => firstStepOf.has(step.figure) || firstStepOf.set(step.figure, `#/${lesson.slug}/${k + 1}`),
+    );
 
   it('every figure answers a finger on a phone: a touch drag moves a handle or turns the view', async () => {
-    const { page, errors } = await openPage('', { viewport: { width: 390, height: 844 }, hasTouch: true, isMobile: true });
+    const { page, errors } = await openPage('', {
+      viewport: { width: 390, height: 844 },
+      hasTouch: true,
+      isMobile: true,
+    });
     const cdp = await page.context().newCDPSession(page);
     const unmoved: string[] = [];
     for (const [figure, hash] of firstStepOf) {
@@ -238,7 +268,9 @@ describe.skipIf(!chromiumPath)('layout of every step', () => {
       await page.locator('#figure-stage').scrollIntoViewIfNeeded();
       const starts = await page.evaluate(() => {
         const stage = document.getElementById('figure-stage')!.getBoundingClientRect();
-        const handle = document.querySelector<HTMLElement>('.curve-handle[data-point="1"], .point-handle, .surface-point-handle');
+        const handle = document.querySelector<HTMLElement>(
+          '.curve-handle[data-point="1"], .point-handle, .surface-point-handle',
+        );
         const points: [number, number][] = [];
         if (handle) {
           const r = handle.getBoundingClientRect();
@@ -252,9 +284,15 @@ describe.skipIf(!chromiumPath)('layout of every step', () => {
         const before = await page.locator('#figure-stage').screenshot();
         const url = page.url();
         await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: [{ x, y }] });
-        for (let k = 1; k <= 8; k++) await cdp.send('Input.dispatchTouchEvent', { type: 'touchMove', touchPoints: [{ x: x + 7 * k, y: y + 5 * k }] });
+        for (let k = 1; k <= 8; k++)
+          await cdp.send('Input.dispatchTouchEvent', {
+            type: 'touchMove',
+            touchPoints: [{ x: x + 7 * k, y: y + 5 * k }],
+          });
         await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
-        await page.waitForFunction(() => !document.querySelector('[aria-busy="true"]'), undefined, { timeout: SETTLE_BOUND_MS });
+        await page.waitForFunction(() => !document.querySelector('[aria-busy="true"]'), undefined, {
+          timeout: SETTLE_BOUND_MS,
+        });
         await page.waitForTimeout(250); // links are written once a drag settles
         if (countChangedPixels(before, await page.locator('#figure-stage').screenshot()) > 300 || page.url() !== url) {
           moved = true;
@@ -270,9 +308,14 @@ describe.skipIf(!chromiumPath)('layout of every step', () => {
 
   it('figure text grows on a projector', async () => {
     const sizes: number[] = [];
-    for (const viewport of [{ width: 1280, height: 800 }, { width: 1920, height: 1080 }]) {
+    for (const viewport of [
+      { width: 1280, height: 800 },
+      { width: 1920, height: 1080 },
+    ]) {
       const { page } = await openPage(`#/${lessons[1]!.slug}/2`, { viewport });
-      sizes.push(await page.evaluate(() => parseFloat(getComputedStyle(document.getElementById('figure-controls')!).fontSize)));
+      sizes.push(
+        await page.evaluate(() => parseFloat(getComputedStyle(document.getElementById('figure-controls')!).fontSize)),
+      );
       await page.context().close();
     }
     expect(sizes[0]).toBeGreaterThanOrEqual(MIN_FIGURE_TEXT_PX);

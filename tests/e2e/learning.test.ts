@@ -15,7 +15,9 @@ const CURVE = '#/recursive-curve-tessellation/1';
 
 async function feedback(page: Page, index = 0): Promise<string> {
   const locator = page.locator('form.check .check-feedback').nth(index);
-  await expect.poll(async () => (await locator.textContent()) ?? '', { timeout: 20_000 }).not.toMatch(/^$|Working it out/);
+  await expect
+    .poll(async () => (await locator.textContent()) ?? '', { timeout: 20_000 })
+    .not.toMatch(/^$|Working it out/);
   return (await locator.textContent()) ?? '';
 }
 
@@ -29,7 +31,9 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     // The default arch's midpoint is far from its chord: it splits, so "No" is wrong.
     await form.getByLabel('No').check();
     await form.getByRole('button', { name: 'Check' }).click();
-    expect(await feedback(page)).toMatch(/^Not this time: the answer is Yes\. The curve's midpoint is [\d.]+ from the chord's midpoint, more than the tolerance 0\.1/);
+    expect(await feedback(page)).toMatch(
+      /^Not this time: the answer is Yes\. The curve's midpoint is [\d.]+ from the chord's midpoint, more than the tolerance 0\.1/,
+    );
     await waitForFigure(page);
     // The reveal: the trace jumped to the root's split, in the figure and in the link.
     expect(page.url()).toMatch(/event=2/);
@@ -40,9 +44,13 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
 
     await page.reload();
     await waitForFigure(page);
-    await expect(page.locator('.toc-progress').nth(2).textContent()).resolves.toMatch(/1 of 5 steps, 1 of 2 checks, challenge open/);
+    await expect(page.locator('.toc-progress').nth(2).textContent()).resolves.toMatch(
+      /1 of 5 steps, 1 of 2 checks, challenge open/,
+    );
     const resume = page.locator('.progress-resume');
-    await expect(resume.textContent()).resolves.toMatch(/Continue where you left off: Recursive tessellation of a curve/);
+    await expect(resume.textContent()).resolves.toMatch(
+      /Continue where you left off: Recursive tessellation of a curve/,
+    );
     const stored = await page.evaluate(() => JSON.parse(localStorage.getItem('tessellation-lab.progress.v1') ?? '{}'));
     expect(stored.checks['recursive-curve-tessellation/0/0']).toEqual({ firstTry: false, solved: true });
 
@@ -80,7 +88,9 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     await page.keyboard.press('ArrowDown'); // moves and selects "Only Q"
     await page.keyboard.press('Tab');
     await page.keyboard.press('Enter');
-    expect(await feedback(page)).toMatch(/^Right\. On the whole curve M measures 0 at the midpoint and Q measures 0\.676/);
+    expect(await feedback(page)).toMatch(
+      /^Right\. On the whole curve M measures 0 at the midpoint and Q measures 0\.676/,
+    );
     // Arrow keys inside the check did not turn the page.
     expect(page.url()).toContain('#/subdivision-rules/2');
     expect(errors).toEqual([]);
@@ -110,7 +120,8 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
   }, 120_000);
 
   it('a seeded practice case opens from its link; Try another draws a new one into the link', async () => {
-    const controls = (p: Page): Promise<string> => p.locator('#figure-controls .stat, #figure-controls').first().innerText();
+    const controls = (p: Page): Promise<string> =>
+      p.locator('#figure-controls .stat, #figure-controls').first().innerText();
     const { page: plain } = await openPage(CURVE);
     const defaultState = await controls(plain);
     await plain.context().close();
@@ -132,8 +143,12 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
   it('a challenge met is kept with its link; glossary terms explain themselves; the last Next leads to the wrap-up', async () => {
     const { page, errors } = await openPage('#/what-is-tessellation/3?resolution=23');
     const challenge = page.locator('section.challenge');
-    await expect.poll(async () => (await challenge.locator('.challenge-met').textContent()) ?? '', { timeout: 10_000 }).toMatch(/Met \(1058 triangles at n = 23, 968 at n = 22\)/);
-    await expect(challenge.locator('.challenge-met a').getAttribute('href')).resolves.toMatch(/#\/what-is-tessellation\/3\?resolution=23/);
+    await expect
+      .poll(async () => (await challenge.locator('.challenge-met').textContent()) ?? '', { timeout: 10_000 })
+      .toMatch(/Met \(1058 triangles at n = 23, 968 at n = 22\)/);
+    await expect(challenge.locator('.challenge-met a').getAttribute('href')).resolves.toMatch(
+      /#\/what-is-tessellation\/3\?resolution=23/,
+    );
 
     // A term's definition is its link's description, shown on keyboard focus ("chord", first used here).
     await page.goto(`${baseUrl}${CURVE}`);
@@ -144,17 +159,25 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     await expect(page.locator(`[id="${tipId}"]`).isVisible()).resolves.toBe(true);
 
     const results = await new AxeBuilder({ page }).include('#step-text').analyze();
-    expect(results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => `${v.id}: ${v.help}`)).toEqual([]);
+    expect(
+      results.violations
+        .filter((v) => v.impact === 'serious' || v.impact === 'critical')
+        .map((v) => `${v.id}: ${v.help}`),
+    ).toEqual([]);
 
     await page.goto(`${baseUrl}#/ray-tracing-curved-surfaces/6`);
     await waitForFigure(page);
     await page.getByRole('button', { name: 'Next step' }).click();
     await waitForFigure(page);
     expect(page.url()).toContain('#/wrap-up');
-    await expect(page.locator('#step-text').textContent()).resolves.toMatch(/met 1 of 16 challenges[\s\S]*Further reading/);
+    await expect(page.locator('#step-text').textContent()).resolves.toMatch(
+      /met 1 of 16 challenges[\s\S]*Further reading/,
+    );
     await expect(page.locator('#step-text a[href="https://pbr-book.org/4ed/Shapes"]').count()).resolves.toBe(1);
     const wrapUp = await new AxeBuilder({ page }).include('#step-text').analyze();
-    expect(wrapUp.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => v.id)).toEqual([]);
+    expect(wrapUp.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => v.id)).toEqual(
+      [],
+    );
     expect(errors).toEqual([]);
     await page.context().close();
   }, 150_000);
@@ -167,7 +190,11 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     expect(await feedback(page, 1)).toMatch(/At n = 6 the largest measured error is/);
     await waitForFigure(page);
     const results = await new AxeBuilder({ page }).analyze();
-    expect(results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical').map((v) => `${v.id}: ${v.help}`)).toEqual([]);
+    expect(
+      results.violations
+        .filter((v) => v.impact === 'serious' || v.impact === 'critical')
+        .map((v) => `${v.id}: ${v.help}`),
+    ).toEqual([]);
     expect(errors).toEqual([]);
     await page.context().close();
   }, 120_000);

@@ -28,7 +28,8 @@ function pixelsOfColour(png: Buffer, hex: number): number {
 
 describe.skipIf(!chromiumPath)('lessons 1–8: the figure shows what the text says', () => {
   const { openPage } = useBrowserSession(chromiumPath, baseUrl);
-  const stat = async (page: Page, name: string): Promise<string> => (await page.locator(`[data-stat="${name}"]`).textContent()) ?? '';
+  const stat = async (page: Page, name: string): Promise<string> =>
+    (await page.locator(`[data-stat="${name}"]`).textContent()) ?? '';
 
   it('2.1: a drag that starts on the black dot moves it; "the point only" draws no lines and no triangle count', async () => {
     const { page, errors } = await openPage('#/parametric-surfaces/1');
@@ -77,15 +78,22 @@ describe.skipIf(!chromiumPath)('lessons 1–8: the figure shows what the text sa
     expect(await real.last().textContent()).toContain("kind: 'test'");
     expect(await real.first().isVisible()).toBe(true);
     // Long lines wrap instead of running off the panel.
-    const clipped = await page.locator('.curve-source .source-line').evaluateAll((lines) =>
-      lines.filter((l) => !(l as HTMLElement).hidden && l.scrollWidth > l.clientWidth + 1).length,
-    );
+    const clipped = await page
+      .locator('.curve-source .source-line')
+      .evaluateAll(
+        (lines) => lines.filter((l) => !(l as HTMLElement).hidden && l.scrollWidth > l.clientWidth + 1).length,
+      );
     expect(clipped).toBe(0);
     await page.getByRole('button', { name: 'Show the whole function' }).click();
     const pre = page.locator('.curve-source pre');
-    const { scrollHeight, clientHeight } = await pre.evaluate((el) => ({ scrollHeight: el.scrollHeight, clientHeight: el.clientHeight }));
+    const { scrollHeight, clientHeight } = await pre.evaluate((el) => ({
+      scrollHeight: el.scrollHeight,
+      clientHeight: el.clientHeight,
+    }));
     expect(scrollHeight).toBeLessThanOrEqual(clientHeight + 1);
-    expect(await page.locator('.curve-source .source-line:not([hidden])').first().textContent()).toContain('export function tessellateCurve(');
+    expect(await page.locator('.curve-source .source-line:not([hidden])').first().textContent()).toContain(
+      'export function tessellateCurve(',
+    );
     expect(errors).toEqual([]);
     await page.context().close();
   });
@@ -100,11 +108,13 @@ describe.skipIf(!chromiumPath)('lessons 1–8: the figure shows what the text sa
     await page.goto(`${baseUrl}#/subdivision-rules/6`);
     await waitForFigure(page);
     await page.waitForFunction(() => !document.querySelector('[aria-busy="true"]'));
-    expect(await stat(page, 'certified')).toMatch(/^\d+ segments with B alone, every one within the tolerance by proof; M alone: 1, /);
+    expect(await stat(page, 'certified')).toMatch(
+      /^\d+ segments with B alone, every one within the tolerance by proof; M alone: 1, /,
+    );
     await page.context().close();
   });
 
-  it('lesson 5 shows the core\'s counts: more when closer, the near half cut finer, fewer far away', async () => {
+  it("lesson 5 shows the core's counts: more when closer, the near half cut finer, fewer far away", async () => {
     const { page, errors } = await openPage('#/pixel-based-error/3', { reducedMotion: 'reduce' });
     const close = pixelOutcome(6, 1); // the step's distance
     expect(Number(await stat(page, 'segments'))).toBe(close.result.segments);

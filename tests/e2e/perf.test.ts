@@ -34,7 +34,10 @@ const SETTLE_TIMEOUT_MS = 120_000;
 /** Long tasks are a target not yet met everywhere: say which, with their lengths. */
 function reportLongTasks(what: string, tasks: readonly number[]): void {
   const long = tasks.filter((d) => d > LONG_TASK_MS).map(Math.round);
-  if (long.length > 0) console.log(`${what}: ${long.length} main-thread tasks over ${LONG_TASK_MS} ms while computing (${long.join(', ')} ms)`);
+  if (long.length > 0)
+    console.log(
+      `${what}: ${long.length} main-thread tasks over ${LONG_TASK_MS} ms while computing (${long.join(', ')} ms)`,
+    );
 }
 
 type Extreme = 'min' | 'max' | string | number | boolean;
@@ -88,14 +91,24 @@ function firstStepOf(figure: string): { slug: string; step: number } | null {
 }
 
 async function settled(page: Page): Promise<void> {
-  await page.waitForFunction(() => window.__tessLab?.ready === true && !document.querySelector('[aria-busy="true"]'), undefined, {
-    timeout: SETTLE_TIMEOUT_MS,
-    polling: 50,
-  });
+  await page.waitForFunction(
+    () => window.__tessLab?.ready === true && !document.querySelector('[aria-busy="true"]'),
+    undefined,
+    {
+      timeout: SETTLE_TIMEOUT_MS,
+      polling: 50,
+    },
+  );
 }
 
 async function longTasksSince(page: Page, since: number): Promise<number[]> {
-  return page.evaluate((t) => (window as unknown as { __longTasks: [number, number][] }).__longTasks.filter(([start]) => start >= t).map(([, d]) => d), since);
+  return page.evaluate(
+    (t) =>
+      (window as unknown as { __longTasks: [number, number][] }).__longTasks
+        .filter(([start]) => start >= t)
+        .map(([, d]) => d),
+    since,
+  );
 }
 
 describe.skipIf(!chromiumPath)('time to a first answer (software renderer)', { timeout: 600_000 }, () => {
@@ -122,7 +135,9 @@ describe.skipIf(!chromiumPath)('time to a first answer (software renderer)', { t
   }
 
   /** Opens a link; returns the time to a drawn figure and the long tasks after it until settled. */
-  async function measureLink(hash: string): Promise<{ drawMs: number; settleMs: number; longTasks: number[]; startupLongTasks: number[] }> {
+  async function measureLink(
+    hash: string,
+  ): Promise<{ drawMs: number; settleMs: number; longTasks: number[]; startupLongTasks: number[] }> {
     const page = await newPage();
     const start = Date.now();
     await page.goto(`${baseUrl}${hash}`);
@@ -180,7 +195,9 @@ describe.skipIf(!chromiumPath)('time to a first answer (software renderer)', { t
 
   it.each(HEAVY_WORKBENCH_QUERIES)('the workbench at %s draws in time (long tasks reported)', async (query) => {
     const result = await measureLink(`#/surface-workbench/1?${query}`);
-    console.log(`workbench ${query}: drawn in ${result.drawMs} ms, settled in ${result.settleMs} ms; longest task while computing ${Math.round(Math.max(0, ...result.longTasks))} ms`);
+    console.log(
+      `workbench ${query}: drawn in ${result.drawMs} ms, settled in ${result.settleMs} ms; longest task while computing ${Math.round(Math.max(0, ...result.longTasks))} ms`,
+    );
     expect(result.drawMs).toBeLessThanOrEqual(DRAW_BOUND_MS);
     reportLongTasks(`workbench ${query}`, result.longTasks);
   });
@@ -225,7 +242,9 @@ describe.skipIf(!chromiumPath)('time to a first answer (software renderer)', { t
       const start = Date.now();
       await page.keyboard.press('PageDown');
       await settled(page);
-      const where = await page.evaluate(() => `${window.__tessLab!.lessonIndex + 1}.${window.__tessLab!.stepIndex + 1}`);
+      const where = await page.evaluate(
+        () => `${window.__tessLab!.lessonIndex + 1}.${window.__tessLab!.stepIndex + 1}`,
+      );
       times.push(`${where} ${Date.now() - start} ms`);
     }
     console.log(`time to settled per step: ${times.join(', ')}`);

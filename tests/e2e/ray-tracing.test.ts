@@ -18,7 +18,9 @@ async function stat(page: Page, name: string): Promise<string> {
 
 /** Waits for the render to finish (the figure stops being aria-busy). Generous: two shared cores. */
 async function rendered(page: Page): Promise<void> {
-  await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy="true"]'), undefined, { timeout: 90_000 });
+  await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy="true"]'), undefined, {
+    timeout: 90_000,
+  });
   await waitForFigure(page);
 }
 
@@ -38,7 +40,10 @@ describe.skipIf(!chromiumPath)('ray tracing lesson in Chromium', () => {
     expect(lazyBuilt).toMatch(/nodes/);
     expect(await stat(page, 'newton')).toMatch(/none/);
 
-    await page.locator('#figure-controls label', { hasText: /^Strategy/ }).locator('select').selectOption('direct');
+    await page
+      .locator('#figure-controls label', { hasText: /^Strategy/ })
+      .locator('select')
+      .selectOption('direct');
     await rendered(page);
     expect(await stat(page, 'status')).toMatch(/by direct intersection/);
     expect(await stat(page, 'built')).toMatch(/temporary nodes/);
@@ -70,8 +75,19 @@ describe.skipIf(!chromiumPath)('ray tracing lesson in Chromium', () => {
     const table = await stat(page, 'compare');
     for (const name of ['pre-tessellation', 'lazy', 'direct']) expect(table).toContain(name);
     // Every header and row name on one line (the headers used to wrap onto four).
-    const cells = await page.locator('[data-stat="compare"] th').evaluateAll((ths) =>
-      ths.map((th) => th.getBoundingClientRect().height / Number.parseFloat(getComputedStyle(th).lineHeight === 'normal' ? getComputedStyle(th).fontSize : getComputedStyle(th).lineHeight)));
+    const cells = await page
+      .locator('[data-stat="compare"] th')
+      .evaluateAll((ths) =>
+        ths.map(
+          (th) =>
+            th.getBoundingClientRect().height /
+            Number.parseFloat(
+              getComputedStyle(th).lineHeight === 'normal'
+                ? getComputedStyle(th).fontSize
+                : getComputedStyle(th).lineHeight,
+            ),
+        ),
+      );
     expect(cells.length).toBe(8);
     expect(Math.max(...cells)).toBeLessThan(1.9);
     expect(await stat(page, 'note')).toMatch(/largest gap \d+\.\d+ px/);
@@ -79,13 +95,19 @@ describe.skipIf(!chromiumPath)('ray tracing lesson in Chromium', () => {
     // Cancel while the render runs. The click is made in the page in the same frame that finds the
     // button enabled: on a loaded machine a round trip from the test could arrive after the last row.
     await page.goto(`${baseUrl}#/${SLUG}/5?width=192`);
-    await page.waitForFunction(() => {
-      const cancel = [...document.querySelectorAll('button')].find((b) => b.textContent === 'Cancel');
-      if (!cancel || cancel.disabled) return false;
-      cancel.click();
-      return true;
-    }, undefined, { polling: 'raf', timeout: 30_000 });
-    await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy="true"]'), undefined, { timeout: 10_000 });
+    await page.waitForFunction(
+      () => {
+        const cancel = [...document.querySelectorAll('button')].find((b) => b.textContent === 'Cancel');
+        if (!cancel || cancel.disabled) return false;
+        cancel.click();
+        return true;
+      },
+      undefined,
+      { polling: 'raf', timeout: 30_000 },
+    );
+    await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy="true"]'), undefined, {
+      timeout: 10_000,
+    });
     expect(await stat(page, 'status')).toMatch(/^Cancelled after \d+ of 144 rows/);
 
     await page.goto(`${baseUrl}#/${SLUG}/4?width=32`);
@@ -95,7 +117,9 @@ describe.skipIf(!chromiumPath)('ray tracing lesson in Chromium', () => {
     await budget.press('Enter');
     await budget.blur();
     const alert = page.getByRole('alert');
-    await expect.poll(async () => (await alert.textContent()) ?? '').toMatch(/Node budget must be 0 \(no limit\) or a whole number from 64 to 100000, got “10”/);
+    await expect
+      .poll(async () => (await alert.textContent()) ?? '')
+      .toMatch(/Node budget must be 0 \(no limit\) or a whole number from 64 to 100000, got “10”/);
     expect(errors).toEqual([]);
     await page.context().close();
   }, 180_000);

@@ -35,7 +35,11 @@ if (only && !lessons.some((l) => l.slug === only)) {
 }
 const outDir = 'test-output/screenshots';
 mkdirSync(outDir, { recursive: true });
-await build({ configFile: 'vite.config.ts', logLevel: 'warn', build: { outDir: 'test-output/screenshots-dist', emptyOutDir: true } });
+await build({
+  configFile: 'vite.config.ts',
+  logLevel: 'warn',
+  build: { outDir: 'test-output/screenshots-dist', emptyOutDir: true },
+});
 const server = await startStaticServer('test-output/screenshots-dist');
 const browser = await launchChromium(chromiumPath);
 let unsettled = 0;
@@ -54,14 +58,21 @@ for (const { width, height } of sizes) {
       await waitForFigure(page);
       const settled = await page
         .waitForFunction(() => !document.querySelector('[aria-busy="true"]'), undefined, { timeout: SETTLE_TIMEOUT_MS })
-        .then(() => true, () => false);
+        .then(
+          () => true,
+          () => false,
+        );
       if (!settled) {
         unsettled++;
-        console.log(`NOT SETTLED in ${SETTLE_TIMEOUT_MS / 1000} s, not captured: ${lesson.slug} step ${i + 1} at ${width}x${height}`);
+        console.log(
+          `NOT SETTLED in ${SETTLE_TIMEOUT_MS / 1000} s, not captured: ${lesson.slug} step ${i + 1} at ${width}x${height}`,
+        );
         continue;
       }
       // Two frames so the settled state is drawn and its labels laid out.
-      await page.evaluate(() => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))));
+      await page.evaluate(
+        () => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))),
+      );
       const file = `${outDir}/${lesson.slug}-${i + 1}-${width}x${height}.png`;
       // A phone scrolls: the whole page, the fixed Previous/Next bar included.
       await page.screenshot({ path: file, fullPage: phone });

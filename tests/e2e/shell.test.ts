@@ -7,7 +7,14 @@ import type { Browser, Page } from 'playwright-core';
 import AxeBuilder from '@axe-core/playwright';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
-import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
+import {
+  collectErrors,
+  countChangedPixels,
+  countInkPixels,
+  launchChromium,
+  stageShot,
+  waitForFigure,
+} from './support.ts';
 
 const chromiumPath = inject('chromiumPath');
 const baseUrl = inject('baseUrl');
@@ -91,7 +98,14 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     await page.context().close();
   });
 
-  for (const hash of ['#/no-such-lesson/2', '#/parametric-surfaces/99', '#/%E0%A4%A/1', '#garbage?x=%ZZ', `#/${'a'.repeat(3000)}`, '#/parametric-surfaces/2?resolution=1e9&__proto__=1']) {
+  for (const hash of [
+    '#/no-such-lesson/2',
+    '#/parametric-surfaces/99',
+    '#/%E0%A4%A/1',
+    '#garbage?x=%ZZ',
+    `#/${'a'.repeat(3000)}`,
+    '#/parametric-surfaces/2?resolution=1e9&__proto__=1',
+  ]) {
     it(`shows a notice and a real step for the malformed hash ${hash.slice(0, 40)}`, async () => {
       const { page, errors } = await openPage(hash);
       expect(await page.locator('#notice').isVisible()).toBe(true);
@@ -158,7 +172,10 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
         await waitForFigure(page);
         const results = await new AxeBuilder({ page }).analyze();
         const bad = results.violations.filter((v) => v.impact === 'serious' || v.impact === 'critical');
-        expect(bad.map((v) => `${lesson.slug}/${si + 1}: ${v.id}: ${v.help}`), `lesson ${li}`).toEqual([]);
+        expect(
+          bad.map((v) => `${lesson.slug}/${si + 1}: ${v.id}: ${v.help}`),
+          `lesson ${li}`,
+        ).toEqual([]);
       }
     }
     await page.context().close();
@@ -190,15 +207,18 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     const pingPong = [...allSteps.slice(1), ...allSteps.slice(0, -1).toReversed()];
     const walk = async (hashes: string[]): Promise<void> => {
       for (let start = 0; start < hashes.length; start += 100) {
-        await page.evaluate(async (batch) => {
-          const later = (ms: number): Promise<void> => new Promise((done) => setTimeout(done, ms));
-          for (const hash of batch) {
-            location.hash = hash;
-            await later(0);
-            while (!window.__tessLab!.ready) await later(5);
-            await new Promise((done) => requestAnimationFrame(() => done(null)));
-          }
-        }, hashes.slice(start, start + 100));
+        await page.evaluate(
+          async (batch) => {
+            const later = (ms: number): Promise<void> => new Promise((done) => setTimeout(done, ms));
+            for (const hash of batch) {
+              location.hash = hash;
+              await later(0);
+              while (!window.__tessLab!.ready) await later(5);
+              await new Promise((done) => requestAnimationFrame(() => done(null)));
+            }
+          },
+          hashes.slice(start, start + 100),
+        );
       }
     };
     const home = allSteps[0]!;
@@ -212,7 +232,10 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     await waitForFigure(page);
     expect(await stepOf(page)).toEqual({ lesson: 0, step: 0 });
     const after = await measure();
-    expect({ geometries: after.geometries, textures: after.textures }).toEqual({ geometries: baseline.geometries, textures: baseline.textures });
+    expect({ geometries: after.geometries, textures: after.textures }).toEqual({
+      geometries: baseline.geometries,
+      textures: baseline.textures,
+    });
     expect(after.heap, `heap ${baseline.heap} -> ${after.heap} bytes`).toBeLessThan(baseline.heap + HEAP_SLACK_BYTES);
     expect(errors).toEqual([]);
     await page.context().close();
@@ -282,7 +305,10 @@ describe.skipIf(!chromiumPath)('rendering details', () => {
     const wide = await buffer();
     expect(wide.width).toBe(wide.css * 2); // dpr 3 capped at 2
     await page.setViewportSize({ width: 900, height: 800 });
-    await page.waitForFunction((before) => (document.getElementById('figure-canvas') as HTMLCanvasElement).width !== before, wide.width);
+    await page.waitForFunction(
+      (before) => (document.getElementById('figure-canvas') as HTMLCanvasElement).width !== before,
+      wide.width,
+    );
     await waitForFigure(page);
     const narrow = await buffer();
     expect(narrow.width).toBe(narrow.css * 2);

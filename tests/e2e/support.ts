@@ -29,7 +29,12 @@ export const INSTALL_HINT =
   'Browser tests skipped: no Chromium found. Install one with `apt-get install -y chromium`, or set CHROMIUM_PATH.';
 
 export function findChromium(): string | null {
-  const candidates = [process.env.CHROMIUM_PATH, '/usr/bin/chromium', '/usr/bin/chromium-browser', '/usr/bin/google-chrome'];
+  const candidates = [
+    process.env.CHROMIUM_PATH,
+    '/usr/bin/chromium',
+    '/usr/bin/chromium-browser',
+    '/usr/bin/google-chrome',
+  ];
   for (const candidate of candidates) if (candidate && existsSync(candidate)) return candidate;
   return null;
 }
@@ -52,7 +57,10 @@ const CONTENT_TYPES: Record<string, string> = {
 };
 
 /** Serves `root` under `prefix` on 127.0.0.1 and a free port; anything outside the prefix is 404. */
-export async function startStaticServer(root: string, prefix = SUB_PATH): Promise<{ url: string; close(): Promise<void> }> {
+export async function startStaticServer(
+  root: string,
+  prefix = SUB_PATH,
+): Promise<{ url: string; close(): Promise<void> }> {
   const base = resolve(root);
   const server: Server = createServer((request, response) => {
     const path = decodeURIComponent((request.url ?? '/').split('?')[0] ?? '/');

@@ -18,7 +18,9 @@ import { countChangedPixels, countInkPixels, stageShot, waitForFigure } from './
 const chromiumPath = inject('chromiumPath');
 const baseUrl = inject('baseUrl');
 const lessons = compileLessons(readLessonFiles('lessons'));
-const surfaceLessons = lessons.filter((l) => l.steps.some((s) => s.figure.startsWith('surface-') && s.figure !== 'surface-workbench'));
+const surfaceLessons = lessons.filter((l) =>
+  l.steps.some((s) => s.figure.startsWith('surface-') && s.figure !== 'surface-workbench'),
+);
 
 function slugOf(figure: string): string {
   const lesson = lessons.find((l) => l.steps.some((s) => s.figure === figure));
@@ -36,12 +38,21 @@ describe('the adaptive lesson matches the core', () => {
   const eventAt = (stepIndex: number): AdaptiveEvent => {
     const { params } = lesson.steps[stepIndex]!;
     const events: AdaptiveEvent[] = [];
-    tessellateAdaptive(getModel(params.preset as 'four-outcomes').patches, { tolerance: Number(params.tolerance), onEvent: (e) => events.push(e) });
+    tessellateAdaptive(getModel(params.preset as 'four-outcomes').patches, {
+      tolerance: Number(params.tolerance),
+      onEvent: (e) => events.push(e),
+    });
     return events[Math.min(Number(params.event), events.length - 1)]!;
   };
   it('step 2 shows a split in t, step 3 a split both ways where only the centre failed', () => {
     expect(eventAt(1)).toMatchObject({ kind: 'decision', decision: 'split-t', sFailed: false, tFailed: true });
-    expect(eventAt(2)).toMatchObject({ kind: 'decision', decision: 'split-both', sFailed: false, tFailed: false, centreFailed: true });
+    expect(eventAt(2)).toMatchObject({
+      kind: 'decision',
+      decision: 'split-both',
+      sFailed: false,
+      tFailed: false,
+      centreFailed: true,
+    });
   });
   it('step 4 shows the first split in s, step 5 an accept, step 7 the fooled wave accepted at once', () => {
     const step4 = eventAt(3);
@@ -79,7 +90,10 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
 
   it('moves a control point with the keyboard: the surface, the numbers and the link change, the step does not', async () => {
     const { page, errors } = await openPage(`#/${slugOf('surface-control-mesh')}/1`);
-    const where = await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }));
+    const where = await page.evaluate(() => ({
+      lesson: window.__tessLab!.lessonIndex,
+      step: window.__tessLab!.stepIndex,
+    }));
     const pointBefore = await stat(page, 'point');
     const centreBefore = await stat(page, 'centre');
     const shotBefore = await stageShot(page);
@@ -92,7 +106,9 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(await stat(page, 'point')).toContain('p₁₁ = (-0.23, -0.33, 1.70)');
     expect(await stat(page, 'centre')).not.toBe(centreBefore);
     expect(countChangedPixels(shotBefore, await stageShot(page))).toBeGreaterThan(200);
-    expect(await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex }))).toEqual(where);
+    expect(
+      await page.evaluate(() => ({ lesson: window.__tessLab!.lessonIndex, step: window.__tessLab!.stepIndex })),
+    ).toEqual(where);
     await expect.poll(() => page.url()).toContain('points=');
     expect(await handle.getAttribute('aria-label')).toContain('z 1.70');
     expect(errors).toEqual([]);
@@ -160,7 +176,9 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
       },
     });
     expect(new Set(events)).toEqual(new Set(['split-s', 'split-t', 'split-both', 'accept']));
-    const { page, errors } = await openPage(`#/${slugOf('surface-adaptive')}/1?preset=four-outcomes&tolerance=${FOUR_OUTCOMES_TOLERANCE}`);
+    const { page, errors } = await openPage(
+      `#/${slugOf('surface-adaptive')}/1?preset=four-outcomes&tolerance=${FOUR_OUTCOMES_TOLERANCE}`,
+    );
     const root = page.locator('.surface-adaptive');
     expect((await root.getAttribute('data-decisions'))!.split(',')).toEqual(events);
 
@@ -179,7 +197,12 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(countChangedPixels(shot, await stageShot(page))).toBe(0);
 
     // The decision shown at each decision event is the core's, in words.
-    const wordsFor: Record<string, string> = { 'split-s': 'split in s', 'split-t': 'split in t', 'split-both': 'split both ways', accept: 'accept' };
+    const wordsFor: Record<string, string> = {
+      'split-s': 'split in s',
+      'split-t': 'split in t',
+      'split-both': 'split both ways',
+      accept: 'accept',
+    };
     const seen = new Set<string>();
     // The first event of each decision in the core's own trace (the figure glides there).
     const firstOf = new Map<string, number>();
@@ -203,11 +226,15 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(seen).toEqual(new Set(['split-s', 'split-t', 'split-both', 'accept']));
 
     // The source panel highlights the line that emitted the event.
-    expect(await page.locator('.surface-source .source-line.current').first().textContent()).toMatch(/let wanted|kind: 'decision'/);
+    expect(await page.locator('.surface-source .source-line.current').first().textContent()).toMatch(
+      /let wanted|kind: 'decision'/,
+    );
 
     // Play moves the frame on.
     await page.getByRole('button', { name: 'Play' }).click();
-    await expect.poll(async () => Number(await root.getAttribute('data-frame')), { timeout: 10_000 }).toBeGreaterThan(174);
+    await expect
+      .poll(async () => Number(await root.getAttribute('data-frame')), { timeout: 10_000 })
+      .toBeGreaterThan(174);
     await page.getByRole('button', { name: 'Pause' }).click();
     expect(errors).toEqual([]);
     await page.context().close();
@@ -224,7 +251,9 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     expect(await root.getAttribute('data-frame')).toBe(String(accept.params.event));
     expect(await page.locator('section.figure[aria-busy="true"]').count()).toBe(0);
     expect(await stat(page, 'decision')).toContain('Decision: accept');
-    const verdicts = await page.locator('.surface-tests tbody tr').evaluateAll((rows) => rows.map((r) => (r as HTMLElement).dataset.pass));
+    const verdicts = await page
+      .locator('.surface-tests tbody tr')
+      .evaluateAll((rows) => rows.map((r) => (r as HTMLElement).dataset.pass));
     expect(verdicts).toEqual(['true', 'true', 'true', 'true', 'true']);
     // The finished tree: the last event, framed on the whole patch.
     await page.getByRole('button', { name: /Next/ }).click();
@@ -235,7 +264,7 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     await page.context().close();
   });
 
-  it('mixed 12.3 shows near against far: the near spout gets well over the far handle\'s subpatches', async () => {
+  it("mixed 12.3 shows near against far: the near spout gets well over the far handle's subpatches", async () => {
     const { page, errors } = await openPage(`#/${slugOf('surface-mixed')}/3`);
     const root = page.locator('.surface-mixed');
     const spout = Number(await root.getAttribute('data-spout'));
@@ -338,7 +367,9 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
     const box = (await page.locator('#figure-canvas').boundingBox())!;
     await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
     for (let i = 0; i < 5; i++) await page.mouse.wheel(0, -200);
-    await expect.poll(async () => Number(await root.getAttribute('data-subpatches')), { timeout: 5000 }).toBeGreaterThan(subpatches);
+    await expect
+      .poll(async () => Number(await root.getAttribute('data-subpatches')), { timeout: 5000 })
+      .toBeGreaterThan(subpatches);
     expect(errors).toEqual([]);
     await page.context().close();
   }, 120_000);
@@ -353,7 +384,9 @@ describe.skipIf(!chromiumPath)('surface lessons in Chromium', () => {
         await page.goto(`${baseUrl}#/${lesson.slug}/${i + 1}`);
         await waitForFigure(page);
         const results = await new AxeBuilder({ page }).analyze();
-        for (const v of results.violations) if (v.impact === 'serious' || v.impact === 'critical') bad.push(`${lesson.slug}/${i + 1}: ${v.id}: ${v.help}`);
+        for (const v of results.violations)
+          if (v.impact === 'serious' || v.impact === 'critical')
+            bad.push(`${lesson.slug}/${i + 1}: ${v.id}: ${v.help}`);
       }
     }
     expect(bad).toEqual([]);

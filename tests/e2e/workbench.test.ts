@@ -9,7 +9,14 @@ import type { Browser, BrowserContext, Page } from 'playwright-core';
 import AxeBuilder from '@axe-core/playwright';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
-import { collectErrors, countChangedPixels, countInkPixels, launchChromium, stageShot, waitForFigure } from './support.ts';
+import {
+  collectErrors,
+  countChangedPixels,
+  countInkPixels,
+  launchChromium,
+  stageShot,
+  waitForFigure,
+} from './support.ts';
 
 const chromiumPath = inject('chromiumPath');
 const baseUrl = inject('baseUrl');
@@ -25,8 +32,12 @@ const TRIANGLES = '[data-stat="triangles"]';
 async function waitForResult(page: Page): Promise<void> {
   await page.waitForSelector(`${WORKBENCH}[data-workbench-state="done"]`, { timeout: 30_000 });
   // The chart is computed after the mesh; the figure region is aria-busy until both are drawn.
-  await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy="true"]'), undefined, { timeout: 60_000 });
-  await page.evaluate(() => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))));
+  await page.waitForFunction(() => !document.querySelector('section.figure[aria-busy="true"]'), undefined, {
+    timeout: 60_000,
+  });
+  await page.evaluate(
+    () => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))),
+  );
 }
 
 /** The 3D view alone (the top of the stage; the numbers and the chart are below it). */
@@ -152,14 +163,20 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     }
     // The ring marks the mesh in the 3D view.
     expect(await page.locator('.error-chart-plot [data-current="adaptive"]').count()).toBe(1);
-    expect(await page.getByRole('img', { name: /^Chart of max error/ }).getAttribute('aria-label')).toMatch(/Uniform: 6 points.*Adaptive: \d points.*Mixed: \d points/);
+    expect(await page.getByRole('img', { name: /^Chart of max error/ }).getAttribute('aria-label')).toMatch(
+      /Uniform: 6 points.*Adaptive: \d points.*Mixed: \d points/,
+    );
     // Readable on a projector at 1280 × 800: every text of the chart at 14 px or more, as drawn
     // (an SVG's viewBox would scale its text with the element).
     const sizes = await page.locator('.error-chart').evaluate((chart) => {
       const svg = chart.querySelector<SVGSVGElement>('svg.error-chart-plot')!;
       const scale = svg.getBoundingClientRect().width / svg.viewBox.baseVal.width;
-      const inSvg = [...svg.querySelectorAll('text')].map((t) => Number.parseFloat(getComputedStyle(t).fontSize) * scale);
-      const inCaption = [...chart.querySelectorAll('figcaption, figcaption *')].map((e) => Number.parseFloat(getComputedStyle(e).fontSize));
+      const inSvg = [...svg.querySelectorAll('text')].map(
+        (t) => Number.parseFloat(getComputedStyle(t).fontSize) * scale,
+      );
+      const inCaption = [...chart.querySelectorAll('figcaption, figcaption *')].map((e) =>
+        Number.parseFloat(getComputedStyle(e).fontSize),
+      );
       return { inSvg, inCaption };
     });
     expect(sizes.inSvg.length).toBeGreaterThan(4);
@@ -212,15 +229,21 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
   it('a job the worker refuses shows its message and leaves the previous mesh', async () => {
     const { page, errors } = await openWorkbench('?mode=uniform&segments=8&wireframe=0');
     // 600 small flat quads: fine at 8 × 8, too many vertices at 64 × 64.
-    const quads = Array.from({ length: 600 }, (_, k) => `1 1\n${k} 0 0\n${k + 1} 0 0\n${k} 1 0\n${k + 1} 1 0`).join('\n');
-    await page.getByLabel('Load a patch file').setInputFiles({ name: 'many.bpt', mimeType: 'text/plain', buffer: Buffer.from(`600\n${quads}\n`) });
+    const quads = Array.from({ length: 600 }, (_, k) => `1 1\n${k} 0 0\n${k + 1} 0 0\n${k} 1 0\n${k + 1} 1 0`).join(
+      '\n',
+    );
+    await page
+      .getByLabel('Load a patch file')
+      .setInputFiles({ name: 'many.bpt', mimeType: 'text/plain', buffer: Buffer.from(`600\n${quads}\n`) });
     await page.waitForSelector(`${WORKBENCH}[data-file-state="loaded"]`, { timeout: 20_000 });
     await waitForResult(page);
     expect(await trianglesShown(page)).toBe(600 * 8 * 8 * 2);
     const shotBefore = await viewShot(page);
     await page.getByLabel('Segments N').fill('64');
     await page.waitForSelector(`${WORKBENCH}[data-workbench-state="error"]`, { timeout: 20_000 });
-    expect(await page.locator('.workbench-message').textContent()).toMatch(/^Could not tessellate: 64 × 64 segments on 600 patches .*use fewer segments/);
+    expect(await page.locator('.workbench-message').textContent()).toMatch(
+      /^Could not tessellate: 64 × 64 segments on 600 patches .*use fewer segments/,
+    );
     expect(await trianglesShown(page)).toBe(600 * 8 * 8 * 2);
     expect(countChangedPixels(shotBefore, await viewShot(page))).toBeLessThan(50);
     expect(errors).toEqual([]);
@@ -244,7 +267,9 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     // A file does not say which way is up: the student can stand it on another axis.
     const upright = await viewShot(page);
     await page.getByRole('combobox', { name: /up axis/ }).selectOption('y');
-    await page.evaluate(() => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))));
+    await page.evaluate(
+      () => new Promise<void>((done) => requestAnimationFrame(() => requestAnimationFrame(() => done()))),
+    );
     expect(countChangedPixels(upright, await viewShot(page))).toBeGreaterThan(500);
 
     // A second upload, even under the same name, replaces the first: here two quads.
@@ -268,7 +293,9 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
   });
 
   it('displacement changes the pixels in every mode, and the triangle count where the mode adapts to it', async () => {
-    const { page, errors } = await openWorkbench('?model=wave&mode=uniform&segments=16&colour=plain&wireframe=0&amplitude=0.3');
+    const { page, errors } = await openWorkbench(
+      '?model=wave&mode=uniform&segments=16&colour=plain&wireframe=0&amplitude=0.3',
+    );
     const displaceMap = page.getByRole('combobox', { name: /^Displacement map\b/ });
     const uniformCount = await trianglesShown(page);
     const uniformShot = await viewShot(page);

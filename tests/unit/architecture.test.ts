@@ -15,7 +15,8 @@ function sourceFiles(dir: string): string[] {
   });
 }
 
-const IMPORT = /(?:import|export)[^'"]*?from\s*['"]([^'"]+)['"]|import\(\s*['"]([^'"]+)['"]\s*\)|^\s*import\s*['"]([^'"]+)['"]/gm;
+const IMPORT =
+  /(?:import|export)[^'"]*?from\s*['"]([^'"]+)['"]|import\(\s*['"]([^'"]+)['"]\s*\)|^\s*import\s*['"]([^'"]+)['"]/gm;
 const DOM = /\b(document|window|HTMLElement|requestAnimationFrame|navigator)\b\s*[.(]/;
 
 function importsOf(file: string): string[] {
@@ -59,7 +60,8 @@ function folderOrderOffenders(files: string[]): string[] {
       offenders.push(`${file} is not in a topic folder (${Object.keys(TESS_FOLDER_DEPENDENCIES).join(', ')})`);
       continue;
     }
-    for (const target of resolvedImports(file)) if (folderRuleBreak(file, target)) offenders.push(`${file} imports ${target}`);
+    for (const target of resolvedImports(file))
+      if (folderRuleBreak(file, target)) offenders.push(`${file} imports ${target}`);
   }
   return offenders;
 }
@@ -70,7 +72,8 @@ describe('layering', () => {
       const offenders: string[] = [];
       for (const file of sourceFiles(layer)) {
         for (const spec of importsOf(file)) {
-          if (spec === 'three' || spec.startsWith('three/') || /\/(view|figures|app)\//.test(spec)) offenders.push(`${file} imports ${spec}`);
+          if (spec === 'three' || spec.startsWith('three/') || /\/(view|figures|app)\//.test(spec))
+            offenders.push(`${file} imports ${spec}`);
         }
         const code = readFileSync(file, 'utf8').replace(/\/\*[\s\S]*?\*\/|\/\/.*$/gm, '');
         if (DOM.test(code)) offenders.push(`${file} touches the DOM`);
@@ -79,7 +82,11 @@ describe('layering', () => {
     });
   }
   it('src/tess does not import the CLI', () => {
-    const offenders = sourceFiles('src/tess').flatMap((f) => importsOf(f).filter((s) => s.includes('/cli/')).map((s) => `${f}: ${s}`));
+    const offenders = sourceFiles('src/tess').flatMap((f) =>
+      importsOf(f)
+        .filter((s) => s.includes('/cli/'))
+        .map((s) => `${f}: ${s}`),
+    );
     expect(offenders).toEqual([]);
   });
   it('the topic folders of src/tess import only the folders below them', () => {
@@ -87,7 +94,10 @@ describe('layering', () => {
   });
   it('src/view imports neither figures nor the shell, and figures never import the shell', () => {
     const offenders: string[] = [];
-    for (const [layer, banned] of [['src/view', ['src/figures', 'src/app']], ['src/figures', ['src/app']]] as const) {
+    for (const [layer, banned] of [
+      ['src/view', ['src/figures', 'src/app']],
+      ['src/figures', ['src/app']],
+    ] as const) {
       for (const file of sourceFiles(layer)) {
         for (const target of resolvedImports(file)) {
           if (banned.some((b) => target.startsWith(`${b}/`))) offenders.push(`${file} imports ${target}`);

@@ -35,7 +35,12 @@ export const CURVE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> 
     title: 'Subdivision rules, alone and combined',
     params: {
       // LESSON_CUBICS names, or custom (then `points` holds the curve).
-      preset: { type: 'enum', default: 'arch', values: ['arch', 's-curve', 'loop', 'cusp', 'gentle', 'custom'], label: 'Curve' },
+      preset: {
+        type: 'enum',
+        default: 'arch',
+        values: ['arch', 's-curve', 'loop', 'cusp', 'gentle', 'custom'],
+        label: 'Curve',
+      },
       points: POINTS,
       tolerance: { type: 'number', default: 0.1, min: 0.02, max: 1, label: 'Tolerance' },
       midpoint: { type: 'bool', default: true, label: 'Rule M: midpoint distance' },

@@ -9,7 +9,14 @@ import { LESSON_CUBICS } from '../../tess/curves/curve-presets.ts';
 import type { SubdivisionRule } from '../../tess/core/subdivision-rules.ts';
 import { PIXEL_CAMERA, pixelCurveAt } from './pixel-curve.ts';
 import type { ParamValues } from '../params.ts';
-import { formatMeasure as f, GROWTH_OPTIONS, growthAnswer, YES_NO, type FigureComputations, type Random } from '../check-types.ts';
+import {
+  formatMeasure as f,
+  GROWTH_OPTIONS,
+  growthAnswer,
+  YES_NO,
+  type FigureComputations,
+  type Random,
+} from '../check-types.ts';
 
 function figureCurve(params: ParamValues): BezierCurve {
   const preset = typeof params.preset === 'string' ? LESSON_CUBICS[params.preset] : undefined;
@@ -57,7 +64,8 @@ function enabledRules(params: ParamValues): SubdivisionRule[] {
 }
 
 function pixelSegments(distance: number, pixels: number): number {
-  return tessellateCurve(pixelCurveAt(distance), { pixelTolerance: pixels, camera: PIXEL_CAMERA, rules: ['midpoint'] }).segments;
+  return tessellateCurve(pixelCurveAt(distance), { pixelTolerance: pixels, camera: PIXEL_CAMERA, rules: ['midpoint'] })
+    .segments;
 }
 
 export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
@@ -81,7 +89,10 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       },
       practice: {
         draw: (random) => ({ points: randomCubic(random), tolerance: randomTolerance(random), event: 0 }),
-        margin: (params) => testMargin(rootTest(traceCurve(figureCurve(params), Number(params.tolerance), ['midpoint']).events, 'midpoint')),
+        margin: (params) =>
+          testMargin(
+            rootTest(traceCurve(figureCurve(params), Number(params.tolerance), ['midpoint']).events, 'midpoint'),
+          ),
       },
     },
     'segment-count': {
@@ -113,7 +124,10 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       summary: 'a curve cut into exactly three segments',
       evaluate(params) {
         const traced = traceCurve(figureCurve(params), Number(params.tolerance), ['midpoint']);
-        return { met: traced.segments === 3, measured: `${traced.segments} segments at tolerance ${f(Number(params.tolerance))}` };
+        return {
+          met: traced.segments === 3,
+          measured: `${traced.segments} segments at tolerance ${f(Number(params.tolerance))}`,
+        };
       },
     },
   },
@@ -228,7 +242,10 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         const distance = Number(params.distance);
         const pixels = Number(params.pixels);
         const segments = pixelSegments(distance, pixels);
-        return { met: pixels <= 2 && segments <= 5, measured: `${segments} segments at ${f(pixels)} px, distance ${f(distance)}` };
+        return {
+          met: pixels <= 2 && segments <= 5,
+          measured: `${segments} segments at ${f(pixels)} px, distance ${f(distance)}`,
+        };
       },
     },
   },

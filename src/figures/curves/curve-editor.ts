@@ -75,7 +75,11 @@ export function sampleCurve2D(curve: BezierCurve, t0 = 0, t1 = 1, samples = CURV
   return out;
 }
 
-export function createCurveEditor(ctx: FigureContext, initial: readonly number[], options: CurveEditorOptions): CurveEditor {
+export function createCurveEditor(
+  ctx: FigureContext,
+  initial: readonly number[],
+  options: CurveEditorOptions,
+): CurveEditor {
   let coords = [...initial];
   let curve = makeBezierCurve(2, coords);
   let view: ViewRect = { x: 0, y: 0, width: 1, height: 1 };

@@ -74,7 +74,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const curveLine = createThickSegments([], { color: ROLE.curve, width: 2 });
   const polyline = createThickSegments([], { color: ROLE.approximation, width: 4 });
   polyline.renderOrder = 2;
-  const vertices = new Points(pointsGeometry([]), new PointsMaterial({ color: PALETTE.black, size: 5, sizeAttenuation: false }));
+  const vertices = new Points(
+    pointsGeometry([]),
+    new PointsMaterial({ color: PALETTE.black, size: 5, sizeAttenuation: false }),
+  );
   vertices.renderOrder = 3;
   cameraScene.add(curveLine, polyline, vertices);
 
@@ -91,7 +94,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const distanceLine = createThickSegments([], { color: PALETTE.grey, width: 1.5 });
   const eyeMarker = createThickSegments([], { color: PALETTE.black, width: 3 });
   // The vertices seen from above show the segments' lengths in the world: short near, long far.
-  const overheadVertices = new Points(pointsGeometry([]), new PointsMaterial({ color: PALETTE.black, size: 3.5, sizeAttenuation: false }));
+  const overheadVertices = new Points(
+    pointsGeometry([]),
+    new PointsMaterial({ color: PALETTE.black, size: 3.5, sizeAttenuation: false }),
+  );
   overheadVertices.renderOrder = 3;
   overheadScene.add(frustumLines, distanceLine, overheadCurve, overheadPolyline, overheadVertices, eyeMarker);
   const eyeLabel = createLabel('camera');
@@ -120,14 +126,28 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const settings = document.createElement('div');
   settings.className = 'curve-stats';
   ctx.controls.append(settings);
-  const distanceRange = addRange(settings, 'Distance', { min: MIN_DISTANCE, max: MAX_DISTANCE, step: 0.5 }, distance, (value) => {
-    setDistance(value);
-  }, ctx.signal);
-  const pixelRange = addRange(settings, 'Tolerance (pixels)', { min: 0.25, max: 8, step: 0.25 }, pixels, (value) => {
-    pixels = value;
-    redraw();
-    ctx.setParams({ pixels });
-  }, ctx.signal);
+  const distanceRange = addRange(
+    settings,
+    'Distance',
+    { min: MIN_DISTANCE, max: MAX_DISTANCE, step: 0.5 },
+    distance,
+    (value) => {
+      setDistance(value);
+    },
+    ctx.signal,
+  );
+  const pixelRange = addRange(
+    settings,
+    'Tolerance (pixels)',
+    { min: 0.25, max: 8, step: 0.25 },
+    pixels,
+    (value) => {
+      pixels = value;
+      redraw();
+      ctx.setParams({ pixels });
+    },
+    ctx.signal,
+  );
   const stats = document.createElement('div');
   stats.className = 'curve-stats';
   ctx.controls.append(stats);
@@ -158,16 +178,24 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     // Screen right is -z: the left edge is at depth -OVERHEAD_NEAR, the right edge at OVERHEAD_FAR.
     return -OVERHEAD_NEAR + u * (OVERHEAD_FAR + OVERHEAD_NEAR);
   }
-  ctx.canvas.addEventListener('pointerdown', (event) => {
-    const rect = ctx.canvas.getBoundingClientRect();
-    if (!containsPoint(views[1], event.clientX - rect.left, event.clientY - rect.top)) return;
-    dragging = true;
-    ctx.canvas.setPointerCapture(event.pointerId);
-    setDistance(depthAt(event));
-  }, { signal: ctx.signal });
-  ctx.canvas.addEventListener('pointermove', (event) => {
-    if (dragging) setDistance(depthAt(event));
-  }, { signal: ctx.signal });
+  ctx.canvas.addEventListener(
+    'pointerdown',
+    (event) => {
+      const rect = ctx.canvas.getBoundingClientRect();
+      if (!containsPoint(views[1], event.clientX - rect.left, event.clientY - rect.top)) return;
+      dragging = true;
+      ctx.canvas.setPointerCapture(event.pointerId);
+      setDistance(depthAt(event));
+    },
+    { signal: ctx.signal },
+  );
+  ctx.canvas.addEventListener(
+    'pointermove',
+    (event) => {
+      if (dragging) setDistance(depthAt(event));
+    },
+    { signal: ctx.signal },
+  );
   ctx.canvas.addEventListener('pointerup', () => (dragging = false), { signal: ctx.signal });
   ctx.canvas.addEventListener('pointercancel', () => (dragging = false), { signal: ctx.signal });
 

@@ -47,7 +47,12 @@ export function createRecursionTree(overlay: HTMLElement): RecursionTree {
   return {
     setRect(next) {
       rect = next;
-      Object.assign(svg.style, { left: `${rect.x}px`, top: `${rect.y}px`, width: `${rect.width}px`, height: `${rect.height}px` });
+      Object.assign(svg.style, {
+        left: `${rect.x}px`,
+        top: `${rect.y}px`,
+        width: `${rect.width}px`,
+        height: `${rect.height}px`,
+      });
       svg.setAttribute('viewBox', `0 0 ${rect.width} ${rect.height}`);
     },
     draw(spans, currentId, deepest) {
@@ -71,7 +76,16 @@ export function createRecursionTree(overlay: HTMLElement): RecursionTree {
       for (const s of spans) {
         const parent = s.parentId === null ? undefined : byId.get(s.parentId);
         if (parent) {
-          parts.push(element('line', { x1: xOf(parent), y1: yOf(parent), x2: xOf(s), y2: yOf(s), stroke: cssColor(PALETTE.grey), 'stroke-width': 1.5 }));
+          parts.push(
+            element('line', {
+              x1: xOf(parent),
+              y1: yOf(parent),
+              x2: xOf(s),
+              y2: yOf(s),
+              stroke: cssColor(PALETTE.grey),
+              'stroke-width': 1.5,
+            }),
+          );
         }
       }
       const radius = Math.max(3.5, Math.min(7, rowHeight / 4));
@@ -79,14 +93,41 @@ export function createRecursionTree(overlay: HTMLElement): RecursionTree {
         const x = xOf(s);
         const y = yOf(s);
         if (s.status === 'accepted') {
-          parts.push(element('rect', { x: x - radius, y: y - radius, width: 2 * radius, height: 2 * radius, fill: cssColor(ROLE.approximation) }));
+          parts.push(
+            element('rect', {
+              x: x - radius,
+              y: y - radius,
+              width: 2 * radius,
+              height: 2 * radius,
+              fill: cssColor(ROLE.approximation),
+            }),
+          );
         } else if (s.status === 'split') {
           parts.push(element('circle', { cx: x, cy: y, r: radius * 0.7, fill: cssColor(PALETTE.black) }));
         } else {
-          parts.push(element('circle', { cx: x, cy: y, r: radius, fill: 'white', stroke: cssColor(PALETTE.black), 'stroke-width': 1.5 }));
+          parts.push(
+            element('circle', {
+              cx: x,
+              cy: y,
+              r: radius,
+              fill: 'white',
+              stroke: cssColor(PALETTE.black),
+              'stroke-width': 1.5,
+            }),
+          );
         }
         if (s.id === currentId) {
-          parts.push(element('circle', { cx: x, cy: y, r: radius + 5, fill: 'none', stroke: cssColor(ROLE.highlight), 'stroke-width': 3.5, class: 'tree-current' }));
+          parts.push(
+            element('circle', {
+              cx: x,
+              cy: y,
+              r: radius + 5,
+              fill: 'none',
+              stroke: cssColor(ROLE.highlight),
+              'stroke-width': 3.5,
+              class: 'tree-current',
+            }),
+          );
           const arrow = element('text', { x, y: y - radius - 7, 'text-anchor': 'middle', class: 'tree-arrow' });
           arrow.textContent = '▼';
           parts.push(arrow);

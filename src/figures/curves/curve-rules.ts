@@ -143,11 +143,18 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     ctx.signal,
   );
-  const toleranceRange = addRange(settings, 'Tolerance', { min: 0.02, max: 1, step: 0.01 }, tolerance, (value) => {
-    tolerance = value;
-    redraw();
-    ctx.setParams({ tolerance });
-  }, ctx.signal);
+  const toleranceRange = addRange(
+    settings,
+    'Tolerance',
+    { min: 0.02, max: 1, step: 0.01 },
+    tolerance,
+    (value) => {
+      tolerance = value;
+      redraw();
+      ctx.setParams({ tolerance });
+    },
+    ctx.signal,
+  );
 
   const toggles = document.createElement('fieldset');
   toggles.className = 'curve-rule-toggles';
@@ -157,12 +164,18 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   ctx.controls.append(toggles);
   const checkboxes = new Map<SubdivisionRule, HTMLInputElement>();
   for (const rule of SUBDIVISION_RULES) {
-    const box = addCheckbox(toggles, `${RULE_LETTERS[rule]} ${RULE_NAMES[rule]}`, enabled.has(rule), (on) => {
-      if (on) enabled.add(rule);
-      else enabled.delete(rule);
-      redraw();
-      ctx.setParams({ [rule]: on });
-    }, ctx.signal);
+    const box = addCheckbox(
+      toggles,
+      `${RULE_LETTERS[rule]} ${RULE_NAMES[rule]}`,
+      enabled.has(rule),
+      (on) => {
+        if (on) enabled.add(rule);
+        else enabled.delete(rule);
+        redraw();
+        ctx.setParams({ [rule]: on });
+      },
+      ctx.signal,
+    );
     box.dataset.rule = rule;
     box.parentElement!.title = RULE_DESCRIPTIONS[rule];
     checkboxes.set(rule, box);
@@ -203,7 +216,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       const label = createLabel(text, `label curve-split-label${dense}`);
       curveDerivativeAt(curve, split.tMid, tangent);
       const length = Math.hypot(tangent[0]!, tangent[1]!) || 1;
-      label.position.set(split.pMid[0]! - (tangent[1]! / length) * offset, split.pMid[1]! + (tangent[0]! / length) * offset, 0.5);
+      label.position.set(
+        split.pMid[0]! - (tangent[1]! / length) * offset,
+        split.pMid[1]! + (tangent[0]! / length) * offset,
+        0.5,
+      );
       scene.add(label);
       return label;
     });
@@ -251,7 +268,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     if (enabled.has('bound')) {
       const certified = tessellateWith(curve, ['bound'], tolerance);
       const midpointOnly = tessellateWith(curve, ['midpoint'], tolerance);
-      const midpointError = measurePolylineError(curve, midpointOnly.params, midpointOnly.points, { samplesPerSegment: 256 }).maxError;
+      const midpointError = measurePolylineError(curve, midpointOnly.params, midpointOnly.points, {
+        samplesPerSegment: 256,
+      }).maxError;
       setCertified(
         `${certified.segments} segments with B alone, every one within the tolerance by proof; ` +
           `M alone: ${midpointOnly.segments}, measured error ${(midpointError / tolerance).toFixed(2)} × tolerance`,

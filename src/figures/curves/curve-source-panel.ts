@@ -101,7 +101,8 @@ export function createSourcePanel(parent: HTMLElement, options: { pseudocode?: b
       }
       if (pseudo) {
         const lines = kind === null ? [] : pseudocodeLinesOf(kind);
-        const why = lines.length > 0 ? `the "${kind}" event` : `the "${kind}" event is bookkeeping the pseudocode leaves out`;
+        const why =
+          lines.length > 0 ? `the "${kind}" event` : `the "${kind}" event is bookkeeping the pseudocode leaves out`;
         pseudo.highlight(lines, why);
       }
     },

@@ -15,7 +15,13 @@
 import { Mesh, MeshBasicMaterial } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
-import { tessellateCurve, type CurveTessellation, type CurveTraceEvent, type CurveTestEvent, type TracePoint } from '../../tess/curves/curve-tessellate.ts';
+import {
+  tessellateCurve,
+  type CurveTessellation,
+  type CurveTraceEvent,
+  type CurveTestEvent,
+  type TracePoint,
+} from '../../tess/curves/curve-tessellate.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { circlePairs, discsGeometry, squarePairs } from '../../view/curve-markers.ts';
 import { createLabel, createLabelLayer } from '../../view/labels.ts';
@@ -61,7 +67,16 @@ export function traceStateAt(events: readonly CurveTraceEvent[], index: number):
     const e = events[i]!;
     switch (e.kind) {
       case 'visit':
-        spans.set(e.id, { id: e.id, parentId: e.parentId, depth: e.depth, t0: e.t0, t1: e.t1, p0: e.p0, p1: e.p1, status: 'open' });
+        spans.set(e.id, {
+          id: e.id,
+          parentId: e.parentId,
+          depth: e.depth,
+          t0: e.t0,
+          t1: e.t1,
+          p0: e.p0,
+          p1: e.p1,
+          status: 'open',
+        });
         test = null;
         break;
       case 'test':
@@ -102,8 +117,14 @@ export function describeEvent(state: TraceState, segments: number): [string, 'ne
     case 'test': {
       const d = e.distances[0] ?? e.value;
       return e.fired
-        ? [`Midpoints are ${formatDistance(d)} apart > tolerance ${formatDistance(e.threshold)}: too far, split`, 'split']
-        : [`Midpoints are ${formatDistance(d)} apart ≤ tolerance ${formatDistance(e.threshold)}: close enough, accept`, 'accept'];
+        ? [
+            `Midpoints are ${formatDistance(d)} apart > tolerance ${formatDistance(e.threshold)}: too far, split`,
+            'split',
+          ]
+        : [
+            `Midpoints are ${formatDistance(d)} apart ≤ tolerance ${formatDistance(e.threshold)}: close enough, accept`,
+            'accept',
+          ];
     }
     case 'split':
       return [`✗ Split ${where} at t = ${formatT(e.tMid)}; do the left half first`, 'split'];
@@ -143,13 +164,27 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   spanHalo.renderOrder = 0;
   emittedLines.renderOrder = 2;
   chordLine.renderOrder = 3;
-  for (const [object, z] of [[vertexDots, 0.2], [curveMidDot, 0.3]] as const) {
+  for (const [object, z] of [
+    [vertexDots, 0.2],
+    [curveMidDot, 0.3],
+  ] as const) {
     object.position.z = z;
     object.renderOrder = 4;
   }
   const curveMidLabel = createLabel('curve midpoint');
   const chordMidLabel = createLabel('chord midpoint');
-  scene.add(spanHalo, emittedLines, chordLine, gapLine, toleranceCircle, chordMidMarker, vertexDots, curveMidDot, curveMidLabel, chordMidLabel);
+  scene.add(
+    spanHalo,
+    emittedLines,
+    chordLine,
+    gapLine,
+    toleranceCircle,
+    chordMidMarker,
+    vertexDots,
+    curveMidDot,
+    curveMidLabel,
+    chordMidLabel,
+  );
   const labels = createLabelLayer(ctx.overlay);
 
   const verdict = document.createElement('p');
@@ -191,16 +226,29 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       ctx.setParams({ speed });
     },
   });
-  const toleranceRange = addRange(player.settingsRow, 'Tolerance', { min: 0.02, max: 1, step: 0.01 }, tolerance, (value) => {
-    tolerance = value;
-    retrace();
-    ctx.setParams({ tolerance: value, event: index });
-  }, ctx.signal);
-  const zoomBox = addCheckbox(player.settingsRow, 'Close-up of the span', closeUp, (on) => {
-    closeUp = on;
-    drawState();
-    ctx.setParams({ zoom: on });
-  }, ctx.signal);
+  const toleranceRange = addRange(
+    player.settingsRow,
+    'Tolerance',
+    { min: 0.02, max: 1, step: 0.01 },
+    tolerance,
+    (value) => {
+      tolerance = value;
+      retrace();
+      ctx.setParams({ tolerance: value, event: index });
+    },
+    ctx.signal,
+  );
+  const zoomBox = addCheckbox(
+    player.settingsRow,
+    'Close-up of the span',
+    closeUp,
+    (on) => {
+      closeUp = on;
+      drawState();
+      ctx.setParams({ zoom: on });
+    },
+    ctx.signal,
+  );
   const stats = document.createElement('div');
   stats.className = 'curve-stats';
   ctx.controls.append(stats);
@@ -272,7 +320,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const curve = editor.curve();
     setThickSegments(spanHalo, span ? polylineToPairs(sampleCurve2D(curve, span.t0, span.t1, 64, -0.1)) : []);
     setThickSegments(chordLine, span ? [span.p0[0]!, span.p0[1]!, 0.05, span.p1[0]!, span.p1[1]!, 0.05] : []);
-    setThickSegments(emittedLines, state.emitted.flatMap(([a, b]) => [a[0]!, a[1]!, 0.1, b[0]!, b[1]!, 0.1]));
+    setThickSegments(
+      emittedLines,
+      state.emitted.flatMap(([a, b]) => [a[0]!, a[1]!, 0.1, b[0]!, b[1]!, 0.1]),
+    );
     const vertices = state.emitted.flatMap(([a, b], i) => (i === 0 ? [a[0]!, a[1]!, b[0]!, b[1]!] : [b[0]!, b[1]!]));
     vertexDots.geometry.dispose();
     vertexDots.geometry = discsGeometry(vertices, 2.5 * px);

@@ -13,7 +13,14 @@ import { makeCamera, pixelsToWorld, type Camera } from '../../tess/core/camera.t
 import { tessellateCurve, type CurveTessellation } from '../../tess/curves/curve-tessellate.ts';
 
 /** The pinhole camera: at the origin, looking down -z, a 720-pixel-tall image. */
-export const PIXEL_CAMERA: Camera = makeCamera({ eye: [0, 0, 0], target: [0, 0, -1], up: [0, 1, 0], fovYDeg: 45, heightPx: 720, near: 0.1 });
+export const PIXEL_CAMERA: Camera = makeCamera({
+  eye: [0, 0, 0],
+  target: [0, 0, -1],
+  up: [0, 1, 0],
+  fovYDeg: 45,
+  heightPx: 720,
+  near: 0.1,
+});
 
 /** How far the curve reaches in depth, in front of and behind its centre. */
 export const CURVE_HALF_DEPTH = 4;
@@ -23,17 +30,28 @@ export const CURVE_HALF_DEPTH = 4;
  * numbers keep the near end inside the picture at the lesson's closest distance (5).
  */
 const LOCAL_CURVE = [
-  -0.8, -0.35, CURVE_HALF_DEPTH,
-  -0.8 / 3, 1.1, CURVE_HALF_DEPTH / 3,
-  0.8 / 3, 1.1, -CURVE_HALF_DEPTH / 3,
-  0.8, -0.35, -CURVE_HALF_DEPTH,
+  -0.8,
+  -0.35,
+  CURVE_HALF_DEPTH,
+  -0.8 / 3,
+  1.1,
+  CURVE_HALF_DEPTH / 3,
+  0.8 / 3,
+  1.1,
+  -CURVE_HALF_DEPTH / 3,
+  0.8,
+  -0.35,
+  -CURVE_HALF_DEPTH,
 ];
 /** At or below this distance of its centre, the curve's near end is at or behind the near plane. */
 export const NEAR_END_AT_NEAR_PLANE = CURVE_HALF_DEPTH + PIXEL_CAMERA.near;
 
 /** The curve with its centre `distance` in front of the camera. */
 export function pixelCurveAt(distance: number): BezierCurve {
-  return makeBezierCurve(3, LOCAL_CURVE.map((v, i) => (i % 3 === 2 ? v - distance : v)));
+  return makeBezierCurve(
+    3,
+    LOCAL_CURVE.map((v, i) => (i % 3 === 2 ? v - distance : v)),
+  );
 }
 
 export interface HalfCount {
@@ -66,7 +84,10 @@ export function pixelOutcome(distance: number, pixels: number): PixelOutcome {
     half.segments++;
     half.total += Math.hypot(p[3 * i + 3]! - p[3 * i]!, p[3 * i + 4]! - p[3 * i + 1]!, p[3 * i + 5]! - p[3 * i + 2]!);
   }
-  const mean = (h: { segments: number; total: number }): HalfCount => ({ segments: h.segments, meanLength: h.segments > 0 ? h.total / h.segments : 0 });
+  const mean = (h: { segments: number; total: number }): HalfCount => ({
+    segments: h.segments,
+    meanLength: h.segments > 0 ? h.total / h.segments : 0,
+  });
   return {
     curve,
     result,

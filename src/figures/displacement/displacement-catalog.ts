@@ -9,11 +9,27 @@ export const DISPLACEMENT_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogE
     title: 'Displacement mapping: a height map on a patch, three ways to subdivide for it, and its normals',
     params: {
       // The names of src/tess/procedural-maps (PROCEDURAL_HEIGHT_NAMES), written out to keep the catalog data-only.
-      map: { type: 'enum', default: 'spike', values: ['spike', 'spikes', 'bumps', 'ridges', 'noise', 'text', 'waves'], label: 'Height map' },
+      map: {
+        type: 'enum',
+        default: 'spike',
+        values: ['spike', 'spikes', 'bumps', 'ridges', 'noise', 'text', 'waves'],
+        label: 'Height map',
+      },
       patch: { type: 'enum', default: 'flat', values: ['flat', 'bump', 'wave', 'saddle'], label: 'Patch' },
-      amplitude: { type: 'number', default: 0.2, min: 0, max: 0.5, label: 'Amplitude (world units per unit of height)' },
+      amplitude: {
+        type: 'number',
+        default: 0.2,
+        min: 0,
+        max: 0.5,
+        label: 'Amplitude (world units per unit of height)',
+      },
       displace: { type: 'bool', default: true, label: 'Displacement on' },
-      rule: { type: 'enum', default: 'midpoint', values: ['midpoint', 'subpixel', 'mipmap'], label: 'Subdivision rule' },
+      rule: {
+        type: 'enum',
+        default: 'midpoint',
+        values: ['midpoint', 'subpixel', 'mipmap'],
+        label: 'Subdivision rule',
+      },
       tolerance: { type: 'number', default: 0.01, min: 0.002, max: 0.1, label: 'Tolerance (world units)' },
       view: { type: 'enum', default: 'mesh', values: ['mesh', 'trace', 'normals'], label: 'View' },
       event: { type: 'int', default: 0, min: 0, max: 99999, label: 'Trace frame (visited rectangle)' },

@@ -24,7 +24,10 @@ function measureRule(params: ParamValues, rule: DisplacementRule): { triangles: 
     displacement: { field, amplitude, rule, camera: makeCamera(DICE_CAMERA) },
   });
   const surfaces = displacedPatches([patch], field, { amplitude });
-  const error = measureDisplacedError(surfaces, result.mesh, { maxParamSpacing: ERROR_SPACING, samplesPerEdge: 2 }).maxError;
+  const error = measureDisplacedError(surfaces, result.mesh, {
+    maxParamSpacing: ERROR_SPACING,
+    samplesPerEdge: 2,
+  }).maxError;
   return { triangles: triangleCount(result.mesh), error };
 }
 
@@ -48,10 +51,16 @@ export const DISPLACEMENT_CHECKS: Readonly<Record<string, FigureComputations>> =
       kind: 'challenge',
       summary: 'the spike map within a measured tolerance of 0.01 or less, with fewer than 1,000 triangles',
       evaluate(params, report) {
-        if (!report || report.triangles === undefined || report.error === undefined || report.tolerance === undefined) return null;
+        if (!report || report.triangles === undefined || report.error === undefined || report.tolerance === undefined)
+          return null;
         const tolerance = report.tolerance; // the tolerance of the job that was measured
         return {
-          met: params.map === 'spike' && params.displace === true && tolerance <= 0.01 && report.error <= tolerance && report.triangles < 1000,
+          met:
+            params.map === 'spike' &&
+            params.displace === true &&
+            tolerance <= 0.01 &&
+            report.error <= tolerance &&
+            report.triangles < 1000,
           measured: `${params.rule}: ${report.triangles} triangles, measured error ${f(report.error)} at tolerance ${f(tolerance)}`,
         };
       },

@@ -6,7 +6,12 @@
  * Every failure is a HeightImageError with a sentence a student can act on; nothing is changed by a
  * failed load (the caller swaps its map only after this resolves).
  */
-import { type HeightMap, MAX_HEIGHT_MAP_SIDE, MAX_HEIGHT_MAP_TEXELS, heightMapFromRgba } from '../../tess/displacement/height-map.ts';
+import {
+  type HeightMap,
+  MAX_HEIGHT_MAP_SIDE,
+  MAX_HEIGHT_MAP_TEXELS,
+  heightMapFromRgba,
+} from '../../tess/displacement/height-map.ts';
 
 /** Largest file read (bytes): far above any 2048² PNG, so only absurd files are refused unread. */
 export const MAX_HEIGHT_IMAGE_BYTES = 32 * 1024 * 1024;
@@ -20,7 +25,9 @@ export async function heightMapFromImageFile(file: Blob & { name?: string }): Pr
   const label = file.name ? `“${file.name}”` : 'The file';
   if (file.size === 0) throw new HeightImageError(`${label} is empty; choose a PNG or JPEG image.`);
   if (file.size > MAX_HEIGHT_IMAGE_BYTES) {
-    throw new HeightImageError(`${label} is too large (${(file.size / 1048576).toFixed(1)} MB; at most ${MAX_HEIGHT_IMAGE_BYTES / 1048576} MB). Scale the image down.`);
+    throw new HeightImageError(
+      `${label} is too large (${(file.size / 1048576).toFixed(1)} MB; at most ${MAX_HEIGHT_IMAGE_BYTES / 1048576} MB). Scale the image down.`,
+    );
   }
   let bitmap: ImageBitmap;
   try {

@@ -17,7 +17,12 @@ import { heightFieldFromMap } from '../../tess/displacement/minmax-mipmap.ts';
 import { type Mesh, meshTransferables } from '../../tess/core/mesh.ts';
 import type { LeafList } from '../../tess/surfaces/leaf-mesher.ts';
 import { PROCEDURAL_MAP_SIZE, proceduralHeightField } from '../../tess/displacement/procedural-fields.ts';
-import { type DisplacementJobRequest, type DisplacementJobResponse, type HeightSource, packTrace } from './displacement-protocol.ts';
+import {
+  type DisplacementJobRequest,
+  type DisplacementJobResponse,
+  type HeightSource,
+  packTrace,
+} from './displacement-protocol.ts';
 
 /**
  * The camera sub-pixel dicing measures pixels through: 80 px high, straight down on the 2 × 2
@@ -31,7 +36,9 @@ export const ERROR_SPACING = 0.5 / PROCEDURAL_MAP_SIZE;
 export type PostDisplacementResponse = (message: DisplacementJobResponse, transfer?: Transferable[]) => void;
 
 function heightFieldOf(source: HeightSource): HeightField {
-  return source.kind === 'procedural' ? proceduralHeightField(source.name) : heightFieldFromMap(source.map, source.name);
+  return source.kind === 'procedural'
+    ? proceduralHeightField(source.name)
+    : heightFieldFromMap(source.map, source.name);
 }
 
 /** The base patch's normals at the mesh's (s, t): what a renderer would have without recomputing. */
@@ -66,7 +73,12 @@ export function runDisplacementJob(request: DisplacementJobRequest, post: PostDi
     post({ kind: 'progress', id, final: false, stage: 'tessellating', fraction: NaN });
     const start = performance.now();
     const events: AdaptiveEvent[] = [];
-    const displacement: SurfaceDisplacement = { field, amplitude: request.amplitude, rule: request.rule, camera: diceCamera };
+    const displacement: SurfaceDisplacement = {
+      field,
+      amplitude: request.amplitude,
+      rule: request.rule,
+      camera: diceCamera,
+    };
     const result = tessellateAdaptive([patch], {
       tolerance: request.tolerance,
       ...(request.displace ? { displacement } : {}),

@@ -33,7 +33,12 @@ import type { DisplacedSurface } from '../../tess/displacement/displaced-surface
 import type { DisplacementRule } from '../../tess/displacement/displaced-tessellation.ts';
 import type { HeightMap } from '../../tess/displacement/height-map.ts';
 import { heightFieldFromMap } from '../../tess/displacement/minmax-mipmap.ts';
-import { PROCEDURAL_HEIGHT_DESCRIPTIONS, type ProceduralHeightName, SPIKE_CENTER_S, SPIKE_CENTER_T } from '../../tess/displacement/procedural-maps.ts';
+import {
+  PROCEDURAL_HEIGHT_DESCRIPTIONS,
+  type ProceduralHeightName,
+  SPIKE_CENTER_S,
+  SPIKE_CENTER_T,
+} from '../../tess/displacement/procedural-maps.ts';
 import { patchFromParams } from '../surfaces/patch-editor.ts';
 import { createTracePlayer } from '../shared/trace-player.ts';
 import { addCheckbox, addRange, addSelect, addStat } from '../shared/controls.ts';
@@ -54,7 +59,15 @@ import { LatestJobChannel } from '../shared/worker-channel.ts';
 
 /** The text map is looked at from the front, well above it, so the word reads. */
 const TEXT_VIEW_FROM = [0.15, -1, 1.6] as const;
-const MAP_NAMES = ['spike', 'spikes', 'bumps', 'ridges', 'noise', 'text', 'waves'] as const satisfies readonly ProceduralHeightName[];
+const MAP_NAMES = [
+  'spike',
+  'spikes',
+  'bumps',
+  'ridges',
+  'noise',
+  'text',
+  'waves',
+] as const satisfies readonly ProceduralHeightName[];
 const RULE_WORDS: Record<DisplacementRule, string> = {
   midpoint: 'midpoint rule on displaced points',
   subpixel: 'sub-pixel dicing (80-pixel camera)',
@@ -102,7 +115,16 @@ interface JobState extends Pick<State, 'map' | 'patch' | 'amplitude' | 'displace
 
 function jobStateOf(state: State, image: number): JobState {
   const { map, patch, amplitude, displace, rule, tolerance } = state;
-  return { map, patch, amplitude, displace, rule, tolerance, trace: state.view === 'trace', image: map === 'custom' ? image : 0 };
+  return {
+    map,
+    patch,
+    amplitude,
+    displace,
+    rule,
+    tolerance,
+    trace: state.view === 'trace',
+    image: map === 'custom' ? image : 0,
+  };
 }
 
 function jobKey(job: JobState): string {
@@ -134,7 +156,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function mapOf(name: string): MapEntry {
     if (name === 'custom' && custom) return custom;
     const key = ((MAP_NAMES as readonly string[]).includes(name) ? name : 'spike') as ProceduralHeightName;
-    return { field: proceduralHeightField(key), title: `${key}: ${PROCEDURAL_HEIGHT_DESCRIPTIONS[key]}`, source: { kind: 'procedural', name: key }, image: 0 };
+    return {
+      field: proceduralHeightField(key),
+      title: `${key}: ${PROCEDURAL_HEIGHT_DESCRIPTIONS[key]}`,
+      source: { kind: 'procedural', name: key },
+      image: 0,
+    };
   }
 
   // ---- panes (displacement-panes.ts) -----------------------------------------------------------
@@ -150,26 +177,53 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   ctx.controls.append(caption);
   const setTriangles = addStat(ctx.controls, 'Triangles', 'triangles');
   const setError = addStat(ctx.controls, 'Largest distance to the displaced surface', 'error');
-  const mapSelect = addSelect(ctx.controls, 'Height map', MAP_NAMES.map((name) => ({ value: name, text: name })), state.map, (value) => {
-    state = { ...state, map: value };
-    if (value !== 'custom') ctx.setParams({ map: value });
-    requestRun(true);
-  }, ctx.signal);
-  const displaceBox = addCheckbox(ctx.controls, 'Displacement on', state.displace, (on) => {
-    state = { ...state, displace: on };
-    ctx.setParams({ displace: on });
-    requestRun(false);
-  }, ctx.signal);
-  const ruleSelect = addSelect(ctx.controls, 'Rule', (['midpoint', 'subpixel', 'mipmap'] as const).map((rule) => ({ value: rule, text: RULE_WORDS[rule] })), state.rule, (value) => {
-    state = { ...state, rule: value as DisplacementRule };
-    ctx.setParams({ rule: value });
-    requestRun(false);
-  }, ctx.signal);
-  const amplitudeRange = addRange(ctx.controls, 'Amplitude', { min: 0, max: 0.5, step: 0.01 }, state.amplitude, (value) => {
-    state = { ...state, amplitude: value };
-    ctx.setParams({ amplitude: value });
-    requestRun(false, SLIDER_SETTLE_MS);
-  }, ctx.signal);
+  const mapSelect = addSelect(
+    ctx.controls,
+    'Height map',
+    MAP_NAMES.map((name) => ({ value: name, text: name })),
+    state.map,
+    (value) => {
+      state = { ...state, map: value };
+      if (value !== 'custom') ctx.setParams({ map: value });
+      requestRun(true);
+    },
+    ctx.signal,
+  );
+  const displaceBox = addCheckbox(
+    ctx.controls,
+    'Displacement on',
+    state.displace,
+    (on) => {
+      state = { ...state, displace: on };
+      ctx.setParams({ displace: on });
+      requestRun(false);
+    },
+    ctx.signal,
+  );
+  const ruleSelect = addSelect(
+    ctx.controls,
+    'Rule',
+    (['midpoint', 'subpixel', 'mipmap'] as const).map((rule) => ({ value: rule, text: RULE_WORDS[rule] })),
+    state.rule,
+    (value) => {
+      state = { ...state, rule: value as DisplacementRule };
+      ctx.setParams({ rule: value });
+      requestRun(false);
+    },
+    ctx.signal,
+  );
+  const amplitudeRange = addRange(
+    ctx.controls,
+    'Amplitude',
+    { min: 0, max: 0.5, step: 0.01 },
+    state.amplitude,
+    (value) => {
+      state = { ...state, amplitude: value };
+      ctx.setParams({ amplitude: value });
+      requestRun(false, SLIDER_SETTLE_MS);
+    },
+    ctx.signal,
+  );
   const fileLabel = document.createElement('label');
   fileLabel.append('Load an image ');
   const fileInput = document.createElement('input');
@@ -186,17 +240,25 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   jobStatus.className = 'displacement-job-status';
   jobStatus.dataset.stat = 'job-status';
   ctx.controls.append(fileLabel, imageStatus, jobStatus);
-  fileInput.addEventListener('change', () => {
-    const file = fileInput.files?.[0];
-    if (!file) return;
-    loadImage(file);
-  }, { signal: ctx.signal });
+  fileInput.addEventListener(
+    'change',
+    () => {
+      const file = fileInput.files?.[0];
+      if (!file) return;
+      loadImage(file);
+    },
+    { signal: ctx.signal },
+  );
   // Escape stops a job from anywhere on the page (it turns no page, so nothing else wants it).
-  window.addEventListener('keydown', (event) => {
-    if (event.key !== 'Escape' || event.defaultPrevented || !channel.isBusy) return;
-    event.preventDefault();
-    cancelJob();
-  }, { signal: ctx.signal });
+  window.addEventListener(
+    'keydown',
+    (event) => {
+      if (event.key !== 'Escape' || event.defaultPrevented || !channel.isBusy) return;
+      event.preventDefault();
+      cancelJob();
+    },
+    { signal: ctx.signal },
+  );
 
   const traceBox = document.createElement('div');
   const before = ctx.controls.childElementCount;
@@ -230,7 +292,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     } catch (error) {
       if (disposed) return;
       imageStatus.dataset.error = 'true';
-      imageStatus.textContent = error instanceof HeightImageError || error instanceof Error ? `${error.message} The map was not changed.` : 'That file could not be read. The map was not changed.';
+      imageStatus.textContent =
+        error instanceof HeightImageError || error instanceof Error
+          ? `${error.message} The map was not changed.`
+          : 'That file could not be read. The map was not changed.';
       return;
     }
     if (disposed) return;
@@ -331,10 +396,16 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     if (disposed) return;
     switch (response.kind) {
       case 'progress':
-        showProgress(response.stage === 'tessellating' ? 'Tessellating…' : `Measuring error… ${Math.round(response.fraction * 100)} %`);
+        showProgress(
+          response.stage === 'tessellating'
+            ? 'Tessellating…'
+            : `Measuring error… ${Math.round(response.fraction * 100)} %`,
+        );
         return;
       case 'failed':
-        panes.setFailure(`Could not compute this state: ${response.message}. ${run ? 'The last result is still shown.' : 'Change a setting to try again.'}`);
+        panes.setFailure(
+          `Could not compute this state: ${response.message}. ${run ? 'The last result is still shown.' : 'Change a setting to try again.'}`,
+        );
         jobStatus.textContent = '';
         pendingKey = run ? jobKey(run.job) : '';
         setJobState('error');
@@ -415,7 +486,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     }
     const around: number[] = [];
     const p = new Float64Array(3);
-    for (const [ds, dt] of [[-1, -1], [1, -1], [-1, 1], [1, 1]] as const) {
+    for (const [ds, dt] of [
+      [-1, -1],
+      [1, -1],
+      [-1, 1],
+      [1, 1],
+    ] as const) {
       evaluatePatch(patch, SPIKE_CENTER_S + ds * 0.15, SPIKE_CENTER_T + dt * 0.15, p);
       around.push(p[0]!, p[1]!, p[2]!);
     }
@@ -451,10 +527,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.controls.dataset.triangles = String(r.triangles);
     // Wires on tens of thousands of triangles turn the surface dark (and cost a software rasteriser
     // seconds); sub-pixel dicing keeps them, since its density is the point.
-    panes.setWireVisible(state.view !== 'normals' && (r.triangles <= MAX_WIRED_TRIANGLES || (job.displace && job.rule === 'subpixel')));
+    panes.setWireVisible(
+      state.view !== 'normals' && (r.triangles <= MAX_WIRED_TRIANGLES || (job.displace && job.rule === 'subpixel')),
+    );
     // The worst miss: a bar from the mesh's point to the surface's, when it breaks the tolerance.
     const missed = state.view !== 'normals' && error > job.tolerance && job.displace;
-    panes.setMiss(missed ? { surface: r.surfaces[r.result.worstPatch]!, s: r.result.worstS, t: r.result.worstT, error } : null);
+    panes.setMiss(
+      missed ? { surface: r.surfaces[r.result.worstPatch]!, s: r.result.worstS, t: r.result.worstT, error } : null,
+    );
     if (state.view === 'trace' && job.trace) {
       drawTrace();
       return;
@@ -552,12 +632,21 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 function describeVisit(v: TraceVisit, frame: number, count: number, rule: DisplacementRule): string {
   const { s0, s1, t0, t1, depth } = v;
   const where = `Rectangle ${frame + 1} of ${count} (depth ${depth}), s ${fmt(s0)}–${fmt(s1)}, t ${fmt(t0)}–${fmt(t1)}.`;
-  const decision = v.decision ? (v.decision === 'accept' ? 'accept it' : v.decision.replace('split-', 'split in ').replace('in both', 'both ways')) : '';
+  const decision = v.decision
+    ? v.decision === 'accept'
+      ? 'accept it'
+      : v.decision.replace('split-', 'split in ').replace('in both', 'both ways')
+    : '';
   const q = v.query;
   if (!q) {
     return `${where} The ${RULE_WORDS[rule]} does not read the mipmap; decision: ${decision}.`;
   }
-  const source = q.level < 0 ? 'the formula' : q.exact ? `level 0 (exact, texels ${q.i0}–${q.i1} × ${q.j0}–${q.j1})` : `level ${q.level}, texels ${q.i0}–${q.i1} × ${q.j0}–${q.j1}`;
+  const source =
+    q.level < 0
+      ? 'the formula'
+      : q.exact
+        ? `level 0 (exact, texels ${q.i0}–${q.i1} × ${q.j0}–${q.j1})`
+        : `level ${q.level}, texels ${q.i0}–${q.i1} × ${q.j0}–${q.j1}`;
   const verdict = q.bound <= q.tolerance ? '≤' : '>';
   return `${where} Heights ${q.minHeight.toFixed(2)}–${q.maxHeight.toFixed(2)} from ${source}: the surface can leave its triangles by up to ${q.bound.toFixed(4)} ${verdict} tolerance ${q.tolerance}, so ${decision}.`;
 }

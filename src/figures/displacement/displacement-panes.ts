@@ -54,7 +54,10 @@ export function createDisplacementPanes(ctx: FigureContext, onCancel: () => void
   const surface = createSurfaceMesh();
   // The wireframe shares the surface's geometry from the start: a figure left before its first
   // result used to keep an empty geometry of its own that nothing disposed (one per visit).
-  const wire = new Mesh(surface.geometry, new MeshBasicMaterial({ color: ROLE.wire, wireframe: true, transparent: true, opacity: 0.4 }));
+  const wire = new Mesh(
+    surface.geometry,
+    new MeshBasicMaterial({ color: ROLE.wire, wireframe: true, transparent: true, opacity: 0.4 }),
+  );
   const missBar = createThickSegments([], { color: PALETTE.vermillion, width: 4 });
   const missLabel = createLabel('', 'label');
   const currentOnSurface = createThickSegments([], { color: ROLE.highlight, width: 4 });

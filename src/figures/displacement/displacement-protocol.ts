@@ -15,7 +15,8 @@ import type { Mesh } from '../../tess/core/mesh.ts';
 import type { ProceduralHeightName } from '../../tess/displacement/procedural-maps.ts';
 
 /** A procedural map by name (the worker rasterises it), or the student's decoded image. */
-export type HeightSource = { kind: 'procedural'; name: ProceduralHeightName } | { kind: 'image'; name: string; map: HeightMap };
+export type HeightSource =
+  { kind: 'procedural'; name: ProceduralHeightName } | { kind: 'image'; name: string; map: HeightMap };
 
 export interface DisplacementJobRequest {
   kind: 'displace';
@@ -87,7 +88,10 @@ export interface TraceVisit {
   /** null: the rectangle was visited but the trace ends before its verdict. */
   decision: SplitDecision | null;
   /** The mipmap rule's height range read, or null for the rules that do not read the map. */
-  query: Pick<MipmapQueryEvent, 'level' | 'i0' | 'i1' | 'j0' | 'j1' | 'exact' | 'minHeight' | 'maxHeight' | 'bound' | 'tolerance'> | null;
+  query: Pick<
+    MipmapQueryEvent,
+    'level' | 'i0' | 'i1' | 'j0' | 'j1' | 'exact' | 'minHeight' | 'maxHeight' | 'bound' | 'tolerance'
+  > | null;
 }
 
 const DECISIONS: readonly SplitDecision[] = ['accept', 'split-s', 'split-t', 'split-both'];
@@ -110,7 +114,10 @@ export function packTrace(events: readonly AdaptiveEvent[]): Float64Array {
     } else if (e.kind === 'decision') {
       out[o + 6] = DECISIONS.indexOf(e.decision);
     } else if (e.kind === 'mipmap-query') {
-      out.set([1, e.level, e.i0, e.i1, e.j0, e.j1, e.exact ? 1 : 0, e.minHeight, e.maxHeight, e.bound, e.tolerance], o + 7);
+      out.set(
+        [1, e.level, e.i0, e.i1, e.j0, e.j1, e.exact ? 1 : 0, e.minHeight, e.maxHeight, e.bound, e.tolerance],
+        o + 7,
+      );
     }
   }
   return out;
@@ -129,10 +136,27 @@ export function traceVisitAt(trace: Float64Array, k: number): TraceVisit {
   const o = k * VISIT_STRIDE;
   const v = (i: number) => trace[o + i]!;
   return {
-    s0: v(0), s1: v(1), t0: v(2), t1: v(3), depth: v(4), patchIndex: v(5),
+    s0: v(0),
+    s1: v(1),
+    t0: v(2),
+    t1: v(3),
+    depth: v(4),
+    patchIndex: v(5),
     decision: traceDecisionAt(trace, k),
-    query: v(7) === 1
-      ? { level: v(8), i0: v(9), i1: v(10), j0: v(11), j1: v(12), exact: v(13) === 1, minHeight: v(14), maxHeight: v(15), bound: v(16), tolerance: v(17) }
-      : null,
+    query:
+      v(7) === 1
+        ? {
+            level: v(8),
+            i0: v(9),
+            i1: v(10),
+            j0: v(11),
+            j1: v(12),
+            exact: v(13) === 1,
+            minHeight: v(14),
+            maxHeight: v(15),
+            bound: v(16),
+            tolerance: v(17),
+          }
+        : null,
   };
 }

@@ -6,7 +6,19 @@
  * level 0 (accepted leaves, the rectangle under test) and the texels a query read, on its level.
  * Coordinates: level 0 covers [0, 1]²; the tiles sit below y = 0.
  */
-import { DataTexture, DoubleSide, Mesh, MeshBasicMaterial, NearestFilter, OrthographicCamera, PlaneGeometry, RGBAFormat, SRGBColorSpace, Scene, type WebGLRenderer } from 'three';
+import {
+  DataTexture,
+  DoubleSide,
+  Mesh,
+  MeshBasicMaterial,
+  NearestFilter,
+  OrthographicCamera,
+  PlaneGeometry,
+  RGBAFormat,
+  SRGBColorSpace,
+  Scene,
+  type WebGLRenderer,
+} from 'three';
 import type { MinMaxMipmap, MipLevel } from '../../tess/displacement/minmax-mipmap.ts';
 import { createLabel, createLabelLayer, setLabelText } from '../../view/labels.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
@@ -40,7 +52,8 @@ export interface PyramidView {
 function tileOf(level: number): [number, number, number] {
   if (level === 0) return [0, 0, 1];
   const k = level - 1;
-  const row = Math.floor(k / 4), col = k % 4;
+  const row = Math.floor(k / 4),
+    col = k % 4;
   return [col * (TILE + TILE_GAP), -0.12 - (row + 1) * TILE - row * 0.1, TILE];
 }
 
@@ -51,10 +64,12 @@ function rampBytes(): Uint8Array {
   const stops = [PALETTE.background, PALETTE.skyBlue, PALETTE.blue];
   for (let k = 0; k < 256; k++) {
     const x = (k / 255) * (stops.length - 1);
-    const a = Math.min(stops.length - 2, Math.floor(x)), f = x - a;
+    const a = Math.min(stops.length - 2, Math.floor(x)),
+      f = x - a;
     for (let c = 0; c < 3; c++) {
       const shift = 16 - 8 * c;
-      const from = (stops[a]! >> shift) & 255, to = (stops[a + 1]! >> shift) & 255;
+      const from = (stops[a]! >> shift) & 255,
+        to = (stops[a + 1]! >> shift) & 255;
       ramp[k * 3 + c] = Math.round(from + (to - from) * f);
     }
   }
@@ -79,12 +94,15 @@ function shade(height: number, out: Uint8Array, o: number): void {
 function levelTexture(level: MipLevel, isMap: boolean): DataTexture {
   const { width, height, min, max } = level;
   const scale = isMap ? 1 : Math.max(4, Math.min(16, Math.floor(512 / Math.max(width, height))));
-  const w = width * scale, h = height * scale;
+  const w = width * scale,
+    h = height * scale;
   const rgba = new Uint8Array(w * h * 4);
   for (let y = 0; y < h; y++) {
-    const j = Math.floor(y / scale), fy = y % scale;
+    const j = Math.floor(y / scale),
+      fy = y % scale;
     for (let x = 0; x < w; x++) {
-      const i = Math.floor(x / scale), fx = x % scale;
+      const i = Math.floor(x / scale),
+        fx = x % scale;
       const k = j * width + i;
       shade(fx + fy < scale - 1 ? min[k]! : max[k]!, rgba, (y * w + x) * 4);
     }
@@ -160,7 +178,8 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
     },
     setLeaves(rects) {
       const pairs: number[] = [];
-      for (let k = 0; k + 3 < rects.length; k += 4) outline(pairs, rects[k]!, rects[k + 1]!, rects[k + 2]!, rects[k + 3]!, 0.02);
+      for (let k = 0; k + 3 < rects.length; k += 4)
+        outline(pairs, rects[k]!, rects[k + 1]!, rects[k + 2]!, rects[k + 3]!, 0.02);
       setThickSegments(leaves, pairs);
     },
     setCurrent(rect) {
@@ -173,7 +192,8 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
       const lv = query && mipmap ? mipmap.levels[query.level] : undefined;
       if (query && lv && query.level <= TILE_LEVELS) {
         const [x, y, size] = tileOf(query.level);
-        const dx = size / lv.width, dy = size / lv.height;
+        const dx = size / lv.width,
+          dy = size / lv.height;
         outline(pairs, x + query.i0 * dx, x + (query.i1 + 1) * dx, y + query.j0 * dy, y + (query.j1 + 1) * dy, 0.04);
       }
       setThickSegments(texels, pairs);
@@ -181,7 +201,10 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
     resize(rect) {
       // Fit [−0.05, 1.05] × [bottom of the tiles, 1.12] into the view, keeping squares square.
       const [, bottom] = tileOf(TILE_LEVELS);
-      const x0 = -0.05, x1 = 1.05, y0 = bottom - 0.16, y1 = 1.12;
+      const x0 = -0.05,
+        x1 = 1.05,
+        y0 = bottom - 0.16,
+        y1 = 1.12;
       const aspect = rect.width / Math.max(1, rect.height);
       const w = Math.max(x1 - x0, (y1 - y0) * aspect);
       const h = w / aspect;

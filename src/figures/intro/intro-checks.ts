@@ -61,14 +61,19 @@ export const INTRO_CHECKS: Readonly<Record<string, FigureComputations>> = {
         const wave = PARAMETRIC_SURFACES.wave!;
         const p = [0, 0, 0];
         const height = (s: number, t: number): number => (wave.evaluate(s, t, p), p[1]!); // y is up in these figures
-        let top = -Infinity, bottom = Infinity;
-        for (let j = 0; j <= 100; j++) for (let i = 0; i <= 100; i++) {
-          const y = height(i / 100, j / 100);
-          top = Math.max(top, y);
-          bottom = Math.min(bottom, y);
-        }
+        let top = -Infinity,
+          bottom = Infinity;
+        for (let j = 0; j <= 100; j++)
+          for (let i = 0; i <= 100; i++) {
+            const y = height(i / 100, j / 100);
+            top = Math.max(top, y);
+            bottom = Math.min(bottom, y);
+          }
         const y = height(Number(params.s), Number(params.t));
-        return { met: top - y <= 0.01 * (top - bottom), measured: `height ${f(y)} at (${f(Number(params.s))}, ${f(Number(params.t))}); the crest is ${f(top)}` };
+        return {
+          met: top - y <= 0.01 * (top - bottom),
+          measured: `height ${f(y)} at (${f(Number(params.s))}, ${f(Number(params.t))}); the crest is ${f(top)}`,
+        };
       },
     },
     'thousand-triangles': {
@@ -78,7 +83,10 @@ export const INTRO_CHECKS: Readonly<Record<string, FigureComputations>> = {
         const n = Number(params.resolution);
         const triangles = gridTriangles(params);
         const smaller = n > 1 ? gridTriangles({ ...params, resolution: n - 1 }) : 0;
-        return { met: triangles >= 1000 && smaller < 1000, measured: `${triangles} triangles at n = ${n}, ${smaller} at n = ${n - 1}` };
+        return {
+          met: triangles >= 1000 && smaller < 1000,
+          measured: `${triangles} triangles at n = ${n}, ${smaller} at n = ${n - 1}`,
+        };
       },
     },
   },

@@ -22,7 +22,12 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { shareOrbit } from '../shared/orbit-share.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
-import { PARAMETRIC_SURFACES, sampleIsoLine, tessellateParametricGrid, type SurfaceFunction } from '../../tess/patches/parametric-surfaces.ts';
+import {
+  PARAMETRIC_SURFACES,
+  sampleIsoLine,
+  tessellateParametricGrid,
+  type SurfaceFunction,
+} from '../../tess/patches/parametric-surfaces.ts';
 import { triangleCount, type Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs, meshToGeometry } from '../../view/mesh-geometry.ts';
@@ -90,10 +95,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const squareScene = new Scene();
   const squareCamera = new OrthographicCamera(-0.25, 1.15, 1.15, -0.25, -10, 10);
   squareCamera.position.z = 5;
-  const squareOutline = createThickSegments(
-    [0, 0, 0, 1, 0, 0, 1, 0, 0, 1, 1, 0, 1, 1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0],
-    { color: PALETTE.black, width: 2.5 },
-  );
+  const squareOutline = createThickSegments([0, 0, 0, 1, 0, 0, 1, 0, 0, 1, 1, 0, 1, 1, 0, 0, 1, 0, 0, 1, 0, 0, 0, 0], {
+    color: PALETTE.black,
+    width: 2.5,
+  });
   const squareIsoS = createThickSegments([], { color: ROLE.isoS, width: 2 });
   const squareIsoT = createThickSegments([], { color: ROLE.isoT, width: 2, dashed: true });
   const squareDiagonals = createThickSegments([], { color: ROLE.wire, width: 1.5 });
@@ -102,7 +107,16 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const squareBorders = BORDERS.map(({ colour }) => createThickSegments([], { color: colour, width: 6 }));
   const squareDot = new Mesh(new CircleGeometry(0.028, 24), new MeshBasicMaterial({ color: PALETTE.black }));
   squareDot.position.z = 0.1;
-  squareScene.add(squareOutline, squareIsoS, squareIsoT, squareDiagonals, squarePointS, squarePointT, squareDot, ...squareBorders);
+  squareScene.add(
+    squareOutline,
+    squareIsoS,
+    squareIsoT,
+    squareDiagonals,
+    squarePointS,
+    squarePointT,
+    squareDot,
+    ...squareBorders,
+  );
   const axisLabels = [
     ['s →', 0.5, -0.08],
     ['t ↑', -0.09, 0.5],
@@ -140,7 +154,17 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const surfaceBorders = BORDERS.map(({ colour }) => createThickSegments([], { color: colour, width: 6 }));
   const surfaceDot = new Mesh(new SphereGeometry(0.045, 20, 12), new MeshBasicMaterial({ color: PALETTE.black }));
   const pointLabel = createLabel('f(s, t)');
-  surfaceScene.add(surfaceMesh, surfaceIsoS, surfaceIsoT, surfaceWire, surfacePointS, surfacePointT, surfaceDot, pointLabel, ...surfaceBorders);
+  surfaceScene.add(
+    surfaceMesh,
+    surfaceIsoS,
+    surfaceIsoT,
+    surfaceWire,
+    surfacePointS,
+    surfacePointT,
+    surfaceDot,
+    pointLabel,
+    ...surfaceBorders,
+  );
 
   const orbit = new OrbitControls(surfaceCamera, ctx.canvas);
   orbit.target.set(0, 0, 0);
@@ -174,9 +198,30 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     (value) => commit({ show: value as ShowMode }),
     ctx.signal,
   );
-  const resolutionRange = addRange(controls, 'Grid n', { min: 1, max: 48, step: 1 }, state.resolution, (value) => commit({ resolution: value }), ctx.signal);
-  const sRange = addRange(controls, 's', { min: 0, max: 1, step: 0.01 }, state.s, (value) => commit({ s: value }, true), ctx.signal);
-  const tRange = addRange(controls, 't', { min: 0, max: 1, step: 0.01 }, state.t, (value) => commit({ t: value }, true), ctx.signal);
+  const resolutionRange = addRange(
+    controls,
+    'Grid n',
+    { min: 1, max: 48, step: 1 },
+    state.resolution,
+    (value) => commit({ resolution: value }),
+    ctx.signal,
+  );
+  const sRange = addRange(
+    controls,
+    's',
+    { min: 0, max: 1, step: 0.01 },
+    state.s,
+    (value) => commit({ s: value }, true),
+    ctx.signal,
+  );
+  const tRange = addRange(
+    controls,
+    't',
+    { min: 0, max: 1, step: 0.01 },
+    state.t,
+    (value) => commit({ t: value }, true),
+    ctx.signal,
+  );
   const setTriangles = addStat(controls, 'Triangles', 'triangles');
   // The count belongs to the triangles view only; in the others it would describe nothing drawn.
   const trianglesStat = controls.querySelector('[data-stat="triangles"]')!.parentElement!;
@@ -298,7 +343,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const diagonals: number[] = [];
     if (showTriangles) {
       // Each cell is cut along the same diagonal the mesh uses (v00 -> v11).
-      for (let j = 0; j < n; j++) for (let i = 0; i < n; i++) diagonals.push(i / n, j / n, 0, (i + 1) / n, (j + 1) / n, 0);
+      for (let j = 0; j < n; j++)
+        for (let i = 0; i < n; i++) diagonals.push(i / n, j / n, 0, (i + 1) / n, (j + 1) / n, 0);
       // The grid itself, in the wireframe's colour: the square shows the same triangles as the surface.
       for (const u of grid) diagonals.push(u, 0, 0, u, 1, 0, 0, u, 0, 1, u, 0);
     }
@@ -397,10 +443,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   fitCameras(initialSize.width, initialSize.height);
 
   return {
-    exportMesh: () => (shownMesh ? { mesh: shownMesh, patchCount: 1, name: `${state.surface}-grid-${state.resolution}` } : null),
+    exportMesh: () =>
+      shownMesh ? { mesh: shownMesh, patchCount: 1, name: `${state.surface}-grid-${state.resolution}` } : null,
     update(params) {
       const next = stateFrom(params);
-      const rebuild = next.surface !== state.surface || next.resolution !== state.resolution || next.show !== state.show;
+      const rebuild =
+        next.surface !== state.surface || next.resolution !== state.resolution || next.show !== state.show;
       state = next;
       if (rebuild) rebuildSurface();
       syncControls();
@@ -437,7 +485,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       squareLabels.render(squareScene, squareCamera, square);
       surfaceLabels.render(surfaceScene, surfaceCamera, surface);
     },
-    mainBounds: () => [objectBounds('square', squareOutline, squareCamera, views[0]), objectBounds('surface', surfaceMesh, surfaceCamera, views[1])],
+    mainBounds: () => [
+      objectBounds('square', squareOutline, squareCamera, views[0]),
+      objectBounds('surface', surfaceMesh, surfaceCamera, views[1]),
+    ],
     dispose() {
       orbit.dispose();
       squareLabels.dispose();
@@ -469,4 +520,3 @@ export function legendText(show: ShowMode): string {
 function clamp01(value: number): number {
   return Math.min(1, Math.max(0, value));
 }
-

@@ -35,11 +35,17 @@ export function createParameterAtlas(): ParameterAtlas {
   texture.colorSpace = SRGBColorSpace;
   texture.minFilter = LinearFilter;
   texture.generateMipmaps = false;
-  const side = Math.min((CANVAS_W - 2 * MARGIN - (COLUMNS - 1) * GAP) / COLUMNS, (CANVAS_H - 2 * MARGIN - (ROWS - 1) * GAP) / ROWS);
+  const side = Math.min(
+    (CANVAS_W - 2 * MARGIN - (COLUMNS - 1) * GAP) / COLUMNS,
+    (CANVAS_H - 2 * MARGIN - (ROWS - 1) * GAP) / ROWS,
+  );
   const left = (CANVAS_W - (COLUMNS * side + (COLUMNS - 1) * GAP)) / 2;
   const top = (CANVAS_H - (ROWS * side + (ROWS - 1) * GAP)) / 2;
   const shades = Array.from({ length: DEEPEST_SHADE + 1 }, (_, d) => sequentialCss(0.15 + (0.85 * d) / DEEPEST_SHADE));
-  const origin = (p: number): [number, number] => [left + (p % COLUMNS) * (side + GAP), top + Math.floor(p / COLUMNS) * (side + GAP)];
+  const origin = (p: number): [number, number] => [
+    left + (p % COLUMNS) * (side + GAP),
+    top + Math.floor(p / COLUMNS) * (side + GAP),
+  ];
 
   return {
     texture,
@@ -58,11 +64,17 @@ export function createParameterAtlas(): ParameterAtlas {
         for (let k = 0; k + 5 < frontier.length; k += 6) {
           if (frontier[k + 5] !== 1) continue;
           const [x, y] = origin(frontier[k]!);
-          const s0 = frontier[k + 1]!, s1 = frontier[k + 2]!, t0 = frontier[k + 3]!, t1 = frontier[k + 4]!;
+          const s0 = frontier[k + 1]!,
+            s1 = frontier[k + 2]!,
+            t0 = frontier[k + 3]!,
+            t1 = frontier[k + 4]!;
           // Depth from the area: each binary split halves it.
           const depth = Math.min(DEEPEST_SHADE, Math.round(-Math.log2(Math.max(1e-12, (s1 - s0) * (t1 - t0)))));
           // s to the right, t upwards.
-          const rx = x + s0 * side, ry = y + (1 - t1) * side, rw = (s1 - s0) * side, rh = (t1 - t0) * side;
+          const rx = x + s0 * side,
+            ry = y + (1 - t1) * side,
+            rw = (s1 - s0) * side,
+            rh = (t1 - t0) * side;
           g.fillStyle = shades[depth]!;
           g.fillRect(rx, ry, rw, rh);
           if (rw >= 3 && rh >= 3) g.strokeRect(rx + 0.5, ry + 0.5, rw - 1, rh - 1);

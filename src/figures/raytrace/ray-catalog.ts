@@ -13,8 +13,20 @@ export const RAY_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = 
       view: { type: 'enum', default: 'image', values: ['image', 'compare'], label: 'View' },
       width: { type: 'int', default: 96, min: 16, max: 192, label: 'Image width in pixels (the height is 3/4 of it)' },
       tolerance: { type: 'number', default: 0.01, min: 0.001, max: 0.5, label: 'Tessellation tolerance (world units)' },
-      budget: { type: 'int', default: 0, min: 0, max: 100000, label: 'Lazy node budget (0: no limit, else at least 64)' },
-      coarse: { type: 'int', default: 3, min: 1, max: 16, label: 'Coarse pre-tessellation, N × N per patch (comparison view)' },
+      budget: {
+        type: 'int',
+        default: 0,
+        min: 0,
+        max: 100000,
+        label: 'Lazy node budget (0: no limit, else at least 64)',
+      },
+      coarse: {
+        type: 'int',
+        default: 3,
+        min: 1,
+        max: 16,
+        label: 'Coarse pre-tessellation, N × N per patch (comparison view)',
+      },
     } satisfies ParamSchema,
   },
 };

@@ -7,7 +7,11 @@ import { getModel } from '../../tess/patches/models/index.ts';
 import type { ParamValues } from '../params.ts';
 import { formatMeasure as f, type FigureComputations } from '../check-types.ts';
 
-const STRATEGY_WORDS: Record<RayStrategy, string> = { pretessellate: 'pre-tessellation', lazy: 'lazy evaluation', direct: 'direct intersection' };
+const STRATEGY_WORDS: Record<RayStrategy, string> = {
+  pretessellate: 'pre-tessellation',
+  lazy: 'lazy evaluation',
+  direct: 'direct intersection',
+};
 
 /** The figure's image height for a width (ray-tracing.ts). */
 function imageHeight(width: number): number {
@@ -16,8 +20,15 @@ function imageHeight(width: number): number {
 
 /** Box tests per ray of each strategy on the whole image the figure would trace. */
 function boxTestsPerRay(params: ParamValues): Record<RayStrategy, number> {
-  const width = Number(params.width), height = imageHeight(width);
-  const camera = makeCamera({ ...TEAPOT_RAY_VIEW, eye: TEAPOT_RAY_VIEW.eye as unknown as Point3, target: TEAPOT_RAY_VIEW.target as unknown as Point3, up: TEAPOT_RAY_VIEW.up as unknown as Point3, heightPx: height });
+  const width = Number(params.width),
+    height = imageHeight(width);
+  const camera = makeCamera({
+    ...TEAPOT_RAY_VIEW,
+    eye: TEAPOT_RAY_VIEW.eye as unknown as Point3,
+    target: TEAPOT_RAY_VIEW.target as unknown as Point3,
+    up: TEAPOT_RAY_VIEW.up as unknown as Point3,
+    heightPx: height,
+  });
   const patches = getModel('teapot').patches;
   const out = {} as Record<RayStrategy, number>;
   for (const strategy of RAY_STRATEGIES) {
@@ -33,7 +44,10 @@ export const RAY_CHECKS: Readonly<Record<string, FigureComputations>> = {
     'fewest-box-tests': {
       kind: 'choice',
       summary: 'which strategy makes the fewest box tests per ray over the whole image',
-      options: RAY_STRATEGIES.map((id) => ({ id, label: STRATEGY_WORDS[id][0]!.toUpperCase() + STRATEGY_WORDS[id].slice(1) })),
+      options: RAY_STRATEGIES.map((id) => ({
+        id,
+        label: STRATEGY_WORDS[id][0]!.toUpperCase() + STRATEGY_WORDS[id].slice(1),
+      })),
       compute(params) {
         const perRay = boxTestsPerRay(params);
         const best = RAY_STRATEGIES.reduce((a, b) => (perRay[b] < perRay[a] ? b : a));
@@ -50,7 +64,8 @@ export const RAY_CHECKS: Readonly<Record<string, FigureComputations>> = {
       evaluate(params, report) {
         if (!report || report.nodesBuilt === undefined || report.complete === undefined) return null;
         return {
-          met: params.strategy === 'lazy' && params.view === 'image' && report.complete === 1 && report.nodesBuilt < 1000,
+          met:
+            params.strategy === 'lazy' && params.view === 'image' && report.complete === 1 && report.nodesBuilt < 1000,
           measured: `${params.strategy}, ${Number(params.width)} px wide: ${report.nodesBuilt} nodes built${report.complete === 1 ? '' : ' (image not finished)'}`,
         };
       },

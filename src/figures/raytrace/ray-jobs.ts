@@ -11,14 +11,29 @@
 import { type Camera, makeCamera } from '../../tess/core/camera.ts';
 import { TessInputError } from '../../tess/core/errors.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
-import { type PixelHits, type RayStrategy, type RayTracer, createPixelHits, traceImageRows } from '../../tess/raytrace/ray.ts';
+import {
+  type PixelHits,
+  type RayStrategy,
+  type RayTracer,
+  createPixelHits,
+  traceImageRows,
+} from '../../tess/raytrace/ray.ts';
 import { LazyTracer } from '../../tess/raytrace/ray-lazy.ts';
 import { createRayTracer } from '../../tess/raytrace/ray-strategies.ts';
 import { shadeRows } from '../../tess/raytrace/ray-shading.ts';
 import { SEQUENTIAL_HEX } from '../../view/colour-ramps.ts';
 import {
-  BOX_TESTS_RAMP_MAX, type CompareRequest, type ErrorStats, GAP_RAMP_MAX_PX, NEWTON_RAMP_MAX, type RayRequest, type RayResponse, type RayStats,
-  type RowsResponse, SURFACE_JUMP_TOLERANCES, type TraceRequest,
+  BOX_TESTS_RAMP_MAX,
+  type CompareRequest,
+  type ErrorStats,
+  GAP_RAMP_MAX_PX,
+  NEWTON_RAMP_MAX,
+  type RayRequest,
+  type RayResponse,
+  type RayStats,
+  type RowsResponse,
+  SURFACE_JUMP_TOLERANCES,
+  type TraceRequest,
 } from './ray-protocol.ts';
 
 export type Post = (message: RayResponse, transfer?: Transferable[]) => void;
@@ -60,7 +75,10 @@ function runCompare(request: CompareRequest, post: Post): void {
     traceProgressively(tracer, camera, hits, panel, performance.now() - started, request.id, post, false);
     return hits;
   }) as [PixelHits, PixelHits, PixelHits];
-  const coarse = createRayTracer('pretessellate', patches, { tolerance: request.tolerance, uniformSegments: request.coarseSegments });
+  const coarse = createRayTracer('pretessellate', patches, {
+    tolerance: request.tolerance,
+    uniformSegments: request.coarseSegments,
+  });
   const coarseHits = createPixelHits(width, height);
   traceImageRows(coarse, camera, coarseHits, 0, height);
   const image = new Uint8Array(width * height * 4);
@@ -77,11 +95,19 @@ function runCompare(request: CompareRequest, post: Post): void {
 const CHUNK_MS = 60;
 
 function traceProgressively(
-  tracer: RayTracer, camera: Camera, hits: PixelHits, panel: number, setupMs: number, id: number, post: Post, withSide: boolean,
+  tracer: RayTracer,
+  camera: Camera,
+  hits: PixelHits,
+  panel: number,
+  setupMs: number,
+  id: number,
+  post: Post,
+  withSide: boolean,
 ): void {
   const { width, height } = hits;
-  let rows = 1, traceMs = 0;
-  for (let row = 0; row < height; ) {
+  let rows = 1,
+    traceMs = 0;
+  for (let row = 0; row < height;) {
     const end = Math.min(height, row + rows);
     const t0 = performance.now();
     traceImageRows(tracer, camera, hits, row, end);
@@ -105,8 +131,15 @@ function traceProgressively(
 }
 
 function rowsMessage(
-  id: number, panel: number, rowStart: number, rowEnd: number, image: Uint8Array, side: Uint8Array | null,
-  stats: RayStats | null, error: ErrorStats | null, frontier: Float32Array | null,
+  id: number,
+  panel: number,
+  rowStart: number,
+  rowEnd: number,
+  image: Uint8Array,
+  side: Uint8Array | null,
+  stats: RayStats | null,
+  error: ErrorStats | null,
+  frontier: Float32Array | null,
 ): RowsResponse {
   return { kind: 'rows', id, final: false, panel, rowStart, rowEnd, image, side, stats, error, frontier };
 }
@@ -117,9 +150,14 @@ export function statsOf(tracer: RayTracer, setupMs: number, traceMs: number, row
   return {
     ...c,
     strategy: tracer.strategy,
-    retainedNodes: tracer.retainedNodes(), retainedTriangles: tracer.retainedTriangles(), retainedBytes: tracer.retainedBytes(),
-    budgetOverruns: lazy?.budgetOverruns ?? 0, peakNodes: lazy?.peakNodes ?? tracer.retainedNodes(),
-    setupMs, traceMs, rowsDone,
+    retainedNodes: tracer.retainedNodes(),
+    retainedTriangles: tracer.retainedTriangles(),
+    retainedBytes: tracer.retainedBytes(),
+    budgetOverruns: lazy?.budgetOverruns ?? 0,
+    peakNodes: lazy?.peakNodes ?? tracer.retainedNodes(),
+    setupMs,
+    traceMs,
+    rowsDone,
   };
 }
 
@@ -130,9 +168,10 @@ export function workRows(hits: PixelHits, strategy: RayStrategy, row0: number, r
     for (let px = 0; px < width; px++) {
       const k = py * width + px;
       const o = ((py - row0) * width + px) * 4;
-      const amount = strategy === 'direct'
-        ? hits.newtonSteps[k]! / NEWTON_RAMP_MAX
-        : Math.log2(1 + hits.boxTests[k]!) / Math.log2(1 + BOX_TESTS_RAMP_MAX);
+      const amount =
+        strategy === 'direct'
+          ? hits.newtonSteps[k]! / NEWTON_RAMP_MAX
+          : Math.log2(1 + hits.boxTests[k]!) / Math.log2(1 + BOX_TESTS_RAMP_MAX);
       const none = strategy === 'direct' ? hits.newtonSteps[k] === 0 : hits.boxTests[k]! <= 1;
       if (none) {
         out[o] = out[o + 1] = out[o + 2] = 255;
@@ -150,10 +189,12 @@ export function rampRgb(u: number, out: Uint8Array, offset: number): void {
   const x = (1 - 0.8 * amount) * (SEQUENTIAL_HEX.length - 1);
   const k = Math.min(SEQUENTIAL_HEX.length - 2, Math.floor(x));
   const f = x - k;
-  const a = SEQUENTIAL_HEX[k]!, b = SEQUENTIAL_HEX[k + 1]!;
+  const a = SEQUENTIAL_HEX[k]!,
+    b = SEQUENTIAL_HEX[k + 1]!;
   for (let c = 0; c < 3; c++) {
     const shift = 16 - 8 * c;
-    const ca = (a >> shift) & 255, cb = (b >> shift) & 255;
+    const ca = (a >> shift) & 255,
+      cb = (b >> shift) & 255;
     out[offset + c] = Math.round(ca + (cb - ca) * f);
   }
 }
@@ -165,22 +206,30 @@ export function rampRgb(u: number, out: Uint8Array, offset: number): void {
 export function gapImage(coarse: PixelHits, direct: PixelHits, camera: Camera, out: Uint8Array): ErrorStats {
   const { width, height } = direct;
   if (coarse.width !== width || coarse.height !== height) throw new Error('gapImage: images of different sizes');
-  let maxGapPx = 0, sumGapPx = 0, both = 0, coverageDifferences = 0;
+  let maxGapPx = 0,
+    sumGapPx = 0,
+    both = 0,
+    coverageDifferences = 0;
   const tanHalf = Math.tan((camera.fovYDeg * Math.PI) / 360);
   const focalPx = height / 2 / tanHalf;
   for (let k = 0; k < width * height; k++) {
     const o = k * 4;
     out[o + 3] = 255;
-    const a = coarse.distance[k]!, b = direct.distance[k]!;
-    const hitA = a !== Infinity, hitB = b !== Infinity;
+    const a = coarse.distance[k]!,
+      b = direct.distance[k]!;
+    const hitA = a !== Infinity,
+      hitB = b !== Infinity;
     if (!hitA && !hitB) {
       out[o] = out[o + 1] = out[o + 2] = 255;
     } else if (hitA !== hitB) {
       coverageDifferences++;
-      out[o] = COVERAGE_RGB[0]; out[o + 1] = COVERAGE_RGB[1]; out[o + 2] = COVERAGE_RGB[2];
+      out[o] = COVERAGE_RGB[0];
+      out[o + 1] = COVERAGE_RGB[1];
+      out[o + 2] = COVERAGE_RGB[2];
     } else {
       // Distance along a unit camera ray → depth along the view axis: divide by the ray's slant.
-      const px = k % width, py = Math.floor(k / width);
+      const px = k % width,
+        py = Math.floor(k / width);
       const sx = ((2 * (px + 0.5)) / width - 1) * tanHalf * (width / height);
       const sy = (1 - (2 * (py + 0.5)) / height) * tanHalf;
       const depth = b / Math.hypot(1, sx, sy);
@@ -192,8 +241,16 @@ export function gapImage(coarse: PixelHits, direct: PixelHits, camera: Camera, o
     }
   }
   return {
-    coarseSegments: 0, coarseTriangles: 0, maxGapPx, meanGapPx: both ? sumGapPx / both : 0, coverageDifferences,
-    rampMaxPx: GAP_RAMP_MAX_PX, preVsDirect: 0, lazyVsDirect: 0, preBehindDirect: 0, lazyBehindDirect: 0,
+    coarseSegments: 0,
+    coarseTriangles: 0,
+    maxGapPx,
+    meanGapPx: both ? sumGapPx / both : 0,
+    coverageDifferences,
+    rampMaxPx: GAP_RAMP_MAX_PX,
+    preVsDirect: 0,
+    lazyVsDirect: 0,
+    preBehindDirect: 0,
+    lazyBehindDirect: 0,
   };
 }
 
@@ -202,10 +259,13 @@ export function gapImage(coarse: PixelHits, direct: PixelHits, camera: Camera, o
  * hit by both at distances more than `jump` apart (one saw another surface)].
  */
 export function hitDisagreements(a: PixelHits, b: PixelHits, jump: number): [coverage: number, jumps: number] {
-  let coverage = 0, jumps = 0;
+  let coverage = 0,
+    jumps = 0;
   for (let k = 0; k < a.distance.length; k++) {
-    const da = a.distance[k]!, db = b.distance[k]!;
-    const hitA = da !== Infinity, hitB = db !== Infinity;
+    const da = a.distance[k]!,
+      db = b.distance[k]!;
+    const hitA = da !== Infinity,
+      hitB = db !== Infinity;
     if (hitA !== hitB) coverage++;
     else if (hitA && Math.abs(da - db) > jump) jumps++;
   }

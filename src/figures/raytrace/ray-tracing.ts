@@ -10,8 +10,19 @@
  * Cancel or leaving the step stops the worker (worker-channel.ts: latest wins).
  */
 import {
-  DataTexture, Mesh, MeshBasicMaterial, NearestFilter, OrthographicCamera, PerspectiveCamera, PlaneGeometry, RGBAFormat, SRGBColorSpace, Scene,
-  type Texture, UnsignedByteType, Vector3,
+  DataTexture,
+  Mesh,
+  MeshBasicMaterial,
+  NearestFilter,
+  OrthographicCamera,
+  PerspectiveCamera,
+  PlaneGeometry,
+  RGBAFormat,
+  SRGBColorSpace,
+  Scene,
+  type Texture,
+  UnsignedByteType,
+  Vector3,
 } from 'three';
 import type { ParamValues } from '../params.ts';
 import type { RayStrategy } from '../../tess/raytrace/ray.ts';
@@ -23,8 +34,16 @@ import { addFieldset, addRange, addSelect, addStat } from '../shared/controls.ts
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import { createParameterAtlas } from './ray-atlas.ts';
 import {
-  BOX_TESTS_RAMP_MAX, type ErrorStats, GAP_RAMP_MAX_PX, MIN_NODE_BUDGET, NEWTON_RAMP_MAX, type RayRequest, type RayResponse, type RayStats,
-  type RowsResponse, TEAPOT_RAY_VIEW,
+  BOX_TESTS_RAMP_MAX,
+  type ErrorStats,
+  GAP_RAMP_MAX_PX,
+  MIN_NODE_BUDGET,
+  NEWTON_RAMP_MAX,
+  type RayRequest,
+  type RayResponse,
+  type RayStats,
+  type RowsResponse,
+  TEAPOT_RAY_VIEW,
 } from './ray-protocol.ts';
 import { LatestJobChannel } from '../shared/worker-channel.ts';
 
@@ -75,9 +94,15 @@ const TEAPOT_POINTS = getModel('teapot').patches.flatMap((p) => [...p.points]);
 function framedRayCamera(): { eye: number[]; target: number[]; up: number[]; fovYDeg: number } {
   const camera = new PerspectiveCamera(TEAPOT_RAY_VIEW.fovYDeg, 4 / 3);
   camera.up.set(...TEAPOT_RAY_VIEW.up);
-  const [ex, ey, ez] = TEAPOT_RAY_VIEW.eye, [tx, ty, tz] = TEAPOT_RAY_VIEW.target;
+  const [ex, ey, ez] = TEAPOT_RAY_VIEW.eye,
+    [tx, ty, tz] = TEAPOT_RAY_VIEW.target;
   const target = fitCameraToBox(camera, boxOfPoints(TEAPOT_POINTS), new Vector3(ex - tx, ey - ty, ez - tz), 0.05);
-  return { eye: camera.position.toArray(), target: target.toArray(), up: [...TEAPOT_RAY_VIEW.up], fovYDeg: TEAPOT_RAY_VIEW.fovYDeg };
+  return {
+    eye: camera.position.toArray(),
+    target: target.toArray(),
+    up: [...TEAPOT_RAY_VIEW.up],
+    fovYDeg: TEAPOT_RAY_VIEW.fovYDeg,
+  };
 }
 const RAY_CAMERA = framedRayCamera();
 
@@ -89,7 +114,8 @@ function teapotBounds(name: string, rect: ViewRect): ReturnType<typeof pointBoun
   camera.lookAt(new Vector3().fromArray(RAY_CAMERA.target));
   camera.updateProjectionMatrix();
   const points: Vector3[] = [];
-  for (let k = 0; k < TEAPOT_POINTS.length; k += 3) points.push(new Vector3(TEAPOT_POINTS[k], TEAPOT_POINTS[k + 1], TEAPOT_POINTS[k + 2]));
+  for (let k = 0; k < TEAPOT_POINTS.length; k += 3)
+    points.push(new Vector3(TEAPOT_POINTS[k], TEAPOT_POINTS[k + 1], TEAPOT_POINTS[k + 2]));
   return pointBounds(name, points, camera, rect);
 }
 
@@ -127,19 +153,45 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   const row = (title: string): HTMLElement => addFieldset(root, title, 'workbench-row');
   const settings = row('Settings');
-  const strategySelect = addSelect(settings, 'Strategy', [
-    { value: 'pretessellate', text: 'pre-tessellation' },
-    { value: 'lazy', text: 'lazy evaluation' },
-    { value: 'direct', text: 'direct intersection' },
-  ], state.strategy, (value) => commit({ strategy: value as RayStrategy }), ctx.signal);
-  const viewSelect = addSelect(settings, 'View', [
-    { value: 'image', text: 'one strategy' },
-    { value: 'compare', text: 'all three compared' },
-  ], state.view, (value) => commit({ view: value as View }), ctx.signal);
-  const widthRange = addRange(settings, 'Image width', { min: 16, max: 192, step: 16 }, state.width, (value) => commit({ width: value }), ctx.signal);
+  const strategySelect = addSelect(
+    settings,
+    'Strategy',
+    [
+      { value: 'pretessellate', text: 'pre-tessellation' },
+      { value: 'lazy', text: 'lazy evaluation' },
+      { value: 'direct', text: 'direct intersection' },
+    ],
+    state.strategy,
+    (value) => commit({ strategy: value as RayStrategy }),
+    ctx.signal,
+  );
+  const viewSelect = addSelect(
+    settings,
+    'View',
+    [
+      { value: 'image', text: 'one strategy' },
+      { value: 'compare', text: 'all three compared' },
+    ],
+    state.view,
+    (value) => commit({ view: value as View }),
+    ctx.signal,
+  );
+  const widthRange = addRange(
+    settings,
+    'Image width',
+    { min: 16, max: 192, step: 16 },
+    state.width,
+    (value) => commit({ width: value }),
+    ctx.signal,
+  );
   const toleranceInput = addNumberInput(settings, 'Tolerance (world units)', state.tolerance, '0.001', (text) => {
     const value = Number(text);
-    if (!(text.trim() !== '' && Number.isFinite(value) && value >= TOLERANCE_RANGE.min && value <= TOLERANCE_RANGE.max)) {
+    if (!(
+      text.trim() !== '' &&
+      Number.isFinite(value) &&
+      value >= TOLERANCE_RANGE.min &&
+      value <= TOLERANCE_RANGE.max
+    )) {
       return `Tolerance must be a number from ${TOLERANCE_RANGE.min} to ${TOLERANCE_RANGE.max} world units, got “${text}”.`;
     }
     commit({ tolerance: value });
@@ -147,13 +199,24 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   });
   const budgetInput = addNumberInput(settings, 'Lazy node budget (0: none)', state.budget, '1', (text) => {
     const value = Number(text);
-    if (!(text.trim() !== '' && Number.isInteger(value) && (value === 0 || (value >= MIN_NODE_BUDGET && value <= BUDGET_MAX)))) {
+    if (!(
+      text.trim() !== '' &&
+      Number.isInteger(value) &&
+      (value === 0 || (value >= MIN_NODE_BUDGET && value <= BUDGET_MAX))
+    )) {
       return `Node budget must be 0 (no limit) or a whole number from ${MIN_NODE_BUDGET} to ${BUDGET_MAX}, got “${text}”.`;
     }
     commit({ budget: value });
     return null;
   });
-  const coarseRange = addRange(settings, 'Coarse mesh N (comparison)', { min: 1, max: 16, step: 1 }, state.coarse, (value) => commit({ coarse: value }), ctx.signal);
+  const coarseRange = addRange(
+    settings,
+    'Coarse mesh N (comparison)',
+    { min: 1, max: 16, step: 1 },
+    state.coarse,
+    (value) => commit({ coarse: value }),
+    ctx.signal,
+  );
 
   const run = row('Render');
   const progress = document.createElement('progress');
@@ -163,7 +226,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   button(run, 'Render again', () => start());
   const cancel = button(run, 'Cancel', () => {
     channel.stop();
-    finish(`Cancelled after ${rowsDone} of ${imageHeight(state.width)} rows; the picture shows the rows that were done.`);
+    finish(
+      `Cancelled after ${rowsDone} of ${imageHeight(state.width)} rows; the picture shows the rows that were done.`,
+    );
   });
   run.prepend(progress, progressLabel);
 
@@ -201,7 +266,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   root.insertBefore(stats, settings);
 
   /** An element that tests and screen readers find by its data-stat name. */
-  function statElement<K extends 'table' | 'p'>(parent: HTMLElement, tag: K, className: string, name: string): HTMLElementTagNameMap[K] {
+  function statElement<K extends 'table' | 'p'>(
+    parent: HTMLElement,
+    tag: K,
+    className: string,
+    name: string,
+  ): HTMLElementTagNameMap[K] {
     const element = document.createElement(tag);
     element.className = className;
     element.dataset.stat = name;
@@ -209,7 +279,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     return element;
   }
 
-  function addNumberInput(parent: HTMLElement, label: string, value: number, step: string, onCommit: (text: string) => string | null): HTMLInputElement {
+  function addNumberInput(
+    parent: HTMLElement,
+    label: string,
+    value: number,
+    step: string,
+    onCommit: (text: string) => string | null,
+  ): HTMLInputElement {
     const wrapper = document.createElement('label');
     wrapper.append(`${label} `);
     const input = document.createElement('input');
@@ -217,11 +293,15 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     input.step = step;
     input.value = String(value);
     input.style.width = '6.5rem';
-    input.addEventListener('change', () => {
-      const problem = onCommit(input.value);
-      input.setAttribute('aria-invalid', problem ? 'true' : 'false');
-      showMessage(problem);
-    }, { signal: ctx.signal });
+    input.addEventListener(
+      'change',
+      () => {
+        const problem = onCommit(input.value);
+        input.setAttribute('aria-invalid', problem ? 'true' : 'false');
+        showMessage(problem);
+      },
+      { signal: ctx.signal },
+    );
     wrapper.append(input);
     parent.append(wrapper);
     return input;
@@ -256,7 +336,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const heading = document.createElement('div');
     heading.className = 'label';
     heading.textContent = title;
-    Object.assign(heading.style, { position: 'absolute', fontWeight: '600', whiteSpace: 'nowrap', overflow: 'hidden', textOverflow: 'ellipsis' });
+    Object.assign(heading.style, {
+      position: 'absolute',
+      fontWeight: '600',
+      whiteSpace: 'nowrap',
+      overflow: 'hidden',
+      textOverflow: 'ellipsis',
+    });
     ctx.overlay.append(heading);
     return { scene, camera, texture, data, width, height, title: heading, rect: { x: 0, y: 0, width: 1, height: 1 } };
   }
@@ -264,7 +350,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function imagePanel(title: string, width: number, height: number): Panel {
     const data = new Uint8Array(width * height * 4);
     for (let k = 0; k < width * height * 4; k += 4) {
-      data[k] = PENDING_RGB[0]; data[k + 1] = PENDING_RGB[1]; data[k + 2] = PENDING_RGB[2]; data[k + 3] = 255;
+      data[k] = PENDING_RGB[0];
+      data[k + 1] = PENDING_RGB[1];
+      data[k + 2] = PENDING_RGB[2];
+      data[k + 3] = 255;
     }
     const texture = new DataTexture(data, width, height, RGBAFormat, UnsignedByteType);
     texture.colorSpace = SRGBColorSpace;
@@ -278,7 +367,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function disposePanels(): void {
     for (const panel of panels) {
       // The atlas texture outlives its panel (it is reused); every other texture goes with it.
-      if (panel.texture === atlas.texture) (panel.scene.children[0] as Mesh<PlaneGeometry, MeshBasicMaterial>).material.map = null;
+      if (panel.texture === atlas.texture)
+        (panel.scene.children[0] as Mesh<PlaneGeometry, MeshBasicMaterial>).material.map = null;
       disposeObject(panel.scene);
       panel.title.remove();
     }
@@ -287,7 +377,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   function buildPanels(): void {
     disposePanels();
-    const width = state.width, height = imageHeight(width);
+    const width = state.width,
+      height = imageHeight(width);
     if (state.view === 'compare') {
       panels = [
         imagePanel('Pre-tessellation', width, height),
@@ -296,9 +387,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         imagePanel(`${state.coarse} × ${state.coarse} mesh: gap`, width, height),
       ];
     } else {
-      const sideTitle = state.strategy === 'lazy'
-        ? 'Box tree in (s, t), per patch'
-        : state.strategy === 'direct' ? 'Newton steps per ray' : 'Box tests per ray';
+      const sideTitle =
+        state.strategy === 'lazy'
+          ? 'Box tree in (s, t), per patch'
+          : state.strategy === 'direct'
+            ? 'Newton steps per ray'
+            : 'Box tests per ray';
       panels = [imagePanel(`${capitalised(STRATEGY_NAMES[state.strategy])}, ${width} × ${height}`, width, height)];
       if (state.strategy === 'lazy') {
         atlas.draw(null, 32);
@@ -313,18 +407,30 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   let canvasSize = ctx.size();
   function layout(): void {
     const { width: W, height: H } = canvasSize;
-    const columns = 2, rows = panels.length > 2 ? 2 : 1;
+    const columns = 2,
+      rows = panels.length > 2 ? 2 : 1;
     const cellW = (W - GAP * (columns + 1)) / columns;
     const cellH = (H - GAP * (rows - 1) - rows * TITLE_HEIGHT - 8) / rows;
     const w = Math.max(40, Math.min(cellW, (cellH * 4) / 3));
     const h = (w * 3) / 4;
     const totalW = columns * w + (columns - 1) * GAP;
     const totalH = rows * (h + TITLE_HEIGHT) + (rows - 1) * GAP;
-    const x0 = (W - totalW) / 2, y0 = Math.max(4, (H - totalH) / 2);
+    const x0 = (W - totalW) / 2,
+      y0 = Math.max(4, (H - totalH) / 2);
     panels.forEach((panel, k) => {
-      const cx = k % columns, cy = Math.floor(k / columns);
-      panel.rect = { x: Math.round(x0 + cx * (w + GAP)), y: Math.round(y0 + cy * (h + TITLE_HEIGHT + GAP) + TITLE_HEIGHT), width: Math.round(w), height: Math.round(h) };
-      Object.assign(panel.title.style, { left: `${panel.rect.x}px`, top: `${panel.rect.y - TITLE_HEIGHT + 4}px`, width: `${panel.rect.width}px` });
+      const cx = k % columns,
+        cy = Math.floor(k / columns);
+      panel.rect = {
+        x: Math.round(x0 + cx * (w + GAP)),
+        y: Math.round(y0 + cy * (h + TITLE_HEIGHT + GAP) + TITLE_HEIGHT),
+        width: Math.round(w),
+        height: Math.round(h),
+      };
+      Object.assign(panel.title.style, {
+        left: `${panel.rect.x}px`,
+        top: `${panel.rect.y - TITLE_HEIGHT + 4}px`,
+        width: `${panel.rect.width}px`,
+      });
     });
     ctx.requestRender();
   }
@@ -341,7 +447,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     rowsDone = 0;
     compareStats.fill(null);
     errorStats = null;
-    const width = state.width, height = imageHeight(width);
+    const width = state.width,
+      height = imageHeight(width);
     progress.max = state.view === 'compare' ? height * 4 : height;
     progress.value = 0;
     setStats(null);
@@ -353,9 +460,18 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setBusy(true);
     status.textContent = 'Tracing…';
     const camera = { ...RAY_CAMERA, heightPx: height };
-    const request = state.view === 'compare'
-      ? { kind: 'compare' as const, width, height, tolerance: state.tolerance, coarseSegments: state.coarse, camera }
-      : { kind: 'trace' as const, strategy: state.strategy, width, height, tolerance: state.tolerance, nodeBudget: state.budget, camera };
+    const request =
+      state.view === 'compare'
+        ? { kind: 'compare' as const, width, height, tolerance: state.tolerance, coarseSegments: state.coarse, camera }
+        : {
+            kind: 'trace' as const,
+            strategy: state.strategy,
+            width,
+            height,
+            tolerance: state.tolerance,
+            nodeBudget: state.budget,
+            camera,
+          };
     channel.send(request, onResponse);
   }
 
@@ -388,7 +504,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     rowsDone = r.rowEnd;
     if (oneStrategy && r.stats) ctx.report?.({ nodesBuilt: r.stats.nodesBuilt, complete: r.rowEnd === height ? 1 : 0 });
     progress.value = oneStrategy ? r.rowEnd : r.panel * height + r.rowEnd;
-    progressLabel.textContent = oneStrategy ? `rows ${r.rowEnd} of ${height}` : `picture ${r.panel + 1} of 4, rows ${r.rowEnd} of ${height}`;
+    progressLabel.textContent = oneStrategy
+      ? `rows ${r.rowEnd} of ${height}`
+      : `picture ${r.panel + 1} of 4, rows ${r.rowEnd} of ${height}`;
     ctx.requestRender();
   }
 
@@ -397,7 +515,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const stride = panel.width * 4;
     for (let y = rowStart; y < rowEnd; y++) {
       // Row 0 is the top of the picture; WebGL's first texture row is the bottom.
-      panel.data.set(rgba.subarray((y - rowStart) * stride, (y - rowStart + 1) * stride), (panel.height - 1 - y) * stride);
+      panel.data.set(
+        rgba.subarray((y - rowStart) * stride, (y - rowStart + 1) * stride),
+        (panel.height - 1 - y) * stride,
+      );
     }
     panel.texture.needsUpdate = true;
   }
@@ -416,29 +537,38 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const count = (n: number): string => n.toLocaleString('en-US');
   /** 4,508 stays; 10,955 becomes 11.0k: the table's columns stay narrow. */
   const compactCount = (n: number): string => (n < 10_000 ? count(n) : `${(n / 1000).toFixed(n < 100_000 ? 1 : 0)}k`);
-  const kilobytes = (bytes: number): string => (bytes < 10_000 ? `${count(bytes)} B` : `${count(Math.round(bytes / 1024))} KB`);
+  const kilobytes = (bytes: number): string =>
+    bytes < 10_000 ? `${count(bytes)} B` : `${count(Math.round(bytes / 1024))} KB`;
   const raysPerSecond = (s: RayStats): string => (s.traceMs > 0 ? count(Math.round(s.rays / (s.traceMs / 1000))) : '–');
 
   function setStats(s: RayStats | null): void {
     if (!s) {
-      for (const set of [setRays, setBoxTests, setTriangleTests, setBuilt, setRetained, setBytes, setNewton, setTime]) set('–');
+      for (const set of [setRays, setBoxTests, setTriangleTests, setBuilt, setRetained, setBytes, setNewton, setTime])
+        set('–');
       return;
     }
     setRays(`${count(s.rays)} (${count(s.hits)} hit)`);
     setBoxTests(`${count(s.boxTests)} (${(s.boxTests / Math.max(1, s.rays)).toFixed(1)} per ray)`);
     setTriangleTests(`${count(s.triangleTests)} (${(s.triangleTests / Math.max(1, s.rays)).toFixed(1)} per ray)`);
     const evicted = s.nodesEvicted > 0 ? `, ${count(s.nodesEvicted)} evicted` : '';
-    setBuilt(s.strategy === 'direct' ? `${count(s.nodesBuilt)} temporary nodes` : `${count(s.nodesBuilt)} nodes, ${count(s.trianglesBuilt)} triangles${evicted}`);
+    setBuilt(
+      s.strategy === 'direct'
+        ? `${count(s.nodesBuilt)} temporary nodes`
+        : `${count(s.nodesBuilt)} nodes, ${count(s.trianglesBuilt)} triangles${evicted}`,
+    );
     setRetained(`${count(s.retainedNodes)} nodes, ${count(s.retainedTriangles)} triangles`);
     setBytes(kilobytes(s.retainedBytes));
-    setNewton(s.strategy === 'direct'
-      ? `${count(s.newtonSteps)} (${(s.newtonSteps / Math.max(1, s.rays)).toFixed(1)} per ray${s.newtonFallbacks ? `; ${s.newtonFallbacks} fell back to the triangle` : ''})`
-      : 'none (not direct)');
+    setNewton(
+      s.strategy === 'direct'
+        ? `${count(s.newtonSteps)} (${(s.newtonSteps / Math.max(1, s.rays)).toFixed(1)} per ray${s.newtonFallbacks ? `; ${s.newtonFallbacks} fell back to the triangle` : ''})`
+        : 'none (not direct)',
+    );
     setTime(`${Math.round(s.setupMs)} ms set-up + ${Math.round(s.traceMs)} ms tracing, ${raysPerSecond(s)} rays/s`);
     const caps: string[] = [];
     if (s.depthCapHits) caps.push(`${count(s.depthCapHits)} nodes stopped at the depth cap`);
     if (s.sizeCapHits) caps.push(`${count(s.sizeCapHits)} nodes not split at the size cap`);
-    if (s.budgetOverruns) caps.push(`${count(s.budgetOverruns)} rays needed more than the budget (peak ${count(s.peakNodes)} nodes)`);
+    if (s.budgetOverruns)
+      caps.push(`${count(s.budgetOverruns)} rays needed more than the budget (peak ${count(s.peakNodes)} nodes)`);
     note.textContent = [legendText(), ...caps].filter(Boolean).join(' ');
   }
 
@@ -449,8 +579,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       const name = (['pre-tessellation', 'lazy', 'direct'] as const)[k]!;
       if (!s) return [name, '…', '', '', ''];
       const perRay = (n: number): string => (n / Math.max(1, s.rays)).toFixed(1);
-      return [name, raysPerSecond(s), `${perRay(s.boxTests)} · ${perRay(s.triangleTests)}`,
-        `${compactCount(s.nodesBuilt)} · ${compactCount(s.trianglesBuilt)}`, kilobytes(s.retainedBytes)];
+      return [
+        name,
+        raysPerSecond(s),
+        `${perRay(s.boxTests)} · ${perRay(s.triangleTests)}`,
+        `${compactCount(s.nodesBuilt)} · ${compactCount(s.trianglesBuilt)}`,
+        kilobytes(s.retainedBytes),
+      ];
     });
     table.replaceChildren();
     table.style.fontSize = '1em';
@@ -490,7 +625,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     if (state.strategy === 'lazy') {
       return 'One square per patch in file order (rows: rim and body; body and handle; spout and lid; lid and bottom). Filled and outlined = leaves split down to the tolerance (darker = smaller); pale = never split, no ray came near.';
     }
-    if (state.strategy === 'direct') return `Light = few Newton steps, dark = ${NEWTON_RAMP_MAX} or more (misses near the pot solve too, and fail); white = no flat piece met, no Newton step.`;
+    if (state.strategy === 'direct')
+      return `Light = few Newton steps, dark = ${NEWTON_RAMP_MAX} or more (misses near the pot solve too, and fail); white = no flat piece met, no Newton step.`;
     return `Light = few box tests, dark = ${BOX_TESTS_RAMP_MAX} or more (log scale); white = the ray missed the whole BVH.`;
   }
 
@@ -534,7 +670,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       renderer.clear();
       for (const panel of panels) renderView(renderer, panel.scene, panel.camera, panel.rect, canvasSize.height);
     },
-    mainBounds: () => panels.filter((panel) => panel.data !== null).map((panel) => teapotBounds(panel.title.textContent ?? 'picture', panel.rect)),
+    mainBounds: () =>
+      panels
+        .filter((panel) => panel.data !== null)
+        .map((panel) => teapotBounds(panel.title.textContent ?? 'picture', panel.rect)),
     dispose() {
       channel.stop();
       disposePanels();

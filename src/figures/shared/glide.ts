@@ -51,7 +51,13 @@ export function createFrameGlide(durationMs = 1500, framesPerSecond = 4): FrameG
 }
 
 /** Moves `current` toward `target` in place; returns true while it has not arrived. */
-export function glideToward(current: number[], target: readonly number[], dtMs: number, timeConstantMs = 110, epsilon = 1e-3): boolean {
+export function glideToward(
+  current: number[],
+  target: readonly number[],
+  dtMs: number,
+  timeConstantMs = 110,
+  epsilon = 1e-3,
+): boolean {
   const k = 1 - Math.exp(-dtMs / timeConstantMs);
   let moving = false;
   for (let i = 0; i < current.length; i++) {

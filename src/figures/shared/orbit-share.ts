@@ -7,7 +7,11 @@ import type { OrthographicCamera, PerspectiveCamera } from 'three';
 import type { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import type { FigureContext } from '../figure.ts';
 
-export function shareOrbit(ctx: FigureContext, orbit: OrbitControls, camera: PerspectiveCamera | OrthographicCamera): void {
+export function shareOrbit(
+  ctx: FigureContext,
+  orbit: OrbitControls,
+  camera: PerspectiveCamera | OrthographicCamera,
+): void {
   let applying = false;
   let dragging = false;
   const shared = ctx.shareView('camera', {

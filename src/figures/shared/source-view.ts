@@ -99,7 +99,10 @@ export function createSourceView(
         lines[i]!.setAttribute('aria-current', 'true');
       }
       const first = current[0];
-      caption.textContent = first === undefined ? (options.idleCaption ?? path) : `${path}, ${current.length > 1 ? 'lines' : 'line'} ${current.map((i) => i + 1).join(' and ')}: ${why}`;
+      caption.textContent =
+        first === undefined
+          ? (options.idleCaption ?? path)
+          : `${path}, ${current.length > 1 ? 'lines' : 'line'} ${current.map((i) => i + 1).join(' and ')}: ${why}`;
       centreOn(first);
     },
     dispose() {

@@ -37,7 +37,13 @@ export interface TracePlayer {
   tick(dtMs: number): boolean;
 }
 
-function button(parent: HTMLElement, text: string, name: string, onClick: () => void, signal: AbortSignal): HTMLButtonElement {
+function button(
+  parent: HTMLElement,
+  text: string,
+  name: string,
+  onClick: () => void,
+  signal: AbortSignal,
+): HTMLButtonElement {
   const b = document.createElement('button');
   b.type = 'button';
   b.textContent = text;
@@ -62,25 +68,45 @@ export function createTracePlayer(ctx: FigureContext, options: TracePlayerOption
   settingsRow.className = 'trace-player-settings';
   ctx.controls.append(row, settingsRow);
   const back = button(row, '◀ Back', 'Step back', () => go(index - 1), ctx.signal);
-  const playButton = button(row, '▶ Play', 'Play', () => {
-    if (playingElsewhere) {
-      playingElsewhere = false;
-      sync();
-      shared.changed();
-    } else if (playing) player.pause();
-    else player.play();
-  }, ctx.signal);
+  const playButton = button(
+    row,
+    '▶ Play',
+    'Play',
+    () => {
+      if (playingElsewhere) {
+        playingElsewhere = false;
+        sync();
+        shared.changed();
+      } else if (playing) player.pause();
+      else player.play();
+    },
+    ctx.signal,
+  );
   const forward = button(row, 'Step ▶', 'Step forward', () => go(index + 1), ctx.signal);
-  const scrub = addRange(row, 'Event', { min: 0, max: count - 1, step: 1 }, index, (value) => {
-    player.pause();
-    go(value);
-  }, ctx.signal);
+  const scrub = addRange(
+    row,
+    'Event',
+    { min: 0, max: count - 1, step: 1 },
+    index,
+    (value) => {
+      player.pause();
+      go(value);
+    },
+    ctx.signal,
+  );
   scrub.input.dataset.ownsKeys = '';
-  const speedRange = addRange(settingsRow, 'Speed', { min: 0.5, max: 12, step: 0.5 }, speed, (value) => {
-    speed = value;
-    speedRange.output.textContent = `${value}/s`;
-    options.onSpeed(value);
-  }, ctx.signal);
+  const speedRange = addRange(
+    settingsRow,
+    'Speed',
+    { min: 0.5, max: 12, step: 0.5 },
+    speed,
+    (value) => {
+      speed = value;
+      speedRange.output.textContent = `${value}/s`;
+      options.onSpeed(value);
+    },
+    ctx.signal,
+  );
   speedRange.output.textContent = `${speed}/s`;
 
   function clampIndex(i: number): number {

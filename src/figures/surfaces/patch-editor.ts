@@ -217,7 +217,10 @@ export function createPointHandles(
     const follow = (event: PointerEvent, done: boolean): void => {
       if (!dragging || !camera) return;
       const rect = ctx.canvas.getBoundingClientRect();
-      ndc.set(((event.clientX - rect.left - view.x) / view.width) * 2 - 1, -(((event.clientY - rect.top - view.y) / view.height) * 2 - 1));
+      ndc.set(
+        ((event.clientX - rect.left - view.x) / view.width) * 2 - 1,
+        -(((event.clientY - rect.top - view.y) / view.height) * 2 - 1),
+      );
       raycaster.setFromCamera(ndc, camera);
       if (raycaster.ray.intersectPlane(plane, hit)) options.onMove(k, [round(hit.x), round(hit.y), round(hit.z)], done);
     };
@@ -407,7 +410,12 @@ export function createFullViewPatchEditor(
   const editor = createEditablePatch(
     ctx,
     stage,
-    { preset: String(params.preset), points: params.points as readonly number[], selected: Number(params.selected), labelPoints: options.labelPoints },
+    {
+      preset: String(params.preset),
+      points: params.points as readonly number[],
+      selected: Number(params.selected),
+      labelPoints: options.labelPoints,
+    },
     onChange,
     () => view,
   );

@@ -36,7 +36,12 @@ export interface PatchStage {
    * is given; `margin` > 1 leaves that much more room. Framed again when the view changes shape,
    * until the student turns the view.
    */
-  frame(points: ArrayLike<number>, margin?: number, direction?: readonly [number, number, number], aimAt?: readonly [number, number, number]): void;
+  frame(
+    points: ArrayLike<number>,
+    margin?: number,
+    direction?: readonly [number, number, number],
+    aimAt?: readonly [number, number, number],
+  ): void;
   /** Where an object, or x, y, z triples, land in the view last rendered (for FigureInstance.mainBounds). */
   bounds(name: string, what: Object3D | ArrayLike<number>): ViewBounds;
   setAspect(width: number, height: number): void;
@@ -84,7 +89,9 @@ export function createPatchStage(ctx: FigureContext): PatchStage {
     labels,
     frame(points, margin = 1.15, viewFrom, aimAt) {
       boxOfPoints(points, box);
-      const direction = viewFrom ? new Vector3(...viewFrom).normalize() : camera.position.clone().sub(orbit.target).normalize();
+      const direction = viewFrom
+        ? new Vector3(...viewFrom).normalize()
+        : camera.position.clone().sub(orbit.target).normalize();
       if (!Number.isFinite(direction.x) || direction.lengthSq() === 0) direction.copy(VIEW_DIRECTION);
       framed = aimAt ? { margin, direction, aimAt: new Vector3(...aimAt) } : { margin, direction };
       applyFrame();

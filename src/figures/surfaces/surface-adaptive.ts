@@ -13,7 +13,14 @@ import { BufferAttribute, BufferGeometry, DoubleSide, Mesh, MeshBasicMaterial, O
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
 import { tessellateAdaptive } from '../../tess/surfaces/adaptive-tessellate.ts';
-import type { AdaptiveEvent, DecisionEvent, SplitDecision, TestEvent, TestPointName, VisitEvent } from '../../tess/surfaces/adaptive-events.ts';
+import type {
+  AdaptiveEvent,
+  DecisionEvent,
+  SplitDecision,
+  TestEvent,
+  TestPointName,
+  VisitEvent,
+} from '../../tess/surfaces/adaptive-events.ts';
 import { evaluatePatch, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 // Vite turns `?raw` into a module whose default export is the file's text; the linter cannot see it.
@@ -56,7 +63,11 @@ const DECISION_WORDS: Record<SplitDecision, string> = {
 function sourceLinesOf(event: AdaptiveEvent): number[] {
   const emitting = lineContaining(SOURCE_LINES, `kind: '${event.kind}'`);
   if (event.kind === 'test') {
-    const call = [`midpointTest('${event.which}'`, `chordTest('${event.which}', '${event.rule}'`, `${event.rule}Test('${event.which}'`]
+    const call = [
+      `midpointTest('${event.which}'`,
+      `chordTest('${event.which}', '${event.rule}'`,
+      `${event.rule}Test('${event.which}'`,
+    ]
       .map((needle) => lineContaining(SOURCE_LINES, needle))
       .find((i) => i >= 0);
     return call === undefined ? [emitting] : [call, emitting];
@@ -152,7 +163,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const squareCurrent = createThickSegments([], { color: ROLE.highlight, width: 5 });
   const squareCut = createThickSegments([], { color: PALETTE.vermillion, width: 3.5, dashed: true });
   squareScene.add(acceptedFill, squareOutline, squareCuts, squareCut, squareCurrent);
-  for (const [text, x, y] of [['s →', 0.5, -0.07], ['t ↑', -0.09, 0.5]] as const) {
+  for (const [text, x, y] of [
+    ['s →', 0.5, -0.07],
+    ['t ↑', -0.09, 0.5],
+  ] as const) {
     const label = createLabel(text);
     label.position.set(x, y, 0);
     squareScene.add(label);
@@ -213,23 +227,43 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
   });
   ctx.controls.append(root);
-  const presetSelect = addSelect(ctx.controls, 'Patch', PATCH_PRESETS.map((name) => ({ value: name, text: PRESET_TITLES[name] })), state.preset, (value) => {
-    state = { ...state, preset: value, points: PRESET_POINTS };
-    ctx.setParams({ preset: value, points: PRESET_POINTS });
-    retrace(true);
-  }, ctx.signal);
-  const toleranceRange = addRange(ctx.controls, 'Tolerance', { min: 0.005, max: 0.5, step: 0.005 }, state.tolerance, (value) => {
-    state = { ...state, tolerance: value };
-    ctx.setParams({ tolerance: value });
-    retrace(false);
-  }, ctx.signal);
-  const followBox = addCheckbox(ctx.controls, 'Follow the current rectangle', state.follow, (on) => {
-    state = { ...state, follow: on };
-    ctx.setParams({ follow: on });
-    framedVisit = -1;
-    if (!on) stage.frame(patch.points, 0.85);
-    draw();
-  }, ctx.signal);
+  const presetSelect = addSelect(
+    ctx.controls,
+    'Patch',
+    PATCH_PRESETS.map((name) => ({ value: name, text: PRESET_TITLES[name] })),
+    state.preset,
+    (value) => {
+      state = { ...state, preset: value, points: PRESET_POINTS };
+      ctx.setParams({ preset: value, points: PRESET_POINTS });
+      retrace(true);
+    },
+    ctx.signal,
+  );
+  const toleranceRange = addRange(
+    ctx.controls,
+    'Tolerance',
+    { min: 0.005, max: 0.5, step: 0.005 },
+    state.tolerance,
+    (value) => {
+      state = { ...state, tolerance: value };
+      ctx.setParams({ tolerance: value });
+      retrace(false);
+    },
+    ctx.signal,
+  );
+  const followBox = addCheckbox(
+    ctx.controls,
+    'Follow the current rectangle',
+    state.follow,
+    (on) => {
+      state = { ...state, follow: on };
+      ctx.setParams({ follow: on });
+      framedVisit = -1;
+      if (!on) stage.frame(patch.points, 0.85);
+      draw();
+    },
+    ctx.signal,
+  );
   const source = createSourceView(ctx.controls, SOURCE_PATH, adaptiveSource);
   /** The rectangle the camera was last framed on (follow mode re-frames once per rectangle). */
   let framedVisit = -1;
@@ -237,14 +271,24 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   let followed: number[] | null = null;
 
   // ---- drawing ---------------------------------------------------------------------------------
-  const p00 = new Float64Array(3), p10 = new Float64Array(3), p01 = new Float64Array(3), p11 = new Float64Array(3);
+  const p00 = new Float64Array(3),
+    p10 = new Float64Array(3),
+    p01 = new Float64Array(3),
+    p11 = new Float64Array(3);
 
   function twoTriangles(v: VisitEvent, out: number[]): void {
     evaluatePatch(patch, v.s0, v.t0, p00);
     evaluatePatch(patch, v.s1, v.t0, p10);
     evaluatePatch(patch, v.s0, v.t1, p01);
     evaluatePatch(patch, v.s1, v.t1, p11);
-    for (const [a, b] of [[p00, p10], [p10, p11], [p11, p01], [p01, p00], [p00, p11]] as const) out.push(a[0]!, a[1]!, a[2]!, b[0]!, b[1]!, b[2]!);
+    for (const [a, b] of [
+      [p00, p10],
+      [p10, p11],
+      [p11, p01],
+      [p01, p00],
+      [p00, p11],
+    ] as const)
+      out.push(a[0]!, a[1]!, a[2]!, b[0]!, b[1]!, b[2]!);
   }
 
   function retrace(reframe: boolean): void {
@@ -274,7 +318,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const leafWire: number[] = [];
     for (const [id, d] of f.decided) {
       const v = f.visits.get(id)!;
-      const sm = (v.s0 + v.s1) / 2, tm = (v.t0 + v.t1) / 2;
+      const sm = (v.s0 + v.s1) / 2,
+        tm = (v.t0 + v.t1) / 2;
       if (d.decision === 'accept') {
         fill.push(v.s0, v.t0, 0, v.s1, v.t0, 0, v.s1, v.t1, 0, v.s0, v.t0, 0, v.s1, v.t1, 0, v.s0, v.t1, 0);
         cuts.push(v.s0, v.t0, 0.01, v.s1, v.t1, 0.01); // its diagonal: the two triangles
@@ -292,7 +337,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setThickSegments(squareCurrent, [...rectPairs(c.s0, c.s1, c.t0, c.t1, 0.02), c.s0, c.t0, 0.02, c.s1, c.t1, 0.02]);
     const cutNow: number[] = [];
     if (f.decision && f.decision.decision !== 'accept') {
-      const sm = (c.s0 + c.s1) / 2, tm = (c.t0 + c.t1) / 2;
+      const sm = (c.s0 + c.s1) / 2,
+        tm = (c.t0 + c.t1) / 2;
       if (f.decision.decision !== 'split-t') cutNow.push(sm, c.t0, 0.03, sm, c.t1, 0.03);
       if (f.decision.decision !== 'split-s') cutNow.push(c.s0, tm, 0.03, c.s1, tm, 0.03);
     }
@@ -340,7 +386,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     for (const test of midpointTests) {
       const row = tableBody.insertRow();
       row.dataset.pass = String(test.pass);
-      const cells = [TEST_WORDS[test.which], test.distance.toFixed(4), test.pass ? '≤' : '>', test.tolerance.toFixed(3), test.pass ? '○ pass' : '✗ fail'];
+      const cells = [
+        TEST_WORDS[test.which],
+        test.distance.toFixed(4),
+        test.pass ? '≤' : '>',
+        test.tolerance.toFixed(3),
+        test.pass ? '○ pass' : '✗ fail',
+      ];
       for (const text of cells) row.insertCell().textContent = text;
     }
     tableCaption.textContent = `Tests of rectangle ${c.id + 1}: s ${fmt(c.s0)}–${fmt(c.s1)}, t ${fmt(c.t0)}–${fmt(c.t1)}, depth ${c.depth}`;
@@ -371,7 +423,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
               : d.sFailed && d.tFailed
                 ? 'edges along s and along t failed, so it is cut into four quarters'
                 : 'only the centre failed, so it is cut into four quarters';
-      const cap = d.reason === 'depth-cap' ? ' (the depth cap stopped a further split)' : d.reason === 'size-cap' ? ' (the size cap stopped a split)' : '';
+      const cap =
+        d.reason === 'depth-cap'
+          ? ' (the depth cap stopped a further split)'
+          : d.reason === 'size-cap'
+            ? ' (the size cap stopped a split)'
+            : '';
       return `${where} Decision: ${DECISION_WORDS[d.decision]}: ${why}${cap}.`;
     }
     return `${where} ${f.event.kind === 'depth-cap' ? 'The depth cap is reached.' : 'The size cap is reached.'}`;
@@ -391,7 +448,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   return {
     update(params) {
       const next = stateFrom(params);
-      const again = next.preset !== state.preset || next.points.join() !== state.points.join() || next.tolerance !== state.tolerance;
+      const again =
+        next.preset !== state.preset ||
+        next.points.join() !== state.points.join() ||
+        next.tolerance !== state.tolerance;
       const reframe = next.preset !== state.preset || next.points.join() !== state.points.join();
       const followChanged = next.follow !== state.follow;
       state = next;
@@ -425,7 +485,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       squareLabels.render(squareScene, squareCamera, views[0]);
       stage.render(views[1], height);
     },
-    mainBounds: () => [objectBounds('square', squareScene, squareCamera, views[0]), stage.bounds(state.follow ? 'current rectangle' : 'surface', state.follow && followed ? followed : surface)],
+    mainBounds: () => [
+      objectBounds('square', squareScene, squareCamera, views[0]),
+      stage.bounds(state.follow ? 'current rectangle' : 'surface', state.follow && followed ? followed : surface),
+    ],
     dispose() {
       player.pause();
       source.dispose();

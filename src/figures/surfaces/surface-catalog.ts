@@ -31,7 +31,13 @@ function patchParams(defaultPreset: (typeof PRESET_NAMES)[number]): Record<'pres
 /** How the hull figure cuts the patch: not at all, at s = ½, at t = ½, or both (into four). */
 export const HULL_SPLITS = ['none', 's', 't', 'both'] as const;
 
-const selected: ParamSpec = { type: 'int', default: 5, min: 0, max: 15, label: 'Selected control point (0–15, teaset order)' };
+const selected: ParamSpec = {
+  type: 'int',
+  default: 5,
+  min: 0,
+  max: 15,
+  label: 'Selected control point (0–15, teaset order)',
+};
 
 export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
   'surface-control-mesh': {
@@ -105,7 +111,12 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       model: { type: 'enum', default: 'bump', values: ['bump', 'teapot'], label: 'Model' },
       pixels: { type: 'number', default: 60, min: 10, max: 200, label: 'Subpatch size in pixels' },
       dice: { type: 'int', default: 4, min: 1, max: 16, label: 'Dice rate K (K × K per subpatch)' },
-      view: { type: 'enum', default: 'front', values: ['front', 'spout'], label: 'Camera: from the front, or close to the spout' },
+      view: {
+        type: 'enum',
+        default: 'front',
+        values: ['front', 'spout'],
+        label: 'Camera: from the front, or close to the spout',
+      },
     } satisfies ParamSchema,
   },
 };

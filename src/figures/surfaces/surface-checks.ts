@@ -3,7 +3,13 @@
  * the figure shows, by the core (evaluatePatch, patchNormalMethod, convexHull, tessellateUniform,
  * tessellateAdaptive and its trace, tessellateMixed, findCracks). See check-types.ts.
  */
-import { evaluatePatch, evaluatePatchTThenS, patchExtent, patchNormalMethod, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
+import {
+  evaluatePatch,
+  evaluatePatchTThenS,
+  patchExtent,
+  patchNormalMethod,
+  type BezierPatch,
+} from '../../tess/patches/bezier-patch.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
 import { convexHull, isInsideHull, type ConvexHull } from '../../tess/core/convex-hull.ts';
 import { triangleCount } from '../../tess/core/mesh.ts';
@@ -45,7 +51,16 @@ function distanceToSurface(patch: BezierPatch, p: ArrayLike<number>): number {
     }
   }
   for (let step = 1 / 32; step > 1e-7; step /= 2) {
-    for (const [ds, dt] of [[step, 0], [-step, 0], [0, step], [0, -step], [step, step], [-step, -step], [step, -step], [-step, step]] as const) {
+    for (const [ds, dt] of [
+      [step, 0],
+      [-step, 0],
+      [0, step],
+      [0, -step],
+      [step, step],
+      [-step, -step],
+      [step, -step],
+      [-step, step],
+    ] as const) {
       const s = Math.min(1, Math.max(0, best.s + ds));
       const t = Math.min(1, Math.max(0, best.t + dt));
       const d = at(s, t);
@@ -70,7 +85,10 @@ function pointsOutside(patch: BezierPatch, hull: ConvexHull): { outside: number;
 
 function uniformError(patch: BezierPatch, n: number): { triangles: number; maxError: number } {
   const mesh = tessellateUniform([patch], n);
-  return { triangles: triangleCount(mesh), maxError: measureSurfaceError([patch], mesh, { samplesPerEdge: 8 }).maxError };
+  return {
+    triangles: triangleCount(mesh),
+    maxError: measureSurfaceError([patch], mesh, { samplesPerEdge: 8 }).maxError,
+  };
 }
 
 /** The smallest uniform n (1..48, the figure's range) whose measured error is within the tolerance, or null. */
@@ -133,7 +151,8 @@ const TEST_WORDS: Record<string, string> = {
 function crackCounts(params: ParamValues): { unstitched: number; stitched: number } {
   const patches = getModel(params.model === 'teapot' ? 'teapot' : 'bump').patches;
   const tolerance = Number(params.tolerance);
-  const count = (stitch: boolean): number => findCracks(patches, tessellateAdaptive(patches, { tolerance, stitch }).mesh).cracks;
+  const count = (stitch: boolean): number =>
+    findCracks(patches, tessellateAdaptive(patches, { tolerance, stitch }).mesh).cracks;
   return { unstitched: count(false), stitched: count(true) };
 }
 
@@ -181,7 +200,8 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       within: 0.001,
       compute(params) {
         const patch = figurePatch(params);
-        const s = Number(params.s), t = Number(params.t);
+        const s = Number(params.s),
+          t = Number(params.t);
         const a = evaluatePatch(patch, s, t, new Float64Array(3));
         const b = evaluatePatchTThenS(patch, s, t, new Float64Array(3));
         const d = distance3(a, b);
@@ -198,7 +218,8 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       evaluate(params) {
         const patch = figurePatch(params);
         const q = new Float64Array(3);
-        let top = -Infinity, bottom = Infinity;
+        let top = -Infinity,
+          bottom = Infinity;
         for (let j = 0; j <= 64; j++) {
           for (let i = 0; i <= 64; i++) {
             const z = evaluatePatch(patch, i / 64, j / 64, q)[2]!;
@@ -207,7 +228,10 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
           }
         }
         const z = evaluatePatch(patch, Number(params.s), Number(params.t), q)[2]!;
-        return { met: top - z <= 0.01 * Math.max(1e-9, top - bottom), measured: `height ${f(z)} at (${f(Number(params.s))}, ${f(Number(params.t))}); the top is ${f(top)}` };
+        return {
+          met: top - z <= 0.01 * Math.max(1e-9, top - bottom),
+          measured: `height ${f(z)} at (${f(Number(params.s))}, ${f(Number(params.t))}); the top is ${f(top)}`,
+        };
       },
     },
   },
@@ -222,10 +246,17 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         { id: 'default', label: 'No normal can be found' },
       ],
       compute(params) {
-        const patch = params.model === 'teapot' ? getModel('teapot').patches[Number(params.patch)]! : figurePatch(params);
-        const s = Number(params.s), t = Number(params.t);
+        const patch =
+          params.model === 'teapot' ? getModel('teapot').patches[Number(params.patch)]! : figurePatch(params);
+        const s = Number(params.s),
+          t = Number(params.t);
         const method = patchNormalMethod(patch, s, t, new Float64Array(3));
-        const words = { cross: 'the plain cross product', twist: 'the twist fallback', limit: 'the limit from inside', default: 'the default +z' }[method];
+        const words = {
+          cross: 'the plain cross product',
+          twist: 'the twist fallback',
+          limit: 'the limit from inside',
+          default: 'the default +z',
+        }[method];
         return {
           answer: method,
           because:
@@ -243,7 +274,10 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         if (params.model !== 'teapot') return { met: false, measured: 'switch the surface to the teapot' };
         const patch = getModel('teapot').patches[Number(params.patch)]!;
         const method = patchNormalMethod(patch, Number(params.s), Number(params.t), new Float64Array(3));
-        return { met: method !== 'cross' && Number(params.patch) !== 20, measured: `patch ${Number(params.patch)} at (${f(Number(params.s))}, ${f(Number(params.t))}): ${method}` };
+        return {
+          met: method !== 'cross' && Number(params.patch) !== 20,
+          measured: `patch ${Number(params.patch)} at (${f(Number(params.s))}, ${f(Number(params.t))}): ${method}`,
+        };
       },
     },
   },
@@ -269,7 +303,10 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         const patch = figurePatch(params);
         const old = pointsOutside(patch, convexHull(presetPatch(params).points));
         const own = pointsOutside(patch, convexHull(patch.points));
-        return { met: old.outside > 0, measured: `${old.outside} sampled points outside the preset's hull, ${own.outside} outside the current one` };
+        return {
+          met: old.outside > 0,
+          measured: `${old.outside} sampled points outside the preset's hull, ${own.outside} outside the current one`,
+        };
       },
     },
   },
@@ -342,9 +379,17 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         };
       },
       practice: {
-        draw: (random) => ({ points: randomHeightPatch(random), tolerance: Number((0.02 + random() * 0.2).toFixed(3)), event: 0 }),
+        draw: (random) => ({
+          points: randomHeightPatch(random),
+          tolerance: Number((0.02 + random() * 0.2).toFixed(3)),
+          event: 0,
+        }),
         margin: (params) =>
-          Math.min(...rootTests(adaptiveTrace(figurePatch(params), Number(params.tolerance)).events).map((e) => Math.abs(e.distance - e.tolerance) / e.tolerance)),
+          Math.min(
+            ...rootTests(adaptiveTrace(figurePatch(params), Number(params.tolerance)).events).map(
+              (e) => Math.abs(e.distance - e.tolerance) / e.tolerance,
+            ),
+          ),
       },
     },
     'leaf-count': {
@@ -363,18 +408,26 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
     },
     'beat-uniform': {
       kind: 'challenge',
-      summary: 'adaptive within the tolerance (measured) with under half the triangles of the smallest uniform grid that meets it',
+      summary:
+        'adaptive within the tolerance (measured) with under half the triangles of the smallest uniform grid that meets it',
       evaluate(params) {
         const patch = figurePatch(params);
         const tolerance = Number(params.tolerance);
         const mesh = tessellateAdaptive([patch], { tolerance }).mesh;
         const adaptive = triangleCount(mesh);
         const error = measureSurfaceError([patch], mesh, { samplesPerEdge: 8 }).maxError;
-        if (error > tolerance) return { met: false, measured: `adaptive's ${adaptive} triangles miss the tolerance ${f(tolerance)}: measured error ${f(error)}` };
+        if (error > tolerance)
+          return {
+            met: false,
+            measured: `adaptive's ${adaptive} triangles miss the tolerance ${f(tolerance)}: measured error ${f(error)}`,
+          };
         const n = smallestUniformN(patch, tolerance);
         if (n === null) return { met: false, measured: `no uniform grid up to 48 × 48 meets ${f(tolerance)}` };
         const uniform = 2 * n * n;
-        return { met: adaptive < uniform / 2, measured: `adaptive ${adaptive} triangles, uniform ${uniform} (n = ${n}) at tolerance ${f(tolerance)}` };
+        return {
+          met: adaptive < uniform / 2,
+          measured: `adaptive ${adaptive} triangles, uniform ${uniform} (n = ${n}) at tolerance ${f(tolerance)}`,
+        };
       },
     },
   },
@@ -441,7 +494,11 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         if (params.model !== 'teapot') return { met: false, measured: 'switch the model to the teapot' };
         const counts = crackCounts(params);
         return {
-          met: Number(params.tolerance) >= 0.2 && counts.unstitched > 100 && params.stitch === true && counts.stitched === 0,
+          met:
+            Number(params.tolerance) >= 0.2 &&
+            counts.unstitched > 100 &&
+            params.stitch === true &&
+            counts.stitched === 0,
           measured: `tolerance ${f(Number(params.tolerance))}: ${counts.unstitched} crack edges unstitched, ${counts.stitched} stitched; stitching is ${params.stitch ? 'on' : 'off'}`,
         };
       },

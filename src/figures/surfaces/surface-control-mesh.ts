@@ -22,13 +22,25 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const surface = createSurfaceMesh();
   stage.scene.add(surface);
   let onPatch: (patch: BezierPatch) => void = () => {};
-  const { editor, resize, render, dispose, mainBounds } = createFullViewPatchEditor(ctx, stage, initial, (patch) => onPatch(patch), { labelPoints: true });
-  const surfaceBox = addCheckbox(ctx.controls, 'Show the surface', showSurface, (on) => {
-    showSurface = on;
-    ctx.setParams({ surface: on });
-    surface.visible = on;
-    ctx.requestRender();
-  }, ctx.signal);
+  const { editor, resize, render, dispose, mainBounds } = createFullViewPatchEditor(
+    ctx,
+    stage,
+    initial,
+    (patch) => onPatch(patch),
+    { labelPoints: true },
+  );
+  const surfaceBox = addCheckbox(
+    ctx.controls,
+    'Show the surface',
+    showSurface,
+    (on) => {
+      showSurface = on;
+      ctx.setParams({ surface: on });
+      surface.visible = on;
+      ctx.requestRender();
+    },
+    ctx.signal,
+  );
   const setCentre = addStat(ctx.controls, 'Surface at (½, ½)', 'centre');
   const setGap = addStat(ctx.controls, 'Held point to the surface', 'point-gap');
   const centre = new Float64Array(3);

@@ -11,7 +11,18 @@
  * misses it, nearly along the surface normal, so from above it is seen edge-on; the magnified view
  * looks at it face-on instead.
  */
-import { BufferAttribute, BufferGeometry, DoubleSide, FrontSide, Mesh, MeshBasicMaterial, MeshLambertMaterial, PerspectiveCamera, Vector3, type Material } from 'three';
+import {
+  BufferAttribute,
+  BufferGeometry,
+  DoubleSide,
+  FrontSide,
+  Mesh,
+  MeshBasicMaterial,
+  MeshLambertMaterial,
+  PerspectiveCamera,
+  Vector3,
+  type Material,
+} from 'three';
 import type { ExportedMesh, FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
 import { tessellateAdaptive } from '../../tess/surfaces/adaptive-tessellate.ts';
@@ -39,7 +50,12 @@ interface State {
 }
 
 function stateFrom(params: ParamValues): State {
-  return { model: params.model as ModelChoice, tolerance: Number(params.tolerance), stitch: Boolean(params.stitch), zoom: Number(params.zoom) };
+  return {
+    model: params.model as ModelChoice,
+    tolerance: Number(params.tolerance),
+    stitch: Boolean(params.stitch),
+    zoom: Number(params.zoom),
+  };
 }
 
 /**
@@ -56,28 +72,40 @@ interface Gap {
 
 /** T-junction holes inside patches: each vertex of a finer side on a longer crack edge. */
 function gapsOf(mesh: CoreMesh, cracks: readonly EdgeUse[]): Gap[] {
-  const P = mesh.positions, ST = mesh.params, id = mesh.patchIds;
+  const P = mesh.positions,
+    ST = mesh.params,
+    id = mesh.patchIds;
   const ends = new Set<number>();
   for (const e of cracks) ends.add(e.a).add(e.b);
   const found: Gap[] = [];
   for (const e of cracks) {
     const pa = id[e.a]!;
     if (id[e.b] !== pa) continue;
-    const sa = ST[e.a * 2]!, ta = ST[e.a * 2 + 1]!, sb = ST[e.b * 2]!, tb = ST[e.b * 2 + 1]!;
+    const sa = ST[e.a * 2]!,
+      ta = ST[e.a * 2 + 1]!,
+      sb = ST[e.b * 2]!,
+      tb = ST[e.b * 2 + 1]!;
     const alongT = sa === sb;
     if (!alongT && ta !== tb) continue;
     const lo = alongT ? Math.min(ta, tb) : Math.min(sa, sb);
     const hi = alongT ? Math.max(ta, tb) : Math.max(sa, sb);
-    const ax = P[e.a * 3]!, ay = P[e.a * 3 + 1]!, az = P[e.a * 3 + 2]!;
-    const dx = P[e.b * 3]! - ax, dy = P[e.b * 3 + 1]! - ay, dz = P[e.b * 3 + 2]! - az;
+    const ax = P[e.a * 3]!,
+      ay = P[e.a * 3 + 1]!,
+      az = P[e.a * 3 + 2]!;
+    const dx = P[e.b * 3]! - ax,
+      dy = P[e.b * 3 + 1]! - ay,
+      dz = P[e.b * 3 + 2]! - az;
     const length2 = dx * dx + dy * dy + dz * dz;
     if (length2 === 0) continue;
     for (const v of ends) {
       if (id[v] !== pa) continue;
-      const sv = ST[v * 2]!, tv = ST[v * 2 + 1]!;
+      const sv = ST[v * 2]!,
+        tv = ST[v * 2 + 1]!;
       const on = alongT ? sv === sa && tv > lo && tv < hi : tv === ta && sv > lo && sv < hi;
       if (!on) continue;
-      const vx = P[v * 3]! - ax, vy = P[v * 3 + 1]! - ay, vz = P[v * 3 + 2]! - az;
+      const vx = P[v * 3]! - ax,
+        vy = P[v * 3 + 1]! - ay,
+        vz = P[v * 3 + 2]! - az;
       const u = Math.min(1, Math.max(0, (vx * dx + vy * dy + vz * dz) / length2));
       const width = Math.hypot(vx - u * dx, vy - u * dy, vz - u * dz);
       found.push({
@@ -97,7 +125,11 @@ function gapsOf(mesh: CoreMesh, cracks: readonly EdgeUse[]): Gap[] {
  */
 function widestGap(gaps: readonly Gap[], eye: Vector3): Gap | null {
   const widest = Math.max(0, ...gaps.map((g) => g.width));
-  const a = new Vector3(), b = new Vector3(), c = new Vector3(), n = new Vector3(), toEye = new Vector3();
+  const a = new Vector3(),
+    b = new Vector3(),
+    c = new Vector3(),
+    n = new Vector3(),
+    toEye = new Vector3();
   const facing = (g: Gap): number => {
     const t = g.triangle;
     a.set(t[0]!, t[1]!, t[2]!);
@@ -113,7 +145,8 @@ function widestGap(gaps: readonly Gap[], eye: Vector3): Gap | null {
 function edgePairs(mesh: CoreMesh, edges: readonly EdgeUse[]): number[] {
   const p = mesh.positions;
   const pairs: number[] = [];
-  for (const e of edges) pairs.push(p[e.a * 3]!, p[e.a * 3 + 1]!, p[e.a * 3 + 2]!, p[e.b * 3]!, p[e.b * 3 + 1]!, p[e.b * 3 + 2]!);
+  for (const e of edges)
+    pairs.push(p[e.a * 3]!, p[e.a * 3 + 1]!, p[e.a * 3 + 2]!, p[e.b * 3]!, p[e.b * 3 + 1]!, p[e.b * 3 + 2]!);
   return pairs;
 }
 
@@ -135,7 +168,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   stage.scene.add(surface, wire, crackLines, holes, insetFrame, insetLabel);
   // The magnified view draws front faces only: through a crack it then shows the dark backdrop,
   // not the back of the surface behind it, so every hole is unmistakable.
-  const frontOnly = new MeshLambertMaterial({ color: ROLE.surface, side: FrontSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 });
+  const frontOnly = new MeshLambertMaterial({
+    color: ROLE.surface,
+    side: FrontSide,
+    polygonOffset: true,
+    polygonOffsetFactor: 1,
+    polygonOffsetUnits: 1,
+  });
   const doubleSided = surface.material as Material;
   const inset = new PerspectiveCamera(30, 1, 0.001, 100);
   inset.up.set(0, 0, 1);
@@ -146,13 +185,34 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const root = document.createElement('div');
   root.className = 'surface-cracks';
   ctx.controls.append(root);
-  const modelSelect = addSelect(root, 'Model', [
-    { value: 'bump', text: 'one patch (bump)' },
-    { value: 'teapot', text: 'the teapot (32 patches)' },
-  ], state.model, (value) => commit({ model: value as ModelChoice }, true), ctx.signal);
+  const modelSelect = addSelect(
+    root,
+    'Model',
+    [
+      { value: 'bump', text: 'one patch (bump)' },
+      { value: 'teapot', text: 'the teapot (32 patches)' },
+    ],
+    state.model,
+    (value) => commit({ model: value as ModelChoice }, true),
+    ctx.signal,
+  );
   const stitchBox = addCheckbox(root, 'Stitch T-junctions', state.stitch, (on) => commit({ stitch: on }), ctx.signal);
-  const toleranceRange = addRange(root, 'Tolerance', { min: 0.01, max: 0.3, step: 0.01 }, state.tolerance, (value) => commit({ tolerance: value }, true), ctx.signal);
-  const zoomRange = addRange(root, 'Magnify ×', { min: 2, max: 40, step: 1 }, state.zoom, (value) => commit({ zoom: value }), ctx.signal);
+  const toleranceRange = addRange(
+    root,
+    'Tolerance',
+    { min: 0.01, max: 0.3, step: 0.01 },
+    state.tolerance,
+    (value) => commit({ tolerance: value }, true),
+    ctx.signal,
+  );
+  const zoomRange = addRange(
+    root,
+    'Magnify ×',
+    { min: 2, max: 40, step: 1 },
+    state.zoom,
+    (value) => commit({ zoom: value }),
+    ctx.signal,
+  );
   const setTriangles = addStat(root, 'Triangles', 'triangles');
   const setOpen = addStat(root, 'Edges used once', 'open-edges');
   const setCracks = addStat(root, 'Crack edges', 'crack-edges');
@@ -177,13 +237,20 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     // Counted by the core's crack report on exactly the mesh that is uploaded below.
     const { openEdges: open, crackEdges: cracks } = findCracks(model.patches, mesh);
     setSurfaceGeometry(surface, mesh);
-    shown = { mesh, patchCount: model.patches.length, name: `${state.model}-adaptive-${state.stitch ? 'stitched' : 'unstitched'}` };
+    shown = {
+      mesh,
+      patchCount: model.patches.length,
+      name: `${state.model}-adaptive-${state.stitch ? 'stitched' : 'unstitched'}`,
+    };
     setThickSegments(wire, meshEdgePairs(mesh));
     setThickSegments(crackLines, edgePairs(mesh, cracks));
     const holeGaps = gapsOf(mesh, cracks);
     holes.geometry.dispose();
     holes.geometry = new BufferGeometry();
-    holes.geometry.setAttribute('position', new BufferAttribute(Float32Array.from(holeGaps.flatMap((g) => g.triangle)), 3));
+    holes.geometry.setAttribute(
+      'position',
+      new BufferAttribute(Float32Array.from(holeGaps.flatMap((g) => g.triangle)), 3),
+    );
     root.dataset.stitch = String(state.stitch);
     root.dataset.triangles = String(mesh.indices.length / 3);
     root.dataset.openEdges = String(open.length);
@@ -200,7 +267,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       framedModel = state.model;
       // Focus the inset on the longest crack edge of the unstitched mesh (the widest gap), so
       // switching stitching on shows the same place closed.
-      const unstitched = state.stitch ? tessellateAdaptive(model.patches, { tolerance: state.tolerance, stitch: false }).mesh : mesh;
+      const unstitched = state.stitch
+        ? tessellateAdaptive(model.patches, { tolerance: state.tolerance, stitch: false }).mesh
+        : mesh;
       const gaps = state.stitch ? findCracks(model.patches, unstitched).crackEdges : cracks;
       const widest = widestGap(gapsOf(unstitched, gaps), stage.camera.position);
       if (widest) {
@@ -210,7 +279,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       gapWidth = widest?.width ?? 0;
       if (!widest) focus.copy(stage.orbit.target);
     }
-    setWidest(state.stitch ? `0 (${gapWidth.toPrecision(2)} without stitching)` : `${gapWidth.toPrecision(2)} (tolerance ${state.tolerance.toFixed(2)})`);
+    setWidest(
+      state.stitch
+        ? `0 (${gapWidth.toPrecision(2)} without stitching)`
+        : `${gapWidth.toPrecision(2)} (tolerance ${state.tolerance.toFixed(2)})`,
+    );
     modelSelect.value = state.model;
     stitchBox.checked = state.stitch;
     toleranceRange.input.value = String(state.tolerance);
@@ -224,7 +297,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
    * The magnified view's rectangle, drawn in the main view around its centre (facing the camera),
    * and never smaller than MIN_FRAME_PX on screen, so the place stays visible at high zoom.
    */
-  const right = new Vector3(), up = new Vector3(), corner = new Vector3();
+  const right = new Vector3(),
+    up = new Vector3(),
+    corner = new Vector3();
   function placeInsetFrame(distance: number, mainHeightPx: number): void {
     let halfHeight = distance * Math.tan((inset.fov * Math.PI) / 360);
     const mainDistance = stage.camera.position.distanceTo(focus);
@@ -234,10 +309,16 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     right.setFromMatrixColumn(inset.matrixWorld, 0);
     up.setFromMatrixColumn(inset.matrixWorld, 1);
     const at = (sx: number, sy: number): number[] => {
-      corner.copy(focus).addScaledVector(right, sx * halfWidth).addScaledVector(up, sy * halfHeight);
+      corner
+        .copy(focus)
+        .addScaledVector(right, sx * halfWidth)
+        .addScaledVector(up, sy * halfHeight);
       return [corner.x, corner.y, corner.z];
     };
-    const a = at(-1, -1), b = at(1, -1), c = at(1, 1), d = at(-1, 1);
+    const a = at(-1, -1),
+      b = at(1, -1),
+      c = at(1, 1),
+      d = at(-1, 1);
     setThickSegments(insetFrame, [...a, ...b, ...b, ...c, ...c, ...d, ...d, ...a]);
     // Above the frame's top edge, short enough to stay inside the view near its right border.
     insetLabel.position.set((c[0]! + d[0]!) / 2, (c[1]! + d[1]!) / 2, (c[2]! + d[2]!) / 2);

@@ -119,7 +119,15 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   });
   stage.scene.add(surface, net.group);
   for (const layer of layers) {
-    stage.scene.add(layer.polygon, layer.curve, layer.levels, layer.gathered, layer.onSurface, layer.result, layer.resultLabel);
+    stage.scene.add(
+      layer.polygon,
+      layer.curve,
+      layer.levels,
+      layer.gathered,
+      layer.onSurface,
+      layer.result,
+      layer.resultLabel,
+    );
     stage.scene.add(...layer.dots, ...layer.dotLabels);
   }
 
@@ -161,16 +169,30 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     ctx.signal,
   );
-  const sRange = addRange(ctx.controls, 's', { min: 0, max: 1, step: 0.01 }, state.s, (value) => {
-    state = { ...state, s: value };
-    ctx.setParams({ s: value });
-    draw();
-  }, ctx.signal);
-  const tRange = addRange(ctx.controls, 't', { min: 0, max: 1, step: 0.01 }, state.t, (value) => {
-    state = { ...state, t: value };
-    ctx.setParams({ t: value });
-    draw();
-  }, ctx.signal);
+  const sRange = addRange(
+    ctx.controls,
+    's',
+    { min: 0, max: 1, step: 0.01 },
+    state.s,
+    (value) => {
+      state = { ...state, s: value };
+      ctx.setParams({ s: value });
+      draw();
+    },
+    ctx.signal,
+  );
+  const tRange = addRange(
+    ctx.controls,
+    't',
+    { min: 0, max: 1, step: 0.01 },
+    state.t,
+    (value) => {
+      state = { ...state, t: value };
+      ctx.setParams({ t: value });
+      draw();
+    },
+    ctx.signal,
+  );
   const setRowsFirst = addStat(ctx.controls, 'Rows first', 'x-rows-first');
   const setColumnsFirst = addStat(ctx.controls, 'Columns first', 'x-columns-first');
   const setDistance = addStat(ctx.controls, 'Distance between them', 'distance');
@@ -252,9 +274,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         );
       }
       if (active?.kind === 'point') {
-        words.push(`de Casteljau at ${across} = ${u[across].toFixed(2)} on that curve lands on the surface point x(s, t).`);
+        words.push(
+          `de Casteljau at ${across} = ${u[across].toFixed(2)} on that curve lands on the surface point x(s, t).`,
+        );
       }
-      const result = dir === 's' ? evaluatePatch(patch, state.s, state.t, point) : evaluatePatchTThenS(patch, state.s, state.t, point);
+      const result =
+        dir === 's'
+          ? evaluatePatch(patch, state.s, state.t, point)
+          : evaluatePatchTThenS(patch, state.s, state.t, point);
       layer.result.visible = layer.resultLabel.visible = finished;
       place(layer.result, result);
       layer.result.scale.setScalar(dotRadius * (dir === 's' ? 1.6 : 1.15));
@@ -277,7 +304,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setColumnsFirst(fmtPoint(other));
     const distance = Math.hypot(point[0]! - other[0]!, point[1]! - other[1]!, point[2]! - other[2]!);
     setDistance(distance === 0 ? '0 (bit for bit the same)' : `${distance.toExponential(1)} (rounding only)`);
-    for (const layer of layers) setLabelText(layer.resultLabel, layer.dir === 's' ? 'x (rows first)' : 'x (columns first)');
+    for (const layer of layers)
+      setLabelText(layer.resultLabel, layer.dir === 's' ? 'x (rows first)' : 'x (columns first)');
 
     orderSelect.value = state.order;
     sRange.input.value = String(state.s);

@@ -9,7 +9,12 @@
 import { BufferAttribute, BufferGeometry, DoubleSide, Group, Mesh, MeshBasicMaterial } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
-import { createPatch, evaluatePatch, subPatchControlPoints, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
+import {
+  createPatch,
+  evaluatePatch,
+  subPatchControlPoints,
+  type BezierPatch,
+} from '../../tess/patches/bezier-patch.ts';
 import { convexHull, hullVolume, isInsideHull, type ConvexHull } from '../../tess/core/convex-hull.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
@@ -27,10 +32,25 @@ export type HullSplit = (typeof HULL_SPLITS)[number];
 /** The (s, t) rectangles [s0, s1, t0, t1] a split leaves. */
 export function hullPieces(split: HullSplit): [number, number, number, number][] {
   switch (split) {
-    case 's': return [[0, 0.5, 0, 1], [0.5, 1, 0, 1]];
-    case 't': return [[0, 1, 0, 0.5], [0, 1, 0.5, 1]];
-    case 'both': return [[0, 0.5, 0, 0.5], [0.5, 1, 0, 0.5], [0, 0.5, 0.5, 1], [0.5, 1, 0.5, 1]];
-    default: return [[0, 1, 0, 1]];
+    case 's':
+      return [
+        [0, 0.5, 0, 1],
+        [0.5, 1, 0, 1],
+      ];
+    case 't':
+      return [
+        [0, 1, 0, 0.5],
+        [0, 1, 0.5, 1],
+      ];
+    case 'both':
+      return [
+        [0, 0.5, 0, 0.5],
+        [0.5, 1, 0, 0.5],
+        [0, 0.5, 0.5, 1],
+        [0.5, 1, 0.5, 1],
+      ];
+    default:
+      return [[0, 1, 0, 1]];
   }
 }
 
@@ -52,7 +72,10 @@ export function splitHulls(patch: BezierPatch, split: HullSplit): HullPiece[] {
 }
 
 /** One hull drawn: translucent faces and each edge once. */
-function createHullShape(color: number): { group: Group; set(points: ArrayLike<number>, hull: ConvexHull | null): void } {
+function createHullShape(color: number): {
+  group: Group;
+  set(points: ArrayLike<number>, hull: ConvexHull | null): void;
+} {
   const faces = new Mesh(
     new BufferGeometry(),
     new MeshBasicMaterial({ color, transparent: true, opacity: 0.18, side: DoubleSide, depthWrite: false }),
@@ -71,7 +94,8 @@ function createHullShape(color: number): { group: Group; set(points: ArrayLike<n
       triangles.forEach((v, k) => positions.set([p[v * 3]!, p[v * 3 + 1]!, p[v * 3 + 2]!], k * 3));
       for (let k = 0; k < triangles.length; k += 3) {
         for (let e = 0; e < 3; e++) {
-          const a = triangles[k + e]!, b = triangles[k + ((e + 1) % 3)]!;
+          const a = triangles[k + e]!,
+            b = triangles[k + ((e + 1) % 3)]!;
           const key = a < b ? `${a},${b}` : `${b},${a}`;
           if (seen.has(key)) continue;
           seen.add(key);
@@ -92,7 +116,9 @@ const PIECE_COLOURS = [PALETTE.orange, PALETTE.blue, PALETTE.green, PALETTE.verm
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
   let showHull = Boolean(initial.hull);
-  let split = (HULL_SPLITS as readonly string[]).includes(String(initial.split)) ? (String(initial.split) as HullSplit) : 'none';
+  let split = (HULL_SPLITS as readonly string[]).includes(String(initial.split))
+    ? (String(initial.split) as HullSplit)
+    : 'none';
   let patch: BezierPatch | null = null;
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
@@ -108,12 +134,18 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const { editor, resize, render, dispose, mainBounds } = createFullViewPatchEditor(ctx, stage, initial, (p) => {
     if (ready) show(p);
   });
-  const hullBox = addCheckbox(ctx.controls, 'Show the hull', showHull, (on) => {
-    showHull = on;
-    ctx.setParams({ hull: on });
-    hulls.visible = on;
-    ctx.requestRender();
-  }, ctx.signal);
+  const hullBox = addCheckbox(
+    ctx.controls,
+    'Show the hull',
+    showHull,
+    (on) => {
+      showHull = on;
+      ctx.setParams({ hull: on });
+      hulls.visible = on;
+      ctx.requestRender();
+    },
+    ctx.signal,
+  );
   const splitMenu = addSelect(
     ctx.controls,
     'Split',
@@ -152,10 +184,15 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     let scale = 0;
     for (const v of next.points) scale = Math.max(scale, Math.abs(v));
     const tolerance = 1e-6 * Math.max(1, scale);
-    let inside = 0, total = 0;
+    let inside = 0,
+      total = 0;
     for (const piece of pieces.length > 0 ? pieces : [whole]) {
-      const P = pieces.length > 0 ? tessellateUniform([createPatch(3, 3, piece.points)], CHECK_SEGMENTS / 2).positions : mesh.positions;
-      for (let v = 0; v < P.length; v += 3) if (isInsideHull(piece.hull, P[v]!, P[v + 1]!, P[v + 2]!, tolerance)) inside++;
+      const P =
+        pieces.length > 0
+          ? tessellateUniform([createPatch(3, 3, piece.points)], CHECK_SEGMENTS / 2).positions
+          : mesh.positions;
+      for (let v = 0; v < P.length; v += 3)
+        if (isInsideHull(piece.hull, P[v]!, P[v + 1]!, P[v + 2]!, tolerance)) inside++;
       total += P.length / 3;
     }
     setInside(`${inside} of ${total}${pieces.length > 0 ? ' (each piece in its own hull)' : ''}`);
@@ -165,7 +202,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         ? `${whole.room.toFixed(2)} (the hull's volume)`
         : `${room.toFixed(2)} in ${pieces.length} hulls, ${whole.room > 0 ? Math.round((100 * room) / whole.room) : 0}% of the whole hull's ${whole.room.toFixed(2)}`,
     );
-    setHull(whole.hull.kind === 'solid' ? `a solid with ${whole.hull.triangles.length / 3} triangular faces` : `${whole.hull.kind} (the control points lie in a ${whole.hull.kind === 'flat' ? 'plane' : 'line'})`);
+    setHull(
+      whole.hull.kind === 'solid'
+        ? `a solid with ${whole.hull.triangles.length / 3} triangular faces`
+        : `${whole.hull.kind} (the control points lie in a ${whole.hull.kind === 'flat' ? 'plane' : 'line'})`,
+    );
     ctx.requestRender();
   }
 
@@ -176,7 +217,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     update(params) {
       showHull = Boolean(params.hull);
       hullBox.checked = showHull;
-      split = (HULL_SPLITS as readonly string[]).includes(String(params.split)) ? (String(params.split) as HullSplit) : 'none';
+      split = (HULL_SPLITS as readonly string[]).includes(String(params.split))
+        ? (String(params.split) as HullSplit)
+        : 'none';
       splitMenu.value = split;
       // Redraws through the editor's change callback (show).
       editor.update(String(params.preset), params.points as readonly number[], Number(params.selected));
@@ -191,11 +234,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 /** Segment pairs along the cut curves (s = ½ and / or t = ½) on the surface. */
 function cutPairs(patch: BezierPatch, split: HullSplit): number[] {
   const pairs: number[] = [];
-  const a = new Float64Array(3), b = new Float64Array(3);
+  const a = new Float64Array(3),
+    b = new Float64Array(3);
   const samples = 32;
   for (const along of split === 'both' ? ['s', 't'] : split === 'none' ? [] : [split]) {
     for (let k = 0; k < samples; k++) {
-      const u0 = k / samples, u1 = (k + 1) / samples;
+      const u0 = k / samples,
+        u1 = (k + 1) / samples;
       if (along === 's') {
         evaluatePatch(patch, 0.5, u0, a);
         evaluatePatch(patch, 0.5, u1, b);

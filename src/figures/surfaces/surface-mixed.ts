@@ -39,7 +39,12 @@ interface State {
 }
 
 function stateFrom(params: ParamValues): State {
-  return { model: params.model as ModelChoice, pixels: Number(params.pixels), dice: Number(params.dice), view: params.view as ViewChoice };
+  return {
+    model: params.model as ModelChoice,
+    pixels: Number(params.pixels),
+    dice: Number(params.dice),
+    view: params.view as ViewChoice,
+  };
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
@@ -53,23 +58,52 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const root = document.createElement('div');
   root.className = 'surface-cracks surface-mixed';
   ctx.controls.append(root);
-  const modelSelect = addSelect(root, 'Model', [
-    { value: 'bump', text: 'one patch (bump)' },
-    { value: 'teapot', text: 'the teapot (32 patches)' },
-  ], state.model, (value) => commit({ model: value as ModelChoice }, true), ctx.signal);
-  const pixelsRange = addRange(root, 'Subpatch size (pixels)', { min: 10, max: 200, step: 5 }, state.pixels, (value) => commit({ pixels: value }), ctx.signal);
-  const diceRange = addRange(root, 'Dice rate K', { min: 1, max: 16, step: 1 }, state.dice, (value) => commit({ dice: value }), ctx.signal);
-  const viewSelect = addSelect(root, 'Camera', [
-    { value: 'front', text: 'from the front' },
-    { value: 'spout', text: 'close to the spout' },
-  ], state.view, (value) => commit({ view: value as ViewChoice }, true), ctx.signal);
+  const modelSelect = addSelect(
+    root,
+    'Model',
+    [
+      { value: 'bump', text: 'one patch (bump)' },
+      { value: 'teapot', text: 'the teapot (32 patches)' },
+    ],
+    state.model,
+    (value) => commit({ model: value as ModelChoice }, true),
+    ctx.signal,
+  );
+  const pixelsRange = addRange(
+    root,
+    'Subpatch size (pixels)',
+    { min: 10, max: 200, step: 5 },
+    state.pixels,
+    (value) => commit({ pixels: value }),
+    ctx.signal,
+  );
+  const diceRange = addRange(
+    root,
+    'Dice rate K',
+    { min: 1, max: 16, step: 1 },
+    state.dice,
+    (value) => commit({ dice: value }),
+    ctx.signal,
+  );
+  const viewSelect = addSelect(
+    root,
+    'Camera',
+    [
+      { value: 'front', text: 'from the front' },
+      { value: 'spout', text: 'close to the spout' },
+    ],
+    state.view,
+    (value) => commit({ view: value as ViewChoice }, true),
+    ctx.signal,
+  );
   const setSubpatches = addStat(root, 'Subpatches', 'subpatches');
   const setNearFar = addStat(root, 'Near against far', 'near-far');
   const setTriangles = addStat(root, 'Triangles', 'triangles');
   const setTriangleSize = addStat(root, 'Triangle size on screen', 'triangle-pixels');
   const note = document.createElement('p');
   note.className = 'surface-caption';
-  note.textContent = 'Thick lines: subpatch borders (colours only tell neighbours apart). Thin lines: the K × K dicing grid. Orbit or zoom, and the split follows the camera once it stops.';
+  note.textContent =
+    'Thick lines: subpatch borders (colours only tell neighbours apart). Thin lines: the K × K dicing grid. Orbit or zoom, and the split follows the camera once it stops.';
   root.append(note);
 
   function commit(change: Partial<State>, reframe = false): void {
@@ -136,7 +170,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       },
     });
     setSurfaceGeometry(surface, result.mesh);
-    shown = { mesh: result.mesh, patchCount: model.patches.length, name: `${state.model}-mixed-${state.pixels}px-k${state.dice}` };
+    shown = {
+      mesh: result.mesh,
+      patchCount: model.patches.length,
+      name: `${state.model}-mixed-${state.pixels}px-k${state.dice}`,
+    };
     setThickSegments(grid, result.mesh.indices.length / 3 <= MAX_GRID_TRIANGLES ? meshEdgePairs(result.mesh) : []);
     borders.forEach((line, k) => setThickSegments(line, bordersBySlot[k]!));
     const triangles = result.mesh.indices.length / 3;
@@ -145,15 +183,20 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.report?.({ triangles, subpatches: result.report.subpatches });
     setSubpatches(String(result.report.subpatches));
     if (state.model === 'teapot') {
-      const [spout, handle] = [TEAPOT_PARTS.spout, TEAPOT_PARTS.handle].map(([from, to]) => perPatch.slice(from, to).reduce((a, b) => a + b, 0));
+      const [spout, handle] = [TEAPOT_PARTS.spout, TEAPOT_PARTS.handle].map(([from, to]) =>
+        perPatch.slice(from, to).reduce((a, b) => a + b, 0),
+      );
       root.dataset.spout = String(spout);
       root.dataset.handle = String(handle);
       setNearFar(`spout ${spout} subpatches, handle ${handle} (four patches each)`);
     } else {
       setNearFar('one patch: choose the teapot');
     }
-    const capped = result.report.sizeCapHits > 0 ? `; capped at ${MAX_TRIANGLES} here, so some subpatches stay bigger` : '';
-    setTriangles(`${triangles} (${result.report.subpatches} × ${state.dice} × ${state.dice} × 2, plus stitching${capped})`);
+    const capped =
+      result.report.sizeCapHits > 0 ? `; capped at ${MAX_TRIANGLES} here, so some subpatches stay bigger` : '';
+    setTriangles(
+      `${triangles} (${result.report.subpatches} × ${state.dice} × ${state.dice} × 2, plus stitching${capped})`,
+    );
     setTriangleSize(`about ${(state.pixels / state.dice).toFixed(1)} px or less`);
     modelSelect.value = state.model;
     pixelsRange.input.value = String(state.pixels);

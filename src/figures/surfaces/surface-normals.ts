@@ -7,7 +7,13 @@
 import { Mesh, MeshLambertMaterial, DoubleSide, Raycaster, Vector2, Vector3 } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
-import { createPatchDerivatives, evaluatePatchDerivatives, patchExtent, patchNormal, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
+import {
+  createPatchDerivatives,
+  evaluatePatchDerivatives,
+  patchExtent,
+  patchNormal,
+  type BezierPatch,
+} from '../../tess/patches/bezier-patch.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
@@ -76,9 +82,30 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     (value) => commit({ model: value as ModelChoice }, true),
     ctx.signal,
   );
-  const patchRange = addRange(ctx.controls, 'Teapot patch', { min: 0, max: teapot.patches.length - 1, step: 1 }, state.patch, (value) => commit({ patch: value }, true), ctx.signal);
-  const sRange = addRange(ctx.controls, 's', { min: 0, max: 1, step: 0.01 }, state.s, (value) => commit({ s: value }), ctx.signal);
-  const tRange = addRange(ctx.controls, 't', { min: 0, max: 1, step: 0.01 }, state.t, (value) => commit({ t: value }), ctx.signal);
+  const patchRange = addRange(
+    ctx.controls,
+    'Teapot patch',
+    { min: 0, max: teapot.patches.length - 1, step: 1 },
+    state.patch,
+    (value) => commit({ patch: value }, true),
+    ctx.signal,
+  );
+  const sRange = addRange(
+    ctx.controls,
+    's',
+    { min: 0, max: 1, step: 0.01 },
+    state.s,
+    (value) => commit({ s: value }),
+    ctx.signal,
+  );
+  const tRange = addRange(
+    ctx.controls,
+    't',
+    { min: 0, max: 1, step: 0.01 },
+    state.t,
+    (value) => commit({ t: value }),
+    ctx.signal,
+  );
   const setTangents = addStat(ctx.controls, 'Tangent lengths', 'tangents');
   const setCross = addStat(ctx.controls, '|∂x/∂s × ∂x/∂t|', 'cross');
   const setNormal = addStat(ctx.controls, 'Normal n', 'normal');
@@ -98,7 +125,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     'keydown',
     (event) => {
       const step = event.shiftKey ? KEY_STEP / 4 : KEY_STEP;
-      const moves: Record<string, [number, number]> = { ArrowLeft: [-step, 0], ArrowRight: [step, 0], ArrowUp: [0, step], ArrowDown: [0, -step] };
+      const moves: Record<string, [number, number]> = {
+        ArrowLeft: [-step, 0],
+        ArrowRight: [step, 0],
+        ArrowUp: [0, step],
+        ArrowDown: [0, -step],
+      };
       const move = moves[event.key];
       if (!move) return;
       event.preventDefault();
@@ -156,7 +188,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     if (context.visible) {
       // Every other patch of the teapot, so the chosen one is never hidden under its own copy.
       context.geometry.dispose();
-      context.geometry = meshToGeometry(tessellateUniform(teapot.patches.filter((other) => other !== patch), 12));
+      context.geometry = meshToGeometry(
+        tessellateUniform(
+          teapot.patches.filter((other) => other !== patch),
+          12,
+        ),
+      );
     }
     const material = surface.material as MeshLambertMaterial;
     material.color.setHex(state.model === 'teapot' ? PALETTE.skyBlue : ROLE.surface);
@@ -171,7 +208,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const dt = d.dt;
     const lenS = Math.hypot(ds[0]!, ds[1]!, ds[2]!);
     const lenT = Math.hypot(dt[0]!, dt[1]!, dt[2]!);
-    const cross = [ds[1]! * dt[2]! - ds[2]! * dt[1]!, ds[2]! * dt[0]! - ds[0]! * dt[2]!, ds[0]! * dt[1]! - ds[1]! * dt[0]!];
+    const cross = [
+      ds[1]! * dt[2]! - ds[2]! * dt[1]!,
+      ds[2]! * dt[0]! - ds[0]! * dt[2]!,
+      ds[0]! * dt[1]! - ds[1]! * dt[0]!,
+    ];
     const crossLength = Math.hypot(cross[0]!, cross[1]!, cross[2]!);
     // Arrows keep the tangents' true proportions; the longer one is drawn 0.35 of the patch size.
     const scale = (0.35 * extent) / Math.max(lenS, lenT, 1e-12);
@@ -193,7 +234,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setTangents(`|∂x/∂s| = ${lenS.toFixed(3)}, |∂x/∂t| = ${lenT.toFixed(3)}`);
     const pole = crossLength <= 1e-10 * extent * extent;
     setCross(pole ? `${crossLength.toExponential(1)} (zero up to rounding)` : crossLength.toFixed(3));
-    setNormal(`(${normal[0]!.toFixed(3)}, ${normal[1]!.toFixed(3)}, ${normal[2]!.toFixed(3)}), length ${Math.hypot(normal[0]!, normal[1]!, normal[2]!).toFixed(3)}`);
+    setNormal(
+      `(${normal[0]!.toFixed(3)}, ${normal[1]!.toFixed(3)}, ${normal[2]!.toFixed(3)}), length ${Math.hypot(normal[0]!, normal[1]!, normal[2]!).toFixed(3)}`,
+    );
     const vanished = lenT <= lenS ? '∂x/∂t' : '∂x/∂s';
     rule.dataset.pole = String(pole);
     rule.textContent = pole
@@ -209,7 +252,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     sRange.output.textContent = state.s.toFixed(2);
     tRange.input.value = String(state.t);
     tRange.output.textContent = state.t.toFixed(2);
-    handle.setAttribute('aria-label', `Point at s ${state.s.toFixed(2)}, t ${state.t.toFixed(2)}. Arrow keys move it; Shift for small steps.`);
+    handle.setAttribute(
+      'aria-label',
+      `Point at s ${state.s.toFixed(2)}, t ${state.t.toFixed(2)}. Arrow keys move it; Shift for small steps.`,
+    );
     ctx.requestRender();
   }
 
@@ -233,7 +279,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   return {
     update(params) {
       const next = stateFrom(params);
-      const again = next.model !== state.model || next.patch !== state.patch || next.preset !== state.preset || next.points.join() !== state.points.join();
+      const again =
+        next.model !== state.model ||
+        next.patch !== state.patch ||
+        next.preset !== state.preset ||
+        next.points.join() !== state.points.join();
       state = next;
       if (again) rebuild();
       draw();

@@ -6,7 +6,17 @@
  * needed (error ≤ tolerance/4: a grid twice as coarse there would still pass, since the error of a
  * smooth surface shrinks with the square of the triangle size).
  */
-import { BufferAttribute, BufferGeometry, DoubleSide, Mesh, MeshBasicMaterial, MeshLambertMaterial, OrthographicCamera, Scene, Color } from 'three';
+import {
+  BufferAttribute,
+  BufferGeometry,
+  DoubleSide,
+  Mesh,
+  MeshBasicMaterial,
+  MeshLambertMaterial,
+  OrthographicCamera,
+  Scene,
+  Color,
+} from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
@@ -25,7 +35,11 @@ import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE, cssColor } from '../../view/palette.ts';
 
 export type Verdict = 'coarse' | 'fine' | 'wasted';
-const VERDICT_COLOUR: Record<Verdict, number> = { coarse: PALETTE.vermillion, fine: PALETTE.skyBlue, wasted: PALETTE.yellow };
+const VERDICT_COLOUR: Record<Verdict, number> = {
+  coarse: PALETTE.vermillion,
+  fine: PALETTE.skyBlue,
+  wasted: PALETTE.yellow,
+};
 const NEUTRAL = ROLE.surface;
 /** Select value shown when a step gives its own 48 control point coordinates. */
 const CUSTOM = 'custom';
@@ -55,7 +69,11 @@ function verdictOf(error: number, tolerance: number): Verdict {
 }
 
 /** The grid the figure draws and each triangle's verdict by its measured error (what the counts show). */
-export function uniformVerdicts(patch: BezierPatch, n: number, tolerance: number): { mesh: CoreMesh; maxError: number; verdicts: Verdict[] } {
+export function uniformVerdicts(
+  patch: BezierPatch,
+  n: number,
+  tolerance: number,
+): { mesh: CoreMesh; maxError: number; verdicts: Verdict[] } {
   const mesh = tessellateUniform([patch], n);
   const report = measureSurfaceError([patch], mesh, { samplesPerEdge: 8 });
   return { mesh, maxError: report.maxError, verdicts: Array.from(report.triangleMax, (e) => verdictOf(e, tolerance)) };
@@ -89,9 +107,11 @@ function colouredTriangles(mesh: CoreMesh, colours: readonly number[], flat: boo
 /** The edges of the given triangles, as segment pairs (in space or in (s, t)). */
 function triangleOutlines(mesh: CoreMesh, which: readonly number[], flat: boolean): number[] {
   const pairs: number[] = [];
-  const at = (v: number): number[] => (flat ? [mesh.params[v * 2]!, mesh.params[v * 2 + 1]!, 0.01] : Array.from(mesh.positions.subarray(v * 3, v * 3 + 3)));
+  const at = (v: number): number[] =>
+    flat ? [mesh.params[v * 2]!, mesh.params[v * 2 + 1]!, 0.01] : Array.from(mesh.positions.subarray(v * 3, v * 3 + 3));
   for (const k of which) {
-    for (let e = 0; e < 3; e++) pairs.push(...at(mesh.indices[k * 3 + e]!), ...at(mesh.indices[k * 3 + ((e + 1) % 3)]!));
+    for (let e = 0; e < 3; e++)
+      pairs.push(...at(mesh.indices[k * 3 + e]!), ...at(mesh.indices[k * 3 + ((e + 1) % 3)]!));
   }
   return pairs;
 }
@@ -103,7 +123,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const stage = createPatchStage(ctx);
   const surface = new Mesh(
     new BufferGeometry(),
-    new MeshLambertMaterial({ vertexColors: true, side: DoubleSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 }),
+    new MeshLambertMaterial({
+      vertexColors: true,
+      side: DoubleSide,
+      polygonOffset: true,
+      polygonOffsetFactor: 1,
+      polygonOffsetUnits: 1,
+    }),
   );
   const wire = createThickSegments([], { color: ROLE.wire, width: 1.2 });
   const coarseOutline = createThickSegments([], { color: PALETTE.black, width: 3.5 });
@@ -117,7 +143,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const squareWire = createThickSegments([], { color: ROLE.wire, width: 1 });
   const squareCoarse = createThickSegments([], { color: PALETTE.black, width: 3 });
   squareScene.add(squareCells, squareWire, squareCoarse);
-  for (const [text, x, y] of [['s →', 0.5, -0.07], ['t ↑', -0.09, 0.5]] as const) {
+  for (const [text, x, y] of [
+    ['s →', 0.5, -0.07],
+    ['t ↑', -0.09, 0.5],
+  ] as const) {
     const label = createLabel(text);
     label.position.set(x, y, 0);
     squareScene.add(label);
@@ -128,16 +157,39 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const presetSelect = addSelect(
     ctx.controls,
     'Patch',
-    [...PATCH_PRESETS.map((name) => ({ value: name, text: PRESET_TITLES[name] })), { value: CUSTOM, text: 'the lesson’s own control points' }],
+    [
+      ...PATCH_PRESETS.map((name) => ({ value: name, text: PRESET_TITLES[name] })),
+      { value: CUSTOM, text: 'the lesson’s own control points' },
+    ],
     state.preset,
     (value) => {
       if (value !== CUSTOM) commit({ preset: value, points: PRESET_POINTS }, true);
     },
     ctx.signal,
   );
-  const nRange = addRange(ctx.controls, 'Grid n', { min: 1, max: 48, step: 1 }, state.n, (value) => commit({ n: value }), ctx.signal);
-  const toleranceRange = addRange(ctx.controls, 'Tolerance', { min: 0.002, max: 0.2, step: 0.002 }, state.tolerance, (value) => commit({ tolerance: value }), ctx.signal);
-  const colourBox = addCheckbox(ctx.controls, 'Colour by error', state.colour, (on) => commit({ colour: on }), ctx.signal);
+  const nRange = addRange(
+    ctx.controls,
+    'Grid n',
+    { min: 1, max: 48, step: 1 },
+    state.n,
+    (value) => commit({ n: value }),
+    ctx.signal,
+  );
+  const toleranceRange = addRange(
+    ctx.controls,
+    'Tolerance',
+    { min: 0.002, max: 0.2, step: 0.002 },
+    state.tolerance,
+    (value) => commit({ tolerance: value }),
+    ctx.signal,
+  );
+  const colourBox = addCheckbox(
+    ctx.controls,
+    'Colour by error',
+    state.colour,
+    (on) => commit({ colour: on }),
+    ctx.signal,
+  );
   const setTriangles = addStat(ctx.controls, 'Triangles', 'triangles');
   const setMaxError = addStat(ctx.controls, 'Largest error', 'max-error');
   const setCoarse = addStat(ctx.controls, 'Too coarse', 'too-coarse');
@@ -166,7 +218,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     squareCells.geometry = colouredTriangles(mesh, colours, true);
     setThickSegments(wire, meshEdgePairs(mesh));
     setThickSegments(coarseOutline, state.colour ? triangleOutlines(mesh, coarse, false) : []);
-    setThickSegments(squareWire, triangleOutlines(mesh, verdicts.map((_, k) => k), true));
+    setThickSegments(
+      squareWire,
+      triangleOutlines(
+        mesh,
+        verdicts.map((_, k) => k),
+        true,
+      ),
+    );
     setThickSegments(squareCoarse, state.colour ? triangleOutlines(mesh, coarse, true) : []);
 
     const count = (v: Verdict): number => verdicts.filter((x) => x === v).length;
@@ -214,7 +273,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   rebuild(true);
 
   return {
-    exportMesh: () => (shownMesh ? { mesh: shownMesh, patchCount: 1, name: `${state.preset}-uniform-${state.n}` } : null),
+    exportMesh: () =>
+      shownMesh ? { mesh: shownMesh, patchCount: 1, name: `${state.preset}-uniform-${state.n}` } : null,
     update(params) {
       const next = stateFrom(params);
       const reframe = next.preset !== state.preset || next.points.join() !== state.points.join();

@@ -48,20 +48,32 @@ export interface ErrorChart {
   dispose(): void;
 }
 
-function svgElement<K extends keyof SVGElementTagNameMap>(name: K, attributes: Record<string, string | number>): SVGElementTagNameMap[K] {
+function svgElement<K extends keyof SVGElementTagNameMap>(
+  name: K,
+  attributes: Record<string, string | number>,
+): SVGElementTagNameMap[K] {
   const element = document.createElementNS(SVG, name);
   for (const [key, value] of Object.entries(attributes)) element.setAttribute(key, String(value));
   return element;
 }
 
-function markerAt(shape: SeriesStyle['marker'], x: number, y: number, r: number, attributes: Record<string, string | number>): SVGElement {
+function markerAt(
+  shape: SeriesStyle['marker'],
+  x: number,
+  y: number,
+  r: number,
+  attributes: Record<string, string | number>,
+): SVGElement {
   switch (shape) {
     case 'circle':
       return svgElement('circle', { cx: x, cy: y, r, ...attributes });
     case 'square':
       return svgElement('rect', { x: x - r * 0.9, y: y - r * 0.9, width: r * 1.8, height: r * 1.8, ...attributes });
     case 'triangle':
-      return svgElement('polygon', { points: `${x},${y - r * 1.15} ${x + r},${y + r * 0.7} ${x - r},${y + r * 0.7}`, ...attributes });
+      return svgElement('polygon', {
+        points: `${x},${y - r * 1.15} ${x + r},${y + r * 0.7} ${x - r},${y + r * 0.7}`,
+        ...attributes,
+      });
   }
 }
 
@@ -98,7 +110,17 @@ function legendEntry(style: SeriesStyle): HTMLElement {
   entry.className = 'chart-key';
   entry.append(
     keySvg((svg) => {
-      svg.append(svgElement('line', { x1: 0, x2: 24, y1: 7, y2: 7, stroke: style.color, 'stroke-width': 2.5, 'stroke-dasharray': style.dash }));
+      svg.append(
+        svgElement('line', {
+          x1: 0,
+          x2: 24,
+          y1: 7,
+          y2: 7,
+          stroke: style.color,
+          'stroke-width': 2.5,
+          'stroke-dasharray': style.dash,
+        }),
+      );
       svg.append(markerAt(style.marker, 12, 7, 4.5, { fill: style.color }));
     }),
     style.name,
@@ -119,7 +141,12 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
   for (const mode of Object.keys(SERIES_STYLE) as WorkbenchMode[]) caption.append(legendEntry(SERIES_STYLE[mode]));
   const ringKey = document.createElement('span');
   ringKey.className = 'chart-key';
-  ringKey.append(keySvg((svg) => svg.append(svgElement('circle', { cx: 12, cy: 7, r: 5.5, fill: 'none', stroke: '#000', 'stroke-width': 1.8 }))), 'now');
+  ringKey.append(
+    keySvg((svg) =>
+      svg.append(svgElement('circle', { cx: 12, cy: 7, r: 5.5, fill: 'none', stroke: '#000', 'stroke-width': 1.8 })),
+    ),
+    'now',
+  );
   caption.append(ringKey);
   const svg = svgElement('svg', { role: 'img', class: 'error-chart-plot' });
   const status = document.createElement('p');
@@ -154,8 +181,16 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
     const lastSeries = drawnSeries.map((s) => ({ ...s, points: s.points.filter((p) => Number.isFinite(p.maxError)) }));
     if (chartWidth === 0) return;
     const em = Number.parseFloat(getComputedStyle(svg).fontSize) || 14;
-    const MARGIN = { left: MARGIN_EM.left * em, right: MARGIN_EM.right * em, top: MARGIN_EM.top * em, bottom: MARGIN_EM.bottom * em };
-    if (chartWidth - MARGIN.left - MARGIN.right < MIN_PLOT.width || chartHeight - MARGIN.top - MARGIN.bottom < MIN_PLOT.height) {
+    const MARGIN = {
+      left: MARGIN_EM.left * em,
+      right: MARGIN_EM.right * em,
+      top: MARGIN_EM.top * em,
+      bottom: MARGIN_EM.bottom * em,
+    };
+    if (
+      chartWidth - MARGIN.left - MARGIN.right < MIN_PLOT.width ||
+      chartHeight - MARGIN.top - MARGIN.bottom < MIN_PLOT.height
+    ) {
       svg.setAttribute('aria-label', 'The chart needs more room: make the window larger');
       return;
     }
@@ -168,16 +203,21 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
     // Log axes over whole decades that hold every point; a zero error sits on the bottom edge.
     const xs = points.map((p) => Math.log10(Math.max(1, p.triangles)));
     const ys = positive.map((p) => Math.log10(p.maxError));
-    const x0 = Math.floor(Math.min(...xs)), x1 = Math.max(x0 + 1, Math.ceil(Math.max(...xs)));
-    const y0 = Math.floor(Math.min(...ys)), y1 = Math.max(y0 + 1, Math.ceil(Math.max(...ys)));
+    const x0 = Math.floor(Math.min(...xs)),
+      x1 = Math.max(x0 + 1, Math.ceil(Math.max(...xs)));
+    const y0 = Math.floor(Math.min(...ys)),
+      y1 = Math.max(y0 + 1, Math.ceil(Math.max(...ys)));
     const plotW = chartWidth - MARGIN.left - MARGIN.right;
     const plotH = chartHeight - MARGIN.top - MARGIN.bottom;
-    const px = (triangles: number): number => MARGIN.left + ((Math.log10(Math.max(1, triangles)) - x0) / (x1 - x0)) * plotW;
+    const px = (triangles: number): number =>
+      MARGIN.left + ((Math.log10(Math.max(1, triangles)) - x0) / (x1 - x0)) * plotW;
     const py = (error: number): number =>
       error > 0 ? MARGIN.top + (1 - (Math.log10(error) - y0) / (y1 - y0)) * plotH : MARGIN.top + plotH;
 
     const axes = svgElement('g', { class: 'axes', 'aria-hidden': 'true' });
-    axes.append(svgElement('rect', { x: MARGIN.left, y: MARGIN.top, width: plotW, height: plotH, fill: 'none', stroke: '#888' }));
+    axes.append(
+      svgElement('rect', { x: MARGIN.left, y: MARGIN.top, width: plotW, height: plotH, fill: 'none', stroke: '#888' }),
+    );
     const xLabelEvery = Math.max(1, Math.ceil((2.6 * em) / (plotW / (x1 - x0))));
     for (let e = x0; e <= x1; e++) {
       const x = px(10 ** e);
@@ -206,26 +246,53 @@ export function createErrorChart(parent: HTMLElement): ErrorChart {
     for (const series of lastSeries) {
       const style = SERIES_STYLE[series.mode];
       const group = svgElement('g', { 'data-series': series.mode, 'data-points': series.points.length });
-      const path = series.points.map((p, k) => `${k === 0 ? 'M' : 'L'}${px(p.triangles).toFixed(1)},${py(p.maxError).toFixed(1)}`).join(' ');
+      const path = series.points
+        .map((p, k) => `${k === 0 ? 'M' : 'L'}${px(p.triangles).toFixed(1)},${py(p.maxError).toFixed(1)}`)
+        .join(' ');
       if (series.points.length > 1) {
-        group.append(svgElement('path', { d: path, fill: 'none', stroke: style.color, 'stroke-width': 2.5, 'stroke-dasharray': style.dash }));
+        group.append(
+          svgElement('path', {
+            d: path,
+            fill: 'none',
+            stroke: style.color,
+            'stroke-width': 2.5,
+            'stroke-dasharray': style.dash,
+          }),
+        );
       }
       for (const p of series.points) {
-        const marker = markerAt(style.marker, px(p.triangles), py(p.maxError), 5, { fill: style.color, stroke: '#fff', 'stroke-width': 1 });
+        const marker = markerAt(style.marker, px(p.triangles), py(p.maxError), 5, {
+          fill: style.color,
+          stroke: '#fff',
+          'stroke-width': 1,
+        });
         const title = svgElement('title', {});
         title.textContent = `${style.name}, ${series.parameterName} ${formatError(p.parameter)}: ${formatCount(p.triangles)} triangles, max error ${formatError(p.maxError)}`;
         marker.append(title);
         group.append(marker);
       }
       svg.append(group);
-      const range = series.points.length > 0
-        ? `${series.points.length} points from ${formatCount(series.points[0]!.triangles)} triangles at error ${formatError(series.points[0]!.maxError)} to ${formatCount(series.points.at(-1)!.triangles)} at ${formatError(series.points.at(-1)!.maxError)}`
-        : `no points${series.note ? ` (${series.note})` : ''}`;
+      const range =
+        series.points.length > 0
+          ? `${series.points.length} points from ${formatCount(series.points[0]!.triangles)} triangles at error ${formatError(series.points[0]!.maxError)} to ${formatCount(series.points.at(-1)!.triangles)} at ${formatError(series.points.at(-1)!.maxError)}`
+          : `no points${series.note ? ` (${series.note})` : ''}`;
       summary.push(`${style.name}: ${range}`);
     }
     if (current) {
-      const ring = svgElement('circle', { cx: px(current.triangles), cy: py(current.maxError), r: 10, fill: 'none', stroke: '#000', 'stroke-width': 2, 'data-current': current.mode });
-      const label = svgElement('text', { x: px(current.triangles) + 13, y: py(current.maxError) - 8, class: 'current-label' });
+      const ring = svgElement('circle', {
+        cx: px(current.triangles),
+        cy: py(current.maxError),
+        r: 10,
+        fill: 'none',
+        stroke: '#000',
+        'stroke-width': 2,
+        'data-current': current.mode,
+      });
+      const label = svgElement('text', {
+        x: px(current.triangles) + 13,
+        y: py(current.maxError) - 8,
+        class: 'current-label',
+      });
       label.textContent = 'now';
       svg.append(ring, label);
     }

@@ -33,10 +33,23 @@ import { displayArrays, type DisplayArrays } from './workbench-display.ts';
 import { createWorkbenchControls } from './workbench-controls.ts';
 import { createMeshView, drawLimitFor, type Look, type ShownMesh } from './workbench-view.ts';
 import { cameraSpecOf, placeCamera as placeCameraAt, standUpright, viewAnglesOf } from './workbench-framing.ts';
-import type { ErrorUnit, MeshStats, ModelSource, TessellationSettings, WorkbenchMode, WorkbenchResponse } from './workbench-protocol.ts';
+import type {
+  ErrorUnit,
+  MeshStats,
+  ModelSource,
+  TessellationSettings,
+  WorkbenchMode,
+  WorkbenchResponse,
+} from './workbench-protocol.ts';
 import { finiteMaximum } from './workbench-finite.ts';
 import { MeasurePool } from './workbench-measure-pool.ts';
-import { FILE_MODEL, meshDependsOnView as dependsOnView, settingsOf, stateFrom, type WorkbenchState } from './workbench-state.ts';
+import {
+  FILE_MODEL,
+  meshDependsOnView as dependsOnView,
+  settingsOf,
+  stateFrom,
+  type WorkbenchState,
+} from './workbench-state.ts';
 
 const FOV_DEG = 35;
 /** Orbiting re-tessellates once the camera rests this long (pixel tolerances depend on the view). */
@@ -131,7 +144,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   let framePoints: Vector3[] = [];
 
   function modelInfo(): ModelInfo {
-    if (state.model === FILE_MODEL && file) return { source: { kind: 'patches', patches: file.patches }, patches: file.patches, upAxis: controls.fileUpAxis() };
+    if (state.model === FILE_MODEL && file)
+      return {
+        source: { kind: 'patches', patches: file.patches },
+        patches: file.patches,
+        upAxis: controls.fileUpAxis(),
+      };
     const name = isModelName(state.model) ? state.model : 'teapot';
     const named = getModel(name);
     return { source: { kind: 'named', name }, patches: named.patches, upAxis: named.upAxis };
@@ -160,7 +178,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   // ---- the mesh in the view -----------------------------------------------------------------
   const view = createMeshView(modelGroup, legend);
-  const look = (): Look => ({ colour: state.colour, wireframe: state.wireframe, cracksPossible: state.mode !== 'uniform' && !state.stitch, patchCount: model.patches.length });
+  const look = (): Look => ({
+    colour: state.colour,
+    wireframe: state.wireframe,
+    cracksPossible: state.mode !== 'uniform' && !state.stitch,
+    patchCount: model.patches.length,
+  });
   function showMesh(next: ShownMesh, display: DisplayArrays): void {
     view.show(next, display, look());
     ctx.requestRender();
@@ -224,7 +247,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     awaiting.edges = true;
     awaiting.error = true;
     meshChannel.send({ kind: 'mesh', ...request, drawLimit, poolMeasure: true }, (response) => {
-      if (response.kind === 'mesh' && request.settings.displacement) measureInPool(response.mesh, request, requestedMode);
+      if (response.kind === 'mesh' && request.settings.displacement)
+        measureInPool(response.mesh, request, requestedMode);
       onMeshResponse(response, requestedMode);
     });
   }
@@ -241,7 +265,16 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     set.status(`Measuring the error against the displaced surface${across}: ${percent} of the triangles.`);
   }
 
-  function showMeasured(error: { maxError: number; meanError: number; behindNearPlane: number; unit: ErrorUnit; triangleError: Float32Array }, mode: WorkbenchMode): void {
+  function showMeasured(
+    error: {
+      maxError: number;
+      meanError: number;
+      behindNearPlane: number;
+      unit: ErrorUnit;
+      triangleError: Float32Array;
+    },
+    mode: WorkbenchMode,
+  ): void {
     const shown = view.shown();
     if (shown && !shown.preview) {
       shown.triangleError = error.triangleError;
@@ -254,7 +287,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     set.meanError(Number.isNaN(error.meanError) ? '—' : formatError(error.meanError));
     if (error.behindNearPlane > 0) {
       const count = error.behindNearPlane.toLocaleString('en-US');
-      set.note(`${meshNote} ${count} triangles reach the camera’s near plane and have no size in pixels there; the max error is of the others.`.trim());
+      set.note(
+        `${meshNote} ${count} triangles reach the camera’s near plane and have no size in pixels there; the max error is of the others.`.trim(),
+      );
     }
     awaiting.error = false;
     current = { mode, triangles: shown ? triangleCount(shown.mesh) : 0, maxError: error.maxError, unit: error.unit };
@@ -271,7 +306,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   /** Under displacement the dense measurement goes to the pool, one range of triangles per worker. */
-  function measureInPool(mesh: Mesh, request: { model: ModelSource; settings: TessellationSettings; camera: CameraSpec }, mode: WorkbenchMode): void {
+  function measureInPool(
+    mesh: Mesh,
+    request: { model: ModelSource; settings: TessellationSettings; camera: CameraSpec },
+    mode: WorkbenchMode,
+  ): void {
     const unit: ErrorUnit = request.settings.pixels ? 'pixels' : 'world units';
     pool.measure(
       { ...request, mesh },
@@ -308,7 +347,19 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         return;
       case 'mesh': {
         showError(null);
-        showMesh({ mesh: response.mesh, triangleDepth: response.triangleDepth, triangleError: null, maxError: 0, unit: state.pixels ? 'pixels' : 'world units', mode, preview: false, drawn: response.display.drawn }, response.display);
+        showMesh(
+          {
+            mesh: response.mesh,
+            triangleDepth: response.triangleDepth,
+            triangleError: null,
+            maxError: 0,
+            unit: state.pixels ? 'pixels' : 'world units',
+            mode,
+            preview: false,
+            drawn: response.display.drawn,
+          },
+          response.display,
+        );
         showStats(response.stats);
         set.maxError('measuring…');
         set.meanError('measuring…');
@@ -324,7 +375,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         showMeasureProgress(response.fraction, 1);
         return;
       case 'measure': {
-        set.openEdges(response.openEdgeCount === null ? 'not counted (too many)' : response.openEdgeCount.toLocaleString('en-US'));
+        set.openEdges(
+          response.openEdgeCount === null ? 'not counted (too many)' : response.openEdgeCount.toLocaleString('en-US'),
+        );
         setOpenEdgeLines(response.openEdgePairs);
         awaiting.edges = false;
         if (!response.errorPending) showMeasured(response, mode);
@@ -361,17 +414,20 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     lastChartKey = key;
     chart.setBusy(true);
     markJob('chart', true);
-    chartChannel.send({ kind: 'chart', model: model.source, settings: settings(), camera: cameraSpec() }, (response) => {
-      if (response.kind === 'chart-progress') {
-        chart.setData(response.series, response.unit, current);
-        chart.setBusy(true, `${response.done} of ${response.total} points`);
-        return;
-      }
-      if (response.kind === 'chart') chart.setData(response.series, response.unit, current);
-      else if (response.kind === 'failed') chart.setData([], state.pixels ? 'pixels' : 'world units', null);
-      chart.setBusy(false);
-      markJob('chart', false);
-    });
+    chartChannel.send(
+      { kind: 'chart', model: model.source, settings: settings(), camera: cameraSpec() },
+      (response) => {
+        if (response.kind === 'chart-progress') {
+          chart.setData(response.series, response.unit, current);
+          chart.setBusy(true, `${response.done} of ${response.total} points`);
+          return;
+        }
+        if (response.kind === 'chart') chart.setData(response.series, response.unit, current);
+        else if (response.kind === 'failed') chart.setData([], state.pixels ? 'pixels' : 'world units', null);
+        chart.setBusy(false);
+        markJob('chart', false);
+      },
+    );
   }
 
   function scheduleMesh(delay: number): void {
@@ -387,7 +443,19 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function showPreview(): void {
     if (model.patches.length > PREVIEW_MAX_PATCHES) return;
     const mesh = tessellateUniform(model.patches, PREVIEW_SEGMENTS);
-    showMesh({ mesh, triangleDepth: new Uint8Array(triangleCount(mesh)), triangleError: null, maxError: 0, unit: 'world units', mode: 'uniform', preview: true, drawn: null }, displayArrays(mesh));
+    showMesh(
+      {
+        mesh,
+        triangleDepth: new Uint8Array(triangleCount(mesh)),
+        triangleError: null,
+        maxError: 0,
+        unit: 'world units',
+        mode: 'uniform',
+        preview: true,
+        drawn: null,
+      },
+      displayArrays(mesh),
+    );
   }
 
   function loadModel(): void {
@@ -443,7 +511,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     if (state.model !== previous.model || (state.model === FILE_MODEL && shownFileVersion !== fileVersion)) {
       loadModel();
       placeCamera();
-    } else if (state.azimuth !== previous.azimuth || state.elevation !== previous.elevation || state.zoom !== previous.zoom) {
+    } else if (
+      state.azimuth !== previous.azimuth ||
+      state.elevation !== previous.elevation ||
+      state.zoom !== previous.zoom
+    ) {
       placeCamera();
     }
     syncControls();
@@ -484,7 +556,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     exportMesh: () => {
       // The real mesh only: not the quick preview drawn while the first job runs.
       const shown = view.shown();
-      return shown && !shown.preview ? { mesh: shown.mesh, patchCount: model.patches.length, name: `${state.model}-${shown.mode}` } : null;
+      return shown && !shown.preview
+        ? { mesh: shown.mesh, patchCount: model.patches.length, name: `${state.model}-${shown.mode}` }
+        : null;
     },
     update(params) {
       const previous = state;
@@ -503,7 +577,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     mainBounds() {
       // Projected over the whole canvas (the camera's view offset), checked against the part above the panel.
       const { width, height } = ctx.size();
-      return [{ ...objectBounds('model', modelGroup, camera, { x: 0, y: 0, width, height }), view: viewRect(width, height) }];
+      return [
+        { ...objectBounds('model', modelGroup, camera, { x: 0, y: 0, width, height }), view: viewRect(width, height) },
+      ];
     },
     dispose() {
       clearTimeout(meshTimer);

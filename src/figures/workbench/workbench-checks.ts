@@ -9,7 +9,9 @@ import { formatMeasure as f, GROWTH_OPTIONS, growthAnswer, type FigureComputatio
 function adaptiveTriangles(params: ParamValues, tolerance: number): number {
   const model = getModel(isModelName(String(params.model)) ? (String(params.model) as never) : 'teapot');
   const centreOnly = params.centreOnly === 'larger-edge' ? 'larger-edge' : 'both';
-  return triangleCount(tessellateAdaptive(model.patches, { tolerance, rules: [String(params.rules) as SurfaceRule], centreOnly }).mesh);
+  return triangleCount(
+    tessellateAdaptive(model.patches, { tolerance, rules: [String(params.rules) as SurfaceRule], centreOnly }).mesh,
+  );
 }
 
 export const WORKBENCH_CHECKS: Readonly<Record<string, FigureComputations>> = {
@@ -37,7 +39,12 @@ export const WORKBENCH_CHECKS: Readonly<Record<string, FigureComputations>> = {
         if (!report || report.triangles === undefined || report.maxError === undefined) return null;
         const world = params.pixels !== true;
         return {
-          met: params.model === 'teapot' && world && params.displace === 'none' && report.maxError <= 0.01 && report.triangles < 7000,
+          met:
+            params.model === 'teapot' &&
+            world &&
+            params.displace === 'none' &&
+            report.maxError <= 0.01 &&
+            report.triangles < 7000,
           measured: `${params.model}, ${params.mode}: ${report.triangles} triangles, measured max error ${f(report.maxError)}${world ? '' : ' px (switch to world units)'}`,
         };
       },

@@ -47,7 +47,12 @@ export function effectiveColouring(requested: Colouring, shown: ColouredMesh): C
  * Writes each triangle's colour into its three corners (9 floats per triangle, linear RGB).
  * `plain` is the plain surface's colour. Returns the deepest depth the depth ramp spans.
  */
-export function paintTriangles(out: Float32Array, shown: ColouredMesh, colouring: Colouring, plain: readonly [number, number, number]): number {
+export function paintTriangles(
+  out: Float32Array,
+  shown: ColouredMesh,
+  colouring: Colouring,
+  plain: readonly [number, number, number],
+): number {
   const { mesh, triangleDepth, triangleError, maxError, drawn } = shown;
   const count = drawn ? drawn.length : mesh.indices.length / 3;
   const depths = depthsPresent(triangleDepth);
@@ -116,19 +121,23 @@ export function legendOf(requested: Colouring, shown: ColouredMesh, patchCount: 
       break;
     case 'patch':
       title = `Colour = patch (${patchCount} in all)`;
-      CATEGORY_HEX.slice(0, Math.min(patchCount, LEGEND_PATCHES)).forEach((hex, k) => swatches.push({ css: cssColor(hex), text: String(k) }));
+      CATEGORY_HEX.slice(0, Math.min(patchCount, LEGEND_PATCHES)).forEach((hex, k) =>
+        swatches.push({ css: cssColor(hex), text: String(k) }),
+      );
       more = patchCount > LEGEND_PATCHES;
       break;
     case 'depth': {
       title = 'Colour = subdivision depth';
       const present = depthsPresent(shown.triangleDepth);
       const deepest = Math.max(1, ...present);
-      for (const d of present.slice(0, LEGEND_DEPTHS)) swatches.push({ css: sequentialCss(levelAmount(d, present[0]!, deepest)), text: String(d) });
+      for (const d of present.slice(0, LEGEND_DEPTHS))
+        swatches.push({ css: sequentialCss(levelAmount(d, present[0]!, deepest)), text: String(d) });
       break;
     }
     case 'error':
       title = `Colour = measured error (${shown.unit})`;
-      for (const u of [0, 0.25, 0.5, 0.75, 1]) swatches.push({ css: sequentialCss(u), text: formatError(u * shown.maxError) });
+      for (const u of [0, 0.25, 0.5, 0.75, 1])
+        swatches.push({ css: sequentialCss(u), text: formatError(u * shown.maxError) });
       break;
   }
   if (requested === 'error' && !shown.triangleError) title = 'Colour by error: measuring…';

@@ -10,7 +10,13 @@ import { addCheckbox, addFieldset, addRange, addSelect, addStat } from '../share
 import type { Colouring, Legend } from './workbench-colouring.ts';
 import type { ViewAngles } from './workbench-framing.ts';
 import type { WorkbenchMode } from './workbench-protocol.ts';
-import { FILE_MODEL, RULE_CHOICES, type DisplaceChoice, type RuleChoice, type WorkbenchState } from './workbench-state.ts';
+import {
+  FILE_MODEL,
+  RULE_CHOICES,
+  type DisplaceChoice,
+  type RuleChoice,
+  type WorkbenchState,
+} from './workbench-state.ts';
 
 const DISPLACE_RULE_TEXT: Readonly<Record<DisplacementRule, string>> = {
   mipmap: 'min/max mipmap (certified)',
@@ -84,7 +90,14 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
   const rowDisplace = row('Displacement');
   const rowDisplay = row('How to draw');
 
-  const modelSelect = addSelect(rowModel, 'Model', MODEL_NAMES.map((name) => ({ value: name, text: MODEL_TEXT[name] ?? name })), initial.model, (value) => commit({ model: value }), signal);
+  const modelSelect = addSelect(
+    rowModel,
+    'Model',
+    MODEL_NAMES.map((name) => ({ value: name, text: MODEL_TEXT[name] ?? name })),
+    initial.model,
+    (value) => commit({ model: value }),
+    signal,
+  );
   const fileLabel = document.createElement('label');
   fileLabel.className = 'workbench-file';
   fileLabel.append('Load a patch file (.bpt or teaset) ');
@@ -122,11 +135,35 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
     (value) => commit({ mode: value as WorkbenchMode }),
     signal,
   );
-  const segmentsRange = addRange(rowMode, 'Segments N', { min: 1, max: 64, step: 1 }, initial.segments, (value) => commit({ segments: value }), signal);
-  const pixelsBox = addCheckbox(rowMode, 'Tolerance and error in pixels', initial.pixels, (checked) => commit({ pixels: checked }), signal);
-  const toleranceRange = addLogRange(rowMode, 'Tolerance (world units)', -4, 0, initial.tolerance, (value) => commit({ tolerance: value }));
-  const pixelRange = addLogRange(rowMode, 'Tolerance (pixels)', -1, Math.log10(20), initial.pixelTolerance, (value) => commit({ pixelTolerance: value }));
-  const rulesSelect = addSelect(rowMode, 'Rules', Object.entries(RULE_CHOICES).map(([value, c]) => ({ value, text: c.text })), initial.rules, (value) => commit({ rules: value as RuleChoice }), signal);
+  const segmentsRange = addRange(
+    rowMode,
+    'Segments N',
+    { min: 1, max: 64, step: 1 },
+    initial.segments,
+    (value) => commit({ segments: value }),
+    signal,
+  );
+  const pixelsBox = addCheckbox(
+    rowMode,
+    'Tolerance and error in pixels',
+    initial.pixels,
+    (checked) => commit({ pixels: checked }),
+    signal,
+  );
+  const toleranceRange = addLogRange(rowMode, 'Tolerance (world units)', -4, 0, initial.tolerance, (value) =>
+    commit({ tolerance: value }),
+  );
+  const pixelRange = addLogRange(rowMode, 'Tolerance (pixels)', -1, Math.log10(20), initial.pixelTolerance, (value) =>
+    commit({ pixelTolerance: value }),
+  );
+  const rulesSelect = addSelect(
+    rowMode,
+    'Rules',
+    Object.entries(RULE_CHOICES).map(([value, c]) => ({ value, text: c.text })),
+    initial.rules,
+    (value) => commit({ rules: value as RuleChoice }),
+    signal,
+  );
   const centreSelect = addSelect(
     rowMode,
     'Only the centre fails',
@@ -138,19 +175,52 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
     (value) => commit({ centreOnly: value as WorkbenchState['centreOnly'] }),
     signal,
   );
-  const subpatchRange = addRange(rowMode, 'Sub-patch size (pixels)', { min: 2, max: 64, step: 1 }, initial.subpatch, (value) => commit({ subpatch: value }), signal);
-  const diceRange = addRange(rowMode, 'Dice K', { min: 1, max: 16, step: 1 }, initial.dice, (value) => commit({ dice: value }), signal);
-  const stitchBox = addCheckbox(rowMode, 'Crack-free stitching', initial.stitch, (checked) => commit({ stitch: checked }), signal);
+  const subpatchRange = addRange(
+    rowMode,
+    'Sub-patch size (pixels)',
+    { min: 2, max: 64, step: 1 },
+    initial.subpatch,
+    (value) => commit({ subpatch: value }),
+    signal,
+  );
+  const diceRange = addRange(
+    rowMode,
+    'Dice K',
+    { min: 1, max: 16, step: 1 },
+    initial.dice,
+    (value) => commit({ dice: value }),
+    signal,
+  );
+  const stitchBox = addCheckbox(
+    rowMode,
+    'Crack-free stitching',
+    initial.stitch,
+    (checked) => commit({ stitch: checked }),
+    signal,
+  );
 
   const displaceSelect = addSelect(
     rowDisplace,
     'Displacement map',
-    [{ value: 'none', text: 'none' }, ...PROCEDURAL_HEIGHT_NAMES.map((name) => ({ value: name, text: `${name}: ${PROCEDURAL_HEIGHT_DESCRIPTIONS[name]}` }))],
+    [
+      { value: 'none', text: 'none' },
+      ...PROCEDURAL_HEIGHT_NAMES.map((name) => ({
+        value: name,
+        text: `${name}: ${PROCEDURAL_HEIGHT_DESCRIPTIONS[name]}`,
+      })),
+    ],
     initial.displace,
     (value) => commit({ displace: value as DisplaceChoice }),
     signal,
   );
-  const amplitudeRange = addRange(rowDisplace, 'Displacement amplitude (world units)', { min: 0, max: 1, step: 0.01 }, initial.amplitude, (value) => commit({ amplitude: value }), signal);
+  const amplitudeRange = addRange(
+    rowDisplace,
+    'Displacement amplitude (world units)',
+    { min: 0, max: 1, step: 0.01 },
+    initial.amplitude,
+    (value) => commit({ amplitude: value }),
+    signal,
+  );
   const displaceRuleSelect = addSelect(
     rowDisplace,
     'Displacement rule',
@@ -173,7 +243,13 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
     (value) => commit({ colour: value as Colouring }),
     signal,
   );
-  const wireBox = addCheckbox(rowDisplay, 'Wireframe', initial.wireframe, (checked) => commit({ wireframe: checked }), signal);
+  const wireBox = addCheckbox(
+    rowDisplay,
+    'Wireframe',
+    initial.wireframe,
+    (checked) => commit({ wireframe: checked }),
+    signal,
+  );
 
   // The view by buttons too (keyboard, presentation clicker); dragging and scrolling do the same.
   const rowView = row('View: drag the figure to turn it, scroll to zoom, or');
@@ -225,12 +301,26 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
   root.prepend(message); // right under the figure, where the student looks
 
   /** A slider over log10 of the value (tolerances span decades); shows and announces the value. */
-  function addLogRange(parent: HTMLElement, label: string, minExp: number, maxExp: number, value: number, onInput: (value: number) => void) {
-    const range = addRange(parent, label, { min: minExp, max: maxExp, step: 0.05 }, Math.log10(value), (exponent) => {
-      const v = roundTo2Significant(10 ** exponent);
-      show(v);
-      onInput(v);
-    }, signal);
+  function addLogRange(
+    parent: HTMLElement,
+    label: string,
+    minExp: number,
+    maxExp: number,
+    value: number,
+    onInput: (value: number) => void,
+  ) {
+    const range = addRange(
+      parent,
+      label,
+      { min: minExp, max: maxExp, step: 0.05 },
+      Math.log10(value),
+      (exponent) => {
+        const v = roundTo2Significant(10 ** exponent);
+        show(v);
+        onInput(v);
+      },
+      signal,
+    );
     const show = (v: number): void => {
       range.output.textContent = String(v);
       range.input.setAttribute('aria-valuetext', String(v));
@@ -275,7 +365,8 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
     hasError: () => !message.hidden,
     sync(state, file) {
       const fileText = file ? `your file: ${file.name} (${file.patchCount} patches)` : '';
-      if (state.model === FILE_MODEL && file && !modelSelect.querySelector(`option[value="${FILE_MODEL}"]`)) modelSelect.add(new Option(fileText, FILE_MODEL));
+      if (state.model === FILE_MODEL && file && !modelSelect.querySelector(`option[value="${FILE_MODEL}"]`))
+        modelSelect.add(new Option(fileText, FILE_MODEL));
       const fileOption = modelSelect.querySelector<HTMLOptionElement>(`option[value="${FILE_MODEL}"]`);
       if (fileOption && file) fileOption.text = fileText;
       modelSelect.value = state.model;
@@ -307,7 +398,10 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
       labelOf(amplitudeRange.input).hidden = state.displace === 'none';
       // A uniform grid is only moved onto the displaced surface: the rule changes nothing there.
       labelOf(displaceRuleSelect).hidden = state.displace === 'none' || state.mode === 'uniform';
-      chartNote.textContent = state.displace === 'none' ? '' : 'The chart is of the surface without displacement (measuring displaced meshes densely is too slow for a sweep).';
+      chartNote.textContent =
+        state.displace === 'none'
+          ? ''
+          : 'The chart is of the surface without displacement (measuring displaced meshes densely is too slow for a sweep).';
       chartNote.hidden = state.displace === 'none';
       labelOf(upSelect).hidden = state.model !== FILE_MODEL;
     },

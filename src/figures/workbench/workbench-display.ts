@@ -41,7 +41,11 @@ export function decimate(mesh: Mesh, limit: number): Decimation | null {
   let patches = 0;
   for (let v = 0; v < patchIds.length; v++) patches = Math.max(patches, patchIds[v]! + 1);
   // A G × G grid makes at most 2 G² triangles per patch.
-  for (let grid = Math.max(1, Math.floor(Math.sqrt(limit / (2 * Math.max(1, patches))))); grid >= 1; grid = Math.floor(grid * 0.8)) {
+  for (
+    let grid = Math.max(1, Math.floor(Math.sqrt(limit / (2 * Math.max(1, patches)))));
+    grid >= 1;
+    grid = Math.floor(grid * 0.8)
+  ) {
     const result = clusterAt(grid, params, patchIds, indices);
     if (result.triangles.length <= limit || grid === 1) return result;
   }
@@ -65,8 +69,12 @@ function clusterAt(grid: number, params: Float32Array, patchIds: Uint32Array, in
   const kept: number[] = [];
   const corners: number[] = [];
   for (let tri = 0; tri < indices.length / 3; tri++) {
-    const a = indices[tri * 3]!, b = indices[tri * 3 + 1]!, c = indices[tri * 3 + 2]!;
-    const ca = cellOf[a]!, cb = cellOf[b]!, cc = cellOf[c]!;
+    const a = indices[tri * 3]!,
+      b = indices[tri * 3 + 1]!,
+      c = indices[tri * 3 + 2]!;
+    const ca = cellOf[a]!,
+      cb = cellOf[b]!,
+      cc = cellOf[c]!;
     if (ca === cb || cb === cc || ca === cc) continue;
     const key = [ca, cb, cc].toSorted((x, y) => x - y).join(',');
     if (seen.has(key)) continue;

@@ -44,7 +44,9 @@ export function standUpright(group: Object3D, patches: readonly BezierPatch[], u
   for (const patch of patches) {
     for (let i = 0; i < patch.points.length; i += 3, k++) {
       if (k % stride !== 0) continue;
-      points.push(new Vector3(patch.points[i]!, patch.points[i + 1]!, patch.points[i + 2]!).applyMatrix4(group.matrixWorld));
+      points.push(
+        new Vector3(patch.points[i]!, patch.points[i + 1]!, patch.points[i + 2]!).applyMatrix4(group.matrixWorld),
+      );
     }
   }
   return points;
@@ -54,8 +56,18 @@ export function standUpright(group: Object3D, patches: readonly BezierPatch[], u
  * The distance at which the points just fit the view from this direction (radians): each point p
  * must satisfy |p·up| ≤ tan(fovY/2)·depth and |p·right| ≤ tan(fovX/2)·depth, depth = d + p·forward.
  */
-export function framedDistance(points: readonly Vector3[], azimuth: number, elevation: number, fovYDeg: number, aspect: number): number {
-  const toEye = new Vector3(Math.cos(elevation) * Math.sin(azimuth), Math.sin(elevation), Math.cos(elevation) * Math.cos(azimuth));
+export function framedDistance(
+  points: readonly Vector3[],
+  azimuth: number,
+  elevation: number,
+  fovYDeg: number,
+  aspect: number,
+): number {
+  const toEye = new Vector3(
+    Math.cos(elevation) * Math.sin(azimuth),
+    Math.sin(elevation),
+    Math.cos(elevation) * Math.cos(azimuth),
+  );
   const forward = toEye.clone().negate();
   const right = new Vector3().crossVectors(forward, new Vector3(0, 1, 0)).normalize();
   const up = new Vector3().crossVectors(right, forward);
@@ -75,7 +87,11 @@ export function placeCamera(camera: PerspectiveCamera, points: readonly Vector3[
   const elevation = view.elevation * DEG;
   const framed = framedDistance(points, azimuth, elevation, camera.fov, camera.aspect);
   const distance = framed / view.zoom;
-  camera.position.set(distance * Math.cos(elevation) * Math.sin(azimuth), distance * Math.sin(elevation), distance * Math.cos(elevation) * Math.cos(azimuth));
+  camera.position.set(
+    distance * Math.cos(elevation) * Math.sin(azimuth),
+    distance * Math.sin(elevation),
+    distance * Math.cos(elevation) * Math.cos(azimuth),
+  );
   camera.lookAt(0, 0, 0);
   return framed;
 }
@@ -86,12 +102,19 @@ export function viewAnglesOf(camera: PerspectiveCamera, target: Vector3, points:
   const distance = offset.length();
   const azimuth = Number(((Math.atan2(offset.x, offset.z) * 180) / Math.PI).toFixed(1));
   const elevation = Number(((Math.asin(offset.y / distance) * 180) / Math.PI).toFixed(1));
-  const zoom = Number((framedDistance(points, azimuth * DEG, elevation * DEG, camera.fov, camera.aspect) / distance).toFixed(3));
+  const zoom = Number(
+    (framedDistance(points, azimuth * DEG, elevation * DEG, camera.fov, camera.aspect) / distance).toFixed(3),
+  );
   return { azimuth, elevation, zoom };
 }
 
 /** The three.js camera in the model's own coordinates (inverse of `group`'s transform), as the core's pinhole camera wants it. */
-export function cameraSpecOf(camera: PerspectiveCamera, target: Vector3, group: Object3D, heightPx: number): CameraSpec {
+export function cameraSpecOf(
+  camera: PerspectiveCamera,
+  target: Vector3,
+  group: Object3D,
+  heightPx: number,
+): CameraSpec {
   camera.updateMatrixWorld();
   const toModel = new Matrix4().copy(group.matrixWorld).invert();
   const eye = camera.position.clone().applyMatrix4(toModel);

@@ -71,7 +71,11 @@ function patchesOf(model: ModelSource): readonly BezierPatch[] {
 }
 
 /** The caps are reported, never silent: a line for the stats panel, or null. */
-function capNoteOf(report: { sizeCapHits: number; depthCapHits: number }, sizeLimit: string, pieces: string): string | null {
+function capNoteOf(
+  report: { sizeCapHits: number; depthCapHits: number },
+  sizeLimit: string,
+  pieces: string,
+): string | null {
   const notes: string[] = [];
   if (report.sizeCapHits > 0) notes.push(`size cap reached: stopped at ${sizeLimit}`);
   if (report.depthCapHits > 0) notes.push(`depth cap reached on ${report.depthCapHits} ${pieces}`);
@@ -93,7 +97,9 @@ function tessellate(patches: readonly BezierPatch[], settings: TessellationSetti
       return { mesh, ms: performance.now() - start, capNote: null, leaves: null, segments: settings.segments };
     }
     case 'adaptive': {
-      const tolerance = settings.pixels ? { pixelTolerance: settings.pixelTolerance, camera } : { tolerance: settings.tolerance };
+      const tolerance = settings.pixels
+        ? { pixelTolerance: settings.pixelTolerance, camera }
+        : { tolerance: settings.tolerance };
       const { mesh, report, leaves } = tessellateAdaptive(patches, {
         ...tolerance,
         rules: settings.rules,
@@ -103,7 +109,13 @@ function tessellate(patches: readonly BezierPatch[], settings: TessellationSetti
         ...(displacement ? { displacement } : {}),
       });
       const ms = performance.now() - start;
-      return { mesh, ms, capNote: capNoteOf(report, `${MAX_LEAVES} sub-rectangles`, 'sub-rectangles'), leaves, segments: 0 };
+      return {
+        mesh,
+        ms,
+        capNote: capNoteOf(report, `${MAX_LEAVES} sub-rectangles`, 'sub-rectangles'),
+        leaves,
+        segments: 0,
+      };
     }
     case 'mixed': {
       // Mixed sizes its sub-patches on screen, so it always works through the camera.
@@ -114,10 +126,18 @@ function tessellate(patches: readonly BezierPatch[], settings: TessellationSetti
         stitch: settings.stitch,
         maxTriangles: MAX_MIXED_TRIANGLES,
         // The mipmap rule certifies every diced cell against a world tolerance: the adaptive one.
-        ...(displacement ? { displacement, ...(displacement.rule === 'mipmap' ? { tolerance: settings.tolerance } : {}) } : {}),
+        ...(displacement
+          ? { displacement, ...(displacement.rule === 'mipmap' ? { tolerance: settings.tolerance } : {}) }
+          : {}),
       });
       const ms = performance.now() - start;
-      return { mesh, ms, capNote: capNoteOf(report, `${MAX_MIXED_TRIANGLES} triangles`, 'sub-patches'), leaves: subpatches, segments: 0 };
+      return {
+        mesh,
+        ms,
+        capNote: capNoteOf(report, `${MAX_MIXED_TRIANGLES} triangles`, 'sub-patches'),
+        leaves: subpatches,
+        segments: 0,
+      };
     }
   }
 }
@@ -134,7 +154,13 @@ interface ErrorMeasure {
   triangleMax: Float32Array;
 }
 
-function measure(patches: readonly BezierPatch[], mesh: Mesh, settings: TessellationSettings, camera: Camera, onProgress?: (fraction: number) => void): ErrorMeasure {
+function measure(
+  patches: readonly BezierPatch[],
+  mesh: Mesh,
+  settings: TessellationSettings,
+  camera: Camera,
+  onProgress?: (fraction: number) => void,
+): ErrorMeasure {
   const d = settings.displacement;
   if (d) {
     // Against the displaced surface, sampled at least every half texel so a one-texel spike is seen.
@@ -180,18 +206,29 @@ function triangleDepths(mesh: Mesh, tessellation: Tessellation): Uint8Array {
   const sizeKey = (patch: number, ds: number, dt: number): number => (patch * 64 + ds) * 64 + dt;
   const L = leaves.data;
   for (let o = 0; o < leaves.count * 5; o += 5) {
-    const p = L[o]!, s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
-    const ds = halvings(s1 - s0), dt = halvings(t1 - t0);
+    const p = L[o]!,
+      s0 = L[o + 1]!,
+      s1 = L[o + 2]!,
+      t0 = L[o + 3]!,
+      t1 = L[o + 4]!;
+    const ds = halvings(s1 - s0),
+      dt = halvings(t1 - t0);
     const key = sizeKey(p, ds, dt);
     let set = cells.get(key);
     if (!set) cells.set(key, (set = new Set()));
     set.add(Math.round(s0 * 2 ** ds) * 2 ** dt + Math.round(t0 * 2 ** dt));
   }
   for (let tri = 0; tri < depths.length; tri++) {
-    let sMin = Infinity, sMax = -Infinity, tMin = Infinity, tMax = -Infinity, sSum = 0, tSum = 0;
+    let sMin = Infinity,
+      sMax = -Infinity,
+      tMin = Infinity,
+      tMax = -Infinity,
+      sSum = 0,
+      tSum = 0;
     for (let c = 0; c < 3; c++) {
       const v = indices[tri * 3 + c]!;
-      const s = params[v * 2]!, t = params[v * 2 + 1]!;
+      const s = params[v * 2]!,
+        t = params[v * 2 + 1]!;
       sMin = Math.min(sMin, s);
       sMax = Math.max(sMax, s);
       tMin = Math.min(tMin, t);
@@ -200,15 +237,18 @@ function triangleDepths(mesh: Mesh, tessellation: Tessellation): Uint8Array {
       tSum += t;
     }
     const patch = patchIds[indices[tri * 3]!]!;
-    const sc = sSum / 3, tc = tSum / 3;
+    const sc = sSum / 3,
+      tc = tSum / 3;
     // The leaf is at least as large as the triangle: start at the triangle's own size, go coarser.
     const ds0 = Math.min(MAX_SURFACE_DEPTH, Math.ceil(-Math.log2(Math.max(sMax - sMin, 2 ** -MAX_SURFACE_DEPTH))));
     const dt0 = Math.min(MAX_SURFACE_DEPTH, Math.ceil(-Math.log2(Math.max(tMax - tMin, 2 ** -MAX_SURFACE_DEPTH))));
     let found = -1;
     for (let back = 0; back <= ds0 + dt0 && found < 0; back++) {
       for (let a = Math.max(0, back - dt0); a <= Math.min(back, ds0) && found < 0; a++) {
-        const ds = ds0 - a, dt = dt0 - (back - a);
-        if (cells.get(sizeKey(patch, ds, dt))?.has(Math.floor(sc * 2 ** ds) * 2 ** dt + Math.floor(tc * 2 ** dt))) found = Math.max(ds, dt);
+        const ds = ds0 - a,
+          dt = dt0 - (back - a);
+        if (cells.get(sizeKey(patch, ds, dt))?.has(Math.floor(sc * 2 ** ds) * 2 ** dt + Math.floor(tc * 2 ** dt)))
+          found = Math.max(ds, dt);
       }
     }
     depths[tri] = found < 0 ? DEPTH_NOT_FOUND : found;
@@ -238,12 +278,32 @@ function chartSeries(
   onPoint?: (series: ChartSeries[], done: number, total: number) => void,
 ): ChartSeries[] {
   const diagonal = boundingDiagonal(patches);
-  const sweeps: { mode: TessellationSettings['mode']; parameterName: string; values: number[]; apply: (v: number) => Partial<TessellationSettings> }[] = [
+  const sweeps: {
+    mode: TessellationSettings['mode'];
+    parameterName: string;
+    values: number[];
+    apply: (v: number) => Partial<TessellationSettings>;
+  }[] = [
     { mode: 'uniform', parameterName: 'segments', values: UNIFORM_SWEEP, apply: (segments) => ({ segments }) },
     settings.pixels
-      ? { mode: 'adaptive', parameterName: 'tolerance (pixels)', values: PIXEL_SWEEP, apply: (pixelTolerance) => ({ pixelTolerance }) }
-      : { mode: 'adaptive', parameterName: 'tolerance (world units)', values: WORLD_SWEEP.map((f) => f * diagonal), apply: (tolerance) => ({ tolerance }) },
-    { mode: 'mixed', parameterName: 'sub-patch pixels', values: SUBPATCH_SWEEP, apply: (subpatchPixels) => ({ subpatchPixels }) },
+      ? {
+          mode: 'adaptive',
+          parameterName: 'tolerance (pixels)',
+          values: PIXEL_SWEEP,
+          apply: (pixelTolerance) => ({ pixelTolerance }),
+        }
+      : {
+          mode: 'adaptive',
+          parameterName: 'tolerance (world units)',
+          values: WORLD_SWEEP.map((f) => f * diagonal),
+          apply: (tolerance) => ({ tolerance }),
+        },
+    {
+      mode: 'mixed',
+      parameterName: 'sub-patch pixels',
+      values: SUBPATCH_SWEEP,
+      apply: (subpatchPixels) => ({ subpatchPixels }),
+    },
   ];
   const total = sweeps.reduce((n, sweep) => n + sweep.values.length, 0);
   const all: ChartSeries[] = sweeps.map(({ mode, parameterName }) => ({ mode, parameterName, points: [], note: null }));
@@ -301,7 +361,10 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
     switch (request.kind) {
       case 'parse': {
         const patches = parsePatchFile(request.text);
-        post({ kind: 'parsed', id, final: true, patches }, patches.map((p) => p.points.buffer as ArrayBuffer));
+        post(
+          { kind: 'parsed', id, final: true, patches },
+          patches.map((p) => p.points.buffer as ArrayBuffer),
+        );
         return;
       }
       case 'mesh': {
@@ -315,15 +378,27 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
         const triangleDepth = triangleDepths(mesh, tessellation);
         // The mesh goes to the page at once; measuring takes longer and works on a copy, because
         // transferred arrays are gone from this side.
-        const kept: Mesh = { normals: new Float32Array(0), positions: mesh.positions.slice(), params: mesh.params.slice(), patchIds: mesh.patchIds.slice(), indices: mesh.indices.slice() };
+        const kept: Mesh = {
+          normals: new Float32Array(0),
+          positions: mesh.positions.slice(),
+          params: mesh.params.slice(),
+          patchIds: mesh.patchIds.slice(),
+          indices: mesh.indices.slice(),
+        };
         const display = displayArrays(mesh, request.drawLimit);
-        post({ kind: 'mesh', id, final: false, mesh, display, triangleDepth, stats }, [...meshTransferables(mesh), ...displayTransferables(display), triangleDepth.buffer]);
+        post({ kind: 'mesh', id, final: false, mesh, display, triangleDepth, stats }, [
+          ...meshTransferables(mesh),
+          ...displayTransferables(display),
+          triangleDepth.buffer,
+        ]);
         // Under displacement the dense measurement takes seconds: say how far it is, or leave it
         // to the page's pool of workers.
         const pooled = request.poolMeasure && request.settings.displacement !== null;
         const error: ErrorMeasure = pooled
           ? { maxError: 0, meanError: NaN, triangleMax: new Float32Array(0) }
-          : measure(patches, kept, request.settings, camera, (fraction) => post({ kind: 'measure-progress', id, final: false, fraction }));
+          : measure(patches, kept, request.settings, camera, (fraction) =>
+              post({ kind: 'measure-progress', id, final: false, fraction }),
+            );
         const unit: ErrorUnit = request.settings.pixels ? 'pixels' : 'world units';
         const { maxError, nonFinite } = finiteMaximum(error.triangleMax);
         const open = triangleCount(kept) <= OPEN_EDGE_TRIANGLE_LIMIT ? openEdgePairs(kept) : null;
@@ -352,7 +427,9 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
         const error = measure(patches, request.mesh, request.settings, makeCamera(request.camera), (fraction) =>
           post({ kind: 'measure-progress', id, final: false, fraction }),
         );
-        post({ kind: 'measure-part', id, final: true, triangleError: error.triangleMax }, [error.triangleMax.buffer as ArrayBuffer]);
+        post({ kind: 'measure-part', id, final: true, triangleError: error.triangleMax }, [
+          error.triangleMax.buffer as ArrayBuffer,
+        ]);
         return;
       }
       case 'chart': {

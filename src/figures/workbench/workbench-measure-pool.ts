@@ -22,7 +22,8 @@ export function poolSize(): number {
 export function triangleRanges(triangles: number, parts: number): [number, number][] {
   const count = Math.max(1, Math.min(parts, Math.floor(triangles / MIN_TRIANGLES_PER_PART)));
   const ranges: [number, number][] = [];
-  for (let k = 0; k < count; k++) ranges.push([Math.floor((triangles * k) / count), Math.floor((triangles * (k + 1)) / count)]);
+  for (let k = 0; k < count; k++)
+    ranges.push([Math.floor((triangles * k) / count), Math.floor((triangles * (k + 1)) / count)]);
   return ranges;
 }
 
@@ -39,7 +40,12 @@ export class MeasurePool {
   }
 
   /** Measures every triangle; `onProgress` hears the fraction done; a newer call or stop() cancels. */
-  measure(job: MeasureJob, onProgress: (fraction: number) => void, onDone: (triangleError: Float32Array) => void, onFailed: (message: string) => void): void {
+  measure(
+    job: MeasureJob,
+    onProgress: (fraction: number) => void,
+    onDone: (triangleError: Float32Array) => void,
+    onFailed: (message: string) => void,
+  ): void {
     this.stop();
     const generation = ++this.generation;
     const triangles = triangleCount(job.mesh);
@@ -50,20 +56,31 @@ export class MeasurePool {
     ranges.forEach(([first, end], k) => {
       const channel = (this.channels[k] ??= new WorkbenchChannel());
       const { positions, params, patchIds, indices } = job.mesh;
-      const mesh: Mesh = { positions, params, patchIds, normals: new Float32Array(0), indices: indices.slice(first * 3, end * 3) };
-      channel.send({ kind: 'measure-part', model: job.model, settings: job.settings, camera: job.camera, mesh }, (response) => {
-        if (generation !== this.generation) return;
-        if (response.kind === 'measure-progress') {
-          fractions[k] = response.fraction;
-          onProgress(fractions.reduce((sum, f, j) => sum + f * (ranges[j]![1] - ranges[j]![0]), 0) / Math.max(1, triangles));
-        } else if (response.kind === 'measure-part') {
-          errors.set(response.triangleError, first);
-          if (--remaining === 0) onDone(errors);
-        } else if (response.kind === 'failed') {
-          this.stop();
-          onFailed(response.message);
-        }
-      });
+      const mesh: Mesh = {
+        positions,
+        params,
+        patchIds,
+        normals: new Float32Array(0),
+        indices: indices.slice(first * 3, end * 3),
+      };
+      channel.send(
+        { kind: 'measure-part', model: job.model, settings: job.settings, camera: job.camera, mesh },
+        (response) => {
+          if (generation !== this.generation) return;
+          if (response.kind === 'measure-progress') {
+            fractions[k] = response.fraction;
+            onProgress(
+              fractions.reduce((sum, f, j) => sum + f * (ranges[j]![1] - ranges[j]![0]), 0) / Math.max(1, triangles),
+            );
+          } else if (response.kind === 'measure-part') {
+            errors.set(response.triangleError, first);
+            if (--remaining === 0) onDone(errors);
+          } else if (response.kind === 'failed') {
+            this.stop();
+            onFailed(response.message);
+          }
+        },
+      );
     });
   }
 

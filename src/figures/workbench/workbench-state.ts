@@ -88,12 +88,20 @@ export function settingsOf(state: WorkbenchState): TessellationSettings {
     displacement:
       state.displace === 'none'
         ? null
-        : { source: { kind: 'procedural', name: state.displace, seed: DISPLACE_SEED }, amplitude: state.amplitude, rule: state.displaceRule },
+        : {
+            source: { kind: 'procedural', name: state.displace, seed: DISPLACE_SEED },
+            amplitude: state.amplitude,
+            rule: state.displaceRule,
+          },
   };
 }
 
 /** Whether the mesh changes when only the camera moves (pixel tolerances, mixed sizing, pixel error). */
 export function meshDependsOnView(state: WorkbenchState): boolean {
   // The subpixel displacement rule sizes adaptive triangles in pixels through the camera too.
-  return state.pixels || state.mode === 'mixed' || (state.displace !== 'none' && state.mode === 'adaptive' && state.displaceRule === 'subpixel');
+  return (
+    state.pixels ||
+    state.mode === 'mixed' ||
+    (state.displace !== 'none' && state.mode === 'adaptive' && state.displaceRule === 'subpixel')
+  );
 }

@@ -4,13 +4,30 @@
  * triangles the renderer may be given; and repainting colours, wire and legend when the display
  * settings change (workbench-colouring.ts decides the colours).
  */
-import { BufferAttribute, BufferGeometry, Color, DoubleSide, LineBasicMaterial, LineSegments, Mesh as ThreeMesh, MeshLambertMaterial, type Object3D, type WebGLRenderer } from 'three';
+import {
+  BufferAttribute,
+  BufferGeometry,
+  Color,
+  DoubleSide,
+  LineBasicMaterial,
+  LineSegments,
+  Mesh as ThreeMesh,
+  MeshLambertMaterial,
+  type Object3D,
+  type WebGLRenderer,
+} from 'three';
 import { LineSegments2 } from 'three/addons/lines/LineSegments2.js';
 import { LineSegmentsGeometry } from 'three/addons/lines/LineSegmentsGeometry.js';
 import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
 import { triangleCount, type Mesh } from '../../tess/core/mesh.ts';
 import { ROLE } from '../../view/palette.ts';
-import { effectiveColouring, legendOf, paintTriangles, type ColouredMesh, type Colouring } from './workbench-colouring.ts';
+import {
+  effectiveColouring,
+  legendOf,
+  paintTriangles,
+  type ColouredMesh,
+  type Colouring,
+} from './workbench-colouring.ts';
 import { drawLegend } from './workbench-controls.ts';
 import type { DisplayArrays } from './workbench-display.ts';
 import type { WorkbenchMode } from './workbench-protocol.ts';
@@ -59,7 +76,13 @@ export interface MeshView {
 
 export function createMeshView(group: Object3D, legendBox: HTMLElement): MeshView {
   // The teapot's lid and body do not close, so the inside shows: both sides are drawn.
-  const surfaceMaterial = new MeshLambertMaterial({ vertexColors: true, side: DoubleSide, polygonOffset: true, polygonOffsetFactor: 1, polygonOffsetUnits: 1 });
+  const surfaceMaterial = new MeshLambertMaterial({
+    vertexColors: true,
+    side: DoubleSide,
+    polygonOffset: true,
+    polygonOffsetFactor: 1,
+    polygonOffsetUnits: 1,
+  });
   const surface = new ThreeMesh(new BufferGeometry(), surfaceMaterial);
   // One-pixel GL lines: the same look as a 1 px LineMaterial, but one vertex pair per edge and no
   // instanced quads, which the software renderer draws many times slower.
@@ -67,14 +90,18 @@ export function createMeshView(group: Object3D, legendBox: HTMLElement): MeshVie
   const wire = new LineSegments(new BufferGeometry(), wireMaterial);
   // Edges only one triangle uses: with stitching off these are the cracks, drawn thick so a
   // sub-pixel gap shows; the model's own openings (the teapot's lid rim, the spout's mouth) too.
-  const openEdgeLines = new LineSegments2(new LineSegmentsGeometry(), new LineMaterial({ color: ROLE.fail, linewidth: 3, worldUnits: false }));
+  const openEdgeLines = new LineSegments2(
+    new LineSegmentsGeometry(),
+    new LineMaterial({ color: ROLE.fail, linewidth: 3, worldUnits: false }),
+  );
   openEdgeLines.visible = false;
   group.add(surface, wire, openEdgeLines);
 
   const plainColour = new Color(ROLE.surface); // linear floats, as the color attribute wants
   let shown: ShownMesh | null = null;
   let openEdgePairCount = 0;
-  let painted: { shown: ShownMesh; colouring: Colouring; error: Float32Array | null; colours: BufferAttribute } | null = null;
+  let painted: { shown: ShownMesh; colouring: Colouring; error: Float32Array | null; colours: BufferAttribute } | null =
+    null;
 
   function paint(look: Look): void {
     if (!shown) return;
@@ -83,7 +110,13 @@ export function createMeshView(group: Object3D, legendBox: HTMLElement): MeshVie
     // Filling and uploading the colours costs time on a big mesh: only when they change.
     const colouring = effectiveColouring(look.colour, shown);
     const painting = { shown, colouring, error: colouring === 'error' ? shown.triangleError : null, colours };
-    if (!painted || painted.shown !== shown || painted.colouring !== colouring || painted.error !== painting.error || painted.colours !== colours) {
+    if (
+      !painted ||
+      painted.shown !== shown ||
+      painted.colouring !== colouring ||
+      painted.error !== painting.error ||
+      painted.colours !== colours
+    ) {
       paintTriangles(colours.array as Float32Array, shown, colouring, [plainColour.r, plainColour.g, plainColour.b]);
       colours.needsUpdate = true;
       painted = painting;
@@ -93,7 +126,10 @@ export function createMeshView(group: Object3D, legendBox: HTMLElement): MeshVie
     openEdgeLines.visible = cracks;
     // Many small triangles would paint the surface in the wire's colour: fade the wire as they multiply.
     const triangles = triangleCount(shown.mesh);
-    wireMaterial.opacity = Math.min(WIRE_OPACITY, Math.max(0.12, WIRE_OPACITY * Math.sqrt(WIRE_FULL_TRIANGLES / Math.max(1, triangles))));
+    wireMaterial.opacity = Math.min(
+      WIRE_OPACITY,
+      Math.max(0.12, WIRE_OPACITY * Math.sqrt(WIRE_FULL_TRIANGLES / Math.max(1, triangles))),
+    );
     drawLegend(legendBox, legendOf(look.colour, shown, look.patchCount), cracks);
   }
 

@@ -186,7 +186,9 @@ function parseNumberList(key: string, text: string, count: number): number[] {
   const parts = text.split(',');
   const values = parts.map((s) => (s.trim() === '' ? NaN : Number(s)));
   if (parts.length !== count || values.some((v) => !Number.isFinite(v))) {
-    throw new TessInputError(`camera ${key} must be ${count === 3 ? 'x,y,z' : 'a number'} (finite numbers), got "${text}"`);
+    throw new TessInputError(
+      `camera ${key} must be ${count === 3 ? 'x,y,z' : 'a number'} (finite numbers), got "${text}"`,
+    );
   }
   return values;
 }
@@ -197,7 +199,10 @@ function parseNumberList(key: string, text: string, count: number): number[] {
  */
 export function parseCameraSpec(text: string): Camera {
   const fields = new Map<string, string>();
-  for (const token of text.trim().split(/\s+/).filter((s) => s !== '')) {
+  for (const token of text
+    .trim()
+    .split(/\s+/)
+    .filter((s) => s !== '')) {
     const eq = token.indexOf('=');
     if (eq <= 0) {
       throw new TessInputError(`camera: expected key=value, got "${token}" (write ${CAMERA_SPEC_USAGE})`);

@@ -36,7 +36,9 @@ interface Face {
 export function convexHull(points: ArrayLike<number>): ConvexHull {
   const count = Math.floor(points.length / 3);
   if (count < 1 || points.length % 3 !== 0) {
-    throw new TessInputError(`convex hull needs 3 numbers per point and at least one point, got ${points.length} numbers`);
+    throw new TessInputError(
+      `convex hull needs 3 numbers per point and at least one point, got ${points.length} numbers`,
+    );
   }
   const P = (k: number, c: number): number => points[k * 3 + c]!;
   let scale = 0;
@@ -52,9 +54,13 @@ export function convexHull(points: ArrayLike<number>): ConvexHull {
   for (let k = 0; k < count; k++) if (dist2(k, i0) > dist2(i1, i0)) i1 = k;
   if (Math.sqrt(dist2(i1, i0)) <= eps) return pointHull(P, i0, eps);
 
-  const ux = P(i1, 0) - P(i0, 0), uy = P(i1, 1) - P(i0, 1), uz = P(i1, 2) - P(i0, 2);
+  const ux = P(i1, 0) - P(i0, 0),
+    uy = P(i1, 1) - P(i0, 1),
+    uz = P(i1, 2) - P(i0, 2);
   const lineDist = (k: number): number => {
-    const vx = P(k, 0) - P(i0, 0), vy = P(k, 1) - P(i0, 1), vz = P(k, 2) - P(i0, 2);
+    const vx = P(k, 0) - P(i0, 0),
+      vy = P(k, 1) - P(i0, 1),
+      vz = P(k, 2) - P(i0, 2);
     return Math.hypot(uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx) / Math.hypot(ux, uy, uz);
   };
   let i2 = i0;
@@ -95,7 +101,11 @@ export function convexHull(points: ArrayLike<number>): ConvexHull {
         kept.push(f);
         return;
       }
-      for (const [a, b] of [[f.a, f.b], [f.b, f.c], [f.c, f.a]] as const) {
+      for (const [a, b] of [
+        [f.a, f.b],
+        [f.b, f.c],
+        [f.c, f.a],
+      ] as const) {
         if (!visibleEdges.has(`${b},${a}`)) horizon.push([a, b]);
       }
     });
@@ -136,19 +146,33 @@ export function hullVolume(hull: ConvexHull, points: ArrayLike<number>): number 
   const t = hull.triangles;
   let sixTimes = 0;
   for (let k = 0; k < t.length; k += 3) {
-    const a = t[k]! * 3, b = t[k + 1]! * 3, c = t[k + 2]! * 3;
-    const ax = points[a]!, ay = points[a + 1]!, az = points[a + 2]!;
-    const bx = points[b]!, by = points[b + 1]!, bz = points[b + 2]!;
-    const cx = points[c]!, cy = points[c + 1]!, cz = points[c + 2]!;
+    const a = t[k]! * 3,
+      b = t[k + 1]! * 3,
+      c = t[k + 2]! * 3;
+    const ax = points[a]!,
+      ay = points[a + 1]!,
+      az = points[a + 2]!;
+    const bx = points[b]!,
+      by = points[b + 1]!,
+      bz = points[b + 2]!;
+    const cx = points[c]!,
+      cy = points[c + 1]!,
+      cz = points[c + 2]!;
     sixTimes += ax * (by * cz - bz * cy) - ay * (bx * cz - bz * cx) + az * (bx * cy - by * cx);
   }
   return Math.abs(sixTimes) / 6;
 }
 
 function makeFace(P: (k: number, c: number) => number, a: number, b: number, c: number): Face {
-  const ex = P(b, 0) - P(a, 0), ey = P(b, 1) - P(a, 1), ez = P(b, 2) - P(a, 2);
-  const fx = P(c, 0) - P(a, 0), fy = P(c, 1) - P(a, 1), fz = P(c, 2) - P(a, 2);
-  let nx = ey * fz - ez * fy, ny = ez * fx - ex * fz, nz = ex * fy - ey * fx;
+  const ex = P(b, 0) - P(a, 0),
+    ey = P(b, 1) - P(a, 1),
+    ez = P(b, 2) - P(a, 2);
+  const fx = P(c, 0) - P(a, 0),
+    fy = P(c, 1) - P(a, 1),
+    fz = P(c, 2) - P(a, 2);
+  let nx = ey * fz - ez * fy,
+    ny = ez * fx - ex * fz,
+    nz = ex * fy - ey * fx;
   const len = Math.hypot(nx, ny, nz) || 1;
   nx /= len;
   ny /= len;
@@ -167,40 +191,80 @@ function slab(nx: number, ny: number, nz: number, px: number, py: number, pz: nu
 }
 
 function pointHull(P: (k: number, c: number) => number, i0: number, eps: number): ConvexHull {
-  const x = P(i0, 0), y = P(i0, 1), z = P(i0, 2);
+  const x = P(i0, 0),
+    y = P(i0, 1),
+    z = P(i0, 2);
   return {
     kind: 'point',
     triangles: new Uint32Array(0),
-    planes: Float64Array.from([...slab(1, 0, 0, x, y, z, eps), ...slab(0, 1, 0, x, y, z, eps), ...slab(0, 0, 1, x, y, z, eps)]),
+    planes: Float64Array.from([
+      ...slab(1, 0, 0, x, y, z, eps),
+      ...slab(0, 1, 0, x, y, z, eps),
+      ...slab(0, 0, 1, x, y, z, eps),
+    ]),
   };
 }
 
-function segmentHull(P: (k: number, c: number) => number, count: number, i0: number, i1: number, eps: number): ConvexHull {
+function segmentHull(
+  P: (k: number, c: number) => number,
+  count: number,
+  i0: number,
+  i1: number,
+  eps: number,
+): ConvexHull {
   // Direction u; two normals v, w perpendicular to it; the segment's extent along u.
-  let ux = P(i1, 0) - P(i0, 0), uy = P(i1, 1) - P(i0, 1), uz = P(i1, 2) - P(i0, 2);
+  let ux = P(i1, 0) - P(i0, 0),
+    uy = P(i1, 1) - P(i0, 1),
+    uz = P(i1, 2) - P(i0, 2);
   const ul = Math.hypot(ux, uy, uz);
-  ux /= ul; uy /= ul; uz /= ul;
-  const ax = Math.abs(ux) < 0.9 ? 1 : 0, ay = ax === 1 ? 0 : 1;
+  ux /= ul;
+  uy /= ul;
+  uz /= ul;
+  const ax = Math.abs(ux) < 0.9 ? 1 : 0,
+    ay = ax === 1 ? 0 : 1;
   // v = u × a with a = (ax, ay, 0), an axis not parallel to u.
-  let vx = -uz * ay, vy = uz * ax, vz = ux * ay - uy * ax;
+  let vx = -uz * ay,
+    vy = uz * ax,
+    vz = ux * ay - uy * ax;
   const vl = Math.hypot(vx, vy, vz);
-  vx /= vl; vy /= vl; vz /= vl;
-  const wx = uy * vz - uz * vy, wy = uz * vx - ux * vz, wz = ux * vy - uy * vx;
-  let lo = 0, hi = 0, ilo = i0, ihi = i0;
+  vx /= vl;
+  vy /= vl;
+  vz /= vl;
+  const wx = uy * vz - uz * vy,
+    wy = uz * vx - ux * vz,
+    wz = ux * vy - uy * vx;
+  let lo = 0,
+    hi = 0,
+    ilo = i0,
+    ihi = i0;
   for (let k = 0; k < count; k++) {
     const a = (P(k, 0) - P(i0, 0)) * ux + (P(k, 1) - P(i0, 1)) * uy + (P(k, 2) - P(i0, 2)) * uz;
-    if (a < lo) { lo = a; ilo = k; }
-    if (a > hi) { hi = a; ihi = k; }
+    if (a < lo) {
+      lo = a;
+      ilo = k;
+    }
+    if (a > hi) {
+      hi = a;
+      ihi = k;
+    }
   }
-  const x = P(i0, 0), y = P(i0, 1), z = P(i0, 2);
+  const x = P(i0, 0),
+    y = P(i0, 1),
+    z = P(i0, 2);
   return {
     kind: 'segment',
     triangles: new Uint32Array(0),
     planes: Float64Array.from([
       ...slab(vx, vy, vz, x, y, z, eps),
       ...slab(wx, wy, wz, x, y, z, eps),
-      ux, uy, uz, ux * P(ihi, 0) + uy * P(ihi, 1) + uz * P(ihi, 2) + eps,
-      -ux, -uy, -uz, -(ux * P(ilo, 0) + uy * P(ilo, 1) + uz * P(ilo, 2)) + eps,
+      ux,
+      uy,
+      uz,
+      ux * P(ihi, 0) + uy * P(ihi, 1) + uz * P(ihi, 2) + eps,
+      -ux,
+      -uy,
+      -uz,
+      -(ux * P(ilo, 0) + uy * P(ilo, 1) + uz * P(ilo, 2)) + eps,
     ]),
   };
 }
@@ -209,12 +273,20 @@ function segmentHull(P: (k: number, c: number) => number, count: number, i0: num
 function flatHull(P: (k: number, c: number) => number, count: number, base: Face, eps: number): ConvexHull {
   const { nx, ny, nz } = base;
   // In-plane axes e1, e2.
-  let e1x = P(base.b, 0) - P(base.a, 0), e1y = P(base.b, 1) - P(base.a, 1), e1z = P(base.b, 2) - P(base.a, 2);
+  let e1x = P(base.b, 0) - P(base.a, 0),
+    e1y = P(base.b, 1) - P(base.a, 1),
+    e1z = P(base.b, 2) - P(base.a, 2);
   const l1 = Math.hypot(e1x, e1y, e1z);
-  e1x /= l1; e1y /= l1; e1z /= l1;
-  const e2x = ny * e1z - nz * e1y, e2y = nz * e1x - nx * e1z, e2z = nx * e1y - ny * e1x;
+  e1x /= l1;
+  e1y /= l1;
+  e1z /= l1;
+  const e2x = ny * e1z - nz * e1y,
+    e2y = nz * e1x - nx * e1z,
+    e2z = nx * e1y - ny * e1x;
   const uv = Array.from({ length: count }, (_, k) => {
-    const x = P(k, 0), y = P(k, 1), z = P(k, 2);
+    const x = P(k, 0),
+      y = P(k, 1),
+      z = P(k, 2);
     return { k, u: x * e1x + y * e1y + z * e1z, v: x * e2x + y * e2y + z * e2z };
   });
   uv.sort((p, q) => p.u - q.u || p.v - q.v);
@@ -234,17 +306,26 @@ function flatHull(P: (k: number, c: number) => number, count: number, base: Face
   const ring = [...lower.slice(0, -1), ...upper.slice(0, -1)]; // CCW around +n
   const tris: number[] = [];
   for (let q = 1; q + 1 < ring.length; q++) {
-    const a = ring[0]!.k, b = ring[q]!.k, c = ring[q + 1]!.k;
+    const a = ring[0]!.k,
+      b = ring[q]!.k,
+      c = ring[q + 1]!.k;
     tris.push(a, b, c, a, c, b);
   }
   const planes: number[] = [...slab(nx, ny, nz, P(base.a, 0), P(base.a, 1), P(base.a, 2), eps)];
   for (let q = 0; q < ring.length; q++) {
-    const a = ring[q]!, b = ring[(q + 1) % ring.length]!;
+    const a = ring[q]!,
+      b = ring[(q + 1) % ring.length]!;
     // Outward in-plane normal of edge a→b (ring is CCW around n): (b − a) × n.
-    const dx = P(b.k, 0) - P(a.k, 0), dy = P(b.k, 1) - P(a.k, 1), dz = P(b.k, 2) - P(a.k, 2);
-    let ox = dy * nz - dz * ny, oy = dz * nx - dx * nz, oz = dx * ny - dy * nx;
+    const dx = P(b.k, 0) - P(a.k, 0),
+      dy = P(b.k, 1) - P(a.k, 1),
+      dz = P(b.k, 2) - P(a.k, 2);
+    let ox = dy * nz - dz * ny,
+      oy = dz * nx - dx * nz,
+      oz = dx * ny - dy * nx;
     const ol = Math.hypot(ox, oy, oz) || 1;
-    ox /= ol; oy /= ol; oz /= ol;
+    ox /= ol;
+    oy /= ol;
+    oz /= ol;
     planes.push(ox, oy, oz, ox * P(a.k, 0) + oy * P(a.k, 1) + oz * P(a.k, 2));
   }
   return { kind: 'flat', triangles: Uint32Array.from(tris), planes: Float64Array.from(planes) };

@@ -23,7 +23,10 @@ export function formatFloat32(x: number): string {
       const shift = digits - 1 - exponent;
       // m / 10^shift (or m * 10^-shift) is the double nearest the decimal, as Number("...") would read it.
       // Halves round away from zero, as toPrecision does.
-      const scaled = shift >= 0 ? Math.round(magnitude * POW10[shift]!) / POW10[shift]! : Math.round(magnitude / POW10[-shift]!) * POW10[-shift]!;
+      const scaled =
+        shift >= 0
+          ? Math.round(magnitude * POW10[shift]!) / POW10[shift]!
+          : Math.round(magnitude / POW10[-shift]!) * POW10[-shift]!;
       const value = x < 0 ? -scaled : scaled;
       if (Math.fround(value) === x) return String(value);
     }
@@ -40,7 +43,10 @@ const CHUNK_LINES = 32_768;
 
 /** The OBJ text in chunks of whole lines (each ends with a newline). */
 export function* objChunks(mesh: Mesh, patchCount: number, header = 'Tessellation Lab surface'): Generator<string> {
-  const P = mesh.positions, N = mesh.normals, ST = mesh.params, I = mesh.indices;
+  const P = mesh.positions,
+    N = mesh.normals,
+    ST = mesh.params,
+    I = mesh.indices;
   const f = formatFloat32;
   let lines: string[] = [`# ${header}`, `# ${P.length / 3} vertices, ${I.length / 3} triangles`];
   const take = (): string => {
@@ -72,7 +78,9 @@ export function* objChunks(mesh: Mesh, patchCount: number, header = 'Tessellatio
     lines.push(`g patch-${p}`);
     for (let r = start[p]!; r < start[p + 1]!; r++) {
       const k = order[r]! * 3;
-      const a = I[k]! + 1, b = I[k + 1]! + 1, c = I[k + 2]! + 1;
+      const a = I[k]! + 1,
+        b = I[k + 1]! + 1,
+        c = I[k + 2]! + 1;
       lines.push(`f ${a}/${a}/${a} ${b}/${b}/${b} ${c}/${c}/${c}`);
       if (lines.length >= CHUNK_LINES) yield take();
     }

@@ -25,7 +25,5 @@ export function triangleCount(mesh: Mesh): number {
 
 /** The buffers of a mesh, for the transfer list of postMessage. */
 export function meshTransferables(mesh: Mesh): ArrayBuffer[] {
-  return [mesh.positions, mesh.normals, mesh.params, mesh.patchIds, mesh.indices].map(
-    (a) => a.buffer as ArrayBuffer,
-  );
+  return [mesh.positions, mesh.normals, mesh.params, mesh.patchIds, mesh.indices].map((a) => a.buffer as ArrayBuffer);
 }

@@ -28,7 +28,8 @@ export function makeTiling(kind: TilingKind, half = 1, edge = 0.5): Tiling {
   const reach = half + 2 * edge;
   if (kind === 'squares') {
     for (let y = -reach; y < reach; y += edge)
-      for (let x = -reach; x < reach; x += edge) tiles.push(Float64Array.of(x, y, x + edge, y, x + edge, y + edge, x, y + edge));
+      for (let x = -reach; x < reach; x += edge)
+        tiles.push(Float64Array.of(x, y, x + edge, y, x + edge, y + edge, x, y + edge));
   } else if (kind === 'triangles') {
     const h = (edge * Math.sqrt(3)) / 2;
     for (let row = Math.floor(-reach / h); row * h < reach; row++) {
@@ -45,7 +46,8 @@ export function makeTiling(kind: TilingKind, half = 1, edge = 0.5): Tiling {
     const w = Math.sqrt(3) * edge;
     const v = 1.5 * edge;
     for (let row = Math.floor(-reach / v); row * v < reach; row++) {
-      for (let x = -reach + (row & 1) * (w / 2); x < reach; x += w) tiles.push(regularPolygon(x, row * v, r, 6, Math.PI / 6));
+      for (let x = -reach + (row & 1) * (w / 2); x < reach; x += w)
+        tiles.push(regularPolygon(x, row * v, r, 6, Math.PI / 6));
     }
   } else {
     // Regular octagons edge to edge: the square holes between them are gaps. The pitch divides the

@@ -62,7 +62,9 @@ export function parseRuleList(text: string): SubdivisionRule[] {
     .map((s) => s.trim())
     .filter((s) => s !== '');
   if (names.length === 0) {
-    throw new TessInputError(`rules: give at least one of ${SUBDIVISION_RULES.join(', ')} (comma-separated), got "${text}"`);
+    throw new TessInputError(
+      `rules: give at least one of ${SUBDIVISION_RULES.join(', ')} (comma-separated), got "${text}"`,
+    );
   }
   const rules: SubdivisionRule[] = [];
   for (const name of names) {
@@ -158,9 +160,24 @@ export function resolveSubdivisionOptions(options: SubdivisionOptions): Resolved
     0,
     maxDepth,
   );
-  const maxSegments = requireIntegerIn('maxSegments', options.maxSegments ?? DEFAULT_MAX_SEGMENTS, 1, MAX_SEGMENTS_HARD_CAP);
+  const maxSegments = requireIntegerIn(
+    'maxSegments',
+    options.maxSegments ?? DEFAULT_MAX_SEGMENTS,
+    1,
+    MAX_SEGMENTS_HARD_CAP,
+  );
 
-  return { rules, tolerance, unit: hasPixels ? 'pixels' : 'world', camera, maxAngleDeg, maxRatio, minDepth, maxDepth, maxSegments };
+  return {
+    rules,
+    tolerance,
+    unit: hasPixels ? 'pixels' : 'world',
+    camera,
+    maxAngleDeg,
+    maxRatio,
+    minDepth,
+    maxDepth,
+    maxSegments,
+  };
 }
 
 /**
@@ -179,7 +196,13 @@ export function toleranceRadiusAt(settings: ResolvedSubdivision, p: ArrayLike<nu
 // ---- Measures the rules compare with their thresholds. Points are the first `dim` entries. ----
 
 /** out = p0 + (p1 - p0) * u: the chord's point at the fraction u of the span. */
-export function chordPointAt(p0: ArrayLike<number>, p1: ArrayLike<number>, u: number, dim: number, out: Float64Array): Float64Array {
+export function chordPointAt(
+  p0: ArrayLike<number>,
+  p1: ArrayLike<number>,
+  u: number,
+  dim: number,
+  out: Float64Array,
+): Float64Array {
   for (let k = 0; k < dim; k++) {
     const a = p0[k] ?? 0;
     out[k] = a + ((p1[k] ?? 0) - a) * u;
@@ -197,7 +220,13 @@ export function distanceBetween(a: ArrayLike<number>, b: ArrayLike<number>, dim:
 }
 
 /** |c - (p0 + (p1 - p0) u)|: the midpoint and quarter rules' distance (u = 1/2, 1/4, 3/4). */
-export function chordDeviationAt(p0: ArrayLike<number>, p1: ArrayLike<number>, u: number, c: ArrayLike<number>, dim: number): number {
+export function chordDeviationAt(
+  p0: ArrayLike<number>,
+  p1: ArrayLike<number>,
+  u: number,
+  c: ArrayLike<number>,
+  dim: number,
+): number {
   let sum = 0;
   for (let k = 0; k < dim; k++) {
     const a = p0[k] ?? 0;

@@ -6,7 +6,8 @@
  * A Vec3 is anything indexable with 3 numbers: a tuple, a plain array, or a Float64Array / Float32Array.
  */
 export type Vec3 = [number, number, number] | Float64Array | Float32Array | number[];
-export type ReadonlyVec3 = readonly [number, number, number] | Readonly<Float64Array> | Readonly<Float32Array> | readonly number[];
+export type ReadonlyVec3 =
+  readonly [number, number, number] | Readonly<Float64Array> | Readonly<Float32Array> | readonly number[];
 
 /** Component i of v, with a missing component read as 0 (so a 2D point is the 3D point with z = 0). */
 function at(v: ReadonlyVec3, i: 0 | 1 | 2): number {

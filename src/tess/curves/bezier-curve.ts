@@ -34,7 +34,6 @@ const unusedPoint = new Float64Array(3);
 const unusedSecond = new Float64Array(3);
 const unusedFirst = new Float64Array(3);
 
-
 /**
  * Makes a curve from flat coordinates. Rules: dimension 2 or 3; at least 2 and at most
  * MAX_BEZIER_DEGREE + 1 control points; every coordinate finite.
@@ -242,7 +241,14 @@ export function splitCurveInto(curve: BezierCurve, t: number, left: Float64Array
 }
 
 /** splitCurveInto on flat control points (`points` may be `left` or `right`: it is copied first). */
-function splitPointsInto(points: Float64Array, d: number, n: number, t: number, left: Float64Array, right: Float64Array): void {
+function splitPointsInto(
+  points: Float64Array,
+  d: number,
+  n: number,
+  t: number,
+  left: Float64Array,
+  right: Float64Array,
+): void {
   const s = 1 - t;
   for (let k = 0; k < (n + 1) * d; k++) scratchSplit[k] = points[k]!;
   for (let r = 0; r <= n; r++) {

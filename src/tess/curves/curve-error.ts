@@ -73,7 +73,12 @@ export function measurePolylineError(
   const dim = curve.dimension;
   const segments = params.length - 1;
   if (segments < 1) throw new TessInputError(`a polyline needs at least 2 vertices, got ${params.length}`);
-  const samples = requireIntegerIn('samplesPerSegment', options.samplesPerSegment ?? DEFAULT_ERROR_SAMPLES_PER_SEGMENT, 2, 4096);
+  const samples = requireIntegerIn(
+    'samplesPerSegment',
+    options.samplesPerSegment ?? DEFAULT_ERROR_SAMPLES_PER_SEGMENT,
+    2,
+    4096,
+  );
   if (segments * samples > MAX_ERROR_SAMPLES) {
     throw new TessInputError(
       `measuring ${segments} segments at ${samples} samples each exceeds ${MAX_ERROR_SAMPLES} samples; use fewer samplesPerSegment`,
@@ -82,11 +87,14 @@ export function measurePolylineError(
   let vertices: ArrayLike<number>;
   if (points === undefined) {
     const evaluated = new Float64Array(params.length * dim);
-    for (let i = 0; i < params.length; i++) evaluateCurve(curve, params[i]!, evaluated.subarray(i * dim, (i + 1) * dim));
+    for (let i = 0; i < params.length; i++)
+      evaluateCurve(curve, params[i]!, evaluated.subarray(i * dim, (i + 1) * dim));
     vertices = evaluated;
   } else {
     if (points.length !== params.length * dim) {
-      throw new TessInputError(`points must hold ${dim} numbers per parameter: expected ${params.length * dim}, got ${points.length}`);
+      throw new TessInputError(
+        `points must hold ${dim} numbers per parameter: expected ${params.length * dim}, got ${points.length}`,
+      );
     }
     vertices = points;
   }

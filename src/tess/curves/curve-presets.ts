@@ -54,4 +54,3 @@ export const LESSON_CUBICS: Readonly<Record<string, BezierCurve>> = {
     [2.5, 0],
   ]),
 };
-

@@ -107,7 +107,10 @@ function copyPoint(p: Float64Array, dim: number): TracePoint {
 
 /** A set of rules as bits (bit i is SUBDIVISION_RULES[i]): a number, so deciding allocates nothing. */
 type RuleSet = number;
-const RULE_BIT = Object.fromEntries(SUBDIVISION_RULES.map((rule, i) => [rule, 1 << i])) as Record<SubdivisionRule, number>;
+const RULE_BIT = Object.fromEntries(SUBDIVISION_RULES.map((rule, i) => [rule, 1 << i])) as Record<
+  SubdivisionRule,
+  number
+>;
 
 function ruleNames(rules: RuleSet): SubdivisionRule[] {
   return SUBDIVISION_RULES.filter((rule) => (rules & RULE_BIT[rule]) !== 0);
@@ -195,6 +198,8 @@ export function tessellateCurve(
         leafCount++;
         const left = nextId++;
         const right = nextId++;
+        // One line per event: the line the source panel highlights.
+        // prettier-ignore
         trace?.({ kind: 'split', spanId: id, depth, tMid: t05, pMid: copyPoint(c05, dim), rules: ruleNames(fired), forcedByMinDepth, childIds: [left, right] });
         tessellateSpan(t0, t05, p0, c05, depth + 1, left, id);
         tessellateSpan(t05, t1, c05, p1, depth + 1, right, id);
@@ -205,6 +210,8 @@ export function tessellateCurve(
     // Good enough (or a cap stopped us): draw the segment p0-p1.
     output.push(t1, p1);
     if (depth > deepestDepth) deepestDepth = depth;
+    // One line per event: the line the source panel highlights.
+    // prettier-ignore
     trace?.({ kind: 'emit', spanId: id, depth, segmentIndex: output.count - 2, t0, t1, p0: copyPoint(p0, dim), p1: copyPoint(p1, dim) });
   }
 
@@ -226,7 +233,8 @@ export function tessellateCurve(
     let fired: RuleSet = 0;
     for (const rule of settings.rules) {
       const value = measureRule(rule, t0, t1, t05, p0, p1, c05);
-      const threshold = rule === 'angle' ? settings.maxAngleDeg : rule === 'ratio' ? settings.maxRatio : settings.tolerance;
+      const threshold =
+        rule === 'angle' ? settings.maxAngleDeg : rule === 'ratio' ? settings.maxRatio : settings.tolerance;
       const isFired = !(value <= threshold); // a NaN would also split (still bounded by maxDepth)
       if (isFired) fired |= RULE_BIT[rule];
       if (trace !== null) traceTest(rule, value, threshold, isFired, depth, spanId, trace);
@@ -364,6 +372,8 @@ export function tessellateCurve(
     if (rule === 'bound') {
       for (let i = 0; i <= n; i++) hull.push(Array.from(probe.hull.subarray(i * dim, (i + 1) * dim)));
     }
+    // One line per event: the line the source panel highlights.
+    // prettier-ignore
     listener({ kind: 'test', spanId, depth, rule,
       tParams: Array.from(probe.tParams.subarray(0, count)),
       curvePoints,
@@ -376,6 +386,6 @@ export function tessellateCurve(
       unit,
       toleranceRadii: usesTolerance ? curvePoints.map((p) => toleranceRadiusAt(settings, p)) : [],
       fired,
-    });
+      });
   }
 }

@@ -92,12 +92,7 @@ export interface CurveMaxSegmentsEvent {
 }
 
 export type CurveTraceEvent =
-  | CurveVisitEvent
-  | CurveTestEvent
-  | CurveSplitEvent
-  | CurveEmitEvent
-  | CurveMaxDepthEvent
-  | CurveMaxSegmentsEvent;
+  CurveVisitEvent | CurveTestEvent | CurveSplitEvent | CurveEmitEvent | CurveMaxDepthEvent | CurveMaxSegmentsEvent;
 
 export type CurveTraceListener = (event: CurveTraceEvent) => void;
 
@@ -169,7 +164,8 @@ export function curveSpanTree(events: readonly CurveTraceEvent[]): CurveSpanNode
       return;
     }
     const node = nodes[e.spanId];
-    if (node === undefined) throw new Error(`curveSpanTree: event ${index} refers to span ${e.spanId} before its visit`);
+    if (node === undefined)
+      throw new Error(`curveSpanTree: event ${index} refers to span ${e.spanId} before its visit`);
     node.lastEvent = index;
     if (e.kind === 'split') {
       node.outcome = 'split';

@@ -39,7 +39,16 @@ export interface DisplacedErrorReport {
 }
 
 /** Samples per edge measureDisplacedError takes on the triangle with these (s, t) corners. */
-export function displacedSamplesPerEdge(sa: number, ta: number, sb: number, tb: number, sc: number, tc: number, kMin: number, spacing: number): number {
+export function displacedSamplesPerEdge(
+  sa: number,
+  ta: number,
+  sb: number,
+  tb: number,
+  sc: number,
+  tc: number,
+  kMin: number,
+  spacing: number,
+): number {
   const longest = Math.max(Math.hypot(sb - sa, tb - ta), Math.hypot(sc - sb, tc - tb), Math.hypot(sa - sc, ta - tc));
   return Math.min(MAX_SAMPLES_PER_EDGE, Math.max(kMin, Math.ceil(longest / spacing)));
 }
@@ -63,22 +72,37 @@ export function measureDisplacedError(
   const report: DisplacedErrorReport = { maxError: 0, worstS: 0, worstT: 0, worstPatch: 0, samples: 0 };
   const perTriangle = options.triangleMax;
   if (perTriangle && perTriangle.length < indices.length / 3) {
-    throw new TessInputError(`triangleMax needs one entry per triangle (${indices.length / 3}), got ${perTriangle.length}`);
+    throw new TessInputError(
+      `triangleMax needs one entry per triangle (${indices.length / 3}), got ${perTriangle.length}`,
+    );
   }
   const triangles = indices.length / 3;
   const progressEvery = Math.max(1, Math.ceil(triangles / MEASURE_PROGRESS_STEPS));
   for (let tri = 0; tri < triangles; tri++) {
     let triMax = 0;
-    const ia = indices[tri * 3]!, ib = indices[tri * 3 + 1]!, ic = indices[tri * 3 + 2]!;
+    const ia = indices[tri * 3]!,
+      ib = indices[tri * 3 + 1]!,
+      ic = indices[tri * 3 + 2]!;
     const patch = patchIds[ia]!;
     const surface = surfaces[patch];
-    if (!surface) throw new TessInputError(`mesh vertex ${ia} names patch ${patch}, but only ${surfaces.length} surfaces were given`);
-    const sa = ST[ia * 2]!, ta = ST[ia * 2 + 1]!, sb = ST[ib * 2]!, tb = ST[ib * 2 + 1]!, scc = ST[ic * 2]!, tc = ST[ic * 2 + 1]!;
+    if (!surface)
+      throw new TessInputError(
+        `mesh vertex ${ia} names patch ${patch}, but only ${surfaces.length} surfaces were given`,
+      );
+    const sa = ST[ia * 2]!,
+      ta = ST[ia * 2 + 1]!,
+      sb = ST[ib * 2]!,
+      tb = ST[ib * 2 + 1]!,
+      scc = ST[ic * 2]!,
+      tc = ST[ic * 2 + 1]!;
     const k = displacedSamplesPerEdge(sa, ta, sb, tb, scc, tc, kMin, spacing);
     for (let i = 0; i <= k; i++) {
       for (let j = 0; j <= k - i; j++) {
-        const wb = i / k, wc = j / k, wa = 1 - wb - wc;
-        const s = wa * sa + wb * sb + wc * scc, t = wa * ta + wb * tb + wc * tc;
+        const wb = i / k,
+          wc = j / k,
+          wa = 1 - wb - wc;
+        const s = wa * sa + wb * sb + wc * scc,
+          t = wa * ta + wb * tb + wc * tc;
         surface.pointAt(s, t, q);
         let e = Math.hypot(
           q[0]! - (wa * P[ia * 3]! + wb * P[ib * 3]! + wc * P[ic * 3]!),
@@ -97,7 +121,8 @@ export function measureDisplacedError(
       }
     }
     if (perTriangle) perTriangle[tri] = triMax;
-    if (options.onProgress && ((tri + 1) % progressEvery === 0 || tri + 1 === triangles)) options.onProgress((tri + 1) / triangles);
+    if (options.onProgress && ((tri + 1) % progressEvery === 0 || tri + 1 === triangles))
+      options.onProgress((tri + 1) / triangles);
   }
   return report;
 }

@@ -9,13 +9,15 @@
  * Also the certified base terms of the mipmap rule on a curved patch (baseSpreadOfSubPatch): how
  * much the normal and the tangents can vary over a sub-rectangle, from its control points.
  */
+import { type BezierPatch, MAX_PATCH_DEGREE, patchExtent, patchNormal } from '../patches/bezier-patch.ts';
 import {
-  type BezierPatch,
-  MAX_PATCH_DEGREE,
-  patchExtent,
-  patchNormal,
-} from '../patches/bezier-patch.ts';
-import { type BaseSpreadOverRect, type BaseSurface, type DisplacedSurface, type DisplacementOptions, type SurfaceFrame, createDisplacedSurface } from './displaced-surface.ts';
+  type BaseSpreadOverRect,
+  type BaseSurface,
+  type DisplacedSurface,
+  type DisplacementOptions,
+  type SurfaceFrame,
+  createDisplacedSurface,
+} from './displaced-surface.ts';
 import type { HeightField } from './height-map.ts';
 
 const basisRow = new Float64Array(MAX_PATCH_DEGREE + 1);
@@ -27,7 +29,13 @@ const basisRow2 = new Float64Array(MAX_PATCH_DEGREE + 1);
  * d2 null: first derivatives only): the rows of degree m−2 and m−1 are kept on the way up the
  * triangle B^{k+1}_i = (1−u)B^k_i + u B^k_{i−1}.
  */
-function bernsteinWithDerivatives(m: number, u: number, b: Float64Array, d1: Float64Array, d2: Float64Array | null): void {
+function bernsteinWithDerivatives(
+  m: number,
+  u: number,
+  b: Float64Array,
+  d1: Float64Array,
+  d2: Float64Array | null,
+): void {
   basisRow[0] = 1;
   for (let k = 0; k <= m; k++) {
     if (k > 0) {
@@ -65,8 +73,12 @@ export function baseSurfaceFromPatch(patch: BezierPatch): BaseSurface {
   const extent = patchExtent(patch);
   // Same threshold as patchNormal: |∂s × ∂t| below 1e-10·extent² is a vanished tangent.
   const tiny = 1e-10 * extent * extent;
-  const bs = new Float64Array(m + 1), ds1 = new Float64Array(m + 1), ds2 = new Float64Array(m + 1);
-  const bt = new Float64Array(n + 1), dt1 = new Float64Array(n + 1), dt2 = new Float64Array(n + 1);
+  const bs = new Float64Array(m + 1),
+    ds1 = new Float64Array(m + 1),
+    ds2 = new Float64Array(m + 1);
+  const bt = new Float64Array(n + 1),
+    dt1 = new Float64Array(n + 1),
+    dt2 = new Float64Array(n + 1);
   return {
     frameAt(s, t, out) {
       bernsteinWithDerivatives(m, s, bs, ds1, ds2);
@@ -74,20 +86,39 @@ export function baseSurfaceFromPatch(patch: BezierPatch): BaseSurface {
       const { point, ds, dt, dss, dst, dtt } = out;
       for (let c = 0; c < 3; c++) {
         // One coordinate at a time in scalar accumulators: 6 sums over the (m+1)(n+1) net.
-        let p = 0, ps = 0, pt = 0, pss = 0, pst = 0, ptt = 0;
+        let p = 0,
+          ps = 0,
+          pt = 0,
+          pss = 0,
+          pst = 0,
+          ptt = 0;
         for (let j = 0; j <= n; j++) {
-          const b = bt[j]!, b1 = dt1[j]!, b2 = dt2[j]!;
+          const b = bt[j]!,
+            b1 = dt1[j]!,
+            b2 = dt2[j]!;
           // The s-curve of row j and its first two s-derivatives, then weighted by the t-basis.
-          let r = 0, r1 = 0, r2 = 0;
+          let r = 0,
+            r1 = 0,
+            r2 = 0;
           for (let i = 0; i <= m; i++) {
             const x = q[(j * (m + 1) + i) * 3 + c]!;
             r += bs[i]! * x;
             r1 += ds1[i]! * x;
             r2 += ds2[i]! * x;
           }
-          p += b * r; ps += b * r1; pss += b * r2; pt += b1 * r; pst += b1 * r1; ptt += b2 * r;
+          p += b * r;
+          ps += b * r1;
+          pss += b * r2;
+          pt += b1 * r;
+          pst += b1 * r1;
+          ptt += b2 * r;
         }
-        point[c] = p; ds[c] = ps; dt[c] = pt; dss[c] = pss; dst[c] = pst; dtt[c] = ptt;
+        point[c] = p;
+        ds[c] = ps;
+        dt[c] = pt;
+        dss[c] = pss;
+        dst[c] = pst;
+        dtt[c] = ptt;
       }
       out.hasSecondDerivatives = true;
       unitNormal(s, t, out);
@@ -99,18 +130,26 @@ export function baseSurfaceFromPatch(patch: BezierPatch): BaseSurface {
       const { point, ds, dt } = out;
       for (let c = 0; c < 3; c++) {
         // The same sums in the same order as frameAt's, so point and normal are bit-identical.
-        let p = 0, ps = 0, pt = 0;
+        let p = 0,
+          ps = 0,
+          pt = 0;
         for (let j = 0; j <= n; j++) {
-          const b = bt[j]!, b1 = dt1[j]!;
-          let r = 0, r1 = 0;
+          const b = bt[j]!,
+            b1 = dt1[j]!;
+          let r = 0,
+            r1 = 0;
           for (let i = 0; i <= m; i++) {
             const x = q[(j * (m + 1) + i) * 3 + c]!;
             r += bs[i]! * x;
             r1 += ds1[i]! * x;
           }
-          p += b * r; ps += b * r1; pt += b1 * r;
+          p += b * r;
+          ps += b * r1;
+          pt += b1 * r;
         }
-        point[c] = p; ds[c] = ps; dt[c] = pt;
+        point[c] = p;
+        ds[c] = ps;
+        dt[c] = pt;
       }
       out.hasSecondDerivatives = false;
       unitNormal(s, t, out);
@@ -121,7 +160,9 @@ export function baseSurfaceFromPatch(patch: BezierPatch): BaseSurface {
   /** The plain cross product, or patchNormal's pole fallback where a tangent vanishes. */
   function unitNormal(s: number, t: number, out: SurfaceFrame): void {
     const { ds, dt } = out;
-    const nx = ds[1]! * dt[2]! - ds[2]! * dt[1]!, ny = ds[2]! * dt[0]! - ds[0]! * dt[2]!, nz = ds[0]! * dt[1]! - ds[1]! * dt[0]!;
+    const nx = ds[1]! * dt[2]! - ds[2]! * dt[1]!,
+      ny = ds[2]! * dt[0]! - ds[0]! * dt[2]!,
+      nz = ds[0]! * dt[1]! - ds[1]! * dt[0]!;
     const len = Math.hypot(nx, ny, nz);
     if (len > tiny && Number.isFinite(len)) {
       out.normal[0] = nx / len;
@@ -134,7 +175,11 @@ export function baseSurfaceFromPatch(patch: BezierPatch): BaseSurface {
 }
 
 /** One displaced surface per patch, in model order (index them by a mesh's patchIds). */
-export function displacedPatches(patches: readonly BezierPatch[], field: HeightField, options: DisplacementOptions): DisplacedSurface[] {
+export function displacedPatches(
+  patches: readonly BezierPatch[],
+  field: HeightField,
+  options: DisplacementOptions,
+): DisplacedSurface[] {
   return patches.map((p) => createDisplacedSurface(baseSurfaceFromPatch(p), field, options));
 }
 
@@ -161,7 +206,9 @@ function netDiameter(net: Float64Array, count: number): number {
   let d2 = 0;
   for (let a = 0; a < count; a++) {
     for (let b = a + 1; b < count; b++) {
-      const x = net[a * 3]! - net[b * 3]!, y = net[a * 3 + 1]! - net[b * 3 + 1]!, z = net[a * 3 + 2]! - net[b * 3 + 2]!;
+      const x = net[a * 3]! - net[b * 3]!,
+        y = net[a * 3 + 1]! - net[b * 3 + 1]!,
+        z = net[a * 3 + 2]! - net[b * 3 + 2]!;
       d2 = Math.max(d2, x * x + y * y + z * z);
     }
   }
@@ -199,33 +246,44 @@ export function baseSpreadOfSubPatch(
   // Hodographs in the patch's parameters: S is m × (n+1), T is (m+1) × n, row-major in t.
   for (let j = 0; j <= n; j++) {
     for (let i = 0; i < m; i++) {
-      for (let c = 0; c < 3; c++) hodoS[(j * m + i) * 3 + c] = (m * (q[(j * cs + i + 1) * 3 + c]! - q[(j * cs + i) * 3 + c]!)) / spanS;
+      for (let c = 0; c < 3; c++)
+        hodoS[(j * m + i) * 3 + c] = (m * (q[(j * cs + i + 1) * 3 + c]! - q[(j * cs + i) * 3 + c]!)) / spanS;
     }
   }
   for (let j = 0; j < n; j++) {
     for (let i = 0; i <= m; i++) {
-      for (let c = 0; c < 3; c++) hodoT[(j * cs + i) * 3 + c] = (n * (q[((j + 1) * cs + i) * 3 + c]! - q[(j * cs + i) * 3 + c]!)) / spanT;
+      for (let c = 0; c < 3; c++)
+        hodoT[(j * cs + i) * 3 + c] = (n * (q[((j + 1) * cs + i) * 3 + c]! - q[(j * cs + i) * 3 + c]!)) / spanT;
     }
   }
-  const countS = m * (n + 1), countT = (m + 1) * n;
+  const countS = m * (n + 1),
+    countT = (m + 1) * n;
   out.maxTangentS = netMaxLength(hodoS, countS);
   out.maxTangentT = netMaxLength(hodoT, countT);
   out.tangentSSpread = netDiameter(hodoS, countS);
   out.tangentTSpread = netDiameter(hodoT, countT);
 
   // Control net of S × T: degree (2m−1) in s, (2n−1) in t.
-  const da = 2 * m - 1, db = 2 * n - 1;
+  const da = 2 * m - 1,
+    db = 2 * n - 1;
   crossNet.fill(0, 0, (da + 1) * (db + 1) * 3);
   for (let j = 0; j <= n; j++) {
     for (let i = 0; i < m; i++) {
       const so = (j * m + i) * 3;
-      const sx = hodoS[so]!, sy = hodoS[so + 1]!, sz = hodoS[so + 2]!;
+      const sx = hodoS[so]!,
+        sy = hodoS[so + 1]!,
+        sz = hodoS[so + 2]!;
       for (let l = 0; l < n; l++) {
         for (let k = 0; k <= m; k++) {
           const to = (l * cs + k) * 3;
-          const tx = hodoT[to]!, ty = hodoT[to + 1]!, tz = hodoT[to + 2]!;
-          const a = i + k, b = j + l;
-          const w = ((binomial(m - 1, i) * binomial(m, k)) / binomial(da, a)) * ((binomial(n, j) * binomial(n - 1, l)) / binomial(db, b));
+          const tx = hodoT[to]!,
+            ty = hodoT[to + 1]!,
+            tz = hodoT[to + 2]!;
+          const a = i + k,
+            b = j + l;
+          const w =
+            ((binomial(m - 1, i) * binomial(m, k)) / binomial(da, a)) *
+            ((binomial(n, j) * binomial(n - 1, l)) / binomial(db, b));
           const o = (b * (da + 1) + a) * 3;
           crossNet[o] = crossNet[o]! + w * (sy * tz - sz * ty);
           crossNet[o + 1] = crossNet[o + 1]! + w * (sz * tx - sx * tz);
@@ -236,16 +294,26 @@ export function baseSpreadOfSubPatch(
   }
   // Axis: the sum of the unit control vectors; zero vectors (poles) add nothing to any combination.
   const count = (da + 1) * (db + 1);
-  let ax = 0, ay = 0, az = 0;
+  let ax = 0,
+    ay = 0,
+    az = 0;
   for (let k = 0; k < count; k++) {
-    const x = crossNet[k * 3]!, y = crossNet[k * 3 + 1]!, z = crossNet[k * 3 + 2]!;
+    const x = crossNet[k * 3]!,
+      y = crossNet[k * 3 + 1]!,
+      z = crossNet[k * 3 + 2]!;
     const len = Math.hypot(x, y, z);
-    if (len > 0) { ax += x / len; ay += y / len; az += z / len; }
+    if (len > 0) {
+      ax += x / len;
+      ay += y / len;
+      az += z / len;
+    }
   }
   const axisLen = Math.hypot(ax, ay, az);
   let cosMin = axisLen > 0 ? 1 : -1;
   for (let k = 0; k < count && cosMin > 0; k++) {
-    const x = crossNet[k * 3]!, y = crossNet[k * 3 + 1]!, z = crossNet[k * 3 + 2]!;
+    const x = crossNet[k * 3]!,
+      y = crossNet[k * 3 + 1]!,
+      z = crossNet[k * 3 + 2]!;
     const len = Math.hypot(x, y, z);
     if (len > 0) cosMin = Math.min(cosMin, (x * ax + y * ay + z * az) / (len * axisLen));
   }

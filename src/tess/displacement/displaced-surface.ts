@@ -57,9 +57,16 @@ export interface SurfaceFrame {
 export function createSurfaceFrame(): SurfaceFrame {
   const v = () => new Float64Array(3);
   return {
-    point: v(), ds: v(), dt: v(), normal: v(),
-    dss: v(), dst: v(), dtt: v(), hasSecondDerivatives: false,
-    dnds: v(), dndt: v(),
+    point: v(),
+    ds: v(),
+    dt: v(),
+    normal: v(),
+    dss: v(),
+    dst: v(),
+    dtt: v(),
+    hasSecondDerivatives: false,
+    dnds: v(),
+    dndt: v(),
   };
 }
 
@@ -111,7 +118,12 @@ export function resolveDisplacementOptions(options: DisplacementOptions): Resolv
 }
 
 /** out = P + (h − c)·(A·N + a_s·∂P/∂s + a_t·∂P/∂t). Needs point, ds, dt, normal of the frame. */
-export function displacedPoint(out: Float64Array, f: SurfaceFrame, height: number, d: ResolvedDisplacement): Float64Array {
+export function displacedPoint(
+  out: Float64Array,
+  f: SurfaceFrame,
+  height: number,
+  d: ResolvedDisplacement,
+): Float64Array {
   const k = height - d.offset;
   const { point: p, ds, dt, normal: n } = f;
   for (let c = 0; c < 3; c++) {
@@ -125,21 +137,45 @@ export function displacedPoint(out: Float64Array, f: SurfaceFrame, height: numbe
  * with dnds, dndt (and dss, dst, dtt when tangent shifts are non-zero) and `hg` = (h, ∂h/∂s, ∂h/∂t).
  * If the displaced tangents are parallel or vanish, returns the base normal. Allocates nothing.
  */
-export function displacedNormal(out: Float64Array, f: SurfaceFrame, hg: Float64Array, d: ResolvedDisplacement): Float64Array {
+export function displacedNormal(
+  out: Float64Array,
+  f: SurfaceFrame,
+  hg: Float64Array,
+  d: ResolvedDisplacement,
+): Float64Array {
   const k = hg[0]! - d.offset;
-  const hs = hg[1]!, ht = hg[2]!;
-  const A = d.amplitude, as = d.tangentS, at = d.tangentT;
+  const hs = hg[1]!,
+    ht = hg[2]!;
+  const A = d.amplitude,
+    as = d.tangentS,
+    at = d.tangentT;
   const { ds, dt, normal: n, dss, dst, dtt, dnds, dndt } = f;
-  let sx = 0, sy = 0, sz = 0, tx = 0, ty = 0, tz = 0;
+  let sx = 0,
+    sy = 0,
+    sz = 0,
+    tx = 0,
+    ty = 0,
+    tz = 0;
   for (let c = 0; c < 3; c++) {
     const w = A * n[c]! + as * ds[c]! + at * dt[c]!;
     const ws = k === 0 ? 0 : A * dnds[c]! + as * dss[c]! + at * dst[c]!;
     const wt = k === 0 ? 0 : A * dndt[c]! + as * dst[c]! + at * dtt[c]!;
     const a = ds[c]! + hs * w + k * ws;
     const b = dt[c]! + ht * w + k * wt;
-    if (c === 0) { sx = a; tx = b; } else if (c === 1) { sy = a; ty = b; } else { sz = a; tz = b; }
+    if (c === 0) {
+      sx = a;
+      tx = b;
+    } else if (c === 1) {
+      sy = a;
+      ty = b;
+    } else {
+      sz = a;
+      tz = b;
+    }
   }
-  const nx = sy * tz - sz * ty, ny = sz * tx - sx * tz, nz = sx * ty - sy * tx;
+  const nx = sy * tz - sz * ty,
+    ny = sz * tx - sx * tz,
+    nz = sx * ty - sy * tx;
   const len = Math.hypot(nx, ny, nz);
   const scale = Math.hypot(sx, sy, sz) * Math.hypot(tx, ty, tz);
   if (!(len > 1e-12 * scale && Number.isFinite(len))) {
@@ -161,7 +197,9 @@ export function displacedNormal(out: Float64Array, f: SurfaceFrame, hg: Float64A
  */
 export function normalDerivativesFromSecond(f: SurfaceFrame): boolean {
   const { ds: a, dt: b, dss, dst, dtt, normal: N } = f;
-  const nx = a[1]! * b[2]! - a[2]! * b[1]!, ny = a[2]! * b[0]! - a[0]! * b[2]!, nz = a[0]! * b[1]! - a[1]! * b[0]!;
+  const nx = a[1]! * b[2]! - a[2]! * b[1]!,
+    ny = a[2]! * b[0]! - a[0]! * b[2]!,
+    nz = a[0]! * b[1]! - a[1]! * b[0]!;
   const len = Math.hypot(nx, ny, nz);
   const scale = Math.hypot(a[0]!, a[1]!, a[2]!) * Math.hypot(b[0]!, b[1]!, b[2]!);
   if (!(len > 1e-8 * scale && len > 0)) return false;
@@ -172,7 +210,13 @@ export function normalDerivativesFromSecond(f: SurfaceFrame): boolean {
 
 /** out = (I − N Nᵀ)(p × b + a × q) / len. */
 function crossSumProject(
-  p: Float64Array, b: Float64Array, a: Float64Array, q: Float64Array, N: Float64Array, len: number, out: Float64Array,
+  p: Float64Array,
+  b: Float64Array,
+  a: Float64Array,
+  q: Float64Array,
+  N: Float64Array,
+  len: number,
+  out: Float64Array,
 ): void {
   const x = p[1]! * b[2]! - p[2]! * b[1]! + a[1]! * q[2]! - a[2]! * q[1]!;
   const y = p[2]! * b[0]! - p[0]! * b[2]! + a[2]! * q[0]! - a[0]! * q[2]!;
@@ -190,16 +234,36 @@ function crossSumProject(
  */
 function stencil(u: number, h: number, out: Float64Array): void {
   if (u - h >= 0 && u + h <= 1) {
-    out[0] = u - h; out[1] = u + h; out[2] = 0; out[3] = -1 / (2 * h); out[4] = 1 / (2 * h);
+    out[0] = u - h;
+    out[1] = u + h;
+    out[2] = 0;
+    out[3] = -1 / (2 * h);
+    out[4] = 1 / (2 * h);
   } else if (u - h < 0) {
-    out[0] = u + h; out[1] = u + 2 * h; out[2] = -3 / (2 * h); out[3] = 4 / (2 * h); out[4] = -1 / (2 * h);
+    out[0] = u + h;
+    out[1] = u + 2 * h;
+    out[2] = -3 / (2 * h);
+    out[3] = 4 / (2 * h);
+    out[4] = -1 / (2 * h);
   } else {
-    out[0] = u - h; out[1] = u - 2 * h; out[2] = 3 / (2 * h); out[3] = -4 / (2 * h); out[4] = 1 / (2 * h);
+    out[0] = u - h;
+    out[1] = u - 2 * h;
+    out[2] = 3 / (2 * h);
+    out[3] = -4 / (2 * h);
+    out[4] = 1 / (2 * h);
   }
 }
 
 /** out = w0·a + w1·b + w2·c */
-function combine(out: Float64Array, a: Float64Array, b: Float64Array, c: Float64Array, w0: number, w1: number, w2: number): void {
+function combine(
+  out: Float64Array,
+  a: Float64Array,
+  b: Float64Array,
+  c: Float64Array,
+  w0: number,
+  w1: number,
+  w2: number,
+): void {
   for (let k = 0; k < 3; k++) out[k] = w0 * a[k]! + w1 * b[k]! + w2 * c[k]!;
 }
 
@@ -237,7 +301,11 @@ export interface BaseSpreadOverRect {
 }
 
 export const FLAT_BASE_SPREAD: Readonly<BaseSpreadOverRect> = {
-  normalSpread: 0, maxTangentS: 0, maxTangentT: 0, tangentSSpread: 0, tangentTSpread: 0,
+  normalSpread: 0,
+  maxTangentS: 0,
+  maxTangentT: 0,
+  tangentSSpread: 0,
+  tangentTSpread: 0,
 };
 
 /**
@@ -255,7 +323,9 @@ export function displacementBound(
   d: ResolvedDisplacement,
   base: Readonly<BaseSpreadOverRect> = FLAT_BASE_SPREAD,
 ): number {
-  const A = Math.abs(d.amplitude), as = Math.abs(d.tangentS), at = Math.abs(d.tangentT);
+  const A = Math.abs(d.amplitude),
+    as = Math.abs(d.tangentS),
+    at = Math.abs(d.tangentT);
   const wMax = A + as * base.maxTangentS + at * base.maxTangentT;
   const wSpread = A * base.normalSpread + as * base.tangentSSpread + at * base.tangentTSpread;
   const far = Math.max(Math.abs(minHeight - d.offset), Math.abs(maxHeight - d.offset));
@@ -277,12 +347,21 @@ interface Scratch {
  * step `step` (see stencil). f must already hold the frame at (s, t).
  */
 export function fillSecondOrderByDifferences(
-  base: BaseSurface, s: number, t: number, f: SurfaceFrame, step: number, f1: SurfaceFrame, f2: SurfaceFrame, st: Float64Array,
+  base: BaseSurface,
+  s: number,
+  t: number,
+  f: SurfaceFrame,
+  step: number,
+  f1: SurfaceFrame,
+  f2: SurfaceFrame,
+  st: Float64Array,
 ): void {
   const exact = f.hasSecondDerivatives;
   // along s: P_ss ≈ Δ P_s, and ∂N/∂s ≈ Δ N; P_st from the s-differences of P_t
   stencil(s, step, st);
-  let w0 = st[2]!, w1 = st[3]!, w2 = st[4]!;
+  let w0 = st[2]!,
+    w1 = st[3]!,
+    w2 = st[4]!;
   base.frameAt(st[0]!, t, f1);
   base.frameAt(st[1]!, t, f2);
   if (!exact) {
@@ -291,7 +370,9 @@ export function fillSecondOrderByDifferences(
   }
   combine(f.dnds, f.normal, f1.normal, f2.normal, w0, w1, w2);
   stencil(t, step, st);
-  w0 = st[2]!; w1 = st[3]!; w2 = st[4]!;
+  w0 = st[2]!;
+  w1 = st[3]!;
+  w2 = st[4]!;
   base.frameAt(s, st[0]!, f1);
   base.frameAt(s, st[1]!, f2);
   if (!exact) combine(f.dtt, f.dt, f1.dt, f2.dt, w0, w1, w2);
@@ -302,11 +383,19 @@ export function fillSecondOrderByDifferences(
  * A displaced surface over `base` by `field` (see the header). The returned object owns its scratch
  * memory; its methods allocate nothing.
  */
-export function createDisplacedSurface(base: BaseSurface, field: HeightField, options: DisplacementOptions): DisplacedSurface {
+export function createDisplacedSurface(
+  base: BaseSurface,
+  field: HeightField,
+  options: DisplacementOptions,
+): DisplacedSurface {
   const d = resolveDisplacementOptions(options);
   const sc: Scratch = {
-    f: createSurfaceFrame(), f1: createSurfaceFrame(), f2: createSurfaceFrame(),
-    hg: new Float64Array(3), st: new Float64Array(5), range: new Float64Array(2),
+    f: createSurfaceFrame(),
+    f1: createSurfaceFrame(),
+    f2: createSurfaceFrame(),
+    hg: new Float64Array(3),
+    st: new Float64Array(5),
+    range: new Float64Array(2),
   };
   const usesTangents = d.tangentS !== 0 || d.tangentT !== 0;
   return {

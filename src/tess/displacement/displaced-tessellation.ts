@@ -31,7 +31,13 @@
 import type { Camera } from '../core/camera.ts';
 import { type BezierPatch } from '../patches/bezier-patch.ts';
 import { baseSpreadOfSubPatch, createBaseSpread, displacedPatches } from './displaced-patch.ts';
-import { type DisplacedSurface, type DisplacementOptions, type ResolvedDisplacement, displacementBound, resolveDisplacementOptions } from './displaced-surface.ts';
+import {
+  type DisplacedSurface,
+  type DisplacementOptions,
+  type ResolvedDisplacement,
+  displacementBound,
+  resolveDisplacementOptions,
+} from './displaced-surface.ts';
 import { displaceMesh } from './displaced-mesh.ts';
 import { TessInputError, requirePositive } from '../core/errors.ts';
 import type { HeightField } from './height-map.ts';
@@ -88,11 +94,15 @@ export function resolveSurfaceDisplacement(
 ): ResolvedSurfaceDisplacement {
   const field = option.field as HeightField | undefined;
   if (!field || typeof field.heightAt !== 'function') {
-    throw new TessInputError('displacement needs a height field (heightFieldFromMap(map) or createProceduralField(name))');
+    throw new TessInputError(
+      'displacement needs a height field (heightFieldFromMap(map) or createProceduralField(name))',
+    );
   }
   const rule = option.rule ?? 'mipmap';
   if (!(DISPLACEMENT_RULES as readonly string[]).includes(rule)) {
-    throw new TessInputError(`unknown displacement rule "${String(rule)}"; choose one of ${DISPLACEMENT_RULES.join(', ')}`);
+    throw new TessInputError(
+      `unknown displacement rule "${String(rule)}"; choose one of ${DISPLACEMENT_RULES.join(', ')}`,
+    );
   }
   const displacement = resolveDisplacementOptions(option);
   camera = option.camera ?? camera;
@@ -101,7 +111,8 @@ export function resolveSurfaceDisplacement(
     if (option.subpixelSize !== undefined) subpixelSize = requirePositive('subpixelSize', option.subpixelSize);
     else if (camera) subpixelSize = 1;
     else if (sizeFallback !== null) subpixelSize = sizeFallback;
-    else throw new TessInputError('the subpixel rule needs a camera (pixels) or a tolerance / subpixelSize (world units)');
+    else
+      throw new TessInputError('the subpixel rule needs a camera (pixels) or a tolerance / subpixelSize (world units)');
   }
   const withMipmap = field as HeightField & { mipmap?: MinMaxMipmap };
   return {
@@ -149,10 +160,15 @@ const spread = createBaseSpread();
  */
 export function withinCellDeviation(mipmap: MinMaxMipmap, s0: number, s1: number, t0: number, t1: number): number {
   const { width: w, height: h, data } = mipmap.map;
-  const u0 = s0 * w - 0.5, u1 = s1 * w - 0.5, v0 = t0 * h - 0.5, v1 = t1 * h - 0.5;
-  const i = Math.floor(u0), j = Math.floor(v0);
+  const u0 = s0 * w - 0.5,
+    u1 = s1 * w - 0.5,
+    v0 = t0 * h - 0.5,
+    v1 = t1 * h - 0.5;
+  const i = Math.floor(u0),
+    j = Math.floor(v0);
   if (!(i >= 0 && j >= 0 && u1 <= i + 1 && v1 <= j + 1 && i + 1 < w && j + 1 < h)) return Infinity;
-  const r0 = j * w, r1 = r0 + w;
+  const r0 = j * w,
+    r1 = r0 + w;
   const twist = data[r0 + i]! - data[r0 + i + 1]! - data[r1 + i]! + data[r1 + i + 1]!;
   return Math.abs(twist) * (u1 - u0) * (v1 - v0);
 }
@@ -196,7 +212,10 @@ export function displacedRectBound(
     const within = withinCellDeviation(d.mipmap, s0, s1, t0, t1);
     const range = out.maxHeight - out.minHeight;
     if (within < range) {
-      const wMax = Math.abs(disp.amplitude) + Math.abs(disp.tangentS) * spread.maxTangentS + Math.abs(disp.tangentT) * spread.maxTangentT;
+      const wMax =
+        Math.abs(disp.amplitude) +
+        Math.abs(disp.tangentS) * spread.maxTangentS +
+        Math.abs(disp.tangentT) * spread.maxTangentT;
       out.displacementBound -= (range - within) * wMax;
     }
   }
@@ -204,12 +223,15 @@ export function displacedRectBound(
   if (camera) {
     const reach =
       Math.max(Math.abs(out.minHeight - disp.offset), Math.abs(out.maxHeight - disp.offset)) *
-      (Math.abs(disp.amplitude) + Math.abs(disp.tangentS) * spread.maxTangentS + Math.abs(disp.tangentT) * spread.maxTangentT);
+      (Math.abs(disp.amplitude) +
+        Math.abs(disp.tangentS) * spread.maxTangentS +
+        Math.abs(disp.tangentT) * spread.maxTangentT);
     const [ex, ey, ez] = camera.eye;
     const [fx, fy, fz] = camera.forward;
     let minDepth = Infinity;
     const count = (m + 1) * (n + 1) * 3;
-    for (let k = 0; k < count; k += 3) minDepth = Math.min(minDepth, (net[k]! - ex) * fx + (net[k + 1]! - ey) * fy + (net[k + 2]! - ez) * fz);
+    for (let k = 0; k < count; k += 3)
+      minDepth = Math.min(minDepth, (net[k]! - ex) * fx + (net[k + 1]! - ey) * fy + (net[k + 2]! - ez) * fz);
     minDepth -= reach;
     bound = minDepth > camera.near ? (bound / minDepth) * camera.focalPx : Infinity;
   }

@@ -151,11 +151,7 @@ export function texelAt(map: HeightMap, i: number, j: number): number {
  * A height map sampled at texel centres from any function h(s, t): the way procedural maps become
  * images. Values are clamped to [0, 1]; a non-finite value is an error that names the texel.
  */
-export function rasteriseHeights(
-  width: number,
-  height: number,
-  heightAt: (s: number, t: number) => number,
-): HeightMap {
+export function rasteriseHeights(width: number, height: number, heightAt: (s: number, t: number) => number): HeightMap {
   const texels = requireHeightMapSize(width, height);
   const data = new Float32Array(texels);
   for (let j = 0; j < height; j++) {
@@ -163,7 +159,9 @@ export function rasteriseHeights(
     for (let i = 0; i < width; i++) {
       const h = heightAt((i + 0.5) / width, t);
       if (!Number.isFinite(h)) {
-        throw new TessInputError(`height function gave ${String(h)} at texel (${i}, ${j}); it must return finite numbers`);
+        throw new TessInputError(
+          `height function gave ${String(h)} at texel (${i}, ${j}); it must return finite numbers`,
+        );
       }
       data[j * width + i] = h < 0 ? 0 : h > 1 ? 1 : h;
     }
@@ -182,7 +180,8 @@ export function heightMapFromRgba(rgba: ArrayLike<number>, width: number, height
   if (rgba.length !== texels * 4) {
     throw new TessInputError(`a ${width}×${height} RGBA image has ${texels * 4} samples, got ${rgba.length}`);
   }
-  if (!(maxSample > 0 && Number.isFinite(maxSample))) throw new TessInputError(`maxSample must be > 0, got ${String(maxSample)}`);
+  if (!(maxSample > 0 && Number.isFinite(maxSample)))
+    throw new TessInputError(`maxSample must be > 0, got ${String(maxSample)}`);
   const heights = new Float32Array(texels);
   const scale = 1 / (maxSample * maxSample);
   for (let row = 0; row < height; row++) {

@@ -82,7 +82,8 @@ export function buildMinMaxMipmap(map: HeightMap): MinMaxMipmap {
       for (let i = 0; i < w; i++) {
         const ia = 2 * i;
         const ib = Math.min(ia + 1, prev.width - 1);
-        const a = ja * prev.width, b = jb * prev.width;
+        const a = ja * prev.width,
+          b = jb * prev.width;
         min[j * w + i] = Math.min(prev.min[a + ia]!, prev.min[a + ib]!, prev.min[b + ia]!, prev.min[b + ib]!);
         max[j * w + i] = Math.max(prev.max[a + ia]!, prev.max[a + ib]!, prev.max[b + ia]!, prev.max[b + ib]!);
       }
@@ -180,7 +181,16 @@ function breakpoints(u0: number, u1: number, i0: number, i1: number, size: numbe
 
 /** Exact range of the piecewise-bilinear map over the rectangle: its values at the cell-corner grid (header). */
 function exactBilinearRange(
-  map: HeightMap, s0: number, s1: number, t0: number, t1: number, i0: number, i1: number, j0: number, j1: number, out: HeightRangeQuery,
+  map: HeightMap,
+  s0: number,
+  s1: number,
+  t0: number,
+  t1: number,
+  i0: number,
+  i1: number,
+  j0: number,
+  j1: number,
+  out: HeightRangeQuery,
 ): void {
   const ns = breakpoints(s0, s1, i0, i1, map.width, breaksS);
   const nt = breakpoints(t0, t1, j0, j1, map.height, breaksT);
@@ -216,7 +226,10 @@ export function heightRangeOver(
 }
 
 /** The level-0 texel range [i0, i1] × [j0, j1] covered by a query's texels (for tests and figures). */
-export function level0TexelsOf(mipmap: MinMaxMipmap, q: HeightRangeQuery): { i0: number; i1: number; j0: number; j1: number } {
+export function level0TexelsOf(
+  mipmap: MinMaxMipmap,
+  q: HeightRangeQuery,
+): { i0: number; i1: number; j0: number; j1: number } {
   const { width: w, height: h } = mipmap.map;
   const k = q.level;
   return {

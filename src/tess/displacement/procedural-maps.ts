@@ -20,7 +20,13 @@
  * so over a rectangle it lies between f(farthest distance) and f(nearest distance), exactly.
  */
 import { TessInputError } from '../core/errors.ts';
-import { type HeightField, type HeightMap, createHeightMap, rasteriseHeights, requireHeightMapSize } from './height-map.ts';
+import {
+  type HeightField,
+  type HeightMap,
+  createHeightMap,
+  rasteriseHeights,
+  requireHeightMapSize,
+} from './height-map.ts';
 import { heightFieldFromMap } from './minmax-mipmap.ts';
 
 /** The spike's centre: the middle of texel (150, 95) of a 256² map, far from every k/64. */
@@ -69,9 +75,20 @@ const SPIKE: readonly Bump[] = [{ cs: SPIKE_CENTER_S, ct: SPIKE_CENTER_T, radius
 
 /** Texel centres (i, j) and heights of a 256² map: on one axis at least, no multiple of 4 texels lies within one texel (so no point k/64 is on a spike). */
 const SPIKE_TEXELS: ReadonlyArray<readonly [number, number, number]> = [
-  [150, 95, 1], [37, 201, 0.8], [213, 30, 0.6], [91, 157, 0.9], [198, 222, 0.7], [62, 45, 0.5], [121, 118, 1],
+  [150, 95, 1],
+  [37, 201, 0.8],
+  [213, 30, 0.6],
+  [91, 157, 0.9],
+  [198, 222, 0.7],
+  [62, 45, 0.5],
+  [121, 118, 1],
 ];
-const SPIKES: readonly Bump[] = SPIKE_TEXELS.map(([i, j, peak]) => ({ cs: (i + 0.5) / 256, ct: (j + 0.5) / 256, radius: SPIKE_RADIUS, peak }));
+const SPIKES: readonly Bump[] = SPIKE_TEXELS.map(([i, j, peak]) => ({
+  cs: (i + 0.5) / 256,
+  ct: (j + 0.5) / 256,
+  radius: SPIKE_RADIUS,
+  peak,
+}));
 
 function bumpProfile(r2: number, radius: number): number {
   const q = r2 / (radius * radius);
@@ -100,9 +117,12 @@ function bumpsField(name: string, bumps: readonly Bump[]): HeightField {
     },
     heightAndGradientAt(s, t, out) {
       // ∂/∂s (1 − q)² = −2(1 − q)·∂q/∂s with q = ((s−cs)² + (t−ct)²)/R², ∂q/∂s = 2(s − cs)/R².
-      let h = 0, hs = 0, ht = 0;
+      let h = 0,
+        hs = 0,
+        ht = 0;
       for (const b of bumps) {
-        const ds = s - b.cs, dt = t - b.ct;
+        const ds = s - b.cs,
+          dt = t - b.ct;
         const r2 = b.radius * b.radius;
         const q = (ds * ds + dt * dt) / r2;
         if (q >= 1) continue;
@@ -118,7 +138,8 @@ function bumpsField(name: string, bumps: readonly Bump[]): HeightField {
     },
     heightRangeOver(s0, s1, t0, t1, out) {
       // Pointwise h = Σ peak·f_i ≥ Σ peak·f_i(far); the bumps are disjoint, so h ≤ max_i peak·f_i(near).
-      let lo = 0, hi = 0;
+      let lo = 0,
+        hi = 0;
       for (const b of bumps) {
         nearFar2(b.cs, b.ct, s0, s1, t0, t1, nf);
         lo += b.peak * bumpProfile(nf[1]!, b.radius);
@@ -160,7 +181,11 @@ const ridgesField: HeightField = {
   },
   heightRangeOver(s0, s1, t0, t1, out) {
     // w is linear with positive coefficients, so over the rectangle it spans [w(s0,t0), w(s1,t1)].
-    return raisedCosineRange(RIDGE_COUNT * (s0 * RIDGE_COS + t0 * RIDGE_SIN), RIDGE_COUNT * (s1 * RIDGE_COS + t1 * RIDGE_SIN), out);
+    return raisedCosineRange(
+      RIDGE_COUNT * (s0 * RIDGE_COS + t0 * RIDGE_SIN),
+      RIDGE_COUNT * (s1 * RIDGE_COS + t1 * RIDGE_SIN),
+      out,
+    );
   },
 };
 
@@ -172,7 +197,8 @@ const WAVE_B = 3;
 
 /** Range of sin(x) over [x0, x1], written into out[0..1]. */
 function sineRange(x0: number, x1: number, out: Float64Array): Float64Array {
-  const a = Math.sin(x0), b = Math.sin(x1);
+  const a = Math.sin(x0),
+    b = Math.sin(x1);
   const twoPi = 2 * Math.PI;
   // A maximum at π/2 + 2πm lies inside iff ⌈(x0 − π/2)/2π⌉ ≤ (x1 − π/2)/2π; minima at −π/2 + 2πm.
   out[1] = Math.ceil((x0 - Math.PI / 2) / twoPi) <= (x1 - Math.PI / 2) / twoPi ? 1 : Math.max(a, b);
@@ -187,8 +213,12 @@ const wavesField: HeightField = {
   name: 'waves',
   heightAt: (s, t) => 0.5 + 0.5 * Math.sin(2 * Math.PI * WAVE_A * s) * Math.sin(2 * Math.PI * WAVE_B * t),
   heightAndGradientAt(s, t, out) {
-    const ws = 2 * Math.PI * WAVE_A, wt = 2 * Math.PI * WAVE_B;
-    const ss = Math.sin(ws * s), cs = Math.cos(ws * s), st = Math.sin(wt * t), ct = Math.cos(wt * t);
+    const ws = 2 * Math.PI * WAVE_A,
+      wt = 2 * Math.PI * WAVE_B;
+    const ss = Math.sin(ws * s),
+      cs = Math.cos(ws * s),
+      st = Math.sin(wt * t),
+      ct = Math.cos(wt * t);
     out[0] = 0.5 + 0.5 * ss * st;
     out[1] = 0.5 * ws * cs * st;
     out[2] = 0.5 * wt * ss * ct;
@@ -198,7 +228,10 @@ const wavesField: HeightField = {
     sineRange(2 * Math.PI * WAVE_A * s0, 2 * Math.PI * WAVE_A * s1, rs);
     sineRange(2 * Math.PI * WAVE_B * t0, 2 * Math.PI * WAVE_B * t1, rt);
     // The product of two intervals spans the min/max of its four corner products.
-    const p1 = rs[0]! * rt[0]!, p2 = rs[0]! * rt[1]!, p3 = rs[1]! * rt[0]!, p4 = rs[1]! * rt[1]!;
+    const p1 = rs[0]! * rt[0]!,
+      p2 = rs[0]! * rt[1]!,
+      p3 = rs[1]! * rt[0]!,
+      p4 = rs[1]! * rt[1]!;
     out[0] = 0.5 + 0.5 * Math.min(p1, p2, p3, p4);
     out[1] = 0.5 + 0.5 * Math.max(p1, p2, p3, p4);
     return out;
@@ -240,12 +273,18 @@ function noiseField(seed: number): HeightField {
   const octave = (o: number, s: number, t: number, out: Float64Array | null): number => {
     const cells = NOISE_BASE_CELLS << o;
     const weight = 2 ** -o / NOISE_WEIGHT_SUM;
-    const x = s * cells, y = t * cells;
-    const i = Math.floor(x), j = Math.floor(y);
-    const fx = x - i, fy = y - j;
-    const v00 = latticeValue(seed, o, i, j), v10 = latticeValue(seed, o, i + 1, j);
-    const v01 = latticeValue(seed, o, i, j + 1), v11 = latticeValue(seed, o, i + 1, j + 1);
-    const u = fade(fx), v = fade(fy);
+    const x = s * cells,
+      y = t * cells;
+    const i = Math.floor(x),
+      j = Math.floor(y);
+    const fx = x - i,
+      fy = y - j;
+    const v00 = latticeValue(seed, o, i, j),
+      v10 = latticeValue(seed, o, i + 1, j);
+    const v01 = latticeValue(seed, o, i, j + 1),
+      v11 = latticeValue(seed, o, i + 1, j + 1);
+    const u = fade(fx),
+      v = fade(fy);
     if (out) {
       out[1] = out[1]! + weight * cells * fadeSlope(fx) * ((1 - v) * (v10 - v00) + v * (v11 - v01));
       out[2] = out[2]! + weight * cells * fadeSlope(fy) * ((1 - u) * (v01 - v00) + u * (v11 - v10));
@@ -275,19 +314,25 @@ function noiseField(seed: number): HeightField {
       //    within the rectangle the octave is within L·(half width + half height) of its centre value.
       // The hull is tight for large rectangles; the Lipschitz bound makes the range shrink to a point
       // value as a rectangle shrinks, so a splitter driven by it terminates.
-      const sc = 0.5 * (s0 + s1), tc = 0.5 * (t0 + t1);
+      const sc = 0.5 * (s0 + s1),
+        tc = 0.5 * (t0 + t1);
       const reach = 0.5 * (s1 - s0) + 0.5 * (t1 - t0);
-      let lo = 0, hi = 0;
+      let lo = 0,
+        hi = 0;
       for (let o = 0; o < NOISE_OCTAVES; o++) {
         const cells = NOISE_BASE_CELLS << o;
         const weight = 2 ** -o / NOISE_WEIGHT_SUM;
         const centre = octave(o, sc, tc, null);
         const lip = weight * cells * 1.875 * reach;
-        let olo = 0, ohi = weight;
-        const i0 = Math.floor(s0 * cells), i1 = Math.floor(s1 * cells) + 1;
-        const j0 = Math.floor(t0 * cells), j1 = Math.floor(t1 * cells) + 1;
+        let olo = 0,
+          ohi = weight;
+        const i0 = Math.floor(s0 * cells),
+          i1 = Math.floor(s1 * cells) + 1;
+        const j0 = Math.floor(t0 * cells),
+          j1 = Math.floor(t1 * cells) + 1;
         if (i1 - i0 <= NOISE_RANGE_SCAN && j1 - j0 <= NOISE_RANGE_SCAN) {
-          let vlo = 1, vhi = 0;
+          let vlo = 1,
+            vhi = 0;
           for (let j = j0; j <= j1; j++) {
             for (let i = i0; i <= i1; i++) {
               const v = latticeValue(seed, o, i, j);
@@ -331,7 +376,10 @@ const TEXT_BEVEL = 2;
 function textInk(text: string, size: number): Float32Array {
   const glyphs = [...text].map((c) => {
     const g = FONT_5X7[c];
-    if (!g) throw new TessInputError(`embossed text can use only the letters "${Object.keys(FONT_5X7).join('')}", got "${c}"`);
+    if (!g)
+      throw new TessInputError(
+        `embossed text can use only the letters "${Object.keys(FONT_5X7).join('')}", got "${c}"`,
+      );
     return g;
   });
   const cols = glyphs.length * 6 - 1; // 5 columns per glyph, 1 between glyphs
@@ -392,7 +440,9 @@ export function embossedTextMap(text = EMBOSSED_TEXT, size = TEXT_MAP_SIZE): Hei
 
 function requireName(name: string): ProceduralHeightName {
   if (!(PROCEDURAL_HEIGHT_NAMES as readonly string[]).includes(name)) {
-    throw new TessInputError(`unknown procedural height "${name}"; choose one of ${PROCEDURAL_HEIGHT_NAMES.join(', ')}`);
+    throw new TessInputError(
+      `unknown procedural height "${name}"; choose one of ${PROCEDURAL_HEIGHT_NAMES.join(', ')}`,
+    );
   }
   return name as ProceduralHeightName;
 }
@@ -427,7 +477,12 @@ export function createProceduralField(name: string, options: ProceduralOptions =
  * whole into the one texel that contains its centre (point sampling at a coarser size would miss
  * it, which is the very effect the spike exists to show on the tessellation, not in the image).
  */
-export function proceduralHeightMap(name: string, width = 256, height = width, options: ProceduralOptions = {}): HeightMap {
+export function proceduralHeightMap(
+  name: string,
+  width = 256,
+  height = width,
+  options: ProceduralOptions = {},
+): HeightMap {
   const kind = requireName(name);
   const texels = requireHeightMapSize(width, height);
   if (kind === 'spike' || kind === 'spikes') {
@@ -445,8 +500,7 @@ export function proceduralHeightMap(name: string, width = 256, height = width, o
 
 /** A height source as the CLI names it: `procedural:NAME[:SEED]`, or anything else as a file path. */
 export type HeightSourceSpec =
-  | { kind: 'procedural'; name: ProceduralHeightName; seed: number }
-  | { kind: 'file'; path: string };
+  { kind: 'procedural'; name: ProceduralHeightName; seed: number } | { kind: 'file'; path: string };
 
 /** Parses `procedural:NAME`, `procedural:noise:SEED` or a file path. Unknown names throw with the list. */
 export function parseHeightSourceSpec(spec: string): HeightSourceSpec {

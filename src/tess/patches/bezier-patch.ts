@@ -207,11 +207,19 @@ export function evaluatePatchDerivatives(
 /** Diagonal of the axis-aligned box of the control net (a length scale for relative thresholds). */
 export function patchExtent(patch: BezierPatch): number {
   const p = patch.points;
-  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+  let x0 = Infinity,
+    y0 = Infinity,
+    z0 = Infinity,
+    x1 = -Infinity,
+    y1 = -Infinity,
+    z1 = -Infinity;
   for (let k = 0; k < p.length; k += 3) {
-    x0 = Math.min(x0, p[k]!); x1 = Math.max(x1, p[k]!);
-    y0 = Math.min(y0, p[k + 1]!); y1 = Math.max(y1, p[k + 1]!);
-    z0 = Math.min(z0, p[k + 2]!); z1 = Math.max(z1, p[k + 2]!);
+    x0 = Math.min(x0, p[k]!);
+    x1 = Math.max(x1, p[k]!);
+    y0 = Math.min(y0, p[k + 1]!);
+    y1 = Math.max(y1, p[k + 1]!);
+    z0 = Math.min(z0, p[k + 2]!);
+    z1 = Math.max(z1, p[k + 2]!);
   }
   return Math.hypot(x1 - x0, y1 - y0, z1 - z0);
 }
@@ -220,7 +228,14 @@ const normalScratch = createPatchDerivatives();
 
 /** Writes a × b normalised into out; returns the length before normalising (0 → out untouched). */
 function crossNormalised(
-  ax: number, ay: number, az: number, bx: number, by: number, bz: number, out: Float64Array, sign: number,
+  ax: number,
+  ay: number,
+  az: number,
+  bx: number,
+  by: number,
+  bz: number,
+  out: Float64Array,
+  sign: number,
 ): number {
   const nx = ay * bz - az * by;
   const ny = az * bx - ax * bz;
@@ -246,7 +261,13 @@ function crossNormalised(
  *  3. A fully degenerate net (a point or a line): +z, so callers still get a unit vector.
  * `extent` (optional) is the net's size; pass patchExtent(patch) when calling in a loop.
  */
-export function patchNormal(patch: BezierPatch, s: number, t: number, out: Float64Array, extent?: number): Float64Array {
+export function patchNormal(
+  patch: BezierPatch,
+  s: number,
+  t: number,
+  out: Float64Array,
+  extent?: number,
+): Float64Array {
   patchNormalMethod(patch, s, t, out, extent);
   return out;
 }
@@ -255,7 +276,13 @@ export function patchNormal(patch: BezierPatch, s: number, t: number, out: Float
 export type NormalMethod = 'cross' | 'twist' | 'limit' | 'default';
 
 /** patchNormal that also says which rule produced the normal: plain cross product or a fallback. */
-export function patchNormalMethod(patch: BezierPatch, s: number, t: number, out: Float64Array, extent?: number): NormalMethod {
+export function patchNormalMethod(
+  patch: BezierPatch,
+  s: number,
+  t: number,
+  out: Float64Array,
+  extent?: number,
+): NormalMethod {
   const scale = extent ?? patchExtent(patch);
   // |ds × dt| below this is treated as a vanished tangent (scale² relative; exact poles give ~0).
   const tiny = 1e-10 * scale * scale;
@@ -428,9 +455,16 @@ export function evaluatePatchPointAndNormal(
  * is solved at s with the cubic Bernstein weights, then the t-curve through the four points at t.
  */
 function evaluateBicubic(P: Float64Array, s: number, t: number, out: Float64Array): Float64Array {
-  const a = 1 - s, b = 1 - t;
-  const s0 = a * a * a, s1 = 3 * s * a * a, s2 = 3 * s * s * a, s3 = s * s * s;
-  const t0 = b * b * b, t1 = 3 * t * b * b, t2 = 3 * t * t * b, t3 = t * t * t;
+  const a = 1 - s,
+    b = 1 - t;
+  const s0 = a * a * a,
+    s1 = 3 * s * a * a,
+    s2 = 3 * s * s * a,
+    s3 = s * s * s;
+  const t0 = b * b * b,
+    t1 = 3 * t * b * b,
+    t2 = 3 * t * t * b,
+    t3 = t * t * t;
   for (let c = 0; c < 3; c++) {
     const q0 = s0 * P[c]! + s1 * P[3 + c]! + s2 * P[6 + c]! + s3 * P[9 + c]!;
     const q1 = s0 * P[12 + c]! + s1 * P[15 + c]! + s2 * P[18 + c]! + s3 * P[21 + c]!;
@@ -443,15 +477,31 @@ function evaluateBicubic(P: Float64Array, s: number, t: number, out: Float64Arra
 
 /** Bicubic fast path of evaluatePatchDerivatives (Bernstein weights and their derivatives). */
 function evaluateBicubicDerivatives(P: Float64Array, s: number, t: number, out: PatchDerivatives): PatchDerivatives {
-  const a = 1 - s, b = 1 - t;
-  const s0 = a * a * a, s1 = 3 * s * a * a, s2 = 3 * s * s * a, s3 = s * s * s;
-  const t0 = b * b * b, t1 = 3 * t * b * b, t2 = 3 * t * t * b, t3 = t * t * t;
+  const a = 1 - s,
+    b = 1 - t;
+  const s0 = a * a * a,
+    s1 = 3 * s * a * a,
+    s2 = 3 * s * s * a,
+    s3 = s * s * s;
+  const t0 = b * b * b,
+    t1 = 3 * t * b * b,
+    t2 = 3 * t * t * b,
+    t3 = t * t * t;
   // d/du of the cubic Bernstein basis: 3(B²_{i−1} − B²_i)
-  const e0 = -3 * a * a, e1 = 3 * a * a - 6 * s * a, e2 = 6 * s * a - 3 * s * s, e3 = 3 * s * s;
-  const f0 = -3 * b * b, f1 = 3 * b * b - 6 * t * b, f2 = 6 * t * b - 3 * t * t, f3 = 3 * t * t;
+  const e0 = -3 * a * a,
+    e1 = 3 * a * a - 6 * s * a,
+    e2 = 6 * s * a - 3 * s * s,
+    e3 = 3 * s * s;
+  const f0 = -3 * b * b,
+    f1 = 3 * b * b - 6 * t * b,
+    f2 = 6 * t * b - 3 * t * t,
+    f3 = 3 * t * t;
   const { point, ds, dt, dst } = out;
   for (let c = 0; c < 3; c++) {
-    const r0 = 0, r1 = 12, r2 = 24, r3 = 36;
+    const r0 = 0,
+      r1 = 12,
+      r2 = 24,
+      r3 = 36;
     const q0 = s0 * P[r0 + c]! + s1 * P[r0 + 3 + c]! + s2 * P[r0 + 6 + c]! + s3 * P[r0 + 9 + c]!;
     const q1 = s0 * P[r1 + c]! + s1 * P[r1 + 3 + c]! + s2 * P[r1 + 6 + c]! + s3 * P[r1 + 9 + c]!;
     const q2 = s0 * P[r2 + c]! + s1 * P[r2 + 3 + c]! + s2 * P[r2 + 6 + c]! + s3 * P[r2 + 9 + c]!;

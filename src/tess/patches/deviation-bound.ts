@@ -21,7 +21,10 @@ import type { Camera } from '../core/camera.ts';
 export function certifiedDeviationBound(q: Float64Array, m: number, n: number, directions?: Float64Array): number {
   const cs = m + 1;
   const at = (i: number, j: number, c: number): number => q[(j * cs + i) * 3 + c]!;
-  let eps = 0, epsS = 0, epsT = 0, w2 = 0;
+  let eps = 0,
+    epsS = 0,
+    epsT = 0,
+    w2 = 0;
   for (let c = 0; c < 3; c++) {
     const w = at(0, 0, c) - at(m, 0, c) - at(0, n, c) + at(m, n, c);
     w2 += w * w;
@@ -30,9 +33,12 @@ export function certifiedDeviationBound(q: Float64Array, m: number, n: number, d
     const v = j / n;
     for (let i = 0; i <= m; i++) {
       const u = i / m;
-      let d2 = 0, ds2 = 0, dt2 = 0;
+      let d2 = 0,
+        ds2 = 0,
+        dt2 = 0;
       for (let c = 0; c < 3; c++) {
-        const bil = (1 - u) * (1 - v) * at(0, 0, c) + u * (1 - v) * at(m, 0, c) + (1 - u) * v * at(0, n, c) + u * v * at(m, n, c);
+        const bil =
+          (1 - u) * (1 - v) * at(0, 0, c) + u * (1 - v) * at(m, 0, c) + (1 - u) * v * at(0, n, c) + u * v * at(m, n, c);
         const d = at(i, j, c) - bil;
         d2 += d * d;
         const alongS = at(i, j, c) - ((1 - u) * at(0, j, c) + u * at(m, j, c));
@@ -62,7 +68,8 @@ export function certifiedDeviationBound(q: Float64Array, m: number, n: number, d
  * derivative). sFirst false takes the t-curves first instead.
  */
 function secondDifferenceBound(q: Float64Array, m: number, n: number, sFirst: boolean): number {
-  const km = (m * (m - 1)) / 8, kn = (n * (n - 1)) / 8;
+  const km = (m * (m - 1)) / 8,
+    kn = (n * (n - 1)) / 8;
   return sFirst
     ? km * maxSecondDifference(q, m, n, true, 0, n, 1) + kn * maxSecondDifference(q, m, n, false, 0, m, Math.max(1, m))
     : kn * maxSecondDifference(q, m, n, false, 0, m, 1) + km * maxSecondDifference(q, m, n, true, 0, n, Math.max(1, n));
@@ -72,7 +79,15 @@ function secondDifferenceBound(q: Float64Array, m: number, n: number, sFirst: bo
  * Largest |Q_k − 2 Q_k+1 + Q_k+2| of a net of degree m × n along s (alongS) or t, over the rows
  * (along s: the j; along t: the i) first, first + step, … ≤ last.
  */
-function maxSecondDifference(q: Float64Array, m: number, n: number, alongS: boolean, first: number, last: number, step: number): number {
+function maxSecondDifference(
+  q: Float64Array,
+  m: number,
+  n: number,
+  alongS: boolean,
+  first: number,
+  last: number,
+  step: number,
+): number {
   const cs = m + 1;
   const degree = alongS ? m : n;
   // Offsets of Q(k) in the row: along s consecutive points, along t a row of the net apart.
@@ -95,6 +110,7 @@ export function minNetDepth(camera: Camera, net: Float64Array, count: number): n
   const [ex, ey, ez] = camera.eye;
   const [fx, fy, fz] = camera.forward;
   let min = Infinity;
-  for (let k = 0; k < count * 3; k += 3) min = Math.min(min, (net[k]! - ex) * fx + (net[k + 1]! - ey) * fy + (net[k + 2]! - ez) * fz);
+  for (let k = 0; k < count * 3; k += 3)
+    min = Math.min(min, (net[k]! - ex) * fx + (net[k + 1]! - ey) * fy + (net[k + 2]! - ez) * fz);
   return min;
 }

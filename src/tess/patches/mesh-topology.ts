@@ -54,10 +54,18 @@ export function edgeUses(mesh: Mesh, welding: Welding = weldByPosition(mesh)): E
   const idx = mesh.indices;
   const n = welding.uniqueCount;
   for (let k = 0; k < idx.length; k += 3) {
-    const v0 = idx[k]!, v1 = idx[k + 1]!, v2 = idx[k + 2]!;
-    const w0 = weldedId[v0]!, w1 = weldedId[v1]!, w2 = weldedId[v2]!;
+    const v0 = idx[k]!,
+      v1 = idx[k + 1]!,
+      v2 = idx[k + 2]!;
+    const w0 = weldedId[v0]!,
+      w1 = weldedId[v1]!,
+      w2 = weldedId[v2]!;
     if (w0 === w1 || w1 === w2 || w2 === w0) continue;
-    for (const [va, vb, wa, wb] of [[v0, v1, w0, w1], [v1, v2, w1, w2], [v2, v0, w2, w0]] as const) {
+    for (const [va, vb, wa, wb] of [
+      [v0, v1, w0, w1],
+      [v1, v2, w1, w2],
+      [v2, v0, w2, w0],
+    ] as const) {
       const key = Math.min(wa, wb) * n + Math.max(wa, wb);
       const e = edges.get(key);
       if (e) e.uses++;
@@ -107,7 +115,8 @@ export function findCracks(patches: readonly BezierPatch[], mesh: Mesh): CrackRe
   const open = openEdges(mesh);
   const crackEdges: EdgeUse[] = [];
   for (const e of open) {
-    const pa = mesh.patchIds[e.a]!, pb = mesh.patchIds[e.b]!;
+    const pa = mesh.patchIds[e.a]!,
+      pb = mesh.patchIds[e.b]!;
     const ba = bordersAt(mesh.params[e.a * 2]!, mesh.params[e.a * 2 + 1]!);
     const bb = bordersAt(mesh.params[e.b * 2]!, mesh.params[e.b * 2 + 1]!);
     const common = pa === pb ? ba.filter((b) => bb.includes(b)) : [];

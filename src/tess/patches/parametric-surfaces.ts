@@ -105,10 +105,14 @@ export function tessellateParametricGrid(surface: SurfaceFunction, nS: number, n
       // ∂f/∂s and ∂f/∂t by differences inside [0, 1].
       surface(Math.min(1, s + h), t, a);
       surface(Math.max(0, s - h), t, b);
-      const dsx = a[0]! - b[0]!, dsy = a[1]! - b[1]!, dsz = a[2]! - b[2]!;
+      const dsx = a[0]! - b[0]!,
+        dsy = a[1]! - b[1]!,
+        dsz = a[2]! - b[2]!;
       surface(s, Math.min(1, t + h), a);
       surface(s, Math.max(0, t - h), b);
-      const dtx = a[0]! - b[0]!, dty = a[1]! - b[1]!, dtz = a[2]! - b[2]!;
+      const dtx = a[0]! - b[0]!,
+        dty = a[1]! - b[1]!,
+        dtz = a[2]! - b[2]!;
       const nx = dsy * dtz - dsz * dty;
       const ny = dsz * dtx - dsx * dtz;
       const nz = dsx * dty - dsy * dtx;
@@ -125,8 +129,12 @@ export function tessellateParametricGrid(surface: SurfaceFunction, nS: number, n
       const v10 = v00 + 1;
       const v01 = v00 + nS + 1;
       const v11 = v01 + 1;
-      indices[o++] = v00; indices[o++] = v10; indices[o++] = v11;
-      indices[o++] = v00; indices[o++] = v11; indices[o++] = v01;
+      indices[o++] = v00;
+      indices[o++] = v10;
+      indices[o++] = v11;
+      indices[o++] = v00;
+      indices[o++] = v11;
+      indices[o++] = v01;
     }
   }
   return { positions, normals, params, patchIds, indices };

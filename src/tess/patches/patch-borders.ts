@@ -171,8 +171,15 @@ export function findSharedBorders(patches: readonly BezierPatch[]): SharedBorder
   for (const list of byKey.values()) {
     for (let a = 0; a < list.length; a++) {
       for (let b = a + 1; b < list.length; b++) {
-        const A = list[a]!, B = list[b]!;
-        shared.push({ patchA: A.patch, borderA: A.border, patchB: B.patch, borderB: B.border, opposite: A.reversed !== B.reversed });
+        const A = list[a]!,
+          B = list[b]!;
+        shared.push({
+          patchA: A.patch,
+          borderA: A.border,
+          patchB: B.patch,
+          borderB: B.border,
+          opposite: A.reversed !== B.reversed,
+        });
       }
     }
   }

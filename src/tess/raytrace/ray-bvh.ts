@@ -52,11 +52,15 @@ function triangleSlots(mesh: Mesh): Float32Array {
   const triangles = indices.length / 3;
   const data = new Float32Array(triangles * SLOT);
   for (let f = 0; f < triangles; f++) {
-    const a = indices[f * 3]! * 3, b = indices[f * 3 + 1]! * 3, c = indices[f * 3 + 2]! * 3;
+    const a = indices[f * 3]! * 3,
+      b = indices[f * 3 + 1]! * 3,
+      c = indices[f * 3 + 2]! * 3;
     for (let axis = 0; axis < 3; axis++) {
-      const pa = positions[a + axis]!, pb = positions[b + axis]!, pc = positions[c + axis]!;
-      data[f * SLOT + axis] = pa < pb ? (pa < pc ? pa : pc) : (pb < pc ? pb : pc);
-      data[f * SLOT + 3 + axis] = -(pa > pb ? (pa > pc ? pa : pc) : (pb > pc ? pb : pc));
+      const pa = positions[a + axis]!,
+        pb = positions[b + axis]!,
+        pc = positions[c + axis]!;
+      data[f * SLOT + axis] = pa < pb ? (pa < pc ? pa : pc) : pb < pc ? pb : pc;
+      data[f * SLOT + 3 + axis] = -(pa > pb ? (pa > pc ? pa : pc) : pb > pc ? pb : pc);
     }
   }
   return data;
@@ -70,8 +74,15 @@ function binOf(centre: number, lo: number, scale: number, lastBin: number): numb
 
 /** Counts and boxes (min, −max) of the bins of slots [first, end) along `axis`. */
 function fillBins(
-  data: Float32Array, first: number, end: number, axis: number, lo: number, scale: number, binCount: number,
-  binCounts: Int32Array, bins: Float64Array,
+  data: Float32Array,
+  first: number,
+  end: number,
+  axis: number,
+  lo: number,
+  scale: number,
+  binCount: number,
+  binCounts: Int32Array,
+  bins: Float64Array,
 ): void {
   for (let b = 0; b < binCount; b++) binCounts[b] = 0;
   for (let q = 0; q < binCount * 6; q++) bins[q] = Infinity;
@@ -91,7 +102,9 @@ function fillBins(
 
 /** Half the surface area of a box in (min, −max) form (the SAH needs only ratios). */
 function halfArea(x0: number, y0: number, z0: number, x1: number, y1: number, z1: number): number {
-  const dx = -x1 - x0, dy = -y1 - y0, dz = -z1 - z0;
+  const dx = -x1 - x0,
+    dy = -y1 - y0,
+    dz = -z1 - z0;
   return dx * dy + dy * dz + dz * dx;
 }
 
@@ -101,7 +114,12 @@ function halfArea(x0: number, y0: number, z0: number, x1: number, y1: number, z1
  * one side of plane p.
  */
 function runningBoxes(bins: Float64Array, binCount: number, fromLeft: boolean, out: Float64Array): void {
-  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = Infinity, y1 = Infinity, z1 = Infinity;
+  let x0 = Infinity,
+    y0 = Infinity,
+    z0 = Infinity,
+    x1 = Infinity,
+    y1 = Infinity,
+    z1 = Infinity;
   for (let k = 0; k < binCount; k++) {
     const bin = fromLeft ? k : binCount - 1 - k;
     const q = bin * 6;
@@ -112,24 +130,38 @@ function runningBoxes(bins: Float64Array, binCount: number, fromLeft: boolean, o
     if (bins[q + 4]! < y1) y1 = bins[q + 4]!;
     if (bins[q + 5]! < z1) z1 = bins[q + 5]!;
     const o = (fromLeft ? bin + 1 : bin) * 6;
-    out[o] = x0; out[o + 1] = y0; out[o + 2] = z0; out[o + 3] = x1; out[o + 4] = y1; out[o + 5] = z1;
+    out[o] = x0;
+    out[o + 1] = y0;
+    out[o + 2] = z0;
+    out[o + 3] = x1;
+    out[o + 4] = y1;
+    out[o + 5] = z1;
   }
 }
 
 /** The cheapest plane p (between bins p − 1 and p, 1 ≤ p < binCount, both sides non-empty). */
-function cheapestPlane(binCount: number, binCounts: Int32Array, bins: Float64Array, left: Float64Array, right: Float64Array): number {
+function cheapestPlane(
+  binCount: number,
+  binCounts: Int32Array,
+  bins: Float64Array,
+  left: Float64Array,
+  right: Float64Array,
+): number {
   runningBoxes(bins, binCount, true, left);
   runningBoxes(bins, binCount, false, right);
   let count = 0;
   for (let b = 0; b < binCount; b++) count += binCounts[b]!;
-  let plane = 0, bestCost = Infinity, onLeft = 0;
+  let plane = 0,
+    bestCost = Infinity,
+    onLeft = 0;
   for (let p = 1; p < binCount; p++) {
     onLeft += binCounts[p - 1]!;
     const onRight = count - onLeft;
     if (onRight === 0 || onLeft === 0) continue;
     const o = p * 6;
-    const cost = halfArea(left[o]!, left[o + 1]!, left[o + 2]!, left[o + 3]!, left[o + 4]!, left[o + 5]!) * onLeft
-      + halfArea(right[o]!, right[o + 1]!, right[o + 2]!, right[o + 3]!, right[o + 4]!, right[o + 5]!) * onRight;
+    const cost =
+      halfArea(left[o]!, left[o + 1]!, left[o + 2]!, left[o + 3]!, left[o + 4]!, left[o + 5]!) * onLeft +
+      halfArea(right[o]!, right[o + 1]!, right[o + 2]!, right[o + 3]!, right[o + 4]!, right[o + 5]!) * onRight;
     if (cost < bestCost) {
       bestCost = cost;
       plane = p;
@@ -144,9 +176,18 @@ function cheapestPlane(binCount: number, binCounts: Int32Array, bins: Float64Arr
  * Returns the first slot of the right side.
  */
 function partitionSlots(
-  data: Float32Array, order: Uint32Array, first: number, end: number, axis: number, lo: number, scale: number, lastBin: number, plane: number,
+  data: Float32Array,
+  order: Uint32Array,
+  first: number,
+  end: number,
+  axis: number,
+  lo: number,
+  scale: number,
+  lastBin: number,
+  plane: number,
 ): number {
-  let i = first, j = end - 1;
+  let i = first,
+    j = end - 1;
   for (;;) {
     while (i <= j && binOf(data[i * SLOT + axis]! - data[i * SLOT + 3 + axis]!, lo, scale, lastBin) < plane) i++;
     while (i <= j && binOf(data[j * SLOT + axis]! - data[j * SLOT + 3 + axis]!, lo, scale, lastBin) >= plane) j--;
@@ -154,7 +195,8 @@ function partitionSlots(
     const f = order[i]!;
     order[i] = order[j]!;
     order[j] = f;
-    const d = i * SLOT, e = j * SLOT;
+    const d = i * SLOT,
+      e = j * SLOT;
     for (let c = 0; c < SLOT; c++) {
       const swap = data[d + c]!;
       data[d + c] = data[e + c]!;
@@ -167,17 +209,34 @@ function partitionSlots(
 
 /** The box of slots [first, end) into out[o..o+5], and the box of their centres into out[o+6..o+11], both (min, −max). */
 function slotsBox(data: Float32Array, first: number, end: number, out: Float64Array, o: number): void {
-  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = Infinity, y1 = Infinity, z1 = Infinity;
-  let cx0 = Infinity, cy0 = Infinity, cz0 = Infinity, cx1 = Infinity, cy1 = Infinity, cz1 = Infinity;
+  let x0 = Infinity,
+    y0 = Infinity,
+    z0 = Infinity,
+    x1 = Infinity,
+    y1 = Infinity,
+    z1 = Infinity;
+  let cx0 = Infinity,
+    cy0 = Infinity,
+    cz0 = Infinity,
+    cx1 = Infinity,
+    cy1 = Infinity,
+    cz1 = Infinity;
   for (let d = first * SLOT; d < end * SLOT; d += SLOT) {
-    const ax = data[d]!, ay = data[d + 1]!, az = data[d + 2]!, bx = data[d + 3]!, by = data[d + 4]!, bz = data[d + 5]!;
+    const ax = data[d]!,
+      ay = data[d + 1]!,
+      az = data[d + 2]!,
+      bx = data[d + 3]!,
+      by = data[d + 4]!,
+      bz = data[d + 5]!;
     if (ax < x0) x0 = ax;
     if (ay < y0) y0 = ay;
     if (az < z0) z0 = az;
     if (bx < x1) x1 = bx;
     if (by < y1) y1 = by;
     if (bz < z1) z1 = bz;
-    const cx = ax - bx, cy = ay - by, cz = az - bz;
+    const cx = ax - bx,
+      cy = ay - by,
+      cz = az - bz;
     if (cx < cx0) cx0 = cx;
     if (-cx < cx1) cx1 = -cx;
     if (cy < cy0) cy0 = cy;
@@ -185,8 +244,18 @@ function slotsBox(data: Float32Array, first: number, end: number, out: Float64Ar
     if (cz < cz0) cz0 = cz;
     if (-cz < cz1) cz1 = -cz;
   }
-  out[o] = x0; out[o + 1] = y0; out[o + 2] = z0; out[o + 3] = x1; out[o + 4] = y1; out[o + 5] = z1;
-  out[o + 6] = cx0; out[o + 7] = cy0; out[o + 8] = cz0; out[o + 9] = cx1; out[o + 10] = cy1; out[o + 11] = cz1;
+  out[o] = x0;
+  out[o + 1] = y0;
+  out[o + 2] = z0;
+  out[o + 3] = x1;
+  out[o + 4] = y1;
+  out[o + 5] = z1;
+  out[o + 6] = cx0;
+  out[o + 7] = cy0;
+  out[o + 8] = cz0;
+  out[o + 9] = cx1;
+  out[o + 10] = cy1;
+  out[o + 11] = cz1;
 }
 
 /** Builds the BVH over a mesh's triangles (see the module comment). */
@@ -208,24 +277,38 @@ export function buildBvh(mesh: Mesh): Bvh {
   for (let f = 0; f < triangles; f++) order[f] = f;
   const binCounts = new Int32Array(SAH_BINS);
   const bins = new Float64Array(SAH_BINS * 6);
-  const leftBoxes = new Float64Array((SAH_BINS + 1) * 6), rightBoxes = new Float64Array((SAH_BINS + 1) * 6);
-  let nodeCount = 0, depthReached = 0, depthCapHits = 0, top = 0;
+  const leftBoxes = new Float64Array((SAH_BINS + 1) * 6),
+    rightBoxes = new Float64Array((SAH_BINS + 1) * 6);
+  let nodeCount = 0,
+    depthReached = 0,
+    depthCapHits = 0,
+    top = 0;
   if (triangles > 0) {
-    pending[0] = 0; pending[1] = triangles; pending[2] = 0; pending[3] = -1;
+    pending[0] = 0;
+    pending[1] = triangles;
+    pending[2] = 0;
+    pending[3] = -1;
     top = 1;
   }
   while (top > 0) {
     top--;
-    const first = pending[top * 4]!, end = pending[top * 4 + 1]!, depth = pending[top * 4 + 2]!, parent = pending[top * 4 + 3]!;
+    const first = pending[top * 4]!,
+      end = pending[top * 4 + 1]!,
+      depth = pending[top * 4 + 2]!,
+      parent = pending[top * 4 + 3]!;
     const pb = top * 12;
     const node = nodeCount++;
     if (node === capacity) {
       capacity *= 2;
-      const grownBoxes = new Float64Array(capacity * 6), grownLinks = new Int32Array(capacity), grownCounts = new Int32Array(capacity);
+      const grownBoxes = new Float64Array(capacity * 6),
+        grownLinks = new Int32Array(capacity),
+        grownCounts = new Int32Array(capacity);
       grownBoxes.set(boxes);
       grownLinks.set(firstOrSecond);
       grownCounts.set(counts);
-      boxes = grownBoxes; firstOrSecond = grownLinks; counts = grownCounts;
+      boxes = grownBoxes;
+      firstOrSecond = grownLinks;
+      counts = grownCounts;
     }
     if (parent >= 0) firstOrSecond[parent] = node;
     if (depth > depthReached) depthReached = depth;
@@ -249,7 +332,8 @@ export function buildBvh(mesh: Mesh): Bvh {
     // A large node takes the cheapest of SAH_BINS planes; a small one is cut at its centres' middle,
     // where binning would cost more than the better plane saves.
     const lo = pendingBoxes[pb + 6 + axis]!;
-    let binCount = 2, plane = 1;
+    let binCount = 2,
+      plane = 1;
     if (count >= SAH_MIN_TRIANGLES) {
       binCount = SAH_BINS;
       fillBins(data, first, end, axis, lo, binCount / extent, binCount, binCounts, bins);
@@ -259,8 +343,14 @@ export function buildBvh(mesh: Mesh): Bvh {
     // The right child goes below the left on the stack, so the left is built next (node + 1).
     slotsBox(data, first, split, pendingBoxes, (top + 1) * 12);
     slotsBox(data, split, end, pendingBoxes, top * 12);
-    pending[top * 4] = split; pending[top * 4 + 1] = end; pending[top * 4 + 2] = depth + 1; pending[top * 4 + 3] = node;
-    pending[top * 4 + 4] = first; pending[top * 4 + 5] = split; pending[top * 4 + 6] = depth + 1; pending[top * 4 + 7] = -1;
+    pending[top * 4] = split;
+    pending[top * 4 + 1] = end;
+    pending[top * 4 + 2] = depth + 1;
+    pending[top * 4 + 3] = node;
+    pending[top * 4 + 4] = first;
+    pending[top * 4 + 5] = split;
+    pending[top * 4 + 6] = depth + 1;
+    pending[top * 4 + 7] = -1;
     top += 2;
   }
   return {

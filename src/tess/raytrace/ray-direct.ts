@@ -15,14 +15,31 @@
  * depth that a pure triangle test would let rays slip through.
  */
 import {
-  type BezierPatch, createPatchDerivatives, evaluatePatch, evaluatePatchDerivatives, patchExtent, patchNormal,
+  type BezierPatch,
+  createPatchDerivatives,
+  evaluatePatch,
+  evaluatePatchDerivatives,
+  patchExtent,
+  patchNormal,
 } from '../patches/bezier-patch.ts';
 import { TessInputError, requirePositive } from '../core/errors.ts';
 import {
-  type Ray, type RayCounters, type RayHit, type RayTracer,
-  clearRayHit, createRayCounters, rayBoxEntry,
+  type Ray,
+  type RayCounters,
+  type RayHit,
+  type RayTracer,
+  clearRayHit,
+  createRayCounters,
+  rayBoxEntry,
 } from './ray.ts';
-import { MAX_RAY_SUBDIVISION_DEPTH, NET_NUMBERS, type NodeShape, measureNode, rayLeafTriangles, unionOfBoxes } from './ray-patch-nodes.ts';
+import {
+  MAX_RAY_SUBDIVISION_DEPTH,
+  NET_NUMBERS,
+  type NodeShape,
+  measureNode,
+  rayLeafTriangles,
+  unionOfBoxes,
+} from './ray-patch-nodes.ts';
 
 export const MAX_NEWTON_STEPS = 12;
 /** Newton stops when |F| is below this times (1 + patch size): far below the 1e-9 a test asks for. */
@@ -56,7 +73,15 @@ const newtonD = createPatchDerivatives();
  * Newton on F(s, t, d) = x(s, t) − ray(d) from (s, t, d); at most MAX_NEWTON_STEPS. Converged means
  * |F| ≤ NEWTON_RESIDUAL · (1 + extent), (s, t) within [0, 1]² (clamped after DOMAIN_SLACK) and d > 0.
  */
-export function newtonOnPatch(patch: BezierPatch, ray: Ray, s: number, t: number, d: number, extent: number, out: NewtonResult): NewtonResult {
+export function newtonOnPatch(
+  patch: BezierPatch,
+  ray: Ray,
+  s: number,
+  t: number,
+  d: number,
+  extent: number,
+  out: NewtonResult,
+): NewtonResult {
   out.converged = false;
   out.steps = 0;
   const limit = NEWTON_RESIDUAL * (1 + extent);
@@ -66,29 +91,45 @@ export function newtonOnPatch(patch: BezierPatch, ray: Ray, s: number, t: number
     const fy = x[1]! - (ray.oy + d * ray.dy);
     const fz = x[2]! - (ray.oz + d * ray.dz);
     out.residual = Math.hypot(fx, fy, fz);
-    out.s = s; out.t = t; out.distance = d;
+    out.s = s;
+    out.t = t;
+    out.distance = d;
     if (out.residual <= limit) {
       out.converged = d > 0;
       return out;
     }
     if (step === MAX_NEWTON_STEPS || !Number.isFinite(out.residual)) return out;
     // J = [a | b | −D]; δ = J⁻¹(−F) by Cramer: det = a · (b × −D), etc.
-    const cx = -ray.dx, cy = -ray.dy, cz = -ray.dz;
-    const bcx = b[1]! * cz - b[2]! * cy, bcy = b[2]! * cx - b[0]! * cz, bcz = b[0]! * cy - b[1]! * cx;
+    const cx = -ray.dx,
+      cy = -ray.dy,
+      cz = -ray.dz;
+    const bcx = b[1]! * cz - b[2]! * cy,
+      bcy = b[2]! * cx - b[0]! * cz,
+      bcz = b[0]! * cy - b[1]! * cx;
     const det = a[0]! * bcx + a[1]! * bcy + a[2]! * bcz;
     if (!(Math.abs(det) > 1e-300)) return out;
-    const gx = -fx, gy = -fy, gz = -fz;
+    const gx = -fx,
+      gy = -fy,
+      gz = -fz;
     // δs = g · (b × c) / det; δt = a · (g × c) / det; δd = a · (b × g) / det
     const dS = (gx * bcx + gy * bcy + gz * bcz) / det;
-    const gcx = gy * cz - gz * cy, gcy = gz * cx - gx * cz, gcz = gx * cy - gy * cx;
+    const gcx = gy * cz - gz * cy,
+      gcy = gz * cx - gx * cz,
+      gcz = gx * cy - gy * cx;
     const dT = (a[0]! * gcx + a[1]! * gcy + a[2]! * gcz) / det;
-    const bgx = b[1]! * gz - b[2]! * gy, bgy = b[2]! * gx - b[0]! * gz, bgz = b[0]! * gy - b[1]! * gx;
+    const bgx = b[1]! * gz - b[2]! * gy,
+      bgy = b[2]! * gx - b[0]! * gz,
+      bgz = b[0]! * gy - b[1]! * gx;
     const dD = (a[0]! * bgx + a[1]! * bgy + a[2]! * bgz) / det;
-    s += dS; t += dT; d += dD;
+    s += dS;
+    t += dT;
+    d += dD;
     out.steps = step + 1;
     if (s < -DOMAIN_SLACK || s > 1 + DOMAIN_SLACK || t < -DOMAIN_SLACK || t > 1 + DOMAIN_SLACK) {
       // Left the patch: no root of this patch here.
-      out.s = s; out.t = t; out.distance = d;
+      out.s = s;
+      out.t = t;
+      out.distance = d;
       return out;
     }
     s = Math.min(1, Math.max(0, s));
@@ -158,13 +199,18 @@ export class DirectTracer implements RayTracer {
     if (rayBoxEntry(ray, this.modelBox, 0, 0, best) === Infinity) return false;
     // The patches whose boxes the ray enters, nearest first (a hidden patch is then skipped).
     let count = 0;
-    const order = this.rootOrder, entries = this.rootEntries;
+    const order = this.rootOrder,
+      entries = this.rootEntries;
     for (let p = 0; p < this.patches.length; p++) {
       c.boxTests++;
       const entry = rayBoxEntry(ray, this.rootBoxes, p * 6, 0, best);
       if (entry === Infinity) continue;
       let k = count++;
-      while (k > 0 && entries[k - 1]! > entry) { order[k] = order[k - 1]!; entries[k] = entries[k - 1]!; k--; }
+      while (k > 0 && entries[k - 1]! > entry) {
+        order[k] = order[k - 1]!;
+        entries[k] = entries[k - 1]!;
+        k--;
+      }
       order[k] = p;
       entries[k] = entry;
     }
@@ -197,13 +243,22 @@ export class DirectTracer implements RayTracer {
     const patch = this.patches[p]!;
     const st = this.stack;
     let top = 0;
-    st[0] = 0; st[1] = 1; st[2] = 0; st[3] = 1;
-    st[4] = 0; st[5] = rootEntry; st[6] = this.rootFlat[p]!; st[7] = this.rootSplitS[p]!;
+    st[0] = 0;
+    st[1] = 1;
+    st[2] = 0;
+    st[3] = 1;
+    st[4] = 0;
+    st[5] = rootEntry;
+    st[6] = this.rootFlat[p]!;
+    st[7] = this.rootSplitS[p]!;
     top = 1;
     while (top > 0) {
       top--;
       const o = top * ENTRY;
-      const s0 = st[o]!, s1 = st[o + 1]!, t0 = st[o + 2]!, t1 = st[o + 3]!;
+      const s0 = st[o]!,
+        s1 = st[o + 1]!,
+        t0 = st[o + 2]!,
+        t1 = st[o + 3]!;
       const depth = st[o + 4]!;
       if (st[o + 5]! >= best) continue;
       const flat = st[o + 6] === 1;
@@ -217,10 +272,24 @@ export class DirectTracer implements RayTracer {
       const h = this.halves;
       if (st[o + 7] === 1) {
         const sm = 0.5 * (s0 + s1);
-        h[0] = s0; h[1] = sm; h[2] = t0; h[3] = t1; h[4] = sm; h[5] = s1; h[6] = t0; h[7] = t1;
+        h[0] = s0;
+        h[1] = sm;
+        h[2] = t0;
+        h[3] = t1;
+        h[4] = sm;
+        h[5] = s1;
+        h[6] = t0;
+        h[7] = t1;
       } else {
         const tm = 0.5 * (t0 + t1);
-        h[0] = s0; h[1] = s1; h[2] = t0; h[3] = tm; h[4] = s0; h[5] = s1; h[6] = tm; h[7] = t1;
+        h[0] = s0;
+        h[1] = s1;
+        h[2] = t0;
+        h[3] = tm;
+        h[4] = s0;
+        h[5] = s1;
+        h[6] = tm;
+        h[7] = t1;
       }
       for (let half = 0; half < 2; half++) {
         const r = half * 4;
@@ -235,9 +304,16 @@ export class DirectTracer implements RayTracer {
       for (const half of nearFirst === 0 ? HALVES_FAR_THEN_NEAR_0 : HALVES_FAR_THEN_NEAR_1) {
         const entry = h[8 + half * 3]!;
         if (entry === Infinity) continue;
-        const q = top * ENTRY, r = half * 4;
-        st[q] = h[r]!; st[q + 1] = h[r + 1]!; st[q + 2] = h[r + 2]!; st[q + 3] = h[r + 3]!;
-        st[q + 4] = depth + 1; st[q + 5] = entry; st[q + 6] = h[9 + half * 3]!; st[q + 7] = h[10 + half * 3]!;
+        const q = top * ENTRY,
+          r = half * 4;
+        st[q] = h[r]!;
+        st[q + 1] = h[r + 1]!;
+        st[q + 2] = h[r + 2]!;
+        st[q + 3] = h[r + 3]!;
+        st[q + 4] = depth + 1;
+        st[q + 5] = entry;
+        st[q + 6] = h[9 + half * 3]!;
+        st[q + 7] = h[10 + half * 3]!;
         top++;
       }
     }
@@ -252,7 +328,17 @@ export class DirectTracer implements RayTracer {
   }
 
   /** The leaf's triangles for a first guess, then Newton; writes a nearer hit into `hit` and returns its distance. */
-  private solveLeaf(p: number, patch: BezierPatch, ray: Ray, s0: number, s1: number, t0: number, t1: number, best: number, hit: RayHit): number {
+  private solveLeaf(
+    p: number,
+    patch: BezierPatch,
+    ray: Ray,
+    s0: number,
+    s1: number,
+    t0: number,
+    t1: number,
+    best: number,
+    hit: RayHit,
+  ): number {
     const c = this.counters;
     const k = this.corners;
     this.cornerInto(patch, s0, t0, 0);

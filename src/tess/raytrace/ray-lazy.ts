@@ -19,10 +19,24 @@
 import { patchExtent, patchNormal, type BezierPatch } from '../patches/bezier-patch.ts';
 import { TessInputError, requireIntegerIn, requirePositive } from '../core/errors.ts';
 import {
-  type Ray, type RayCounters, type RayHit, type RayTracer,
-  MIN_NODE_BUDGET, clearRayHit, createRayCounters, rayBoxEntry,
+  type Ray,
+  type RayCounters,
+  type RayHit,
+  type RayTracer,
+  MIN_NODE_BUDGET,
+  clearRayHit,
+  createRayCounters,
+  rayBoxEntry,
 } from './ray.ts';
-import { MAX_RAY_SUBDIVISION_DEPTH, NET_NUMBERS, type NodeShape, copyNetCorners, measureNode, rayLeafTriangles, unionOfBoxes } from './ray-patch-nodes.ts';
+import {
+  MAX_RAY_SUBDIVISION_DEPTH,
+  NET_NUMBERS,
+  type NodeShape,
+  copyNetCorners,
+  measureNode,
+  rayLeafTriangles,
+  unionOfBoxes,
+} from './ray-patch-nodes.ts';
 
 export const MAX_LAZY_NODES = 1 << 21;
 
@@ -86,10 +100,21 @@ export class LazyTracer implements RayTracer {
 
   constructor(patches: readonly BezierPatch[], options: LazyOptions) {
     this.tolerance = requirePositive('lazy tolerance', options.tolerance);
-    this.maxNodes = requireIntegerIn('lazy maxNodes', options.maxNodes ?? MAX_LAZY_NODES, patches.length + 2, MAX_LAZY_NODES);
-    this.nodeBudget = options.nodeBudget === undefined
-      ? this.maxNodes
-      : requireIntegerIn('node budget', options.nodeBudget, Math.max(MIN_NODE_BUDGET, patches.length * 2), this.maxNodes);
+    this.maxNodes = requireIntegerIn(
+      'lazy maxNodes',
+      options.maxNodes ?? MAX_LAZY_NODES,
+      patches.length + 2,
+      MAX_LAZY_NODES,
+    );
+    this.nodeBudget =
+      options.nodeBudget === undefined
+        ? this.maxNodes
+        : requireIntegerIn(
+            'node budget',
+            options.nodeBudget,
+            Math.max(MIN_NODE_BUDGET, patches.length * 2),
+            this.maxNodes,
+          );
     if (patches.length === 0) throw new TessInputError('lazy ray tracing needs at least one patch');
     this.patches = patches;
     this.extents = Float64Array.from(patches, patchExtent);
@@ -108,7 +133,10 @@ export class LazyTracer implements RayTracer {
     c.rays++;
     const stampNow = ++this.rayStamp;
     const { stack, stackEntry } = this;
-    let best = dMax, bestNode = -1, bestFs = 0, bestFt = 0;
+    let best = dMax,
+      bestNode = -1,
+      bestFs = 0,
+      bestFt = 0;
     let top = 0;
     // One test against the whole model's box spares the per-patch tests for rays that miss it all.
     c.boxTests++;
@@ -120,7 +148,11 @@ export class LazyTracer implements RayTracer {
       // Insertion by entry distance, nearest on top: a patch hidden behind a nearer hit is then
       // skipped instead of split.
       let k = top++;
-      while (k > 0 && stackEntry[k - 1]! < d) { stack[k] = stack[k - 1]!; stackEntry[k] = stackEntry[k - 1]!; k--; }
+      while (k > 0 && stackEntry[k - 1]! < d) {
+        stack[k] = stack[k - 1]!;
+        stackEntry[k] = stackEntry[k - 1]!;
+        k--;
+      }
       stack[k] = p;
       stackEntry[k] = d;
     }
@@ -146,11 +178,21 @@ export class LazyTracer implements RayTracer {
       const db = rayBoxEntry(ray, this.boxes, (first + 1) * 6, 0, best);
       // The nearer child on top.
       if (da <= db) {
-        if (db !== Infinity) { stack[top] = first + 1; stackEntry[top++] = db; }
-        if (da !== Infinity) { stack[top] = first; stackEntry[top++] = da; }
+        if (db !== Infinity) {
+          stack[top] = first + 1;
+          stackEntry[top++] = db;
+        }
+        if (da !== Infinity) {
+          stack[top] = first;
+          stackEntry[top++] = da;
+        }
       } else {
-        if (da !== Infinity) { stack[top] = first; stackEntry[top++] = da; }
-        stack[top] = first + 1; stackEntry[top++] = db;
+        if (da !== Infinity) {
+          stack[top] = first;
+          stackEntry[top++] = da;
+        }
+        stack[top] = first + 1;
+        stackEntry[top++] = db;
       }
     }
     this.peakNodes = Math.max(this.peakNodes, this.liveNodes);
@@ -200,7 +242,10 @@ export class LazyTracer implements RayTracer {
     const first = this.allocatePair();
     const p = this.patchOf[node]!;
     const r = node * 4;
-    const s0 = this.rects[r]!, s1 = this.rects[r + 1]!, t0 = this.rects[r + 2]!, t1 = this.rects[r + 3]!;
+    const s0 = this.rects[r]!,
+      s1 = this.rects[r + 1]!,
+      t0 = this.rects[r + 2]!,
+      t1 = this.rects[r + 3]!;
     const d = this.depth[node]! + 1;
     if (first < 0) {
       // Size cap: this node answers with its own two triangles from now on.
@@ -225,7 +270,10 @@ export class LazyTracer implements RayTracer {
     const patch = this.patches[p]!;
     measureNode(patch, s0, s1, t0, t1, this.net, this.boxes, n * 6, this.shape);
     const r = n * 4;
-    this.rects[r] = s0; this.rects[r + 1] = s1; this.rects[r + 2] = t0; this.rects[r + 3] = t1;
+    this.rects[r] = s0;
+    this.rects[r + 1] = s1;
+    this.rects[r + 2] = t0;
+    this.rects[r + 3] = t1;
     this.patchOf[n] = p;
     this.depth[n] = depth;
     this.splitS[n] = this.shape.splitS ? 1 : 0;
@@ -245,7 +293,17 @@ export class LazyTracer implements RayTracer {
     const r = n * 4;
     const patch = this.patches[this.patchOf[n]!]!;
     if (!measured) {
-      measureNode(patch, this.rects[r]!, this.rects[r + 1]!, this.rects[r + 2]!, this.rects[r + 3]!, this.net, this.boxes, n * 6, this.shape);
+      measureNode(
+        patch,
+        this.rects[r]!,
+        this.rects[r + 1]!,
+        this.rects[r + 2]!,
+        this.rects[r + 3]!,
+        this.net,
+        this.boxes,
+        n * 6,
+        this.shape,
+      );
     }
     copyNetCorners(this.net, patch.degreeS, patch.degreeT, this.corners, n * 12);
     this.child[n] = LEAF;
@@ -276,7 +334,8 @@ export class LazyTracer implements RayTracer {
     if (this.candidates.length < this.used) this.candidates = new Int32Array(this.capacity);
     let count = 0;
     for (let n = 0; n < this.used; n++) {
-      if (this.patchOf[n]! >= 0 && this.child[n]! >= 0 && this.stamp[n]! < now && n !== keep) this.candidates[count++] = n;
+      if (this.patchOf[n]! >= 0 && this.child[n]! >= 0 && this.stamp[n]! < now && n !== keep)
+        this.candidates[count++] = n;
     }
     const { stamp, depth } = this;
     // Oldest first; among equals the shallower, which frees a whole subtree at once.
@@ -316,7 +375,11 @@ export class LazyTracer implements RayTracer {
   }
 
   private grow(capacity: number): void {
-    const copy = <T extends Float64Array | Int32Array | Uint32Array | Uint8Array>(old: T, make: (n: number) => T, per: number): T => {
+    const copy = <T extends Float64Array | Int32Array | Uint32Array | Uint8Array>(
+      old: T,
+      make: (n: number) => T,
+      per: number,
+    ): T => {
       const next = make(capacity * per);
       next.set(old);
       return next;

@@ -31,21 +31,35 @@ export interface NodeShape {
  * returns the bound and split direction in `shape`.
  */
 export function measureNode(
-  patch: BezierPatch, s0: number, s1: number, t0: number, t1: number,
-  net: Float64Array, box: Float64Array, boxOffset: number, shape: NodeShape,
+  patch: BezierPatch,
+  s0: number,
+  s1: number,
+  t0: number,
+  t1: number,
+  net: Float64Array,
+  box: Float64Array,
+  boxOffset: number,
+  shape: NodeShape,
 ): NodeShape {
   subPatchControlPoints(patch, s0, s1, t0, t1, net);
   const count = (patch.degreeS + 1) * (patch.degreeT + 1);
   boxOfPoints(net, count, box, boxOffset);
   shape.bound = certifiedDeviationBound(net, patch.degreeS, patch.degreeT, directions);
-  const epsS = directions[0]!, epsT = directions[1]!;
+  const epsS = directions[0]!,
+    epsT = directions[1]!;
   // Straight both ways but twisted (a saddle): halve the longer side in (s, t).
   shape.splitS = epsS === epsT ? s1 - s0 >= t1 - t0 : epsS > epsT;
   return shape;
 }
 
 /** Copies the four corner points of a net (c00, c10, c01, c11: surface points) into out[offset..+11]. */
-export function copyNetCorners(net: Float64Array, degreeS: number, degreeT: number, out: Float64Array, offset: number): void {
+export function copyNetCorners(
+  net: Float64Array,
+  degreeS: number,
+  degreeT: number,
+  out: Float64Array,
+  offset: number,
+): void {
   const cs = degreeS + 1;
   copyPoint(net, 0, out, offset);
   copyPoint(net, degreeS * 3, out, offset + 3);
@@ -68,17 +82,56 @@ const bary = new Float64Array(3);
  * is the position within the leaf's rectangle. Returns how many triangles were tested (always 2),
  * and sets out[0] to Infinity on a miss.
  */
-export function rayLeafTriangles(ray: Ray, c: Float64Array, o: number, dMin: number, dMax: number, out: Float64Array): number {
+export function rayLeafTriangles(
+  ray: Ray,
+  c: Float64Array,
+  o: number,
+  dMin: number,
+  dMax: number,
+  out: Float64Array,
+): number {
   out[0] = Infinity;
   // (c00, c10, c11): x = c00 + u(c10 − c00) + v(c11 − c00) sits at (fs, ft) = (u + v, v).
-  if (rayTriangle(ray, c[o]!, c[o + 1]!, c[o + 2]!, c[o + 3]!, c[o + 4]!, c[o + 5]!, c[o + 9]!, c[o + 10]!, c[o + 11]!, dMin, dMax, bary)) {
+  if (
+    rayTriangle(
+      ray,
+      c[o]!,
+      c[o + 1]!,
+      c[o + 2]!,
+      c[o + 3]!,
+      c[o + 4]!,
+      c[o + 5]!,
+      c[o + 9]!,
+      c[o + 10]!,
+      c[o + 11]!,
+      dMin,
+      dMax,
+      bary,
+    )
+  ) {
     out[0] = bary[0]!;
     out[1] = bary[1]! + bary[2]!;
     out[2] = bary[2]!;
     dMax = bary[0]!;
   }
   // (c00, c11, c01): x = c00 + u(c11 − c00) + v(c01 − c00) sits at (fs, ft) = (u, u + v).
-  if (rayTriangle(ray, c[o]!, c[o + 1]!, c[o + 2]!, c[o + 9]!, c[o + 10]!, c[o + 11]!, c[o + 6]!, c[o + 7]!, c[o + 8]!, dMin, dMax, bary)) {
+  if (
+    rayTriangle(
+      ray,
+      c[o]!,
+      c[o + 1]!,
+      c[o + 2]!,
+      c[o + 9]!,
+      c[o + 10]!,
+      c[o + 11]!,
+      c[o + 6]!,
+      c[o + 7]!,
+      c[o + 8]!,
+      dMin,
+      dMax,
+      bary,
+    )
+  ) {
     out[0] = bary[0]!;
     out[1] = bary[1]!;
     out[2] = bary[1]! + bary[2]!;

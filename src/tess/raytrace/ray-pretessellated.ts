@@ -13,8 +13,14 @@ import type { BezierPatch } from '../patches/bezier-patch.ts';
 import { TessInputError, requireIntegerIn, requirePositive } from '../core/errors.ts';
 import type { Mesh } from '../core/mesh.ts';
 import {
-  type Ray, type RayCounters, type RayHit, type RayTracer,
-  clearRayHit, createRayCounters, rayBoxEntry, rayTriangle,
+  type Ray,
+  type RayCounters,
+  type RayHit,
+  type RayTracer,
+  clearRayHit,
+  createRayCounters,
+  rayBoxEntry,
+  rayTriangle,
 } from './ray.ts';
 import { type Bvh, MAX_BVH_DEPTH, buildBvh } from './ray-bvh.ts';
 import { tessellateUniform } from '../surfaces/uniform-tessellate.ts';
@@ -35,9 +41,10 @@ export function validatePretessellation(tess: Pretessellation): Pretessellation 
 /** The mesh a pre-tessellation makes: adaptive with the certified 'bound' rule, so its tolerance is a guarantee. */
 export function pretessellate(patches: readonly BezierPatch[], tess: Pretessellation): Mesh {
   validatePretessellation(tess);
-  const mesh = tess.kind === 'adaptive'
-    ? tessellateAdaptive(patches, { tolerance: tess.tolerance, rules: ['bound'] }).mesh
-    : tessellateUniform(patches, tess.segments);
+  const mesh =
+    tess.kind === 'adaptive'
+      ? tessellateAdaptive(patches, { tolerance: tess.tolerance, rules: ['bound'] }).mesh
+      : tessellateUniform(patches, tess.segments);
   if (mesh.indices.length / 3 > MAX_PRETESSELLATED_TRIANGLES) {
     throw new TessInputError(
       `pre-tessellation made ${mesh.indices.length / 3} triangles, more than the cap ${MAX_PRETESSELLATED_TRIANGLES}; use a larger tolerance`,
@@ -75,7 +82,10 @@ export class PretessellatedTracer implements RayTracer {
     if (nodeCount === 0) return false;
     const { positions, indices } = this.mesh;
     const stack = this.stack;
-    let best = dMax, bestTriangle = -1, bestU = 0, bestV = 0;
+    let best = dMax,
+      bestTriangle = -1,
+      bestU = 0,
+      bestV = 0;
     let top = 0;
     c.boxTests++;
     if (rayBoxEntry(ray, boxes, 0, 0, best) === Infinity) return false;
@@ -87,12 +97,28 @@ export class PretessellatedTracer implements RayTracer {
         const first = firstOrSecond[node]!;
         for (let k = first; k < first + count; k++) {
           const f = order[k]!;
-          const a = indices[f * 3]! * 3, b = indices[f * 3 + 1]! * 3, v = indices[f * 3 + 2]! * 3;
+          const a = indices[f * 3]! * 3,
+            b = indices[f * 3 + 1]! * 3,
+            v = indices[f * 3 + 2]! * 3;
           c.triangleTests++;
-          if (rayTriangle(ray,
-            positions[a]!, positions[a + 1]!, positions[a + 2]!,
-            positions[b]!, positions[b + 1]!, positions[b + 2]!,
-            positions[v]!, positions[v + 1]!, positions[v + 2]!, 0, best, bary, f < bestTriangle)) {
+          if (
+            rayTriangle(
+              ray,
+              positions[a]!,
+              positions[a + 1]!,
+              positions[a + 2]!,
+              positions[b]!,
+              positions[b + 1]!,
+              positions[b + 2]!,
+              positions[v]!,
+              positions[v + 1]!,
+              positions[v + 2]!,
+              0,
+              best,
+              bary,
+              f < bestTriangle,
+            )
+          ) {
             best = bary[0]!;
             bestTriangle = f;
             bestU = bary[1]!;
@@ -102,7 +128,8 @@ export class PretessellatedTracer implements RayTracer {
         continue;
       }
       // Both children's boxes; the nearer goes on top of the stack.
-      const left = node + 1, right = firstOrSecond[node]!;
+      const left = node + 1,
+        right = firstOrSecond[node]!;
       c.boxTests += 2;
       const dl = rayBoxEntry(ray, boxes, left * 6, 0, best);
       const dr = rayBoxEntry(ray, boxes, right * 6, 0, best);
@@ -123,7 +150,9 @@ export class PretessellatedTracer implements RayTracer {
   /** (s, t), patch and normal at barycentric (u, v) of triangle f, interpolated from its vertices. */
   private fillHit(hit: RayHit, f: number, distance: number, u: number, v: number): void {
     const { params, normals, patchIds, indices } = this.mesh;
-    const a = indices[f * 3]!, b = indices[f * 3 + 1]!, c = indices[f * 3 + 2]!;
+    const a = indices[f * 3]!,
+      b = indices[f * 3 + 1]!,
+      c = indices[f * 3 + 2]!;
     const w = 1 - u - v;
     hit.hit = true;
     hit.distance = distance;
@@ -142,8 +171,17 @@ export class PretessellatedTracer implements RayTracer {
   retainedBytes(): number {
     const m = this.mesh;
     const b = this.bvh;
-    return m.positions.byteLength + m.normals.byteLength + m.params.byteLength + m.patchIds.byteLength + m.indices.byteLength
-      + b.boxes.byteLength + b.firstOrSecond.byteLength + b.counts.byteLength + b.order.byteLength;
+    return (
+      m.positions.byteLength +
+      m.normals.byteLength +
+      m.params.byteLength +
+      m.patchIds.byteLength +
+      m.indices.byteLength +
+      b.boxes.byteLength +
+      b.firstOrSecond.byteLength +
+      b.counts.byteLength +
+      b.order.byteLength
+    );
   }
 
   retainedNodes(): number {

@@ -48,7 +48,8 @@ export function renderShare(job: RenderShareJob): RenderShare {
     ...(job.nodeBudget === undefined ? {} : { nodeBudget: job.nodeBudget }),
   });
   const setupMs = performance.now() - started;
-  let peakBytes = tracer.retainedBytes(), peakNodes = tracer.retainedNodes();
+  let peakBytes = tracer.retainedBytes(),
+    peakNodes = tracer.retainedNodes();
   const traceStarted = performance.now();
   for (let row = job.rowStart; row < height; row += job.rowStep) {
     traceImageRows(tracer, camera, hits, row, row + 1);
@@ -63,8 +64,14 @@ export function renderShare(job: RenderShareJob): RenderShare {
     peakBytes = Math.max(peakBytes, lazy.peakNodes * LAZY_NODE_BYTES);
   }
   return {
-    hits, counters: { ...tracer.counters }, peakBytes, peakNodes, budgetOverruns: lazy?.budgetOverruns ?? 0,
-    setupMs, bvhMs: tracer instanceof PretessellatedTracer ? tracer.bvhMs : 0, traceMs,
+    hits,
+    counters: { ...tracer.counters },
+    peakBytes,
+    peakNodes,
+    budgetOverruns: lazy?.budgetOverruns ?? 0,
+    setupMs,
+    bvhMs: tracer instanceof PretessellatedTracer ? tracer.bvhMs : 0,
+    traceMs,
   };
 }
 
@@ -72,7 +79,8 @@ export function renderShare(job: RenderShareJob): RenderShare {
 export function mergeShareRows(image: PixelHits, share: PixelHits, rowStart: number, rowStep: number): void {
   const { width, height } = image;
   for (let row = rowStart; row < height; row += rowStep) {
-    const a = row * width, b = a + width;
+    const a = row * width,
+      b = a + width;
     image.distance.set(share.distance.subarray(a, b), a);
     image.s.set(share.s.subarray(a, b), a);
     image.t.set(share.t.subarray(a, b), a);

@@ -10,11 +10,17 @@ const SURFACE_RGB = [0x9c, 0xc3, 0xe4] as const;
 
 /** Lambert shading of rows [row0, row1) into RGBA (top row first): a light near the eye, both sides lit. */
 export function shadeRows(hits: PixelHits, camera: Camera, row0: number, row1: number, out: Uint8Array): void {
-  const f = camera.forward, u = camera.screenUp, r = camera.right;
+  const f = camera.forward,
+    u = camera.screenUp,
+    r = camera.right;
   // From the eye, a little above and to the left.
-  let lx = -f[0] + 0.45 * u[0] - 0.3 * r[0], ly = -f[1] + 0.45 * u[1] - 0.3 * r[1], lz = -f[2] + 0.45 * u[2] - 0.3 * r[2];
+  let lx = -f[0] + 0.45 * u[0] - 0.3 * r[0],
+    ly = -f[1] + 0.45 * u[1] - 0.3 * r[1],
+    lz = -f[2] + 0.45 * u[2] - 0.3 * r[2];
   const len = Math.hypot(lx, ly, lz);
-  lx /= len; ly /= len; lz /= len;
+  lx /= len;
+  ly /= len;
+  lz /= len;
   const { width } = hits;
   for (let py = row0; py < row1; py++) {
     for (let px = 0; px < width; px++) {

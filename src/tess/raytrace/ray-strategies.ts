@@ -20,19 +20,29 @@ export interface RayTracerOptions {
   nodeBudget?: number;
 }
 
-export function createRayTracer(strategy: RayStrategy, patches: readonly BezierPatch[], options: RayTracerOptions): RayTracer {
+export function createRayTracer(
+  strategy: RayStrategy,
+  patches: readonly BezierPatch[],
+  options: RayTracerOptions,
+): RayTracer {
   switch (strategy) {
     case 'pretessellate': {
-      const tess: Pretessellation = options.uniformSegments === undefined
-        ? { kind: 'adaptive', tolerance: options.tolerance }
-        : { kind: 'uniform', segments: options.uniformSegments };
+      const tess: Pretessellation =
+        options.uniformSegments === undefined
+          ? { kind: 'adaptive', tolerance: options.tolerance }
+          : { kind: 'uniform', segments: options.uniformSegments };
       return new PretessellatedTracer(patches, tess);
     }
     case 'lazy':
-      return new LazyTracer(patches, { tolerance: options.tolerance, ...(options.nodeBudget === undefined ? {} : { nodeBudget: options.nodeBudget }) });
+      return new LazyTracer(patches, {
+        tolerance: options.tolerance,
+        ...(options.nodeBudget === undefined ? {} : { nodeBudget: options.nodeBudget }),
+      });
     case 'direct':
       return new DirectTracer(patches, { tolerance: options.tolerance });
     default:
-      throw new TessInputError(`ray tracing strategy must be one of ${RAY_STRATEGIES.join(', ')}, got "${String(strategy)}"`);
+      throw new TessInputError(
+        `ray tracing strategy must be one of ${RAY_STRATEGIES.join(', ')}, got "${String(strategy)}"`,
+      );
   }
 }

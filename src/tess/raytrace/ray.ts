@@ -11,10 +11,16 @@ import type { Camera } from '../core/camera.ts';
 import { TessInputError } from '../core/errors.ts';
 
 export interface Ray {
-  ox: number; oy: number; oz: number;
-  dx: number; dy: number; dz: number;
+  ox: number;
+  oy: number;
+  oz: number;
+  dx: number;
+  dy: number;
+  dz: number;
   /** 1 / direction, per axis (±Infinity for a zero component), for the slab test. */
-  ix: number; iy: number; iz: number;
+  ix: number;
+  iy: number;
+  iz: number;
 }
 
 export function createRay(): Ray {
@@ -23,9 +29,15 @@ export function createRay(): Ray {
 
 /** Refills `ray` (returned) with an origin and a direction. */
 export function setRay(ray: Ray, ox: number, oy: number, oz: number, dx: number, dy: number, dz: number): Ray {
-  ray.ox = ox; ray.oy = oy; ray.oz = oz;
-  ray.dx = dx; ray.dy = dy; ray.dz = dz;
-  ray.ix = 1 / dx; ray.iy = 1 / dy; ray.iz = 1 / dz;
+  ray.ox = ox;
+  ray.oy = oy;
+  ray.oz = oz;
+  ray.dx = dx;
+  ray.dy = dy;
+  ray.dz = dz;
+  ray.ix = 1 / dx;
+  ray.iy = 1 / dy;
+  ray.iz = 1 / dz;
   return ray;
 }
 
@@ -46,17 +58,29 @@ export function rayBoxEntry(ray: Ray, boxes: ArrayLike<number>, offset: number, 
   let far = dMax;
   let a = (boxes[offset]! - ray.ox) * ray.ix;
   let b = (boxes[offset + 3]! - ray.ox) * ray.ix;
-  if (a > b) { const c = a; a = b; b = c; }
+  if (a > b) {
+    const c = a;
+    a = b;
+    b = c;
+  }
   if (a > near) near = a;
   if (b * SLAB_SLACK < far) far = b * SLAB_SLACK;
   a = (boxes[offset + 1]! - ray.oy) * ray.iy;
   b = (boxes[offset + 4]! - ray.oy) * ray.iy;
-  if (a > b) { const c = a; a = b; b = c; }
+  if (a > b) {
+    const c = a;
+    a = b;
+    b = c;
+  }
   if (a > near) near = a;
   if (b * SLAB_SLACK < far) far = b * SLAB_SLACK;
   a = (boxes[offset + 2]! - ray.oz) * ray.iz;
   b = (boxes[offset + 5]! - ray.oz) * ray.iz;
-  if (a > b) { const c = a; a = b; b = c; }
+  if (a > b) {
+    const c = a;
+    a = b;
+    b = c;
+  }
   if (a > near) near = a;
   if (b * SLAB_SLACK < far) far = b * SLAB_SLACK;
   return near <= far ? near : Infinity;
@@ -64,9 +88,16 @@ export function rayBoxEntry(ray: Ray, boxes: ArrayLike<number>, offset: number, 
 
 /** The box of `count` points (3 numbers each) of `points`, written into out[offset..offset+5]. */
 export function boxOfPoints(points: ArrayLike<number>, count: number, out: Float64Array, offset: number): Float64Array {
-  let x0 = Infinity, y0 = Infinity, z0 = Infinity, x1 = -Infinity, y1 = -Infinity, z1 = -Infinity;
+  let x0 = Infinity,
+    y0 = Infinity,
+    z0 = Infinity,
+    x1 = -Infinity,
+    y1 = -Infinity,
+    z1 = -Infinity;
   for (let k = 0; k < count * 3; k += 3) {
-    const x = points[k]!, y = points[k + 1]!, z = points[k + 2]!;
+    const x = points[k]!,
+      y = points[k + 1]!,
+      z = points[k + 2]!;
     if (x < x0) x0 = x;
     if (x > x1) x1 = x;
     if (y < y0) y0 = y;
@@ -74,8 +105,12 @@ export function boxOfPoints(points: ArrayLike<number>, count: number, out: Float
     if (z < z0) z0 = z;
     if (z > z1) z1 = z;
   }
-  out[offset] = x0; out[offset + 1] = y0; out[offset + 2] = z0;
-  out[offset + 3] = x1; out[offset + 4] = y1; out[offset + 5] = z1;
+  out[offset] = x0;
+  out[offset + 1] = y0;
+  out[offset + 2] = z0;
+  out[offset + 3] = x1;
+  out[offset + 4] = y1;
+  out[offset + 5] = z1;
   return out;
 }
 
@@ -88,15 +123,26 @@ export function boxOfPoints(points: ArrayLike<number>, count: number, out: Float
  */
 export function rayTriangle(
   ray: Ray,
-  ax: number, ay: number, az: number,
-  bx: number, by: number, bz: number,
-  cx: number, cy: number, cz: number,
-  dMin: number, dMax: number,
+  ax: number,
+  ay: number,
+  az: number,
+  bx: number,
+  by: number,
+  bz: number,
+  cx: number,
+  cy: number,
+  cz: number,
+  dMin: number,
+  dMax: number,
   out: Float64Array,
   dMaxInclusive = false,
 ): boolean {
-  const e1x = bx - ax, e1y = by - ay, e1z = bz - az;
-  const e2x = cx - ax, e2y = cy - ay, e2z = cz - az;
+  const e1x = bx - ax,
+    e1y = by - ay,
+    e1z = bz - az;
+  const e2x = cx - ax,
+    e2y = cy - ay,
+    e2z = cz - az;
   // p = direction × e2; det = e1 · p
   const px = ray.dy * e2z - ray.dz * e2y;
   const py = ray.dz * e2x - ray.dx * e2z;
@@ -104,7 +150,9 @@ export function rayTriangle(
   const det = e1x * px + e1y * py + e1z * pz;
   if (det === 0 || !Number.isFinite(det)) return false;
   const inv = 1 / det;
-  const tx = ray.ox - ax, ty = ray.oy - ay, tz = ray.oz - az;
+  const tx = ray.ox - ax,
+    ty = ray.oy - ay,
+    tz = ray.oz - az;
   const u = (tx * px + ty * py + tz * pz) * inv;
   if (u < 0 || u > 1) return false;
   // q = t × e1
@@ -171,8 +219,17 @@ export interface RayCounters {
 
 export function createRayCounters(): RayCounters {
   return {
-    rays: 0, hits: 0, boxTests: 0, triangleTests: 0, nodesBuilt: 0, trianglesBuilt: 0,
-    newtonSteps: 0, newtonFallbacks: 0, depthCapHits: 0, sizeCapHits: 0, nodesEvicted: 0,
+    rays: 0,
+    hits: 0,
+    boxTests: 0,
+    triangleTests: 0,
+    nodesBuilt: 0,
+    trianglesBuilt: 0,
+    newtonSteps: 0,
+    newtonFallbacks: 0,
+    depthCapHits: 0,
+    sizeCapHits: 0,
+    nodesEvicted: 0,
   };
 }
 
@@ -211,12 +268,16 @@ export function cameraRay(camera: Camera, width: number, height: number, px: num
   const tanHalf = Math.tan((camera.fovYDeg * Math.PI) / 360);
   const sx = ((2 * (px + 0.5)) / width - 1) * tanHalf * (width / height);
   const sy = (1 - (2 * (py + 0.5)) / height) * tanHalf;
-  const f = camera.forward, r = camera.right, u = camera.screenUp;
+  const f = camera.forward,
+    r = camera.right,
+    u = camera.screenUp;
   let dx = f[0] + sx * r[0] + sy * u[0];
   let dy = f[1] + sx * r[1] + sy * u[1];
   let dz = f[2] + sx * r[2] + sy * u[2];
   const len = Math.hypot(dx, dy, dz);
-  dx /= len; dy /= len; dz /= len;
+  dx /= len;
+  dy /= len;
+  dz /= len;
   return setRay(ray, camera.eye[0], camera.eye[1], camera.eye[2], dx, dy, dz);
 }
 
@@ -240,16 +301,30 @@ export function createPixelHits(width: number, height: number): PixelHits {
   requireImageSize(width, height);
   const n = width * height;
   return {
-    width, height,
+    width,
+    height,
     distance: new Float64Array(n).fill(Infinity),
-    s: new Float32Array(n), t: new Float32Array(n), patch: new Int32Array(n).fill(-1),
-    normal: new Float32Array(n * 3), newtonSteps: new Uint8Array(n), boxTests: new Uint16Array(n),
+    s: new Float32Array(n),
+    t: new Float32Array(n),
+    patch: new Int32Array(n).fill(-1),
+    normal: new Float32Array(n * 3),
+    newtonSteps: new Uint8Array(n),
+    boxTests: new Uint16Array(n),
   };
 }
 
 export function requireImageSize(width: number, height: number): void {
-  if (!(Number.isInteger(width) && width >= 1 && width <= MAX_IMAGE_SIDE && Number.isInteger(height) && height >= 1 && height <= MAX_IMAGE_SIDE)) {
-    throw new TessInputError(`image size must be whole numbers from 1 to ${MAX_IMAGE_SIDE} pixels a side, got ${width} × ${height}`);
+  if (!(
+    Number.isInteger(width) &&
+    width >= 1 &&
+    width <= MAX_IMAGE_SIDE &&
+    Number.isInteger(height) &&
+    height >= 1 &&
+    height <= MAX_IMAGE_SIDE
+  )) {
+    throw new TessInputError(
+      `image size must be whole numbers from 1 to ${MAX_IMAGE_SIDE} pixels a side, got ${width} × ${height}`,
+    );
   }
 }
 
@@ -261,13 +336,22 @@ const rowHit = createRayHit();
  * (every rowStep-th row from rowStart: a share of the rows for one of rowStep workers).
  * Rows are independent, so a caller can trace a few at a time and show them as they come.
  */
-export function traceImageRows(tracer: RayTracer, camera: Camera, out: PixelHits, rowStart: number, rowEnd: number, rowStep = 1): void {
+export function traceImageRows(
+  tracer: RayTracer,
+  camera: Camera,
+  out: PixelHits,
+  rowStart: number,
+  rowEnd: number,
+  rowStep = 1,
+): void {
   const { width, height } = out;
-  if (!(Number.isInteger(rowStep) && rowStep >= 1)) throw new TessInputError(`row step must be a whole number from 1, got ${rowStep}`);
+  if (!(Number.isInteger(rowStep) && rowStep >= 1))
+    throw new TessInputError(`row step must be a whole number from 1, got ${rowStep}`);
   for (let py = Math.max(0, rowStart); py < Math.min(height, rowEnd); py += rowStep) {
     for (let px = 0; px < width; px++) {
       const k = py * width + px;
-      const stepsBefore = tracer.counters.newtonSteps, boxesBefore = tracer.counters.boxTests;
+      const stepsBefore = tracer.counters.newtonSteps,
+        boxesBefore = tracer.counters.boxTests;
       cameraRay(camera, width, height, px, py, rowRay);
       tracer.intersect(rowRay, rowHit);
       out.newtonSteps[k] = Math.min(255, tracer.counters.newtonSteps - stepsBefore);

@@ -15,7 +15,14 @@ export type TestPointName = 's-edge-bottom' | 's-edge-top' | 't-edge-left' | 't-
  * (runs along t); t-edge-right: edge s = s1; centre: the middle, against the diagonal (s0,t0)-(s1,t1)
  * shared by the two triangles; whole: the certified bound, which covers the whole sub-rectangle.
  */
-export const TEST_POINT_NAMES: readonly TestPointName[] = ['s-edge-bottom', 's-edge-top', 't-edge-left', 't-edge-right', 'centre', 'whole'];
+export const TEST_POINT_NAMES: readonly TestPointName[] = [
+  's-edge-bottom',
+  's-edge-top',
+  't-edge-left',
+  't-edge-right',
+  'centre',
+  'whole',
+];
 
 export type SurfaceRule = 'midpoint' | 'quarter' | 'angle' | 'ratio' | 'bound';
 /** What a test event was judged by: a configured rule, or displacement's own tests (displaced-tessellation.ts). */

@@ -41,7 +41,14 @@
  * built. Each event kind's literal occurs once in this file, on the line that emits it.
  */
 import type { AdaptiveEvent, SplitDecision, SurfaceRule, TestPointName, TestRule } from './adaptive-events.ts';
-import { type BezierPatch, createPatchDerivatives, evaluatePatch, evaluatePatchDerivatives, patchNormal, subPatchControlPoints } from '../patches/bezier-patch.ts';
+import {
+  type BezierPatch,
+  createPatchDerivatives,
+  evaluatePatch,
+  evaluatePatchDerivatives,
+  patchNormal,
+  subPatchControlPoints,
+} from '../patches/bezier-patch.ts';
 import { worldToPixels } from '../core/camera.ts';
 import { certifiedDeviationBound, minNetDepth } from '../patches/deviation-bound.ts';
 import {
@@ -136,7 +143,16 @@ function resolveSurfaceOptions(options: AdaptiveSurfaceOptions): Settings {
     throw new TessInputError(`centreOnly must be "both" or "larger-edge", got "${String(centreOnly)}"`);
   }
   const has = (r: SurfaceRule): boolean => sub.rules.includes(r);
-  return { sub, midpoint: has('midpoint'), quarter: has('quarter'), angle: has('angle'), ratio: has('ratio'), bound: has('bound'), maxLeaves, centreOnly };
+  return {
+    sub,
+    midpoint: has('midpoint'),
+    quarter: has('quarter'),
+    angle: has('angle'),
+    ratio: has('ratio'),
+    bound: has('bound'),
+    maxLeaves,
+    centreOnly,
+  };
 }
 
 /** Surface point at (s, t), border-aware so border points match the mesher's exactly. */
@@ -157,7 +173,11 @@ const testPoint = new Float64Array(3);
 const approxPoint = new Float64Array(3);
 /** Points of the current sub-rectangle: c00 c10 c01 c11, then the midpoints bottom top left right, then the centre. */
 const pts = new Float64Array(27);
-const P_BOTTOM = 12, P_TOP = 15, P_LEFT = 18, P_RIGHT = 21, P_CENTRE = 24;
+const P_BOTTOM = 12,
+  P_TOP = 15,
+  P_LEFT = 18,
+  P_RIGHT = 21,
+  P_CENTRE = 24;
 const subNet = new Float64Array(16 * 16 * 3);
 const boundDirections = new Float64Array(2);
 const derivA = createPatchDerivatives();
@@ -173,16 +193,26 @@ const boundReport: DisplacedBoundReport = createDisplacedBoundReport();
 const RECORD = 22;
 
 /** Corner pairs of pts whose projected length the subpixel test bounds: 4 edges and the diagonal. */
-const SIZE_EDGES: ReadonlyArray<readonly [number, number]> = [[0, 3], [6, 9], [0, 6], [3, 9], [0, 9]];
+const SIZE_EDGES: ReadonlyArray<readonly [number, number]> = [
+  [0, 3],
+  [6, 9],
+  [0, 6],
+  [3, 9],
+  [0, 9],
+];
 
 /** Distance between two points of pts (offsets). */
 function distanceAt(a: number, b: number): number {
-  const dx = pts[a]! - pts[b]!, dy = pts[a + 1]! - pts[b + 1]!, dz = pts[a + 2]! - pts[b + 2]!;
+  const dx = pts[a]! - pts[b]!,
+    dy = pts[a + 1]! - pts[b + 1]!,
+    dz = pts[a + 2]! - pts[b + 2]!;
   return Math.sqrt(dx * dx + dy * dy + dz * dz);
 }
 
 function distance3(a: Float64Array, b: Float64Array): number {
-  const dx = a[0]! - b[0]!, dy = a[1]! - b[1]!, dz = a[2]! - b[2]!;
+  const dx = a[0]! - b[0]!,
+    dy = a[1]! - b[1]!,
+    dz = a[2]! - b[2]!;
   return Math.sqrt(dx * dx + dy * dy + dz * dz);
 }
 
@@ -209,7 +239,17 @@ class AdaptiveSplitter {
     this.sub = settings.sub;
   }
 
-  private push(parentId: number, patch: number, depth: number, depthS: number, depthT: number, s0: number, s1: number, t0: number, t1: number): number {
+  private push(
+    parentId: number,
+    patch: number,
+    depth: number,
+    depthS: number,
+    depthT: number,
+    s0: number,
+    s1: number,
+    t0: number,
+    t1: number,
+  ): number {
     if ((this.queued + 1) * RECORD > this.queue.length) {
       const grown = new Float64Array(this.queue.length * 2);
       grown.set(this.queue);
@@ -232,7 +272,21 @@ class AdaptiveSplitter {
   }
 
   /** Queues a child whose corners are the points a, b, c, d of `pts` (offsets). */
-  private pushChild(parentId: number, patch: number, depth: number, depthS: number, depthT: number, s0: number, s1: number, t0: number, t1: number, a: number, b: number, c: number, d: number): void {
+  private pushChild(
+    parentId: number,
+    patch: number,
+    depth: number,
+    depthS: number,
+    depthT: number,
+    s0: number,
+    s1: number,
+    t0: number,
+    t1: number,
+    a: number,
+    b: number,
+    c: number,
+    d: number,
+  ): void {
     const o = this.push(parentId, patch, depth, depthS, depthT, s0, s1, t0, t1);
     const q = this.queue;
     for (let k = 0; k < 3; k++) {
@@ -260,7 +314,16 @@ class AdaptiveSplitter {
    * Displacement's subpixel and mipmap tests (module comment) on the current sub-rectangle; sets
    * the split directions through the returned bits (1: s, 2: t), 0 when it passes.
    */
-  private displacementTest(disp: ResolvedSurfaceDisplacement, p: number, s0: number, s1: number, t0: number, t1: number, sm: number, tm: number): number {
+  private displacementTest(
+    disp: ResolvedSurfaceDisplacement,
+    p: number,
+    s0: number,
+    s1: number,
+    t0: number,
+    t1: number,
+    sm: number,
+    tm: number,
+  ): number {
     const patch = this.patches[p]!;
     const camera = disp.rule === 'subpixel' ? disp.camera : this.sub.camera;
     // Displaced corners c00 c10 c01 c11 (pts 0, 3, 6, 9): the longer side in world units decides
@@ -289,28 +352,56 @@ class AdaptiveSplitter {
     const r = displacedRectBound(disp, subNet, m, n, s0, s1, t0, t1, baseBound, camera, boundReport);
     if (this.trace) {
       const q = r.query;
+      // One line per event: the line the source panel highlights.
+      // prettier-ignore
       this.trace({ kind: 'mipmap-query', id: this.id, s0, s1, t0, t1, level: disp.mipmap ? q.level : -1, i0: q.i0, i1: q.i1, j0: q.j0, j1: q.j1, exact: disp.mipmap ? q.exact : false, minHeight: r.minHeight, maxHeight: r.maxHeight, baseBound: r.baseBound, displacementBound: r.displacementBound, bound: r.bound, tolerance: this.sub.tolerance });
     }
     if (!this.judge('whole', 'mipmap', sm, tm, r.bound, this.sub.tolerance)) return 0;
     if (r.baseBound > r.displacementBound) {
-      const es = boundDirections[0]!, et = boundDirections[1]!;
+      const es = boundDirections[0]!,
+        et = boundDirections[1]!;
       return es >= 2 * et ? 1 : et >= 2 * es ? 2 : 3;
     }
     return longerSide();
   }
 
   /** Records one test in the trace and returns whether it failed. */
-  private judge(which: TestPointName, rule: TestRule, s: number, t: number, distance: number, tolerance: number): boolean {
+  private judge(
+    which: TestPointName,
+    rule: TestRule,
+    s: number,
+    t: number,
+    distance: number,
+    tolerance: number,
+  ): boolean {
     const pass = distance <= tolerance;
+    // One line per event: the line the source panel highlights.
+    // prettier-ignore
     if (this.trace) this.trace({ kind: 'test', id: this.id, which, rule, s, t, surface: [testPoint[0]!, testPoint[1]!, testPoint[2]!], approximation: [approxPoint[0]!, approxPoint[1]!, approxPoint[2]!], distance, tolerance, pass });
     return !pass;
   }
 
   /** The surface at (s, t) against the chord point a + u(b − a) (a, b: offsets in pts). */
-  private chordTest(which: TestPointName, rule: SurfaceRule, p: number, s: number, t: number, a: number, b: number, u: number): boolean {
+  private chordTest(
+    which: TestPointName,
+    rule: SurfaceRule,
+    p: number,
+    s: number,
+    t: number,
+    a: number,
+    b: number,
+    u: number,
+  ): boolean {
     this.pointAt(p, s, t, testPoint, 0);
     for (let c = 0; c < 3; c++) approxPoint[c] = pts[a + c]! + u * (pts[b + c]! - pts[a + c]!);
-    return this.judge(which, rule, s, t, inToleranceUnits(this.sub, distance3(testPoint, approxPoint), testPoint), this.sub.tolerance);
+    return this.judge(
+      which,
+      rule,
+      s,
+      t,
+      inToleranceUnits(this.sub, distance3(testPoint, approxPoint), testPoint),
+      this.sub.tolerance,
+    );
   }
 
   /** The lecture's midpoint test on a point already in pts (offset m) against the chord a–b. */
@@ -331,12 +422,23 @@ class AdaptiveSplitter {
       approxPoint[c] = (pts[a + c]! + pts[b + c]!) / 2;
     }
     const d = distance3(testPoint, approxPoint);
-    const chord = Math.sqrt((pts[b]! - pts[a]!) ** 2 + (pts[b + 1]! - pts[a + 1]!) ** 2 + (pts[b + 2]! - pts[a + 2]!) ** 2);
+    const chord = Math.sqrt(
+      (pts[b]! - pts[a]!) ** 2 + (pts[b + 1]! - pts[a + 1]!) ** 2 + (pts[b + 2]! - pts[a + 2]!) ** 2,
+    );
     return this.judge(which, 'ratio', s, t, chord === 0 ? (d === 0 ? 0 : Infinity) : d / chord, this.sub.maxRatio);
   }
 
   /** Angle between the tangents along an edge at its two ends (the point at offset m is shown). */
-  private tangentTest(which: TestPointName, patch: BezierPatch, alongS: boolean, sa: number, ta: number, sb: number, tb: number, m: number): boolean {
+  private tangentTest(
+    which: TestPointName,
+    patch: BezierPatch,
+    alongS: boolean,
+    sa: number,
+    ta: number,
+    sb: number,
+    tb: number,
+    m: number,
+  ): boolean {
     evaluatePatchDerivatives(patch, sa, ta, derivA);
     evaluatePatchDerivatives(patch, sb, tb, derivB);
     for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = pts[m + c]!;
@@ -357,8 +459,16 @@ class AdaptiveSplitter {
     for (let head = 0; head < this.queued; head++) {
       const q = this.queue;
       const o = head * RECORD;
-      const id = q[o]!, parent = q[o + 1]!, p = q[o + 2]!, depth = q[o + 3]!, depthS = q[o + 4]!, depthT = q[o + 5]!;
-      const s0 = q[o + 6]!, s1 = q[o + 7]!, t0 = q[o + 8]!, t1 = q[o + 9]!;
+      const id = q[o]!,
+        parent = q[o + 1]!,
+        p = q[o + 2]!,
+        depth = q[o + 3]!,
+        depthS = q[o + 4]!,
+        depthT = q[o + 5]!;
+      const s0 = q[o + 6]!,
+        s1 = q[o + 7]!,
+        t0 = q[o + 8]!,
+        t1 = q[o + 9]!;
       for (let k = 0; k < 12; k++) pts[k] = q[o + 10 + k]!;
       this.id = id;
       this.edgeS = this.edgeT = 0;
@@ -367,7 +477,8 @@ class AdaptiveSplitter {
       const sm = snapParam((s0 + s1) / 2);
       const tm = snapParam((t0 + t1) / 2);
       report.deepest = Math.max(report.deepest, depth);
-      if (trace) trace({ kind: 'visit', id, parentId: parent < 0 ? null : parent, patchIndex: p, depth, s0, s1, t0, t1 });
+      if (trace)
+        trace({ kind: 'visit', id, parentId: parent < 0 ? null : parent, patchIndex: p, depth, s0, s1, t0, t1 });
 
       // The 4 edge midpoints and the centre: needed for the children whatever the rules.
       // Corners in pts: c00 = 0, c10 = 3, c01 = 6, c11 = 9.
@@ -376,7 +487,9 @@ class AdaptiveSplitter {
       this.pointAt(p, s0, tm, pts, P_LEFT);
       this.pointAt(p, s1, tm, pts, P_RIGHT);
       this.pointAt(p, sm, tm, pts, P_CENTRE);
-      let sFail = false, tFail = false, centreFail = false;
+      let sFail = false,
+        tFail = false,
+        centreFail = false;
       // subpixel and mipmap replace the configured rules (displaced-tessellation.ts).
       const replaced = this.disp !== null && this.disp.rule !== 'midpoint';
       if (replaced) {
@@ -420,7 +533,8 @@ class AdaptiveSplitter {
         patchNormal(patch, s0, t0, normalA);
         patchNormal(patch, s1, t1, normalB);
         for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = pts[P_CENTRE + c]!;
-        centreFail = this.judge('centre', 'angle', sm, tm, tangentAngleDeg(normalA, normalB, 3), sub.maxAngleDeg) || centreFail;
+        centreFail =
+          this.judge('centre', 'angle', sm, tm, tangentAngleDeg(normalA, normalB, 3), sub.maxAngleDeg) || centreFail;
       }
       if (settings.bound && !replaced) {
         const { degreeS: m, degreeT: n } = patch;
@@ -434,7 +548,8 @@ class AdaptiveSplitter {
         }
         for (let c = 0; c < 3; c++) testPoint[c] = approxPoint[c] = pts[P_CENTRE + c]!;
         if (this.judge('whole', 'bound', sm, tm, bound, sub.tolerance)) {
-          const es = boundDirections[0]!, et = boundDirections[1]!;
+          const es = boundDirections[0]!,
+            et = boundDirections[1]!;
           if (es >= 2 * et) sFail = true;
           else if (et >= 2 * es) tFail = true;
           else sFail = tFail = true;
@@ -442,8 +557,15 @@ class AdaptiveSplitter {
       }
 
       // Decision (the lecture's table), then the caps.
-      let wanted: SplitDecision = sFail && tFail ? 'split-both' : sFail ? 'split-s' : tFail ? 'split-t' : centreFail ? 'split-both' : 'accept';
-      if (wanted === 'split-both' && !sFail && !tFail && settings.centreOnly === 'larger-edge' && this.edgeS !== this.edgeT) {
+      let wanted: SplitDecision =
+        sFail && tFail ? 'split-both' : sFail ? 'split-s' : tFail ? 'split-t' : centreFail ? 'split-both' : 'accept';
+      if (
+        wanted === 'split-both' &&
+        !sFail &&
+        !tFail &&
+        settings.centreOnly === 'larger-edge' &&
+        this.edgeS !== this.edgeT
+      ) {
         wanted = this.edgeS > this.edgeT ? 'split-s' : 'split-t';
       }
       let reason: 'rules' | 'min-depth' | 'depth-cap' | 'size-cap' = 'rules';
@@ -472,7 +594,8 @@ class AdaptiveSplitter {
           if (trace) trace({ kind: 'size-cap', id, leaves: report.leaves, maxLeaves: settings.maxLeaves });
         }
       }
-      if (trace) trace({ kind: 'decision', id, decision, sFailed: sFail, tFailed: tFail, centreFailed: centreFail, reason });
+      if (trace)
+        trace({ kind: 'decision', id, decision, sFailed: sFail, tFailed: tFail, centreFailed: centreFail, reason });
 
       if (decision === 'accept') {
         this.leaves.push(p, s0, s1, t0, t1);
@@ -501,7 +624,12 @@ class AdaptiveSplitter {
 export function tessellateAdaptive(patches: readonly BezierPatch[], options: AdaptiveSurfaceOptions): AdaptiveResult {
   const settings = resolveSurfaceOptions(options);
   const disp = options.displacement
-    ? resolveSurfaceDisplacement(patches, options.displacement, settings.sub.camera ?? null, settings.sub.camera ? null : settings.sub.tolerance)
+    ? resolveSurfaceDisplacement(
+        patches,
+        options.displacement,
+        settings.sub.camera ?? null,
+        settings.sub.camera ? null : settings.sub.tolerance,
+      )
     : null;
   const splitter = new AdaptiveSplitter(patches, settings, options.onEvent, disp);
   splitter.run();

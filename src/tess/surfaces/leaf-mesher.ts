@@ -132,7 +132,8 @@ function sortUnique(list: number[]): void {
 
 /** First index in the sorted list with list[k] >= value. */
 function lowerBound(list: readonly number[], value: number): number {
-  let a = 0, b = list.length;
+  let a = 0,
+    b = list.length;
   while (a < b) {
     const mid = (a + b) >> 1;
     if (list[mid]! < value) a = mid + 1;
@@ -153,7 +154,13 @@ function betweenRange(list: readonly number[], lo: number, hi: number, range: In
 }
 
 function borderLine(lines: PatchLines, border: PatchBorder): Line {
-  return border === 't0' ? lineOf(lines.h, 0) : border === 't1' ? lineOf(lines.h, 1) : border === 's0' ? lineOf(lines.v, 0) : lineOf(lines.v, 1);
+  return border === 't0'
+    ? lineOf(lines.h, 0)
+    : border === 't1'
+      ? lineOf(lines.h, 1)
+      : border === 's0'
+        ? lineOf(lines.v, 0)
+        : lineOf(lines.v, 1);
 }
 
 const point = new Float64Array(3);
@@ -218,9 +225,11 @@ class CellRing {
     const { ids, s, t } = this;
     let n = this.n;
     while (n > 3) {
-      let best = -1, bestCost = Infinity;
+      let best = -1,
+        bestCost = Infinity;
       for (let i = 0; i < n; i++) {
-        const a = i === 0 ? n - 1 : i - 1, b = i === n - 1 ? 0 : i + 1;
+        const a = i === 0 ? n - 1 : i - 1,
+          b = i === n - 1 ? 0 : i + 1;
         const turn = (s[i]! - s[a]!) * (t[b]! - t[i]!) - (t[i]! - t[a]!) * (s[b]! - s[i]!);
         if (turn <= 0 || this.alongOneSide(a, b)) continue;
         const cost = diagonalCost(a, b);
@@ -230,7 +239,8 @@ class CellRing {
         }
       }
       if (best < 0) break;
-      const a = best === 0 ? n - 1 : best - 1, b = best === n - 1 ? 0 : best + 1;
+      const a = best === 0 ? n - 1 : best - 1,
+        b = best === n - 1 ? 0 : best + 1;
       triangle(ids[a]!, ids[best]!, ids[b]!);
       ids.copyWithin(best, best + 1, n);
       s.copyWithin(best, best + 1, n);
@@ -246,13 +256,20 @@ class CellRing {
 
   /** Whether vertices a and b lie on one side of the cell (a diagonal between them is flat). */
   private alongOneSide(a: number, b: number): boolean {
-    const sa = this.s[a]!, ta = this.t[a]!;
+    const sa = this.s[a]!,
+      ta = this.t[a]!;
     return (sa === this.s[b]! && (sa === 0 || sa === 1)) || (ta === this.t[b]! && (ta === 0 || ta === 1));
   }
 }
 
 /** Builds the mesh of the leaves, each diced into dice × dice cells (see the module comment). */
-export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, stitch: boolean, dice = 1, stitchStyle: StitchStyle = 'centre-fan'): Mesh {
+export function meshLeaves(
+  patches: readonly BezierPatch[],
+  leaves: LeafList,
+  stitch: boolean,
+  dice = 1,
+  stitchStyle: StitchStyle = 'centre-fan',
+): Mesh {
   const K = dice;
   const lines: PatchLines[] = patches.map(() => ({ h: new Map(), v: new Map() }));
   const L = leaves.data;
@@ -270,14 +287,18 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
   for (let k = 0; k < leaves.count; k++) {
     const o = k * 5;
     const pl = lines[L[o]!]!;
-    const s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
+    const s0 = L[o + 1]!,
+      s1 = L[o + 2]!,
+      t0 = L[o + 3]!,
+      t1 = L[o + 4]!;
     diceInto(sa, s0, s1);
     diceInto(tb, t0, t1);
     const base = k * perLeaf;
     for (let b = 0; b <= K; b++) leafLines[base + b] = lineOf(pl.h, tb[b]!);
     const left = (leafLines[base + K + 1] = lineOf(pl.v, s0));
     const right = (leafLines[base + K + 2] = lineOf(pl.v, s1));
-    const bottom = leafLines[base]!.values, top = leafLines[base + K]!.values;
+    const bottom = leafLines[base]!.values,
+      top = leafLines[base + K]!.values;
     for (let a = 0; a <= K; a++) {
       bottom.push(sa[a]!);
       top.push(sa[a]!);
@@ -295,7 +316,8 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
   if (stitch) {
     // 2. Shared borders: each side gets the other's vertices (u → 1 − u when opposite).
     for (const sb of findSharedBorders(patches)) {
-      const la = lines[sb.patchA]!, lb = lines[sb.patchB]!;
+      const la = lines[sb.patchA]!,
+        lb = lines[sb.patchB]!;
       const a = borderLine(la, sb.borderA).values;
       const b = borderLine(lb, sb.borderB).values;
       const fromA = a.map((u) => (sb.opposite ? 1 - u : u));
@@ -303,8 +325,10 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
       a.push(...fromB);
       b.push(...fromA);
       // Vertices on an s-border are also on their h-line (that line numbers them).
-      if (sb.borderA === 's0' || sb.borderA === 's1') for (const t of fromB) lineOf(la.h, t).values.push(sb.borderA === 's0' ? 0 : 1);
-      if (sb.borderB === 's0' || sb.borderB === 's1') for (const t of fromA) lineOf(lb.h, t).values.push(sb.borderB === 's0' ? 0 : 1);
+      if (sb.borderA === 's0' || sb.borderA === 's1')
+        for (const t of fromB) lineOf(la.h, t).values.push(sb.borderA === 's0' ? 0 : 1);
+      if (sb.borderB === 's0' || sb.borderB === 's1')
+        for (const t of fromA) lineOf(lb.h, t).values.push(sb.borderB === 's0' ? 0 : 1);
     }
   }
 
@@ -334,8 +358,12 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
     if (border === 's0' || border === 's1') borderPoint(patch, border, t, 1 - t, point);
     else if (border) borderPoint(patch, border, s, 1 - s, point);
     const o = index * 3;
-    positions[o] = point[0]!; positions[o + 1] = point[1]!; positions[o + 2] = point[2]!;
-    normals[o] = normal[0]!; normals[o + 1] = normal[1]!; normals[o + 2] = normal[2]!;
+    positions[o] = point[0]!;
+    positions[o + 1] = point[1]!;
+    positions[o + 2] = point[2]!;
+    normals[o] = normal[0]!;
+    normals[o + 1] = normal[1]!;
+    normals[o + 2] = normal[2]!;
     params[index * 2] = s;
     params[index * 2 + 1] = t;
     patchIds[index] = p;
@@ -351,22 +379,30 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
   const indexOn = (line: Line, value: number): number => line.base + lowerBound(line.values, value);
   const indices = new GrowableU32(leaves.count * 6 * K * K);
   const samePosition = (a: number, b: number): boolean =>
-    positions[a * 3] === positions[b * 3] && positions[a * 3 + 1] === positions[b * 3 + 1] && positions[a * 3 + 2] === positions[b * 3 + 2];
+    positions[a * 3] === positions[b * 3] &&
+    positions[a * 3 + 1] === positions[b * 3 + 1] &&
+    positions[a * 3 + 2] === positions[b * 3 + 2];
   const triangle = (a: number, b: number, c: number): void => {
     if (samePosition(a, b) || samePosition(b, c) || samePosition(c, a)) return;
-    indices.push(a); indices.push(b); indices.push(c);
+    indices.push(a);
+    indices.push(b);
+    indices.push(c);
   };
 
   // 4. Triangulate each cell: two triangles, or a centre fan where neighbours put vertices on the
   //    cell's outer edges.
-  const rb = new Int32Array(2), rr = new Int32Array(2), rt = new Int32Array(2), rl = new Int32Array(2);
+  const rb = new Int32Array(2),
+    rr = new Int32Array(2),
+    rt = new Int32Array(2),
+    rl = new Int32Array(2);
   const ring = new CellRing();
   // Ears are chosen by how far the surface lies from each candidate diagonal's midpoint.
   let cellPatch = patches[0]!;
   const diagonalDeviation = (a: number, b: number): number => {
     ring.paramsAt((ring.s[a]! + ring.s[b]!) / 2, (ring.t[a]! + ring.t[b]!) / 2, cellParams);
     evaluatePatch(cellPatch, cellParams[0]!, cellParams[1]!, point);
-    const ia = ring.ids[a]! * 3, ib = ring.ids[b]! * 3;
+    const ia = ring.ids[a]! * 3,
+      ib = ring.ids[b]! * 3;
     let d2 = 0;
     for (let c = 0; c < 3; c++) d2 += (point[c]! - (positions[ia + c]! + positions[ib + c]!) / 2) ** 2;
     return d2;
@@ -376,12 +412,17 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
     const o = k * 5;
     const p = L[o]!;
     const pl = lines[p]!;
-    const s0 = L[o + 1]!, s1 = L[o + 2]!, t0 = L[o + 3]!, t1 = L[o + 4]!;
+    const s0 = L[o + 1]!,
+      s1 = L[o + 2]!,
+      t0 = L[o + 3]!,
+      t1 = L[o + 4]!;
     diceInto(sa, s0, s1);
     diceInto(tb, t0, t1);
     const base = k * perLeaf;
-    const hBottom = leafLines[base]!, hTop = leafLines[base + K]!;
-    const vLeft = leafLines[base + K + 1]!, vRight = leafLines[base + K + 2]!;
+    const hBottom = leafLines[base]!,
+      hTop = leafLines[base + K]!;
+    const vLeft = leafLines[base + K + 1]!,
+      vRight = leafLines[base + K + 2]!;
     // Vertex ids of the leaf's (K+1)² grid: boundary from the lines, inner ones new.
     for (let b = 0; b <= K; b++) {
       const row = leafLines[base + b]!;
@@ -397,9 +438,14 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
     }
     for (let b = 0; b < K; b++) {
       for (let a = 0; a < K; a++) {
-        const cs0 = sa[a]!, cs1 = sa[a + 1]!, ct0 = tb[b]!, ct1 = tb[b + 1]!;
-        const v00 = grid[b * (K + 1) + a]!, v10 = grid[b * (K + 1) + a + 1]!;
-        const v01 = grid[(b + 1) * (K + 1) + a]!, v11 = grid[(b + 1) * (K + 1) + a + 1]!;
+        const cs0 = sa[a]!,
+          cs1 = sa[a + 1]!,
+          ct0 = tb[b]!,
+          ct1 = tb[b + 1]!;
+        const v00 = grid[b * (K + 1) + a]!,
+          v10 = grid[b * (K + 1) + a + 1]!;
+        const v01 = grid[(b + 1) * (K + 1) + a]!,
+          v11 = grid[(b + 1) * (K + 1) + a + 1]!;
         let extras = 0;
         rb[0] = rb[1] = rr[0] = rr[1] = rt[0] = rt[1] = rl[0] = rl[1] = 0;
         if (stitch) {
@@ -419,11 +465,13 @@ export function meshLeaves(patches: readonly BezierPatch[], leaves: LeafList, st
         ring.add(v00, cs0, ct0);
         for (let q = rb[0]!; q < rb[1]!; q++) ring.add(hBottom.base + q, hBottom.values[q]!, ct0);
         ring.add(v10, cs1, ct0);
-        for (let q = rr[0]!; q < rr[1]!; q++) ring.add(indexOn(pl.h.get(vRight.values[q]!)!, cs1), cs1, vRight.values[q]!);
+        for (let q = rr[0]!; q < rr[1]!; q++)
+          ring.add(indexOn(pl.h.get(vRight.values[q]!)!, cs1), cs1, vRight.values[q]!);
         ring.add(v11, cs1, ct1);
         for (let q = rt[1]! - 1; q >= rt[0]!; q--) ring.add(hTop.base + q, hTop.values[q]!, ct1);
         ring.add(v01, cs0, ct1);
-        for (let q = rl[1]! - 1; q >= rl[0]!; q--) ring.add(indexOn(pl.h.get(vLeft.values[q]!)!, cs0), cs0, vLeft.values[q]!);
+        for (let q = rl[1]! - 1; q >= rl[0]!; q--)
+          ring.add(indexOn(pl.h.get(vLeft.values[q]!)!, cs0), cs0, vLeft.values[q]!);
         if (stitchStyle === 'ears') {
           cellPatch = patches[p]!;
           ring.clipEars(triangle, diagonalDeviation);

@@ -63,7 +63,15 @@ export interface MixedSurfaceOptions {
   /** Displace the surface by a height field (module comment); omit for none. */
   displacement?: SurfaceDisplacement;
   /** Receives each accepted subpatch (for figures that colour subpatch borders). */
-  onSubpatch?: (subpatch: { patchIndex: number; s0: number; s1: number; t0: number; t1: number; depth: number; size: number }) => void;
+  onSubpatch?: (subpatch: {
+    patchIndex: number;
+    s0: number;
+    s1: number;
+    t0: number;
+    t1: number;
+    depth: number;
+    size: number;
+  }) => void;
 }
 
 export interface MixedReport {
@@ -86,11 +94,13 @@ const cellNet = new Float64Array(16 * 16 * 3);
 /** Longest control-polygon run along s and along t of a net (degree m×n) into out[0], out[1]. */
 function netExtents(q: Float64Array, m: number, n: number, out: Float64Array): void {
   const cs = m + 1;
-  let alongS = 0, alongT = 0;
+  let alongS = 0,
+    alongT = 0;
   for (let j = 0; j <= n; j++) {
     let run = 0;
     for (let i = 0; i < m; i++) {
-      const a = (j * cs + i) * 3, b = a + 3;
+      const a = (j * cs + i) * 3,
+        b = a + 3;
       run += Math.hypot(q[b]! - q[a]!, q[b + 1]! - q[a + 1]!, q[b + 2]! - q[a + 2]!);
     }
     alongS = Math.max(alongS, run);
@@ -98,7 +108,8 @@ function netExtents(q: Float64Array, m: number, n: number, out: Float64Array): v
   for (let i = 0; i <= m; i++) {
     let run = 0;
     for (let j = 0; j < n; j++) {
-      const a = (j * cs + i) * 3, b = a + cs * 3;
+      const a = (j * cs + i) * 3,
+        b = a + cs * 3;
       run += Math.hypot(q[b]! - q[a]!, q[b + 1]! - q[a + 1]!, q[b + 2]! - q[a + 2]!);
     }
     alongT = Math.max(alongT, run);
@@ -115,22 +126,34 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
   const camera = options.camera ?? null;
   let target: number;
   if (camera) {
-    if (options.subpatchSize !== undefined) throw new TessInputError('give subpatchPixels with a camera, or subpatchSize without one, not both');
+    if (options.subpatchSize !== undefined)
+      throw new TessInputError('give subpatchPixels with a camera, or subpatchSize without one, not both');
     target = requirePositive('subpatch size in pixels', options.subpatchPixels ?? DEFAULT_SUBPATCH_PIXELS);
   } else {
-    if (options.subpatchPixels !== undefined) throw new TessInputError('subpatchPixels needs a camera (eye, target, fov, height) to convert pixels');
-    if (options.subpatchSize === undefined) throw new TessInputError('give subpatchPixels with a camera, or subpatchSize in world units');
+    if (options.subpatchPixels !== undefined)
+      throw new TessInputError('subpatchPixels needs a camera (eye, target, fov, height) to convert pixels');
+    if (options.subpatchSize === undefined)
+      throw new TessInputError('give subpatchPixels with a camera, or subpatchSize in world units');
     target = requirePositive('subpatch size', options.subpatchSize);
   }
   const K = requireIntegerIn('dice', options.dice ?? DEFAULT_DICE, 1, MAX_DICE);
   const tolerance = options.tolerance === undefined ? null : requirePositive('tolerance', options.tolerance);
   const maxDepth = requireIntegerIn('maxDepth', options.maxDepth ?? 16, 0, MAX_SURFACE_DEPTH);
-  const maxTriangles = requireIntegerIn('maxTriangles', options.maxTriangles ?? DEFAULT_MIXED_MAX_TRIANGLES, 2 * K * K, 1 << 24);
+  const maxTriangles = requireIntegerIn(
+    'maxTriangles',
+    options.maxTriangles ?? DEFAULT_MIXED_MAX_TRIANGLES,
+    2 * K * K,
+    1 << 24,
+  );
   const maxSubpatches = Math.floor(maxTriangles / (2 * K * K));
   // Sub-pixel cells are measured through mixed's own camera, whatever displacement.camera says.
-  const disp = options.displacement ? resolveSurfaceDisplacement(patches, { ...options.displacement, camera: camera ?? undefined }, camera, tolerance) : null;
+  const disp = options.displacement
+    ? resolveSurfaceDisplacement(patches, { ...options.displacement, camera: camera ?? undefined }, camera, tolerance)
+    : null;
   if (disp?.rule === 'mipmap' && tolerance === null) {
-    throw new TessInputError('the mipmap displacement rule in mixed mode needs a tolerance (world units) for its certified cells');
+    throw new TessInputError(
+      'the mipmap displacement rule in mixed mode needs a tolerance (world units) for its certified cells',
+    );
   }
   // subpixel: a subpatch of K cells per side is small enough once its size is K cell targets.
   const cellTarget = disp?.rule === 'subpixel' ? disp.subpixelSize * K : Infinity;
@@ -142,8 +165,13 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
   patches.forEach((_, p) => queue.push(p, 0, 1, 0, 1, 0, 0));
 
   for (let head = 0; head < queue.length; head += 7) {
-    const p = queue[head]!, s0 = queue[head + 1]!, s1 = queue[head + 2]!, t0 = queue[head + 3]!, t1 = queue[head + 4]!;
-    const dS = queue[head + 5]!, dT = queue[head + 6]!;
+    const p = queue[head]!,
+      s0 = queue[head + 1]!,
+      s1 = queue[head + 2]!,
+      t0 = queue[head + 3]!,
+      t1 = queue[head + 4]!;
+    const dS = queue[head + 5]!,
+      dT = queue[head + 6]!;
     const patch = patches[p]!;
     const { degreeS: m, degreeT: n } = patch;
     subPatchControlPoints(patch, s0, s1, t0, t1, net);
@@ -153,7 +181,8 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
       const minDepth = minNetDepth(camera, net, (m + 1) * (n + 1));
       scale = minDepth > camera.near ? camera.focalPx / minDepth : Infinity;
     }
-    const sizeS = extents[0]! * scale, sizeT = extents[1]! * scale;
+    const sizeS = extents[0]! * scale,
+      sizeT = extents[1]! * scale;
     let splitS = sizeS > target || sizeS > cellTarget;
     let splitT = sizeT > target || sizeT > cellTarget;
     if (!splitS && !splitT && tolerance !== null) {
@@ -162,11 +191,15 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
       let worst = 0;
       for (let b = 0; b < K && worst <= tolerance; b++) {
         for (let a = 0; a < K && worst <= tolerance; a++) {
-          const cs0 = diceParam(s0, s1, a, K), cs1 = diceParam(s0, s1, a + 1, K);
-          const ct0 = diceParam(t0, t1, b, K), ct1 = diceParam(t0, t1, b + 1, K);
+          const cs0 = diceParam(s0, s1, a, K),
+            cs1 = diceParam(s0, s1, a + 1, K);
+          const ct0 = diceParam(t0, t1, b, K),
+            ct1 = diceParam(t0, t1, b + 1, K);
           subPatchControlPoints(patch, cs0, cs1, ct0, ct1, cellNet);
           const baseBound = certifiedDeviationBound(cellNet, m, n);
-          const cell = withMipmap ? displacedRectBound(disp!, cellNet, m, n, cs0, cs1, ct0, ct1, baseBound, null, cellBound).bound : baseBound;
+          const cell = withMipmap
+            ? displacedRectBound(disp!, cellNet, m, n, cs0, cs1, ct0, ct1, baseBound, null, cellBound).bound
+            : baseBound;
           worst = Math.max(worst, cell);
         }
       }
@@ -192,11 +225,13 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
       options.onSubpatch?.({ patchIndex: p, s0, s1, t0, t1, depth, size: Math.max(sizeS, sizeT) });
       continue;
     }
-    const sm = snapParam((s0 + s1) / 2), tm = snapParam((t0 + t1) / 2);
+    const sm = snapParam((s0 + s1) / 2),
+      tm = snapParam((t0 + t1) / 2);
     const ns = splitS ? [s0, sm, s1] : [s0, s1];
     const nt = splitT ? [t0, tm, t1] : [t0, t1];
     for (let b = 0; b + 1 < nt.length; b++) {
-      for (let a = 0; a + 1 < ns.length; a++) queue.push(p, ns[a]!, ns[a + 1]!, nt[b]!, nt[b + 1]!, dS + (splitS ? 1 : 0), dT + (splitT ? 1 : 0));
+      for (let a = 0; a + 1 < ns.length; a++)
+        queue.push(p, ns[a]!, ns[a + 1]!, nt[b]!, nt[b + 1]!, dS + (splitS ? 1 : 0), dT + (splitT ? 1 : 0));
     }
   }
 

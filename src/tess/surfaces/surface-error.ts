@@ -37,7 +37,11 @@ export interface SurfaceErrorReport {
 const surface = new Float64Array(3);
 
 /** Measures `mesh` against the patches it was made from (mesh.patchIds index `patches`). */
-export function measureSurfaceError(patches: readonly BezierPatch[], mesh: Mesh, options: SurfaceErrorOptions = {}): SurfaceErrorReport {
+export function measureSurfaceError(
+  patches: readonly BezierPatch[],
+  mesh: Mesh,
+  options: SurfaceErrorOptions = {},
+): SurfaceErrorReport {
   const k = requireIntegerIn('samplesPerEdge', options.samplesPerEdge ?? 6, 1, 64);
   const camera = options.camera;
   const { positions: P, params: ST, patchIds, indices } = mesh;
@@ -49,17 +53,24 @@ export function measureSurfaceError(patches: readonly BezierPatch[], mesh: Mesh,
   let areaSum = 0;
   let plainSum = 0;
   for (let tri = 0; tri < triangles; tri++) {
-    const ia = indices[tri * 3]!, ib = indices[tri * 3 + 1]!, ic = indices[tri * 3 + 2]!;
+    const ia = indices[tri * 3]!,
+      ib = indices[tri * 3 + 1]!,
+      ic = indices[tri * 3 + 2]!;
     const patch = patches[patchIds[ia]!]!;
-    const sa = ST[ia * 2]!, ta = ST[ia * 2 + 1]!;
-    const sb = ST[ib * 2]!, tb = ST[ib * 2 + 1]!;
-    const sc = ST[ic * 2]!, tc = ST[ic * 2 + 1]!;
+    const sa = ST[ia * 2]!,
+      ta = ST[ia * 2 + 1]!;
+    const sb = ST[ib * 2]!,
+      tb = ST[ib * 2 + 1]!;
+    const sc = ST[ic * 2]!,
+      tc = ST[ic * 2 + 1]!;
     let triMax = 0;
     let triSum = 0;
     let count = 0;
     for (let i = 0; i <= k; i++) {
       for (let j = 0; j <= k - i; j++) {
-        const wb = i / k, wc = j / k, wa = 1 - wb - wc;
+        const wb = i / k,
+          wc = j / k,
+          wa = 1 - wb - wc;
         evaluatePatch(patch, wa * sa + wb * sb + wc * sc, wa * ta + wb * tb + wc * tc, surface);
         const dx = surface[0]! - (wa * P[ia * 3]! + wb * P[ib * 3]! + wc * P[ic * 3]!);
         const dy = surface[1]! - (wa * P[ia * 3 + 1]! + wb * P[ib * 3 + 1]! + wc * P[ic * 3 + 1]!);

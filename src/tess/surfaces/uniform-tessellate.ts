@@ -19,7 +19,11 @@
  * uniform grid samples the map where it falls.
  */
 import { type BezierPatch, MAX_PATCH_DEGREE, patchExtent, patchNormal } from '../patches/bezier-patch.ts';
-import { type SurfaceDisplacement, displacedMeshOf, resolveSurfaceDisplacement } from '../displacement/displaced-tessellation.ts';
+import {
+  type SurfaceDisplacement,
+  displacedMeshOf,
+  resolveSurfaceDisplacement,
+} from '../displacement/displaced-tessellation.ts';
 import { TessInputError, requireIntegerIn } from '../core/errors.ts';
 import type { Mesh } from '../core/mesh.ts';
 import { type PatchBorder, borderPoint, canonicalBorders, canonicalCurvePoint } from '../patches/patch-borders.ts';
@@ -79,7 +83,12 @@ export interface UniformSurfaceOptions {
 }
 
 /** Uniform N×M tessellation of every patch (segmentsT defaults to segmentsS). */
-export function tessellateUniform(patches: readonly BezierPatch[], segmentsS: number, segmentsT = segmentsS, options: UniformSurfaceOptions = {}): Mesh {
+export function tessellateUniform(
+  patches: readonly BezierPatch[],
+  segmentsS: number,
+  segmentsT = segmentsS,
+  options: UniformSurfaceOptions = {},
+): Mesh {
   const base = tessellateUniformBase(patches, segmentsS, segmentsT);
   if (!options.displacement) return base;
   return displacedMeshOf(base, resolveSurfaceDisplacement(patches, options.displacement, null, null));
@@ -130,8 +139,12 @@ function writeGridIndices(nS: number, nT: number, indices: Uint32Array, o: numbe
     let v00 = base + b * (nS + 1);
     for (let a = 0; a < nS; a++, v00++) {
       const v01 = v00 + nS + 1;
-      indices[o++] = v00; indices[o++] = v00 + 1; indices[o++] = v01 + 1;
-      indices[o++] = v00; indices[o++] = v01 + 1; indices[o++] = v01;
+      indices[o++] = v00;
+      indices[o++] = v00 + 1;
+      indices[o++] = v01 + 1;
+      indices[o++] = v00;
+      indices[o++] = v01 + 1;
+      indices[o++] = v01;
     }
   }
 }
@@ -155,28 +168,59 @@ function writePatchGrid(
   for (let b = 0; b <= nT; b++) {
     // Contract the t-curves at t_b: R_i = Σ_j B_j(t) P_ij and dR_i = Σ_j B'_j(t) P_ij.
     for (let i = 0; i < cs; i++) {
-      let x = 0, y = 0, z = 0, dx = 0, dy = 0, dz = 0;
+      let x = 0,
+        y = 0,
+        z = 0,
+        dx = 0,
+        dy = 0,
+        dz = 0;
       for (let j = 0; j < ct; j++) {
         const w = bt.values[b * ct + j]!;
         const dw = bt.derivatives[b * ct + j]!;
         const q = (j * cs + i) * 3;
-        const px = P[q]!, py = P[q + 1]!, pz = P[q + 2]!;
-        x += w * px; y += w * py; z += w * pz;
-        dx += dw * px; dy += dw * py; dz += dw * pz;
+        const px = P[q]!,
+          py = P[q + 1]!,
+          pz = P[q + 2]!;
+        x += w * px;
+        y += w * py;
+        z += w * pz;
+        dx += dw * px;
+        dy += dw * py;
+        dz += dw * pz;
       }
-      R[i * 3] = x; R[i * 3 + 1] = y; R[i * 3 + 2] = z;
-      dR[i * 3] = dx; dR[i * 3 + 1] = dy; dR[i * 3 + 2] = dz;
+      R[i * 3] = x;
+      R[i * 3 + 1] = y;
+      R[i * 3 + 2] = z;
+      dR[i * 3] = dx;
+      dR[i * 3 + 1] = dy;
+      dR[i * 3 + 2] = dz;
     }
     const rowBase = base + b * (nS + 1);
     for (let a = 0; a <= nS; a++) {
-      let x = 0, y = 0, z = 0, sx = 0, sy = 0, sz = 0, tx = 0, ty = 0, tz = 0;
+      let x = 0,
+        y = 0,
+        z = 0,
+        sx = 0,
+        sy = 0,
+        sz = 0,
+        tx = 0,
+        ty = 0,
+        tz = 0;
       for (let i = 0; i < cs; i++) {
         const w = bs.values[a * cs + i]!;
         const dw = bs.derivatives[a * cs + i]!;
-        const rx = R[i * 3]!, ry = R[i * 3 + 1]!, rz = R[i * 3 + 2]!;
-        x += w * rx; y += w * ry; z += w * rz;
-        sx += dw * rx; sy += dw * ry; sz += dw * rz;
-        tx += w * dR[i * 3]!; ty += w * dR[i * 3 + 1]!; tz += w * dR[i * 3 + 2]!;
+        const rx = R[i * 3]!,
+          ry = R[i * 3 + 1]!,
+          rz = R[i * 3 + 2]!;
+        x += w * rx;
+        y += w * ry;
+        z += w * rz;
+        sx += dw * rx;
+        sy += dw * ry;
+        sz += dw * rz;
+        tx += w * dR[i * 3]!;
+        ty += w * dR[i * 3 + 1]!;
+        tz += w * dR[i * 3 + 2]!;
       }
       const v = rowBase + a;
       const vo = v * 3;
@@ -184,9 +228,13 @@ function writePatchGrid(
         // Border: bit-identical with the neighbour's border (see patch-borders.ts).
         if (a === 0 || a === nS) borderPoint(patch, a === 0 ? 's0' : 's1', b / nT, (nT - b) / nT, borderScratch);
         else borderPoint(patch, b === 0 ? 't0' : 't1', a / nS, (nS - a) / nS, borderScratch);
-        x = borderScratch[0]!; y = borderScratch[1]!; z = borderScratch[2]!;
+        x = borderScratch[0]!;
+        y = borderScratch[1]!;
+        z = borderScratch[2]!;
       }
-      positions[vo] = x; positions[vo + 1] = y; positions[vo + 2] = z;
+      positions[vo] = x;
+      positions[vo + 1] = y;
+      positions[vo + 2] = z;
       writeGridNormal(normals, vo, sx, sy, sz, tx, ty, tz, tiny, patch, a, nS, b, nT, extent);
     }
   }
@@ -197,9 +245,21 @@ function writePatchGrid(
  * the fallback of patchNormal at grid point (s, t) = (a/nS, b/nT).
  */
 function writeGridNormal(
-  normals: Float32Array, vo: number,
-  sx: number, sy: number, sz: number, tx: number, ty: number, tz: number,
-  tiny: number, patch: BezierPatch, a: number, nS: number, b: number, nT: number, extent: number,
+  normals: Float32Array,
+  vo: number,
+  sx: number,
+  sy: number,
+  sz: number,
+  tx: number,
+  ty: number,
+  tz: number,
+  tiny: number,
+  patch: BezierPatch,
+  a: number,
+  nS: number,
+  b: number,
+  nT: number,
+  extent: number,
 ): void {
   const nx = sy * tz - sz * ty;
   const ny = sz * tx - sx * tz;
@@ -207,10 +267,14 @@ function writeGridNormal(
   const len2 = nx * nx + ny * ny + nz * nz;
   if (len2 > tiny) {
     const k = 1 / Math.sqrt(len2);
-    normals[vo] = nx * k; normals[vo + 1] = ny * k; normals[vo + 2] = nz * k;
+    normals[vo] = nx * k;
+    normals[vo + 1] = ny * k;
+    normals[vo + 2] = nz * k;
   } else {
     patchNormal(patch, a / nS, b / nT, fallbackNormal, extent);
-    normals[vo] = fallbackNormal[0]!; normals[vo + 1] = fallbackNormal[1]!; normals[vo + 2] = fallbackNormal[2]!;
+    normals[vo] = fallbackNormal[0]!;
+    normals[vo + 1] = fallbackNormal[1]!;
+    normals[vo + 2] = fallbackNormal[2]!;
   }
 }
 
@@ -247,28 +311,66 @@ function writeBicubicGrid(
   const P = patch.points;
   const bs = basisTable(3, nS);
   const bt = basisTable(3, nT);
-  const sv = bs.values, sd = bs.derivatives, tv = bt.values, td = bt.derivatives;
+  const sv = bs.values,
+    sd = bs.derivatives,
+    tv = bt.values,
+    td = bt.derivatives;
   const extent = patchExtent(patch);
   const tiny = 1e-20 * extent * extent * extent * extent;
   for (let b = 0; b <= nT; b++) {
-    const w0 = tv[b * 4]!, w1 = tv[b * 4 + 1]!, w2 = tv[b * 4 + 2]!, w3 = tv[b * 4 + 3]!;
-    const d0 = td[b * 4]!, d1 = td[b * 4 + 1]!, d2 = td[b * 4 + 2]!, d3 = td[b * 4 + 3]!;
+    const w0 = tv[b * 4]!,
+      w1 = tv[b * 4 + 1]!,
+      w2 = tv[b * 4 + 2]!,
+      w3 = tv[b * 4 + 3]!;
+    const d0 = td[b * 4]!,
+      d1 = td[b * 4 + 1]!,
+      d2 = td[b * 4 + 2]!,
+      d3 = td[b * 4 + 3]!;
     // R_i = Σ_j B_j(t) P_ij (P_ij at (4j + i)·3) and dR_i = Σ_j B'_j(t) P_ij.
     for (let i = 0; i < 4; i++) {
       for (let c = 0; c < 3; c++) {
-        const p0 = P[i * 3 + c]!, p1 = P[12 + i * 3 + c]!, p2 = P[24 + i * 3 + c]!, p3 = P[36 + i * 3 + c]!;
+        const p0 = P[i * 3 + c]!,
+          p1 = P[12 + i * 3 + c]!,
+          p2 = P[24 + i * 3 + c]!,
+          p3 = P[36 + i * 3 + c]!;
         R[i * 3 + c] = w0 * p0 + w1 * p1 + w2 * p2 + w3 * p3;
         dR[i * 3 + c] = d0 * p0 + d1 * p1 + d2 * p2 + d3 * p3;
       }
     }
-    const r0x = R[0]!, r0y = R[1]!, r0z = R[2]!, r1x = R[3]!, r1y = R[4]!, r1z = R[5]!;
-    const r2x = R[6]!, r2y = R[7]!, r2z = R[8]!, r3x = R[9]!, r3y = R[10]!, r3z = R[11]!;
-    const q0x = dR[0]!, q0y = dR[1]!, q0z = dR[2]!, q1x = dR[3]!, q1y = dR[4]!, q1z = dR[5]!;
-    const q2x = dR[6]!, q2y = dR[7]!, q2z = dR[8]!, q3x = dR[9]!, q3y = dR[10]!, q3z = dR[11]!;
+    const r0x = R[0]!,
+      r0y = R[1]!,
+      r0z = R[2]!,
+      r1x = R[3]!,
+      r1y = R[4]!,
+      r1z = R[5]!;
+    const r2x = R[6]!,
+      r2y = R[7]!,
+      r2z = R[8]!,
+      r3x = R[9]!,
+      r3y = R[10]!,
+      r3z = R[11]!;
+    const q0x = dR[0]!,
+      q0y = dR[1]!,
+      q0z = dR[2]!,
+      q1x = dR[3]!,
+      q1y = dR[4]!,
+      q1z = dR[5]!;
+    const q2x = dR[6]!,
+      q2y = dR[7]!,
+      q2z = dR[8]!,
+      q3x = dR[9]!,
+      q3y = dR[10]!,
+      q3z = dR[11]!;
     let vo = (base + b * (nS + 1)) * 3;
     for (let a = 0; a <= nS; a++, vo += 3) {
-      const u0 = sv[a * 4]!, u1 = sv[a * 4 + 1]!, u2 = sv[a * 4 + 2]!, u3 = sv[a * 4 + 3]!;
-      const e0 = sd[a * 4]!, e1 = sd[a * 4 + 1]!, e2 = sd[a * 4 + 2]!, e3 = sd[a * 4 + 3]!;
+      const u0 = sv[a * 4]!,
+        u1 = sv[a * 4 + 1]!,
+        u2 = sv[a * 4 + 2]!,
+        u3 = sv[a * 4 + 3]!;
+      const e0 = sd[a * 4]!,
+        e1 = sd[a * 4 + 1]!,
+        e2 = sd[a * 4 + 2]!,
+        e3 = sd[a * 4 + 3]!;
       positions[vo] = u0 * r0x + u1 * r1x + u2 * r2x + u3 * r3x;
       positions[vo + 1] = u0 * r0y + u1 * r1y + u2 * r2y + u3 * r3y;
       positions[vo + 2] = u0 * r0z + u1 * r1z + u2 * r2z + u3 * r3z;

@@ -24,7 +24,10 @@ describe('figure parameters', () => {
         fc.double({ min: 0, max: 1, noNaN: true }).map((v) => Number(v.toPrecision(6))),
         fc.boolean(),
         fc.constantFrom('a', 'b', 'c'),
-        fc.array(fc.integer({ min: -500, max: 500 }).map((v) => v / 100), { minLength: 4, maxLength: 8 }),
+        fc.array(
+          fc.integer({ min: -500, max: 500 }).map((v) => v / 100),
+          { minLength: 4, maxLength: 8 },
+        ),
         (n, x, on, mode, pts) => {
           const values = { n, x, on, mode, pts };
           const pairs = formatParams(schema, values);
@@ -96,7 +99,8 @@ describe('routes', () => {
   });
 
   it('an empty hash is the course start page, with no notice', () => {
-    for (const hash of ['', '#', '#/']) expect(parseRoute(hash, lessons)).toEqual({ lessonIndex: 0, stepIndex: 0, query: [], start: true });
+    for (const hash of ['', '#', '#/'])
+      expect(parseRoute(hash, lessons)).toEqual({ lessonIndex: 0, stepIndex: 0, query: [], start: true });
     expect(parseRoute('#/parametric-surfaces', lessons)).toEqual({ lessonIndex: 1, stepIndex: 0, query: [] });
     expect(parseRoute('#/parametric-surfaces/', lessons)).toEqual({ lessonIndex: 1, stepIndex: 0, query: [] });
   });
@@ -167,7 +171,8 @@ describe('navigation keys', () => {
     expect(navigationForKey(key('a'), body)).toBeNull();
   });
   it('form controls, figure widgets, handled keys and shortcuts never navigate', () => {
-    for (const tagName of ['INPUT', 'TEXTAREA', 'SELECT']) expect(navigationForKey(key('ArrowRight'), { tagName })).toBeNull();
+    for (const tagName of ['INPUT', 'TEXTAREA', 'SELECT'])
+      expect(navigationForKey(key('ArrowRight'), { tagName })).toBeNull();
     expect(navigationForKey(key(' '), { tagName: 'BUTTON' })).toBeNull();
     expect(navigationForKey(key('ArrowRight'), { tagName: 'BUTTON', closest: () => ({}) })).toBeNull();
     expect(navigationForKey(key('ArrowRight'), { tagName: 'DIV', isContentEditable: true })).toBeNull();

@@ -56,7 +56,19 @@ describe('progress', () => {
   });
   it('ignores anything it did not write: bad JSON, wrong types, foreign links', () => {
     expect(parseProgress('{')).toEqual({ visited: [], checks: {}, challenges: {}, last: null });
-    const parsed = parseProgress(JSON.stringify({ visited: ['a/0', 3], checks: { x: { firstTry: 'yes' }, y: { firstTry: true, solved: true } }, challenges: { c: { link: 'https://evil', measured: '' } }, last: 'javascript:1' }));
-    expect(parsed).toEqual({ visited: ['a/0'], checks: { y: { firstTry: true, solved: true } }, challenges: {}, last: null });
+    const parsed = parseProgress(
+      JSON.stringify({
+        visited: ['a/0', 3],
+        checks: { x: { firstTry: 'yes' }, y: { firstTry: true, solved: true } },
+        challenges: { c: { link: 'https://evil', measured: '' } },
+        last: 'javascript:1',
+      }),
+    );
+    expect(parsed).toEqual({
+      visited: ['a/0'],
+      checks: { y: { firstTry: true, solved: true } },
+      challenges: {},
+      last: null,
+    });
   });
 });

@@ -3,7 +3,10 @@ import { readGotoKey, roomCommandForKey, ROOM_KEYS, type GotoState } from '../..
 import { formatElapsed } from '../../../src/app/presenter.ts';
 import { fileStem } from '../../../src/app/figure-export.ts';
 
-function key(k: string, extra: Partial<{ shiftKey: boolean; ctrlKey: boolean; altKey: boolean; metaKey: boolean }> = {}) {
+function key(
+  k: string,
+  extra: Partial<{ shiftKey: boolean; ctrlKey: boolean; altKey: boolean; metaKey: boolean }> = {},
+) {
   return { key: k, shiftKey: false, ctrlKey: false, altKey: false, metaKey: false, defaultPrevented: false, ...extra };
 }
 const body = { tagName: 'BODY', closest: () => null };

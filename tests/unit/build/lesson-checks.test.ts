@@ -3,7 +3,22 @@ import { compileLesson, compileLessons, LessonError } from '../../../src/build/l
 import { readLessonFiles } from '../../../src/build/vite-plugin-lessons.ts';
 
 function lessonWithCheck(check: string, figure = 'curve-subdivision'): string {
-  return ['# A lesson', '', '## A step', '', '```figure', figure, '```', '', 'Text.', '', '```check', ...check.split('\n'), '```', ''].join('\n');
+  return [
+    '# A lesson',
+    '',
+    '## A step',
+    '',
+    '```figure',
+    figure,
+    '```',
+    '',
+    'Text.',
+    '',
+    '```check',
+    ...check.split('\n'),
+    '```',
+    '',
+  ].join('\n');
 }
 
 function errorOf(markdown: string): string {
@@ -18,29 +33,46 @@ function errorOf(markdown: string): string {
 
 describe('```check blocks', () => {
   it('compile to the step with kind, computation, the question and the state it is about', () => {
-    const lesson = compileLesson('07-a-lesson.md', lessonWithCheck('number segment-count within=1 tolerance=0.3\nHow many *segments*?'));
+    const lesson = compileLesson(
+      '07-a-lesson.md',
+      lessonWithCheck('number segment-count within=1 tolerance=0.3\nHow many *segments*?'),
+    );
     expect(lesson.steps[0]!.checks).toEqual([
-      { kind: 'number', computation: 'segment-count', at: { tolerance: 0.3 }, within: 1, html: 'How many <em>segments</em>?' },
+      {
+        kind: 'number',
+        computation: 'segment-count',
+        at: { tolerance: 0.3 },
+        within: 1,
+        html: 'How many <em>segments</em>?',
+      },
     ]);
     // The check's lines are not prose.
     expect(lesson.steps[0]!.html).not.toContain('segment-count');
   });
 
   it('an unknown kind fails with file and line', () => {
-    expect(errorOf(lessonWithCheck('quiz root-split\nWill it split?'))).toMatch(/^07-a-lesson\.md:11: unknown check kind "quiz"; kinds are choice, number, challenge/);
+    expect(errorOf(lessonWithCheck('quiz root-split\nWill it split?'))).toMatch(
+      /^07-a-lesson\.md:11: unknown check kind "quiz"; kinds are choice, number, challenge/,
+    );
   });
 
   it('a computation the figure lacks fails with file and line, listing what it has', () => {
-    expect(errorOf(lessonWithCheck('choice leaf-count\nHow many?'))).toMatch(/^07-a-lesson\.md:11: figure curve-subdivision has no choice computation "leaf-count"; it has: root-split/);
+    expect(errorOf(lessonWithCheck('choice leaf-count\nHow many?'))).toMatch(
+      /^07-a-lesson\.md:11: figure curve-subdivision has no choice computation "leaf-count"; it has: root-split/,
+    );
     // The name exists, but for another figure.
-    expect(errorOf(lessonWithCheck('number leaf-count\nHow many?'))).toMatch(/07-a-lesson\.md:11: figure curve-subdivision has no number computation "leaf-count"/);
+    expect(errorOf(lessonWithCheck('number leaf-count\nHow many?'))).toMatch(
+      /07-a-lesson\.md:11: figure curve-subdivision has no number computation "leaf-count"/,
+    );
     // The name exists for this figure, but with another kind.
     expect(errorOf(lessonWithCheck('number root-split\nWill it?'))).toMatch(/has no number computation "root-split"/);
   });
 
   it('bad words, parameters, a missing question and a wrong within= fail with the line', () => {
     expect(errorOf(lessonWithCheck('choice root-split zoom\nQ?'))).toMatch(/:11: "zoom" should be key=value/);
-    expect(errorOf(lessonWithCheck('choice root-split colour=1\nQ?'))).toMatch(/:11: figure curve-subdivision has no parameter "colour"/);
+    expect(errorOf(lessonWithCheck('choice root-split colour=1\nQ?'))).toMatch(
+      /:11: figure curve-subdivision has no parameter "colour"/,
+    );
     expect(errorOf(lessonWithCheck('choice root-split tolerance=7\nQ?'))).toMatch(/:11: check root-split: tolerance/);
     expect(errorOf(lessonWithCheck('choice root-split'))).toMatch(/:11: check root-split needs a question/);
     expect(errorOf(lessonWithCheck('choice root-split within=2\nQ?'))).toMatch(/:11: within= is for number checks/);
@@ -48,7 +80,9 @@ describe('```check blocks', () => {
   });
 
   it('a check outside a step fails', () => {
-    expect(errorOf('# T\n\n```check\nchoice root-split\nQ?\n```\n\n## S\n\n```figure\ncurve-subdivision\n```\n')).toMatch(/07-a-lesson\.md:3: a check block must sit inside a ## step/);
+    expect(
+      errorOf('# T\n\n```check\nchoice root-split\nQ?\n```\n\n## S\n\n```figure\ncurve-subdivision\n```\n'),
+    ).toMatch(/07-a-lesson\.md:3: a check block must sit inside a ## step/);
   });
 });
 

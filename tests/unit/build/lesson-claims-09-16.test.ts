@@ -15,14 +15,25 @@ import { findCracks } from '../../../src/tess/patches/mesh-topology.ts';
 import { getModel } from '../../../src/tess/patches/models/index.ts';
 import type { Mesh as CoreMesh } from '../../../src/tess/core/mesh.ts';
 import { runWorkbenchJob } from '../../../src/figures/workbench/workbench-jobs.ts';
-import type { MeasureResponse, MeshResponse, TessellationSettings, WorkbenchResponse } from '../../../src/figures/workbench/workbench-protocol.ts';
+import type {
+  MeasureResponse,
+  MeshResponse,
+  TessellationSettings,
+  WorkbenchResponse,
+} from '../../../src/figures/workbench/workbench-protocol.ts';
 import type { CameraSpec } from '../../../src/tess/core/camera.ts';
 import { runRayJob } from '../../../src/figures/raytrace/ray-jobs.ts';
 import type { ErrorStats, RayResponse, RayStats, RowsResponse } from '../../../src/figures/raytrace/ray-protocol.ts';
 import type { RayStrategy } from '../../../src/tess/raytrace/ray.ts';
 import { TEAPOT_RAY_VIEW } from '../../../src/figures/raytrace/ray-protocol.ts';
 import { runDisplacementJob } from '../../../src/figures/displacement/displacement-jobs.ts';
-import { type DisplacementJobRequest, type DisplacementJobResponse, type DisplacementJobResult, traceLength, traceVisitAt } from '../../../src/figures/displacement/displacement-protocol.ts';
+import {
+  type DisplacementJobRequest,
+  type DisplacementJobResponse,
+  type DisplacementJobResult,
+  traceLength,
+  traceVisitAt,
+} from '../../../src/figures/displacement/displacement-protocol.ts';
 import { uniformVerdicts, type Verdict } from '../../../src/figures/surfaces/surface-uniform.ts';
 
 const lessons = compileLessons(readLessonFiles('lessons'));
@@ -61,7 +72,8 @@ function uniformStep(params: ParamValues, n = Number(params.n)): { verdict: Verd
   const patch = patchFromParams(String(params.preset), params.points as number[]);
   const { mesh, verdicts } = uniformVerdicts(patch, n, Number(params.tolerance));
   return verdicts.map((verdict, k) => {
-    let s = 0, t = 0;
+    let s = 0,
+      t = 0;
     for (let c = 0; c < 3; c++) {
       const v = mesh.indices[k * 3 + c]!;
       s += mesh.params[v * 2]! / 3;
@@ -95,7 +107,8 @@ describe('10 Uniform tessellation', () => {
     const cells = uniformStep(params);
     const coarse = cells.filter((c) => c.verdict === 'coarse');
     expect([coarse.length, cells.length]).toEqual([16, 200]);
-    const inTwistedCorner = (c: { s: number; t: number }): boolean => (c.s < 0.25 && c.t > 0.75) || (c.s > 0.75 && c.t < 0.25);
+    const inTwistedCorner = (c: { s: number; t: number }): boolean =>
+      (c.s < 0.25 && c.t > 0.75) || (c.s > 0.75 && c.t < 0.25);
     expect(coarse.every(inTwistedCorner)).toBe(true);
     expect(stepText(10, 4)).toMatch(/only 16 of its 200 triangles/);
   });
@@ -106,7 +119,10 @@ describe('10 Uniform tessellation', () => {
 });
 
 /** The adaptive figure's trace for a step: the same call the figure makes (traceOf in surface-adaptive.ts). */
-function adaptiveTrace(params: ParamValues, tolerance = Number(params.tolerance)): { events: AdaptiveEvent[]; leaves: number } {
+function adaptiveTrace(
+  params: ParamValues,
+  tolerance = Number(params.tolerance),
+): { events: AdaptiveEvent[]; leaves: number } {
   const events: AdaptiveEvent[] = [];
   const patch = patchFromParams(String(params.preset), params.points as number[]);
   const result = tessellateAdaptive([patch], { tolerance, onEvent: (e) => events.push(e) });
@@ -123,13 +139,30 @@ describe('11 Adaptive tessellation', () => {
     const { events } = adaptiveTrace(params);
     expect(events[0]).toMatchObject({ kind: 'visit', id: 0, s0: 0, s1: 1, t0: 0, t1: 1 });
     expect(shownEvent(params)).toMatchObject({ kind: 'test', id: 0, which: 'centre' });
-    expect(events.slice(1, 6).map((e) => (e.kind === 'test' ? e.which : e.kind))).toEqual(['s-edge-bottom', 's-edge-top', 't-edge-left', 't-edge-right', 'centre']);
+    expect(events.slice(1, 6).map((e) => (e.kind === 'test' ? e.which : e.kind))).toEqual([
+      's-edge-bottom',
+      's-edge-top',
+      't-edge-left',
+      't-edge-right',
+      'centre',
+    ]);
   });
   it('11.2: the left and right edges fail, so the cut runs across t; 11.3: the saddle fails only at the centre and splits both ways', () => {
-    expect(shownEvent(stepParams(11, 2))).toMatchObject({ kind: 'decision', decision: 'split-t', sFailed: false, tFailed: true });
-    const saddle = adaptiveTrace(stepParams(11, 3)).events.filter((e): e is TestEvent => e.kind === 'test' && e.id === 0);
+    expect(shownEvent(stepParams(11, 2))).toMatchObject({
+      kind: 'decision',
+      decision: 'split-t',
+      sFailed: false,
+      tFailed: true,
+    });
+    const saddle = adaptiveTrace(stepParams(11, 3)).events.filter(
+      (e): e is TestEvent => e.kind === 'test' && e.id === 0,
+    );
     expect(saddle.filter((e) => !e.pass).map((e) => e.which)).toEqual(['centre']);
-    expect(shownEvent(stepParams(11, 3))).toMatchObject({ kind: 'decision', decision: 'split-both', centreFailed: true });
+    expect(shownEvent(stepParams(11, 3))).toMatchObject({
+      kind: 'decision',
+      decision: 'split-both',
+      centreFailed: true,
+    });
   });
   it('11.4: the step opens on the first split in s', () => {
     const params = stepParams(11, 4);
@@ -143,7 +176,13 @@ describe('11 Adaptive tessellation', () => {
     const firstAccept = events.findIndex((e) => e.kind === 'decision' && e.decision === 'accept');
     expect(Number(params.event)).toBe(firstAccept);
     const id = (events[firstAccept] as DecisionEvent).id;
-    expect(events.find((e) => e.kind === 'visit' && e.id === id)).toMatchObject({ depth: 4, s0: 0.25, s1: 0.5, t0: 0, t1: 0.125 });
+    expect(events.find((e) => e.kind === 'visit' && e.id === id)).toMatchObject({
+      depth: 4,
+      s0: 0.25,
+      s1: 0.5,
+      t0: 0,
+      t1: 0.125,
+    });
     const tests = events.filter((e): e is TestEvent => e.kind === 'test' && e.id === id);
     expect(tests.length).toBe(5);
     expect(tests.every((e) => e.pass)).toBe(true);
@@ -163,8 +202,11 @@ describe('11 Adaptive tessellation', () => {
     expect(params.follow).toBe(false);
     const { events, leaves } = adaptiveTrace(params);
     expect(Number(params.event)).toBeGreaterThanOrEqual(events.length - 1);
-    expect(new Set(events.flatMap((e) => (e.kind === 'decision' ? [e.decision] : [])))).toEqual(new Set(['split-s', 'split-t', 'split-both', 'accept']));
-    const maxDepth = (list: AdaptiveEvent[]): number => Math.max(...list.map((e) => (e.kind === 'visit' ? e.depth : 0)));
+    expect(new Set(events.flatMap((e) => (e.kind === 'decision' ? [e.decision] : [])))).toEqual(
+      new Set(['split-s', 'split-t', 'split-both', 'accept']),
+    );
+    const maxDepth = (list: AdaptiveEvent[]): number =>
+      Math.max(...list.map((e) => (e.kind === 'visit' ? e.depth : 0)));
     const finer = adaptiveTrace(params, Number(params.tolerance) / 2);
     expect(finer.leaves).toBeGreaterThan(leaves);
     expect(maxDepth(finer.events)).toBeGreaterThan(maxDepth(events));
@@ -191,7 +233,10 @@ describe('11 Adaptive tessellation', () => {
 /** The cracks figure's mesh for a step and the core's crack report on it (what the figure counts). */
 function cracksStep(params: ParamValues): { mesh: CoreMesh; report: ReturnType<typeof findCracks> } {
   const patches = getModel(params.model as 'bump' | 'teapot').patches;
-  const mesh = tessellateAdaptive(patches, { tolerance: Number(params.tolerance), stitch: Boolean(params.stitch) }).mesh;
+  const mesh = tessellateAdaptive(patches, {
+    tolerance: Number(params.tolerance),
+    stitch: Boolean(params.stitch),
+  }).mesh;
   return { mesh, report: findCracks(patches, mesh) };
 }
 
@@ -212,7 +257,8 @@ describe('13 Cracks', () => {
   });
   it('13.4: on the unstitched teapot some cracks run along patch borders; stitched, only the natural openings stay', () => {
     const { mesh, report } = cracksStep(stepParams(13, 4));
-    const onBorder = (v: number): boolean => [mesh.params[v * 2]!, mesh.params[v * 2 + 1]!].some((x) => x === 0 || x === 1);
+    const onBorder = (v: number): boolean =>
+      [mesh.params[v * 2]!, mesh.params[v * 2 + 1]!].some((x) => x === 0 || x === 1);
     expect(report.crackEdges.some((e) => onBorder(e.a) && onBorder(e.b))).toBe(true);
     expect(cracksStep({ ...stepParams(13, 4), stitch: true }).report.cracks).toBe(0);
     expect(cracksStep(stepParams(13, 5)).report.cracks).toBe(0);
@@ -220,7 +266,11 @@ describe('13 Cracks', () => {
 });
 
 /** One workbench mesh job (the worker's own code) for a step's parameters, with overrides. */
-function workbenchStep(params: ParamValues, change: Partial<TessellationSettings> = {}, model = String(params.model)): { mesh: MeshResponse; measure: MeasureResponse } {
+function workbenchStep(
+  params: ParamValues,
+  change: Partial<TessellationSettings> = {},
+  model = String(params.model),
+): { mesh: MeshResponse; measure: MeasureResponse } {
   const settings: TessellationSettings = {
     mode: params.mode as TessellationSettings['mode'],
     segments: Number(params.segments),
@@ -236,10 +286,30 @@ function workbenchStep(params: ParamValues, change: Partial<TessellationSettings
     ...change,
   };
   const responses: WorkbenchResponse[] = [];
-  runWorkbenchJob({ kind: 'mesh', id: 1, model: { kind: 'named', name: model as 'teapot' }, settings, camera: WORKBENCH_CAMERA, drawLimit: Infinity, poolMeasure: false }, (m) => responses.push(m));
-  return { mesh: responses.find((r): r is MeshResponse => r.kind === 'mesh')!, measure: responses.find((r): r is MeasureResponse => r.kind === 'measure')! };
+  runWorkbenchJob(
+    {
+      kind: 'mesh',
+      id: 1,
+      model: { kind: 'named', name: model as 'teapot' },
+      settings,
+      camera: WORKBENCH_CAMERA,
+      drawLimit: Infinity,
+      poolMeasure: false,
+    },
+    (m) => responses.push(m),
+  );
+  return {
+    mesh: responses.find((r): r is MeshResponse => r.kind === 'mesh')!,
+    measure: responses.find((r): r is MeasureResponse => r.kind === 'measure')!,
+  };
 }
-const WORKBENCH_CAMERA: CameraSpec = { eye: [0, -9, 5], target: [0, 0, 1.5], up: [0, 0, 1], fovYDeg: 35, heightPx: 400 };
+const WORKBENCH_CAMERA: CameraSpec = {
+  eye: [0, -9, 5],
+  target: [0, 0, 1.5],
+  up: [0, 0, 1],
+  fovYDeg: 35,
+  heightPx: 400,
+};
 
 describe('14 Surface workbench', () => {
   it('14.2: at tolerance 0.005 no triangle goes past it, and not all come close to it', () => {
@@ -252,7 +322,8 @@ describe('14 Surface workbench', () => {
   it('14.2: the body patches are halved more often than those of the spout and the lid', () => {
     const { mesh } = workbenchStep(stepParams(14, 2));
     const meanDepth = (from: number, to: number): number => {
-      let sum = 0, count = 0;
+      let sum = 0,
+        count = 0;
       for (let tri = 0; tri < mesh.triangleDepth.length; tri++) {
         const patch = mesh.mesh.patchIds[mesh.mesh.indices[tri * 3]!]!;
         if (patch < from || patch >= to) continue;
@@ -273,7 +344,9 @@ describe('14 Surface workbench', () => {
     const uniform = workbenchStep(params, { mode: 'uniform', segments: n }).mesh.stats.triangles;
     expect(uniform).toBeGreaterThan(adaptive.mesh.stats.triangles);
     expect(uniform).toBeLessThan(3 * adaptive.mesh.stats.triangles);
-    expect(workbenchStep(params, { centreOnly: 'larger-edge' }).mesh.stats.triangles).toBeLessThan(adaptive.mesh.stats.triangles);
+    expect(workbenchStep(params, { centreOnly: 'larger-edge' }).mesh.stats.triangles).toBeLessThan(
+      adaptive.mesh.stats.triangles,
+    );
   });
   it('14.2: on the wave the midpoint test accepts two triangles; quarter points split it; the certified bound pays with more', () => {
     const params = stepParams(14, 2);
@@ -283,9 +356,14 @@ describe('14 Surface workbench', () => {
     expect(quarter.mesh.stats.triangles).toBeGreaterThan(2);
     expect(quarter.measure.maxError).toBeLessThan(midpoint.measure.maxError / 10);
     let n = 2;
-    while (workbenchStep(params, { mode: 'uniform', segments: n }, 'wave').measure.maxError > quarter.measure.maxError) n++;
-    expect(workbenchStep(params, { mode: 'uniform', segments: n }, 'wave').mesh.stats.triangles).toBeGreaterThan(quarter.mesh.stats.triangles);
-    expect(workbenchStep(params, { rules: ['bound'] }, 'wave').mesh.stats.triangles).toBeGreaterThan(quarter.mesh.stats.triangles);
+    while (workbenchStep(params, { mode: 'uniform', segments: n }, 'wave').measure.maxError > quarter.measure.maxError)
+      n++;
+    expect(workbenchStep(params, { mode: 'uniform', segments: n }, 'wave').mesh.stats.triangles).toBeGreaterThan(
+      quarter.mesh.stats.triangles,
+    );
+    expect(workbenchStep(params, { rules: ['bound'] }, 'wave').mesh.stats.triangles).toBeGreaterThan(
+      quarter.mesh.stats.triangles,
+    );
   });
   it('14.3: without stitching there are more open edges (the cracks) than with it', () => {
     const params = stepParams(14, 3);
@@ -295,80 +373,149 @@ describe('14 Surface workbench', () => {
 });
 
 /** The figure's camera for an image `height` rows high. */
-const rayCamera = (height: number): CameraSpec => ({ ...TEAPOT_RAY_VIEW, eye: [...TEAPOT_RAY_VIEW.eye], target: [...TEAPOT_RAY_VIEW.target], up: [...TEAPOT_RAY_VIEW.up], heightPx: height });
+const rayCamera = (height: number): CameraSpec => ({
+  ...TEAPOT_RAY_VIEW,
+  eye: [...TEAPOT_RAY_VIEW.eye],
+  target: [...TEAPOT_RAY_VIEW.target],
+  up: [...TEAPOT_RAY_VIEW.up],
+  heightPx: height,
+});
 
 /** The ray figure's trace job for a step's parameters (the worker's own code); its last counts. */
-function rayStep(params: ParamValues, change: { width?: number; budget?: number; strategy?: RayStrategy } = {}): RayStats {
+function rayStep(
+  params: ParamValues,
+  change: { width?: number; budget?: number; strategy?: RayStrategy } = {},
+): RayStats {
   const width = change.width ?? Number(params.width);
   const height = Math.max(12, Math.round((width * 3) / 4));
   const messages: RayResponse[] = [];
-  runRayJob({
-    kind: 'trace', id: 1, strategy: change.strategy ?? (params.strategy as RayStrategy), width, height,
-    tolerance: Number(params.tolerance), nodeBudget: change.budget ?? Number(params.budget),
-    camera: rayCamera(height),
-  }, (m) => messages.push(m));
+  runRayJob(
+    {
+      kind: 'trace',
+      id: 1,
+      strategy: change.strategy ?? (params.strategy as RayStrategy),
+      width,
+      height,
+      tolerance: Number(params.tolerance),
+      nodeBudget: change.budget ?? Number(params.budget),
+      camera: rayCamera(height),
+    },
+    (m) => messages.push(m),
+  );
   return messages.filter((m): m is RowsResponse => m.kind === 'rows').at(-1)!.stats!;
 }
 
 describe('16 Ray tracing curved surfaces', () => {
-  it('16.3: the tree grows only where rays come: some patches stay one unsplit box, others are cut fine', { timeout: 120_000 }, () => {
-    const params = stepParams(16, 3);
-    const width = Number(params.width), height = Math.round((width * 3) / 4);
-    const messages: RayResponse[] = [];
-    runRayJob({ kind: 'trace', id: 1, strategy: 'lazy', width, height, tolerance: Number(params.tolerance), nodeBudget: 0, camera: rayCamera(height) }, (m) => messages.push(m));
-    const frontier = messages.filter((m): m is RowsResponse => m.kind === 'rows').at(-1)!.frontier!;
-    const piecesPerPatch = new Map<number, number>();
-    for (let k = 0; k < frontier.length; k += 6) piecesPerPatch.set(frontier[k]!, (piecesPerPatch.get(frontier[k]!) ?? 0) + 1);
-    const counts = [...piecesPerPatch.values()];
-    expect(counts.length).toBe(32);
-    expect(counts.filter((c) => c === 1).length).toBeGreaterThan(0);
-    expect(Math.max(...counts)).toBeGreaterThan(50);
-  });
+  it(
+    '16.3: the tree grows only where rays come: some patches stay one unsplit box, others are cut fine',
+    { timeout: 120_000 },
+    () => {
+      const params = stepParams(16, 3);
+      const width = Number(params.width),
+        height = Math.round((width * 3) / 4);
+      const messages: RayResponse[] = [];
+      runRayJob(
+        {
+          kind: 'trace',
+          id: 1,
+          strategy: 'lazy',
+          width,
+          height,
+          tolerance: Number(params.tolerance),
+          nodeBudget: 0,
+          camera: rayCamera(height),
+        },
+        (m) => messages.push(m),
+      );
+      const frontier = messages.filter((m): m is RowsResponse => m.kind === 'rows').at(-1)!.frontier!;
+      const piecesPerPatch = new Map<number, number>();
+      for (let k = 0; k < frontier.length; k += 6)
+        piecesPerPatch.set(frontier[k]!, (piecesPerPatch.get(frontier[k]!) ?? 0) + 1);
+      const counts = [...piecesPerPatch.values()];
+      expect(counts.length).toBe(32);
+      expect(counts.filter((c) => c === 1).length).toBeGreaterThan(0);
+      expect(Math.max(...counts)).toBeGreaterThan(50);
+    },
+  );
   it('16.4: few rays build a small tree (width 16 against 192)', { tags: ['slow'], timeout: 120_000 }, () => {
     const params = stepParams(16, 4);
     const few = rayStep(params, { width: 16, budget: 0 });
     const many = rayStep(params, { width: 192, budget: 0 });
     expect(few.nodesBuilt * 3).toBeLessThan(many.nodesBuilt);
   });
-  it('16.4: with the budget of 1500 the tree stays within it, evicting; without a limit the same image needs more', { timeout: 120_000 }, () => {
-    const params = stepParams(16, 4);
-    expect(params.budget).toBe(1500);
-    const limited = rayStep(params);
-    expect(limited.retainedNodes).toBeLessThanOrEqual(1500);
-    expect(limited.nodesEvicted).toBeGreaterThan(0);
-    expect(rayStep(params, { budget: 0 }).retainedNodes).toBeGreaterThan(1500);
-  });
-  it('16.5: direct intersection keeps nothing and takes Newton steps; pre-tessellation keeps its whole mesh', { timeout: 120_000 }, () => {
-    const params = stepParams(16, 5);
-    const direct = rayStep(params);
-    expect(direct.retainedTriangles).toBe(0);
-    expect(direct.newtonSteps).toBeGreaterThan(direct.hits);
-    const pre = rayStep(params, { strategy: 'pretessellate' });
-    expect(pre.retainedTriangles).toBe(pre.trianglesBuilt);
-  });
-  it('16.6: against the direct hits a handful of pixels differ; raising the coarse mesh N shrinks its gap', { timeout: 120_000 }, () => {
-    const params = stepParams(16, 6);
-    const width = Number(params.width), height = Math.round((width * 3) / 4);
-    const gapOf = (coarseSegments: number): ErrorStats => {
-      const messages: RayResponse[] = [];
-      runRayJob({ kind: 'compare', id: 1, width, height, tolerance: Number(params.tolerance), coarseSegments, camera: rayCamera(height) }, (m) => messages.push(m));
-      return messages.find((m): m is RowsResponse => m.kind === 'rows' && m.panel === 3)!.error!;
-    };
-    const shown = gapOf(Number(params.coarse));
-    expect(shown.preVsDirect).toBeLessThanOrEqual(10);
-    expect(shown.lazyVsDirect).toBeLessThanOrEqual(10);
-    expect(gapOf(Number(params.coarse) * 3).maxGapPx).toBeLessThan(shown.maxGapPx);
-  });
+  it(
+    '16.4: with the budget of 1500 the tree stays within it, evicting; without a limit the same image needs more',
+    { timeout: 120_000 },
+    () => {
+      const params = stepParams(16, 4);
+      expect(params.budget).toBe(1500);
+      const limited = rayStep(params);
+      expect(limited.retainedNodes).toBeLessThanOrEqual(1500);
+      expect(limited.nodesEvicted).toBeGreaterThan(0);
+      expect(rayStep(params, { budget: 0 }).retainedNodes).toBeGreaterThan(1500);
+    },
+  );
+  it(
+    '16.5: direct intersection keeps nothing and takes Newton steps; pre-tessellation keeps its whole mesh',
+    { timeout: 120_000 },
+    () => {
+      const params = stepParams(16, 5);
+      const direct = rayStep(params);
+      expect(direct.retainedTriangles).toBe(0);
+      expect(direct.newtonSteps).toBeGreaterThan(direct.hits);
+      const pre = rayStep(params, { strategy: 'pretessellate' });
+      expect(pre.retainedTriangles).toBe(pre.trianglesBuilt);
+    },
+  );
+  it(
+    '16.6: against the direct hits a handful of pixels differ; raising the coarse mesh N shrinks its gap',
+    { timeout: 120_000 },
+    () => {
+      const params = stepParams(16, 6);
+      const width = Number(params.width),
+        height = Math.round((width * 3) / 4);
+      const gapOf = (coarseSegments: number): ErrorStats => {
+        const messages: RayResponse[] = [];
+        runRayJob(
+          {
+            kind: 'compare',
+            id: 1,
+            width,
+            height,
+            tolerance: Number(params.tolerance),
+            coarseSegments,
+            camera: rayCamera(height),
+          },
+          (m) => messages.push(m),
+        );
+        return messages.find((m): m is RowsResponse => m.kind === 'rows' && m.panel === 3)!.error!;
+      };
+      const shown = gapOf(Number(params.coarse));
+      expect(shown.preVsDirect).toBeLessThanOrEqual(10);
+      expect(shown.lazyVsDirect).toBeLessThanOrEqual(10);
+      expect(gapOf(Number(params.coarse) * 3).maxGapPx).toBeLessThan(shown.maxGapPx);
+    },
+  );
 });
 
 /** The displacement figure's worker job for a step's parameters (procedural maps), with overrides. */
 function displacementStep(params: ParamValues, change: Partial<DisplacementJobRequest> = {}): DisplacementJobResult {
   const responses: DisplacementJobResponse[] = [];
-  runDisplacementJob({
-    kind: 'displace', id: 1, patch: getModel(params.patch as 'flat').patches[0]!,
-    source: { kind: 'procedural', name: params.map as 'spike' }, displace: Boolean(params.displace), amplitude: Number(params.amplitude),
-    rule: params.rule as DisplacementJobRequest['rule'], tolerance: Number(params.tolerance), trace: false, ...change,
-  }, (m) => responses.push(m));
+  runDisplacementJob(
+    {
+      kind: 'displace',
+      id: 1,
+      patch: getModel(params.patch as 'flat').patches[0]!,
+      source: { kind: 'procedural', name: params.map as 'spike' },
+      displace: Boolean(params.displace),
+      amplitude: Number(params.amplitude),
+      rule: params.rule as DisplacementJobRequest['rule'],
+      tolerance: Number(params.tolerance),
+      trace: false,
+      ...change,
+    },
+    (m) => responses.push(m),
+  );
   const last = responses.at(-1)!;
   if (last.kind !== 'result') throw new Error(`no result: ${JSON.stringify(last)}`);
   return last;
@@ -376,10 +523,16 @@ function displacementStep(params: ParamValues, change: Partial<DisplacementJobRe
 const triangleCount = (r: DisplacementJobResult): number => r.mesh.indices.length / 3;
 
 describe('15 Displacement mapping', () => {
-  it('15.1: with the bumps displaced the splitter needs more triangles than for the bare patch', { tags: ['slow'], timeout: 120_000 }, () => {
-    const params = stepParams(15, 1);
-    expect(triangleCount(displacementStep(params))).toBeGreaterThan(triangleCount(displacementStep(params, { displace: false })));
-  });
+  it(
+    '15.1: with the bumps displaced the splitter needs more triangles than for the bare patch',
+    { tags: ['slow'], timeout: 120_000 },
+    () => {
+      const params = stepParams(15, 1);
+      expect(triangleCount(displacementStep(params))).toBeGreaterThan(
+        triangleCount(displacementStep(params, { displace: false })),
+      );
+    },
+  );
   it('15.2: the midpoint rule accepts the spiked square as two triangles, missing by most of the amplitude', () => {
     const params = stepParams(15, 2);
     const result = displacementStep(params);
@@ -401,14 +554,18 @@ describe('15 Displacement mapping', () => {
     };
     expect(meanLevelAt(4)).toBeLessThan(meanLevelAt(1));
   });
-  it('15.3–15.4: sub-pixel dicing cuts to 1/128 and reaches the spike; the mipmap stays within the tolerance with a small fraction of its triangles', { tags: ['slow'], timeout: 120_000 }, () => {
-    const dice = displacementStep(stepParams(15, 3));
-    // Every rectangle down to 1/128 of the side: at least the 2 · 128² triangles of that grid.
-    expect(triangleCount(dice)).toBeGreaterThanOrEqual(2 * 128 * 128);
-    expect(dice.error).toBeLessThan(0.5 * Number(stepParams(15, 3).amplitude));
-    const params = stepParams(15, 4);
-    const mipmap = displacementStep(params);
-    expect(mipmap.error).toBeLessThanOrEqual(Number(params.tolerance));
-    expect(triangleCount(mipmap)).toBeLessThan(0.05 * triangleCount(dice));
-  });
+  it(
+    '15.3–15.4: sub-pixel dicing cuts to 1/128 and reaches the spike; the mipmap stays within the tolerance with a small fraction of its triangles',
+    { tags: ['slow'], timeout: 120_000 },
+    () => {
+      const dice = displacementStep(stepParams(15, 3));
+      // Every rectangle down to 1/128 of the side: at least the 2 · 128² triangles of that grid.
+      expect(triangleCount(dice)).toBeGreaterThanOrEqual(2 * 128 * 128);
+      expect(dice.error).toBeLessThan(0.5 * Number(stepParams(15, 3).amplitude));
+      const params = stepParams(15, 4);
+      const mipmap = displacementStep(params);
+      expect(mipmap.error).toBeLessThanOrEqual(Number(params.tolerance));
+      expect(triangleCount(mipmap)).toBeLessThan(0.05 * triangleCount(dice));
+    },
+  );
 });

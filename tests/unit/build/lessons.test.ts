@@ -26,17 +26,28 @@ describe('the lessons in lessons/', () => {
         expect(entry, `${lesson.slug}: ${step.title}`).toBeDefined();
         expect(FIGURE_LOADERS[step.figure]).toBeTypeOf('function');
         expect(Object.keys(step.params).toSorted()).toEqual(Object.keys(entry!.params).toSorted());
-        const reparsed = parseParams(entry!.params, Object.entries(step.params).map(([k, v]) => [k, Array.isArray(v) ? v.join(',') : String(v === true ? 1 : v === false ? 0 : v)]));
+        const reparsed = parseParams(
+          entry!.params,
+          Object.entries(step.params).map(([k, v]) => [
+            k,
+            Array.isArray(v) ? v.join(',') : String(v === true ? 1 : v === false ? 0 : v),
+          ]),
+        );
         expect(reparsed.problems).toEqual([]);
       }
     }
   });
 
-  it('the first load carries the contents only: each lesson\'s HTML is a module of its own', () => {
+  it("the first load carries the contents only: each lesson's HTML is a module of its own", () => {
     const index = lessonIndexModule(lessons);
-    const summaries = JSON.parse(/^export const LESSONS = (.*);$/m.exec(index)![1]!) as { slug: string; steps: { title: string; html?: string }[] }[];
+    const summaries = JSON.parse(/^export const LESSONS = (.*);$/m.exec(index)![1]!) as {
+      slug: string;
+      steps: { title: string; html?: string }[];
+    }[];
     expect(summaries.map((l) => l.slug)).toEqual(lessons.map((l) => l.slug));
-    expect(summaries.flatMap((l) => l.steps.map((s) => s.title))).toEqual(lessons.flatMap((l) => l.steps.map((s) => s.title)));
+    expect(summaries.flatMap((l) => l.steps.map((s) => s.title))).toEqual(
+      lessons.flatMap((l) => l.steps.map((s) => s.title)),
+    );
     expect(summaries.every((l) => l.steps.every((s) => s.html === undefined))).toBe(true);
     expect(index).not.toContain('katex');
     lessons.forEach((_, k) => expect(index).toContain(`import("virtual:lesson-html/lesson-${k}")`));
@@ -45,7 +56,10 @@ describe('the lessons in lessons/', () => {
   it('renders math to KaTeX HTML at build time, and raw HTML stays text', () => {
     const html = lessons.flatMap((l) => l.steps.map((s) => s.html)).join('\n');
     expect(html).toContain('class="katex"');
-    const lesson = compileLesson('07-raw.md', '# T\n\n## S\n\n```figure\ntiling\n```\n\n<script>alert(1)</script> and $x^2$\n');
+    const lesson = compileLesson(
+      '07-raw.md',
+      '# T\n\n## S\n\n```figure\ntiling\n```\n\n<script>alert(1)</script> and $x^2$\n',
+    );
     expect(lesson.steps[0]!.html).not.toContain('<script>');
     expect(lesson.steps[0]!.html).toContain('&lt;script&gt;');
   });
@@ -53,7 +67,10 @@ describe('the lessons in lessons/', () => {
 
 describe('speaker notes', () => {
   it('a ```notes block becomes notesHtml, rendered like the prose and kept out of it', () => {
-    const lesson = compileLesson('01-n.md', '# T\n## S\n```notes\nAsk the room about $x^2$ and **wait**.\n```\n```figure\ntiling\n```\nProse.\n## U\n```figure\ntiling\n```\n');
+    const lesson = compileLesson(
+      '01-n.md',
+      '# T\n## S\n```notes\nAsk the room about $x^2$ and **wait**.\n```\n```figure\ntiling\n```\nProse.\n## U\n```figure\ntiling\n```\n',
+    );
     const [first, second] = lesson.steps;
     expect(first!.notesHtml).toContain('<strong>wait</strong>');
     expect(first!.notesHtml).toContain('class="katex"');
@@ -81,10 +98,22 @@ describe('lesson errors name the file, the line and the rule', () => {
     ['01-x.md', '# T\n## S\n```figure\ntiling\n', /never closed/],
     ['01-x.md', '# T\n## S\n```figure\ntiling\n```\n$\\frac{1}{$\n', /KaTeX cannot render/],
     ['01-x.md', '# T\nstray text\n## S\n', /no step to belong to/],
-    ['01-x.md', '# T\n```notes\nsay hi\n```\n## S\n```figure\ntiling\n```\n', /01-x\.md:2: a notes block must sit inside a ## step/],
-    ['01-x.md', '# T\n## S\n```figure\ntiling\n```\n```notes\na\n```\n```notes\nb\n```\n', /01-x\.md:9: step "S" already has a notes block/],
+    [
+      '01-x.md',
+      '# T\n```notes\nsay hi\n```\n## S\n```figure\ntiling\n```\n',
+      /01-x\.md:2: a notes block must sit inside a ## step/,
+    ],
+    [
+      '01-x.md',
+      '# T\n## S\n```figure\ntiling\n```\n```notes\na\n```\n```notes\nb\n```\n',
+      /01-x\.md:9: step "S" already has a notes block/,
+    ],
     ['01-x.md', '# T\n## S\n```figure\ntiling\n```\n```notes\n\n```\n', /01-x\.md:6: the notes block is empty/],
-    ['01-x.md', '# T\n## S\n```figure\ntiling\n```\n```notes\n$\\frac{1}{$\n```\n', /01-x\.md:6: the notes of step "S" has math KaTeX cannot render/],
+    [
+      '01-x.md',
+      '# T\n## S\n```figure\ntiling\n```\n```notes\n$\\frac{1}{$\n```\n',
+      /01-x\.md:6: the notes of step "S" has math KaTeX cannot render/,
+    ],
   ];
   for (const [name, text, pattern] of cases) {
     it(`${name}: ${pattern.source}`, () => {
@@ -94,7 +123,17 @@ describe('lesson errors name the file, the line and the rule', () => {
   }
   it('two lessons may not share an order or a slug', () => {
     const ok = '# T\n## S\n```figure\ntiling\n```\n';
-    expect(() => compileLessons([{ name: '01-a.md', text: ok }, { name: '01-b.md', text: ok }])).toThrow(/same order 1/);
-    expect(() => compileLessons([{ name: '01-a.md', text: ok }, { name: '02-a.md', text: ok }])).toThrow(/same slug a/);
+    expect(() =>
+      compileLessons([
+        { name: '01-a.md', text: ok },
+        { name: '01-b.md', text: ok },
+      ]),
+    ).toThrow(/same order 1/);
+    expect(() =>
+      compileLessons([
+        { name: '01-a.md', text: ok },
+        { name: '02-a.md', text: ok },
+      ]),
+    ).toThrow(/same slug a/);
   });
 });

@@ -31,18 +31,43 @@ describe('tess surface --displace', () => {
   it('on the spike map: midpoint misses (error ≈ the amplitude), mipmap stays within the tolerance, subpixel needs many triangles', async () => {
     const midpoint = await run(...spike, '--mode', 'adaptive', '--tolerance', '0.01', '--displace-rule', 'midpoint');
     const mipmap = await run(...spike, '--mode', 'adaptive', '--tolerance', '0.01', '--displace-rule', 'mipmap');
-    const subpixel = await run(...spike, '--mode', 'adaptive', '--tolerance', '0.01', '--displace-rule', 'subpixel', '--camera', CAMERA);
+    const subpixel = await run(
+      ...spike,
+      '--mode',
+      'adaptive',
+      '--tolerance',
+      '0.01',
+      '--displace-rule',
+      'subpixel',
+      '--camera',
+      CAMERA,
+    );
     expect([midpoint.code, mipmap.code, subpixel.code]).toEqual([0, 0, 0]);
     expect(midpoint.stats!.triangles).toBe(2);
     expect(midpoint.stats!.maxError).toBeGreaterThan(0.1);
     expect(mipmap.stats!.maxError).toBeLessThanOrEqual(0.01);
-    expect(mipmap.stats!.displacement).toEqual({ source: 'public/heightmaps/spike.png', amplitude: 0.2, rule: 'mipmap' });
+    expect(mipmap.stats!.displacement).toEqual({
+      source: 'public/heightmaps/spike.png',
+      amplitude: 0.2,
+      rule: 'mipmap',
+    });
     expect(subpixel.stats!.triangles).toBeGreaterThan(10 * mipmap.stats!.triangles);
   }, 60_000);
 
   it('uniform and mixed accept it; the displaced error differs from the plain one', async () => {
     const plain = await run('--model', 'flat', '--mode', 'uniform', '--segments', '8');
-    const uniform = await run('--model', 'flat', '--mode', 'uniform', '--segments', '8', '--displace', 'procedural:waves', '--amplitude', '0.1');
+    const uniform = await run(
+      '--model',
+      'flat',
+      '--mode',
+      'uniform',
+      '--segments',
+      '8',
+      '--displace',
+      'procedural:waves',
+      '--amplitude',
+      '0.1',
+    );
     expect(plain.stats!.maxError).toBeLessThan(1e-12);
     expect(uniform.stats!.maxError).toBeGreaterThan(0.001);
     const mixed = await run(...spike, '--mode', 'mixed', '--subpatch-size', '4', '--dice', '4', '--tolerance', '0.01');
@@ -52,18 +77,58 @@ describe('tess surface --displace', () => {
 
   it('writes displaced vertices to the OBJ', async () => {
     const out = join(dir, 'waves.obj');
-    expect((await run('--model', 'flat', '--mode', 'uniform', '--segments', '4', '--displace', 'procedural:waves', '--amplitude', '0.5', '--out', out)).code).toBe(0);
-    const zs = readFileSync(out, 'utf8').split('\n').filter((l) => l.startsWith('v ')).map((l) => Number(l.split(' ')[3]));
+    expect(
+      (
+        await run(
+          '--model',
+          'flat',
+          '--mode',
+          'uniform',
+          '--segments',
+          '4',
+          '--displace',
+          'procedural:waves',
+          '--amplitude',
+          '0.5',
+          '--out',
+          out,
+        )
+      ).code,
+    ).toBe(0);
+    const zs = readFileSync(out, 'utf8')
+      .split('\n')
+      .filter((l) => l.startsWith('v '))
+      .map((l) => Number(l.split(' ')[3]));
     expect(Math.max(...zs)).toBeGreaterThan(0.2);
   });
 
   it('usage errors: subpixel without --camera, flags without --displace, --displace without --amplitude, a rule in uniform mode', async () => {
     const cases: Array<[string[], RegExp]> = [
-      [[...spike, '--mode', 'adaptive', '--tolerance', '0.01', '--displace-rule', 'subpixel'], /subpixel needs --camera/],
+      [
+        [...spike, '--mode', 'adaptive', '--tolerance', '0.01', '--displace-rule', 'subpixel'],
+        /subpixel needs --camera/,
+      ],
       [['--model', 'flat', '--mode', 'uniform', '--amplitude', '1'], /--amplitude needs --displace/],
       [['--model', 'flat', '--mode', 'uniform', '--displace', 'procedural:spike'], /--displace needs --amplitude/],
-      [['--model', 'flat', '--mode', 'uniform', '--displace', 'procedural:spike', '--amplitude', '1', '--displace-rule', 'mipmap'], /--displace-rule is used only with --mode adaptive or mixed/],
-      [[...spike, '--mode', 'adaptive', '--tolerance', '0.01', '--displace-rule', 'wobbly'], /choose one of midpoint, mipmap, subpixel/],
+      [
+        [
+          '--model',
+          'flat',
+          '--mode',
+          'uniform',
+          '--displace',
+          'procedural:spike',
+          '--amplitude',
+          '1',
+          '--displace-rule',
+          'mipmap',
+        ],
+        /--displace-rule is used only with --mode adaptive or mixed/,
+      ],
+      [
+        [...spike, '--mode', 'adaptive', '--tolerance', '0.01', '--displace-rule', 'wobbly'],
+        /choose one of midpoint, mipmap, subpixel/,
+      ],
       [['--model', 'flat', '--mode', 'uniform', '--displace', 'procedural:volcano', '--amplitude', '1'], /volcano/],
     ];
     for (const [args, message] of cases) {

@@ -23,10 +23,53 @@ const root = mkdtempSync(join(tmpdir(), 'tess-fuzz-'));
 afterAll(() => rmSync(root, { recursive: true, force: true }));
 /** An 8×8 height map: its error is measured at 1/16 spacing, so displaced runs stay quick. */
 const SMALL_MAP = join(root, 'small-map.png');
-writeFileSync(SMALL_MAP, encodeHeightMapPng(createHeightMap(8, 8, Float32Array.from({ length: 64 }, (_, k) => ((k * 37) % 64) / 63))));
+writeFileSync(
+  SMALL_MAP,
+  encodeHeightMapPng(
+    createHeightMap(
+      8,
+      8,
+      Float32Array.from({ length: 64 }, (_, k) => ((k * 37) % 64) / 63),
+    ),
+  ),
+);
 
-const OBJECT_MEMBERS = ['constructor', '__proto__', 'toString', 'hasOwnProperty', 'valueOf', 'isPrototypeOf', 'prototype', 'length'];
-const HOSTILE_NUMBERS = ['1e308', '-1e308', '1e39', '1e31', '1e30', '-1e30', '1e-300', '5e-324', '1e-320', '0', '-0', 'NaN', 'Infinity', '-Infinity', '', ' ', '0x10', '1e', '--1', '2', '0.05', '0.5', '3', '1'];
+const OBJECT_MEMBERS = [
+  'constructor',
+  '__proto__',
+  'toString',
+  'hasOwnProperty',
+  'valueOf',
+  'isPrototypeOf',
+  'prototype',
+  'length',
+];
+const HOSTILE_NUMBERS = [
+  '1e308',
+  '-1e308',
+  '1e39',
+  '1e31',
+  '1e30',
+  '-1e30',
+  '1e-300',
+  '5e-324',
+  '1e-320',
+  '0',
+  '-0',
+  'NaN',
+  'Infinity',
+  '-Infinity',
+  '',
+  ' ',
+  '0x10',
+  '1e',
+  '--1',
+  '2',
+  '0.05',
+  '0.5',
+  '3',
+  '1',
+];
 const CAMERAS = [
   'eye=2,1,8 target=2,1,0 fov=45 height=720',
   'eye=0,0,1e30 target=0,0,0 fov=1 height=100000',
@@ -39,16 +82,29 @@ const CAMERAS = [
   'eye=1,2,3 constructor=1',
 ];
 
-const number = fc.oneof(fc.constantFrom(...HOSTILE_NUMBERS), fc.double().map(String), fc.integer({ min: -3, max: 40 }).map(String));
+const number = fc.oneof(
+  fc.constantFrom(...HOSTILE_NUMBERS),
+  fc.double().map(String),
+  fc.integer({ min: -3, max: 40 }).map(String),
+);
 const point = fc.array(number, { minLength: 1, maxLength: 4 }).map((p) => p.join(','));
 
 /** A file on disk: random bytes, or lines of random numbers shaped like the two patch formats. */
 function fileArbitrary(name: string): fc.Arbitrary<string> {
   const bytes = fc.uint8Array({ maxLength: 300 }).map((data) => ({ data: Buffer.from(data) }));
-  const tokens = fc.array(fc.array(number, { minLength: 1, maxLength: 16 }).map((l) => l.join(' ')), { maxLength: 24 });
+  const tokens = fc.array(
+    fc.array(number, { minLength: 1, maxLength: 16 }).map((l) => l.join(' ')),
+    { maxLength: 24 },
+  );
   const bpt = fc
-    .tuple(fc.constantFrom('1', '2', '0', '100000', '1e9'), fc.constantFrom('1 1', '3 3', '0 1', '16 1', '1 1 1'), fc.array(fc.array(number, { minLength: 3, maxLength: 3 }), { maxLength: 20 }))
-    .map(([count, degrees, points]) => ({ data: Buffer.from([count, degrees, ...points.map((p) => p.join(' '))].join('\n')) }));
+    .tuple(
+      fc.constantFrom('1', '2', '0', '100000', '1e9'),
+      fc.constantFrom('1 1', '3 3', '0 1', '16 1', '1 1 1'),
+      fc.array(fc.array(number, { minLength: 3, maxLength: 3 }), { maxLength: 20 }),
+    )
+    .map(([count, degrees, points]) => ({
+      data: Buffer.from([count, degrees, ...points.map((p) => p.join(' '))].join('\n')),
+    }));
   const text = tokens.map((lines) => ({ data: Buffer.from(lines.join('\n')) }));
   return fc.tuple(fc.oneof(bytes, text, bpt), fc.nat()).map(([file, k]) => {
     const path = join(root, `${name}-${k}`);
@@ -62,13 +118,19 @@ const FLAG_VALUES: Record<string, fc.Arbitrary<string>> = {
   tolerance: number,
   pixels: number,
   camera: fc.oneof(fc.constantFrom(...CAMERAS), fc.string({ maxLength: 40 })),
-  rules: fc.oneof(fc.constantFrom('midpoint', 'quarter,angle', 'curvature', 'ratio,bound', 'constructor', ''), fc.string({ maxLength: 12 })),
+  rules: fc.oneof(
+    fc.constantFrom('midpoint', 'quarter,angle', 'curvature', 'ratio,bound', 'constructor', ''),
+    fc.string({ maxLength: 12 }),
+  ),
   'min-depth': number,
   'max-depth': number,
   'max-angle': number,
   'max-ratio': number,
   'max-segments': number,
-  model: fc.oneof(fc.constantFrom('flat', 'saddle', 'bump', 'four-outcomes', 'constructor', '__proto__', '/nonexistent', root), fileArbitrary('model')),
+  model: fc.oneof(
+    fc.constantFrom('flat', 'saddle', 'bump', 'four-outcomes', 'constructor', '__proto__', '/nonexistent', root),
+    fileArbitrary('model'),
+  ),
   mode: fc.constantFrom('uniform', 'adaptive', 'mixed', 'constructor', 'toString', ''),
   segments: fc.oneof(fc.constantFrom('1', '4', '0', '1025', '1e308', 'NaN', '-1', '2.5'), number),
   'subpatch-pixels': number,
@@ -77,7 +139,16 @@ const FLAG_VALUES: Record<string, fc.Arbitrary<string>> = {
   'centre-only': fc.constantFrom('both', 'larger-edge', 'constructor', ''),
   repeat: fc.constantFrom('1', '2', '0', '1e308'),
   'error-samples': fc.constantFrom('1', '4', '0', '65', 'NaN'),
-  displace: fc.oneof(fc.constantFrom('procedural:spike', 'procedural:noise:7', 'procedural:constructor', 'procedural:', '/nonexistent.png'), fileArbitrary('map')),
+  displace: fc.oneof(
+    fc.constantFrom(
+      'procedural:spike',
+      'procedural:noise:7',
+      'procedural:constructor',
+      'procedural:',
+      '/nonexistent.png',
+    ),
+    fileArbitrary('map'),
+  ),
   amplitude: number,
   'displace-offset': number,
   'displace-tangents': fc.tuple(number, number).map(([a, b]) => `${a},${b}`),
@@ -85,7 +156,11 @@ const FLAG_VALUES: Record<string, fc.Arbitrary<string>> = {
   out: fc.constantFrom('out.obj', 'sub/none/out.obj', '.'),
 };
 
-const flagName = fc.oneof(fc.constantFrom(...Object.keys(FLAG_VALUES)), fc.constantFrom(...OBJECT_MEMBERS), fc.string({ maxLength: 8 }));
+const flagName = fc.oneof(
+  fc.constantFrom(...Object.keys(FLAG_VALUES)),
+  fc.constantFrom(...OBJECT_MEMBERS),
+  fc.string({ maxLength: 8 }),
+);
 const flagArgs = flagName.chain((name) => {
   const value = Object.hasOwn(FLAG_VALUES, name) ? FLAG_VALUES[name]! : fc.oneof(number, fc.string({ maxLength: 8 }));
   return fc.oneof(
@@ -111,16 +186,15 @@ const tolerance = fc.oneof(
 async function expectSomeAccepted(property: () => Promise<void>): Promise<void> {
   const before = { ...statuses };
   await property();
-  const ok = statuses.ok - before.ok, refused = statuses.refused - before.refused;
+  const ok = statuses.ok - before.ok,
+    refused = statuses.refused - before.refused;
   expect(ok / (ok + refused), `${ok} accepted, ${refused} refused`).toBeGreaterThan(0.15);
 }
 
 const argvOf = (command: fc.Arbitrary<string>, maxFlags: number): fc.Arbitrary<string[]> =>
-  fc.tuple(command, fc.array(flagArgs, { maxLength: maxFlags }), fc.option(fc.string({ maxLength: 6 }), { freq: 8 })).map(([c, flags, stray]) => [
-    c,
-    ...flags.flat(),
-    ...(stray === null ? [] : [stray]),
-  ]);
+  fc
+    .tuple(command, fc.array(flagArgs, { maxLength: maxFlags }), fc.option(fc.string({ maxLength: 6 }), { freq: 8 }))
+    .map(([c, flags, stray]) => [c, ...flags.flat(), ...(stray === null ? [] : [stray])]);
 
 /** Every number in a parsed JSON value (null where the format allows it is checked by the caller). */
 function numbersIn(value: unknown, out: { numbers: number[]; nulls: string[] }, key = ''): void {
@@ -137,7 +211,13 @@ async function check(argv: string[]): Promise<void> {
   // Each run in its own folder, so "nothing left behind" is a listing.
   const dir = join(root, `run-${runIndex++}`);
   mkdirSync(dir);
-  const args = argv.map((a) => (a === 'out.obj' || a === 'sub/none/out.obj' ? join(dir, a) : a === '.' ? dir : a.replace(/^--out=(out\.obj|sub\/none\/out\.obj)$/, (_, p: string) => `--out=${join(dir, p)}`)));
+  const args = argv.map((a) =>
+    a === 'out.obj' || a === 'sub/none/out.obj'
+      ? join(dir, a)
+      : a === '.'
+        ? dir
+        : a.replace(/^--out=(out\.obj|sub\/none\/out\.obj)$/, (_, p: string) => `--out=${join(dir, p)}`),
+  );
   let stdout = '';
   let stderr = '';
   const status = await runTess(args, { stdout: (t) => (stdout += t) }, (t) => (stderr += t));
@@ -158,7 +238,14 @@ async function check(argv: string[]): Promise<void> {
     for (const name of left) {
       expect(name.endsWith('.tmp'), context).toBe(false);
       for (const line of readFileSync(join(dir, name), 'utf8').split('\n')) {
-        if (/^(v|vt|vn) /.test(line)) expect(line.split(' ').slice(1).every((x) => Number.isFinite(Number(x))), `${context}\n${line}`).toBe(true);
+        if (/^(v|vt|vn) /.test(line))
+          expect(
+            line
+              .split(' ')
+              .slice(1)
+              .every((x) => Number.isFinite(Number(x))),
+            `${context}\n${line}`,
+          ).toBe(true);
       }
     }
   }
@@ -177,51 +264,96 @@ describe('npm run tess with hostile input (fast-check, in-process)', () => {
 
   it('curve: random flags and values', async () => {
     // --max-depth 8 last: a legal run stays at most 256 segments (a repeated --max-depth is refused).
-    await fc.assert(fc.asyncProperty(argvOf(fc.constant('curve'), 6), async (argv) => check([...argv, '--max-depth', '8'])), { numRuns: 100 });
+    await fc.assert(
+      fc.asyncProperty(argvOf(fc.constant('curve'), 6), async (argv) => check([...argv, '--max-depth', '8'])),
+      { numRuns: 100 },
+    );
   });
 
   it('curve: mostly valid command lines with hostile numbers, cameras and extra flags', async () => {
     const control = fc
       .integer({ min: 2, max: 3 })
-      .chain((d) => fc.array(fc.array(mostlyLegal, { minLength: d, maxLength: d }).map((p) => p.join(',')), { minLength: 2, maxLength: 6 }))
+      .chain((d) =>
+        fc.array(
+          fc.array(mostlyLegal, { minLength: d, maxLength: d }).map((p) => p.join(',')),
+          { minLength: 2, maxLength: 6 },
+        ),
+      )
       .map((p) => p.join(' '));
     const error = fc.oneof(
       fc.tuple(fc.constant('--tolerance'), tolerance),
       fc.tuple(fc.constant('--pixels'), tolerance, fc.constant('--camera'), fc.constantFrom(...CAMERAS)),
     );
     const rules = fc.option(fc.tuple(fc.constant('--rules'), FLAG_VALUES.rules!), { freq: 2 });
-    const argv = fc.tuple(control, error, rules, mutations).map(([c, e, r, m]) => ['curve', '--control', c, ...e, ...(r ?? []), ...m, '--max-depth', '8']);
+    const argv = fc
+      .tuple(control, error, rules, mutations)
+      .map(([c, e, r, m]) => ['curve', '--control', c, ...e, ...(r ?? []), ...m, '--max-depth', '8']);
     await expectSomeAccepted(() => fc.assert(fc.asyncProperty(argv, check), { numRuns: 150 }));
   });
 
   it('surface: mostly valid command lines with hostile numbers, files and extra flags, one small patch at a time', async () => {
     // Each mode with the cap that bounds a legal run (a repeated cap flag is refused).
     const mode = fc.oneof(
-      fc.tuple(fc.constant('uniform'), fc.constantFrom('1', '2', '8', '0', '1025', 'NaN')).map(([m, n]) => ['--mode', m, '--segments', n]),
-      fc.tuple(fc.constant('adaptive'), fc.oneof(fc.tuple(fc.constant('--tolerance'), tolerance), fc.tuple(fc.constant('--pixels'), tolerance, fc.constant('--camera'), fc.constantFrom(...CAMERAS))))
+      fc
+        .tuple(fc.constant('uniform'), fc.constantFrom('1', '2', '8', '0', '1025', 'NaN'))
+        .map(([m, n]) => ['--mode', m, '--segments', n]),
+      fc
+        .tuple(
+          fc.constant('adaptive'),
+          fc.oneof(
+            fc.tuple(fc.constant('--tolerance'), tolerance),
+            fc.tuple(fc.constant('--pixels'), tolerance, fc.constant('--camera'), fc.constantFrom(...CAMERAS)),
+          ),
+        )
         .map(([m, e]) => ['--mode', m, ...e, '--max-leaves', '256']),
-      fc.tuple(fc.constant('mixed'), tolerance, fc.constantFrom('1', '2', '4', '0', '65'))
+      fc
+        .tuple(fc.constant('mixed'), tolerance, fc.constantFrom('1', '2', '4', '0', '65'))
         .map(([m, size, dice]) => ['--mode', m, '--subpatch-size', size, '--dice', dice, '--max-depth', '3']),
     );
     const displacement = fc.option(
-      fc.tuple(fc.oneof({ weight: 8, arbitrary: fc.constant(SMALL_MAP) }, { weight: 1, arbitrary: fc.constantFrom('procedural:spike', 'procedural:waves') }, { weight: 2, arbitrary: FLAG_VALUES.displace! }), mostlyLegal, fc.option(mostlyLegal), fc.option(fc.tuple(mostlyLegal, mostlyLegal))).map(([source, amplitude, offset, tangents]) => [
-        '--displace', source, '--amplitude', amplitude,
-        ...(offset === null ? [] : ['--displace-offset', offset]),
-        ...(tangents === null ? [] : ['--displace-tangents', tangents.join(',')]),
-      ]),
+      fc
+        .tuple(
+          fc.oneof(
+            { weight: 8, arbitrary: fc.constant(SMALL_MAP) },
+            { weight: 1, arbitrary: fc.constantFrom('procedural:spike', 'procedural:waves') },
+            { weight: 2, arbitrary: FLAG_VALUES.displace! },
+          ),
+          mostlyLegal,
+          fc.option(mostlyLegal),
+          fc.option(fc.tuple(mostlyLegal, mostlyLegal)),
+        )
+        .map(([source, amplitude, offset, tangents]) => [
+          '--displace',
+          source,
+          '--amplitude',
+          amplitude,
+          ...(offset === null ? [] : ['--displace-offset', offset]),
+          ...(tangents === null ? [] : ['--displace-tangents', tangents.join(',')]),
+        ]),
       { freq: 3 },
     );
     const out = fc.option(
-      fc.oneof({ weight: 6, arbitrary: fc.constant(['--out', 'out.obj']) }, { weight: 1, arbitrary: fc.constantFrom(['--out', 'sub/none/out.obj'], ['--out', '.']) }),
+      fc.oneof(
+        { weight: 6, arbitrary: fc.constant(['--out', 'out.obj']) },
+        { weight: 1, arbitrary: fc.constantFrom(['--out', 'sub/none/out.obj'], ['--out', '.']) },
+      ),
       { freq: 3 },
     );
-    const model = fc.oneof({ weight: 6, arbitrary: fc.constantFrom('flat', 'saddle', 'bump', 'four-outcomes') }, { weight: 1, arbitrary: FLAG_VALUES.model! });
-    const argv = fc.tuple(model, mode, displacement, out, mutations).map(([model, m, d, o, extra]) => ['surface', '--model', model, ...m, ...(d ?? []), ...(o ?? []), ...extra]);
+    const model = fc.oneof(
+      { weight: 6, arbitrary: fc.constantFrom('flat', 'saddle', 'bump', 'four-outcomes') },
+      { weight: 1, arbitrary: FLAG_VALUES.model! },
+    );
+    const argv = fc
+      .tuple(model, mode, displacement, out, mutations)
+      .map(([model, m, d, o, extra]) => ['surface', '--model', model, ...m, ...(d ?? []), ...(o ?? []), ...extra]);
     await expectSomeAccepted(() => fc.assert(fc.asyncProperty(argv, check), { numRuns: 100 }));
   }, 120_000);
 
   it('surface: random flags and values', async () => {
-    await fc.assert(fc.asyncProperty(argvOf(fc.constant('surface'), 7), async (argv) => check([...argv, '--max-leaves', '64'])), { numRuns: 60 });
+    await fc.assert(
+      fc.asyncProperty(argvOf(fc.constant('surface'), 7), async (argv) => check([...argv, '--max-leaves', '64'])),
+      { numRuns: 60 },
+    );
   });
 });
 
@@ -230,13 +362,19 @@ describe('patch file parser with random bytes (fast-check)', () => {
     const text = fc.oneof(
       fc.uint8Array({ maxLength: 400 }).map((b) => Buffer.from(b).toString('utf8')),
       fc
-        .array(fc.tuple(fc.array(number, { minLength: 1, maxLength: 17 }), fc.constantFrom(' ', ',', ', ', '\t')).map(([l, separator]) => l.join(separator)), { maxLength: 30 })
+        .array(
+          fc
+            .tuple(fc.array(number, { minLength: 1, maxLength: 17 }), fc.constantFrom(' ', ',', ', ', '\t'))
+            .map(([l, separator]) => l.join(separator)),
+          { maxLength: 30 },
+        )
         .map((l) => l.join('\n')),
     );
     fc.assert(
       fc.property(text, (t) => {
         try {
-          for (const patch of parsePatchFile(t)) expect(patch.points.every((v) => Number.isFinite(v) && Math.abs(v) <= 1e30)).toBe(true);
+          for (const patch of parsePatchFile(t))
+            expect(patch.points.every((v) => Number.isFinite(v) && Math.abs(v) <= 1e30)).toBe(true);
         } catch (error) {
           expect(error).toBeInstanceOf(TessInputError);
           expect((error as Error).message).toMatch(/^(line \d+: |the file has )[^\n]+$/);

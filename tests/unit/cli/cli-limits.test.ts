@@ -26,25 +26,121 @@ async function expectRefused(args: string[], message: RegExp): Promise<void> {
 }
 
 describe('Object member names', () => {
-  it.each(['constructor', '__proto__', 'toString', 'hasOwnProperty', 'valueOf'])('%s is no command and no flag of either command', async (name) => {
-    await expectRefused([name], new RegExp(`unknown command "${name}"`));
-    await expectRefused(['curve', '--control', CONTROL, '--tolerance', '1', `--${name}`, 'x'], new RegExp(`unknown flag --${name}`));
-    await expectRefused(['surface', '--model', 'flat', `--${name}`, 'x'], new RegExp(`unknown flag --${name}`));
-  });
+  it.each(['constructor', '__proto__', 'toString', 'hasOwnProperty', 'valueOf'])(
+    '%s is no command and no flag of either command',
+    async (name) => {
+      await expectRefused([name], new RegExp(`unknown command "${name}"`));
+      await expectRefused(
+        ['curve', '--control', CONTROL, '--tolerance', '1', `--${name}`, 'x'],
+        new RegExp(`unknown flag --${name}`),
+      );
+      await expectRefused(['surface', '--model', 'flat', `--${name}`, 'x'], new RegExp(`unknown flag --${name}`));
+    },
+  );
 });
 
 describe('numbers whose results would not be finite', () => {
   it.each([
-    ['curve control points beyond ±1e30', ['curve', '--control', '0,0 1e160,1e160 -1e160,1e160 0,0', '--tolerance', '1'], /--control coordinates \(point 1\) must be within ±1e30/],
-    ['--amplitude 1e39', ['surface', '--model', 'flat', '--displace', 'procedural:spike', '--amplitude', '1e39'], /--amplitude must be within ±1e30/],
-    ['--amplitude 1e308 adaptive', ['surface', '--model', 'flat', '--mode', 'adaptive', '--tolerance', '0.01', '--displace', 'procedural:spike', '--amplitude', '1e308'], /--amplitude must be within ±1e30/],
-    ['--displace-offset 1e308', ['surface', '--model', 'flat', '--displace', 'procedural:spike', '--amplitude', '1', '--displace-offset', '1e308'], /--displace-offset must be within ±1e30/],
-    ['--displace-tangents 1e308,1e308', ['surface', '--model', 'flat', '--displace', 'procedural:spike', '--amplitude', '1', '--displace-tangents', '1e308,1e308'], /--displace-tangents must be within ±1e30/],
-    ['a displacement reaching beyond ±1e30', ['surface', '--model', 'flat', '--displace', 'procedural:spike', '--amplitude', '1e30', '--displace-offset', '1e29'], /the displacement can move points by up to 1\.00e\+59.*within ±1e30/],
-    ['camera height 1e308', ['curve', '--control', CONTROL, '--pixels', '1', '--camera', 'eye=2,1,8 target=2,1,0 fov=1 height=1e308'], /--camera: camera height must be a whole number|--camera height must be at most 100000/],
-    ['camera fov 1e-320', ['curve', '--control', CONTROL, '--pixels', '1', '--camera', 'eye=2,1,8 target=2,1,0 fov=1e-320 height=720'], /--camera fov must be from 0\.01 to 179 degrees/],
-    ['camera eye 1e308', ['curve', '--control', CONTROL, '--pixels', '1', '--camera', 'eye=1e308,1,8 target=2,1,0 fov=45 height=720'], /--camera eye coordinates must be within ±1e30/],
-    ['camera near 1e-300', ['curve', '--control', CONTROL, '--pixels', '1', '--camera', 'eye=2,1,8 target=2,1,0 fov=45 height=720 near=1e-300'], /--camera near must be from 1e-9/],
+    [
+      'curve control points beyond ±1e30',
+      ['curve', '--control', '0,0 1e160,1e160 -1e160,1e160 0,0', '--tolerance', '1'],
+      /--control coordinates \(point 1\) must be within ±1e30/,
+    ],
+    [
+      '--amplitude 1e39',
+      ['surface', '--model', 'flat', '--displace', 'procedural:spike', '--amplitude', '1e39'],
+      /--amplitude must be within ±1e30/,
+    ],
+    [
+      '--amplitude 1e308 adaptive',
+      [
+        'surface',
+        '--model',
+        'flat',
+        '--mode',
+        'adaptive',
+        '--tolerance',
+        '0.01',
+        '--displace',
+        'procedural:spike',
+        '--amplitude',
+        '1e308',
+      ],
+      /--amplitude must be within ±1e30/,
+    ],
+    [
+      '--displace-offset 1e308',
+      [
+        'surface',
+        '--model',
+        'flat',
+        '--displace',
+        'procedural:spike',
+        '--amplitude',
+        '1',
+        '--displace-offset',
+        '1e308',
+      ],
+      /--displace-offset must be within ±1e30/,
+    ],
+    [
+      '--displace-tangents 1e308,1e308',
+      [
+        'surface',
+        '--model',
+        'flat',
+        '--displace',
+        'procedural:spike',
+        '--amplitude',
+        '1',
+        '--displace-tangents',
+        '1e308,1e308',
+      ],
+      /--displace-tangents must be within ±1e30/,
+    ],
+    [
+      'a displacement reaching beyond ±1e30',
+      [
+        'surface',
+        '--model',
+        'flat',
+        '--displace',
+        'procedural:spike',
+        '--amplitude',
+        '1e30',
+        '--displace-offset',
+        '1e29',
+      ],
+      /the displacement can move points by up to 1\.00e\+59.*within ±1e30/,
+    ],
+    [
+      'camera height 1e308',
+      ['curve', '--control', CONTROL, '--pixels', '1', '--camera', 'eye=2,1,8 target=2,1,0 fov=1 height=1e308'],
+      /--camera: camera height must be a whole number|--camera height must be at most 100000/,
+    ],
+    [
+      'camera fov 1e-320',
+      ['curve', '--control', CONTROL, '--pixels', '1', '--camera', 'eye=2,1,8 target=2,1,0 fov=1e-320 height=720'],
+      /--camera fov must be from 0\.01 to 179 degrees/,
+    ],
+    [
+      'camera eye 1e308',
+      ['curve', '--control', CONTROL, '--pixels', '1', '--camera', 'eye=1e308,1,8 target=2,1,0 fov=45 height=720'],
+      /--camera eye coordinates must be within ±1e30/,
+    ],
+    [
+      'camera near 1e-300',
+      [
+        'curve',
+        '--control',
+        CONTROL,
+        '--pixels',
+        '1',
+        '--camera',
+        'eye=2,1,8 target=2,1,0 fov=45 height=720 near=1e-300',
+      ],
+      /--camera near must be from 1e-9/,
+    ],
   ])('%s: exit 2, one line naming the limit', async (_, args, message) => {
     await expectRefused(args, message);
   });
@@ -53,11 +149,23 @@ describe('numbers whose results would not be finite', () => {
     const file = join(dir, 'huge.bpt');
     writeFileSync(file, '1\n1 1\n0 0 0\n1 0 0\n0 1e39 0\n1 1 0\n');
     await expectRefused(['surface', '--model', file], /line 5: coordinates must be within ±1e\+30, got 1e\+39/);
-    expect(() => parsePatchFile('1\n1 1\n0 0 0\n1 0 0\n0 1 1e300\n1 1 0\n')).toThrow(/line 5: coordinates must be within/);
+    expect(() => parsePatchFile('1\n1 1\n0 0 0\n1 0 0\n0 1 1e300\n1 1 0\n')).toThrow(
+      /line 5: coordinates must be within/,
+    );
   });
 
   it('the largest legal camera and coordinates give finite errors', async () => {
-    const r = await runCli('curve', '--control', '0,0,0 1e30,1e30,0 -1e30,1e30,0 0,0,0', '--pixels', '1', '--camera', 'eye=0,0,1e30 target=0,0,0 fov=0.01 height=100000', '--max-depth', '6');
+    const r = await runCli(
+      'curve',
+      '--control',
+      '0,0,0 1e30,1e30,0 -1e30,1e30,0 0,0,0',
+      '--pixels',
+      '1',
+      '--camera',
+      'eye=0,0,1e30 target=0,0,0 fov=0.01 height=100000',
+      '--max-depth',
+      '6',
+    );
     expect(r.status).toBe(0);
     const out = JSON.parse(r.stdout) as { maxError: number; points: number[][] };
     expect(Number.isFinite(out.maxError)).toBe(true);
@@ -68,14 +176,37 @@ describe('numbers whose results would not be finite', () => {
 
 describe('outputs and files beyond the largest legal job', () => {
   it('uniform: more than 4194304 triangles is refused, naming the largest --segments', async () => {
-    await expectRefused(['surface', '--model', 'teapot', '--segments', '1023'], /66977856 triangles, more than the 4194304 .*--segments 256 or less/);
-    await expectRefused(['surface', '--model', 'flat', '--segments', '1025'], /--segments must be a whole number from 1 to 1024/);
+    await expectRefused(
+      ['surface', '--model', 'teapot', '--segments', '1023'],
+      /66977856 triangles, more than the 4194304 .*--segments 256 or less/,
+    );
+    await expectRefused(
+      ['surface', '--model', 'flat', '--segments', '1025'],
+      /--segments must be a whole number from 1 to 1024/,
+    );
   });
 
   it('adaptive: --max-leaves at most 1048576 (524288 under displacement)', async () => {
-    await expectRefused(['surface', '--model', 'teapot', '--mode', 'adaptive', '--tolerance', '0.01', '--max-leaves', '2097152'], /--max-leaves must be a whole number from 1 to 1048576/);
     await expectRefused(
-      ['surface', '--model', 'flat', '--mode', 'adaptive', '--tolerance', '0.01', '--displace', 'procedural:spike', '--amplitude', '1', '--max-leaves', '1048576'],
+      ['surface', '--model', 'teapot', '--mode', 'adaptive', '--tolerance', '0.01', '--max-leaves', '2097152'],
+      /--max-leaves must be a whole number from 1 to 1048576/,
+    );
+    await expectRefused(
+      [
+        'surface',
+        '--model',
+        'flat',
+        '--mode',
+        'adaptive',
+        '--tolerance',
+        '0.01',
+        '--displace',
+        'procedural:spike',
+        '--amplitude',
+        '1',
+        '--max-leaves',
+        '1048576',
+      ],
       /--max-leaves must be a whole number from 1 to 524288/,
     );
   });
@@ -84,7 +215,10 @@ describe('outputs and files beyond the largest legal job', () => {
     const file = join(dir, 'enormous.bpt');
     writeFileSync(file, '');
     truncateSync(file, MAX_PATCH_FILE_BYTES + 1); // sparse: nothing is written, nothing need be read
-    await expectRefused(['surface', '--model', file], new RegExp(`is ${MAX_PATCH_FILE_BYTES + 1} bytes, more than the ${MAX_PATCH_FILE_BYTES}`));
+    await expectRefused(
+      ['surface', '--model', file],
+      new RegExp(`is ${MAX_PATCH_FILE_BYTES + 1} bytes, more than the ${MAX_PATCH_FILE_BYTES}`),
+    );
   });
 
   it('a big file with a bad first line is refused at line 1, and a line of 5000 characters at its line', () => {
@@ -94,15 +228,22 @@ describe('outputs and files beyond the largest legal job', () => {
   });
 
   it('at most 65536 patches and 1048576 vertices', () => {
-    expect(() => parsePatchFile('65537\n1 1\n')).toThrow(/^line 1: the patch count must be a whole number from 1 to 65536, got 65537/);
+    expect(() => parsePatchFile('65537\n1 1\n')).toThrow(
+      /^line 1: the patch count must be a whole number from 1 to 65536, got 65537/,
+    );
     const indices = Array.from({ length: 16 }, () => '1').join(',');
-    expect(() => parsePatchFile(`1\n${indices}\n1048577\n`)).toThrow(/^line 3: the vertex count must be a whole number from 1 to 1048576/);
+    expect(() => parsePatchFile(`1\n${indices}\n1048577\n`)).toThrow(
+      /^line 3: the vertex count must be a whole number from 1 to 1048576/,
+    );
   });
 });
 
 describe('OBJ files are whole or absent', () => {
   it('a folder that does not exist is refused before any work, and nothing is left', async () => {
-    await expectRefused(['surface', '--model', 'teapot', '--out', join(dir, 'missing', 'teapot.obj')], /--out ".*teapot\.obj" cannot be written \(ENOENT on its folder\)/);
+    await expectRefused(
+      ['surface', '--model', 'teapot', '--out', join(dir, 'missing', 'teapot.obj')],
+      /--out ".*teapot\.obj" cannot be written \(ENOENT on its folder\)/,
+    );
     await expectRefused(['surface', '--model', 'teapot', '--out', dir], /is a folder; give a file name/);
   });
 
@@ -149,7 +290,11 @@ describe('progress on stderr', () => {
   it('says nothing for the first 2 s, then a line per stage and at most one a second', () => {
     let now = 0;
     const lines: string[] = [];
-    const progress = createProgress('tess surface', (t) => lines.push(t), () => now);
+    const progress = createProgress(
+      'tess surface',
+      (t) => lines.push(t),
+      () => now,
+    );
     progress.report('tessellating');
     now = 1900;
     progress.report('measuring');
@@ -160,6 +305,9 @@ describe('progress on stderr', () => {
     progress.report('writing out.obj', 0.2);
     now = 3200;
     progress.report('writing out.obj', 0.55);
-    expect(lines).toEqual(['tess surface: writing out.obj 10 % (2.1 s)\n', 'tess surface: writing out.obj 55 % (3.2 s)\n']);
+    expect(lines).toEqual([
+      'tess surface: writing out.obj 10 % (2.1 s)\n',
+      'tess surface: writing out.obj 55 % (3.2 s)\n',
+    ]);
   });
 });

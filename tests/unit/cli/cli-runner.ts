@@ -25,13 +25,19 @@ export async function runCli(...args: string[]): Promise<CliRun> {
 
 /** The real entry point, `node --import tsx src/cli/tess.ts ...`, to its end. */
 export function spawnCli(...args: string[]): CliRun {
-  const r = spawnSync(process.execPath, ['--import', 'tsx', 'src/cli/tess.ts', ...args], { cwd: root, encoding: 'utf8' });
+  const r = spawnSync(process.execPath, ['--import', 'tsx', 'src/cli/tess.ts', ...args], {
+    cwd: root,
+    encoding: 'utf8',
+  });
   return { status: r.status, stdout: r.stdout, stderr: r.stderr };
 }
 
 /** The real entry point, started and left running (for signal tests). */
 export function startCli(...args: string[]): ChildProcess {
-  return spawn(process.execPath, ['--import', 'tsx', 'src/cli/tess.ts', ...args], { cwd: root, stdio: ['ignore', 'pipe', 'pipe'] });
+  return spawn(process.execPath, ['--import', 'tsx', 'src/cli/tess.ts', ...args], {
+    cwd: root,
+    stdio: ['ignore', 'pipe', 'pipe'],
+  });
 }
 
 /** stderr without the progress lines a slow (loaded) machine may add: what remains is a problem. */

@@ -10,7 +10,6 @@ import { tessellateUniform } from '../../../src/tess/surfaces/uniform-tessellate
 
 const dir = mkdtempSync(join(tmpdir(), 'tess-surface-'));
 
-
 interface Stats {
   triangles: number;
   vertices: number;
@@ -21,15 +20,20 @@ interface Stats {
 
 /** A small OBJ reader: counts, groups, and checks every face corner refers to existing v/vt/vn. */
 function parseObj(text: string): { v: number; vt: number; vn: number; f: number; groups: string[]; st: number[][] } {
-  let v = 0, vt = 0, vn = 0, f = 0;
+  let v = 0,
+    vt = 0,
+    vn = 0,
+    f = 0;
   const groups: string[] = [];
   const st: number[][] = [];
   const corners: number[][] = [];
   for (const line of text.split('\n')) {
     const [tag, ...rest] = line.trim().split(/\s+/);
     if (tag === 'v') v++;
-    else if (tag === 'vt') { vt++; st.push(rest.map(Number)); }
-    else if (tag === 'vn') vn++;
+    else if (tag === 'vt') {
+      vt++;
+      st.push(rest.map(Number));
+    } else if (tag === 'vn') vn++;
     else if (tag === 'g') groups.push(rest.join(' '));
     else if (tag === 'f') {
       f++;
@@ -67,7 +71,19 @@ describe('npm run tess -- surface', () => {
     const u = await runCli('surface', '--model', bpt, '--mode', 'uniform', '--segments', '4', '--repeat', '3');
     expect(u.status).toBe(0);
     expect(JSON.parse(u.stdout)).toMatchObject({ triangles: 32, vertices: 25 });
-    const m = await runCli('surface', '--model', 'teacup', '--mode', 'mixed', '--subpatch-pixels', '40', '--dice', '4', '--camera', 'eye=0,4,8 target=0,1,0 fov=45 height=480');
+    const m = await runCli(
+      'surface',
+      '--model',
+      'teacup',
+      '--mode',
+      'mixed',
+      '--subpatch-pixels',
+      '40',
+      '--dice',
+      '4',
+      '--camera',
+      'eye=0,4,8 target=0,1,0 fov=45 height=480',
+    );
     expect(problems(m.stderr)).toEqual([]);
     const ms = JSON.parse(m.stdout) as Stats & { subpatches: number };
     expect(ms.triangles).toBeGreaterThan(0);
@@ -103,8 +119,16 @@ describe('surface command in process', () => {
   it('--no-stitch and stitching differ (in-process runTess)', async () => {
     const outputs: string[] = [];
     const io = { stdout: (t: string) => outputs.push(t) };
-    expect(await runTess(['surface', '--model', 'teapot', '--mode', 'adaptive', '--tolerance', '0.05', '--no-stitch'], io, () => {})).toBe(0);
-    expect(await runTess(['surface', '--model', 'teapot', '--mode', 'adaptive', '--tolerance', '0.05'], io, () => {})).toBe(0);
+    expect(
+      await runTess(
+        ['surface', '--model', 'teapot', '--mode', 'adaptive', '--tolerance', '0.05', '--no-stitch'],
+        io,
+        () => {},
+      ),
+    ).toBe(0);
+    expect(
+      await runTess(['surface', '--model', 'teapot', '--mode', 'adaptive', '--tolerance', '0.05'], io, () => {}),
+    ).toBe(0);
     const [a, b] = outputs.map((t) => JSON.parse(t) as Stats);
     expect(a!.triangles).toBeLessThan(b!.triangles);
   });

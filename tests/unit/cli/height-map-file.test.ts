@@ -50,7 +50,9 @@ describe('PNG height maps', () => {
   });
 
   it('rejects a file that is not a PNG, a damaged PNG and one that is too large, naming the file', () => {
-    expect(() => decodeHeightMapPng(new TextEncoder().encode('GIF89a not a png'), 'x.gif')).toThrow(/x.gif is not a PNG image.*procedural:NAME/);
+    expect(() => decodeHeightMapPng(new TextEncoder().encode('GIF89a not a png'), 'x.gif')).toThrow(
+      /x.gif is not a PNG image.*procedural:NAME/,
+    );
     const good = encodeHeightMapPng(projectHeightMaps()[1]!.map);
     expect(() => decodeHeightMapPng(good.subarray(0, 60), 'cut.png')).toThrow(/cut.png could not be decoded as a PNG/);
     // A header that claims 5000×5000: refused from the header alone, before inflating anything.
@@ -58,10 +60,14 @@ describe('PNG height maps', () => {
     huge.writeUInt32BE(5000, 16);
     huge.writeUInt32BE(5000, 20);
     expect(pngHeaderSize(huge)).toEqual({ width: 5000, height: 5000 });
-    expect(() => decodeHeightMapPng(huge, 'huge.png')).toThrow(/huge.png: height map width must be a whole number from 1 to 4096, got 5000/);
+    expect(() => decodeHeightMapPng(huge, 'huge.png')).toThrow(
+      /huge.png: height map width must be a whole number from 1 to 4096, got 5000/,
+    );
     huge.writeUInt32BE(3000, 16);
     huge.writeUInt32BE(3000, 20);
-    expect(() => decodeHeightMapPng(huge, 'big.png')).toThrow(/big.png: height map 3000×3000 has 9000000 texels.*scale the image down/);
+    expect(() => decodeHeightMapPng(huge, 'big.png')).toThrow(
+      /big.png: height map 3000×3000 has 9000000 texels.*scale the image down/,
+    );
   });
 
   it('reads files with messages for missing, oversized and non-image files', () => {
@@ -103,7 +109,17 @@ describe('displacementFromFlags', () => {
   const parse = (argv: string[]) => displacementFromFlags(parseFlags(argv, DISPLACEMENT_FLAGS));
   it('reads the field, amplitude, offset, tangents and rule; null without --displace', () => {
     expect(parse([])).toBeNull();
-    const d = parse(['--displace', 'procedural:spike', '--amplitude', '0.5', '--displace-offset=0.25', '--displace-tangents', '0.1,-0.2', '--displace-rule', 'subpixel'])!;
+    const d = parse([
+      '--displace',
+      'procedural:spike',
+      '--amplitude',
+      '0.5',
+      '--displace-offset=0.25',
+      '--displace-tangents',
+      '0.1,-0.2',
+      '--displace-rule',
+      'subpixel',
+    ])!;
     expect(d.field.name).toBe('spike');
     expect(d.options).toEqual({ amplitude: 0.5, offset: 0.25, tangentS: 0.1, tangentT: -0.2 });
     expect(d.rule).toBe('subpixel');
@@ -113,9 +129,15 @@ describe('displacementFromFlags', () => {
     expect(() => parse(['--amplitude', '1'])).toThrow(CliUsageError);
     expect(() => parse(['--amplitude', '1'])).toThrow(/--amplitude needs --displace/);
     expect(() => parse(['--displace', 'procedural:bumps'])).toThrow(/--displace needs --amplitude A/);
-    expect(() => parse(['--displace', 'procedural:bumps', '--amplitude', 'x'])).toThrow(/--amplitude must be a number, got "x"/);
-    expect(() => parse(['--displace', 'procedural:bumps', '--amplitude', '1', '--displace-tangents', '1'])).toThrow(/AS,AT/);
-    expect(() => parse(['--displace', 'procedural:bumps', '--amplitude', '1', '--displace-rule', 'fast'])).toThrow(/choose one of midpoint, mipmap, subpixel/);
+    expect(() => parse(['--displace', 'procedural:bumps', '--amplitude', 'x'])).toThrow(
+      /--amplitude must be a number, got "x"/,
+    );
+    expect(() => parse(['--displace', 'procedural:bumps', '--amplitude', '1', '--displace-tangents', '1'])).toThrow(
+      /AS,AT/,
+    );
+    expect(() => parse(['--displace', 'procedural:bumps', '--amplitude', '1', '--displace-rule', 'fast'])).toThrow(
+      /choose one of midpoint, mipmap, subpixel/,
+    );
     expect(() => parse(['--displace', join(dir, 'missing.png'), '--amplitude', '1'])).toThrow(/no such file/);
   });
 });

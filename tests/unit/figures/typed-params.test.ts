@@ -23,7 +23,9 @@ describe('typed figure parameters', () => {
   it('enum values keep their literal names in the type', () => {
     const values = valuesOf(INTRO_FIGURE_CATALOG.tiling.params, defaultParams(INTRO_FIGURE_CATALOG.tiling.params));
     expectTypeOf(values.pattern).toEqualTypeOf<'triangles' | 'squares' | 'hexagons' | 'gaps' | 'overlaps'>();
-    expectTypeOf<ValuesOf<typeof INTRO_FIGURE_CATALOG['parametric-surface']['params']>['resolution']>().toEqualTypeOf<number>();
+    expectTypeOf<
+      ValuesOf<(typeof INTRO_FIGURE_CATALOG)['parametric-surface']['params']>['resolution']
+    >().toEqualTypeOf<number>();
     expect(values.pattern).toBe('triangles');
   });
   it("rangeOf gives a slider the catalog's limits", () => {

@@ -15,7 +15,12 @@ export function curvedSheet(): BezierPatch[] {
     1.2 * Math.sin(i * 1.9 + 0.4) * Math.cos(j * 1.4) + 0.5 * (((i * 7 + j * 3) % 5) - 2) * 0.3,
   ];
   const patches: BezierPatch[] = [];
-  for (const [a, b] of [[0, 0], [1, 0], [0, 1], [1, 1]] as const) {
+  for (const [a, b] of [
+    [0, 0],
+    [1, 0],
+    [0, 1],
+    [1, 1],
+  ] as const) {
     const pts: number[] = [];
     for (let j = 0; j < 4; j++) {
       for (let i = 0; i < 4; i++) {
@@ -33,9 +38,10 @@ export const arbBicubic = fc
   .array(fc.double({ min: -1, max: 1, noNaN: true }), { minLength: 48, maxLength: 48 })
   .map((r) => {
     const pts: number[] = [];
-    for (let j = 0; j < 4; j++) for (let i = 0; i < 4; i++) {
-      const k = (j * 4 + i) * 3;
-      pts.push(i / 3 + 0.3 * r[k]!, j / 3 + 0.3 * r[k + 1]!, r[k + 2]!);
-    }
+    for (let j = 0; j < 4; j++)
+      for (let i = 0; i < 4; i++) {
+        const k = (j * 4 + i) * 3;
+        pts.push(i / 3 + 0.3 * r[k]!, j / 3 + 0.3 * r[k + 1]!, r[k + 2]!);
+      }
     return createPatch(3, 3, pts);
   });

@@ -5,11 +5,15 @@ import { placeLabels, type LabelBox, type LabelRequest } from '../../../src/view
 const view: LabelBox = { x: 0, y: 0, width: 400, height: 300 };
 
 function placedBoxes(requests: readonly LabelRequest[], placements: ReturnType<typeof placeLabels>): LabelBox[] {
-  return placements.flatMap((p, i) => (p.offset ? [{ ...requests[i]!.box, x: requests[i]!.box.x + p.offset.dx, y: requests[i]!.box.y + p.offset.dy }] : []));
+  return placements.flatMap((p, i) =>
+    p.offset ? [{ ...requests[i]!.box, x: requests[i]!.box.x + p.offset.dx, y: requests[i]!.box.y + p.offset.dy }] : [],
+  );
 }
 
 function overlap(a: LabelBox, b: LabelBox): boolean {
-  return a.x < b.x + b.width - 0.5 && b.x < a.x + a.width - 0.5 && a.y < b.y + b.height - 0.5 && b.y < a.y + a.height - 0.5;
+  return (
+    a.x < b.x + b.width - 0.5 && b.x < a.x + a.width - 0.5 && a.y < b.y + b.height - 0.5 && b.y < a.y + a.height - 0.5
+  );
 }
 
 describe('label layout pass', () => {
@@ -18,17 +22,25 @@ describe('label layout pass', () => {
       { box: { x: 10, y: 10, width: 40, height: 18 }, priority: 0 },
       { box: { x: 100, y: 10, width: 40, height: 18 }, priority: 0 },
     ];
-    expect(placeLabels(requests, view).map((p) => p.offset)).toEqual([{ dx: 0, dy: 0 }, { dx: 0, dy: 0 }]);
+    expect(placeLabels(requests, view).map((p) => p.offset)).toEqual([
+      { dx: 0, dy: 0 },
+      { dx: 0, dy: 0 },
+    ]);
   });
 
   it('moves the second of three stacked labels off the first, highest priority staying put', () => {
     const box = { x: 150, y: 150, width: 60, height: 18 };
-    const requests = [{ box, priority: 0 }, { box, priority: 0 }, { box, priority: 1 }];
+    const requests = [
+      { box, priority: 0 },
+      { box, priority: 0 },
+      { box, priority: 1 },
+    ];
     const placements = placeLabels(requests, view);
     expect(placements[2]!.offset).toEqual({ dx: 0, dy: 0 });
     const boxes = placedBoxes(requests, placements);
     expect(boxes).toHaveLength(3);
-    for (let i = 0; i < boxes.length; i++) for (let j = i + 1; j < boxes.length; j++) expect(overlap(boxes[i]!, boxes[j]!)).toBe(false);
+    for (let i = 0; i < boxes.length; i++)
+      for (let j = i + 1; j < boxes.length; j++) expect(overlap(boxes[i]!, boxes[j]!)).toBe(false);
   });
 
   it('pulls a label that sticks out of the view inside it, and avoids obstacles', () => {
@@ -47,16 +59,20 @@ describe('label layout pass', () => {
       height: fc.integer({ min: 12, max: 30 }),
     });
     fc.assert(
-      fc.property(fc.array(fc.record({ box: arbBox, priority: fc.integer({ min: 0, max: 2 }) }), { maxLength: 30 }), (requests) => {
-        const boxes = placedBoxes(requests, placeLabels(requests, view));
-        for (const b of boxes) {
-          expect(b.x).toBeGreaterThanOrEqual(-0.5);
-          expect(b.y).toBeGreaterThanOrEqual(-0.5);
-          expect(b.x + b.width).toBeLessThanOrEqual(400.5);
-          expect(b.y + b.height).toBeLessThanOrEqual(300.5);
-        }
-        for (let i = 0; i < boxes.length; i++) for (let j = i + 1; j < boxes.length; j++) expect(overlap(boxes[i]!, boxes[j]!)).toBe(false);
-      }),
+      fc.property(
+        fc.array(fc.record({ box: arbBox, priority: fc.integer({ min: 0, max: 2 }) }), { maxLength: 30 }),
+        (requests) => {
+          const boxes = placedBoxes(requests, placeLabels(requests, view));
+          for (const b of boxes) {
+            expect(b.x).toBeGreaterThanOrEqual(-0.5);
+            expect(b.y).toBeGreaterThanOrEqual(-0.5);
+            expect(b.x + b.width).toBeLessThanOrEqual(400.5);
+            expect(b.y + b.height).toBeLessThanOrEqual(300.5);
+          }
+          for (let i = 0; i < boxes.length; i++)
+            for (let j = i + 1; j < boxes.length; j++) expect(overlap(boxes[i]!, boxes[j]!)).toBe(false);
+        },
+      ),
       { seed: 11, numRuns: 200 },
     );
   });

@@ -56,7 +56,7 @@ export function wavePatch(): BezierPatch {
 
 /** A bump: the four inner control points raised. */
 export function bumpPatch(): BezierPatch {
-  return heightPatch((i, j) => (i === 1 || i === 2) && (j === 1 || j === 2) ? 1.2 : 0);
+  return heightPatch((i, j) => ((i === 1 || i === 2) && (j === 1 || j === 2) ? 1.2 : 0));
 }
 
 /**
@@ -65,7 +65,12 @@ export function bumpPatch(): BezierPatch {
  */
 export function collapsedEdgePatch(): BezierPatch {
   const k = 0.5522847498; // 4(√2 − 1)/3: the cubic quarter-circle handle length
-  const ring: [number, number][] = [[1, 0], [1, k], [k, 1], [0, 1]];
+  const ring: [number, number][] = [
+    [1, 0],
+    [1, k],
+    [k, 1],
+    [0, 1],
+  ];
   const radii = [0, 0.55, 1, 1];
   const heights = [1, 1, 0.55, 0];
   return netPatch((i, j) => [radii[i]! * ring[j]![0], radii[i]! * ring[j]![1], heights[i]!]);

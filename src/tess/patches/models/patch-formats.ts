@@ -67,7 +67,9 @@ class Reader {
       this.position = end + 1;
       this.lineNumber++;
       if (end - start > MAX_LINE_CHARS) {
-        throw new TessInputError(`line ${this.lineNumber}: longer than ${MAX_LINE_CHARS} characters, which no patch file line needs`);
+        throw new TessInputError(
+          `line ${this.lineNumber}: longer than ${MAX_LINE_CHARS} characters, which no patch file line needs`,
+        );
       }
       const trimmed = text.slice(start, end).trim();
       if (trimmed === '' || trimmed.startsWith('#')) continue;
@@ -107,14 +109,18 @@ function pointOf(line: Line, what: string): number[] {
 function countOf(line: Line, what: string, max: number): number {
   const [v] = numbersOf(line, 1, what);
   if (!(Number.isInteger(v) && v! >= 1 && v! <= max)) {
-    throw new TessInputError(`line ${line.number}: ${what} must be a whole number from 1 to ${max}, got ${line.fields[0]}`);
+    throw new TessInputError(
+      `line ${line.number}: ${what} must be a whole number from 1 to ${max}, got ${line.fields[0]}`,
+    );
   }
   return v!;
 }
 
 function requireFileSize(text: string): void {
   if (text.length > MAX_PATCH_FILE_BYTES) {
-    throw new TessInputError(`the file has ${text.length} characters, more than the ${MAX_PATCH_FILE_BYTES} the largest legal model needs`);
+    throw new TessInputError(
+      `the file has ${text.length} characters, more than the ${MAX_PATCH_FILE_BYTES} the largest legal model needs`,
+    );
   }
 }
 
@@ -156,12 +162,16 @@ export function parseBpt(text: string): BezierPatch[] {
     const [m, n] = numbersOf(header, 2, `m n (the degrees of patch ${p})`) as [number, number];
     for (const d of [m, n]) {
       if (!(Number.isInteger(d) && d >= 1 && d <= MAX_PATCH_DEGREE)) {
-        throw new TessInputError(`line ${header.number}: a patch degree must be a whole number from 1 to ${MAX_PATCH_DEGREE}, got ${d}`);
+        throw new TessInputError(
+          `line ${header.number}: a patch degree must be a whole number from 1 to ${MAX_PATCH_DEGREE}, got ${d}`,
+        );
       }
     }
     pointCount += (m + 1) * (n + 1);
     if (pointCount > MAX_FILE_CONTROL_POINTS) {
-      throw new TessInputError(`line ${header.number}: more than ${MAX_FILE_CONTROL_POINTS} control points in all, the largest model accepted`);
+      throw new TessInputError(
+        `line ${header.number}: more than ${MAX_FILE_CONTROL_POINTS} control points in all, the largest model accepted`,
+      );
     }
     const points: number[] = [];
     for (let k = 0; k < (m + 1) * (n + 1); k++) {

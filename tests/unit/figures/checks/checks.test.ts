@@ -9,7 +9,13 @@ import { readLessonFiles } from '../../../../src/build/vite-plugin-lessons.ts';
 import { FIGURE_COMPUTATIONS } from '../../../../src/figures/checks.ts';
 import { FIGURE_CATALOG } from '../../../../src/figures/catalog.ts';
 import { defaultParams, parseParams, type ParamValues } from '../../../../src/figures/params.ts';
-import { drawPractice, PRACTICE_MARGIN, seededRandom, type CheckComputation, type CheckOutcome } from '../../../../src/figures/check-types.ts';
+import {
+  drawPractice,
+  PRACTICE_MARGIN,
+  seededRandom,
+  type CheckComputation,
+  type CheckOutcome,
+} from '../../../../src/figures/check-types.ts';
 import { makeBezierCurve } from '../../../../src/tess/curves/bezier-curve.ts';
 import { tessellateCurve, type CurveTestEvent } from '../../../../src/tess/curves/curve-tessellate.ts';
 import { LESSON_CUBICS } from '../../../../src/tess/curves/curve-presets.ts';
@@ -34,17 +40,26 @@ function answer(figure: string, name: string, changes: ParamValues = {}): CheckO
 
 describe('every check in the lessons', () => {
   const lessons = compileLessons(readLessonFiles('lessons'));
-  const all = lessons.flatMap((l) => l.steps.flatMap((s) => s.checks.map((c) => ({ lesson: l.slug, step: s, check: c }))));
+  const all = lessons.flatMap((l) =>
+    l.steps.flatMap((s) => s.checks.map((c) => ({ lesson: l.slug, step: s, check: c }))),
+  );
   it('computes on its step, answers one of its options or a number, and reveals valid figure parameters', () => {
     for (const { lesson, step, check: c } of all) {
       if (c.kind === 'challenge') continue;
       const computation = check(step.figure, c.computation);
       const outcome = computation.compute({ ...step.params, ...c.at });
-      if (computation.kind === 'choice') expect(computation.options.map((o) => o.id), `${lesson} ${c.computation}`).toContain(outcome.answer);
+      if (computation.kind === 'choice')
+        expect(
+          computation.options.map((o) => o.id),
+          `${lesson} ${c.computation}`,
+        ).toContain(outcome.answer);
       else expect(Number.isFinite(outcome.answer), `${lesson} ${c.computation}`).toBe(true);
       expect(outcome.because).toMatch(/\d/); // the sentence carries the numbers
       const schema = FIGURE_CATALOG[step.figure]!.params;
-      const raw = Object.entries(outcome.reveal).map(([k, v]): [string, string] => [k, Array.isArray(v) ? v.join(',') : String(v === true ? 1 : v === false ? 0 : v)]);
+      const raw = Object.entries(outcome.reveal).map(([k, v]): [string, string] => [
+        k,
+        Array.isArray(v) ? v.join(',') : String(v === true ? 1 : v === false ? 0 : v),
+      ]);
       expect(parseParams(schema, raw).problems, `${lesson} ${c.computation} reveal`).toEqual([]);
     }
   });
@@ -64,9 +79,13 @@ describe('curve checks equal tessellateCurve', () => {
     const state = stateOf('curve-subdivision');
     const curve = makeBezierCurve(2, state.points as number[]);
     for (const tolerance of [0.05, 0.1, 0.3]) {
-      expect(answer('curve-subdivision', 'segment-count', { tolerance }).answer).toBe(tessellateCurve(curve, { tolerance, rules: ['midpoint'] }).segments);
+      expect(answer('curve-subdivision', 'segment-count', { tolerance }).answer).toBe(
+        tessellateCurve(curve, { tolerance, rules: ['midpoint'] }).segments,
+      );
     }
-    expect(Number(answer('curve-subdivision', 'segment-count', { tolerance: 0.3 }).answer)).toBeLessThan(Number(answer('curve-subdivision', 'segment-count', { tolerance: 0.05 }).answer));
+    expect(Number(answer('curve-subdivision', 'segment-count', { tolerance: 0.3 }).answer)).toBeLessThan(
+      Number(answer('curve-subdivision', 'segment-count', { tolerance: 0.05 }).answer),
+    );
   });
   it('which-rule: the S-curve fools M but not Q; the arch is caught by both', () => {
     expect(answer('curve-rules', 'which-rule', { preset: 's-curve' }).answer).toBe('quarter');
@@ -74,7 +93,9 @@ describe('curve checks equal tessellateCurve', () => {
     expect(answer('curve-rules', 'which-rule', { preset: 'gentle', tolerance: 1 }).answer).toBe('neither');
   });
   it('the pixel checks follow the distance', () => {
-    expect(Number(answer('curve-pixels', 'segments-at', { distance: 5 }).answer)).toBeGreaterThan(Number(answer('curve-pixels', 'segments-at', { distance: 28 }).answer));
+    expect(Number(answer('curve-pixels', 'segments-at', { distance: 5 }).answer)).toBeGreaterThan(
+      Number(answer('curve-pixels', 'segments-at', { distance: 28 }).answer),
+    );
   });
 });
 
@@ -83,13 +104,18 @@ describe('surface checks equal the core', () => {
     const patch = getModel('bump').patches[0]!;
     for (const n of [4, 12, 40]) {
       const error = measureSurfaceError([patch], tessellateUniform([patch], n), { samplesPerEdge: 8 }).maxError;
-      expect(answer('surface-uniform', 'grid-passes', { preset: 'bump', n, tolerance: 0.02 }).answer).toBe(error <= 0.02 ? 'yes' : 'no');
+      expect(answer('surface-uniform', 'grid-passes', { preset: 'bump', n, tolerance: 0.02 }).answer).toBe(
+        error <= 0.02 ? 'yes' : 'no',
+      );
     }
     expect(answer('surface-uniform', 'grid-passes', { preset: 'bump', n: 4 }).answer).toBe('no');
     expect(answer('surface-uniform', 'grid-passes', { preset: 'bump', n: 40 }).answer).toBe('yes');
   });
   it('grid-triangles is tessellateUniform’s count, 2n²', () => {
-    for (const n of [1, 5, 8]) expect(answer('surface-uniform', 'grid-triangles', { n }).answer).toBe(triangleCount(tessellateUniform([getModel('bump').patches[0]!], n)));
+    for (const n of [1, 5, 8])
+      expect(answer('surface-uniform', 'grid-triangles', { n }).answer).toBe(
+        triangleCount(tessellateUniform([getModel('bump').patches[0]!], n)),
+      );
     expect(answer('parametric-surface', 'grid-triangles', { resolution: 8 }).answer).toBe(128);
   });
   it('first-decision: a flat patch is accepted, the saddle splits both ways, four-outcomes splits in t', () => {
@@ -102,7 +128,9 @@ describe('surface checks equal the core', () => {
   it('leaf-count is tessellateAdaptive’s leaves', () => {
     const leaves = tessellateAdaptive([getModel('four-outcomes').patches[0]!], { tolerance: 0.05 }).report.leaves;
     expect(answer('surface-adaptive', 'leaf-count', { preset: 'four-outcomes', tolerance: 0.05 }).answer).toBe(leaves);
-    expect(answer('surface-adaptive', 'leaf-count', { preset: 'four-outcomes', tolerance: 0.01 }).answer).not.toBe(leaves);
+    expect(answer('surface-adaptive', 'leaf-count', { preset: 'four-outcomes', tolerance: 0.01 }).answer).not.toBe(
+      leaves,
+    );
   });
   it('touches-selected: corners yes, an inner point of the bump no, every point of the flat square yes', () => {
     expect(answer('surface-control-mesh', 'touches-selected', { preset: 'bump', selected: 0 }).answer).toBe('yes');
@@ -110,8 +138,12 @@ describe('surface checks equal the core', () => {
     expect(answer('surface-control-mesh', 'touches-selected', { preset: 'flat', selected: 5 }).answer).toBe('yes');
   });
   it('normal-method: the lid’s pole falls back, inside it is the cross product', () => {
-    expect(answer('surface-normals', 'normal-method', { model: 'teapot', patch: 20, s: 0.4, t: 0 }).answer).not.toBe('cross');
-    expect(answer('surface-normals', 'normal-method', { model: 'teapot', patch: 20, s: 0.4, t: 0.5 }).answer).toBe('cross');
+    expect(answer('surface-normals', 'normal-method', { model: 'teapot', patch: 20, s: 0.4, t: 0 }).answer).not.toBe(
+      'cross',
+    );
+    expect(answer('surface-normals', 'normal-method', { model: 'teapot', patch: 20, s: 0.4, t: 0.5 }).answer).toBe(
+      'cross',
+    );
   });
   it('crack checks count findCracks on tessellateAdaptive’s meshes', () => {
     const patches = getModel('bump').patches;
@@ -122,7 +154,9 @@ describe('surface checks equal the core', () => {
   });
   it('orders-agree is zero and outside-count is zero on every preset (the properties the lessons teach)', () => {
     for (const preset of ['bump', 'saddle', 'wave', 'four-outcomes']) {
-      expect(Number(answer('surface-evaluation', 'orders-agree', { preset, s: 0.7, t: 0.2 }).answer)).toBeLessThan(1e-9);
+      expect(Number(answer('surface-evaluation', 'orders-agree', { preset, s: 0.7, t: 0.2 }).answer)).toBeLessThan(
+        1e-9,
+      );
       expect(answer('surface-hull', 'outside-count', { preset }).answer).toBe(0);
     }
   });
@@ -135,7 +169,12 @@ describe('challenges', () => {
     const sCurve = Array.from(LESSON_CUBICS['s-curve']!.points);
     expect(challenge.evaluate(stateOf('curve-rules', { preset: 'custom', points: sCurve }), null)?.met).toBe(true);
     expect(challenge.evaluate(stateOf('curve-rules', { preset: 's-curve' }), null)?.met).toBe(false);
-    expect(challenge.evaluate(stateOf('curve-rules', { preset: 'custom', points: Array.from(LESSON_CUBICS.gentle!.points) }), null)?.met).toBe(false);
+    expect(
+      challenge.evaluate(
+        stateOf('curve-rules', { preset: 'custom', points: Array.from(LESSON_CUBICS.gentle!.points) }),
+        null,
+      )?.met,
+    ).toBe(false);
   });
   it('report-driven challenges wait for a report, then judge its numbers', () => {
     const challenge = FIGURE_COMPUTATIONS['surface-workbench']!['teapot-budget']!;
@@ -168,7 +207,10 @@ describe('practice variants', () => {
       for (let seed = 1; seed <= 40; seed++) {
         const changes = drawPractice(practice, base, seed)!;
         expect(changes).not.toBeNull();
-        const raw = Object.entries(changes).map(([k, v]): [string, string] => [k, Array.isArray(v) ? v.join(',') : String(v)]);
+        const raw = Object.entries(changes).map(([k, v]): [string, string] => [
+          k,
+          Array.isArray(v) ? v.join(',') : String(v),
+        ]);
         expect(parseParams(schema, raw).problems).toEqual([]);
         const state = { ...base, ...changes };
         expect(practice.margin(state)).toBeGreaterThanOrEqual(PRACTICE_MARGIN);
@@ -183,10 +225,14 @@ describe('practice variants', () => {
     tessellateCurve(makeBezierCurve(2, state.points as number[]), { tolerance: 0.1, rules: ['midpoint'] }, (e) => {
       if (e.kind === 'test') events.push(e);
     });
-    expect(check('curve-subdivision', 'root-split').practice!.margin(state)).toBeCloseTo(Math.abs(events[0]!.value - 0.1) / 0.1, 12);
+    expect(check('curve-subdivision', 'root-split').practice!.margin(state)).toBeCloseTo(
+      Math.abs(events[0]!.value - 0.1) / 0.1,
+      12,
+    );
   });
   it('the seeded generator repeats by seed', () => {
-    const a = seededRandom(7), b = seededRandom(7);
+    const a = seededRandom(7),
+      b = seededRandom(7);
     const xs = [a(), a(), a()];
     expect([b(), b(), b()]).toEqual(xs);
     for (const x of xs) expect(x >= 0 && x < 1).toBe(true);

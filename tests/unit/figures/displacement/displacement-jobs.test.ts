@@ -55,18 +55,22 @@ function triangles(result: DisplacementJobResult): number {
   return result.mesh.indices.length / 3;
 }
 
-describe('the displacement job on the lesson\'s spike', () => {
+describe("the displacement job on the lesson's spike", () => {
   it('midpoint: two triangles, and the spike missed by most of the amplitude', () => {
     const result = resultOf(run({ ...SPIKE_STEP, id: 1, rule: 'midpoint' }).responses);
     expect(triangles(result)).toBe(2);
     expect(result.error).toBeGreaterThan(0.5 * SPIKE_STEP.amplitude);
   });
 
-  it('sub-pixel dicing: tens of thousands of triangles, and the spike reached (error far below the amplitude)', { tags: ['slow'] }, () => {
-    const result = resultOf(run({ ...SPIKE_STEP, id: 2, rule: 'subpixel' }).responses);
-    expect(triangles(result)).toBeGreaterThan(20_000);
-    expect(result.error).toBeLessThan(0.5 * SPIKE_STEP.amplitude);
-  });
+  it(
+    'sub-pixel dicing: tens of thousands of triangles, and the spike reached (error far below the amplitude)',
+    { tags: ['slow'] },
+    () => {
+      const result = resultOf(run({ ...SPIKE_STEP, id: 2, rule: 'subpixel' }).responses);
+      expect(triangles(result)).toBeGreaterThan(20_000);
+      expect(result.error).toBeLessThan(0.5 * SPIKE_STEP.amplitude);
+    },
+  );
 
   it('mipmap: within the tolerance with under a thousand triangles', () => {
     const result = resultOf(run({ ...SPIKE_STEP, id: 3, rule: 'mipmap' }).responses);
@@ -76,7 +80,7 @@ describe('the displacement job on the lesson\'s spike', () => {
   });
 });
 
-describe('the job\'s answers', () => {
+describe("the job's answers", () => {
   it('progress first (tessellating, then measuring with a rising fraction), then one final result for the same id', () => {
     const { responses } = run({ ...SPIKE_STEP, id: 7, rule: 'mipmap' });
     expect(responses.every((r) => r.id === 7)).toBe(true);
@@ -103,7 +107,7 @@ describe('the job\'s answers', () => {
     expect(result.mesh.positions.length).toBe(0); // moved, not copied
   });
 
-  it('carried-over normals are the flat patch\'s (all along z) while the recomputed ones lean on the spike', () => {
+  it("carried-over normals are the flat patch's (all along z) while the recomputed ones lean on the spike", () => {
     const result = resultOf(run({ ...SPIKE_STEP, id: 9, rule: 'mipmap' }).responses);
     const { carriedOverNormals: carried, mesh } = result;
     for (let k = 0; k < carried.length; k += 3) expect(Math.abs(carried[k + 2]!)).toBeCloseTo(1, 6);
@@ -118,11 +122,13 @@ describe('the job\'s answers', () => {
     expect(result.error).toBeLessThan(1e-6);
   });
 
-  it('the student\'s image travels in the request and drives the splitter', () => {
+  it("the student's image travels in the request and drives the splitter", () => {
     const data = new Float32Array(32 * 32);
     data[16 * 32 + 16] = 1;
     const image = createHeightMap(32, 32, data);
-    const result = resultOf(run({ ...SPIKE_STEP, id: 11, rule: 'mipmap', source: { kind: 'image', name: 'dot.png', map: image } }).responses);
+    const result = resultOf(
+      run({ ...SPIKE_STEP, id: 11, rule: 'mipmap', source: { kind: 'image', name: 'dot.png', map: image } }).responses,
+    );
     expect(triangles(result)).toBeGreaterThan(2);
     expect(result.error).toBeLessThanOrEqual(SPIKE_STEP.tolerance);
   });
@@ -139,7 +145,10 @@ describe('measureDisplacedError with progress', () => {
   it('reports rising fractions up to 1 and measures exactly as without them', () => {
     const field = proceduralHeightField('bumps');
     const patch = getModel('wave').patches[0]!;
-    const { mesh } = tessellateAdaptive([patch], { tolerance: 0.05, displacement: { field, amplitude: 0.15, rule: 'mipmap' } });
+    const { mesh } = tessellateAdaptive([patch], {
+      tolerance: 0.05,
+      displacement: { field, amplitude: 0.15, rule: 'mipmap' },
+    });
     const surfaces = displacedPatches([patch], field, { amplitude: 0.15 });
     const options = { maxParamSpacing: 4 * ERROR_SPACING, samplesPerEdge: 2 };
     const whole = measureDisplacedError(surfaces, mesh, options);
@@ -173,13 +182,31 @@ describe('the packed trace', () => {
     for (const e of events) {
       if (e.kind === 'visit') {
         k++;
-        expect(traceVisitAt(trace, k)).toMatchObject({ s0: e.s0, s1: e.s1, t0: e.t0, t1: e.t1, depth: e.depth, patchIndex: e.patchIndex });
+        expect(traceVisitAt(trace, k)).toMatchObject({
+          s0: e.s0,
+          s1: e.s1,
+          t0: e.t0,
+          t1: e.t1,
+          depth: e.depth,
+          patchIndex: e.patchIndex,
+        });
       } else if (e.kind === 'decision') {
         expect(traceDecisionAt(trace, k)).toBe(e.decision);
         checked++;
       } else if (e.kind === 'mipmap-query') {
         const { level, i0, i1, j0, j1, exact, minHeight, maxHeight, bound, tolerance } = e;
-        expect(traceVisitAt(trace, k).query).toEqual({ level, i0, i1, j0, j1, exact, minHeight, maxHeight, bound, tolerance });
+        expect(traceVisitAt(trace, k).query).toEqual({
+          level,
+          i0,
+          i1,
+          j0,
+          j1,
+          exact,
+          minHeight,
+          maxHeight,
+          bound,
+          tolerance,
+        });
       }
     }
     expect(checked).toBe(decisions.length);
@@ -187,7 +214,9 @@ describe('the packed trace', () => {
 
   it('is empty without events, and a visit without a decision reads as null', () => {
     expect(traceLength(packTrace([]))).toBe(0);
-    const trace = packTrace([{ kind: 'visit', id: 0, parentId: null, patchIndex: 0, depth: 0, s0: 0, s1: 1, t0: 0, t1: 1 } as AdaptiveEvent]);
+    const trace = packTrace([
+      { kind: 'visit', id: 0, parentId: null, patchIndex: 0, depth: 0, s0: 0, s1: 1, t0: 0, t1: 1 } as AdaptiveEvent,
+    ]);
     expect(traceVisitAt(trace, 0)).toMatchObject({ decision: null, query: null });
   });
 });

@@ -19,7 +19,16 @@ describe('ray tracing jobs', () => {
   it('a trace delivers every row exactly once, in order, then done; the last counts cover all rays', () => {
     // Regression: the chunk size changed inside the loop and rows were skipped between chunks.
     for (const strategy of ['pretessellate', 'lazy', 'direct'] as const) {
-      const messages = run({ kind: 'trace', id: 7, strategy, width: 48, height: 36, tolerance: 0.02, nodeBudget: 0, camera });
+      const messages = run({
+        kind: 'trace',
+        id: 7,
+        strategy,
+        width: 48,
+        height: 36,
+        tolerance: 0.02,
+        nodeBudget: 0,
+        camera,
+      });
       const rows = messages.filter((m): m is RowsResponse => m.kind === 'rows');
       let next = 0;
       for (const r of rows) {
@@ -46,7 +55,8 @@ describe('ray tracing jobs', () => {
       expect([...panels].toSorted()).toEqual([0, 1, 2, 3]);
       return messages.find((m): m is RowsResponse => m.kind === 'rows' && m.panel === 3)!.error!;
     };
-    const coarse = gapOf(2), fine = gapOf(12);
+    const coarse = gapOf(2),
+      fine = gapOf(12);
     // The tolerance-bound strategies agree with direct but for a few silhouette pixels of 48 × 36.
     expect(fine.preVsDirect).toBeLessThanOrEqual(10);
     expect(fine.lazyVsDirect).toBeLessThanOrEqual(10);
@@ -59,14 +69,31 @@ describe('ray tracing jobs', () => {
   });
 
   it('bad settings come back as a failure that states the rule, not a crash', () => {
-    const messages = run({ kind: 'trace', id: 3, strategy: 'lazy', width: 16, height: 12, tolerance: 0.01, nodeBudget: 10, camera });
-    expect(messages).toEqual([{ kind: 'failed', id: 3, final: true, message: expect.stringMatching(/node budget must be a whole number from 64/) }]);
+    const messages = run({
+      kind: 'trace',
+      id: 3,
+      strategy: 'lazy',
+      width: 16,
+      height: 12,
+      tolerance: 0.01,
+      nodeBudget: 10,
+      camera,
+    });
+    expect(messages).toEqual([
+      {
+        kind: 'failed',
+        id: 3,
+        final: true,
+        message: expect.stringMatching(/node budget must be a whole number from 64/),
+      },
+    ]);
   });
 });
 
 describe('hitDisagreements', () => {
   it('counts pixels one image hits and the other misses, and pixels both hit at distances further apart than the jump', () => {
-    const a = createPixelHits(5, 1), b = createPixelHits(5, 1);
+    const a = createPixelHits(5, 1),
+      b = createPixelHits(5, 1);
     a.distance.set([1, 2, 3, Infinity, Infinity]);
     b.distance.set([1.05, 2.5, Infinity, 4, Infinity]);
     expect(hitDisagreements(a, b, 0.1)).toEqual([2, 1]);

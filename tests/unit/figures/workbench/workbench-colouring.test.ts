@@ -1,7 +1,19 @@
 import { describe, expect, it } from 'vitest';
 import { Group, PerspectiveCamera, Vector3 } from 'three';
-import { depthsPresent, effectiveColouring, legendOf, paintTriangles, type ColouredMesh } from '../../../../src/figures/workbench/workbench-colouring.ts';
-import { cameraSpecOf, framedDistance, placeCamera, standUpright, viewAnglesOf } from '../../../../src/figures/workbench/workbench-framing.ts';
+import {
+  depthsPresent,
+  effectiveColouring,
+  legendOf,
+  paintTriangles,
+  type ColouredMesh,
+} from '../../../../src/figures/workbench/workbench-colouring.ts';
+import {
+  cameraSpecOf,
+  framedDistance,
+  placeCamera,
+  standUpright,
+  viewAnglesOf,
+} from '../../../../src/figures/workbench/workbench-framing.ts';
 import { meshDependsOnView, settingsOf, stateFrom } from '../../../../src/figures/workbench/workbench-state.ts';
 import { WORKBENCH_FIGURE_CATALOG } from '../../../../src/figures/workbench/workbench-catalog.ts';
 import { getModel } from '../../../../src/tess/patches/models/index.ts';
@@ -68,14 +80,20 @@ describe('workbench colouring', () => {
 });
 
 describe('workbench state', () => {
-  const defaults = Object.fromEntries(Object.entries(WORKBENCH_FIGURE_CATALOG['surface-workbench']!.params).map(([k, p]) => [k, p.default]));
+  const defaults = Object.fromEntries(
+    Object.entries(WORKBENCH_FIGURE_CATALOG['surface-workbench']!.params).map(([k, p]) => [k, p.default]),
+  );
   it('turns the catalog defaults into worker settings', () => {
     const state = stateFrom(defaults);
     const settings = settingsOf(state);
     expect(settings.mode).toBe('adaptive');
     expect(settings.rules).toEqual(['midpoint']);
     expect(settings.displacement).toBeNull();
-    expect(settingsOf({ ...state, displace: 'noise' }).displacement?.source).toEqual({ kind: 'procedural', name: 'noise', seed: 1 });
+    expect(settingsOf({ ...state, displace: 'noise' }).displacement?.source).toEqual({
+      kind: 'procedural',
+      name: 'noise',
+      seed: 1,
+    });
   });
   it('knows when the mesh depends on the view', () => {
     const state = stateFrom(defaults);

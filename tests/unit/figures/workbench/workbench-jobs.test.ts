@@ -44,8 +44,19 @@ function run(request: WorkbenchRequest): { responses: WorkbenchResponse[]; trans
   return { responses, transfers };
 }
 
-function meshJob(settings: Partial<TessellationSettings>, name: 'teapot' | 'flat' | 'wave' = 'teapot'): { mesh: MeshResponse; measure: MeasureResponse; transfers: Transferable[][] } {
-  const { responses, transfers } = run({ kind: 'mesh', id: 7, model: { kind: 'named', name }, settings: { ...SETTINGS, ...settings }, camera: CAMERA, drawLimit: 1 << 20, poolMeasure: false });
+function meshJob(
+  settings: Partial<TessellationSettings>,
+  name: 'teapot' | 'flat' | 'wave' = 'teapot',
+): { mesh: MeshResponse; measure: MeasureResponse; transfers: Transferable[][] } {
+  const { responses, transfers } = run({
+    kind: 'mesh',
+    id: 7,
+    model: { kind: 'named', name },
+    settings: { ...SETTINGS, ...settings },
+    camera: CAMERA,
+    drawLimit: 1 << 20,
+    poolMeasure: false,
+  });
   // Under displacement the measure is preceded by its progress (fractions rising to 1).
   const progress = responses.filter((r) => r.kind === 'measure-progress').map((r) => r.fraction);
   expect(progress.every((f, k) => k === 0 || f > progress[k - 1]!)).toBe(true);
@@ -118,13 +129,21 @@ describe('workbench jobs', () => {
   });
 
   it('sweeps all three modes for the chart: more triangles, less error', () => {
-    const { responses } = run({ kind: 'chart', id: 3, model: { kind: 'named', name: 'teapot' }, settings: SETTINGS, camera: CAMERA });
+    const { responses } = run({
+      kind: 'chart',
+      id: 3,
+      model: { kind: 'named', name: 'teapot' },
+      settings: SETTINGS,
+      camera: CAMERA,
+    });
     const chart = responses.at(-1) as ChartResponse;
     expect(chart.kind).toBe('chart');
     // The chart fills in point by point: every answer before the last is progress, with more points each time.
     const progress = responses.slice(0, -1);
     expect(progress.length).toBeGreaterThan(3);
-    const counts = progress.map((r) => (r.kind === 'chart-progress' ? r.series.reduce((n, s) => n + s.points.length, 0) : -1));
+    const counts = progress.map((r) =>
+      r.kind === 'chart-progress' ? r.series.reduce((n, s) => n + s.points.length, 0) : -1,
+    );
     expect(counts).toEqual(counts.map((_, k) => k + 1));
     expect(chart.series.map((s) => s.mode)).toEqual(['uniform', 'adaptive', 'mixed']);
     for (const series of chart.series) {
@@ -142,7 +161,15 @@ describe('workbench jobs', () => {
     expect(parsed).toHaveLength(1);
     expect(parsed[0]!.kind).toBe('failed');
     expect((parsed[0] as { message: string }).message).toMatch(/^line 4: /);
-    const failed = run({ kind: 'mesh', id: 2, model: { kind: 'named', name: 'teapot' }, settings: { ...SETTINGS, tolerance: 0 }, camera: CAMERA, drawLimit: 1 << 20, poolMeasure: false }).responses;
+    const failed = run({
+      kind: 'mesh',
+      id: 2,
+      model: { kind: 'named', name: 'teapot' },
+      settings: { ...SETTINGS, tolerance: 0 },
+      camera: CAMERA,
+      drawLimit: 1 << 20,
+      poolMeasure: false,
+    }).responses;
     expect(failed.map((r) => r.kind)).toEqual(['failed']);
     expect((failed[0] as { message: string }).message).toContain('tolerance must be > 0');
   });
@@ -151,7 +178,15 @@ describe('workbench jobs', () => {
     const parsed = run({ kind: 'parse', id: 1, text: '1\n1 1\n0 0 0\n1 0 0\n0 1 0\n1 1 1\n' }).responses[0]!;
     expect(parsed.kind).toBe('parsed');
     const patches = parsed.kind === 'parsed' ? parsed.patches : [];
-    const { responses } = run({ kind: 'mesh', id: 2, model: { kind: 'patches', patches }, settings: { ...SETTINGS, mode: 'uniform', segments: 3 }, camera: CAMERA, drawLimit: 1 << 20, poolMeasure: false });
+    const { responses } = run({
+      kind: 'mesh',
+      id: 2,
+      model: { kind: 'patches', patches },
+      settings: { ...SETTINGS, mode: 'uniform', segments: 3 },
+      camera: CAMERA,
+      drawLimit: 1 << 20,
+      poolMeasure: false,
+    });
     expect((responses[0] as MeshStatsResponse).stats.triangles).toBe(18);
   });
 
@@ -166,8 +201,10 @@ describe('workbench jobs', () => {
     expect(drawn.every((tri, k) => tri < triangles && (k === 0 || tri > drawn[k - 1]!))).toBe(true);
     // Every drawn corner is one of the mesh's vertices, and every patch is still drawn.
     const vertices = new Set<string>();
-    for (let v = 0; v < mesh.mesh.positions.length / 3; v++) vertices.add(Array.from(mesh.mesh.positions.slice(v * 3, v * 3 + 3)).join());
-    for (let k = 0; k < display.positions.length / 3; k++) expect(vertices.has(Array.from(display.positions.slice(k * 3, k * 3 + 3)).join())).toBe(true);
+    for (let v = 0; v < mesh.mesh.positions.length / 3; v++)
+      vertices.add(Array.from(mesh.mesh.positions.slice(v * 3, v * 3 + 3)).join());
+    for (let k = 0; k < display.positions.length / 3; k++)
+      expect(vertices.has(Array.from(display.positions.slice(k * 3, k * 3 + 3)).join())).toBe(true);
     const patches = new Set(Array.from(drawn, (tri) => mesh.mesh.patchIds[mesh.mesh.indices[tri * 3]!]));
     expect(patches.size).toBe(32);
     expect(displayArrays(mesh.mesh, triangles).drawn).toBeNull();
@@ -181,52 +218,84 @@ describe('workbench jobs', () => {
 });
 
 describe('workbench jobs with displacement', () => {
-  const displaced = (name: 'spike' | 'bumps' | 'noise', rule: 'mipmap' | 'midpoint' | 'subpixel' = 'mipmap', amplitude = 0.1): TessellationSettings['displacement'] => ({
+  const displaced = (
+    name: 'spike' | 'bumps' | 'noise',
+    rule: 'mipmap' | 'midpoint' | 'subpixel' = 'mipmap',
+    amplitude = 0.1,
+  ): TessellationSettings['displacement'] => ({
     source: { kind: 'procedural', name, seed: 1 },
     amplitude,
     rule,
   });
 
-  it('measured in parts (the page\'s pool), joined in order, gives the single worker\'s errors', { tags: ['slow'] }, () => {
-    const settings = { ...SETTINGS, mode: 'adaptive' as const, displacement: displaced('spike') };
-    const { mesh, measure } = meshJob(settings, 'wave');
-    const ranges = triangleRanges(mesh.stats.triangles, 3);
-    expect(ranges.length).toBeGreaterThanOrEqual(1);
-    expect(ranges[0]![0]).toBe(0);
-    expect(ranges.at(-1)![1]).toBe(mesh.stats.triangles);
-    const joined = new Float32Array(mesh.stats.triangles);
-    for (const [first, end] of ranges) {
-      const part = { ...mesh.mesh, indices: mesh.mesh.indices.slice(first * 3, end * 3) };
-      const answer = run({ kind: 'measure-part', id: 9, model: { kind: 'named', name: 'wave' }, settings, camera: CAMERA, mesh: part }).responses.at(-1)!;
-      expect(answer.kind).toBe('measure-part');
-      if (answer.kind === 'measure-part') joined.set(answer.triangleError, first);
-    }
-    expect(joined).toEqual(measure.triangleError);
-    // With the pool, the mesh worker leaves the error to it and says so.
-    const pooled = run({ kind: 'mesh', id: 8, model: { kind: 'named', name: 'wave' }, settings, camera: CAMERA, drawLimit: 1 << 20, poolMeasure: true }).responses.at(-1)!;
-    expect(pooled.kind === 'measure' && pooled.errorPending).toBe(true);
-    expect(pooled.kind === 'measure' && pooled.triangleError.length).toBe(0);
-  });
+  it(
+    "measured in parts (the page's pool), joined in order, gives the single worker's errors",
+    { tags: ['slow'] },
+    () => {
+      const settings = { ...SETTINGS, mode: 'adaptive' as const, displacement: displaced('spike') };
+      const { mesh, measure } = meshJob(settings, 'wave');
+      const ranges = triangleRanges(mesh.stats.triangles, 3);
+      expect(ranges.length).toBeGreaterThanOrEqual(1);
+      expect(ranges[0]![0]).toBe(0);
+      expect(ranges.at(-1)![1]).toBe(mesh.stats.triangles);
+      const joined = new Float32Array(mesh.stats.triangles);
+      for (const [first, end] of ranges) {
+        const part = { ...mesh.mesh, indices: mesh.mesh.indices.slice(first * 3, end * 3) };
+        const answer = run({
+          kind: 'measure-part',
+          id: 9,
+          model: { kind: 'named', name: 'wave' },
+          settings,
+          camera: CAMERA,
+          mesh: part,
+        }).responses.at(-1)!;
+        expect(answer.kind).toBe('measure-part');
+        if (answer.kind === 'measure-part') joined.set(answer.triangleError, first);
+      }
+      expect(joined).toEqual(measure.triangleError);
+      // With the pool, the mesh worker leaves the error to it and says so.
+      const pooled = run({
+        kind: 'mesh',
+        id: 8,
+        model: { kind: 'named', name: 'wave' },
+        settings,
+        camera: CAMERA,
+        drawLimit: 1 << 20,
+        poolMeasure: true,
+      }).responses.at(-1)!;
+      expect(pooled.kind === 'measure' && pooled.errorPending).toBe(true);
+      expect(pooled.kind === 'measure' && pooled.triangleError.length).toBe(0);
+    },
+  );
 
   it('splits a mesh into at most one range per worker, none tiny', () => {
     expect(triangleRanges(100, 8)).toEqual([[0, 100]]);
-    expect(triangleRanges(10_000, 4)).toEqual([[0, 2500], [2500, 5000], [5000, 7500], [7500, 10_000]]);
+    expect(triangleRanges(10_000, 4)).toEqual([
+      [0, 2500],
+      [2500, 5000],
+      [5000, 7500],
+      [7500, 10_000],
+    ]);
     expect(triangleRanges(5000, 8)).toHaveLength(2);
   });
 
-  it('refines more where the map has detail: adaptive with the mipmap rule, spike and bumps', { tags: ['slow'] }, () => {
-    for (const name of ['spike', 'bumps'] as const) {
-      const bare = meshJob({ mode: 'adaptive' }, 'wave');
-      const { mesh, measure } = meshJob({ mode: 'adaptive', displacement: displaced(name) }, 'wave');
-      expect(mesh.stats.triangles, name).toBeGreaterThan(bare.mesh.stats.triangles);
-      expect(mesh.stats.capNote, name).toBeNull();
-      // Measured against the displaced surface: the certified rule keeps it within the tolerance.
-      expect(measure.maxError, name).toBeGreaterThan(0);
-      expect(measure.maxError, name).toBeLessThanOrEqual(SETTINGS.tolerance * 1.01);
-      expect(Number.isNaN(measure.meanError), name).toBe(true);
-      expect(measure.triangleError.length, name).toBe(mesh.stats.triangles);
-    }
-  });
+  it(
+    'refines more where the map has detail: adaptive with the mipmap rule, spike and bumps',
+    { tags: ['slow'] },
+    () => {
+      for (const name of ['spike', 'bumps'] as const) {
+        const bare = meshJob({ mode: 'adaptive' }, 'wave');
+        const { mesh, measure } = meshJob({ mode: 'adaptive', displacement: displaced(name) }, 'wave');
+        expect(mesh.stats.triangles, name).toBeGreaterThan(bare.mesh.stats.triangles);
+        expect(mesh.stats.capNote, name).toBeNull();
+        // Measured against the displaced surface: the certified rule keeps it within the tolerance.
+        expect(measure.maxError, name).toBeGreaterThan(0);
+        expect(measure.maxError, name).toBeLessThanOrEqual(SETTINGS.tolerance * 1.01);
+        expect(Number.isNaN(measure.meanError), name).toBe(true);
+        expect(measure.triangleError.length, name).toBe(mesh.stats.triangles);
+      }
+    },
+  );
 
   it('is accepted by every mode with every rule, and moves the surface', { tags: ['slow'] }, () => {
     const bare = meshJob({ mode: 'uniform' }, 'wave').mesh;
@@ -251,8 +320,20 @@ describe('workbench jobs with displacement', () => {
 
   it('leaves the chart without displacement (a sweep of dense measurements would take too long)', () => {
     const settings = { ...SETTINGS, displacement: displaced('bumps') };
-    const chart = run({ kind: 'chart', id: 4, model: { kind: 'named', name: 'wave' }, settings, camera: CAMERA }).responses.at(-1) as ChartResponse;
-    const bare = run({ kind: 'chart', id: 5, model: { kind: 'named', name: 'wave' }, settings: SETTINGS, camera: CAMERA }).responses.at(-1) as ChartResponse;
+    const chart = run({
+      kind: 'chart',
+      id: 4,
+      model: { kind: 'named', name: 'wave' },
+      settings,
+      camera: CAMERA,
+    }).responses.at(-1) as ChartResponse;
+    const bare = run({
+      kind: 'chart',
+      id: 5,
+      model: { kind: 'named', name: 'wave' },
+      settings: SETTINGS,
+      camera: CAMERA,
+    }).responses.at(-1) as ChartResponse;
     expect(chart.series).toEqual(bare.series);
   });
 });

@@ -59,7 +59,7 @@ describe('viewDepth and worldToPixels', () => {
     expect(worldToPixels(cam, 1, [0, 0, 0])).toBeCloseTo(40, 12);
     expect(worldToPixels(cam, 1, [0, 0, 5])).toBeCloseTo(80, 12);
     // halving the distance to the eye doubles the pixels
-    expect(worldToPixels(cam, 0.25, [1, 1, 8])).toBeCloseTo(0.25 / 2 * 400, 10);
+    expect(worldToPixels(cam, 0.25, [1, 1, 8])).toBeCloseTo((0.25 / 2) * 400, 10);
   });
 
   it('returns Infinity at or behind the near plane (forcing a split)', () => {

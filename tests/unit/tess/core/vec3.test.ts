@@ -1,5 +1,19 @@
 import { describe, expect, it } from 'vitest';
-import { add, copy, cross, distance, dot, length, lerp, normalize, scale, scaleAndAdd, set, subtract, vec3 } from '../../../../src/tess/core/vec3.ts';
+import {
+  add,
+  copy,
+  cross,
+  distance,
+  dot,
+  length,
+  lerp,
+  normalize,
+  scale,
+  scaleAndAdd,
+  set,
+  subtract,
+  vec3,
+} from '../../../../src/tess/core/vec3.ts';
 
 describe('vec3', () => {
   it('computes the usual operations into out and returns out', () => {

@@ -125,7 +125,7 @@ describe('evaluation', () => {
 });
 
 describe('derivatives', () => {
-  it('C\'(t) equals the hodograph at t and a central difference (property)', () => {
+  it("C'(t) equals the hodograph at t and a central difference (property)", () => {
     fc.assert(
       fc.property(arbitraryCurve(), fc.double({ min: 0.01, max: 0.99, noNaN: true }), (curve, t) => {
         const d = curve.dimension;
@@ -142,7 +142,7 @@ describe('derivatives', () => {
     );
   });
 
-  it('C\'\'(t) equals the derivative of the hodograph; the combined pass gives the same three values', () => {
+  it("C''(t) equals the derivative of the hodograph; the combined pass gives the same three values", () => {
     fc.assert(
       fc.property(arbitraryCurve(), arbitraryT, (curve, t) => {
         const d = curve.dimension;
@@ -171,7 +171,7 @@ describe('derivatives', () => {
     expect(derivativeCurve(line).degree).toBe(0);
   });
 
-  it('a repeated end control point (zero C\') still gives a tangent direction', () => {
+  it("a repeated end control point (zero C') still gives a tangent direction", () => {
     const c = bezierCurveFromPoints([
       [0, 0],
       [0, 0],
@@ -218,14 +218,19 @@ describe('splitting', () => {
         fc.pre(t1 - t0 > 1e-3);
         const d = curve.dimension;
         const piece = subCurve(curve, t0, t1);
-        expectClose(evaluateCurve(piece, s, v(d)), evaluateCurve(curve, t0 + s * (t1 - t0), v(d)), d, 1e-9 * curveScale(curve) * 4 ** curve.degree);
+        expectClose(
+          evaluateCurve(piece, s, v(d)),
+          evaluateCurve(curve, t0 + s * (t1 - t0), v(d)),
+          d,
+          1e-9 * curveScale(curve) * 4 ** curve.degree,
+        );
       }),
       FC_PARAMS,
     );
   });
 });
 
-describe('certified bound and Wang\'s formula', () => {
+describe("certified bound and Wang's formula", () => {
   it('|C(t) - chord(t)| <= n (n - 1) / 8 max |second difference| at 257 samples (property)', () => {
     fc.assert(
       fc.property(arbitraryCurve(), (curve) => {
@@ -261,7 +266,7 @@ describe('certified bound and Wang\'s formula', () => {
     expect(Array.from(evaluateCurve(c, 0.5, v(2)))).toEqual([1, 1]);
   });
 
-  it('uniform steps by Wang\'s count meet the tolerance (property, tolerances 1e-1..1e-4 of size)', () => {
+  it("uniform steps by Wang's count meet the tolerance (property, tolerances 1e-1..1e-4 of size)", () => {
     fc.assert(
       fc.property(arbitraryCurve(), fc.constantFrom(1e-1, 1e-2, 1e-3, 1e-4), (curve, relative) => {
         const size = curveSize(curve);
@@ -277,7 +282,7 @@ describe('certified bound and Wang\'s formula', () => {
     );
   });
 
-  it('Wang\'s count grows as 1 / sqrt(tolerance) and is 1 for a line', () => {
+  it("Wang's count grows as 1 / sqrt(tolerance) and is 1 for a line", () => {
     const c = bezierCurveFromPoints([
       [0, 0],
       [1, 2],
@@ -285,11 +290,27 @@ describe('certified bound and Wang\'s formula', () => {
     ]);
     expect(wangSegmentCount(c, 1)).toBe(1);
     expect(wangSegmentCount(c, 0.01)).toBe(10);
-    expect(wangSegmentCount(bezierCurveFromPoints([[0, 0], [5, 5]]), 1e-9)).toBe(1);
+    expect(
+      wangSegmentCount(
+        bezierCurveFromPoints([
+          [0, 0],
+          [5, 5],
+        ]),
+        1e-9,
+      ),
+    ).toBe(1);
     expect(() => wangSegmentCount(c, 0)).toThrow('tolerance must be > 0, got 0');
   });
 
-  it('curveSize is the control points\' bounding-box diagonal', () => {
-    expect(curveSize(bezierCurveFromPoints([[0, 0], [3, 0], [3, 4]]))).toBe(5);
+  it("curveSize is the control points' bounding-box diagonal", () => {
+    expect(
+      curveSize(
+        bezierCurveFromPoints([
+          [0, 0],
+          [3, 0],
+          [3, 4],
+        ]),
+      ),
+    ).toBe(5);
   });
 });

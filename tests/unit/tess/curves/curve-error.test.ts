@@ -38,7 +38,7 @@ describe('measurePolylineError', () => {
     expect(measurePolylineError(line, [0, 1]).maxError).toBeLessThan(1e-15);
   });
 
-  it('converts to pixels at each sample\'s depth', () => {
+  it("converts to pixels at each sample's depth", () => {
     const camera = makeCamera({ eye: [1, 0, 10], target: [1, 0, 0], fovYDeg: 90, heightPx: 200 });
     // the parabola lies in z = 0, depth 10; focal = 100 px, so 1 world unit = 10 px
     const e = measurePolylineError(parabola, [0, 1], undefined, { camera });
@@ -49,7 +49,10 @@ describe('measurePolylineError', () => {
   it.each([
     [() => measurePolylineError(parabola, [0]), /at least 2 vertices/],
     [() => measurePolylineError(parabola, [0, 1], [0, 0, 1]), /2 numbers per parameter: expected 4, got 3/],
-    [() => measurePolylineError(parabola, [0, 1], undefined, { samplesPerSegment: 1 }), /samplesPerSegment must be a whole number from 2 to 4096/],
+    [
+      () => measurePolylineError(parabola, [0, 1], undefined, { samplesPerSegment: 1 }),
+      /samplesPerSegment must be a whole number from 2 to 4096/,
+    ],
   ])('rejects bad input %#', (run, message) => {
     expect(run).toThrow(TessInputError);
     expect(run).toThrow(message);

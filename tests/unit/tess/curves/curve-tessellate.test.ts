@@ -10,7 +10,11 @@ import {
 } from '../../../../src/tess/curves/bezier-curve.ts';
 import { makeCamera } from '../../../../src/tess/core/camera.ts';
 import { measurePolylineError } from '../../../../src/tess/curves/curve-error.ts';
-import { FOOLED_MIDPOINT_CURVE, FOOLED_MIDPOINT_TOLERANCE, LESSON_CUBICS } from '../../../../src/tess/curves/curve-presets.ts';
+import {
+  FOOLED_MIDPOINT_CURVE,
+  FOOLED_MIDPOINT_TOLERANCE,
+  LESSON_CUBICS,
+} from '../../../../src/tess/curves/curve-presets.ts';
 import {
   type CurveTestEvent,
   type CurveTraceEvent,
@@ -31,7 +35,10 @@ import { FC_PARAMS, arbitraryCurve } from '../../support/curve-arbitraries.ts';
 const arbitraryRules = fc.subarray([...SUBDIVISION_RULES], { minLength: 1 });
 const arbitraryRelativeTolerance = fc.constantFrom(1e-1, 1e-2, 1e-3, 1e-4);
 
-function traced(curve: BezierCurve, options: SubdivisionOptions): { result: ReturnType<typeof tessellateCurve>; events: CurveTraceEvent[] } {
+function traced(
+  curve: BezierCurve,
+  options: SubdivisionOptions,
+): { result: ReturnType<typeof tessellateCurve>; events: CurveTraceEvent[] } {
   const events: CurveTraceEvent[] = [];
   const result = tessellateCurve(curve, options, (e) => events.push(e));
   return { result, events };
@@ -50,20 +57,52 @@ describe('tessellateCurve: invalid input', () => {
     ['tolerance NaN', () => tessellateCurve(c, { tolerance: NaN }), 'tolerance must be > 0, got NaN'],
     ['tolerance < 0', () => tessellateCurve(c, { tolerance: -1 }), 'tolerance must be > 0, got -1'],
     ['tolerance Infinity', () => tessellateCurve(c, { tolerance: Infinity }), 'tolerance must be > 0, got Infinity'],
-    ['pixel tolerance 0', () => tessellateCurve(c, { pixelTolerance: 0, camera: makeCamera({ eye: [0, 0, 5], target: [0, 0, 0], fovYDeg: 60, heightPx: 100 }) }), 'tolerance must be > 0, got 0'],
+    [
+      'pixel tolerance 0',
+      () =>
+        tessellateCurve(c, {
+          pixelTolerance: 0,
+          camera: makeCamera({ eye: [0, 0, 5], target: [0, 0, 0], fovYDeg: 60, heightPx: 100 }),
+        }),
+      'tolerance must be > 0, got 0',
+    ],
     ['no tolerance', () => tessellateCurve(c, {}), /give a tolerance/],
     ['both tolerances', () => tessellateCurve(c, { tolerance: 1, pixelTolerance: 1 }), /not both/],
     ['pixels without camera', () => tessellateCurve(c, { pixelTolerance: 1 }), /needs a camera/],
-    ['maxDepth above the cap', () => tessellateCurve(c, { tolerance: 1, maxDepth: MAX_DEPTH_HARD_CAP + 1 }), /maxDepth must be a whole number from 0 to 30, got 31/],
-    ['minDepth above maxDepth', () => tessellateCurve(c, { tolerance: 1, maxDepth: 3, minDepth: 4 }), /minDepth \(at most maxDepth = 3\)/],
-    ['unknown rule', () => tessellateCurve(c, { tolerance: 1, rules: ['midpiont' as SubdivisionRule] }), /unknown rule "midpiont"; choose from midpoint, quarter/],
+    [
+      'maxDepth above the cap',
+      () => tessellateCurve(c, { tolerance: 1, maxDepth: MAX_DEPTH_HARD_CAP + 1 }),
+      /maxDepth must be a whole number from 0 to 30, got 31/,
+    ],
+    [
+      'minDepth above maxDepth',
+      () => tessellateCurve(c, { tolerance: 1, maxDepth: 3, minDepth: 4 }),
+      /minDepth \(at most maxDepth = 3\)/,
+    ],
+    [
+      'unknown rule',
+      () => tessellateCurve(c, { tolerance: 1, rules: ['midpiont' as SubdivisionRule] }),
+      /unknown rule "midpiont"; choose from midpoint, quarter/,
+    ],
     ['no rules', () => tessellateCurve(c, { tolerance: 1, rules: [] }), /at least one of/],
     ['maxAngleDeg 0', () => tessellateCurve(c, { tolerance: 1, maxAngleDeg: 0 }), /maxAngleDeg must be in \(0, 180\]/],
     ['maxRatio NaN', () => tessellateCurve(c, { tolerance: 1, maxRatio: NaN }), /maxRatio must be a finite number > 0/],
     ['maxSegments 0', () => tessellateCurve(c, { tolerance: 1, maxSegments: 0 }), /maxSegments must be a whole number/],
-    ['hand-built curve with NaN', () => tessellateCurve({ dimension: 2, degree: 1, points: new Float64Array([0, 0, NaN, 1]) }, { tolerance: 1 }), /control point 1 must have finite coordinates/],
-    ['hand-built curve of degree 8', () => tessellateCurve({ dimension: 2, degree: 8, points: new Float64Array(18) }, { tolerance: 1 }), /at most 8 control points \(degree 7\)/],
-    ['hand-built curve with 1 point', () => tessellateCurve({ dimension: 3, degree: 0, points: new Float64Array(3) }, { tolerance: 1 }), /at least 2 control points, got 1/],
+    [
+      'hand-built curve with NaN',
+      () => tessellateCurve({ dimension: 2, degree: 1, points: new Float64Array([0, 0, NaN, 1]) }, { tolerance: 1 }),
+      /control point 1 must have finite coordinates/,
+    ],
+    [
+      'hand-built curve of degree 8',
+      () => tessellateCurve({ dimension: 2, degree: 8, points: new Float64Array(18) }, { tolerance: 1 }),
+      /at most 8 control points \(degree 7\)/,
+    ],
+    [
+      'hand-built curve with 1 point',
+      () => tessellateCurve({ dimension: 3, degree: 0, points: new Float64Array(3) }, { tolerance: 1 }),
+      /at least 2 control points, got 1/,
+    ],
   ])('%s', (_name, run, message) => {
     expect(run).toThrow(TessInputError);
     expect(run).toThrow(message);
@@ -173,13 +212,19 @@ describe('tessellateCurve: the polyline', () => {
 
   it('rules combine with OR: adding rules only adds vertices (property)', () => {
     fc.assert(
-      fc.property(arbitraryCurve(), arbitraryRules, arbitraryRules, arbitraryRelativeTolerance, (curve, a, b, relative) => {
-        const tolerance = relative * Math.max(curveSize(curve), 1e-9);
-        const fewer = tessellateCurve(curve, { tolerance, rules: a, maxDepth: 10 });
-        const more = tessellateCurve(curve, { tolerance, rules: [...new Set([...a, ...b])], maxDepth: 10 });
-        const moreParams = new Set(more.params);
-        expect(Array.from(fewer.params).every((t) => moreParams.has(t))).toBe(true);
-      }),
+      fc.property(
+        arbitraryCurve(),
+        arbitraryRules,
+        arbitraryRules,
+        arbitraryRelativeTolerance,
+        (curve, a, b, relative) => {
+          const tolerance = relative * Math.max(curveSize(curve), 1e-9);
+          const fewer = tessellateCurve(curve, { tolerance, rules: a, maxDepth: 10 });
+          const more = tessellateCurve(curve, { tolerance, rules: [...new Set([...a, ...b])], maxDepth: 10 });
+          const moreParams = new Set(more.params);
+          expect(Array.from(fewer.params).every((t) => moreParams.has(t))).toBe(true);
+        },
+      ),
       { ...FC_PARAMS, numRuns: 100 },
     );
   });
@@ -242,7 +287,17 @@ describe('rule measures (on the parabola P = (0,0), (1,2), (2,0))', () => {
 
   it('midpoint: distance 1 between (1, 1) and (1, 0)', () => {
     const e = firstTest('midpoint');
-    expect(e).toMatchObject({ tParams: [0.5], curvePoints: [[1, 1]], chordPoints: [[1, 0]], distances: [1], value: 1, threshold: 10, unit: 'world', toleranceRadii: [10], fired: false });
+    expect(e).toMatchObject({
+      tParams: [0.5],
+      curvePoints: [[1, 1]],
+      chordPoints: [[1, 0]],
+      distances: [1],
+      value: 1,
+      threshold: 10,
+      unit: 'world',
+      toleranceRadii: [10],
+      fired: false,
+    });
   });
 
   it('quarter: distance 3/4 at t = 1/4 and t = 3/4', () => {
@@ -270,7 +325,7 @@ describe('rule measures (on the parabola P = (0,0), (1,2), (2,0))', () => {
     expect(e.fired).toBe(true); // default maxAngleDeg 10
   });
 
-  it('curvature: kappa = |C\' x C\'\'| / |C\'|^3 = 16 / 8 = 2, bulge kappa L^2 / 8 = 1', () => {
+  it("curvature: kappa = |C' x C''| / |C'|^3 = 16 / 8 = 2, bulge kappa L^2 / 8 = 1", () => {
     const e = firstTest('curvature');
     expect(e.vectors).toEqual([
       [2, 0],
@@ -297,7 +352,11 @@ describe('rule measures (on the parabola P = (0,0), (1,2), (2,0))', () => {
   it('asks every rule when tracing and labels the split with all that fired', () => {
     const { events } = traced(quadratic, { tolerance: 0.8, rules: [...SUBDIVISION_RULES] });
     const firstSplit = events.find((e) => e.kind === 'split');
-    expect(firstSplit).toMatchObject({ spanId: 0, rules: ['midpoint', 'angle', 'curvature', 'ratio', 'bound'], childIds: [1, 2] });
+    expect(firstSplit).toMatchObject({
+      spanId: 0,
+      rules: ['midpoint', 'angle', 'curvature', 'ratio', 'bound'],
+      childIds: [1, 2],
+    });
     const rootTests = events.filter((e): e is CurveTestEvent => e.kind === 'test' && e.spanId === 0);
     expect(rootTests.map((e) => e.rule)).toEqual([...SUBDIVISION_RULES]);
     expect(rootTests.find((e) => e.rule === 'quarter')?.fired).toBe(false);
@@ -314,7 +373,10 @@ describe('pixel-based error', () => {
   const arch3d = makeBezierCurve(3, [-2, -1, 0, -1.5, 2, 0, 1.8, 2.2, 0, 2.5, -1.2, 0]);
 
   it('moving the curve closer adds segments, moving it away removes them', () => {
-    const counts = [-40, -10, 0, 5, 8].map((dz) => tessellateCurve(shifted(arch3d, dz), { pixelTolerance: 0.5, camera, rules: ['midpoint', 'quarter'] }).segments);
+    const counts = [-40, -10, 0, 5, 8].map(
+      (dz) =>
+        tessellateCurve(shifted(arch3d, dz), { pixelTolerance: 0.5, camera, rules: ['midpoint', 'quarter'] }).segments,
+    );
     for (let i = 1; i < counts.length; i++) expect(counts[i]!).toBeGreaterThan(counts[i - 1]!);
   });
 
@@ -356,14 +418,25 @@ describe('pixel-based error', () => {
 describe('the trace', () => {
   it('replaying the emit events gives the same polyline (property)', () => {
     fc.assert(
-      fc.property(arbitraryCurve(), arbitraryRules, arbitraryRelativeTolerance, fc.integer({ min: 0, max: 3 }), (curve, rules, relative, minDepth) => {
-        const { result, events } = traced(curve, { tolerance: relative * Math.max(curveSize(curve), 1e-9), rules, minDepth, maxDepth: 10 });
-        const replay = replayCurveTrace(events);
-        expect(replay.params).toEqual(result.params);
-        expect(replay.points).toEqual(result.points);
-        expect(replay.segments).toBe(result.segments);
-        expect(replay.dimension).toBe(result.dimension);
-      }),
+      fc.property(
+        arbitraryCurve(),
+        arbitraryRules,
+        arbitraryRelativeTolerance,
+        fc.integer({ min: 0, max: 3 }),
+        (curve, rules, relative, minDepth) => {
+          const { result, events } = traced(curve, {
+            tolerance: relative * Math.max(curveSize(curve), 1e-9),
+            rules,
+            minDepth,
+            maxDepth: 10,
+          });
+          const replay = replayCurveTrace(events);
+          expect(replay.params).toEqual(result.params);
+          expect(replay.points).toEqual(result.points);
+          expect(replay.segments).toBe(result.segments);
+          expect(replay.dimension).toBe(result.dimension);
+        },
+      ),
       { ...FC_PARAMS, numRuns: 100 },
     );
   });
@@ -371,7 +444,11 @@ describe('the trace', () => {
   it('forms a binary tree of spans, each visited once and ended by one split or emit (property)', () => {
     fc.assert(
       fc.property(arbitraryCurve(), arbitraryRules, arbitraryRelativeTolerance, (curve, rules, relative) => {
-        const { result, events } = traced(curve, { tolerance: relative * Math.max(curveSize(curve), 1e-9), rules, maxDepth: 10 });
+        const { result, events } = traced(curve, {
+          tolerance: relative * Math.max(curveSize(curve), 1e-9),
+          rules,
+          maxDepth: 10,
+        });
         // Collect broken promises as text (one expect per event would be slow on big traces).
         const broken: string[] = [];
         const check = (ok: boolean, what: string): void => {
@@ -385,7 +462,10 @@ describe('the trace', () => {
           switch (e.kind) {
             case 'visit':
               check(!visits.has(e.id), `span ${e.id} visited twice`);
-              check(e.parentId === null ? e.id === 0 : parentOf.get(e.id) === e.parentId, `span ${e.id} has the wrong parent`);
+              check(
+                e.parentId === null ? e.id === 0 : parentOf.get(e.id) === e.parentId,
+                `span ${e.id} has the wrong parent`,
+              );
               visits.set(e.id, e);
               current = e.id;
               break;
@@ -416,7 +496,10 @@ describe('the trace', () => {
           }
         }
         check(ended.size === visits.size, 'a span was never ended');
-        check([...parentOf.keys()].every((id) => visits.has(id)), 'a child was never visited');
+        check(
+          [...parentOf.keys()].every((id) => visits.has(id)),
+          'a child was never visited',
+        );
         check(visits.size === 2 * result.segments - 1, 'a binary tree with k leaves has 2k - 1 nodes');
         expect(broken).toEqual([]);
       }),
@@ -425,11 +508,24 @@ describe('the trace', () => {
   });
 
   it('curveSpanTree rebuilds the recursion tree: leaves are the segments, in order', () => {
-    const { result, events } = traced(FOOLED_MIDPOINT_CURVE, { tolerance: 0.1, rules: ['midpoint', 'quarter'], maxDepth: 2 });
+    const { result, events } = traced(FOOLED_MIDPOINT_CURVE, {
+      tolerance: 0.1,
+      rules: ['midpoint', 'quarter'],
+      maxDepth: 2,
+    });
     const tree = curveSpanTree(events);
     expect(tree).toHaveLength(2 * result.segments - 1);
     const root = tree[0];
-    expect(root).toMatchObject({ id: 0, parentId: null, depth: 0, t0: 0, t1: 1, outcome: 'split', rules: ['quarter'], childIds: [1, 2] });
+    expect(root).toMatchObject({
+      id: 0,
+      parentId: null,
+      depth: 0,
+      t0: 0,
+      t1: 1,
+      outcome: 'split',
+      rules: ['quarter'],
+      childIds: [1, 2],
+    });
     // walk the leaves left to right: they are the output segments
     const leaves: [number, number][] = [];
     const walk = (id: number): void => {

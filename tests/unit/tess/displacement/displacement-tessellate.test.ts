@@ -14,7 +14,10 @@ import { tessellateAdaptive } from '../../../../src/tess/surfaces/adaptive-tesse
 import type { BezierPatch } from '../../../../src/tess/patches/bezier-patch.ts';
 import { makeCamera } from '../../../../src/tess/core/camera.ts';
 import { displacedPatches } from '../../../../src/tess/displacement/displaced-patch.ts';
-import { type SurfaceDisplacement, withinCellDeviation } from '../../../../src/tess/displacement/displaced-tessellation.ts';
+import {
+  type SurfaceDisplacement,
+  withinCellDeviation,
+} from '../../../../src/tess/displacement/displaced-tessellation.ts';
 import { displaceMesh } from '../../../../src/tess/displacement/displaced-mesh.ts';
 import { measureDisplacedError } from '../../../../src/tess/displacement/displaced-error.ts';
 import { TessInputError } from '../../../../src/tess/core/errors.ts';
@@ -24,7 +27,12 @@ import { findCracks } from '../../../../src/tess/patches/mesh-topology.ts';
 import { heightFieldFromMap } from '../../../../src/tess/displacement/minmax-mipmap.ts';
 import { tessellateMixed } from '../../../../src/tess/surfaces/mixed-tessellate.ts';
 import { flatPatch, getModel } from '../../../../src/tess/patches/models/index.ts';
-import { SPIKE_CENTER_S, SPIKE_CENTER_T, createProceduralField, proceduralHeightMap } from '../../../../src/tess/displacement/procedural-maps.ts';
+import {
+  SPIKE_CENTER_S,
+  SPIKE_CENTER_T,
+  createProceduralField,
+  proceduralHeightMap,
+} from '../../../../src/tess/displacement/procedural-maps.ts';
 import { tessellateUniform } from '../../../../src/tess/surfaces/uniform-tessellate.ts';
 
 /** P(s, t) = (2s − 1, 2t − 1, 0): base error 0 and normal +z, so only the displacement is judged. */
@@ -38,8 +46,17 @@ function maxZ(mesh: Mesh): number {
   return z;
 }
 
-function measured(patches: readonly BezierPatch[], field: HeightField, d: Omit<SurfaceDisplacement, 'field'>, mesh: Mesh, spacing = HALF_TEXEL): number {
-  return measureDisplacedError(displacedPatches(patches, field, d), mesh, { maxParamSpacing: spacing, samplesPerEdge: 2 }).maxError;
+function measured(
+  patches: readonly BezierPatch[],
+  field: HeightField,
+  d: Omit<SurfaceDisplacement, 'field'>,
+  mesh: Mesh,
+  spacing = HALF_TEXEL,
+): number {
+  return measureDisplacedError(displacedPatches(patches, field, d), mesh, {
+    maxParamSpacing: spacing,
+    samplesPerEdge: 2,
+  }).maxError;
 }
 
 describe('displacement rules on the spike map (the lecture’s claim), through tessellateAdaptive', () => {
@@ -54,7 +71,12 @@ describe('displacement rules on the spike map (the lecture’s claim), through t
         ? tessellateAdaptive(flat, { pixelTolerance: 1, camera, displacement })
         : tessellateAdaptive(flat, { tolerance, displacement });
     const triangles = result.mesh.indices.length / 3;
-    return { result, triangles, error: measured(flat, spikeField, { amplitude: A }, result.mesh), top: maxZ(result.mesh) };
+    return {
+      result,
+      triangles,
+      error: measured(flat, spikeField, { amplitude: A }, result.mesh),
+      top: maxZ(result.mesh),
+    };
   };
   const midpoint = run('midpoint');
   const mipmap = run('mipmap');
@@ -88,14 +110,22 @@ describe('displacement rules on the spike map (the lecture’s claim), through t
     const view = makeCamera({ eye: [0.4, -2.5, 2.5], target: [0, 0, 0], fovYDeg: 40, heightPx: 400, up: [0, 0, 1] });
     const displacement: SurfaceDisplacement = { field: spikeField, amplitude: A, rule: 'mipmap' };
     const { mesh } = tessellateAdaptive(flat, { pixelTolerance: 1, camera: view, displacement });
-    const error = measureDisplacedError(displacedPatches(flat, spikeField, { amplitude: A }), mesh, { maxParamSpacing: HALF_TEXEL, samplesPerEdge: 2, camera: view });
+    const error = measureDisplacedError(displacedPatches(flat, spikeField, { amplitude: A }), mesh, {
+      maxParamSpacing: HALF_TEXEL,
+      samplesPerEdge: 2,
+      camera: view,
+    });
     expect(error.maxError).toBeLessThanOrEqual(1);
     expect(maxZ(mesh)).toBeGreaterThan(0.5 * A);
   });
 
   it('the trace carries each mipmap query: level, texel rectangle and bound, and the finest queries sit on the spike', () => {
     const events: AdaptiveEvent[] = [];
-    const replay = tessellateAdaptive(flat, { tolerance, displacement: { field: spikeField, amplitude: A, rule: 'mipmap' }, onEvent: (e) => events.push(e) });
+    const replay = tessellateAdaptive(flat, {
+      tolerance,
+      displacement: { field: spikeField, amplitude: A, rule: 'mipmap' },
+      onEvent: (e) => events.push(e),
+    });
     const queries = events.filter((e): e is MipmapQueryEvent => e.kind === 'mipmap-query');
     expect(queries.length).toBe(replay.report.visits);
     expect(queries[0]!.level).toBeGreaterThan(0);
@@ -115,16 +145,33 @@ describe('displacement rules on the spike map (the lecture’s claim), through t
 
   it('mixed: the mipmap rule keeps its cells within the tolerance; the midpoint rule (the dice alone) misses', () => {
     const d = { amplitude: A } as const;
-    const caught = tessellateMixed(flat, { subpatchSize: 4, dice: 4, tolerance, displacement: { field: spikeField, ...d, rule: 'mipmap' } });
+    const caught = tessellateMixed(flat, {
+      subpatchSize: 4,
+      dice: 4,
+      tolerance,
+      displacement: { field: spikeField, ...d, rule: 'mipmap' },
+    });
     expect(measured(flat, spikeField, d, caught.mesh)).toBeLessThanOrEqual(tolerance);
-    const missed = tessellateMixed(flat, { subpatchSize: 4, dice: 4, tolerance, displacement: { field: spikeField, ...d, rule: 'midpoint' } });
+    const missed = tessellateMixed(flat, {
+      subpatchSize: 4,
+      dice: 4,
+      tolerance,
+      displacement: { field: spikeField, ...d, rule: 'midpoint' },
+    });
     expect(missed.mesh.indices.length / 3).toBe(32);
     expect(measured(flat, spikeField, d, missed.mesh)).toBeGreaterThan(0.5 * A);
-    expect(() => tessellateMixed(flat, { subpatchSize: 4, displacement: { field: spikeField, ...d } })).toThrow(/mipmap displacement rule in mixed mode needs a tolerance/);
+    expect(() => tessellateMixed(flat, { subpatchSize: 4, displacement: { field: spikeField, ...d } })).toThrow(
+      /mipmap displacement rule in mixed mode needs a tolerance/,
+    );
   });
 
   it('mixed subpixel: cells at most one pixel', () => {
-    const sub = tessellateMixed(flat, { camera, subpatchPixels: 20, dice: 4, displacement: { field: spikeField, amplitude: A, rule: 'subpixel' } });
+    const sub = tessellateMixed(flat, {
+      camera,
+      subpatchPixels: 20,
+      dice: 4,
+      displacement: { field: spikeField, amplitude: A, rule: 'subpixel' },
+    });
     expect(sub.mesh.indices.length / 3).toBeGreaterThanOrEqual(2 * 64 * 64);
     expect(maxZ(sub.mesh)).toBeGreaterThan(0.1 * A);
   });
@@ -168,30 +215,45 @@ describe('recomputed normals match the analytic normals of an analytic height fi
     ['mixed', tessellateMixed(flat, { subpatchSize: 0.5, dice: 6, tolerance: 0.002, displacement }).mesh],
   ];
   for (const [mode, mesh] of meshes) {
-    it(`${mode}: every vertex normal is the analytic one, and not the base normal (0, 0, 1) where the map slopes`, { tags: ['slow'] }, () => {
-      let sloped = 0;
-      let worst = 0;
-      for (let v = 0; v < mesh.positions.length / 3; v++) {
-        const s = mesh.params[v * 2]!, t = mesh.params[v * 2 + 1]!;
-        const n = analytic(s, t);
-        worst = Math.max(worst, Math.hypot(mesh.normals[v * 3]! - n[0], mesh.normals[v * 3 + 1]! - n[1], mesh.normals[v * 3 + 2]! - n[2]));
-        if (n[2] < 0.99) sloped++;
-        // The position is D too: z = A·h.
-        expect(mesh.positions[v * 3 + 2]!).toBeCloseTo(A * waves.heightAt(s, t), 5);
-      }
-      expect(worst).toBeLessThan(2e-6);
-      expect(sloped).toBeGreaterThan(10);
-    });
+    it(
+      `${mode}: every vertex normal is the analytic one, and not the base normal (0, 0, 1) where the map slopes`,
+      { tags: ['slow'] },
+      () => {
+        let sloped = 0;
+        let worst = 0;
+        for (let v = 0; v < mesh.positions.length / 3; v++) {
+          const s = mesh.params[v * 2]!,
+            t = mesh.params[v * 2 + 1]!;
+          const n = analytic(s, t);
+          worst = Math.max(
+            worst,
+            Math.hypot(mesh.normals[v * 3]! - n[0], mesh.normals[v * 3 + 1]! - n[1], mesh.normals[v * 3 + 2]! - n[2]),
+          );
+          if (n[2] < 0.99) sloped++;
+          // The position is D too: z = A·h.
+          expect(mesh.positions[v * 3 + 2]!).toBeCloseTo(A * waves.heightAt(s, t), 5);
+        }
+        expect(worst).toBeLessThan(2e-6);
+        expect(sloped).toBeGreaterThan(10);
+      },
+    );
   }
 });
 
 describe('crack-free with displacement on the teapot (procedural bumps)', () => {
   const teapot = getModel('teapot').patches;
-  const displacement: SurfaceDisplacement = { field: createProceduralField('bumps'), amplitude: 0.15, rule: 'midpoint' };
+  const displacement: SurfaceDisplacement = {
+    field: createProceduralField('bumps'),
+    amplitude: 0.15,
+    rule: 'midpoint',
+  };
   const cases: Array<[string, () => Mesh]> = [
     ['uniform', () => tessellateUniform(teapot, 8, 8, { displacement })],
     ['adaptive (midpoint rule)', () => tessellateAdaptive(teapot, { tolerance: 0.02, displacement }).mesh],
-    ['adaptive (mipmap rule)', () => tessellateAdaptive(teapot, { tolerance: 0.05, displacement: { ...displacement, rule: 'mipmap' } }).mesh],
+    [
+      'adaptive (mipmap rule)',
+      () => tessellateAdaptive(teapot, { tolerance: 0.05, displacement: { ...displacement, rule: 'mipmap' } }).mesh,
+    ],
     ['mixed', () => tessellateMixed(teapot, { subpatchSize: 0.6, dice: 4, displacement }).mesh],
   ];
   for (const [mode, make] of cases) {
@@ -206,15 +268,22 @@ describe('crack-free with displacement on the teapot (procedural bumps)', () => 
     });
   }
 
-  it('the mipmap rule keeps its promise on a curved base too: the teapot within the tolerance (border welds included)', { tags: ['slow'] }, () => {
-    const d = { amplitude: 0.15 };
-    const field = createProceduralField('bumps');
-    const { mesh, report } = tessellateAdaptive(teapot, { tolerance: 0.05, displacement: { field, ...d, rule: 'mipmap' } });
-    expect(report.depthCapHits + report.sizeCapHits).toBe(0);
-    const error = measured(teapot, field, d, mesh, 1 / 64);
-    expect(error).toBeLessThanOrEqual(0.05);
-    expect(error).toBeGreaterThan(0.005);
-  });
+  it(
+    'the mipmap rule keeps its promise on a curved base too: the teapot within the tolerance (border welds included)',
+    { tags: ['slow'] },
+    () => {
+      const d = { amplitude: 0.15 };
+      const field = createProceduralField('bumps');
+      const { mesh, report } = tessellateAdaptive(teapot, {
+        tolerance: 0.05,
+        displacement: { field, ...d, rule: 'mipmap' },
+      });
+      expect(report.depthCapHits + report.sizeCapHits).toBe(0);
+      const error = measured(teapot, field, d, mesh, 1 / 64);
+      expect(error).toBeLessThanOrEqual(0.05);
+      expect(error).toBeGreaterThan(0.005);
+    },
+  );
 
   it('without the weld the displaced borders would open (each patch samples the map in its own (s, t))', () => {
     const waves: SurfaceDisplacement = { field: createProceduralField('waves'), amplitude: 0.1 };
@@ -227,10 +296,21 @@ describe('crack-free with displacement on the teapot (procedural bumps)', () => 
 
 describe('displacement option checks', () => {
   it('an unknown rule, a missing field and subpixel without camera or tolerance are refused with the fix', () => {
-    expect(() => tessellateAdaptive(flat, { tolerance: 0.1, displacement: { field: spikeField, amplitude: 1, rule: 'sideways' as 'mipmap' } })).toThrow(/choose one of midpoint, mipmap, subpixel/);
-    expect(() => tessellateUniform(flat, 4, 4, { displacement: { field: undefined as unknown as HeightField, amplitude: 1 } })).toThrow(TessInputError);
-    expect(() => tessellateMixed(flat, { subpatchSize: 1, displacement: { field: spikeField, amplitude: 1, rule: 'subpixel' } })).toThrow(/subpixel rule needs a camera/);
-    expect(() => tessellateUniform(flat, 4, 4, { displacement: { field: spikeField, amplitude: NaN } })).toThrow(/amplitude must be a finite number/);
+    expect(() =>
+      tessellateAdaptive(flat, {
+        tolerance: 0.1,
+        displacement: { field: spikeField, amplitude: 1, rule: 'sideways' as 'mipmap' },
+      }),
+    ).toThrow(/choose one of midpoint, mipmap, subpixel/);
+    expect(() =>
+      tessellateUniform(flat, 4, 4, { displacement: { field: undefined as unknown as HeightField, amplitude: 1 } }),
+    ).toThrow(TessInputError);
+    expect(() =>
+      tessellateMixed(flat, { subpatchSize: 1, displacement: { field: spikeField, amplitude: 1, rule: 'subpixel' } }),
+    ).toThrow(/subpixel rule needs a camera/);
+    expect(() => tessellateUniform(flat, 4, 4, { displacement: { field: spikeField, amplitude: NaN } })).toThrow(
+      /amplitude must be a finite number/,
+    );
   });
 
   it('without displacement every mode gives exactly the mesh it gave before (the fast path)', () => {
@@ -250,15 +330,31 @@ describe('withinCellDeviation (the mipmap rule inside one bilinear cell)', () =>
         (heights, [ci, cj], r) => {
           const field = heightFieldFromMap(createHeightMap(4, 4, Float32Array.from(heights)));
           // A rectangle inside the cell between texel centres ci, ci + 1 (and cj, cj + 1).
-          const ua = ci + r[0]!, ub = ci + r[0]! + (1 - r[0]!) * r[1]!, va = cj + r[2]!, vb = cj + r[2]! + (1 - r[2]!) * r[3]!;
-          const s0 = (ua + 0.5) / 4, s1 = (ub + 0.5) / 4, t0 = (va + 0.5) / 4, t1 = (vb + 0.5) / 4;
+          const ua = ci + r[0]!,
+            ub = ci + r[0]! + (1 - r[0]!) * r[1]!,
+            va = cj + r[2]!,
+            vb = cj + r[2]! + (1 - r[2]!) * r[3]!;
+          const s0 = (ua + 0.5) / 4,
+            s1 = (ub + 0.5) / 4,
+            t0 = (va + 0.5) / 4,
+            t1 = (vb + 0.5) / 4;
           const bound = withinCellDeviation(field.mipmap, s0, s1, t0, t1);
           // Three points of the rectangle and convex weights; p is their weighted (s, t).
-          const q = [[r[4]!, r[5]!], [r[6]!, r[7]!], [r[8]!, r[9]!]].map(([a, b]) => [s0 + (s1 - s0) * a!, t0 + (t1 - t0) * b!] as const);
+          const q = [
+            [r[4]!, r[5]!],
+            [r[6]!, r[7]!],
+            [r[8]!, r[9]!],
+          ].map(([a, b]) => [s0 + (s1 - s0) * a!, t0 + (t1 - t0) * b!] as const);
           const w = [r[1]! + 0.1, r[5]! + 0.1, r[9]! + 0.1];
           const sum = w[0]! + w[1]! + w[2]!;
-          let ps = 0, pt = 0, hi = 0;
-          q.forEach(([s, t], k) => { ps += (w[k]! / sum) * s; pt += (w[k]! / sum) * t; hi += (w[k]! / sum) * field.heightAt(s, t); });
+          let ps = 0,
+            pt = 0,
+            hi = 0;
+          q.forEach(([s, t], k) => {
+            ps += (w[k]! / sum) * s;
+            pt += (w[k]! / sum) * t;
+            hi += (w[k]! / sum) * field.heightAt(s, t);
+          });
           expect(Math.abs(field.heightAt(ps, pt) - hi)).toBeLessThanOrEqual(bound + 1e-6);
         },
       ),
@@ -276,18 +372,36 @@ describe('withinCellDeviation (the mipmap rule inside one bilinear cell)', () =>
 describe('measureDisplacedError per triangle (for colour-by-error)', () => {
   it('fills one largest error per triangle, whose maximum is the report’s', () => {
     const d = { amplitude: 0.2 };
-    const { mesh } = tessellateAdaptive(flat, { tolerance: 0.02, displacement: { field: spikeField, ...d, rule: 'mipmap' } });
+    const { mesh } = tessellateAdaptive(flat, {
+      tolerance: 0.02,
+      displacement: { field: spikeField, ...d, rule: 'mipmap' },
+    });
     const triangleMax = new Float32Array(mesh.indices.length / 3);
-    const report = measureDisplacedError(displacedPatches(flat, spikeField, d), mesh, { samplesPerEdge: 3, triangleMax });
+    const report = measureDisplacedError(displacedPatches(flat, spikeField, d), mesh, {
+      samplesPerEdge: 3,
+      triangleMax,
+    });
     expect(Math.max(...triangleMax)).toBeCloseTo(report.maxError, 6);
-    expect(() => measureDisplacedError(displacedPatches(flat, spikeField, d), mesh, { triangleMax: new Float32Array(1) })).toThrow(/one entry per triangle/);
+    expect(() =>
+      measureDisplacedError(displacedPatches(flat, spikeField, d), mesh, { triangleMax: new Float32Array(1) }),
+    ).toThrow(/one entry per triangle/);
   });
 
   it('mixed ignores displacement.camera and measures sub-pixel cells through its own camera', () => {
     const mixedCamera = makeCamera({ eye: [0, 0, 4], target: [0, 0, 0], fovYDeg: 30, heightPx: 80 });
     const other = makeCamera({ eye: [0, 0, 4], target: [0, 0, 0], fovYDeg: 30, heightPx: 800 });
-    const a = tessellateMixed(flat, { camera: mixedCamera, subpatchPixels: 20, dice: 4, displacement: { field: spikeField, amplitude: 0.2, rule: 'subpixel', camera: other } });
-    const b = tessellateMixed(flat, { camera: mixedCamera, subpatchPixels: 20, dice: 4, displacement: { field: spikeField, amplitude: 0.2, rule: 'subpixel' } });
+    const a = tessellateMixed(flat, {
+      camera: mixedCamera,
+      subpatchPixels: 20,
+      dice: 4,
+      displacement: { field: spikeField, amplitude: 0.2, rule: 'subpixel', camera: other },
+    });
+    const b = tessellateMixed(flat, {
+      camera: mixedCamera,
+      subpatchPixels: 20,
+      dice: 4,
+      displacement: { field: spikeField, amplitude: 0.2, rule: 'subpixel' },
+    });
     expect(a.mesh.indices.length).toBe(b.mesh.indices.length);
   });
 });

@@ -22,7 +22,9 @@ describe('createHeightMap', () => {
     expect(() => createHeightMap(4, MAX_HEIGHT_MAP_SIDE + 1)).toThrow(TessInputError);
     expect(() => createHeightMap(4096, 4096)).toThrow(/more than the 4194304 allowed.*scale the image down/);
     expect(() => createHeightMap(2, 2, new Float32Array(3))).toThrow(/needs 4 values, got 3/);
-    expect(() => createHeightMap(2, 2, Float32Array.from([0, 0, NaN, 0]))).toThrow(/texel \(0, 1\) is NaN; heights must be finite numbers in \[0, 1\]/);
+    expect(() => createHeightMap(2, 2, Float32Array.from([0, 0, NaN, 0]))).toThrow(
+      /texel \(0, 1\) is NaN; heights must be finite numbers in \[0, 1\]/,
+    );
     expect(() => createHeightMap(2, 1, Float32Array.from([0, 1.5]))).toThrow(/texel \(1, 0\) is 1.5/);
     expect(() => createHeightMap(2, 1, Float32Array.from([-0.1, 0]))).toThrow(TessInputError);
     expect(createHeightMap(3, 2).data).toEqual(new Float32Array(6));
@@ -55,13 +57,22 @@ describe('sampleHeight (bilinear, clamp-to-edge, texel centres at (i+½)/w)', ()
 
   it('stays within the min and max of the texels (a convex combination)', () => {
     fc.assert(
-      fc.property(arbMap, fc.double({ min: -0.5, max: 1.5, noNaN: true }), fc.double({ min: -0.5, max: 1.5, noNaN: true }), (map, s, t) => {
-        const h = sampleHeight(map, s, t);
-        let lo = Infinity, hi = -Infinity;
-        for (const v of map.data) { lo = Math.min(lo, v); hi = Math.max(hi, v); }
-        expect(h).toBeGreaterThanOrEqual(lo - 1e-7);
-        expect(h).toBeLessThanOrEqual(hi + 1e-7);
-      }),
+      fc.property(
+        arbMap,
+        fc.double({ min: -0.5, max: 1.5, noNaN: true }),
+        fc.double({ min: -0.5, max: 1.5, noNaN: true }),
+        (map, s, t) => {
+          const h = sampleHeight(map, s, t);
+          let lo = Infinity,
+            hi = -Infinity;
+          for (const v of map.data) {
+            lo = Math.min(lo, v);
+            hi = Math.max(hi, v);
+          }
+          expect(h).toBeGreaterThanOrEqual(lo - 1e-7);
+          expect(h).toBeLessThanOrEqual(hi + 1e-7);
+        },
+      ),
       { seed: SEED, numRuns: 300 },
     );
   });
@@ -71,22 +82,28 @@ describe('sampleHeightAndGradient', () => {
   it('gives the same height as sampleHeight, and a gradient equal to central differences away from texel lines', () => {
     const out = new Float64Array(3);
     fc.assert(
-      fc.property(arbMap, fc.double({ min: 0, max: 1, noNaN: true }), fc.double({ min: 0, max: 1, noNaN: true }), (map, s, t) => {
-        sampleHeightAndGradient(map, s, t, out);
-        expect(out[0]).toBeCloseTo(sampleHeight(map, s, t), 9);
-        // Along s at fixed t the interpolant is linear between texel centres: compare off the kinks
-        // (u integer) and off the clamped band, where the one-sided rule picks a side.
-        const d = 1e-6;
-        const u = s * map.width - 0.5, v = t * map.height - 0.5;
-        const smoothU = Math.abs(u - Math.round(u)) > 1e-4 && u > 0 && u < map.width - 1;
-        const smoothV = Math.abs(v - Math.round(v)) > 1e-4 && v > 0 && v < map.height - 1;
-        const fdS = (sampleHeight(map, s + d, t) - sampleHeight(map, s - d, t)) / (2 * d);
-        const fdT = (sampleHeight(map, s, t + d) - sampleHeight(map, s, t - d)) / (2 * d);
-        if (smoothU) expect(out[1]).toBeCloseTo(fdS, 3);
-        if (smoothV) expect(out[2]).toBeCloseTo(fdT, 3);
-        if (!(u >= 0 && u < map.width - 1)) expect(out[1]).toBe(0);
-        if (!(v >= 0 && v < map.height - 1)) expect(out[2]).toBe(0);
-      }),
+      fc.property(
+        arbMap,
+        fc.double({ min: 0, max: 1, noNaN: true }),
+        fc.double({ min: 0, max: 1, noNaN: true }),
+        (map, s, t) => {
+          sampleHeightAndGradient(map, s, t, out);
+          expect(out[0]).toBeCloseTo(sampleHeight(map, s, t), 9);
+          // Along s at fixed t the interpolant is linear between texel centres: compare off the kinks
+          // (u integer) and off the clamped band, where the one-sided rule picks a side.
+          const d = 1e-6;
+          const u = s * map.width - 0.5,
+            v = t * map.height - 0.5;
+          const smoothU = Math.abs(u - Math.round(u)) > 1e-4 && u > 0 && u < map.width - 1;
+          const smoothV = Math.abs(v - Math.round(v)) > 1e-4 && v > 0 && v < map.height - 1;
+          const fdS = (sampleHeight(map, s + d, t) - sampleHeight(map, s - d, t)) / (2 * d);
+          const fdT = (sampleHeight(map, s, t + d) - sampleHeight(map, s, t - d)) / (2 * d);
+          if (smoothU) expect(out[1]).toBeCloseTo(fdS, 3);
+          if (smoothV) expect(out[2]).toBeCloseTo(fdT, 3);
+          if (!(u >= 0 && u < map.width - 1)) expect(out[1]).toBe(0);
+          if (!(v >= 0 && v < map.height - 1)) expect(out[2]).toBe(0);
+        },
+      ),
       { seed: SEED, numRuns: 400 },
     );
   });
@@ -113,7 +130,7 @@ describe('rasteriseHeights', () => {
   });
 });
 
-describe('heightMapFromRgba (the browser\'s ImageData and the CLI\'s PNGs)', () => {
+describe("heightMapFromRgba (the browser's ImageData and the CLI's PNGs)", () => {
   it('takes luminance × alpha, flips rows so the top row is t = 1, and checks sizes and sample ranges', () => {
     // 2×2, top row first: white, half-transparent white / black, pure green
     const rgba = Uint8ClampedArray.from([255, 255, 255, 255, 255, 255, 255, 128, 0, 0, 0, 255, 0, 255, 0, 255]);

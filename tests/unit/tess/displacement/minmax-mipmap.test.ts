@@ -40,7 +40,8 @@ describe('buildMinMaxMipmap', () => {
           for (let j = 0; j < lv.height; j++) {
             for (let i = 0; i < lv.width; i++) {
               // brute force over [i·2^k, min((i+1)·2^k, w) − 1] of level 0
-              let lo = Infinity, hi = -Infinity;
+              let lo = Infinity,
+                hi = -Infinity;
               for (let y = j << k; y < Math.min((j + 1) << k, map.height); y++) {
                 for (let x = i << k; x < Math.min((i + 1) << k, map.width); x++) {
                   lo = Math.min(lo, texelAt(map, x, y));
@@ -66,7 +67,8 @@ describe('queryHeightRange', () => {
         const mip = buildMinMaxMipmap(map);
         queryHeightRange(mip, r.s0, r.s1, r.t0, r.t1, q);
         const n = 24;
-        let lo = Infinity, hi = -Infinity;
+        let lo = Infinity,
+          hi = -Infinity;
         for (let b = 0; b <= n; b++) {
           for (let a = 0; a <= n; a++) {
             const h = sampleHeight(map, r.s0 + ((r.s1 - r.s0) * a) / n, r.t0 + ((r.t1 - r.t0) * b) / n);
@@ -91,7 +93,8 @@ describe('queryHeightRange', () => {
         if (!q.exact) return;
         // Very dense sampling gets within a Lipschitz step of the exact range: |∇h| ≤ (w + h)·1 per unit.
         const n = 160;
-        let lo = Infinity, hi = -Infinity;
+        let lo = Infinity,
+          hi = -Infinity;
         for (let b = 0; b <= n; b++) {
           for (let a = 0; a <= n; a++) {
             const h = sampleHeight(map, r.s0 + ((r.s1 - r.s0) * a) / n, r.t0 + ((r.t1 - r.t0) * b) / n);
@@ -106,7 +109,11 @@ describe('queryHeightRange', () => {
       { seed: SEED, numRuns: 150 },
     );
     // Shrinking squares around a point: the range width falls with the size (Lipschitz), not stuck at texel range.
-    const map = createHeightMap(8, 8, Float32Array.from({ length: 64 }, (_, k) => (k * 37 % 11) / 10));
+    const map = createHeightMap(
+      8,
+      8,
+      Float32Array.from({ length: 64 }, (_, k) => ((k * 37) % 11) / 10),
+    );
     const mip = buildMinMaxMipmap(map);
     for (let k = 4; k <= 20; k++) {
       const half = 2 ** -k;
@@ -125,7 +132,8 @@ describe('queryHeightRange', () => {
         const mip = buildMinMaxMipmap(map);
         queryHeightRange(mip, r.s0, r.s1, r.t0, r.t1, q);
         const cover = level0TexelsOf(mip, q);
-        let lo = Infinity, hi = -Infinity;
+        let lo = Infinity,
+          hi = -Infinity;
         for (let y = cover.j0; y <= cover.j1; y++) {
           for (let x = cover.i0; x <= cover.i1; x++) {
             lo = Math.min(lo, texelAt(map, x, y));
@@ -154,7 +162,11 @@ describe('queryHeightRange', () => {
   });
 
   it('stays on fine levels for long thin rectangles (the splitter makes them splitting s or t alone)', () => {
-    const map = createHeightMap(256, 256, Float32Array.from({ length: 256 * 256 }, (_, k) => ((k * 7919) % 1000) / 1000));
+    const map = createHeightMap(
+      256,
+      256,
+      Float32Array.from({ length: 256 * 256 }, (_, k) => ((k * 7919) % 1000) / 1000),
+    );
     const q = queryHeightRange(buildMinMaxMipmap(map), 0.1, 0.15, 0.5, 0.5 + 1 / 1024, createHeightRangeQuery());
     // footprint 14 × 2 texels at level 0 exceeds 16; level 1 covers it with 8 × 1 or 8 × 2
     expect(q.level).toBe(1);
@@ -165,7 +177,12 @@ describe('queryHeightRange', () => {
     const map = createHeightMap(4, 4, Float32Array.from([0, 0, 0, 0, 0, 0.2, 0.9, 0, 0, 0.4, 0.1, 0, 0, 0, 0, 0]));
     const q = queryHeightRange(buildMinMaxMipmap(map), 0.45, 0.46, 0.45, 0.46, createHeightRangeQuery());
     // u, v ∈ [1.3, 1.34]: the cell between texel centres 1 and 2 on both axes
-    const corners = [[0.45, 0.45], [0.46, 0.45], [0.45, 0.46], [0.46, 0.46]].map(([s, t]) => sampleHeight(map, s!, t!));
+    const corners = [
+      [0.45, 0.45],
+      [0.46, 0.45],
+      [0.45, 0.46],
+      [0.46, 0.46],
+    ].map(([s, t]) => sampleHeight(map, s!, t!));
     expect(q).toMatchObject({ exact: true, level: 0, i0: 1, i1: 2, j0: 1, j1: 2 });
     expect(q.min).toBe(Math.min(...corners));
     expect(q.max).toBe(Math.max(...corners));
@@ -179,7 +196,8 @@ describe('queryHeightRange', () => {
     const mip = buildMinMaxMipmap(createHeightMap(w, w, data));
     const out = new Float64Array(2);
     // a rectangle of 1/100 texel, a third of a texel from the centre: bilinear height there ≈ 0.67·0.67
-    const s = (37.5 + 0.33) / w, t = (20.5 + 0.33) / w;
+    const s = (37.5 + 0.33) / w,
+      t = (20.5 + 0.33) / w;
     heightRangeOver(mip, s, s + 0.01 / w, t, t + 0.01 / w, out);
     expect(out[1]).toBeCloseTo(0.67 * 0.67, 6);
     expect(out[0]).toBeCloseTo(0.66 * 0.66, 6);
@@ -211,7 +229,7 @@ describe('heightFieldFromMap', () => {
     expect(field.heightAt(0.5, 0.5)).toBeCloseTo(sampleHeight(map, 0.5, 0.5), 12);
     const g = field.heightAndGradientAt(0.4, 0.5, new Float64Array(3));
     expect(g[0]).toBeCloseTo(sampleHeight(map, 0.4, 0.5), 12);
-    expect(g[1]).toBeCloseTo(3 * 0.5 * ((0.5 - 0) + (0.75 - 0.25)), 6);
+    expect(g[1]).toBeCloseTo(3 * 0.5 * (0.5 - 0 + (0.75 - 0.25)), 6);
     expect([...field.heightRangeOver(0, 1, 0, 1, new Float64Array(2))]).toEqual([0, 1]);
   });
 });

@@ -18,14 +18,25 @@ import {
 const SEED = 77;
 const unit = fc.double({ min: 0, max: 1, noNaN: true });
 const arbRect = fc
-  .record({ s: unit, t: unit, ds: fc.oneof(fc.double({ min: 0, max: 0.01, noNaN: true }), unit), dt: fc.oneof(fc.double({ min: 0, max: 0.01, noNaN: true }), unit) })
+  .record({
+    s: unit,
+    t: unit,
+    ds: fc.oneof(fc.double({ min: 0, max: 0.01, noNaN: true }), unit),
+    dt: fc.oneof(fc.double({ min: 0, max: 0.01, noNaN: true }), unit),
+  })
   .map(({ s, t, ds, dt }) => ({ s0: s, s1: Math.min(1, s + ds), t0: t, t1: Math.min(1, t + dt) }));
 
 /** Fields and rectangles aimed at the spike now and then, so its tiny support is actually hit. */
 const arbSpikeRect = fc
-  .record({ a: fc.double({ min: -3, max: 3, noNaN: true }), b: fc.double({ min: -3, max: 3, noNaN: true }), w: fc.double({ min: 0, max: 3, noNaN: true }), h: fc.double({ min: 0, max: 3, noNaN: true }) })
+  .record({
+    a: fc.double({ min: -3, max: 3, noNaN: true }),
+    b: fc.double({ min: -3, max: 3, noNaN: true }),
+    w: fc.double({ min: 0, max: 3, noNaN: true }),
+    h: fc.double({ min: 0, max: 3, noNaN: true }),
+  })
   .map(({ a, b, w, h }) => {
-    const s0 = SPIKE_CENTER_S + a * SPIKE_RADIUS, t0 = SPIKE_CENTER_T + b * SPIKE_RADIUS;
+    const s0 = SPIKE_CENTER_S + a * SPIKE_RADIUS,
+      t0 = SPIKE_CENTER_T + b * SPIKE_RADIUS;
     return { s0, s1: s0 + w * SPIKE_RADIUS, t0, t1: t0 + h * SPIKE_RADIUS };
   });
 
@@ -35,7 +46,9 @@ describe('procedural fields', () => {
       expect(PROCEDURAL_HEIGHT_DESCRIPTIONS[name].length).toBeGreaterThan(5);
       expect(createProceduralField(name).name).toBe(name);
     }
-    expect(() => createProceduralField('bumpz')).toThrow(/unknown procedural height "bumpz"; choose one of spike, spikes, bumps/);
+    expect(() => createProceduralField('bumpz')).toThrow(
+      /unknown procedural height "bumpz"; choose one of spike, spikes, bumps/,
+    );
   });
 
   for (const name of PROCEDURAL_HEIGHT_NAMES) {
@@ -46,7 +59,8 @@ describe('procedural fields', () => {
       fc.assert(
         fc.property(rects, (r) => {
           field.heightRangeOver(r.s0, r.s1, r.t0, r.t1, out);
-          let lo = Infinity, hi = -Infinity;
+          let lo = Infinity,
+            hi = -Infinity;
           const n = 20;
           for (let b = 0; b <= n; b++) {
             for (let a = 0; a <= n; a++) {
@@ -68,14 +82,17 @@ describe('procedural fields', () => {
       const field = createProceduralField(name, { seed: 5 });
       const out = new Float64Array(2);
       fc.assert(
-        fc.property(fc.oneof(fc.tuple(unit, unit), fc.constant([SPIKE_CENTER_S + 1e-4, SPIKE_CENTER_T] as [number, number])), ([s, t]) => {
-          const half = 1e-7;
-          field.heightRangeOver(s - half, s + half, t - half, t + half, out);
-          expect(out[1]! - out[0]!).toBeLessThan(1e-3);
-          const h = field.heightAt(s, t);
-          expect(h).toBeGreaterThanOrEqual(out[0]! - 1e-12);
-          expect(h).toBeLessThanOrEqual(out[1]! + 1e-12);
-        }),
+        fc.property(
+          fc.oneof(fc.tuple(unit, unit), fc.constant([SPIKE_CENTER_S + 1e-4, SPIKE_CENTER_T] as [number, number])),
+          ([s, t]) => {
+            const half = 1e-7;
+            field.heightRangeOver(s - half, s + half, t - half, t + half, out);
+            expect(out[1]! - out[0]!).toBeLessThan(1e-3);
+            const h = field.heightAt(s, t);
+            expect(h).toBeGreaterThanOrEqual(out[0]! - 1e-12);
+            expect(h).toBeLessThanOrEqual(out[1]! + 1e-12);
+          },
+        ),
         { seed: SEED, numRuns: 100 },
       );
     });
@@ -84,16 +101,26 @@ describe('procedural fields', () => {
       const field = createProceduralField(name, { seed: 5 });
       const g = new Float64Array(3);
       const d = name === 'spike' ? 1e-8 : 1e-6;
-      const points = name === 'spike'
-        ? fc.record({ a: fc.double({ min: -1.2, max: 1.2, noNaN: true }), b: fc.double({ min: -1.2, max: 1.2, noNaN: true }) }).map(({ a, b }) => [SPIKE_CENTER_S + a * SPIKE_RADIUS, SPIKE_CENTER_T + b * SPIKE_RADIUS] as const)
-        : fc.tuple(fc.double({ min: 0.01, max: 0.99, noNaN: true }), fc.double({ min: 0.01, max: 0.99, noNaN: true }));
+      const points =
+        name === 'spike'
+          ? fc
+              .record({
+                a: fc.double({ min: -1.2, max: 1.2, noNaN: true }),
+                b: fc.double({ min: -1.2, max: 1.2, noNaN: true }),
+              })
+              .map(({ a, b }) => [SPIKE_CENTER_S + a * SPIKE_RADIUS, SPIKE_CENTER_T + b * SPIKE_RADIUS] as const)
+          : fc.tuple(
+              fc.double({ min: 0.01, max: 0.99, noNaN: true }),
+              fc.double({ min: 0.01, max: 0.99, noNaN: true }),
+            );
       fc.assert(
         fc.property(points, ([s, t]) => {
           field.heightAndGradientAt(s, t, g);
           expect(g[0]).toBeCloseTo(field.heightAt(s, t), 12);
           if (name === 'text') {
             // bilinear: skip points near the kinks at texel centres
-            const u = s * 256 - 0.5, v = t * 256 - 0.5;
+            const u = s * 256 - 0.5,
+              v = t * 256 - 0.5;
             if (Math.abs(u - Math.round(u)) < 1e-3 || Math.abs(v - Math.round(v)) < 1e-3) return;
           }
           const fs = (field.heightAt(s + d, t) - field.heightAt(s - d, t)) / (2 * d);
@@ -123,7 +150,8 @@ describe('the spike: a midpoint test misses it, the min/max mipmap does not (the
   it('is zero at every point of the dyadic grid of spacing 1/64 (all midpoint tests down to depth 5), in field and map', () => {
     const field = createProceduralField('spike');
     const map = proceduralHeightMap('spike', 256);
-    let maxField = 0, maxMap = 0;
+    let maxField = 0,
+      maxMap = 0;
     for (let b = 0; b <= 64; b++) {
       for (let a = 0; a <= 64; a++) {
         maxField = Math.max(maxField, field.heightAt(a / 64, b / 64));
@@ -142,7 +170,8 @@ describe('the spike: a midpoint test misses it, the min/max mipmap does not (the
     const out = new Float64Array(2);
     for (let depth = 0; depth <= 14; depth++) {
       const n = 2 ** depth;
-      const i = Math.floor(SPIKE_CENTER_S * n), j = Math.floor(SPIKE_CENTER_T * n);
+      const i = Math.floor(SPIKE_CENTER_S * n),
+        j = Math.floor(SPIKE_CENTER_T * n);
       heightRangeOver(mip, i / n, (i + 1) / n, j / n, (j + 1) / n, out);
       expect(out[1]).toBe(1);
       field.heightRangeOver(i / n, (i + 1) / n, j / n, (j + 1) / n, out);
@@ -159,7 +188,9 @@ describe('the spike: a midpoint test misses it, the min/max mipmap does not (the
     const field = createProceduralField('spikes');
     const map = proceduralHeightMap('spikes', 256);
     let missed = 0;
-    for (let b = 0; b <= 64; b++) for (let a = 0; a <= 64; a++) missed = Math.max(missed, field.heightAt(a / 64, b / 64), sampleHeight(map, a / 64, b / 64));
+    for (let b = 0; b <= 64; b++)
+      for (let a = 0; a <= 64; a++)
+        missed = Math.max(missed, field.heightAt(a / 64, b / 64), sampleHeight(map, a / 64, b / 64));
     expect(missed).toBe(0);
     const mip = buildMinMaxMipmap(map);
     const out = new Float64Array(2);
@@ -167,7 +198,8 @@ describe('the spike: a midpoint test misses it, the min/max mipmap does not (the
     map.data.forEach((v, k) => {
       if (v === 0) return;
       peaks.push(v);
-      const i = k % 256, j = Math.floor(k / 256);
+      const i = k % 256,
+        j = Math.floor(k / 256);
       expect(sampleHeight(map, (i + 0.5) / 256, (j + 0.5) / 256)).toBe(v);
       expect(field.heightAt((i + 0.5) / 256, (j + 0.5) / 256)).toBeCloseTo(v, 6);
       heightRangeOver(mip, i / 256, (i + 1) / 256, j / 256, (j + 1) / 256, out);
@@ -209,7 +241,9 @@ describe('parseHeightSourceSpec', () => {
     expect(parseHeightSourceSpec('procedural:spike')).toEqual({ kind: 'procedural', name: 'spike', seed: 1 });
     expect(parseHeightSourceSpec('procedural:noise:42')).toEqual({ kind: 'procedural', name: 'noise', seed: 42 });
     expect(parseHeightSourceSpec('maps/hill.png')).toEqual({ kind: 'file', path: 'maps/hill.png' });
-    expect(() => parseHeightSourceSpec('procedural:spiky')).toThrow(/choose one of spike, spikes, bumps, ridges, noise, text, waves/);
+    expect(() => parseHeightSourceSpec('procedural:spiky')).toThrow(
+      /choose one of spike, spikes, bumps, ridges, noise, text, waves/,
+    );
     expect(() => parseHeightSourceSpec('procedural:noise:x')).toThrow(/seed must be a whole number, got "x"/);
     expect(() => parseHeightSourceSpec('procedural:spike:3')).toThrow(/too many parts/);
     expect(() => parseHeightSourceSpec('  ')).toThrow(TessInputError);

@@ -16,7 +16,12 @@ import {
 } from '../../../../src/tess/patches/bezier-patch.ts';
 import { convexHull, hullVolume, isInsideHull } from '../../../../src/tess/core/convex-hull.ts';
 import { TessInputError } from '../../../../src/tess/core/errors.ts';
-import { MODEL_NAMES, TEASET_MODEL_NAMES, collapsedEdgePatch, getModel } from '../../../../src/tess/patches/models/index.ts';
+import {
+  MODEL_NAMES,
+  TEASET_MODEL_NAMES,
+  collapsedEdgePatch,
+  getModel,
+} from '../../../../src/tess/patches/models/index.ts';
 
 // Heavy property and whole-teapot checks; the machine running them may be shared.
 vi.setConfig({ testTimeout: 60_000 });
@@ -51,7 +56,8 @@ describe('evaluatePatch', () => {
   it('interpolates the four corner control points', () => {
     const patch = getModel('teapot').patches[5]!;
     const out = new Float64Array(3);
-    const corner = (i: number, j: number): number[] => Array.from(patch.points.slice((j * 4 + i) * 3, (j * 4 + i) * 3 + 3));
+    const corner = (i: number, j: number): number[] =>
+      Array.from(patch.points.slice((j * 4 + i) * 3, (j * 4 + i) * 3 + 3));
     expect(Array.from(evaluatePatch(patch, 0, 0, out))).toEqual(corner(0, 0));
     expect(Array.from(evaluatePatch(patch, 1, 0, out))).toEqual(corner(3, 0));
     expect(Array.from(evaluatePatch(patch, 0, 1, out))).toEqual(corner(0, 3));
@@ -111,15 +117,20 @@ describe('evaluatePatch', () => {
     const q = new Float64Array(3);
     const h = 1e-6;
     fc.assert(
-      fc.property(arbPatch, fc.double({ min: 0.01, max: 0.99, noNaN: true }), fc.double({ min: 0.01, max: 0.99, noNaN: true }), (patch, s, t) => {
-        evaluatePatchDerivatives(patch, s, t, d);
-        evaluatePatch(patch, s + h, t, p);
-        evaluatePatch(patch, s - h, t, q);
-        for (let c = 0; c < 3; c++) expect(d.ds[c]!).toBeCloseTo((p[c]! - q[c]!) / (2 * h), 3);
-        evaluatePatch(patch, s, t + h, p);
-        evaluatePatch(patch, s, t - h, q);
-        for (let c = 0; c < 3; c++) expect(d.dt[c]!).toBeCloseTo((p[c]! - q[c]!) / (2 * h), 3);
-      }),
+      fc.property(
+        arbPatch,
+        fc.double({ min: 0.01, max: 0.99, noNaN: true }),
+        fc.double({ min: 0.01, max: 0.99, noNaN: true }),
+        (patch, s, t) => {
+          evaluatePatchDerivatives(patch, s, t, d);
+          evaluatePatch(patch, s + h, t, p);
+          evaluatePatch(patch, s - h, t, q);
+          for (let c = 0; c < 3; c++) expect(d.ds[c]!).toBeCloseTo((p[c]! - q[c]!) / (2 * h), 3);
+          evaluatePatch(patch, s, t + h, p);
+          evaluatePatch(patch, s, t - h, q);
+          for (let c = 0; c < 3; c++) expect(d.dt[c]!).toBeCloseTo((p[c]! - q[c]!) / (2 * h), 3);
+        },
+      ),
       { seed: SEED, numRuns: 100 },
     );
   });
@@ -131,7 +142,11 @@ describe('evaluatePatch', () => {
       fc.property(arbPatch, unit, unit, unit, unit, unit, unit, (patch, sa, sb, ta, tb, u, v) => {
         const [s0, s1] = sa <= sb ? [sa, sb] : [sb, sa];
         const [t0, t1] = ta <= tb ? [ta, tb] : [tb, ta];
-        const sub = createPatch(patch.degreeS, patch.degreeT, subPatchControlPoints(patch, s0, s1, t0, t1, new Float64Array(patch.points.length)));
+        const sub = createPatch(
+          patch.degreeS,
+          patch.degreeT,
+          subPatchControlPoints(patch, s0, s1, t0, t1, new Float64Array(patch.points.length)),
+        );
         evaluatePatch(sub, u, v, a);
         evaluatePatch(patch, s0 + (s1 - s0) * u, t0 + (t1 - t0) * v, b);
         expect(dist(a, b)).toBeLessThan(1e-9);
@@ -168,7 +183,11 @@ describe('patchNormal', () => {
   }
 
   it('is finite and unit on every preset, and on random nets', () => {
-    checkUnitNormals(MODEL_NAMES.filter((n) => !(TEASET_MODEL_NAMES as readonly string[]).includes(n)).flatMap((n) => getModel(n).patches));
+    checkUnitNormals(
+      MODEL_NAMES.filter((n) => !(TEASET_MODEL_NAMES as readonly string[]).includes(n)).flatMap(
+        (n) => getModel(n).patches,
+      ),
+    );
     const n = new Float64Array(3);
     fc.assert(
       fc.property(arbPatch, unit, unit, (patch, s, t) => {

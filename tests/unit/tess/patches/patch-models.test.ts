@@ -52,7 +52,9 @@ describe('parseTeaset', () => {
       'line 2: vertex index 99 is outside 1..1',
     );
     expect(errorOf(() => parseTeaset('x\n')).message).toMatch(/^line 1: "x" is not a number/);
-    expect(errorOf(() => parseTeaset('2\n1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1\n')).message).toMatch(/^line 3: file ended, expected 16 vertex indices of patch 1/);
+    expect(errorOf(() => parseTeaset('2\n1,1,1,1,1,1,1,1,1,1,1,1,1,1,1,1\n')).message).toMatch(
+      /^line 3: file ended, expected 16 vertex indices of patch 1/,
+    );
     expect(errorOf(() => parseTeaset('1\n1,2\n')).message).toMatch(/^line 3: file ended/);
   });
 });
@@ -91,7 +93,9 @@ describe('parseBpt', () => {
     lines[16] = '1 2';
     expect(errorOf(() => parseBpt(lines.join('\n'))).message).toBe('line 17: expected 3 numbers x y z, got 2');
     expect(errorOf(() => parseBpt('1\n3\n')).message).toMatch(/^line 2: expected 2 numbers m n/);
-    expect(errorOf(() => parseBpt('1\n0 3\n')).message).toMatch(/^line 2: a patch degree must be a whole number from 1 to 15, got 0/);
+    expect(errorOf(() => parseBpt('1\n0 3\n')).message).toMatch(
+      /^line 2: a patch degree must be a whole number from 1 to 15, got 0/,
+    );
     expect(errorOf(() => parseBpt(bilinear + '5 5 5\n')).message).toMatch(/^line 8: unexpected text/);
   });
 

@@ -20,7 +20,8 @@ function checkNode(bvh: Bvh, mesh: Mesh, node: number, depth: number, seen: Uint
   const inside = (x: number, y: number, z: number): boolean =>
     x >= box[0]! && y >= box[1]! && z >= box[2]! && x <= box[3]! && y <= box[4]! && z <= box[5]!;
   if (bvh.counts[node]! > 0) {
-    const first = bvh.firstOrSecond[node]!, count = bvh.counts[node]!;
+    const first = bvh.firstOrSecond[node]!,
+      count = bvh.counts[node]!;
     for (let k = first; k < first + count; k++) {
       const f = bvh.order[k]!;
       expect(seen[f]).toBe(0);
@@ -33,7 +34,8 @@ function checkNode(bvh: Bvh, mesh: Mesh, node: number, depth: number, seen: Uint
     return count;
   }
   // Depth first: the first child is the next node, the second is stored after the first's subtree.
-  const left = node + 1, right = bvh.firstOrSecond[node]!;
+  const left = node + 1,
+    right = bvh.firstOrSecond[node]!;
   expect(right).toBeGreaterThan(left);
   for (const child of [left, right]) {
     for (let e = 0; e < 3; e++) {
@@ -46,13 +48,41 @@ function checkNode(bvh: Bvh, mesh: Mesh, node: number, depth: number, seen: Uint
 }
 
 /** The nearest hit by testing every triangle in id order (a tie keeps the lowest id). */
-function bruteForce(mesh: Mesh, ray: ReturnType<typeof createRay>): { triangle: number; d: number; u: number; v: number } {
-  const p = mesh.positions, out = new Float64Array(3);
-  let best = Infinity, triangle = -1, u = 0, v = 0;
+function bruteForce(
+  mesh: Mesh,
+  ray: ReturnType<typeof createRay>,
+): { triangle: number; d: number; u: number; v: number } {
+  const p = mesh.positions,
+    out = new Float64Array(3);
+  let best = Infinity,
+    triangle = -1,
+    u = 0,
+    v = 0;
   for (let f = 0; f < mesh.indices.length / 3; f++) {
-    const a = mesh.indices[f * 3]! * 3, b = mesh.indices[f * 3 + 1]! * 3, c = mesh.indices[f * 3 + 2]! * 3;
-    if (rayTriangle(ray, p[a]!, p[a + 1]!, p[a + 2]!, p[b]!, p[b + 1]!, p[b + 2]!, p[c]!, p[c + 1]!, p[c + 2]!, 0, best, out)) {
-      best = out[0]!; triangle = f; u = out[1]!; v = out[2]!;
+    const a = mesh.indices[f * 3]! * 3,
+      b = mesh.indices[f * 3 + 1]! * 3,
+      c = mesh.indices[f * 3 + 2]! * 3;
+    if (
+      rayTriangle(
+        ray,
+        p[a]!,
+        p[a + 1]!,
+        p[a + 2]!,
+        p[b]!,
+        p[b + 1]!,
+        p[b + 2]!,
+        p[c]!,
+        p[c + 1]!,
+        p[c + 2]!,
+        0,
+        best,
+        out,
+      )
+    ) {
+      best = out[0]!;
+      triangle = f;
+      u = out[1]!;
+      v = out[2]!;
     }
   }
   return { triangle, d: best, u, v };
@@ -83,7 +113,13 @@ describe('the BVH build', () => {
     // Twelve copies of one triangle: every centre is the same, so no plane separates them.
     const positions = new Float32Array([0, 0, 0, 1, 0, 0, 0, 1, 0]);
     const indices = new Uint32Array(36).map((_, k) => k % 3);
-    const mesh: Mesh = { positions, normals: new Float32Array(9), params: new Float32Array(6), patchIds: new Uint32Array(3), indices };
+    const mesh: Mesh = {
+      positions,
+      normals: new Float32Array(9),
+      params: new Float32Array(6),
+      patchIds: new Uint32Array(3),
+      indices,
+    };
     const bvh = buildBvh(mesh);
     expect(bvh.nodeCount).toBe(1);
     expect(bvh.counts[0]).toBe(12);
@@ -95,7 +131,8 @@ describe('pre-tessellation hits depend on the mesh alone', () => {
   it('every ray of a 48 × 36 image finds, bit for bit, the hit of testing all triangles', () => {
     const tracer = new PretessellatedTracer(teapot, { kind: 'adaptive', tolerance: 0.02 });
     const camera = makeCamera({ ...TEAPOT_RAY_VIEW, heightPx: 36 });
-    const ray = createRay(), hit = createRayHit();
+    const ray = createRay(),
+      hit = createRayHit();
     let hits = 0;
     for (let k = 0; k < 48 * 36; k++) {
       cameraRay(camera, 48, 36, k % 48, Math.floor(k / 48), ray);
@@ -120,19 +157,24 @@ describe('pre-tessellation hits depend on the mesh alone', () => {
       return out;
     };
     const doubled: Mesh = {
-      positions: twice(single.positions), normals: twice(single.normals), params: twice(single.params),
+      positions: twice(single.positions),
+      normals: twice(single.normals),
+      params: twice(single.params),
       // The copy's vertices are patch 1, so the answer names which copy was hit.
       patchIds: Uint32Array.from({ length: vertexCount * 2 }, (_, k) => (k < vertexCount ? 0 : 1)),
       indices: Uint32Array.from(twice(single.indices, vertexCount)),
     };
     const tracer = new PretessellatedTracer([teapot[0]!], { kind: 'uniform', segments: 6 });
     Object.assign(tracer, { mesh: doubled, bvh: buildBvh(doubled) });
-    const ray = createRay(), hit = createRayHit();
+    const ray = createRay(),
+      hit = createRayHit();
     let ties = 0;
     const p = single.positions;
     for (let f = 0; f < single.indices.length / 3; f++) {
       // A ray from a fixed eye to the centre of each triangle of the original.
-      const centre = [0, 1, 2].map((axis) => [0, 1, 2].reduce((sum, c) => sum + p[single.indices[f * 3 + c]! * 3 + axis]!, 0) / 3);
+      const centre = [0, 1, 2].map(
+        (axis) => [0, 1, 2].reduce((sum, c) => sum + p[single.indices[f * 3 + c]! * 3 + axis]!, 0) / 3,
+      );
       const eye = [4, -5, 6];
       const d = centre.map((x, axis) => x - eye[axis]!);
       const len = Math.hypot(d[0]!, d[1]!, d[2]!);
@@ -141,6 +183,6 @@ describe('pre-tessellation hits depend on the mesh alone', () => {
       ties++;
       expect(hit.patch).toBe(0);
     }
-    expect(ties).toBeGreaterThan(0.9 * single.indices.length / 3);
+    expect(ties).toBeGreaterThan((0.9 * single.indices.length) / 3);
   });
 });

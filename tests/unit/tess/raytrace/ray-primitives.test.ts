@@ -6,7 +6,8 @@ import { cameraRay, createRay, rayBoxEntry, rayTriangle, setRay } from '../../..
 
 const SEED = 2026;
 /** Evenly spread values (fc.double leans towards extremes and tiny numbers). */
-const spread = (min: number, max: number): fc.Arbitrary<number> => fc.integer({ min: Math.round(min * 1000), max: Math.round(max * 1000) }).map((k) => k / 1000);
+const spread = (min: number, max: number): fc.Arbitrary<number> =>
+  fc.integer({ min: Math.round(min * 1000), max: Math.round(max * 1000) }).map((k) => k / 1000);
 const out = new Float64Array(3);
 const unitBox = new Float64Array([0, 0, 0, 1, 1, 1]);
 
@@ -40,7 +41,9 @@ describe('ray–box slab test', () => {
         fc.tuple(spread(-5, 5), spread(-5, 5), spread(-5, 5)),
         fc.tuple(spread(0, 1), spread(0, 1), spread(0, 1)),
         ([ox, oy, oz], [px, py, pz]) => {
-          const dx = px - ox, dy = py - oy, dz = pz - oz;
+          const dx = px - ox,
+            dy = py - oy,
+            dz = pz - oz;
           fc.pre(Math.hypot(dx, dy, dz) > 1e-6);
           const entry = rayBoxEntry(setRay(createRay(), ox, oy, oz, dx, dy, dz), unitBox, 0, 0, Infinity);
           // The point is reached at d = 1.
@@ -53,14 +56,10 @@ describe('ray–box slab test', () => {
 
   it('property: a ray whose line stays beyond a face plane misses', () => {
     fc.assert(
-      fc.property(
-        spread(1.001, 5),
-        fc.tuple(spread(-1, 1), spread(-1, 1)),
-        (x, [dy, dz]) => {
-          // x > 1 and no motion in x: the ray never enters the x slab.
-          expect(rayBoxEntry(setRay(createRay(), x, 0.5, 0.5, 0, dy, dz), unitBox, 0, 0, Infinity)).toBe(Infinity);
-        },
-      ),
+      fc.property(spread(1.001, 5), fc.tuple(spread(-1, 1), spread(-1, 1)), (x, [dy, dz]) => {
+        // x > 1 and no motion in x: the ray never enters the x slab.
+        expect(rayBoxEntry(setRay(createRay(), x, 0.5, 0.5, 0, dy, dz), unitBox, 0, 0, Infinity)).toBe(Infinity);
+      }),
       { seed: SEED, numRuns: 200 },
     );
   });
@@ -92,23 +91,40 @@ describe('ray–triangle (Möller–Trumbore)', () => {
     const coord = spread(-3, 3);
     const point = fc.tuple(coord, coord, coord);
     fc.assert(
-      fc.property(point, point, point, point, spread(0.01, 0.98), spread(0.01, 0.98),
-        (a, b, c, o, u0, v0) => {
-          const u = u0, v = v0 * (1 - u0);
-          const target = [0, 1, 2].map((k) => a[k]! + u * (b[k]! - a[k]!) + v * (c[k]! - a[k]!));
-          const e1 = [0, 1, 2].map((k) => b[k]! - a[k]!), e2 = [0, 1, 2].map((k) => c[k]! - a[k]!);
-          const n = [e1[1]! * e2[2]! - e1[2]! * e2[1]!, e1[2]! * e2[0]! - e1[0]! * e2[2]!, e1[0]! * e2[1]! - e1[1]! * e2[0]!];
-          const dir = [0, 1, 2].map((k) => target[k]! - o[k]!);
-          const area = Math.hypot(n[0]!, n[1]!, n[2]!);
-          const len = Math.hypot(dir[0]!, dir[1]!, dir[2]!);
-          // Well-posed cases only: a real triangle, not seen edge-on.
-          fc.pre(area > 1e-2 && len > 1e-2 && Math.abs(n[0]! * dir[0]! + n[1]! * dir[1]! + n[2]! * dir[2]!) > 0.05 * area * len);
-          const ok = rayTriangle(setRay(createRay(), o[0], o[1], o[2], dir[0]!, dir[1]!, dir[2]!), ...a, ...b, ...c, 0, Infinity, out);
-          expect(ok).toBe(true);
-          expect(out[0]).toBeCloseTo(1, 6);
-          expect(out[1]).toBeCloseTo(u, 6);
-          expect(out[2]).toBeCloseTo(v, 6);
-        }),
+      fc.property(point, point, point, point, spread(0.01, 0.98), spread(0.01, 0.98), (a, b, c, o, u0, v0) => {
+        const u = u0,
+          v = v0 * (1 - u0);
+        const target = [0, 1, 2].map((k) => a[k]! + u * (b[k]! - a[k]!) + v * (c[k]! - a[k]!));
+        const e1 = [0, 1, 2].map((k) => b[k]! - a[k]!),
+          e2 = [0, 1, 2].map((k) => c[k]! - a[k]!);
+        const n = [
+          e1[1]! * e2[2]! - e1[2]! * e2[1]!,
+          e1[2]! * e2[0]! - e1[0]! * e2[2]!,
+          e1[0]! * e2[1]! - e1[1]! * e2[0]!,
+        ];
+        const dir = [0, 1, 2].map((k) => target[k]! - o[k]!);
+        const area = Math.hypot(n[0]!, n[1]!, n[2]!);
+        const len = Math.hypot(dir[0]!, dir[1]!, dir[2]!);
+        // Well-posed cases only: a real triangle, not seen edge-on.
+        fc.pre(
+          area > 1e-2 &&
+            len > 1e-2 &&
+            Math.abs(n[0]! * dir[0]! + n[1]! * dir[1]! + n[2]! * dir[2]!) > 0.05 * area * len,
+        );
+        const ok = rayTriangle(
+          setRay(createRay(), o[0], o[1], o[2], dir[0]!, dir[1]!, dir[2]!),
+          ...a,
+          ...b,
+          ...c,
+          0,
+          Infinity,
+          out,
+        );
+        expect(ok).toBe(true);
+        expect(out[0]).toBeCloseTo(1, 6);
+        expect(out[1]).toBeCloseTo(u, 6);
+        expect(out[2]).toBeCloseTo(v, 6);
+      }),
       { seed: SEED, numRuns: 500 },
     );
   });

@@ -10,8 +10,15 @@ import { makeCamera } from '../../../../src/tess/core/camera.ts';
 import { TessInputError } from '../../../../src/tess/core/errors.ts';
 import { bumpPatch, getModel } from '../../../../src/tess/patches/models/index.ts';
 import {
-  type PixelHits, type RayStrategy, type RayTracer,
-  cameraRay, createPixelHits, createRay, createRayHit, setRay, traceImageRows,
+  type PixelHits,
+  type RayStrategy,
+  type RayTracer,
+  cameraRay,
+  createPixelHits,
+  createRay,
+  createRayHit,
+  setRay,
+  traceImageRows,
 } from '../../../../src/tess/raytrace/ray.ts';
 import { DirectTracer, createNewtonResult, newtonOnPatch } from '../../../../src/tess/raytrace/ray-direct.ts';
 import { LazyTracer } from '../../../../src/tess/raytrace/ray-lazy.ts';
@@ -22,7 +29,8 @@ vi.setConfig({ testTimeout: 120_000 });
 
 const teapot = getModel('teapot').patches;
 const TOLERANCE = 0.01;
-const W = 64, H = 48;
+const W = 64,
+  H = 48;
 const camera = makeCamera({ ...TEAPOT_RAY_VIEW, heightPx: H });
 
 function trace(tracer: RayTracer, width = W, height = H): PixelHits {
@@ -46,10 +54,17 @@ function traced(strategy: RayStrategy): PixelHits {
 
 /** A pixel at a silhouette: a 4-neighbour differs in hit or miss, or jumps in depth (one part in front of another). */
 function atSilhouette(image: PixelHits, k: number): boolean {
-  const x = k % image.width, y = Math.floor(k / image.width);
+  const x = k % image.width,
+    y = Math.floor(k / image.width);
   const here = image.distance[k]!;
-  for (const [dx, dy] of [[1, 0], [-1, 0], [0, 1], [0, -1]] as const) {
-    const nx = x + dx, ny = y + dy;
+  for (const [dx, dy] of [
+    [1, 0],
+    [-1, 0],
+    [0, 1],
+    [0, -1],
+  ] as const) {
+    const nx = x + dx,
+      ny = y + dy;
     if (nx < 0 || ny < 0 || nx >= image.width || ny >= image.height) continue;
     const there = image.distance[ny * image.width + nx]!;
     if ((here === Infinity) !== (there === Infinity)) return true;
@@ -61,10 +76,14 @@ function atSilhouette(image: PixelHits, k: number): boolean {
 describe('the three strategies agree on the teapot', () => {
   for (const strategy of ['pretessellate', 'lazy'] as const) {
     it(`${strategy} and direct hit the same pixels, except a bounded few at silhouettes`, () => {
-      const a = traced(strategy), d = traced('direct');
-      let hits = 0, disagree = 0, inside = 0;
+      const a = traced(strategy),
+        d = traced('direct');
+      let hits = 0,
+        disagree = 0,
+        inside = 0;
       for (let k = 0; k < W * H; k++) {
-        const hitA = a.distance[k]! !== Infinity, hitD = d.distance[k]! !== Infinity;
+        const hitA = a.distance[k]! !== Infinity,
+          hitD = d.distance[k]! !== Infinity;
         if (hitD) hits++;
         // A different hit/miss, or a hit on another part (the ray slipped past an edge or through a crack).
         const differs = hitA !== hitD || (hitA && Math.abs(a.distance[k]! - d.distance[k]!) > 0.3);
@@ -80,14 +99,20 @@ describe('the three strategies agree on the teapot', () => {
 
     it(`${strategy}: every hit point is within the tolerance of the surface point at its own (s, t)`, () => {
       const image = traced(strategy);
-      const ray = createRay(), x = new Float64Array(3);
-      let checked = 0, worst = 0;
+      const ray = createRay(),
+        x = new Float64Array(3);
+      let checked = 0,
+        worst = 0;
       for (let k = 0; k < W * H; k++) {
         if (image.distance[k] === Infinity) continue;
         cameraRay(camera, W, H, k % W, Math.floor(k / W), ray);
         evaluatePatch(teapot[image.patch[k]!]!, image.s[k]!, image.t[k]!, x);
         const d = image.distance[k]!;
-        const gap = Math.hypot(x[0]! - (ray.ox + d * ray.dx), x[1]! - (ray.oy + d * ray.dy), x[2]! - (ray.oz + d * ray.dz));
+        const gap = Math.hypot(
+          x[0]! - (ray.ox + d * ray.dx),
+          x[1]! - (ray.oy + d * ray.dy),
+          x[2]! - (ray.oz + d * ray.dz),
+        );
         worst = Math.max(worst, gap);
         checked++;
       }
@@ -97,7 +122,8 @@ describe('the three strategies agree on the teapot', () => {
     });
 
     it(`${strategy}: away from silhouettes the hit lies within the tolerance of the direct hit, measured along the normal`, () => {
-      const a = traced(strategy), d = traced('direct');
+      const a = traced(strategy),
+        d = traced('direct');
       let worst = 0;
       const ray = createRay();
       for (let k = 0; k < W * H; k++) {
@@ -115,8 +141,12 @@ describe('the three strategies agree on the teapot', () => {
 describe('direct intersection', () => {
   it('Newton lands on the surface: |x(s, t) − ray point| < 1e-9 for every hit it answers; the triangle answers a bounded few', () => {
     const direct = new DirectTracer(teapot, { tolerance: TOLERANCE });
-    const ray = createRay(), hit = createRayHit(), x = new Float64Array(3);
-    let hits = 0, worst = 0, fromTriangle = 0;
+    const ray = createRay(),
+      hit = createRayHit(),
+      x = new Float64Array(3);
+    let hits = 0,
+      worst = 0,
+      fromTriangle = 0;
     for (let py = 0; py < H; py++) {
       for (let px = 0; px < W; px++) {
         cameraRay(camera, W, H, px, py, ray);
@@ -127,7 +157,14 @@ describe('direct intersection', () => {
           continue;
         }
         evaluatePatch(teapot[hit.patch]!, hit.s, hit.t, x);
-        worst = Math.max(worst, Math.hypot(x[0]! - (ray.ox + hit.distance * ray.dx), x[1]! - (ray.oy + hit.distance * ray.dy), x[2]! - (ray.oz + hit.distance * ray.dz)));
+        worst = Math.max(
+          worst,
+          Math.hypot(
+            x[0]! - (ray.ox + hit.distance * ray.dx),
+            x[1]! - (ray.oy + hit.distance * ray.dy),
+            x[2]! - (ray.oz + hit.distance * ray.dz),
+          ),
+        );
       }
     }
     expect(hits).toBeGreaterThan(600);
@@ -166,7 +203,9 @@ describe('lazy evaluation', () => {
     const budget = 1500;
     const free = new LazyTracer(teapot, { tolerance: TOLERANCE });
     const bounded = new LazyTracer(teapot, { tolerance: TOLERANCE, nodeBudget: budget });
-    const ray = createRay(), a = createRayHit(), b = createRayHit();
+    const ray = createRay(),
+      a = createRayHit(),
+      b = createRayHit();
     let peak = 0;
     // Twice over the image: the second pass has to rebuild what the first evicted.
     for (let pass = 0; pass < 2; pass++) {
@@ -194,7 +233,8 @@ describe('lazy evaluation', () => {
     trace(lazy, 16, 12);
     const { rects, count } = lazy.frontier();
     const area = new Float64Array(teapot.length);
-    for (let k = 0; k < count; k++) area[rects[k * 6]!]! += (rects[k * 6 + 2]! - rects[k * 6 + 1]!) * (rects[k * 6 + 4]! - rects[k * 6 + 3]!);
+    for (let k = 0; k < count; k++)
+      area[rects[k * 6]!]! += (rects[k * 6 + 2]! - rects[k * 6 + 1]!) * (rects[k * 6 + 4]! - rects[k * 6 + 3]!);
     for (const a of area) expect(a).toBeCloseTo(1, 6);
   });
 });
@@ -202,7 +242,11 @@ describe('lazy evaluation', () => {
 describe('nearest patch first', () => {
   // A bump, and the same bump 5 units further down the ray: the far one is hidden behind the near one.
   const near = bumpPatch();
-  const far = createPatch(3, 3, near.points.map((v, k) => (k % 3 === 2 ? v - 5 : v)));
+  const far = createPatch(
+    3,
+    3,
+    near.points.map((v, k) => (k % 3 === 2 ? v - 5 : v)),
+  );
   const down = (): ReturnType<typeof createRay> => setRay(createRay(), 0.1, 0.05, 10, 0, 0, -1);
 
   it('lazy never splits a patch whose box is entered only behind a nearer hit', () => {
@@ -219,7 +263,8 @@ describe('nearest patch first', () => {
     const alone = new DirectTracer([near], { tolerance: 0.001 });
     // The far patch first: a loop in list order would subdivide it first.
     const both = new DirectTracer([far, near], { tolerance: 0.001 });
-    const a = createRayHit(), b = createRayHit();
+    const a = createRayHit(),
+      b = createRayHit();
     alone.intersect(down(), a);
     both.intersect(down(), b);
     expect(b.distance).toBe(a.distance);
@@ -238,7 +283,10 @@ describe('caps and bad input are reported', () => {
   });
 
   it('a tolerance nothing can reach stops at the depth cap, counted, in lazy and direct', () => {
-    for (const tracer of [new LazyTracer(teapot, { tolerance: 1e-300 }), new DirectTracer(teapot, { tolerance: 1e-300 })]) {
+    for (const tracer of [
+      new LazyTracer(teapot, { tolerance: 1e-300 }),
+      new DirectTracer(teapot, { tolerance: 1e-300 }),
+    ]) {
       tracer.intersect(ray, createRayHit());
       expect(tracer.counters.depthCapHits).toBeGreaterThan(0);
     }
@@ -246,10 +294,16 @@ describe('caps and bad input are reported', () => {
 
   it('bad options throw a message that states the rule', () => {
     expect(() => createRayTracer('lazy', teapot, { tolerance: 0 })).toThrow(TessInputError);
-    expect(() => createRayTracer('lazy', teapot, { tolerance: 0 })).toThrow(/tolerance must be a finite number > 0, got 0/);
-    expect(() => createRayTracer('lazy', teapot, { tolerance: 0.01, nodeBudget: 3 })).toThrow(/node budget must be a whole number from 64/);
+    expect(() => createRayTracer('lazy', teapot, { tolerance: 0 })).toThrow(
+      /tolerance must be a finite number > 0, got 0/,
+    );
+    expect(() => createRayTracer('lazy', teapot, { tolerance: 0.01, nodeBudget: 3 })).toThrow(
+      /node budget must be a whole number from 64/,
+    );
     expect(() => createRayTracer('pretessellate', teapot, { tolerance: 0.01, uniformSegments: 0 })).toThrow(/segments/);
-    expect(() => createRayTracer('sideways' as RayStrategy, teapot, { tolerance: 0.01 })).toThrow(/one of pretessellate, lazy, direct/);
+    expect(() => createRayTracer('sideways' as RayStrategy, teapot, { tolerance: 0.01 })).toThrow(
+      /one of pretessellate, lazy, direct/,
+    );
     expect(() => createPixelHits(0, 10)).toThrow(/image size/);
   });
 });

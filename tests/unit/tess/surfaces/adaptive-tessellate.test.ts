@@ -4,10 +4,20 @@ import * as fc from 'fast-check';
 import type { AdaptiveEvent, DecisionEvent, VisitEvent } from '../../../../src/tess/surfaces/adaptive-events.ts';
 import { tessellateAdaptive } from '../../../../src/tess/surfaces/adaptive-tessellate.ts';
 import { certifiedDeviationBound } from '../../../../src/tess/patches/deviation-bound.ts';
-import { type BezierPatch, createPatch, evaluatePatch, subPatchControlPoints } from '../../../../src/tess/patches/bezier-patch.ts';
+import {
+  type BezierPatch,
+  createPatch,
+  evaluatePatch,
+  subPatchControlPoints,
+} from '../../../../src/tess/patches/bezier-patch.ts';
 import { makeCamera } from '../../../../src/tess/core/camera.ts';
 import { TessInputError } from '../../../../src/tess/core/errors.ts';
-import { FOUR_OUTCOMES_TOLERANCE, fourOutcomesPatch, getModel, saddlePatch } from '../../../../src/tess/patches/models/index.ts';
+import {
+  FOUR_OUTCOMES_TOLERANCE,
+  fourOutcomesPatch,
+  getModel,
+  saddlePatch,
+} from '../../../../src/tess/patches/models/index.ts';
 import { measureSurfaceError } from '../../../../src/tess/surfaces/surface-error.ts';
 import { countCracks } from '../../support/crack-check.ts';
 import { arbBicubic, curvedSheet } from '../../support/surface-fixtures.ts';
@@ -18,7 +28,10 @@ vi.setConfig({ testTimeout: 60_000 });
 const SEED = 4242;
 const teapot = getModel('teapot').patches;
 
-function collect(patches: Parameters<typeof tessellateAdaptive>[0], options: Parameters<typeof tessellateAdaptive>[1]): AdaptiveEvent[] {
+function collect(
+  patches: Parameters<typeof tessellateAdaptive>[0],
+  options: Parameters<typeof tessellateAdaptive>[1],
+): AdaptiveEvent[] {
   const events: AdaptiveEvent[] = [];
   tessellateAdaptive(patches, { ...options, onEvent: (e) => events.push(e) });
   return events;
@@ -42,7 +55,8 @@ describe('adaptive splitting decisions (the lecture table)', () => {
       const f = failed.get(e.id) ?? new Set();
       const s = f.has('s-edge-bottom') || f.has('s-edge-top');
       const t = f.has('t-edge-left') || f.has('t-edge-right');
-      const expected = s && t ? 'split-both' : s ? 'split-s' : t ? 'split-t' : f.has('centre') ? 'split-both' : 'accept';
+      const expected =
+        s && t ? 'split-both' : s ? 'split-s' : t ? 'split-t' : f.has('centre') ? 'split-both' : 'accept';
       expect(e.decision).toBe(expected);
     }
     // The loop must have judged something: the four-outcomes preset makes a tree of decisions.
@@ -53,7 +67,11 @@ describe('adaptive splitting decisions (the lecture table)', () => {
     const events = collect([saddlePatch()], { tolerance: 0.1 });
     const rootTests = events.filter((e) => e.kind === 'test' && e.id === 0);
     expect(rootTests.map((e) => (e.kind === 'test' ? `${e.which}:${e.pass}` : ''))).toEqual([
-      's-edge-bottom:true', 's-edge-top:true', 't-edge-left:true', 't-edge-right:true', 'centre:false',
+      's-edge-bottom:true',
+      's-edge-top:true',
+      't-edge-left:true',
+      't-edge-right:true',
+      'centre:false',
     ]);
     const rootDecision = events.find((e) => e.kind === 'decision' && e.id === 0);
     expect(rootDecision).toMatchObject({ decision: 'split-both', centreFailed: true, sFailed: false, tFailed: false });
@@ -69,7 +87,11 @@ describe('adaptive splitting decisions (the lecture table)', () => {
       tests++;
       evaluatePatch(patch, e.s, e.t, p);
       expect(Math.hypot(p[0]! - e.surface[0], p[1]! - e.surface[1], p[2]! - e.surface[2])).toBeLessThan(1e-12);
-      const d = Math.hypot(e.surface[0] - e.approximation[0], e.surface[1] - e.approximation[1], e.surface[2] - e.approximation[2]);
+      const d = Math.hypot(
+        e.surface[0] - e.approximation[0],
+        e.surface[1] - e.approximation[1],
+        e.surface[2] - e.approximation[2],
+      );
       expect(e.distance).toBeCloseTo(d, 12);
       expect(e.pass).toBe(e.distance <= e.tolerance);
     }
@@ -93,13 +115,17 @@ describe('adaptive splitting decisions (the lecture table)', () => {
       }
     }
     const leaves: string[] = [];
-    for (let k = 0; k < result.leaves.count; k++) leaves.push(Array.from(result.leaves.data.slice(k * 5, k * 5 + 5)).join(','));
+    for (let k = 0; k < result.leaves.count; k++)
+      leaves.push(Array.from(result.leaves.data.slice(k * 5, k * 5 + 5)).join(','));
     expect(accepted).toEqual(leaves);
     expect(visits.size).toBe(result.report.visits);
   });
 
   it('each event kind literal appears exactly once in the algorithm source, on an emitting line', () => {
-    const source = readFileSync(new URL('../../../../src/tess/surfaces/adaptive-tessellate.ts', import.meta.url), 'utf8');
+    const source = readFileSync(
+      new URL('../../../../src/tess/surfaces/adaptive-tessellate.ts', import.meta.url),
+      'utf8',
+    );
     for (const kind of ['visit', 'test', 'decision', 'depth-cap', 'size-cap']) {
       const lines = source.split('\n').filter((l) => l.includes(`kind: '${kind}'`));
       expect(lines.length, kind).toBe(1);
@@ -121,11 +147,15 @@ describe('certified bound', () => {
 
   it('certifiedDeviationBound covers smooth sub-patches of the teapot and mixed degrees, where the second-difference form is the tighter', () => {
     const net = new Float64Array(16 * 16 * 3);
-    const rect = fc.tuple(fc.double({ min: 0, max: 0.9, noNaN: true }), fc.double({ min: 0.02, max: 0.5, noNaN: true }));
+    const rect = fc.tuple(
+      fc.double({ min: 0, max: 0.9, noNaN: true }),
+      fc.double({ min: 0.02, max: 0.5, noNaN: true }),
+    );
     let tighter = 0;
     fc.assert(
       fc.property(fc.integer({ min: 0, max: teapot.length - 1 }), rect, rect, (index, [s0, ds], [t0, dt]) => {
-        const s1 = Math.min(1, s0 + ds), t1 = Math.min(1, t0 + dt);
+        const s1 = Math.min(1, s0 + ds),
+          t1 = Math.min(1, t0 + dt);
         subPatchControlPoints(teapot[index]!, s0, s1, t0, t1, net);
         const sub = createPatch(3, 3, net.slice(0, 48));
         const bound = certifiedDeviationBound(sub.points, 3, 3);
@@ -195,7 +225,9 @@ describe('crack-free output', () => {
       expect(cracks).toBe(0);
       expect(open).toBeGreaterThan(0); // the sheet's outer rim
     }
-    expect(countCracks(sheet, tessellateAdaptive(sheet, { tolerance: 0.01, stitch: false }).mesh).cracks).toBeGreaterThan(0);
+    expect(
+      countCracks(sheet, tessellateAdaptive(sheet, { tolerance: 0.01, stitch: false }).mesh).cracks,
+    ).toBeGreaterThan(0);
   });
 });
 
@@ -203,13 +235,21 @@ describe('centreOnly option', () => {
   it("'larger-edge' splits one way when only the centre fails: fewer triangles, still crack-free", () => {
     const lecture = tessellateAdaptive(teapot, { tolerance: 0.01 });
     const events: AdaptiveEvent[] = [];
-    const oneWay = tessellateAdaptive(teapot, { tolerance: 0.01, centreOnly: 'larger-edge', onEvent: (e) => events.push(e) });
+    const oneWay = tessellateAdaptive(teapot, {
+      tolerance: 0.01,
+      centreOnly: 'larger-edge',
+      onEvent: (e) => events.push(e),
+    });
     expect(oneWay.mesh.indices.length).toBeLessThan(0.8 * lecture.mesh.indices.length);
     expect(countCracks(teapot, oneWay.mesh).cracks).toBe(0);
     // No decision splits both ways on a centre-only failure (unless the edges tie).
-    const centreOnlyBoth = events.filter((e) => e.kind === 'decision' && e.decision === 'split-both' && !e.sFailed && !e.tFailed);
+    const centreOnlyBoth = events.filter(
+      (e) => e.kind === 'decision' && e.decision === 'split-both' && !e.sFailed && !e.tFailed,
+    );
     expect(centreOnlyBoth.length).toBeLessThan(5);
-    expect(() => tessellateAdaptive(teapot, { tolerance: 0.01, centreOnly: 'sideways' as 'both' })).toThrow(/centreOnly must be/);
+    expect(() => tessellateAdaptive(teapot, { tolerance: 0.01, centreOnly: 'sideways' as 'both' })).toThrow(
+      /centreOnly must be/,
+    );
   });
 
   it("the saddle (equal edge deviations) still splits both ways with 'larger-edge'", () => {
@@ -221,7 +261,11 @@ describe('centreOnly option', () => {
 describe('caps and bad input', () => {
   it('tolerance 1e-12 terminates: the depth and size caps are hit and reported', () => {
     const events: AdaptiveEvent[] = [];
-    const result = tessellateAdaptive([fourOutcomesPatch()], { tolerance: 1e-12, maxDepth: 6, onEvent: (e) => events.push(e) });
+    const result = tessellateAdaptive([fourOutcomesPatch()], {
+      tolerance: 1e-12,
+      maxDepth: 6,
+      onEvent: (e) => events.push(e),
+    });
     expect(result.report.depthCapHits).toBeGreaterThan(0);
     expect(result.report.deepest).toBeLessThanOrEqual(6);
     expect(events.some((e) => e.kind === 'depth-cap')).toBe(true);
@@ -238,15 +282,25 @@ describe('caps and bad input', () => {
     expect(() => tessellateAdaptive(teapot, { tolerance: 0.1, maxDepth: 30 })).toThrow(/at most 24/);
   });
 
-  it('other rules work and refine: ratio and angle make more triangles as thresholds shrink', { tags: ['slow'] }, () => {
-    const count = (o: Parameters<typeof tessellateAdaptive>[1]): number => tessellateAdaptive(teapot, o).mesh.indices.length;
-    expect(count({ tolerance: 1, rules: ['angle'], maxAngleDeg: 5 })).toBeGreaterThan(count({ tolerance: 1, rules: ['angle'], maxAngleDeg: 20 }));
-    expect(count({ tolerance: 1, rules: ['ratio'], maxRatio: 0.01 })).toBeGreaterThan(count({ tolerance: 1, rules: ['ratio'], maxRatio: 0.05 }));
-  });
+  it(
+    'other rules work and refine: ratio and angle make more triangles as thresholds shrink',
+    { tags: ['slow'] },
+    () => {
+      const count = (o: Parameters<typeof tessellateAdaptive>[1]): number =>
+        tessellateAdaptive(teapot, o).mesh.indices.length;
+      expect(count({ tolerance: 1, rules: ['angle'], maxAngleDeg: 5 })).toBeGreaterThan(
+        count({ tolerance: 1, rules: ['angle'], maxAngleDeg: 20 }),
+      );
+      expect(count({ tolerance: 1, rules: ['ratio'], maxRatio: 0.01 })).toBeGreaterThan(
+        count({ tolerance: 1, rules: ['ratio'], maxRatio: 0.05 }),
+      );
+    },
+  );
 });
 
 describe('pixel tolerance', () => {
-  const camera = (distance: number) => makeCamera({ eye: [distance, -distance, 3], target: [0, 0, 1.5], up: [0, 0, 1], fovYDeg: 45, heightPx: 720 });
+  const camera = (distance: number) =>
+    makeCamera({ eye: [distance, -distance, 3], target: [0, 0, 1.5], up: [0, 0, 1], fovYDeg: 45, heightPx: 720 });
 
   it('a nearer camera makes more triangles; the bound in pixels holds against measured pixels', () => {
     const near = tessellateAdaptive(teapot, { pixelTolerance: 1, camera: camera(5), rules: ['bound'] });
@@ -280,8 +334,15 @@ function coefficientFormBound(q: Float64Array): number {
     for (let i = 0; i <= 3; i++) {
       let d2 = 0;
       for (let c = 0; c < 3; c++) {
-        const u = i / 3, v = j / 3;
-        d2 += (at(i, j, c) - ((1 - u) * (1 - v) * at(0, 0, c) + u * (1 - v) * at(3, 0, c) + (1 - u) * v * at(0, 3, c) + u * v * at(3, 3, c))) ** 2;
+        const u = i / 3,
+          v = j / 3;
+        d2 +=
+          (at(i, j, c) -
+            ((1 - u) * (1 - v) * at(0, 0, c) +
+              u * (1 - v) * at(3, 0, c) +
+              (1 - u) * v * at(0, 3, c) +
+              u * v * at(3, 3, c))) **
+          2;
       }
       eps = Math.max(eps, Math.sqrt(d2));
     }
@@ -293,15 +354,22 @@ function coefficientFormBound(q: Float64Array): number {
 /** Largest sampled distance ((n+1)² points) between a patch and its two triangles on the diagonal (0,0)-(1,1). */
 function twoTriangleDeviation(patch: BezierPatch, n: number): number {
   const p = new Float64Array(3);
-  const c = [[0, 0], [1, 0], [0, 1], [1, 1]].map(([s, t]) => Array.from(evaluatePatch(patch, s!, t!, new Float64Array(3))));
+  const c = [
+    [0, 0],
+    [1, 0],
+    [0, 1],
+    [1, 1],
+  ].map(([s, t]) => Array.from(evaluatePatch(patch, s!, t!, new Float64Array(3))));
   let worst = 0;
   for (let a = 0; a <= n; a++) {
     for (let b = 0; b <= n; b++) {
-      const u = a / n, v = b / n;
+      const u = a / n,
+        v = b / n;
       evaluatePatch(patch, u, v, p);
-      const tri = u >= v
-        ? [0, 1, 2].map((k) => c[0]![k]! + u * (c[1]![k]! - c[0]![k]!) + v * (c[3]![k]! - c[1]![k]!))
-        : [0, 1, 2].map((k) => c[0]![k]! + v * (c[2]![k]! - c[0]![k]!) + u * (c[3]![k]! - c[2]![k]!));
+      const tri =
+        u >= v
+          ? [0, 1, 2].map((k) => c[0]![k]! + u * (c[1]![k]! - c[0]![k]!) + v * (c[3]![k]! - c[1]![k]!))
+          : [0, 1, 2].map((k) => c[0]![k]! + v * (c[2]![k]! - c[0]![k]!) + u * (c[3]![k]! - c[2]![k]!));
       worst = Math.max(worst, Math.hypot(p[0]! - tri[0]!, p[1]! - tri[1]!, p[2]! - tri[2]!));
     }
   }

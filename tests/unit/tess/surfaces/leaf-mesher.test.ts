@@ -17,14 +17,19 @@ function paramAreas(mesh: Mesh): number[] {
   const { params: uv, indices } = mesh;
   const areas: number[] = [];
   for (let k = 0; k < indices.length; k += 3) {
-    const a = indices[k]! * 2, b = indices[k + 1]! * 2, c = indices[k + 2]! * 2;
+    const a = indices[k]! * 2,
+      b = indices[k + 1]! * 2,
+      c = indices[k + 2]! * 2;
     areas.push((uv[b]! - uv[a]!) * (uv[c + 1]! - uv[a + 1]!) - (uv[b + 1]! - uv[a + 1]!) * (uv[c]! - uv[a]!));
   }
   return areas;
 }
 
 describe("stitching styles: 'ears' against 'centre-fan'", () => {
-  for (const [name, patches] of [['teapot', teapot], ['curved sheet', curvedSheet()]] as const) {
+  for (const [name, patches] of [
+    ['teapot', teapot],
+    ['curved sheet', curvedSheet()],
+  ] as const) {
     it(`${name}: ears add no vertex and save exactly two triangles per stitched cell; both crack-free`, () => {
       const { leaves } = tessellateAdaptive(patches, { tolerance: 0.01 });
       const fan = meshLeaves(patches, leaves, true, 1, 'centre-fan');

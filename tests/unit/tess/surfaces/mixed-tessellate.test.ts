@@ -25,7 +25,8 @@ describe('tessellateMixed (REYES: split to a pixel size, then dice K×K)', () =>
   });
 
   it('smaller targets and higher dice rates make more triangles', () => {
-    const count = (px: number, dice: number): number => tessellateMixed(teapot, { camera, subpatchPixels: px, dice }).mesh.indices.length;
+    const count = (px: number, dice: number): number =>
+      tessellateMixed(teapot, { camera, subpatchPixels: px, dice }).mesh.indices.length;
     expect(count(20, 4)).toBeGreaterThan(count(60, 4));
     expect(count(60, 8)).toBeGreaterThan(count(60, 4));
   });
@@ -33,7 +34,9 @@ describe('tessellateMixed (REYES: split to a pixel size, then dice K×K)', () =>
   for (const dice of [4, 5]) {
     it(`is crack-free on the teapot and the curved sheet (dice ${dice}); without stitching it cracks`, () => {
       expect(countCracks(teapot, tessellateMixed(teapot, { camera, subpatchPixels: 40, dice }).mesh).cracks).toBe(0);
-      expect(countCracks(teapot, tessellateMixed(teapot, { camera, subpatchPixels: 40, dice, stitch: false }).mesh).cracks).toBeGreaterThan(0);
+      expect(
+        countCracks(teapot, tessellateMixed(teapot, { camera, subpatchPixels: 40, dice, stitch: false }).mesh).cracks,
+      ).toBeGreaterThan(0);
       const sheet = curvedSheet();
       expect(countCracks(sheet, tessellateMixed(sheet, { subpatchSize: 0.3, dice }).mesh).cracks).toBe(0);
     });

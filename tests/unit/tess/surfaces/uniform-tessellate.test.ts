@@ -30,7 +30,8 @@ describe('tessellateUniform', () => {
     const n = new Float64Array(3);
     for (let v = 0; v < vertexCount(mesh); v++) {
       const patch = patches[mesh.patchIds[v]!]!;
-      const s = mesh.params[v * 2]!, t = mesh.params[v * 2 + 1]!;
+      const s = mesh.params[v * 2]!,
+        t = mesh.params[v * 2 + 1]!;
       evaluatePatch(patch, s, t, p);
       patchNormal(patch, s, t, n);
       for (let c = 0; c < 3; c++) {
@@ -47,7 +48,11 @@ describe('tessellateUniform', () => {
       const [a, b, c] = [mesh.indices[k]!, mesh.indices[k + 1]!, mesh.indices[k + 2]!];
       const e1 = [0, 1, 2].map((q) => P[b * 3 + q]! - P[a * 3 + q]!);
       const e2 = [0, 1, 2].map((q) => P[c * 3 + q]! - P[a * 3 + q]!);
-      const face = [e1[1]! * e2[2]! - e1[2]! * e2[1]!, e1[2]! * e2[0]! - e1[0]! * e2[2]!, e1[0]! * e2[1]! - e1[1]! * e2[0]!];
+      const face = [
+        e1[1]! * e2[2]! - e1[2]! * e2[1]!,
+        e1[2]! * e2[0]! - e1[0]! * e2[2]!,
+        e1[0]! * e2[1]! - e1[1]! * e2[0]!,
+      ];
       const vn = [0, 1, 2].map((q) => mesh.normals[a * 3 + q]! + mesh.normals[b * 3 + q]! + mesh.normals[c * 3 + q]!);
       expect(face[0]! * vn[0]! + face[1]! * vn[1]! + face[2]! * vn[2]!).toBeGreaterThan(0);
     }
@@ -88,7 +93,8 @@ describe('tessellateUniform', () => {
       patchIds: new Uint32Array(nv),
       indices: new Uint32Array(parts.reduce((a, m) => a + m.indices.length, 0)),
     };
-    let v = 0, i = 0;
+    let v = 0,
+      i = 0;
     parts.forEach((m, p) => {
       mixed.positions.set(m.positions, v * 3);
       mixed.params.set(m.params, v * 2);
