@@ -83,6 +83,7 @@ export function installClassroom(shell: ClassroomShell): Classroom {
   sync = connectWindows({
     applyLink: (link) => shell.applyLink(link),
     applyView: (step, key, values) => shell.applyView(step.lessonIndex, step.stepIndex, key, values),
+    applyBlank: (on) => room.setBlank(on),
     presenterReplaced: () => {
       if (role !== 'presenter') return;
       sync?.close();
@@ -107,6 +108,8 @@ export function installClassroom(shell: ClassroomShell): Classroom {
         markScrollableMath(shell.text);
       },
       openPresenter,
+      blanksItself: role !== 'presenter',
+      blankChanged: (on) => sync?.sendBlank(on),
     },
     shell.figure,
   );

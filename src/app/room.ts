@@ -15,12 +15,21 @@ export interface RoomHost {
   /** The theme changed: figures read it when they build, so the shell mounts the figure again. */
   themeChanged(): void;
   openPresenter(): void;
+  /**
+   * The presenter does not blank itself (the instructor still reads the notes): B there blanks the
+   * audience and shows a reminder instead. The audience blanks itself.
+   */
+  readonly blanksItself: boolean;
+  /** B was pressed here: tell the other window. */
+  blankChanged(on: boolean): void;
 }
 
 export interface Room {
   /** Called by the shell on every step shown. */
   stepShown(route: Route): void;
   run(command: RoomCommand): void;
+  /** The other window blanked the audience screen or showed it again. */
+  setBlank(on: boolean): void;
 }
 
 export function installRoom(host: RoomHost, figure: HTMLElement): Room {
@@ -32,6 +41,19 @@ export function installRoom(host: RoomHost, figure: HTMLElement): Room {
   blank.hidden = true;
   blank.setAttribute('aria-label', 'Screen blanked; press B to show it again');
   blank.setAttribute('role', 'img');
+  const blankReminder = element('p', 'blank-reminder', 'The audience screen is blank. Press B to show it again.');
+  blankReminder.setAttribute('role', 'status');
+  blankReminder.hidden = true;
+  let blanked = false;
+  function setBlank(on: boolean): void {
+    blanked = on;
+    if (host.blanksItself) blank.hidden = !on;
+    else blankReminder.hidden = !on;
+  }
+  function toggleBlank(): void {
+    setBlank(!blanked);
+    host.blankChanged(blanked);
+  }
 
   const gotoReadout = element('p', 'goto-readout');
   gotoReadout.setAttribute('role', 'status');
@@ -41,7 +63,7 @@ export function installRoom(host: RoomHost, figure: HTMLElement): Room {
   overview.setAttribute('aria-labelledby', 'overview-title');
   const help = element('dialog', 'room-dialog key-map');
   help.setAttribute('aria-labelledby', 'key-map-title');
-  document.body.append(blank, gotoReadout, overview, help);
+  document.body.append(blank, blankReminder, gotoReadout, overview, help);
 
   let courseWide = false;
   let gotoState: GotoState = { reading: false };
@@ -123,7 +145,7 @@ export function installRoom(host: RoomHost, figure: HTMLElement): Room {
         setStage(!document.body.classList.contains('stage-mode'));
         break;
       case 'blank':
-        blank.hidden = !blank.hidden;
+        toggleBlank();
         break;
       case 'overview':
         openDialog(overview, fillOverview);
@@ -164,7 +186,7 @@ export function installRoom(host: RoomHost, figure: HTMLElement): Room {
       if (result.handled) return;
     }
     if (event.key === 'Escape' && !event.defaultPrevented) {
-      if (!blank.hidden) blank.hidden = true;
+      if (blanked) toggleBlank();
       else if (document.body.classList.contains('stage-mode')) setStage(false);
       return;
     }
@@ -180,5 +202,6 @@ export function installRoom(host: RoomHost, figure: HTMLElement): Room {
       if (overview.open) fillOverview();
     },
     run,
+    setBlank,
   };
 }

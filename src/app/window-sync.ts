@@ -10,6 +10,7 @@ const CHANNEL = 'tessellation-lab.windows';
 export type WindowMessage =
   | { kind: 'state'; from: string; link: string }
   | { kind: 'view'; from: string; step: StepAddress; key: string; values: number[] }
+  | { kind: 'blank'; from: string; on: boolean }
   | { kind: 'presenter-opened'; from: string };
 
 export interface StepAddress {
@@ -24,12 +25,15 @@ export interface WindowSync {
   /** A camera's numbers, sent as often as it moves; not part of the link. */
   sendView(step: StepAddress, key: string, values: number[]): void;
   presenterOpened(): void;
+  /** The audience screen was blanked (B) or shown again, from either window. */
+  sendBlank(on: boolean): void;
   close(): void;
 }
 
 export interface WindowSyncHandlers {
   applyLink(link: string): void;
   applyView(step: StepAddress, key: string, values: readonly number[]): void;
+  applyBlank(on: boolean): void;
   /** Another presenter window opened; only presenters care. */
   presenterReplaced?(): void;
 }
@@ -56,6 +60,8 @@ export function connectWindows(handlers: WindowSyncHandlers): WindowSync | null 
       handlers.applyLink(message.link);
     } else if (message.kind === 'view' && Array.isArray(message.values) && typeof message.step === 'object') {
       handlers.applyView(message.step, String(message.key), message.values);
+    } else if (message.kind === 'blank' && typeof message.on === 'boolean') {
+      handlers.applyBlank(message.on);
     } else if (message.kind === 'presenter-opened') {
       handlers.presenterReplaced?.();
     }
@@ -75,6 +81,9 @@ export function connectWindows(handlers: WindowSyncHandlers): WindowSync | null 
     },
     presenterOpened() {
       post({ kind: 'presenter-opened', from: id });
+    },
+    sendBlank(on) {
+      post({ kind: 'blank', from: id, on });
     },
     close: () => channel.close(),
   };

@@ -73,35 +73,50 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await audience.context().close();
   }, 180_000);
 
-  // Known bug, open in the classroom issue: since the layout merge the audience no longer turns with
-  // the presenter's orbit. it.fails keeps the check running and turns red once it works again.
-  it.fails(
-    'the audience turns with the presenter while an orbit drag goes on',
-    async () => {
-      const { page: audience } = await openPage(`#/${lessons[surfaces]!.slug}/5`);
-      const presenter = await audience.context().newPage();
-      await presenter.goto(`${baseUrl}?view=presenter#/${lessons[surfaces]!.slug}/5`);
-      await waitForFigure(presenter);
-      // Turning the surface in the presenter turns it in the audience while the drag goes on.
-      const beforeTurn = await stageShot(audience);
-      // Drag inside the surface's own view (beside the square on a wide figure, under it on a tall one).
-      const canvas = (await presenter.locator('#figure-canvas').boundingBox())!;
-      const views = (await presenter.evaluate(() => window.__tessLab!.mainBounds()))!;
-      const view = views.find((v) => v.name === 'surface')!.view;
-      const at = (fx: number, fy: number): [number, number] => [
-        canvas.x + view.x + view.width * fx,
-        canvas.y + view.y + view.height * fy,
-      ];
-      await presenter.mouse.move(...at(0.5, 0.5));
-      await presenter.mouse.down();
-      await presenter.mouse.move(...at(0.8, 0.4), { steps: 8 });
-      await audience.waitForTimeout(300);
-      expect(countChangedPixels(beforeTurn, await stageShot(audience))).toBeGreaterThan(3000);
-      await presenter.mouse.up();
-      await audience.context().close();
-    },
-    180_000,
-  );
+  it('the audience turns with the presenter while an orbit drag goes on, and B in the presenter blanks the audience', async () => {
+    const { page: audience, errors } = await openPage(`#/${lessons[surfaces]!.slug}/5`);
+    const presenter = await audience.context().newPage();
+    await presenter.goto(`${baseUrl}?view=presenter#/${lessons[surfaces]!.slug}/5`);
+    await waitForFigure(presenter);
+    // The presenter's live figure has room beside its panel (it once collapsed to zero height).
+    const canvas = (await presenter.locator('#figure-canvas').boundingBox())!;
+    expect(canvas.height).toBeGreaterThan(200);
+    expect(await presenter.locator('.presenter-panel').isVisible()).toBe(true);
+    // Turning the surface in the presenter turns it in the audience while the drag goes on.
+    const beforeTurn = await stageShot(audience);
+    // Drag inside the surface's own view (beside the square on a wide figure, under it on a tall one).
+    const views = (await presenter.evaluate(() => window.__tessLab!.mainBounds()))!;
+    const view = views.find((v) => v.name === 'surface')!.view;
+    const at = (fx: number, fy: number): [number, number] => [
+      canvas.x + view.x + view.width * fx,
+      canvas.y + view.y + view.height * fy,
+    ];
+    await presenter.mouse.move(...at(0.5, 0.5));
+    await presenter.mouse.down();
+    await presenter.mouse.move(...at(0.8, 0.4), { steps: 8 });
+    await expect
+      .poll(async () => countChangedPixels(beforeTurn, await stageShot(audience)), { timeout: 5000 })
+      .toBeGreaterThan(3000);
+    await presenter.mouse.up();
+
+    // B in the presenter blanks the audience's screen; the presenter keeps its notes and says so.
+    await presenter.locator('#step-text').focus();
+    await presenter.keyboard.press('b');
+    await audience.locator('.blank-screen').waitFor({ state: 'visible', timeout: 5000 });
+    expect(await presenter.locator('.blank-screen').isVisible()).toBe(false);
+    expect(await presenter.locator('.blank-reminder').textContent()).toMatch(/audience screen is blank/);
+    await presenter.keyboard.press('b');
+    await audience.locator('.blank-screen').waitFor({ state: 'hidden', timeout: 5000 });
+    expect(await presenter.locator('.blank-reminder').isVisible()).toBe(false);
+    // And B in the audience (a clicker on the projector's machine) shows in the presenter too.
+    await audience.locator('#step-text').focus();
+    await audience.keyboard.press('b');
+    await presenter.locator('.blank-reminder').waitFor({ state: 'visible', timeout: 5000 });
+    await audience.keyboard.press('Escape');
+    await presenter.locator('.blank-reminder').waitFor({ state: 'hidden', timeout: 5000 });
+    expect(errors).toEqual([]);
+    await audience.context().close();
+  }, 180_000);
 
   it('the audience follows the presenter’s replay: playing state and events', async () => {
     const curves = lessons.findIndex((l) => l.slug === 'recursive-curve-tessellation');
