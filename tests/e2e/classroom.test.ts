@@ -297,6 +297,33 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await page.context().close();
   }, 180_000);
 
+  for (const figure of ['surface-adaptive', 'displacement-mapping']) {
+    it(`the ${figure} figure exports the mesh whose triangle count it shows`, async () => {
+      const lesson = lessons.findIndex((l) => l.steps.some((s) => s.figure === figure));
+      const step = lessons[lesson]!.steps.findIndex((s) => s.figure === figure);
+      const { page, errors } = await openPage(`#/${lessons[lesson]!.slug}/${step + 1}`);
+      await page.waitForFunction(
+        () =>
+          !document.querySelector('section.figure[aria-busy]') &&
+          document.querySelector('[data-stat="triangles"]')?.textContent,
+        undefined,
+        { timeout: 60_000 },
+      );
+      const triangles = trianglesShown(await page.locator('[data-stat="triangles"]').first().textContent());
+      expect(triangles).toBeGreaterThan(2);
+      const obj = (await exported(page, 'Export mesh (OBJ)')).data.toString('utf8');
+      expect(obj.split('\n').filter((l) => l.startsWith('f ')).length).toBe(triangles);
+      expect(
+        obj
+          .split('\n')
+          .filter((l) => l.startsWith('v '))
+          .every((l) => !/NaN|Infinity/.test(l)),
+      ).toBe(true);
+      expect(errors).toEqual([]);
+      await page.context().close();
+    }, 180_000);
+  }
+
   it('the handout has one section per step with its KaTeX text and a still of its figure', async () => {
     const lesson = lessons[surfaces]!;
     const { page, errors } = await openPage(`?view=handout#/${lesson.slug}/1`);

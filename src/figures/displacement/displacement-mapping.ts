@@ -597,6 +597,15 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   requestRun(true);
 
   return {
+    // The mesh whose triangle count the figure shows, displaced or not (null until the first job answers).
+    exportMesh: () =>
+      run
+        ? {
+            mesh: run.result.mesh,
+            patchCount: run.result.mesh.patchIds.reduce((most, id) => Math.max(most, id + 1), 0),
+            name: `${state.patch}-${state.displace ? `displaced-${state.map}-${state.rule}` : 'undisplaced'}`,
+          }
+        : null,
     update(params) {
       const next = stateFrom(params);
       const reframe = next.patch !== state.patch || next.view !== state.view || next.map !== state.map;

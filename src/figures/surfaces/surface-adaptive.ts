@@ -12,7 +12,8 @@
 import { BufferAttribute, BufferGeometry, DoubleSide, Mesh, MeshBasicMaterial, OrthographicCamera, Scene } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import type { ParamValues } from '../params.ts';
-import { tessellateAdaptive } from '../../tess/surfaces/adaptive-tessellate.ts';
+import { tessellateAdaptive, type AdaptiveResult } from '../../tess/surfaces/adaptive-tessellate.ts';
+import { triangleCount } from '../../tess/core/mesh.ts';
 import type {
   AdaptiveEvent,
   DecisionEvent,
@@ -83,13 +84,15 @@ interface Trace {
   events: AdaptiveEvent[];
   decisions: SplitDecision[];
   leaves: number;
+  /** The finished mesh the trace builds: what "Export mesh" saves. */
+  mesh: AdaptiveResult['mesh'];
 }
 
 function traceOf(patch: BezierPatch, tolerance: number): Trace {
   const events: AdaptiveEvent[] = [];
   const result = tessellateAdaptive([patch], { tolerance, onEvent: (e) => events.push(e) });
   const decisions = events.flatMap((e) => (e.kind === 'decision' ? [e.decision] : []));
-  return { events, decisions, leaves: result.report.leaves };
+  return { events, decisions, leaves: result.report.leaves, mesh: result.mesh };
 }
 
 /** What the trace says at one frame: pure, so any frame can be drawn from scratch. */
@@ -210,7 +213,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     head.append(th);
   }
   const tableBody = testTable.createTBody();
-  root.append(decisionLine, testTable);
+  const finishedLine = document.createElement('p');
+  finishedLine.className = 'surface-caption';
+  finishedLine.dataset.stat = 'triangles';
+  root.append(decisionLine, testTable, finishedLine);
 
   const player = createTracePlayer(ctx, {
     count: trace.events.length,
@@ -297,6 +303,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     root.dataset.decisions = trace.decisions.join(',');
     root.dataset.events = String(trace.events.length);
     player.setCount(trace.events.length);
+    finishedLine.textContent = `${triangleCount(trace.mesh).toLocaleString('en-US')} triangles in the finished mesh, from ${trace.leaves} accepted rectangles (Export mesh saves it).`;
     setSurfaceGeometry(surface, tessellateUniform([patch], 32));
     if (reframe) stage.frame(patch.points, 0.85);
     framedVisit = -1;
@@ -446,6 +453,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   retrace(true);
 
   return {
+    exportMesh: () => ({
+      mesh: trace.mesh,
+      patchCount: 1,
+      name: `${state.preset}-adaptive-${state.tolerance}`,
+    }),
     update(params) {
       const next = stateFrom(params);
       const again =
