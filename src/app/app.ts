@@ -5,7 +5,7 @@
  */
 import type { LessonSummary, StepSummary } from '../build/lesson-types.ts';
 import { formatParams, parseParams, type ParamValues } from '../figures/params.ts';
-import { formatRoute, parseRoute, type Route } from './route.ts';
+import { formatCamera, formatRoute, parseCamera, parseRoute, type Route } from './route.ts';
 import { navigationForKey, type NavigationAction } from './keys.ts';
 import type { Stage } from './stage.ts';
 import { FIGURE_CATALOG } from '../figures/catalog.ts';
@@ -235,10 +235,21 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     currentParams = { ...currentParams, ...values };
     stepChecks?.paramsChanged();
     // Dragging fires many changes a second; browsers throttle replaceState, so write the link once it settles.
+    scheduleUrlWrite();
+  }
+  /**
+   * The camera the student turned or zoomed to (the figure's shared 'camera' view), kept in the link
+   * as `cam=` so a copied link, a met challenge or a reload shows the same view. Null until the
+   * camera is moved, so untouched steps keep short links.
+   */
+  let cameraInLink: readonly number[] | null = null;
+  function scheduleUrlWrite(): void {
     clearTimeout(pendingUrl);
     pendingUrl = setTimeout(writeParamsToUrl, 150);
   }
   function writeParamsToUrl(): void {
+    // Once turned, the link follows the camera on screen, also when the figure reframed itself since.
+    if (cameraInLink) cameraInLink = mounted?.views.get('camera')?.read() ?? cameraInLink;
     history.replaceState(history.state, '', currentLink());
   }
   /** The link to the state on screen: the step, the figure's changed parameters, the practice seed. */
@@ -247,6 +258,7 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     const schema = FIGURE_CATALOG[step.figure]?.params ?? {};
     const query = formatParams(schema, currentParams, step.params);
     if (practiceSeed !== null) query.push(['seed', String(practiceSeed)]);
+    if (cameraInLink) query.push(['cam', formatCamera(cameraInLink)]);
     return formatRoute(lessons[current.lessonIndex]!.slug, current.stepIndex, query);
   }
 
@@ -300,6 +312,10 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
   function applyView(lessonIndex: number, stepIndex: number, key: string, values: readonly number[]): void {
     if (current.lessonIndex !== lessonIndex || current.stepIndex !== stepIndex) return;
     mounted?.views.get(key)?.apply(values);
+    if (key === 'camera' && mounted?.views.has(key)) {
+      cameraInLink = values;
+      scheduleUrlWrite();
+    }
   }
 
   function remountFigure(): void {
@@ -326,6 +342,7 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     }
     if (mounted && mounted.name === step.figure && mounted.lessonIndex === current.lessonIndex) {
       mounted.instance.update(params);
+      if (cameraInLink) mounted.views.get('camera')?.apply(cameraInLink);
       stage.requestRender();
       debug.ready = true;
       markBusy({ loading: false });
@@ -369,14 +386,32 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
         views.set(key, view);
         return {
           changed: () => {
-            if (!controller.signal.aborted) classroom.viewChanged(key, view.read());
+            if (controller.signal.aborted) return;
+            const values = view.read();
+            classroom.viewChanged(key, values);
+            if (key === 'camera') {
+              cameraInLink = values;
+              scheduleUrlWrite();
+            }
           },
         };
       },
     };
     const views = new Map<string, SharedView>();
-    const instance = module.mount(ctx, params);
+    const mountedInstance = module.mount(ctx, params);
+    const fit = mountedInstance.resize;
+    // Figures refit their camera to a new size; a camera the student turned (or the link named) stays.
+    const instance: FigureInstance = fit
+      ? {
+          ...mountedInstance,
+          resize(width, height) {
+            fit(width, height);
+            if (cameraInLink) views.get('camera')?.apply(cameraInLink);
+          },
+        }
+      : mountedInstance;
     mounted = { name: step.figure, lessonIndex: current.lessonIndex, instance, controller, views };
+    if (cameraInLink) views.get('camera')?.apply(cameraInLink);
     stage.setClient(instance);
     showMessage(contextLost ? contextLostText : null);
     debug.figure = step.figure;
@@ -418,11 +453,15 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     const seedText = route.query.find(([key]) => key === 'seed')?.[1];
     const seed = seedText !== undefined && /^\d{1,9}$/.test(seedText) ? Number(seedText) : null;
     practiceSeed = null;
-    const figureQuery = route.query.filter(([key]) => key !== 'seed');
+    const camText = route.query.find(([key]) => key === 'cam')?.[1];
+    const camera = camText === undefined ? null : parseCamera(camText);
+    cameraInLink = camera && 'values' in camera ? camera.values : null;
+    const figureQuery = route.query.filter(([key]) => key !== 'seed' && key !== 'cam');
     const parsed = parseParams(schema, figureQuery, step.params);
     currentParams = parsed.values;
     const notices: string[] = [];
     if (route.notice) notices.push(route.notice);
+    if (camera && 'problem' in camera) notices.push(camera.problem);
     if (parsed.problems.length > 0) {
       notices.push(`Some figure settings in the link were changed: ${parsed.problems.join('; ')}.`);
       // The address bar holds what is on screen: the clamped values, without the unknown keys.

@@ -118,6 +118,38 @@ export function formatRoute(
 ): string {
   const base = `#/${slug}/${stepIndex + 1}`;
   if (query.length === 0) return base;
-  const text = query.map(([k, v]) => `${encodeURIComponent(k)}=${encodeURIComponent(v)}`).join('&');
+  // Commas are legal in a fragment: lists of numbers (control points, the camera) stay readable.
+  const text = query
+    .map(([k, v]) => `${encodeURIComponent(k)}=${encodeURIComponent(v).replaceAll('%2C', ',')}`)
+    .join('&');
   return `${base}?${text}`;
+}
+
+/** Seven numbers: the eye (x, y, z), the point it looks at (x, y, z), and the zoom. */
+export const CAMERA_NUMBERS = 7;
+const CAMERA_LIMIT = 1e6;
+
+/** The camera of a link's `cam=`, or why it was ignored (the figure then keeps its own framing). */
+export function parseCamera(text: string): { values: number[] } | { problem: string } {
+  const shown = text.length > 60 ? `${text.slice(0, 60)}…` : text;
+  const problem = (why: string): { problem: string } => ({
+    problem: `The camera in the link was ignored: ${why}, got “${shown}”.`,
+  });
+  const parts = text.split(',');
+  if (parts.length !== CAMERA_NUMBERS || text.length > 200) {
+    return problem(`cam= takes ${CAMERA_NUMBERS} numbers (eye x,y,z, target x,y,z, zoom)`);
+  }
+  const values = parts.map((part) => (/^\s*-?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?\s*$/i.test(part) ? Number(part) : NaN));
+  if (!values.every((v) => Number.isFinite(v) && Math.abs(v) <= CAMERA_LIMIT)) {
+    return problem(`every number must be a plain number within ±${CAMERA_LIMIT.toExponential(0)}`);
+  }
+  const [ex, ey, ez, tx, ty, tz, zoom] = values as [number, number, number, number, number, number, number];
+  if (!(zoom >= 0.01 && zoom <= 100)) return problem('the zoom must be from 0.01 to 100');
+  if (Math.hypot(ex - tx, ey - ty, ez - tz) < 1e-6) return problem('the eye must not sit on the point it looks at');
+  return { values };
+}
+
+/** The link's form of a camera: short, and parsed back to the same view (6 significant digits). */
+export function formatCamera(values: readonly number[]): string {
+  return values.map((v) => String(Number(v.toPrecision(6)))).join(',');
 }

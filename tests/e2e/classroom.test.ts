@@ -118,6 +118,44 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await audience.context().close();
   }, 180_000);
 
+  it('a turned camera goes into the link, and the link opens on the same view', async () => {
+    const { page, errors } = await openPage(`#/${lessons[surfaces]!.slug}/5`);
+    const untouched = await stageShot(page);
+    expect(page.url()).not.toContain('cam=');
+    const canvas = (await page.locator('#figure-canvas').boundingBox())!;
+    const view = (await page.evaluate(() => window.__tessLab!.mainBounds()))!.find((v) => v.name === 'surface')!.view;
+    const at = (fx: number, fy: number): [number, number] => [
+      canvas.x + view.x + view.width * fx,
+      canvas.y + view.y + view.height * fy,
+    ];
+    await page.mouse.move(...at(0.5, 0.5));
+    await page.mouse.down();
+    await page.mouse.move(...at(0.75, 0.35), { steps: 6 });
+    await page.mouse.up();
+    await expect.poll(() => page.url(), { timeout: 5000 }).toMatch(/[?&]cam=(-?[\d.e-]+,){6}-?[\d.e-]+/);
+    await waitForFigure(page);
+    const turned = await stageShot(page);
+    expect(countChangedPixels(untouched, turned)).toBeGreaterThan(3000);
+
+    const { page: opened, errors: openedErrors } = await openPage(page.url().slice(baseUrl.length));
+    const reopened = await stageShot(opened);
+    const total = PNG.sync.read(reopened).width * PNG.sync.read(reopened).height;
+    expect(countChangedPixels(turned, reopened)).toBeLessThan(total * 0.005);
+    expect(await opened.locator('#notice').isVisible()).toBe(false);
+
+    // A broken camera is named and ignored: the figure opens on its own framing.
+    const { page: broken } = await openPage(`#/${lessons[surfaces]!.slug}/5?cam=1,2,3`);
+    expect(await broken.locator('#notice').textContent()).toMatch(
+      /The camera in the link was ignored: cam= takes 7 numbers/,
+    );
+    expect(countChangedPixels(untouched, await stageShot(broken))).toBeLessThan(total * 0.005);
+    await broken.context().close();
+    expect(errors).toEqual([]);
+    expect(openedErrors).toEqual([]);
+    await page.context().close();
+    await opened.context().close();
+  }, 120_000);
+
   it('the audience follows the presenter’s replay: playing state and events', async () => {
     const curves = lessons.findIndex((l) => l.slug === 'recursive-curve-tessellation');
     const hash = `#/${lessons[curves]!.slug}/3`;

@@ -1,7 +1,7 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
 import { defaultParams, formatParams, parseParams, type ParamSchema } from '../../../src/figures/params.ts';
-import { formatRoute, parseRoute, MAX_HASH_LENGTH } from '../../../src/app/route.ts';
+import { formatCamera, formatRoute, parseCamera, parseRoute, MAX_HASH_LENGTH } from '../../../src/app/route.ts';
 import { navigationForKey } from '../../../src/app/keys.ts';
 
 const schema: ParamSchema = {
@@ -178,5 +178,31 @@ describe('navigation keys', () => {
     expect(navigationForKey(key('ArrowRight'), { tagName: 'DIV', isContentEditable: true })).toBeNull();
     expect(navigationForKey(key('ArrowRight', { defaultPrevented: true }), body)).toBeNull();
     expect(navigationForKey(key('ArrowRight', { ctrlKey: true }), body)).toBeNull();
+  });
+});
+
+describe('the camera in a link (cam=)', () => {
+  it('round-trips through the link form to within 6 significant digits', () => {
+    const values = [0.411744139545, 1.69379784286, -3.51643893699, 0, -0.0133210718, 0.25, 1.5];
+    const parsed = parseCamera(formatCamera(values));
+    expect('values' in parsed).toBe(true);
+    if (!('values' in parsed)) return;
+    parsed.values.forEach((v, i) => expect(v).toBeCloseTo(values[i]!, 5));
+  });
+
+  it.each([
+    ['1,2,3', /takes 7 numbers/],
+    ['1,2,3,4,5,6,7,8', /takes 7 numbers/],
+    ['1,2,3,0,0,0,NaN', /plain number/],
+    ['1,2,3,0,0,0,Infinity', /plain number/],
+    ['1e9,2,3,0,0,0,1', /within ±1e\+6/],
+    ['0x10,2,3,0,0,0,1', /plain number/],
+    ['1,2,3,0,0,0,0', /zoom must be from 0.01 to 100/],
+    ['1,2,3,1,2,3,1', /must not sit on the point/],
+    [`${'9'.repeat(300)},1,1,1,1,1,1`, /takes 7 numbers/],
+  ])('refuses %s with a message naming the rule', (text, message) => {
+    const parsed = parseCamera(text);
+    expect('problem' in parsed && parsed.problem).toMatch(message);
+    expect('problem' in parsed && parsed.problem).toMatch(/^The camera in the link was ignored: /);
   });
 });
