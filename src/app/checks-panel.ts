@@ -4,6 +4,10 @@
  * to the state that shows it, the same way for a right or a wrong answer. "Try another" draws a
  * seeded practice case (the seed goes into the link). Challenges are re-measured on every change
  * of the figure's state or its reported measurements; a met one is kept with its link.
+ *
+ * A check's answer is computed in a Web Worker (check-worker.ts): the ray tracing and
+ * displacement checks take seconds, and the page must stay live meanwhile. Challenges and
+ * practice draws stay on this thread: they are cheap (milliseconds) and run on every drag.
  */
 import type { CompiledCheck, StepSummary } from '../build/lesson-types.ts';
 import type { FigureComputations } from '../figures/check-types.ts';
@@ -17,6 +21,8 @@ import {
   type PracticeGenerator,
 } from '../figures/check-types.ts';
 import type { ParamValues } from '../figures/params.ts';
+import { LatestJobChannel, type JobRequestBody } from '../figures/shared/worker-channel.ts';
+import type { CheckRequest, CheckResponse } from './check-jobs.ts';
 import type { ProgressStore } from './progress.ts';
 
 export interface LearningHost {
@@ -89,6 +95,44 @@ export async function practiceParams(step: StepSummary, seed: number): Promise<F
   return practice ? drawPractice(practice, step.params, seed) : null;
 }
 
+/** A check's answer on its way from the worker: null when a Cancel, a newer check or leaving the step stopped it. */
+interface RunningCheck {
+  result: Promise<CheckOutcome | null>;
+  cancel(): void;
+}
+
+// One worker for every check, made at the first answer; one job at a time, the latest wins.
+let checkChannel: LatestJobChannel<CheckRequest, CheckResponse> | null = null;
+/** Ends the job in flight as stopped (its form says so) when a newer one replaces it. */
+let stopInFlight: (() => void) | null = null;
+
+function computeInWorker(request: JobRequestBody<CheckRequest>): RunningCheck {
+  const channel = (checkChannel ??= new LatestJobChannel<CheckRequest, CheckResponse>(
+    () => new Worker(new URL('./check-worker.ts', import.meta.url), { type: 'module' }),
+    (id, message) => ({ id, final: true, error: message }),
+  ));
+  stopInFlight?.(); // the channel's send terminates that job's worker
+  let cancel = (): void => {};
+  const result = new Promise<CheckOutcome | null>((resolve, reject) => {
+    const stopped = (): void => {
+      if (stopInFlight === stopped) stopInFlight = null;
+      resolve(null);
+    };
+    stopInFlight = stopped;
+    cancel = () => {
+      if (stopInFlight !== stopped) return; // already answered or replaced
+      channel.stop();
+      stopped();
+    };
+    channel.send(request, (response) => {
+      if (stopInFlight === stopped) stopInFlight = null;
+      if ('error' in response) reject(new Error(response.error));
+      else resolve(response.outcome);
+    });
+  });
+  return { result, cancel: () => cancel() };
+}
+
 let formCounter = 0;
 
 function answerLabel(computation: CheckComputation, answer: string | number): string {
@@ -104,6 +148,7 @@ export function renderStepChecks(
   progress: ProgressStore,
 ): StepChecks {
   const challenges: (() => void)[] = [];
+  const stops: (() => void)[] = [];
   const timers = new Set<ReturnType<typeof setTimeout>>();
   const later = (fn: () => void, ms: number): void => {
     const timer = setTimeout(() => {
@@ -122,7 +167,7 @@ export function renderStepChecks(
         const computation = computationOf(table, step.figure, check);
         if (computation.kind === 'challenge')
           challenges.push(renderChallenge(container, check, computation, id, host, progress));
-        else renderCheck(container, check, computation, id, host, progress, later);
+        else stops.push(renderCheck(container, step.figure, check, computation, id, host, progress));
       });
       for (const measure of challenges) measure();
     });
@@ -142,21 +187,23 @@ export function renderStepChecks(
     reported: remeasure,
     dispose() {
       disposed = true;
+      for (const stop of stops) stop();
       for (const timer of timers) clearTimeout(timer);
       timers.clear();
     },
   };
 }
 
+/** Renders one check; returns what stops it when the step goes (a computation in flight is cancelled). */
 function renderCheck(
   container: HTMLElement,
+  figure: string,
   check: CompiledCheck,
   computation: CheckComputation,
   id: string,
   host: LearningHost,
   progress: ProgressStore,
-  later: (fn: () => void, ms: number) => void,
-): void {
+): () => void {
   const n = ++formCounter;
   const form = document.createElement('form');
   form.className = 'check';
@@ -211,7 +258,17 @@ function renderCheck(
   const submit = document.createElement('button');
   submit.type = 'submit';
   submit.textContent = 'Check';
-  buttons.append(submit);
+  // While the worker computes: an indeterminate bar beside "Working it out…", and a way out.
+  const cancel = document.createElement('button');
+  cancel.type = 'button';
+  cancel.className = 'check-cancel';
+  cancel.textContent = 'Cancel';
+  cancel.hidden = true;
+  const working = document.createElement('progress');
+  working.className = 'check-progress';
+  working.setAttribute('aria-label', 'Working it out');
+  working.hidden = true;
+  buttons.append(submit, cancel);
   const practice = practiceOf(check, computation);
   if (practice) {
     const another = document.createElement('button');
@@ -222,6 +279,7 @@ function renderCheck(
       const seed = 1 + Math.floor(Math.random() * 999_999);
       const changes = drawPractice(practice, host.params(), seed);
       if (!changes) return;
+      abandon();
       outcome = null;
       form.reset();
       feedback.textContent = '';
@@ -244,44 +302,89 @@ function renderCheck(
   let askedOf = '';
   const stateKey = (params: ParamValues, reveal: FigureParamChanges): string =>
     JSON.stringify(Object.entries(params).filter(([key]) => !(key in reveal)));
+  let running: RunningCheck | null = null;
+  let gone = false;
+
+  function setWorking(on: boolean): void {
+    submit.disabled = on;
+    cancel.hidden = !on;
+    working.hidden = !on;
+    if (on) form.setAttribute('aria-busy', 'true');
+    else form.removeAttribute('aria-busy');
+  }
+
+  function reveal(answer: string | number, found: CheckOutcome): void {
+    const within = check.within ?? (computation.kind === 'number' ? computation.within : 0);
+    const correct =
+      computation.kind === 'number'
+        ? Math.abs(Number(answer) - Number(found.answer)) <= within + 1e-9
+        : answer === found.answer;
+    progress.answer(id, correct);
+    form.classList.toggle('check-right', correct);
+    form.classList.toggle('check-wrong', !correct);
+    const right = answerLabel(computation, found.answer);
+    feedback.textContent = `${correct ? 'Right.' : `Not this time: the answer is ${right}.`} ${found.because}`;
+    host.apply({ ...check.at, ...found.reveal });
+  }
+
   form.addEventListener('submit', (event) => {
     event.preventDefault();
+    if (running) return;
     const answer = readAnswer();
     if (answer === null) {
       feedback.textContent = computation.kind === 'choice' ? 'Pick one answer first.' : 'Type a number first.';
       return;
     }
+    const state = { ...host.params(), ...check.at };
+    if (outcome && stateKey(state, outcome.reveal) === askedOf) {
+      reveal(answer, outcome);
+      return;
+    }
     feedback.textContent = 'Working it out…';
-    submit.disabled = true;
-    // Let the browser paint "Working it out…" before a computation that may take a moment.
-    later(() => {
-      submit.disabled = false;
-      try {
-        const state = { ...host.params(), ...check.at };
-        if (!outcome || stateKey(state, outcome.reveal) !== askedOf) {
-          outcome = computation.compute(state);
-          askedOf = stateKey(state, outcome.reveal);
+    feedback.prepend(working);
+    setWorking(true);
+    const job = computeInWorker({ figure, computation: check.computation, params: state });
+    running = job;
+    const settle = (): boolean => {
+      if (running !== job || gone) return false;
+      running = null;
+      const refocus = document.activeElement === cancel;
+      setWorking(false);
+      if (refocus) submit.focus();
+      return true;
+    };
+    job.result.then(
+      (found) => {
+        if (!settle()) return;
+        if (!found) {
+          feedback.textContent = 'Stopped before the answer. Check again to work it out.';
+          return;
         }
-      } catch (error) {
+        outcome = found;
+        askedOf = stateKey(state, found.reveal);
+        reveal(answer, found);
+      },
+      (error: unknown) => {
+        if (!settle()) return;
         feedback.textContent = `This check could not be computed: ${error instanceof Error ? error.message : String(error)}`;
-        return;
-      }
-      const within = check.within ?? (computation.kind === 'number' ? computation.within : 0);
-      const correct =
-        computation.kind === 'number'
-          ? Math.abs(Number(answer) - Number(outcome.answer)) <= within + 1e-9
-          : answer === outcome.answer;
-      progress.answer(id, correct);
-      form.classList.toggle('check-right', correct);
-      form.classList.toggle('check-wrong', !correct);
-      const right = answerLabel(computation, outcome.answer);
-      feedback.textContent = `${correct ? 'Right.' : `Not this time: the answer is ${right}.`} ${outcome.because}`;
-      host.apply({ ...check.at, ...outcome.reveal });
-    }, 30);
+      },
+    );
   });
+  cancel.addEventListener('click', () => running?.cancel());
+  /** Drops the computation in flight without a word: its question is gone (a new case, the step left). */
+  function abandon(): void {
+    const job = running;
+    running = null;
+    setWorking(false);
+    job?.cancel();
+  }
 
   form.append(heading, question, inputs, buttons, feedback);
   container.append(form);
+  return () => {
+    gone = true;
+    abandon();
+  };
 }
 
 function renderChallenge(

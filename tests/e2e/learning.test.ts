@@ -182,6 +182,69 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     await page.context().close();
   }, 150_000);
 
+  it('a ray tracing check computes off the main thread: frames keep coming, Cancel stops it, then it answers', async () => {
+    const { page, errors } = await openPage('#/ray-tracing-curved-surfaces/5');
+    const form = page.locator('form.check').first();
+    await expect(form.locator('.check-question').textContent()).resolves.toMatch(/fewest box tests per ray/);
+    // Frames drawn while "Working it out…" shows: a computation on the main thread would leave none.
+    await page.evaluate(() => {
+      const w = window as unknown as { __frames: number; __longest: number };
+      w.__frames = 0;
+      w.__longest = 0;
+      const feedback = document.querySelector('form.check .check-feedback')!;
+      let last = 0;
+      const tick = (now: number): void => {
+        if (feedback.textContent?.startsWith('Working it out')) {
+          w.__frames++;
+          if (last > 0) w.__longest = Math.max(w.__longest, now - last);
+          last = now;
+        } else last = 0;
+        requestAnimationFrame(tick);
+      };
+      requestAnimationFrame(tick);
+    });
+    const frames = (): Promise<{ frames: number; longest: number }> =>
+      page.evaluate(() => {
+        const w = window as unknown as { __frames: number; __longest: number };
+        return { frames: w.__frames, longest: w.__longest };
+      });
+
+    await form.getByLabel('Pre-tessellation').check();
+    await form.getByRole('button', { name: 'Check' }).click();
+    await expect(form.locator('.check-feedback').textContent()).resolves.toMatch(/^Working it out/);
+    await expect(form.getAttribute('aria-busy')).resolves.toBe('true');
+    await expect.poll(async () => (await frames()).frames, { timeout: 10_000 }).toBeGreaterThanOrEqual(3);
+    // The page still takes a click mid-computation: Cancel stops it, and nothing is revealed.
+    await form.getByRole('button', { name: 'Cancel' }).click();
+    await expect(form.locator('.check-feedback').textContent()).resolves.toMatch(/^Stopped before the answer/);
+    await expect(form.getAttribute('aria-busy')).resolves.toBeNull();
+    await expect(form.getByRole('button', { name: 'Cancel' }).isHidden()).resolves.toBe(true);
+    expect(page.url()).not.toMatch(/view=compare/);
+
+    await form.getByRole('button', { name: 'Check' }).click();
+    expect(await feedback(page)).toMatch(
+      /^Right\. Per ray over the 32-pixel-wide image: pre-tessellation [\d.]+, lazy evaluation [\d.]+, direct intersection [\d.]+ box tests\./,
+    );
+    await expect.poll(() => page.url(), { timeout: 10_000 }).toMatch(/view=compare/);
+    const seen = await frames();
+    console.log(`ray tracing check: ${seen.frames} frames while working, longest gap ${seen.longest.toFixed(0)} ms`);
+    expect(seen.frames).toBeGreaterThanOrEqual(10);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 150_000);
+
+  it('the displacement check's answer comes from the worker', async () => {
+    const { page, errors } = await openPage('#/displacement-mapping/1');
+    const form = page.locator('form.check').first();
+    await form.getByLabel('Yes').check();
+    await form.getByRole('button', { name: 'Check' }).click();
+    expect(await feedback(page)).toMatch(
+      /^Not this time: the answer is No\. With the midpoint rule the mesh has \d+ triangles and its measured error is [\d.]+, [\d.]+ × over the tolerance 0\.01/,
+    );
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 120_000);
+
   it('axe passes on answered checks and a challenge', async () => {
     const { page, errors } = await openPage('#/uniform-tessellation/1');
     const form = page.locator('form.check').nth(1);
