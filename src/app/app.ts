@@ -676,6 +676,7 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     figure: elements.figure,
     lessonTitle: elements.lessonTitle,
     counter: elements.counter,
+    start: elements.start,
   });
   window.addEventListener('hashchange', onHashChange);
   onHashChange();

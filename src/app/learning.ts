@@ -27,6 +27,8 @@ export interface LearningShellOptions {
   figure: HTMLElement;
   lessonTitle: HTMLElement;
   counter: HTMLElement;
+  /** The start page (`#/`): a returning student finds "continue where you left off" at its top. */
+  start: HTMLElement;
 }
 
 export interface LearningShell {
@@ -70,6 +72,12 @@ export function createLearningShell(options: LearningShellOptions): LearningShel
   kept.className = 'progress-kept';
   tools.append(resume, wrapLink, glossaryLink, reset, kept);
   toc.prepend(tools);
+  // The same link on the start page, under its title: the first thing a returning student sees.
+  const startResume = document.createElement('p');
+  startResume.className = 'course-resume';
+  const startResumeLink = document.createElement('a');
+  startResume.append(startResumeLink);
+  options.start.querySelector('h1')?.after(startResume);
 
   const lessonLines = lessons.map((_, li) => {
     const line = document.createElement('span');
@@ -87,9 +95,10 @@ export function createLearningShell(options: LearningShellOptions): LearningShel
     });
     const last = progress.state.last;
     resume.hidden = last === null;
+    startResume.hidden = last === null;
     if (last !== null) {
-      resume.href = last;
-      resume.textContent = `Continue where you left off: ${titleOfLink(last)}`;
+      resume.href = startResumeLink.href = last;
+      resume.textContent = startResumeLink.textContent = `Continue where you left off: ${titleOfLink(last)}`;
     }
     kept.textContent = progress.persistent
       ? 'Progress is kept in this browser only; nothing is sent anywhere.'

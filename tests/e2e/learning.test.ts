@@ -54,12 +54,32 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     const stored = await page.evaluate(() => JSON.parse(localStorage.getItem('tessellation-lab.progress.v1') ?? '{}'));
     expect(stored.checks['recursive-curve-tessellation/0/0']).toEqual({ firstTry: false, solved: true });
 
+    // The start page offers the same link first, under its title, and the keyboard reaches it.
+    await page.goto(`${baseUrl}#/`);
+    const startResume = page.locator('#course-start .course-resume a');
+    await expect.poll(() => startResume.isVisible(), { timeout: 10_000 }).toBe(true);
+    await expect(startResume.textContent()).resolves.toMatch(
+      /^Continue where you left off: Recursive tessellation of a curve, “A chord for a curve”$/,
+    );
+    const firstLink = await page.evaluate(() =>
+      document.querySelector('#course-start h1 + .course-resume a')?.getAttribute('href'),
+    );
+    expect(firstLink).toBe('#/recursive-curve-tessellation/1');
+    await startResume.focus();
+    await page.keyboard.press('Enter');
+    await expect.poll(() => page.url()).toContain('#/recursive-curve-tessellation/1');
+    await waitForFigure(page);
+
     page.once('dialog', (dialog) => void dialog.accept());
     // On a step the contents are a closed drawer: open it to reach the reset.
     await page.locator('.toc-toggle').click();
     await page.getByRole('button', { name: 'Reset progress' }).click();
     expect(await page.evaluate(() => localStorage.getItem('tessellation-lab.progress.v1'))).toBeNull();
     await expect(page.locator('.toc-progress:not([hidden])').count()).resolves.toBe(0);
+    // With nothing kept, the start page has nothing to continue.
+    await page.goto(`${baseUrl}#/`);
+    await expect.poll(() => page.locator('#course-start').isVisible(), { timeout: 10_000 }).toBe(true);
+    await expect(page.locator('.course-resume').isHidden()).resolves.toBe(true);
     expect(errors).toEqual([]);
     await page.context().close();
   }, 120_000);
@@ -233,7 +253,7 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     await page.context().close();
   }, 150_000);
 
-  it('the displacement check's answer comes from the worker', async () => {
+  it('the displacement check answers from the worker', async () => {
     const { page, errors } = await openPage('#/displacement-mapping/1');
     const form = page.locator('form.check').first();
     await form.getByLabel('Yes').check();
