@@ -1,14 +1,14 @@
 /**
- * The messages between the checks panel (checks-panel.ts) and its worker (check-worker.ts), and
- * the job itself: one named computation of one figure on one state. Plain data only: a request
- * names the computation instead of carrying it, and the answer is the computation's outcome or
- * its error's message. Pure (no DOM), so the unit tests run it in Node.
+ * The messages between the checks panel (checks-panel.ts) and its workers (check-worker.ts), and
+ * the job itself: one named computation of one figure on one state, a check's answer or a
+ * challenge's live measurement. Plain data only: a request names the computation instead of
+ * carrying it, and the answer is the computation's outcome, the challenge's status or the error's
+ * message. Pure (no DOM), so the unit tests run it in Node.
  */
-import type { CheckOutcome } from '../figures/check-types.ts';
-import type { FigureComputations } from '../figures/check-types.ts';
+import type { ChallengeStatus, CheckOutcome, FigureComputations, FigureReport } from '../figures/check-types.ts';
 import type { ParamValues } from '../figures/params.ts';
 
-export interface CheckRequest {
+interface RequestBase {
   id: number;
   figure: string;
   computation: string;
@@ -16,8 +16,13 @@ export interface CheckRequest {
   params: ParamValues;
 }
 
+export type CheckRequest =
+  (RequestBase & { kind: 'check' }) | (RequestBase & { kind: 'challenge'; report: FigureReport | null });
+
 export type CheckResponse =
-  { id: number; final: true; outcome: CheckOutcome } | { id: number; final: true; error: string };
+  | { id: number; final: true; outcome: CheckOutcome }
+  | { id: number; final: true; status: ChallengeStatus | null }
+  | { id: number; final: true; error: string };
 
 /** Runs one request against the computation table; a throw becomes the answer's message. */
 export function runCheckJob(request: CheckRequest, table: Readonly<Record<string, FigureComputations>>): CheckResponse {
@@ -25,6 +30,10 @@ export function runCheckJob(request: CheckRequest, table: Readonly<Record<string
   try {
     const computation = table[request.figure]?.[request.computation];
     if (!computation) throw new Error(`figure ${request.figure} has no computation ${request.computation}`);
+    if (request.kind === 'challenge') {
+      if (computation.kind !== 'challenge') throw new Error(`${request.computation} is a check, not a challenge`);
+      return { id, final: true, status: computation.evaluate(request.params, request.report) };
+    }
     if (computation.kind === 'challenge') throw new Error(`${request.computation} is a challenge, not a check`);
     return { id, final: true, outcome: computation.compute(request.params) };
   } catch (error) {

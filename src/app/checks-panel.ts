@@ -5,9 +5,10 @@
  * seeded practice case (the seed goes into the link). Challenges are re-measured on every change
  * of the figure's state or its reported measurements; a met one is kept with its link.
  *
- * A check's answer is computed in a Web Worker (check-worker.ts): the ray tracing and
- * displacement checks take seconds, and the page must stay live meanwhile. Challenges and
- * practice draws stay on this thread: they are cheap (milliseconds) and run on every drag.
+ * A check's answer and a challenge's measurement are computed in Web Workers (check-worker.ts):
+ * the ray tracing and displacement checks take a second or more and the cracks challenge up to
+ * half a second on every change, and the page must stay live meanwhile. Practice draws stay on
+ * this thread: they trace one curve or patch (about a millisecond).
  */
 import type { CompiledCheck, StepSummary } from '../build/lesson-types.ts';
 import type { FigureComputations } from '../figures/check-types.ts';
@@ -101,16 +102,20 @@ interface RunningCheck {
   cancel(): void;
 }
 
+function checkWorkerChannel(): LatestJobChannel<CheckRequest, CheckResponse> {
+  return new LatestJobChannel<CheckRequest, CheckResponse>(
+    () => new Worker(new URL('./check-worker.ts', import.meta.url), { type: 'module' }),
+    (id, message) => ({ id, final: true, error: message }),
+  );
+}
+
 // One worker for every check, made at the first answer; one job at a time, the latest wins.
 let checkChannel: LatestJobChannel<CheckRequest, CheckResponse> | null = null;
 /** Ends the job in flight as stopped (its form says so) when a newer one replaces it. */
 let stopInFlight: (() => void) | null = null;
 
 function computeInWorker(request: JobRequestBody<CheckRequest>): RunningCheck {
-  const channel = (checkChannel ??= new LatestJobChannel<CheckRequest, CheckResponse>(
-    () => new Worker(new URL('./check-worker.ts', import.meta.url), { type: 'module' }),
-    (id, message) => ({ id, final: true, error: message }),
-  ));
+  const channel = (checkChannel ??= checkWorkerChannel());
   stopInFlight?.(); // the channel's send terminates that job's worker
   let cancel = (): void => {};
   const result = new Promise<CheckOutcome | null>((resolve, reject) => {
@@ -126,8 +131,8 @@ function computeInWorker(request: JobRequestBody<CheckRequest>): RunningCheck {
     };
     channel.send(request, (response) => {
       if (stopInFlight === stopped) stopInFlight = null;
-      if ('error' in response) reject(new Error(response.error));
-      else resolve(response.outcome);
+      if ('outcome' in response) resolve(response.outcome);
+      else reject(new Error('error' in response ? response.error : 'the worker answered a challenge'));
     });
   });
   return { result, cancel: () => cancel() };
@@ -165,9 +170,11 @@ export function renderStepChecks(
       step.checks.forEach((check, k) => {
         const id = checkId(ids.slug, ids.stepIndex, k);
         const computation = computationOf(table, step.figure, check);
-        if (computation.kind === 'challenge')
-          challenges.push(renderChallenge(container, check, computation, id, host, progress));
-        else stops.push(renderCheck(container, step.figure, check, computation, id, host, progress));
+        if (computation.kind === 'challenge') {
+          const challenge = renderChallenge(container, step.figure, check, id, host, progress);
+          challenges.push(challenge.measure);
+          stops.push(challenge.stop);
+        } else stops.push(renderCheck(container, step.figure, check, computation, id, host, progress));
       });
       for (const measure of challenges) measure();
     });
@@ -343,7 +350,7 @@ function renderCheck(
     feedback.textContent = 'Working it out…';
     feedback.prepend(working);
     setWorking(true);
-    const job = computeInWorker({ figure, computation: check.computation, params: state });
+    const job = computeInWorker({ kind: 'check', figure, computation: check.computation, params: state });
     running = job;
     const settle = (): boolean => {
       if (running !== job || gone) return false;
@@ -387,14 +394,18 @@ function renderCheck(
   };
 }
 
+/**
+ * Renders one challenge; `measure` re-measures it in its own worker (made here, so a drag never
+ * stops a check's answer), `stop` ends that worker when the step goes.
+ */
 function renderChallenge(
   container: HTMLElement,
+  figure: string,
   check: CompiledCheck,
-  computation: ChallengeComputation,
   id: string,
   host: LearningHost,
   progress: ProgressStore,
-): () => void {
+): { measure: () => void; stop: () => void } {
   const section = document.createElement('section');
   section.className = 'challenge';
   section.dataset.challenge = id;
@@ -426,22 +437,51 @@ function renderChallenge(
   }
   showMet();
 
-  return () => {
-    let status;
-    try {
-      status = computation.evaluate({ ...host.params(), ...check.at }, host.report());
-    } catch (error) {
-      now.textContent = `Cannot measure this state: ${error instanceof Error ? error.message : String(error)}`;
+  const channel = checkWorkerChannel();
+  let measuring = false;
+  let again = false;
+  let gone = false;
+  function show(response: CheckResponse, link: string): void {
+    if ('error' in response) {
+      now.textContent = `Cannot measure this state: ${response.error}`;
       return;
     }
+    const status = 'status' in response ? response.status : null;
     if (!status) {
       now.textContent = 'Waiting for the figure’s measurements…';
       return;
     }
     now.textContent = `${status.met ? 'Met now' : 'Now'}: ${status.measured}.`;
     if (status.met && !progress.state.challenges[id]) {
-      progress.meet(id, host.link(), status.measured);
+      progress.meet(id, link, status.measured);
       showMet();
     }
+  }
+  // One measurement at a time: changes during one ask for one more after it, with the newest state.
+  function measure(): void {
+    if (gone) return;
+    if (measuring) {
+      again = true;
+      return;
+    }
+    measuring = true;
+    const link = host.link(); // the state measured, should it meet the challenge
+    const request = { params: { ...host.params(), ...check.at }, report: host.report() };
+    channel.send({ kind: 'challenge', figure, computation: check.computation, ...request }, (response) => {
+      measuring = false;
+      if (gone) return;
+      show(response, link);
+      if (again) {
+        again = false;
+        measure();
+      }
+    });
+  }
+  return {
+    measure,
+    stop() {
+      gone = true;
+      channel.stop();
+    },
   };
 }

@@ -14,12 +14,50 @@ describe('the check worker job', () => {
       const direct = FIGURE_COMPUTATIONS['curve-subdivision']!['segment-count']!;
       if (direct.kind === 'challenge') throw new Error('segment-count is a check');
       const response = runCheckJob(
-        { id: 7, figure: 'curve-subdivision', computation: 'segment-count', params },
+        { kind: 'check', id: 7, figure: 'curve-subdivision', computation: 'segment-count', params },
         FIGURE_COMPUTATIONS,
       );
       expect(response).toEqual({ id: 7, final: true, outcome: direct.compute(params) });
       expect(structuredClone(response)).toEqual(response);
     }
+  });
+
+  it('measures a challenge as its evaluate does, the figure report passed along', () => {
+    for (const resolution of [22, 23]) {
+      const params = { ...defaults('parametric-surface'), resolution };
+      const direct = FIGURE_COMPUTATIONS['parametric-surface']!['thousand-triangles']!;
+      if (direct.kind !== 'challenge') throw new Error('thousand-triangles is a challenge');
+      const response = runCheckJob(
+        {
+          kind: 'challenge',
+          id: 5,
+          figure: 'parametric-surface',
+          computation: 'thousand-triangles',
+          params,
+          report: null,
+        },
+        FIGURE_COMPUTATIONS,
+      );
+      expect(response).toEqual({ id: 5, final: true, status: direct.evaluate(params, null) });
+      expect(response).toMatchObject({ status: { met: resolution === 23 } });
+    }
+    // A report-driven challenge sees the report it was sent.
+    const lean = { ...defaults('ray-tracing'), strategy: 'lazy', view: 'image' };
+    const request = {
+      kind: 'challenge',
+      id: 6,
+      figure: 'ray-tracing',
+      computation: 'lean-lazy',
+      params: lean,
+    } as const;
+    expect(runCheckJob({ ...request, report: null }, FIGURE_COMPUTATIONS)).toEqual({
+      id: 6,
+      final: true,
+      status: null,
+    });
+    expect(runCheckJob({ ...request, report: { nodesBuilt: 900, complete: 1 } }, FIGURE_COMPUTATIONS)).toMatchObject({
+      status: { met: true },
+    });
   });
 
   it('turns a throw into the message the panel shows, and names a computation that does not exist', () => {
@@ -36,18 +74,23 @@ describe('the check worker job', () => {
         open: { kind: 'challenge', summary: 'a challenge', evaluate: () => null },
       },
     };
-    expect(runCheckJob({ id: 1, figure: 'fake', computation: 'broken', params: {} }, table)).toEqual({
+    expect(runCheckJob({ kind: 'check', id: 1, figure: 'fake', computation: 'broken', params: {} }, table)).toEqual({
       id: 1,
       final: true,
       error: 'tolerance must be positive',
     });
-    expect(runCheckJob({ id: 2, figure: 'fake', computation: 'missing', params: {} }, table)).toEqual({
+    expect(runCheckJob({ kind: 'check', id: 2, figure: 'fake', computation: 'missing', params: {} }, table)).toEqual({
       id: 2,
       final: true,
       error: 'figure fake has no computation missing',
     });
-    expect(runCheckJob({ id: 3, figure: 'fake', computation: 'open', params: {} }, table)).toMatchObject({
-      error: 'open is a challenge, not a check',
-    });
+    expect(runCheckJob({ kind: 'check', id: 3, figure: 'fake', computation: 'open', params: {} }, table)).toMatchObject(
+      {
+        error: 'open is a challenge, not a check',
+      },
+    );
+    expect(
+      runCheckJob({ kind: 'challenge', id: 4, figure: 'fake', computation: 'broken', params: {}, report: null }, table),
+    ).toMatchObject({ error: 'broken is a check, not a challenge' });
   });
 });
