@@ -265,6 +265,16 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     await page.context().close();
   }, 120_000);
 
+  it('the cracks challenge, whole-teapot work, is measured live off the main thread', async () => {
+    const { page, errors } = await openPage('#/cracks/5');
+    const now = page.locator('section.challenge .challenge-now');
+    await expect
+      .poll(async () => (await now.textContent()) ?? '', { timeout: 30_000 })
+      .toBe('Now: tolerance 0.02: 1146 crack edges unstitched, 0 stitched; stitching is on.');
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 120_000);
+
   it('axe passes on answered checks and a challenge', async () => {
     const { page, errors } = await openPage('#/uniform-tessellation/1');
     const form = page.locator('form.check').nth(1);
