@@ -135,11 +135,24 @@ export function installClassroom(shell: ClassroomShell): Classroom {
       url: () => viewUrl('audience', shell.link()),
       say: (message) => shell.showNotice([message]),
     },
-    () => {
-      const lesson = shell.lessons[shell.current().lessonIndex]!;
-      window.open(viewUrl('handout', formatRoute(lesson.slug, 0)), '_blank');
-    },
+    openHandout,
   );
+
+  function openHandout(): void {
+    const lesson = shell.lessons[shell.current().lessonIndex]!;
+    const opened = window.open(viewUrl('handout', formatRoute(lesson.slug, 0)), '_blank');
+    if (!opened) {
+      shell.showNotice([
+        'The browser blocked the handout window. Allow pop-ups for this site (the icon at the right end of the address bar), then try again.',
+      ]);
+    }
+  }
+  // Ctrl+P (Cmd+P) prints the whole lesson, a section per step, not the one step on screen.
+  window.addEventListener('keydown', (event) => {
+    if (!(event.ctrlKey || event.metaKey) || event.altKey || event.shiftKey || event.key.toLowerCase() !== 'p') return;
+    event.preventDefault();
+    openHandout();
+  });
 
   return {
     role,

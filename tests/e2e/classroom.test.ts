@@ -362,6 +362,19 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     }, 180_000);
   }
 
+  it('Ctrl+P opens the handout of the whole lesson instead of printing one step', async () => {
+    const { page, errors } = await openPage(`#/${lessons[surfaces]!.slug}/3`);
+    await page.locator('#step-text').focus();
+    const [handout] = await Promise.all([page.context().waitForEvent('page'), page.keyboard.press('Control+P')]);
+    await handout.waitForLoadState();
+    expect(handout.url()).toContain('view=handout');
+    expect(handout.url()).toContain(`#/${lessons[surfaces]!.slug}/1`);
+    await handout.waitForSelector('body.handout-ready', { timeout: 180_000 });
+    expect(await handout.locator('.handout-step').count()).toBe(lessons[surfaces]!.steps.length);
+    expect(errors).toEqual([]);
+    await page.context().close();
+  }, 240_000);
+
   it('the handout has one section per step with its KaTeX text and a still of its figure', async () => {
     const lesson = lessons[surfaces]!;
     const { page, errors } = await openPage(`?view=handout#/${lesson.slug}/1`);
