@@ -3,13 +3,15 @@
  * without sorting.
  *
  * A node of SAH_MIN_TRIANGLES or more bins its triangles' centres (the centres of their boxes)
- * into SAH_BINS slabs across the widest axis of those centres, and a sweep prices each plane
- * between slabs by the surface area heuristic: left area × left count + right area × right count,
- * the expected work of a ray that enters the node. A smaller node is cut at the middle of its
- * centres, where binning would cost more than a better plane saves. One in-place partition splits
- * the node, and one pass gives each child its box and its centres' box. Down to
- * BVH_LEAF_TRIANGLES per leaf, or MAX_BVH_DEPTH levels (a depth cap, reported). Flattened depth
- * first: an inner node's first child is the next node, the second is stored.
+ * into SAH_BINS slabs across the widest axis of its box, and a sweep prices each plane between
+ * slabs by the surface area heuristic: left area × left count + right area × right count, the
+ * expected work of a ray that enters the node. Only about SAH_SAMPLES evenly spaced triangles of a
+ * large node are binned: the plane's price needs no more, and binning was most of the build. A
+ * smaller node is cut at the middle of its box, where binning would cost more than a better plane
+ * saves. One in-place partition splits the node, and one pass gives each child its box. The node's
+ * box, not its centres' box, spans the bins: half the comparisons per triangle, for slightly wider
+ * bins. Down to BVH_LEAF_TRIANGLES per leaf, or MAX_BVH_DEPTH levels (a depth cap, reported).
+ * Flattened depth first: an inner node's first child is the next node, the second is stored.
  *
  * The hot loops are small functions of their own so that V8 optimises each once, with stable type
  * feedback, instead of re-entering one large function's loops on stack replacement.
@@ -18,10 +20,12 @@ import type { Mesh } from '../core/mesh.ts';
 
 export const BVH_LEAF_TRIANGLES = 8;
 export const MAX_BVH_DEPTH = 48;
-/** Planes tried per node: bins across the widest axis of the node's triangle centres. */
+/** Planes tried per node: bins across the widest axis of the node's box. */
 export const SAH_BINS = 16;
-/** Nodes with fewer triangles are cut at the middle of their centres instead. */
+/** Nodes with fewer triangles are cut at the middle of their box instead. */
 export const SAH_MIN_TRIANGLES = 128;
+/** A large node bins every k-th of its triangles, k = ⌊count / SAH_SAMPLES⌋, to price its planes. */
+export const SAH_SAMPLES = 256;
 
 export interface Bvh {
   /** 6 numbers per node: x0 y0 z0 x1 y1 z1. */
@@ -83,11 +87,12 @@ function fillBins(
   binCount: number,
   binCounts: Int32Array,
   bins: Float64Array,
+  stride: number,
 ): void {
   for (let b = 0; b < binCount; b++) binCounts[b] = 0;
   for (let q = 0; q < binCount * 6; q++) bins[q] = Infinity;
   const lastBin = binCount - 1;
-  for (let d = first * SLOT; d < end * SLOT; d += SLOT) {
+  for (let d = first * SLOT; d < end * SLOT; d += SLOT * stride) {
     const bin = binOf(data[d + axis]! - data[d + 3 + axis]!, lo, scale, lastBin);
     binCounts[bin]!++;
     const q = bin * 6;
@@ -207,7 +212,7 @@ function partitionSlots(
   }
 }
 
-/** The box of slots [first, end) into out[o..o+5], and the box of their centres into out[o+6..o+11], both (min, −max). */
+/** The box of slots [first, end) into out[o..o+5], (min, −max). */
 function slotsBox(data: Float32Array, first: number, end: number, out: Float64Array, o: number): void {
   let x0 = Infinity,
     y0 = Infinity,
@@ -215,12 +220,6 @@ function slotsBox(data: Float32Array, first: number, end: number, out: Float64Ar
     x1 = Infinity,
     y1 = Infinity,
     z1 = Infinity;
-  let cx0 = Infinity,
-    cy0 = Infinity,
-    cz0 = Infinity,
-    cx1 = Infinity,
-    cy1 = Infinity,
-    cz1 = Infinity;
   for (let d = first * SLOT; d < end * SLOT; d += SLOT) {
     const ax = data[d]!,
       ay = data[d + 1]!,
@@ -234,15 +233,6 @@ function slotsBox(data: Float32Array, first: number, end: number, out: Float64Ar
     if (bx < x1) x1 = bx;
     if (by < y1) y1 = by;
     if (bz < z1) z1 = bz;
-    const cx = ax - bx,
-      cy = ay - by,
-      cz = az - bz;
-    if (cx < cx0) cx0 = cx;
-    if (-cx < cx1) cx1 = -cx;
-    if (cy < cy0) cy0 = cy;
-    if (-cy < cy1) cy1 = -cy;
-    if (cz < cz0) cz0 = cz;
-    if (-cz < cz1) cz1 = -cz;
   }
   out[o] = x0;
   out[o + 1] = y0;
@@ -250,22 +240,28 @@ function slotsBox(data: Float32Array, first: number, end: number, out: Float64Ar
   out[o + 3] = x1;
   out[o + 4] = y1;
   out[o + 5] = z1;
-  out[o + 6] = cx0;
-  out[o + 7] = cy0;
-  out[o + 8] = cz0;
-  out[o + 9] = cx1;
-  out[o + 10] = cy1;
-  out[o + 11] = cz1;
+}
+
+/** The box of the centres of slots [first, end) into out[0..5], (min, −max). */
+function centresBox(data: Float32Array, first: number, end: number, out: Float64Array): void {
+  for (let e = 0; e < 6; e++) out[e] = Infinity;
+  for (let d = first * SLOT; d < end * SLOT; d += SLOT) {
+    for (let axis = 0; axis < 3; axis++) {
+      const c = data[d + axis]! - data[d + 3 + axis]!;
+      if (c < out[axis]!) out[axis] = c;
+      if (-c < out[3 + axis]!) out[3 + axis] = -c;
+    }
+  }
 }
 
 /** Builds the BVH over a mesh's triangles (see the module comment). */
 export function buildBvh(mesh: Mesh): Bvh {
   const triangles = mesh.indices.length / 3;
   // Pending nodes, depth first (at most one per level and one more): range, depth, the parent whose
-  // second child this is (−1 for a first child or the root); and the node's box and centres' box.
+  // second child this is (−1 for a first child or the root); and the node's box.
   const stackSize = MAX_BVH_DEPTH + 2;
   const pending = new Int32Array(stackSize * 4);
-  const pendingBoxes = new Float64Array(stackSize * 12);
+  const pendingBoxes = new Float64Array(stackSize * 6);
   const data = triangleSlots(mesh);
   slotsBox(data, 0, triangles, pendingBoxes, 0);
   // Nodes: at most 2 · triangles − 1, usually near 2 · triangles / (leaf size); grown on demand.
@@ -275,6 +271,7 @@ export function buildBvh(mesh: Mesh): Bvh {
   let counts = new Int32Array(capacity);
   const order = new Uint32Array(triangles);
   for (let f = 0; f < triangles; f++) order[f] = f;
+  const centres = new Float64Array(6);
   const binCounts = new Int32Array(SAH_BINS);
   const bins = new Float64Array(SAH_BINS * 6);
   const leftBoxes = new Float64Array((SAH_BINS + 1) * 6),
@@ -296,7 +293,7 @@ export function buildBvh(mesh: Mesh): Bvh {
       end = pending[top * 4 + 1]!,
       depth = pending[top * 4 + 2]!,
       parent = pending[top * 4 + 3]!;
-    const pb = top * 12;
+    const pb = top * 6;
     const node = nodeCount++;
     if (node === capacity) {
       capacity *= 2;
@@ -317,9 +314,10 @@ export function buildBvh(mesh: Mesh): Bvh {
       boxes[node * 6 + 3 + e] = -pendingBoxes[pb + 3 + e]!;
     }
     const count = end - first;
-    const ex = -pendingBoxes[pb + 9]! - pendingBoxes[pb + 6]!;
-    const ey = -pendingBoxes[pb + 10]! - pendingBoxes[pb + 7]!;
-    const ez = -pendingBoxes[pb + 11]! - pendingBoxes[pb + 8]!;
+    // Centres are twice the boxes' centres (see SLOT), so the node's box spans them from 2·min to 2·max.
+    const ex = 2 * (-pendingBoxes[pb + 3]! - pendingBoxes[pb]!);
+    const ey = 2 * (-pendingBoxes[pb + 4]! - pendingBoxes[pb + 1]!);
+    const ez = 2 * (-pendingBoxes[pb + 5]! - pendingBoxes[pb + 2]!);
     const axis = ex >= ey && ex >= ez ? 0 : ey >= ez ? 1 : 2;
     const extent = axis === 0 ? ex : axis === 1 ? ey : ez;
     if (count <= BVH_LEAF_TRIANGLES || !(extent > 0) || depth >= MAX_BVH_DEPTH) {
@@ -329,20 +327,47 @@ export function buildBvh(mesh: Mesh): Bvh {
       continue;
     }
     counts[node] = 0;
-    // A large node takes the cheapest of SAH_BINS planes; a small one is cut at its centres' middle,
+    // A large node takes the cheapest of SAH_BINS planes; a small one is cut at its box's middle,
     // where binning would cost more than the better plane saves.
-    const lo = pendingBoxes[pb + 6 + axis]!;
+    const lo = 2 * pendingBoxes[pb + axis]!;
     let binCount = 2,
       plane = 1;
     if (count >= SAH_MIN_TRIANGLES) {
       binCount = SAH_BINS;
-      fillBins(data, first, end, axis, lo, binCount / extent, binCount, binCounts, bins);
+      fillBins(
+        data,
+        first,
+        end,
+        axis,
+        lo,
+        binCount / extent,
+        binCount,
+        binCounts,
+        bins,
+        Math.max(1, (count / SAH_SAMPLES) | 0),
+      );
       plane = cheapestPlane(binCount, binCounts, bins, leftBoxes, rightBoxes);
     }
-    const split = partitionSlots(data, order, first, end, axis, lo, binCount / extent, binCount - 1, plane);
+    let split = partitionSlots(data, order, first, end, axis, lo, binCount / extent, binCount - 1, plane);
+    if (split === first || split === end) {
+      // Every centre on one side of the box's middle (a long triangle widens the box): cut at the
+      // middle of the centres instead; centres that cannot be told apart make one leaf.
+      centresBox(data, first, end, centres);
+      const cx = -centres[3]! - centres[0]!,
+        cy = -centres[4]! - centres[1]!,
+        cz = -centres[5]! - centres[2]!;
+      const centreAxis = cx >= cy && cx >= cz ? 0 : cy >= cz ? 1 : 2;
+      const centreExtent = centreAxis === 0 ? cx : centreAxis === 1 ? cy : cz;
+      if (!(centreExtent > 0)) {
+        firstOrSecond[node] = first;
+        counts[node] = count;
+        continue;
+      }
+      split = partitionSlots(data, order, first, end, centreAxis, centres[centreAxis]!, 2 / centreExtent, 1, 1);
+    }
     // The right child goes below the left on the stack, so the left is built next (node + 1).
-    slotsBox(data, first, split, pendingBoxes, (top + 1) * 12);
-    slotsBox(data, split, end, pendingBoxes, top * 12);
+    slotsBox(data, first, split, pendingBoxes, (top + 1) * 6);
+    slotsBox(data, split, end, pendingBoxes, top * 6);
     pending[top * 4] = split;
     pending[top * 4 + 1] = end;
     pending[top * 4 + 2] = depth + 1;
