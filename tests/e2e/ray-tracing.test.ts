@@ -56,6 +56,26 @@ describe.skipIf(!chromiumPath)('ray tracing lesson in Chromium', () => {
     await page.context().close();
   }, 180_000);
 
+  it('splits the rows over a pool of workers, says how many, and draws what one worker draws', async () => {
+    const shots: Buffer[] = [];
+    for (const workers of [1, 2]) {
+      const { page, errors } = await openPage(`#/${SLUG}/3?width=48&strategy=pretessellate&workers=${workers}`);
+      await rendered(page);
+      expect(await stat(page, 'ms')).toContain(`tracing on ${workers === 1 ? '1 worker' : '2 workers'},`);
+      expect(firstNumber(await stat(page, 'rays'))).toBe(48 * 36);
+      shots.push(await stageShot(page));
+      expect(errors).toEqual([]);
+      await page.context().close();
+    }
+    expect(countChangedPixels(shots[0]!, shots[1]!)).toBe(0);
+    // Without the link parameter, one worker per core (up to 4), and the stats say how many.
+    const { page } = await openPage(`#/${SLUG}/3?width=48`);
+    await rendered(page);
+    const cores = await page.evaluate(() => Math.max(1, Math.min(4, navigator.hardwareConcurrency || 1)));
+    expect(await stat(page, 'ms')).toContain(`tracing on ${cores} worker${cores === 1 ? '' : 's'},`);
+    await page.context().close();
+  }, 180_000);
+
   it('lazy evaluation builds more nodes for more rays', async () => {
     const built: number[] = [];
     for (const width of [16, 128]) {

@@ -27,6 +27,8 @@ export const RAY_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = 
         max: 16,
         label: 'Coarse pre-tessellation, N × N per patch (comparison view)',
       },
+      // MAX_RAY_WORKERS of ray-protocol.ts, written out to keep the catalog data-only.
+      workers: { type: 'int', default: 0, min: 0, max: 4, label: 'Worker threads (0: one per core, up to 4)' },
     } satisfies ParamSchema,
   },
 };

@@ -61,7 +61,8 @@ function runTrace(request: TraceRequest, post: Post): void {
     ...(request.nodeBudget > 0 ? { nodeBudget: request.nodeBudget } : {}),
   });
   const setupMs = performance.now() - started;
-  traceProgressively(tracer, camera, createPixelHits(width, height), 0, setupMs, request.id, post, true);
+  const rows = { start: request.rowStart, step: request.rowStep };
+  traceProgressively(tracer, camera, createPixelHits(width, height), rows, 0, setupMs, request.id, post, true);
 }
 
 function runCompare(request: CompareRequest, post: Post): void {
@@ -72,7 +73,8 @@ function runCompare(request: CompareRequest, post: Post): void {
     const started = performance.now();
     const tracer = createRayTracer(strategy, patches, { tolerance: request.tolerance });
     const hits = createPixelHits(width, height);
-    traceProgressively(tracer, camera, hits, panel, performance.now() - started, request.id, post, false);
+    const rows = { start: 0, step: 1 };
+    traceProgressively(tracer, camera, hits, rows, panel, performance.now() - started, request.id, post, false);
     return hits;
   }) as [PixelHits, PixelHits, PixelHits];
   const coarse = createRayTracer('pretessellate', patches, {
@@ -88,16 +90,17 @@ function runCompare(request: CompareRequest, post: Post): void {
   const jump = SURFACE_JUMP_TOLERANCES * request.tolerance;
   [error.preVsDirect, error.preBehindDirect] = hitDisagreements(pre, direct, jump);
   [error.lazyVsDirect, error.lazyBehindDirect] = hitDisagreements(lazy, direct, jump);
-  post(rowsMessage(request.id, 3, 0, height, image, null, null, error, null), [image.buffer]);
+  post(rowsMessage(request.id, 3, 0, height, 1, image, null, null, error, null), [image.buffer]);
 }
 
-/** Traces in chunks of rows sized to take about CHUNK_MS each, posting every chunk. */
+/** Traces this worker's rows in chunks sized to take about CHUNK_MS each, posting every chunk. */
 const CHUNK_MS = 60;
 
 function traceProgressively(
   tracer: RayTracer,
   camera: Camera,
   hits: PixelHits,
+  rows: { start: number; step: number },
   panel: number,
   setupMs: number,
   id: number,
@@ -105,28 +108,36 @@ function traceProgressively(
   withSide: boolean,
 ): void {
   const { width, height } = hits;
-  let rows = 1,
-    traceMs = 0;
-  for (let row = 0; row < height;) {
-    const end = Math.min(height, row + rows);
+  const rowBytes = width * 4;
+  let chunk = 1,
+    traceMs = 0,
+    done = 0;
+  for (let row = rows.start; row < height;) {
+    // The chunk's rows: row, row + step, … (n of them).
+    const n = Math.min(chunk, Math.ceil((height - row) / rows.step));
     const t0 = performance.now();
-    traceImageRows(tracer, camera, hits, row, end);
+    for (let k = 0; k < n; k++) traceImageRows(tracer, camera, hits, row + k * rows.step, row + k * rows.step + 1);
     const spent = performance.now() - t0;
     traceMs += spent;
-    const image = new Uint8Array((end - row) * width * 4);
-    shadeRows(hits, camera, row, end, image);
+    done += n;
+    const image = new Uint8Array(n * rowBytes);
     const side = withSide && tracer.strategy !== 'lazy' ? new Uint8Array(image.length) : null;
-    if (side) workRows(hits, tracer.strategy, row, end, side);
+    for (let k = 0; k < n; k++) {
+      const y = row + k * rows.step;
+      shadeRows(hits, camera, y, y + 1, image.subarray(k * rowBytes, (k + 1) * rowBytes));
+      if (side) workRows(hits, tracer.strategy, y, y + 1, side.subarray(k * rowBytes, (k + 1) * rowBytes));
+    }
+    const end = row + (n - 1) * rows.step + 1;
     const frontier = withSide && tracer instanceof LazyTracer ? tracer.frontier().rects : null;
-    const stats = statsOf(tracer, setupMs, traceMs, end);
+    const stats = statsOf(tracer, setupMs, traceMs, done);
     const transfer: Transferable[] = [image.buffer];
     if (side) transfer.push(side.buffer);
     if (frontier) transfer.push(frontier.buffer);
-    post(rowsMessage(id, panel, row, end, image, side, stats, null, frontier), transfer);
+    post(rowsMessage(id, panel, row, end, rows.step, image, side, stats, null, frontier), transfer);
     // Next chunk: about CHUNK_MS of work.
-    const perRow = spent / (end - row);
-    rows = Math.max(1, Math.min(32, Math.round(CHUNK_MS / Math.max(perRow, 0.1))));
-    row = end;
+    const perRow = spent / n;
+    chunk = Math.max(1, Math.min(32, Math.round(CHUNK_MS / Math.max(perRow, 0.1))));
+    row += n * rows.step;
   }
 }
 
@@ -135,13 +146,14 @@ function rowsMessage(
   panel: number,
   rowStart: number,
   rowEnd: number,
+  rowStep: number,
   image: Uint8Array,
   side: Uint8Array | null,
   stats: RayStats | null,
   error: ErrorStats | null,
   frontier: Float32Array | null,
 ): RowsResponse {
-  return { kind: 'rows', id, final: false, panel, rowStart, rowEnd, image, side, stats, error, frontier };
+  return { kind: 'rows', id, final: false, panel, rowStart, rowEnd, rowStep, image, side, stats, error, frontier };
 }
 
 export function statsOf(tracer: RayTracer, setupMs: number, traceMs: number, rowsDone: number): RayStats {
@@ -158,6 +170,7 @@ export function statsOf(tracer: RayTracer, setupMs: number, traceMs: number, row
     setupMs,
     traceMs,
     rowsDone,
+    workers: 1,
   };
 }
 

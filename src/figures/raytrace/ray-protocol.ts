@@ -22,12 +22,18 @@ export const NEWTON_RAMP_MAX = 8;
 /** Pixels of gap at which the comparison's error ramp saturates. */
 export const GAP_RAMP_MAX_PX = 4;
 
+/** Most workers the figure splits one render over (one per core up to this). */
+export const MAX_RAY_WORKERS = 4;
+
 export interface TraceRequest {
   kind: 'trace';
   id: number;
   strategy: RayStrategy;
   width: number;
   height: number;
+  /** This worker's share of the pool's rows: rowStart, rowStart + rowStep, … (interleaved, so each does similar work). */
+  rowStart: number;
+  rowStep: number;
   tolerance: number;
   /** Lazy: most live nodes; 0 for no budget. */
   nodeBudget: number;
@@ -61,6 +67,8 @@ export interface RayStats extends RayCounters {
   setupMs: number;
   traceMs: number;
   rowsDone: number;
+  /** Workers the render is split over (their counts are summed, their times the slowest one's). */
+  workers: number;
 }
 
 /** What the coarse-against-direct panel measured. */
@@ -93,9 +101,11 @@ export interface RowsResponse {
   id: number;
   final: false;
   panel: number;
+  /** The rows rowStart, rowStart + rowStep, … below rowEnd (rowStep 1: every row of the range). */
   rowStart: number;
   rowEnd: number;
-  /** RGBA of rows [rowStart, rowEnd), top row first. */
+  rowStep: number;
+  /** RGBA of those rows, top row first. */
   image: Uint8Array;
   /** RGBA of the same rows of the strategy's side map (box tests or Newton steps per ray), or null. */
   side: Uint8Array | null;

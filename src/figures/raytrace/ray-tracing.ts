@@ -37,6 +37,7 @@ import {
   BOX_TESTS_RAMP_MAX,
   type ErrorStats,
   GAP_RAMP_MAX_PX,
+  MAX_RAY_WORKERS,
   MIN_NODE_BUDGET,
   NEWTON_RAMP_MAX,
   type RayRequest,
@@ -56,6 +57,8 @@ interface State {
   tolerance: number;
   budget: number;
   coarse: number;
+  /** Workers to split a render over; 0: one per core, up to MAX_RAY_WORKERS. */
+  workers: number;
 }
 
 const STRATEGY_NAMES: Readonly<Record<RayStrategy, string>> = {
@@ -78,6 +81,7 @@ function stateFrom(params: ParamValues): State {
     tolerance: Number(params.tolerance),
     budget: Number(params.budget),
     coarse: Number(params.coarse),
+    workers: Number(params.workers),
   };
 }
 
@@ -132,12 +136,71 @@ interface Panel {
   rect: ViewRect;
 }
 
+/**
+ * The pool's counts as one render's: counts and memory summed (each worker holds its own tree or
+ * mesh), the peak the largest, the times the slowest worker's (they run side by side).
+ */
+function poolStats(shares: readonly (RayStats | null)[]): RayStats | null {
+  const present = shares.filter((s): s is RayStats => s !== null);
+  if (present.length === 0) return null;
+  const total: RayStats = { ...present[0]!, workers: shares.length };
+  for (const s of present.slice(1)) {
+    for (const key of SUMMED_STATS) total[key] += s[key];
+    total.peakNodes = Math.max(total.peakNodes, s.peakNodes);
+    total.setupMs = Math.max(total.setupMs, s.setupMs);
+    total.traceMs = Math.max(total.traceMs, s.traceMs);
+  }
+  return total;
+}
+
+const SUMMED_STATS = [
+  'rays',
+  'hits',
+  'boxTests',
+  'triangleTests',
+  'nodesBuilt',
+  'trianglesBuilt',
+  'newtonSteps',
+  'newtonFallbacks',
+  'depthCapHits',
+  'sizeCapHits',
+  'nodesEvicted',
+  'retainedNodes',
+  'retainedTriangles',
+  'retainedBytes',
+  'budgetOverruns',
+  'rowsDone',
+] as const satisfies readonly (keyof RayStats)[];
+
+/** The workers' lazy trees drawn together: each one's frontier rectangles, one after the other. */
+function joinFrontiers(frontiers: readonly (Float32Array | null)[]): Float32Array {
+  const present = frontiers.filter((f): f is Float32Array => f !== null);
+  const joined = new Float32Array(present.reduce((n, f) => n + f.length, 0));
+  let at = 0;
+  for (const f of present) {
+    joined.set(f, at);
+    at += f.length;
+  }
+  return joined;
+}
+
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
   let state = stateFrom(initial);
-  const channel = new LatestJobChannel<RayRequest, RayResponse>(
-    () => new Worker(new URL('./ray-worker.ts', import.meta.url), { type: 'module' }),
-    (id, message) => ({ kind: 'failed', id, final: true, message: `the ray tracing worker failed: ${message}` }),
-  );
+  // A pool: a single strategy's rows are split over min(cores, MAX_RAY_WORKERS) workers, interleaved
+  // (row k to worker k mod n), each with a latest-wins channel; the comparison runs on the first.
+  const channels: LatestJobChannel<RayRequest, RayResponse>[] = [];
+  const channel = (k: number): LatestJobChannel<RayRequest, RayResponse> =>
+    (channels[k] ??= new LatestJobChannel<RayRequest, RayResponse>(
+      () => new Worker(new URL('./ray-worker.ts', import.meta.url), { type: 'module' }),
+      (id, message) => ({ kind: 'failed', id, final: true, message: `the ray tracing worker failed: ${message}` }),
+    ));
+  const stopAll = (): void => {
+    for (const c of channels) c.stop();
+  };
+  const poolSize = (): number =>
+    state.workers > 0
+      ? state.workers
+      : Math.max(1, Math.min(MAX_RAY_WORKERS, Math.floor(navigator.hardwareConcurrency || 1)));
   const atlas = createParameterAtlas();
   let panels: Panel[] = [];
 
@@ -225,7 +288,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   progressLabel.dataset.stat = 'progress';
   button(run, 'Render again', () => start());
   const cancel = button(run, 'Cancel', () => {
-    channel.stop();
+    stopAll();
     finish(
       `Cancelled after ${rowsDone} of ${imageHeight(state.width)} rows; the picture shows the rows that were done.`,
     );
@@ -439,6 +502,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   let rowsDone = 0;
   const compareStats: (RayStats | null)[] = [null, null, null];
   let errorStats: ErrorStats | null = null;
+  /** Single strategy: each worker's latest counts and lazy frontier, and how many are still tracing. */
+  let shareStats: (RayStats | null)[] = [];
+  let shareFrontiers: (Float32Array | null)[] = [];
+  let tracing = 0;
 
   function start(): void {
     showMessage(null);
@@ -460,65 +527,90 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setBusy(true);
     status.textContent = 'Tracing…';
     const camera = { ...RAY_CAMERA, heightPx: height };
-    const request =
-      state.view === 'compare'
-        ? { kind: 'compare' as const, width, height, tolerance: state.tolerance, coarseSegments: state.coarse, camera }
-        : {
-            kind: 'trace' as const,
-            strategy: state.strategy,
-            width,
-            height,
-            tolerance: state.tolerance,
-            nodeBudget: state.budget,
-            camera,
-          };
-    channel.send(request, onResponse);
+    // Latest wins: whatever the pool was doing stops, on every worker, before the new render starts.
+    stopAll();
+    if (state.view === 'compare') {
+      tracing = 1;
+      const request = {
+        kind: 'compare' as const,
+        width,
+        height,
+        tolerance: state.tolerance,
+        coarseSegments: state.coarse,
+        camera,
+      };
+      channel(0).send(request, (response) => onResponse(response, 0));
+      return;
+    }
+    const size = Math.min(poolSize(), height);
+    tracing = size;
+    shareStats = Array.from({ length: size }, () => null);
+    shareFrontiers = Array.from({ length: size }, () => null);
+    for (let k = 0; k < size; k++) {
+      const request = {
+        kind: 'trace' as const,
+        strategy: state.strategy,
+        width,
+        height,
+        rowStart: k,
+        rowStep: size,
+        tolerance: state.tolerance,
+        nodeBudget: state.budget,
+        camera,
+      };
+      channel(k).send(request, (response) => onResponse(response, k));
+    }
   }
 
-  function onResponse(response: RayResponse): void {
+  function onResponse(response: RayResponse, worker: number): void {
     if (response.kind === 'failed') {
+      stopAll();
       showMessage(response.message);
       finish('Stopped: see the message above.');
       return;
     }
     if (response.kind === 'done') {
-      finish(doneText());
+      if (--tracing === 0) finish(doneText());
       return;
     }
-    drawRows(response);
+    drawRows(response, worker);
   }
 
-  function drawRows(r: RowsResponse): void {
+  function drawRows(r: RowsResponse, worker: number): void {
     const oneStrategy = state.view === 'image';
     const target = panels[r.panel];
-    if (target) copyRows(target, r.rowStart, r.rowEnd, r.image);
-    if (oneStrategy && r.side && panels[1]) copyRows(panels[1], r.rowStart, r.rowEnd, r.side);
-    if (oneStrategy && r.frontier) atlas.draw(r.frontier, 32);
+    if (target) copyRows(target, r, r.image);
+    if (oneStrategy && r.side && panels[1]) copyRows(panels[1], r, r.side);
+    if (oneStrategy && r.frontier) {
+      shareFrontiers[worker] = r.frontier;
+      atlas.draw(joinFrontiers(shareFrontiers), 32);
+    }
     if (r.stats) {
-      if (oneStrategy) setStats(r.stats);
-      else compareStats[r.panel] = r.stats;
+      if (oneStrategy) {
+        shareStats[worker] = r.stats;
+        setStats(poolStats(shareStats));
+      } else compareStats[r.panel] = r.stats;
     }
     if (r.error) errorStats = r.error;
     if (!oneStrategy) renderCompareTable();
     const height = imageHeight(state.width);
-    rowsDone = r.rowEnd;
-    if (oneStrategy && r.stats) ctx.report?.({ nodesBuilt: r.stats.nodesBuilt, complete: r.rowEnd === height ? 1 : 0 });
-    progress.value = oneStrategy ? r.rowEnd : r.panel * height + r.rowEnd;
+    rowsDone = oneStrategy ? rowsDone + Math.ceil((r.rowEnd - r.rowStart) / r.rowStep) : r.rowEnd;
+    if (oneStrategy && r.stats) {
+      ctx.report?.({ nodesBuilt: poolStats(shareStats)!.nodesBuilt, complete: rowsDone === height ? 1 : 0 });
+    }
+    progress.value = oneStrategy ? rowsDone : r.panel * height + r.rowEnd;
     progressLabel.textContent = oneStrategy
-      ? `rows ${r.rowEnd} of ${height}`
+      ? `rows ${rowsDone} of ${height}`
       : `picture ${r.panel + 1} of 4, rows ${r.rowEnd} of ${height}`;
     ctx.requestRender();
   }
 
-  function copyRows(panel: Panel, rowStart: number, rowEnd: number, rgba: Uint8Array): void {
+  function copyRows(panel: Panel, rows: RowsResponse, rgba: Uint8Array): void {
     if (!panel.data) return;
     const stride = panel.width * 4;
-    for (let y = rowStart; y < rowEnd; y++) {
+    for (let y = rows.rowStart, k = 0; y < rows.rowEnd; y += rows.rowStep, k++) {
       // Row 0 is the top of the picture; WebGL's first texture row is the bottom.
-      panel.data.set(
-        rgba.subarray((y - rowStart) * stride, (y - rowStart + 1) * stride),
-        (panel.height - 1 - y) * stride,
-      );
+      panel.data.set(rgba.subarray(k * stride, (k + 1) * stride), (panel.height - 1 - y) * stride);
     }
     panel.texture.needsUpdate = true;
   }
@@ -563,7 +655,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         ? `${count(s.newtonSteps)} (${(s.newtonSteps / Math.max(1, s.rays)).toFixed(1)} per ray${s.newtonFallbacks ? `; ${s.newtonFallbacks} fell back to the triangle` : ''})`
         : 'none (not direct)',
     );
-    setTime(`${Math.round(s.setupMs)} ms set-up + ${Math.round(s.traceMs)} ms tracing, ${raysPerSecond(s)} rays/s`);
+    const workers = s.workers === 1 ? '1 worker' : `${s.workers} workers`;
+    setTime(
+      `${Math.round(s.setupMs)} ms set-up + ${Math.round(s.traceMs)} ms tracing on ${workers}, ${raysPerSecond(s)} rays/s`,
+    );
     const caps: string[] = [];
     if (s.depthCapHits) caps.push(`${count(s.depthCapHits)} nodes stopped at the depth cap`);
     if (s.sizeCapHits) caps.push(`${count(s.sizeCapHits)} nodes not split at the size cap`);
@@ -623,7 +718,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       return `Gap picture: pale yellow = no gap, dark blue = ${GAP_RAMP_MAX_PX} px or more; orange-red = a pixel only one of the two covers.`;
     }
     if (state.strategy === 'lazy') {
-      return 'One square per patch in file order (rows: rim and body; body and handle; spout and lid; lid and bottom). Filled and outlined = leaves split down to the tolerance (darker = smaller); pale = never split, no ray came near.';
+      const budget =
+        state.budget > 0 ? ' Each worker grows its own tree for its rows, so the node budget holds per worker.' : '';
+      return `One square per patch in file order (rows: rim and body; body and handle; spout and lid; lid and bottom). Filled and outlined = leaves split down to the tolerance (darker = smaller); pale = never split, no ray came near.${budget}`;
     }
     if (state.strategy === 'direct')
       return `Light = few Newton steps, dark = ${NEWTON_RAMP_MAX} or more (misses near the pot solve too, and fail); white = no flat piece met, no Newton step.`;
@@ -675,7 +772,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         .filter((panel) => panel.data !== null)
         .map((panel) => teapotBounds(panel.title.textContent ?? 'picture', panel.rect)),
     dispose() {
-      channel.stop();
+      stopAll();
       disposePanels();
       atlas.dispose();
     },

@@ -27,12 +27,15 @@ describe('ray tracing jobs', () => {
         height: 36,
         tolerance: 0.02,
         nodeBudget: 0,
+        rowStart: 0,
+        rowStep: 1,
         camera,
       });
       const rows = messages.filter((m): m is RowsResponse => m.kind === 'rows');
       let next = 0;
       for (const r of rows) {
         expect(r.rowStart).toBe(next);
+        expect(r.rowStep).toBe(1);
         expect(r.image.length).toBe((r.rowEnd - r.rowStart) * 48 * 4);
         next = r.rowEnd;
       }
@@ -45,6 +48,46 @@ describe('ray tracing jobs', () => {
       // Lazy sends its tree, the others a per-ray work map.
       expect(rows.at(-1)!.frontier !== null).toBe(strategy === 'lazy');
       expect(rows.at(-1)!.side !== null).toBe(strategy !== 'lazy');
+    }
+  });
+
+  it('a pool of workers, each tracing every third row, makes the picture and the counts of one worker', () => {
+    for (const strategy of ['pretessellate', 'lazy', 'direct'] as const) {
+      const request = {
+        kind: 'trace' as const,
+        strategy,
+        width: 48,
+        height: 36,
+        tolerance: 0.02,
+        nodeBudget: 0,
+        camera,
+      };
+      const picture = (messages: RayResponse[]): Uint8Array => {
+        const image = new Uint8Array(48 * 36 * 4);
+        for (const r of messages.filter((m): m is RowsResponse => m.kind === 'rows')) {
+          for (let y = r.rowStart, k = 0; y < r.rowEnd; y += r.rowStep, k++)
+            image.set(r.image.subarray(k * 48 * 4, (k + 1) * 48 * 4), y * 48 * 4);
+        }
+        return image;
+      };
+      const one = run({ ...request, id: 1, rowStart: 0, rowStep: 1 });
+      const shares = [0, 1, 2].map((k) => run({ ...request, id: 1, rowStart: k, rowStep: 3 }));
+      const pooled = new Uint8Array(48 * 36 * 4);
+      for (const share of shares) {
+        const image = picture(share);
+        // Each share covers only its own rows, every one of them.
+        for (let y = 0; y < 36; y++) {
+          const row = image.subarray(y * 48 * 4, (y + 1) * 48 * 4);
+          expect(row.some((v) => v !== 0)).toBe(y % 3 === shares.indexOf(share));
+          if (y % 3 === shares.indexOf(share)) pooled.set(row, y * 48 * 4);
+        }
+      }
+      expect(Buffer.from(pooled).equals(Buffer.from(picture(one)))).toBe(true);
+      const last = (messages: RayResponse[]) =>
+        messages.filter((m): m is RowsResponse => m.kind === 'rows').at(-1)!.stats!;
+      expect(shares.map((s) => last(s).rays).reduce((a, b) => a + b)).toBe(last(one).rays);
+      expect(shares.map((s) => last(s).hits).reduce((a, b) => a + b)).toBe(last(one).hits);
+      expect(shares.map((s) => last(s).rowsDone)).toEqual([12, 12, 12]);
     }
   });
 
@@ -77,6 +120,8 @@ describe('ray tracing jobs', () => {
       height: 12,
       tolerance: 0.01,
       nodeBudget: 10,
+      rowStart: 0,
+      rowStep: 1,
       camera,
     });
     expect(messages).toEqual([
