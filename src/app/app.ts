@@ -108,11 +108,29 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
   let stepChecks: StepChecks | null = null;
   let practiceSeed: number | null = null;
   let lastReport: FigureReport | null = null;
+  /**
+   * A changed state makes the last report stale: a challenge judged on the new state with the old
+   * measurements could be "met" by numbers the figure never showed for it. The report comes back
+   * if the figure settles without measuring again (the change did not touch what it measures).
+   */
+  let reportBeforeChange: FigureReport | null = null;
+  function reportIsStale(): void {
+    if (lastReport) reportBeforeChange = lastReport;
+    lastReport = null;
+    requestAnimationFrame(reinstateReportIfSettled);
+  }
+  function reinstateReportIfSettled(): void {
+    if (lastReport || !reportBeforeChange || busy.computing) return;
+    lastReport = reportBeforeChange;
+    reportBeforeChange = null;
+    stepChecks?.reported();
+  }
 
   // aria-busy on the figure's region: loading, computing (setBusy) or animating.
   const busy = { loading: true, computing: false, animating: false };
   function markBusy(change: Partial<typeof busy>): void {
     Object.assign(busy, change);
+    if (change.computing === false) requestAnimationFrame(reinstateReportIfSettled);
     const value = busy.loading || busy.computing || busy.animating;
     if (value) elements.figure.setAttribute('aria-busy', 'true');
     else elements.figure.removeAttribute('aria-busy');
@@ -223,6 +241,7 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     }
     mounted = null;
     lastReport = null;
+    reportBeforeChange = null;
     markBusy({ computing: false });
     stage?.setClient(null);
     elements.overlay.replaceChildren();
@@ -233,6 +252,7 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
   let pendingUrl: ReturnType<typeof setTimeout> | undefined;
   function replaceParams(values: Readonly<Record<string, ParamValues[string]>>): void {
     currentParams = { ...currentParams, ...values };
+    reportIsStale();
     stepChecks?.paramsChanged();
     // Dragging fires many changes a second; browsers throttle replaceState, so write the link once it settles.
     scheduleUrlWrite();
@@ -278,20 +298,26 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
       location.hash = link;
       return;
     }
-    const figureQuery = route.query.filter(([key]) => key !== 'seed');
+    const figureQuery = route.query.filter(([key]) => key !== 'seed' && key !== 'cam');
     const parsed = parseParams(FIGURE_CATALOG[step.figure]?.params ?? {}, figureQuery, step.params);
     if (parsed.problems.length > 0 || link === currentLink()) return;
     currentParams = parsed.values;
+    reportIsStale();
+    const camText = route.query.find(([key]) => key === 'cam')?.[1];
+    const camera = camText === undefined ? null : parseCamera(camText);
+    if (camera && 'values' in camera) cameraInLink = camera.values;
+    if (mounted) {
+      applyingRemoteParams = true;
+      try {
+        mounted.instance.update(currentParams);
+        if (cameraInLink) mounted.views.get('camera')?.apply(cameraInLink);
+      } finally {
+        applyingRemoteParams = false;
+      }
+      stage?.requestRender();
+    }
     clearTimeout(pendingUrl);
     writeParamsToUrl();
-    if (!mounted) return;
-    applyingRemoteParams = true;
-    try {
-      mounted.instance.update(currentParams);
-    } finally {
-      applyingRemoteParams = false;
-    }
-    stage?.requestRender();
   }
 
   /** The step's figure mounted and not busy (loading, computing, animating), or false after the timeout. */
@@ -380,6 +406,7 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
       report: (measurements) => {
         if (controller.signal.aborted) return;
         lastReport = { ...measurements };
+        reportBeforeChange = null;
         stepChecks?.reported();
       },
       shareView: (key, view) => {
@@ -459,6 +486,7 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     const figureQuery = route.query.filter(([key]) => key !== 'seed' && key !== 'cam');
     const parsed = parseParams(schema, figureQuery, step.params);
     currentParams = parsed.values;
+    reportIsStale();
     const notices: string[] = [];
     if (route.notice) notices.push(route.notice);
     if (camera && 'problem' in camera) notices.push(camera.problem);

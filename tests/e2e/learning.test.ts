@@ -275,6 +275,40 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
     await page.context().close();
   }, 120_000);
 
+  it('a camera challenge: zooming out meets it, its link keeps the camera, and a stale count never meets it', async () => {
+    // 5 px subpatch triangles on the teapot: too many triangles from the front, few enough once zoomed out.
+    const { page, errors } = await openPage('#/mixed-tessellation/3?pixels=20&dice=4&view=front');
+    const challenge = page.locator('section.challenge');
+    const now = challenge.locator('.challenge-now');
+    await expect.poll(async () => (await now.textContent()) ?? '', { timeout: 20_000 }).toMatch(/^Now: teapot: \d+/);
+    // The step's own figure counted about 10,000 triangles at 60 px before the link's 20 px: that
+    // count must not be judged against the new state (it once "met" the challenge here).
+    expect(await challenge.locator('.challenge-met').isVisible()).toBe(false);
+    const canvas = (await page.locator('#figure-canvas').boundingBox())!;
+    await page.mouse.move(canvas.x + canvas.width / 2, canvas.y + canvas.height / 2);
+    for (let turn = 0; turn < 6 && !(await challenge.locator('.challenge-met a').count()); turn++) {
+      await page.mouse.wheel(0, 400);
+      await page.waitForTimeout(800);
+      await waitForFigure(page);
+    }
+    const href = (await challenge.locator('.challenge-met a').getAttribute('href')) ?? '';
+    expect(href).toMatch(/[?&]cam=(-?[\d.e-]+,){6}-?[\d.e-]+/);
+    expect(await challenge.locator('.challenge-met').textContent()).toMatch(
+      /Met \(teapot: \d+ triangles of about 5 px\)/,
+    );
+
+    // The link opens on the state that met it: the same camera, so the same count, met again.
+    const { page: again } = await openPage(href.slice(href.indexOf('#')));
+    await expect
+      .poll(async () => (await again.locator('section.challenge .challenge-now').textContent()) ?? '', {
+        timeout: 20_000,
+      })
+      .toMatch(/^Met now: teapot: \d+ triangles/);
+    expect(errors).toEqual([]);
+    await page.context().close();
+    await again.context().close();
+  }, 180_000);
+
   it('axe passes on answered checks and a challenge', async () => {
     const { page, errors } = await openPage('#/uniform-tessellation/1');
     const form = page.locator('form.check').nth(1);

@@ -26,6 +26,9 @@ export function shareOrbit(
         camera.zoom = zoom;
         camera.updateProjectionMatrix();
         orbit.update();
+        // A camera set from outside (the other window, a link) has come to rest, as a user's turn
+        // does at its end: figures that re-tessellate for the view listen for this.
+        orbit.dispatchEvent({ type: 'end' });
       } finally {
         applying = false;
       }
