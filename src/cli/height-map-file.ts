@@ -174,10 +174,26 @@ export function displacementFromFlags(args: ParsedArgs): DisplacementFromFlags |
   return { field: loadHeightField(spec), options, rule };
 }
 
+/** The size of a model: the diagonal of the box around all its control points. */
+export function modelSize(patches: readonly BezierPatch[]): number {
+  const lo = [Infinity, Infinity, Infinity];
+  const hi = [-Infinity, -Infinity, -Infinity];
+  for (const { points } of patches) {
+    for (let k = 0; k < points.length; k++) {
+      const c = k % 3;
+      lo[c] = Math.min(lo[c]!, points[k]!);
+      hi[c] = Math.max(hi[c]!, points[k]!);
+    }
+  }
+  return Math.hypot(hi[0]! - lo[0]!, hi[1]! - lo[1]!, hi[2]! - lo[2]!);
+}
+
 /**
  * How far the displacement can move a point of these patches: |h − c| ≤ 1 + |c| (heights are in
  * [0, 1]) times |A| + (|a_s| + |a_t|) × the largest derivative (degree × the largest step of the
- * control net bounds it). Refused beyond COORDINATE_LIMIT, so the displaced mesh stays finite.
+ * control net bounds it). Refused beyond COORDINATE_LIMIT, so the displaced mesh stays finite, and
+ * beyond the model's own size: a bump taller than the object is no longer a surface detail, and
+ * splitting for it only runs into the leaf cap (the browser's amplitudes all stay within it).
  */
 export function requireDisplacementReach(patches: readonly BezierPatch[], options: DisplacementOptions): void {
   let derivative = 0;
@@ -199,6 +215,12 @@ export function requireDisplacementReach(patches: readonly BezierPatch[], option
   if (!(reach <= COORDINATE_LIMIT)) {
     throw new CliUsageError(
       `the displacement can move points by up to ${reach.toPrecision(3)} ((1 + |offset|) × (|amplitude| + (|AS| + |AT|) × the patches' derivative)); it must be within ${limitText(COORDINATE_LIMIT)}`,
+    );
+  }
+  const size = modelSize(patches);
+  if (reach > size) {
+    throw new CliUsageError(
+      `the displacement can move points by up to ${reach.toPrecision(3)} ((1 + |offset|) × (|amplitude| + (|AS| + |AT|) × the patches' derivative)), more than the model's size ${size.toPrecision(3)} (its control points' box diagonal); give at most that`,
     );
   }
 }

@@ -11,6 +11,9 @@ import { describe, expect, it } from 'vitest';
 import { formatFloat32 } from '../../../src/tess/core/mesh-obj.ts';
 import { createProgress } from '../../../src/cli/progress.ts';
 import { MAX_PATCH_FILE_BYTES, parsePatchFile } from '../../../src/tess/patches/models/patch-formats.ts';
+import { modelSize, requireDisplacementReach } from '../../../src/cli/height-map-file.ts';
+import { FIGURE_CATALOG } from '../../../src/figures/catalog.ts';
+import { type ModelName, getModel } from '../../../src/tess/patches/models/index.ts';
 import { runCli, startCli } from './cli-runner.ts';
 
 const dir = mkdtempSync(join(tmpdir(), 'tess-limits-'));
@@ -143,6 +146,33 @@ describe('numbers whose results would not be finite', () => {
     ],
   ])('%s: exit 2, one line naming the limit', async (_, args, message) => {
     await expectRefused(args, message);
+  });
+
+  it("a displacement beyond the model's size is refused up front (adaptive teapot at --amplitude 1e30 took 31 s)", async () => {
+    const adaptive = ['--mode', 'adaptive', '--tolerance', '0.01', '--displace', 'procedural:noise'];
+    await expectRefused(
+      ['surface', '--model', 'teapot', ...adaptive, '--amplitude', '1e30'],
+      /the displacement can move points by up to 1\.00e\+30 .*more than the model's size 8\.28 .*give at most that/,
+    );
+    await expectRefused(
+      ['surface', '--model', 'teaspoon', ...adaptive, '--amplitude', '0.7', '--displace-offset', '1'],
+      /up to 1\.40 .*more than the model's size 1\.27/,
+    );
+    const atSize = await runCli('surface', '--model', 'flat', ...adaptive, '--amplitude', '2.8', '--max-leaves', '64');
+    expect(atSize.status, atSize.stderr).toBe(0);
+  });
+
+  it("every amplitude the browser figures offer is within the CLI's limit on every model they offer", () => {
+    for (const name of ['surface-workbench', 'displacement-mapping']) {
+      const { params } = FIGURE_CATALOG[name]!;
+      const amplitude = params.amplitude as { max: number };
+      const models = (params.model ?? params.patch) as { values: readonly string[] };
+      for (const model of models.values) {
+        const patches = getModel(model as ModelName).patches;
+        expect(() => requireDisplacementReach(patches, { amplitude: amplitude.max }), `${name} ${model}`).not.toThrow();
+        expect(amplitude.max).toBeLessThanOrEqual(modelSize(patches));
+      }
+    }
   });
 
   it('a patch file coordinate beyond ±1e30 is refused with its line (the workbench upload uses the same parser)', async () => {
