@@ -4,11 +4,15 @@
  * controls: data-workbench-state is busy while the worker runs and done once the mesh and its
  * measured error are shown; the chart has data-chart-state the same way.
  */
+import { mkdtempSync, truncateSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import { afterAll, beforeAll, describe, expect, inject, it } from 'vitest';
 import type { Browser, BrowserContext, Page } from 'playwright-core';
 import AxeBuilder from '@axe-core/playwright';
 import { compileLessons } from '../../src/build/lesson-markdown.ts';
 import { readLessonFiles } from '../../src/build/vite-plugin-lessons.ts';
+import { MAX_PATCH_FILE_BYTES } from '../../src/tess/patches/models/patch-formats.ts';
 import {
   collectErrors,
   countChangedPixels,
@@ -219,6 +223,37 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
     const message = await page.locator('.workbench-message').textContent();
     expect(message).toContain('broken.bpt');
     expect(message).toMatch(/line 4/);
+    expect(await page.locator('.workbench-stats').textContent()).toBe(statsBefore);
+    expect(await page.getByRole('combobox', { name: /^Model\b/ }).inputValue()).toBe('teapot');
+    expect(countChangedPixels(shotBefore, await stageShot(page))).toBeLessThan(50);
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('a patch file larger than the largest legal model is refused unread, naming the limit, and changes nothing else', async () => {
+    const { page, errors } = await openWorkbench();
+    const statsBefore = await page.locator('.workbench-stats').textContent();
+    const shotBefore = await stageShot(page);
+    // Count reads: the size is checked before the file is read.
+    await page.evaluate(() => {
+      const text = Blob.prototype.text;
+      const w = window as unknown as { __fileReads: number };
+      w.__fileReads = 0;
+      Blob.prototype.text = function (this: Blob) {
+        w.__fileReads++;
+        return text.call(this);
+      };
+    });
+    // Over Playwright's 50 MB buffer limit, so from a (sparse) file on disk.
+    const big = join(mkdtempSync(join(tmpdir(), 'workbench-')), 'big.bpt');
+    writeFileSync(big, '1\n');
+    truncateSync(big, MAX_PATCH_FILE_BYTES + 1);
+    await page.getByLabel('Load a patch file').setInputFiles(big);
+    await page.waitForSelector(`${WORKBENCH}[data-file-state="error"]`, { timeout: 20_000 });
+    expect(await page.locator('.workbench-message').textContent()).toBe(
+      `Could not load big.bpt: it is ${MAX_PATCH_FILE_BYTES + 1} bytes, more than the ${MAX_PATCH_FILE_BYTES} (64 MiB) the largest legal model needs`,
+    );
+    expect(await page.evaluate(() => (window as unknown as { __fileReads: number }).__fileReads)).toBe(0);
     expect(await page.locator('.workbench-stats').textContent()).toBe(statsBefore);
     expect(await page.getByRole('combobox', { name: /^Model\b/ }).inputValue()).toBe('teapot');
     expect(countChangedPixels(shotBefore, await stageShot(page))).toBeLessThan(50);

@@ -23,6 +23,7 @@ import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import type { CameraSpec } from '../../tess/core/camera.ts';
 import { triangleCount, type Mesh } from '../../tess/core/mesh.ts';
 import { getModel, isModelName, type UpAxis } from '../../tess/patches/models/index.ts';
+import { MAX_PATCH_FILE_BYTES } from '../../tess/patches/models/patch-formats.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import type { ViewRect } from '../../view/viewports.ts';
@@ -472,6 +473,15 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     () => {
       const chosen = fileInput.files?.[0];
       if (!chosen) return;
+      // Checked before reading: a file larger than the largest legal model is refused unread, as the CLI does.
+      if (chosen.size > MAX_PATCH_FILE_BYTES) {
+        showError(
+          `Could not load ${chosen.name}: it is ${chosen.size} bytes, more than the ${MAX_PATCH_FILE_BYTES} (${MAX_PATCH_FILE_BYTES / 2 ** 20} MiB) the largest legal model needs`,
+        );
+        root.dataset.fileState = 'error';
+        fileInput.value = '';
+        return;
+      }
       root.dataset.fileState = 'reading';
       void chosen.text().then((text) => {
         if (ctx.signal.aborted) return;
