@@ -12,6 +12,35 @@ export function meshToGeometry(mesh: Mesh): BufferGeometry {
   return geometry;
 }
 
+/**
+ * The wireframe of a surface geometry for LineSegments: its position attribute shared, an index
+ * of each triangle's three edges. A typed loop, where a material's `wireframe: true` makes three.js
+ * build the same index in a plain array on the first draw (seconds on a large displaced mesh).
+ * Disposing it frees the shared positions too: dispose it with the surface's geometry.
+ */
+export function wireframeGeometryOf(surface: BufferGeometry): BufferGeometry {
+  const wire = new BufferGeometry();
+  const triangles = surface.index?.array;
+  const position = surface.getAttribute('position');
+  if (!triangles || !position) return wire;
+  wire.setAttribute('position', position);
+  const edges = new Uint32Array(triangles.length * 2);
+  for (let i = 0, o = 0; i < triangles.length; i += 3) {
+    const a = triangles[i]!,
+      b = triangles[i + 1]!,
+      c = triangles[i + 2]!;
+    edges[o++] = a;
+    edges[o++] = b;
+    edges[o++] = b;
+    edges[o++] = c;
+    edges[o++] = c;
+    edges[o++] = a;
+  }
+  wire.setIndex(new BufferAttribute(edges, 1));
+  wire.boundingSphere = surface.boundingSphere;
+  return wire;
+}
+
 /** Every triangle edge once per triangle, as segment pairs for a thick wireframe. */
 export function meshEdgePairs(mesh: Mesh): Float32Array {
   const { positions, indices } = mesh;

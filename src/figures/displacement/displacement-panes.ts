@@ -6,7 +6,7 @@
  *          rectangle under test on the displaced surface;
  *   over   the progress badge with its Cancel button, a failure line, the normals views' captions.
  */
-import { AmbientLight, DirectionalLight, Mesh, MeshBasicMaterial, Scene } from 'three';
+import { AmbientLight, DirectionalLight, LineBasicMaterial, LineSegments, type Mesh, Scene } from 'three';
 import type { FigureContext } from '../figure.ts';
 import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import type { DisplacedSurface } from '../../tess/displacement/displaced-surface.ts';
@@ -14,7 +14,7 @@ import { createPatchStage, createSurfaceMesh, setSurfaceGeometry, type PatchStag
 import { createPyramidView, type PyramidView } from './displacement-pyramid.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { createLabel, setLabelText } from '../../view/labels.ts';
-import { meshToGeometry } from '../../view/mesh-geometry.ts';
+import { meshToGeometry, wireframeGeometryOf } from '../../view/mesh-geometry.ts';
 import { renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
@@ -52,11 +52,11 @@ export function createDisplacementPanes(ctx: FigureContext, onCancel: () => void
   const pyramid = createPyramidView(ctx.renderer, ctx.overlay);
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
-  // The wireframe shares the surface's geometry from the start: a figure left before its first
-  // result used to keep an empty geometry of its own that nothing disposed (one per visit).
-  const wire = new Mesh(
-    surface.geometry,
-    new MeshBasicMaterial({ color: ROLE.wire, wireframe: true, transparent: true, opacity: 0.4 }),
+  // The wireframe's geometry shares the surface's positions; it is replaced and disposed with the
+  // surface's (a figure left before its first result used to keep an empty geometry behind).
+  const wire = new LineSegments(
+    wireframeGeometryOf(surface.geometry),
+    new LineBasicMaterial({ color: ROLE.wire, transparent: true, opacity: 0.4 }),
   );
   const missBar = createThickSegments([], { color: PALETTE.vermillion, width: 4 });
   const missLabel = createLabel('', 'label');
@@ -117,8 +117,9 @@ export function createDisplacementPanes(ctx: FigureContext, onCancel: () => void
     stage,
     surface,
     setMesh(mesh, carriedOverNormals) {
-      setSurfaceGeometry(surface, mesh); // disposes the old geometry, the wire's too
-      wire.geometry = surface.geometry;
+      wire.geometry.dispose();
+      setSurfaceGeometry(surface, mesh); // disposes the old geometry
+      wire.geometry = wireframeGeometryOf(surface.geometry);
       oldSurface.geometry.dispose();
       oldSurface.geometry = meshToGeometry({ ...mesh, normals: carriedOverNormals });
     },
@@ -199,9 +200,6 @@ export function createDisplacementPanes(ctx: FigureContext, onCancel: () => void
       stage.render(views[1], height);
     },
     dispose() {
-      // wire shares the surface's geometry: drop it from the scene first so it is disposed once.
-      stage.scene.remove(wire);
-      (wire.material as MeshBasicMaterial).dispose();
       pyramid.dispose();
       for (const div of [...normalCaptions, badge, failure]) div.remove();
       disposeObject(oldScene);
