@@ -187,20 +187,31 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     // geometry exactly then). Slack: renderer counts exact; heap within HEAP_SLACK_BYTES after a GC.
     // Fast navigation: the steps change inside the page (one round trip per 100), each shown for one
     // frame, in a small viewport (the software renderer's cost grows with the pixels).
-    // Measured: about +0.66 MB per 300 step changes on a loaded 2-core machine, cause not yet found
-    // (not the history entries, not console messages). 4 MB over 1,000 steps still catches a leak
-    // like the old displacement one (+6.5 MB over 300 steps) while that one is open.
+    // Measured: about +0.66 MB per 300 step changes on a loaded 2-core machine, slowing as it goes
+    // (+1.1 MB over the first 200 after the warm-up walk, +0.36 MB over the next 200). Heap snapshot
+    // diffs put it in V8's compiled code (InstructionStream, +235 KB over those 200: more functions
+    // get optimised) and Chromium's long-animation-frame entries (buffered up to 200); the page's
+    // objects, arrays, strings and closures stay flat (+7 KB), and so do its DOM nodes and event
+    // listeners (checked exactly below). 4 MB over 1,000 steps still catches a leak like the old
+    // displacement one (+6.5 MB over 300 steps).
     const HEAP_SLACK_BYTES = 4_000_000;
     const STEP_CHANGES = 1000;
     const { page, errors } = await openPage('', { viewport: { width: 640, height: 480 } });
     const cdp = await page.context().newCDPSession(page);
-    const measure = async (): Promise<{ geometries: number; textures: number; heap: number }> => {
+    const measure = async (): Promise<{
+      geometries: number;
+      textures: number;
+      heap: number;
+      nodes: number;
+      listeners: number;
+    }> => {
       // Twice: objects freed by the first collection's finalizers go in the second.
       await cdp.send('HeapProfiler.collectGarbage');
       await cdp.send('HeapProfiler.collectGarbage');
       const { usedSize } = await cdp.send('Runtime.getHeapUsage');
+      const { nodes, jsEventListeners } = await cdp.send('Memory.getDOMCounters');
       const memory = await page.evaluate(() => window.__tessLab!.memory()!);
-      return { ...memory, heap: usedSize };
+      return { ...memory, heap: usedSize, nodes, listeners: jsEventListeners };
     };
     const allSteps = lessons.flatMap((lesson) => lesson.steps.map((_, k) => `#/${lesson.slug}/${k + 1}`));
     // Forth and back over every step, as often as it takes.
@@ -232,9 +243,16 @@ describe.skipIf(!chromiumPath)('lesson shell in Chromium', () => {
     await waitForFigure(page);
     expect(await stepOf(page)).toEqual({ lesson: 0, step: 0 });
     const after = await measure();
-    expect({ geometries: after.geometries, textures: after.textures }).toEqual({
+    expect({
+      geometries: after.geometries,
+      textures: after.textures,
+      nodes: after.nodes,
+      listeners: after.listeners,
+    }).toEqual({
       geometries: baseline.geometries,
       textures: baseline.textures,
+      nodes: baseline.nodes,
+      listeners: baseline.listeners,
     });
     expect(after.heap, `heap ${baseline.heap} -> ${after.heap} bytes`).toBeLessThan(baseline.heap + HEAP_SLACK_BYTES);
     expect(errors).toEqual([]);
