@@ -73,6 +73,47 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await audience.context().close();
   }, 180_000);
 
+  it('reports how long a presenter slider change takes to show in the audience (a figure, not asserted)', async () => {
+    const { page: audience, errors } = await openPage(`#/${lessons[surfaces]!.slug}/5`);
+    const presenter = await audience.context().newPage();
+    await presenter.goto(`${baseUrl}?view=presenter#/${lessons[surfaces]!.slug}/5`);
+    await waitForFigure(presenter);
+    // Wall-clock stamps on both sides: the presenter's key press, the audience's count changing.
+    await audience.evaluate(() => {
+      const stamps: number[] = [];
+      (window as unknown as { shownAt: number[] }).shownAt = stamps;
+      const stat = document.querySelector('[data-stat="triangles"]')!;
+      new MutationObserver(() => stamps.push(performance.timeOrigin + performance.now())).observe(stat, {
+        childList: true,
+        characterData: true,
+        subtree: true,
+      });
+    });
+    const slider = presenter.getByLabel('Grid n');
+    const delays: number[] = [];
+    for (let k = 0; k < 12; k++) {
+      const seen = await audience.evaluate(() => (window as unknown as { shownAt: number[] }).shownAt.length);
+      await slider.focus();
+      const pressedAt = await presenter.evaluate(() => performance.timeOrigin + performance.now());
+      await presenter.keyboard.press(k % 2 === 0 ? 'ArrowRight' : 'ArrowLeft');
+      await audience.waitForFunction((n) => (window as unknown as { shownAt: number[] }).shownAt.length > n, seen, {
+        timeout: 10_000,
+      });
+      const shownAt = await audience.evaluate((n) => (window as unknown as { shownAt: number[] }).shownAt[n]!, seen);
+      delays.push(shownAt - pressedAt);
+      await audience.waitForTimeout(200);
+    }
+    delays.sort((a, b) => a - b);
+    const median = delays[Math.floor(delays.length / 2)]!;
+    console.log(
+      `presenter → audience, slider to the count shown: median ${median.toFixed(0)} ms, ` +
+        `min ${delays[0]!.toFixed(0)} ms, max ${delays.at(-1)!.toFixed(0)} ms over ${delays.length} changes`,
+    );
+    expect(delays.every((d) => d > 0)).toBe(true);
+    expect(errors).toEqual([]);
+    await audience.context().close();
+  }, 180_000);
+
   it('the audience turns with the presenter while an orbit drag goes on, and B in the presenter blanks the audience', async () => {
     const { page: audience, errors } = await openPage(`#/${lessons[surfaces]!.slug}/5`);
     const presenter = await audience.context().newPage();
