@@ -28,8 +28,8 @@ import type { ParamValues } from '../params.ts';
 import type { RayStrategy } from '../../tess/raytrace/ray.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { renderView, type ViewRect } from '../../view/viewports.ts';
-import { fitCameraToBox, boxOfPoints, pointBounds } from '../../view/framing.ts';
-import { getModel } from '../../tess/patches/models/index.ts';
+import { pointBounds } from '../../view/framing.ts';
+import { RAY_CAMERA, TEAPOT_POINTS } from './ray-camera.ts';
 import { addFieldset, addRange, addSelect, addStat } from '../shared/controls.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import { createParameterAtlas } from './ray-atlas.ts';
@@ -44,7 +44,6 @@ import {
   type RayResponse,
   type RayStats,
   type RowsResponse,
-  TEAPOT_RAY_VIEW,
 } from './ray-protocol.ts';
 import { LatestJobChannel } from '../shared/worker-channel.ts';
 
@@ -87,28 +86,6 @@ function stateFrom(params: ParamValues): State {
 
 const capitalised = (text: string): string => text.charAt(0).toUpperCase() + text.slice(1);
 const imageHeight = (width: number): number => Math.max(12, Math.round((width * 3) / 4));
-
-/** The teapot's control points: the surface lies inside their box, so framing them frames it. */
-const TEAPOT_POINTS = getModel('teapot').patches.flatMap((p) => [...p.points]);
-
-/**
- * The tracer's camera: the lesson's viewing direction and field of view, moved to where the whole
- * teapot (spout and handle included) fits a 4:3 picture.
- */
-function framedRayCamera(): { eye: number[]; target: number[]; up: number[]; fovYDeg: number } {
-  const camera = new PerspectiveCamera(TEAPOT_RAY_VIEW.fovYDeg, 4 / 3);
-  camera.up.set(...TEAPOT_RAY_VIEW.up);
-  const [ex, ey, ez] = TEAPOT_RAY_VIEW.eye,
-    [tx, ty, tz] = TEAPOT_RAY_VIEW.target;
-  const target = fitCameraToBox(camera, boxOfPoints(TEAPOT_POINTS), new Vector3(ex - tx, ey - ty, ez - tz), 0.05);
-  return {
-    eye: camera.position.toArray(),
-    target: target.toArray(),
-    up: [...TEAPOT_RAY_VIEW.up],
-    fovYDeg: TEAPOT_RAY_VIEW.fovYDeg,
-  };
-}
-const RAY_CAMERA = framedRayCamera();
 
 /** Where the teapot lands in a picture traced with RAY_CAMERA shown in `rect`. */
 function teapotBounds(name: string, rect: ViewRect): ReturnType<typeof pointBounds> {

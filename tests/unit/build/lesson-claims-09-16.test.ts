@@ -25,7 +25,7 @@ import type { CameraSpec } from '../../../src/tess/core/camera.ts';
 import { runRayJob } from '../../../src/figures/raytrace/ray-jobs.ts';
 import type { ErrorStats, RayResponse, RayStats, RowsResponse } from '../../../src/figures/raytrace/ray-protocol.ts';
 import type { RayStrategy } from '../../../src/tess/raytrace/ray.ts';
-import { TEAPOT_RAY_VIEW } from '../../../src/figures/raytrace/ray-protocol.ts';
+import { RAY_CAMERA } from '../../../src/figures/raytrace/ray-camera.ts';
 import { runDisplacementJob } from '../../../src/figures/displacement/displacement-jobs.ts';
 import {
   type DisplacementJobRequest,
@@ -372,12 +372,12 @@ describe('14 Surface workbench', () => {
   });
 });
 
-/** The figure's camera for an image `height` rows high. */
+/** The figure's own camera (ray-camera.ts) for an image `height` rows high. */
 const rayCamera = (height: number): CameraSpec => ({
-  ...TEAPOT_RAY_VIEW,
-  eye: [...TEAPOT_RAY_VIEW.eye],
-  target: [...TEAPOT_RAY_VIEW.target],
-  up: [...TEAPOT_RAY_VIEW.up],
+  ...RAY_CAMERA,
+  eye: [...RAY_CAMERA.eye],
+  target: [...RAY_CAMERA.target],
+  up: [...RAY_CAMERA.up],
   heightPx: height,
 });
 
