@@ -6,6 +6,7 @@
  * nothing moves, nothing is drawn, which laptops on battery notice.
  */
 import { WebGLRenderer } from 'three';
+import { viewsStack } from '../view/viewports.ts';
 
 /** Sharper than 2x costs fill rate on projectors and hi-dpi laptops for no visible gain. */
 export const MAX_PIXEL_RATIO = 2;
@@ -75,6 +76,7 @@ export function createStage(canvas: HTMLCanvasElement): Stage | null {
     height = size.height;
     renderer.setPixelRatio(ratio);
     renderer.setSize(width, height, false);
+    document.body.classList.toggle('figure-stacked', viewsStack(width, height));
     client?.resize?.(width, height);
     dirty = true;
   }

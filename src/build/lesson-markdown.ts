@@ -83,9 +83,31 @@ function parseFigureBlock(source: string, where: string): { figure: string; para
   return { figure, params: values };
 }
 
+/**
+ * `[[on the left|above]]`: words for where a view is, as the figure lays its two views out side by
+ * side (wide stage) or one above the other (tall stage, a phone). Both go into the page; the shell
+ * shows the pair's half that matches the figure (body.figure-stacked, see stage.ts).
+ */
+const LAYOUT_WORDS = /\[\[([^|\]\n]+)\|([^|\]\n]+)\]\]/g;
+const WIDE_MARK = '\uE000',
+  STACKED_MARK = '\uE001',
+  END_MARK = '\uE002';
+function markLayoutWords(markdown: string): string {
+  return markdown.replace(LAYOUT_WORDS, `${WIDE_MARK}$1${STACKED_MARK}$2${END_MARK}`);
+}
+function layoutWordsToHtml(html: string): string {
+  return html.replace(
+    new RegExp(`${WIDE_MARK}([^${STACKED_MARK}]*)${STACKED_MARK}([^${END_MARK}]*)${END_MARK}`, 'g'),
+    '<span class="layout-wide">$1</span><span class="layout-stacked">$2</span>',
+  );
+}
+
 /** Markdown to HTML; math KaTeX cannot render is an error naming `where`, not a red span in class. */
 function renderChecked(md: Markdown, markdown: string, where: string): string {
-  const html = md.render(markdown);
+  const html = layoutWordsToHtml(md.render(markLayoutWords(markdown)));
+  if (/[\uE000-\uE002]|\[\[[^\]]*\|/.test(html)) {
+    throw new LessonError(`${where} has a [[wide|stacked]] pair that is not closed on its line`);
+  }
   if (html.includes('katex-error')) {
     const detail = /title="([^"]*)"/.exec(html.slice(html.indexOf('katex-error')))?.[1] ?? '';
     throw new LessonError(`${where} has math KaTeX cannot render: ${detail}`);

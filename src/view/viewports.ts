@@ -25,8 +25,13 @@ export interface ViewBounds {
  * portrait figure (a phone) one above the other instead, the first taking that share of the
  * height, so neither view is a sliver.
  */
+/** A stage this tall stacks two views one above the other; the lesson text's [[wide|stacked]] words follow. */
+export function viewsStack(width: number, height: number): boolean {
+  return height > width * 1.1;
+}
+
 export function splitSideBySide(width: number, height: number, leftFraction: number, gap = 0): [ViewRect, ViewRect] {
-  if (height > width * 1.1) {
+  if (viewsStack(width, height)) {
     const topHeight = Math.round(height * leftFraction);
     return [
       { x: 0, y: 0, width, height: topHeight - gap / 2 },

@@ -321,4 +321,24 @@ describe.skipIf(!chromiumPath)('layout of every step', () => {
     expect(sizes[0]).toBeGreaterThanOrEqual(MIN_FIGURE_TEXT_PX);
     expect(sizes[1]).toBeGreaterThan(sizes[0]! * 1.2);
   });
+
+  it('the text says where a view is as the figure lays it out: right beside it, lower on a phone', async () => {
+    const cracks = lessons.findIndex((l) => l.slug === 'cracks');
+    const where: Record<string, string> = {};
+    for (const [name, viewport] of [
+      ['wide', { width: 1280, height: 800 }],
+      ['phone', { width: 390, height: 844 }],
+    ] as const) {
+      const { page, errors } = await openPage(`#/${lessons[cracks]!.slug}/1`, { viewport });
+      const text = (await page.locator('#step-text').innerText()).replace(/\s+/g, ' ');
+      where[name] =
+        /The (\w+) view magnifies the widest one; the black frame on the (\w+) view/.exec(text)?.slice(1).join(' ') ??
+        text;
+      // The words follow the stage's shape, the same rule by which the figure stacks its views.
+      expect(await page.evaluate(() => document.body.classList.contains('figure-stacked'))).toBe(name === 'phone');
+      expect(errors).toEqual([]);
+      await page.context().close();
+    }
+    expect(where).toEqual({ wide: 'right left', phone: 'lower upper' });
+  });
 });

@@ -137,3 +137,25 @@ describe('lesson errors name the file, the line and the rule', () => {
     ).toThrow(/same slug a/);
   });
 });
+
+describe('words for where a view is', () => {
+  const lesson = (body: string) =>
+    compileLesson('99-where.md', `# Where\n\n## One\n\n\`\`\`figure\nparametric-surface\n\`\`\`\n\n${body}\n`);
+
+  it('[[wide|stacked]] becomes a pair of spans, one shown per layout', () => {
+    const html = lesson('The square [[on the left|at the top]] is the input.').steps[0]!.html;
+    expect(html).toContain(
+      'The square <span class="layout-wide">on the left</span><span class="layout-stacked">at the top</span> is the input.',
+    );
+  });
+
+  it('markup inside a pair is kept; a pair not closed on its line is a build error naming the step', () => {
+    expect(lesson('The [[*left*|top]] one.').steps[0]!.html).toContain(
+      '<span class="layout-wide"><em>left</em></span>',
+    );
+    expect(() => lesson('The square [[on the left|above\n]] is the input.')).toThrow(LessonError);
+    expect(() => lesson('The square [[on the left|above\n]] is the input.')).toThrow(
+      /99-where\.md.*\[\[wide\|stacked\]\] pair that is not closed/,
+    );
+  });
+});
