@@ -19,7 +19,8 @@ const POINTS = {
   label: 'Control points x0,y0,...,x3,y3 (|y| <= 2.5)',
 } as const;
 
-export const CURVE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
+// `as const` keeps each enum's names as literal types, so figures get typed values (ValuesOf).
+export const CURVE_FIGURE_CATALOG = {
   'curve-subdivision': {
     title: 'Recursive tessellation of a curve, one decision at a time',
     params: {
@@ -54,8 +55,9 @@ export const CURVE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> 
   'curve-pixels': {
     title: 'Pixel-based error: a curve in front of a camera',
     params: {
+      // Closer than NEAR_END_AT_NEAR_PLANE the curve's near end is behind the near plane: allowed, to show what that costs.
       distance: { type: 'number', default: 14, min: 1, max: 30, label: 'Distance from the camera' },
       pixels: { type: 'number', default: 1, min: 0.25, max: 8, label: 'Tolerance in pixels' },
     },
   },
-};
+} as const satisfies Readonly<Record<string, FigureCatalogEntry>>;

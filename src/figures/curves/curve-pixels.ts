@@ -16,7 +16,8 @@ import {
   Scene,
 } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf } from '../params.ts';
+import { CURVE_FIGURE_CATALOG } from './curve-catalog.ts';
 import { evaluateCurve, type BezierCurve } from '../../tess/curves/bezier-curve.ts';
 import { frustumCorners } from '../../tess/core/camera.ts';
 import { measurePolylineError } from '../../tess/curves/curve-error.ts';
@@ -36,11 +37,9 @@ const OVERHEAD_FAR = 34;
 const CURVE_SAMPLES = 160;
 /** The camera view's share of the canvas height; the overhead strip takes the rest. */
 const CAMERA_VIEW_SHARE = 0.6;
-/** Closer than NEAR_END_AT_NEAR_PLANE the curve's near end is behind the near plane: allowed, to show what that costs. */
-const MIN_DISTANCE = 1;
+const SCHEMA = CURVE_FIGURE_CATALOG['curve-pixels'].params;
 /** Near the near plane each frame may cost thousands of segments. */
 const NEAR_PLANE_TROUBLE = NEAR_END_AT_NEAR_PLANE + 0.5;
-const MAX_DISTANCE = 30;
 
 function sampleCurve3D(curve: BezierCurve): Float32Array {
   const out = new Float32Array((CURVE_SAMPLES + 1) * 3);
@@ -63,8 +62,7 @@ function pointsGeometry(points: ArrayLike<number>): BufferGeometry {
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let distance = Number(initial.distance);
-  let pixels = Number(initial.pixels);
+  let { distance, pixels } = valuesOf(SCHEMA, initial);
 
   // ---- the camera's view ------------------------------------------------------------------------
   const cameraScene = new Scene();
@@ -129,7 +127,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const distanceRange = addRange(
     settings,
     'Distance',
-    { min: MIN_DISTANCE, max: MAX_DISTANCE, step: 0.5 },
+    rangeOf(SCHEMA.distance, 0.5),
     distance,
     (value) => {
       setDistance(value);
@@ -139,7 +137,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const pixelRange = addRange(
     settings,
     'Tolerance (pixels)',
-    { min: 0.25, max: 8, step: 0.25 },
+    rangeOf(SCHEMA.pixels, 0.25),
     pixels,
     (value) => {
       pixels = value;
@@ -159,7 +157,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   /** Where a lesson step wants the curve; `distance` glides to it. */
   const target = [distance];
   function setDistance(value: number): void {
-    distance = Math.min(MAX_DISTANCE, Math.max(MIN_DISTANCE, Math.round(value * 2) / 2));
+    distance = Math.min(SCHEMA.distance.max, Math.max(SCHEMA.distance.min, Math.round(value * 2) / 2));
     target[0] = distance;
     redraw();
     ctx.setParams({ distance });
@@ -296,8 +294,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   return {
     update(params) {
-      pixels = Number(params.pixels);
-      target[0] = Number(params.distance);
+      const next = valuesOf(SCHEMA, params);
+      pixels = next.pixels;
+      target[0] = next.distance;
       // Near the camera each frame may cost thousands of segments: jump there instead of gliding.
       if (ctx.reducedMotion || Math.min(target[0], distance) < NEAR_PLANE_TROUBLE) {
         distance = target[0];

@@ -8,7 +8,8 @@
  */
 import { Mesh, MeshBasicMaterial } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts';
+import { CURVE_FIGURE_CATALOG } from './curve-catalog.ts';
 import { type BezierCurve, curveDerivativeAt, evaluateCurve } from '../../tess/curves/bezier-curve.ts';
 import { tessellateCurve, type CurveSplitEvent } from '../../tess/curves/curve-tessellate.ts';
 import { measurePolylineError } from '../../tess/curves/curve-error.ts';
@@ -20,7 +21,7 @@ import { createLabel, createLabelLayer } from '../../view/labels.ts';
 import { renderView, type ViewRect } from '../../view/viewports.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
-import { addCheckbox, addRange, addSelect, addStat } from '../shared/controls.ts';
+import { addCheckbox, addChoice, addRange, addStat } from '../shared/controls.ts';
 import { createCurveEditor } from './curve-editor.ts';
 import { glideToward } from '../shared/glide.ts';
 import type { CSS2DObject } from 'three/addons/renderers/CSS2DRenderer.js';
@@ -42,8 +43,10 @@ const RULE_NAMES: Readonly<Record<SubdivisionRule, string>> = {
   ratio: 'distance / length',
   bound: 'certified bound',
 };
-export const CUSTOM_PRESET = 'custom';
-const PRESET_TEXT: Readonly<Record<string, string>> = {
+const SCHEMA = CURVE_FIGURE_CATALOG['curve-rules'].params;
+type CurvePreset = ValuesOf<typeof SCHEMA>['preset'];
+export const CUSTOM_PRESET = 'custom' satisfies CurvePreset;
+const PRESET_TEXT: Readonly<Record<CurvePreset, string>> = {
   arch: 'arch',
   's-curve': 'S-curve (fools M)',
   loop: 'loop',
@@ -79,11 +82,12 @@ function presetPoints(name: string): number[] | null {
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let preset = String(initial.preset);
-  let tolerance = Number(initial.tolerance);
-  const enabled = new Set<SubdivisionRule>(SUBDIVISION_RULES.filter((r) => initial[r] === true));
+  const start = valuesOf(SCHEMA, initial);
+  let preset: CurvePreset = start.preset;
+  let tolerance = start.tolerance;
+  const enabled = new Set<SubdivisionRule>(SUBDIVISION_RULES.filter((r) => start[r]));
 
-  const editor = createCurveEditor(ctx, presetPoints(preset) ?? (initial.points as readonly number[]), {
+  const editor = createCurveEditor(ctx, presetPoints(preset) ?? start.points, {
     onChange(points) {
       targetPoints = points;
       shownPoints = [...points];
@@ -125,10 +129,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const settings = document.createElement('div');
   settings.className = 'curve-stats';
   ctx.controls.append(settings);
-  const presetSelect = addSelect(
+  const presetSelect = addChoice(
     settings,
     'Curve',
-    Object.entries(PRESET_TEXT).map(([value, text]) => ({ value, text })),
+    SCHEMA.preset,
+    (name) => PRESET_TEXT[name],
     preset,
     (value) => {
       preset = value;
@@ -146,7 +151,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const toleranceRange = addRange(
     settings,
     'Tolerance',
-    { min: 0.02, max: 1, step: 0.01 },
+    rangeOf(SCHEMA.tolerance, 0.01),
     tolerance,
     (value) => {
       tolerance = value;
@@ -297,11 +302,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   return {
     update(params) {
-      preset = String(params.preset);
-      tolerance = Number(params.tolerance);
+      const next = valuesOf(SCHEMA, params);
+      preset = next.preset;
+      tolerance = next.tolerance;
       enabled.clear();
-      for (const rule of SUBDIVISION_RULES) if (params[rule] === true) enabled.add(rule);
-      targetPoints = presetPoints(preset) ?? [...(params.points as readonly number[])];
+      for (const rule of SUBDIVISION_RULES) if (next[rule]) enabled.add(rule);
+      targetPoints = presetPoints(preset) ?? [...next.points];
       syncControls();
       if (ctx.reducedMotion) {
         shownPoints = [...targetPoints];

@@ -14,7 +14,8 @@
  */
 import { Mesh, MeshBasicMaterial } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf } from '../params.ts';
+import { CURVE_FIGURE_CATALOG } from './curve-catalog.ts';
 import {
   tessellateCurve,
   type CurveTessellation,
@@ -137,14 +138,17 @@ export function describeEvent(state: TraceState, segments: number): [string, 'ne
   }
 }
 
+const SCHEMA = CURVE_FIGURE_CATALOG['curve-subdivision'].params;
+
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let tolerance = Number(initial.tolerance);
-  let index = Number(initial.event);
-  let closeUp = initial.zoom === true;
+  const start = valuesOf(SCHEMA, initial);
+  let tolerance = start.tolerance;
+  let index = start.event;
+  let closeUp = start.zoom;
   let events: CurveTraceEvent[] = [];
   let result: CurveTessellation;
 
-  const editor = createCurveEditor(ctx, initial.points as readonly number[], {
+  const editor = createCurveEditor(ctx, start.points, {
     onChange(points) {
       retrace();
       ctx.setParams({ points, event: index });
@@ -216,7 +220,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const player = createTracePlayer(ctx, {
     count: 1,
     index,
-    speed: Number(initial.speed),
+    speed: start.speed,
+    speedRange: rangeOf(SCHEMA.speed, 0.5),
     onIndex(i) {
       index = i;
       drawState();
@@ -229,7 +234,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const toleranceRange = addRange(
     player.settingsRow,
     'Tolerance',
-    { min: 0.02, max: 1, step: 0.01 },
+    rangeOf(SCHEMA.tolerance, 0.01),
     tolerance,
     (value) => {
       tolerance = value;
@@ -254,7 +259,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   ctx.controls.append(stats);
   const setSegments = addStat(stats, 'Segments', 'segments');
   const setEvent = addStat(stats, 'Event', 'event');
-  let pseudocode = initial.pseudocode === true;
+  let pseudocode = start.pseudocode;
   let source = createSourcePanel(ctx.controls, { pseudocode });
 
   // ---- state -> scene --------------------------------------------------------------------------------
@@ -381,17 +386,18 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   return {
     update(params) {
-      editor.setPoints(params.points as readonly number[]);
-      tolerance = Number(params.tolerance);
+      const next = valuesOf(SCHEMA, params);
+      editor.setPoints(next.points);
+      tolerance = next.tolerance;
       toleranceRange.input.value = String(tolerance);
       toleranceRange.output.textContent = String(tolerance);
-      player.setSpeed(Number(params.speed));
+      player.setSpeed(next.speed);
       player.pause();
-      index = Number(params.event);
-      closeUp = params.zoom === true;
+      index = next.event;
+      closeUp = next.zoom;
       zoomBox.checked = closeUp;
-      if ((params.pseudocode === true) !== pseudocode) {
-        pseudocode = params.pseudocode === true;
+      if (next.pseudocode !== pseudocode) {
+        pseudocode = next.pseudocode;
         source.dispose();
         source = createSourcePanel(ctx.controls, { pseudocode });
       }

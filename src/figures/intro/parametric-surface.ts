@@ -21,7 +21,8 @@ import {
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { shareOrbit } from '../shared/orbit-share.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts';
+import { INTRO_FIGURE_CATALOG } from './intro-catalog.ts';
 import {
   PARAMETRIC_SURFACES,
   sampleIsoLine,
@@ -36,9 +37,17 @@ import { fitCameraToBox, objectBounds } from '../../view/framing.ts';
 import { createLabel, createLabelLayer } from '../../view/labels.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { colourName, PALETTE, ROLE } from '../../view/palette.ts';
-import { addRange, addSelect, addStat } from '../shared/controls.ts';
+import { addChoice, addRange, addStat } from '../shared/controls.ts';
 
-export type ShowMode = 'point' | 'lines' | 'triangles' | 'border';
+const SCHEMA = INTRO_FIGURE_CATALOG['parametric-surface'].params;
+type SurfaceValues = ValuesOf<typeof SCHEMA>;
+export type ShowMode = SurfaceValues['show'];
+const SHOW_TEXT: Record<ShowMode, string> = {
+  point: 'the point only',
+  lines: 'lines of constant s and t',
+  triangles: 'the triangles',
+  border: 'the four borders',
+};
 const ISO_SAMPLES = 64;
 /**
  * The borders t = 0, s = 1, t = 1, s = 0. The point's own lines are hidden while the borders show,
@@ -51,24 +60,6 @@ const BORDERS: readonly { fixed: 's' | 't'; value: number; colour: number }[] = 
   { fixed: 's', value: 0, colour: PALETTE.blue },
 ];
 const KEY_STEP = 1 / 40;
-
-interface State {
-  surface: string;
-  resolution: number;
-  s: number;
-  t: number;
-  show: ShowMode;
-}
-
-function stateFrom(params: ParamValues): State {
-  return {
-    surface: String(params.surface),
-    resolution: Number(params.resolution),
-    s: Number(params.s),
-    t: Number(params.t),
-    show: params.show as ShowMode,
-  };
-}
 
 /** Iso lines as segment pairs: in the square (z = 0) or on the surface. */
 function isoPairs(fn: SurfaceFunction | null, fixed: 's' | 't', values: number[]): Float32Array {
@@ -87,7 +78,7 @@ function isoPairs(fn: SurfaceFunction | null, fixed: 's' | 't', values: number[]
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let state = stateFrom(initial);
+  let state = valuesOf(SCHEMA, initial);
   let shownS = state.s;
   let shownT = state.t;
 
@@ -177,31 +168,28 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   // ---- controls -------------------------------------------------------------------------------
   const controls = ctx.controls;
-  const surfaceSelect = addSelect(
+  const surfaceSelect = addChoice(
     controls,
     'Surface',
-    Object.values(PARAMETRIC_SURFACES).map((s) => ({ value: s.name, text: `${s.name}: ${s.description}` })),
+    SCHEMA.surface,
+    (name) => `${name}: ${PARAMETRIC_SURFACES[name]?.description ?? ''}`,
     state.surface,
     (value) => commit({ surface: value }),
     ctx.signal,
   );
-  const showSelect = addSelect(
+  const showSelect = addChoice(
     controls,
     'Show',
-    [
-      { value: 'point', text: 'the point only' },
-      { value: 'lines', text: 'lines of constant s and t' },
-      { value: 'triangles', text: 'the triangles' },
-      { value: 'border', text: 'the four borders' },
-    ],
+    SCHEMA.show,
+    (show) => SHOW_TEXT[show],
     state.show,
-    (value) => commit({ show: value as ShowMode }),
+    (value) => commit({ show: value }),
     ctx.signal,
   );
   const resolutionRange = addRange(
     controls,
     'Grid n',
-    { min: 1, max: 48, step: 1 },
+    rangeOf(SCHEMA.resolution),
     state.resolution,
     (value) => commit({ resolution: value }),
     ctx.signal,
@@ -209,7 +197,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const sRange = addRange(
     controls,
     's',
-    { min: 0, max: 1, step: 0.01 },
+    rangeOf(SCHEMA.s, 0.01),
     state.s,
     (value) => commit({ s: value }, true),
     ctx.signal,
@@ -217,7 +205,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const tRange = addRange(
     controls,
     't',
-    { min: 0, max: 1, step: 0.01 },
+    rangeOf(SCHEMA.t, 0.01),
     state.t,
     (value) => commit({ t: value }, true),
     ctx.signal,
@@ -402,7 +390,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   /** A change from the student: apply at once and mirror into the link. */
-  function commit(change: Partial<State>, immediate = false): void {
+  function commit(change: Partial<SurfaceValues>, immediate = false): void {
     const rebuild = change.surface !== undefined || change.resolution !== undefined || change.show !== undefined;
     state = { ...state, ...change };
     if (immediate || rebuild) {
@@ -446,7 +434,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     exportMesh: () =>
       shownMesh ? { mesh: shownMesh, patchCount: 1, name: `${state.surface}-grid-${state.resolution}` } : null,
     update(params) {
-      const next = stateFrom(params);
+      const next = valuesOf(SCHEMA, params);
       const rebuild =
         next.surface !== state.surface || next.resolution !== state.resolution || next.show !== state.show;
       state = next;

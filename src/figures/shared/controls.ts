@@ -21,6 +21,30 @@ export function addSelect(
   return select;
 }
 
+/** The name among an enum parameter's own that equals `raw`; a menu can only offer those, so another is a bug. */
+export function choiceOf<V extends string>(spec: { readonly values: readonly V[] }, raw: string): V {
+  const value = spec.values.find((v) => v === raw);
+  if (value === undefined) throw new Error(`"${raw}" is not one of ${spec.values.join(', ')}`);
+  return value;
+}
+
+/**
+ * A menu of an enum parameter's names, in the catalog's order, so no figure repeats the list;
+ * `text` words each name for the student. Reports the chosen name typed.
+ */
+export function addChoice<V extends string>(
+  parent: HTMLElement,
+  label: string,
+  spec: { readonly values: readonly V[] },
+  text: (value: V) => string,
+  value: V,
+  onChange: (value: V) => void,
+  signal: AbortSignal,
+): HTMLSelectElement {
+  const options = spec.values.map((v) => ({ value: v, text: text(v) }));
+  return addSelect(parent, label, options, value, (raw) => onChange(choiceOf(spec, raw)), signal);
+}
+
 export function addRange(
   parent: HTMLElement,
   label: string,

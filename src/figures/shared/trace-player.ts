@@ -17,6 +17,8 @@ export interface TracePlayerOptions {
   index: number;
   /** Events per second. */
   speed: number;
+  /** The speed slider's range: the figure's `speed` parameter (rangeOf), where it has one. */
+  speedRange?: { min: number; max: number; step: number };
   /** The index changed (by a button, the scrubber or playback). */
   onIndex(index: number): void;
   onSpeed(speed: number): void;
@@ -98,7 +100,7 @@ export function createTracePlayer(ctx: FigureContext, options: TracePlayerOption
   const speedRange = addRange(
     settingsRow,
     'Speed',
-    { min: 0.5, max: 12, step: 0.5 },
+    options.speedRange ?? { min: 0.5, max: 12, step: 0.5 },
     speed,
     (value) => {
       speed = value;
