@@ -7,7 +7,6 @@
  */
 import { Group, Mesh, MeshBasicMaterial, Plane, Raycaster, SphereGeometry, Vector2, Vector3, type Camera } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
 import type { PatchStage } from './patch-stage.ts';
 import { bicubicPatch, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { PRESET_MODEL_NAMES } from '../../tess/patches/models/index.ts';
@@ -396,7 +395,7 @@ export function createEditablePatch(
 export function createFullViewPatchEditor(
   ctx: FigureContext,
   stage: PatchStage,
-  params: ParamValues,
+  params: { readonly preset: string; readonly points: readonly number[]; readonly selected: number },
   onChange: (patch: BezierPatch) => void,
   options: { labelPoints?: boolean } = {},
 ): { editor: EditablePatch } & Required<Pick<FigureInstance, 'resize' | 'render' | 'dispose' | 'mainBounds'>> {
@@ -411,9 +410,9 @@ export function createFullViewPatchEditor(
     ctx,
     stage,
     {
-      preset: String(params.preset),
-      points: params.points as readonly number[],
-      selected: Number(params.selected),
+      preset: params.preset,
+      points: params.points,
+      selected: params.selected,
       labelPoints: options.labelPoints,
     },
     onChange,

@@ -13,6 +13,6 @@ export const PRESET_POINTS: readonly number[] = [0];
 /** The patch a step shows: its own 16 points if it gives all 48 numbers, else the preset. */
 export function patchFromParams(preset: string, points: readonly number[]): BezierPatch {
   if (points.length === 48) return createPatch(3, 3, points);
-  const name = (PRESET_MODEL_NAMES as readonly string[]).includes(preset) ? (preset as PatchPreset) : 'bump';
+  const name: PatchPreset = PRESET_MODEL_NAMES.find((n) => n === preset) ?? 'bump';
   return getModel(name).patches[0]!;
 }

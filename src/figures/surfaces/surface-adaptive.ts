@@ -11,7 +11,8 @@
  */
 import { BufferAttribute, BufferGeometry, DoubleSide, Mesh, MeshBasicMaterial, OrthographicCamera, Scene } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf } from '../params.ts';
+import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
 import { tessellateAdaptive, type AdaptiveResult } from '../../tess/surfaces/adaptive-tessellate.ts';
 import { triangleCount } from '../../tess/core/mesh.ts';
 import type {
@@ -28,10 +29,10 @@ import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 // oxlint-disable-next-line import/default
 import adaptiveSource from '../../tess/surfaces/adaptive-tessellate.ts?raw';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
-import { patchFromParams, PATCH_PRESETS, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts';
+import { patchFromParams, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts';
 import { createTracePlayer } from '../shared/trace-player.ts';
 import { createSourceView, lineContaining } from '../shared/source-view.ts';
-import { addCheckbox, addRange, addSelect } from '../shared/controls.ts';
+import { addCheckbox, addChoice, addRange } from '../shared/controls.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { createCrossMarker, createRingMarker, faceCamera } from '../../view/surface-markers.ts';
 import { createLabel, createLabelLayer, setLabelText } from '../../view/labels.ts';
@@ -127,32 +128,14 @@ function frameState(events: readonly AdaptiveEvent[], frame: number): FrameState
   return { event: events[frame]!, visits, decided, current: current!, tests, decision };
 }
 
-interface State {
-  preset: string;
-  points: readonly number[];
-  tolerance: number;
-  event: number;
-  speed: number;
-  follow: boolean;
-}
-
-function stateFrom(params: ParamValues): State {
-  return {
-    preset: String(params.preset),
-    points: params.points as readonly number[],
-    tolerance: Number(params.tolerance),
-    event: Number(params.event),
-    speed: Number(params.speed),
-    follow: Boolean(params.follow),
-  };
-}
+const SCHEMA = SURFACE_FIGURE_CATALOG['surface-adaptive'].params;
 
 function rectPairs(s0: number, s1: number, t0: number, t1: number, z: number): number[] {
   return [s0, t0, z, s1, t0, z, s1, t0, z, s1, t1, z, s1, t1, z, s0, t1, z, s0, t1, z, s0, t0, z];
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let state = stateFrom(initial);
+  let state = valuesOf(SCHEMA, initial);
   let patch = patchFromParams(state.preset, state.points);
   let trace = traceOf(patch, state.tolerance);
 
@@ -222,6 +205,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     count: trace.events.length,
     index: Math.min(state.event, trace.events.length - 1),
     speed: state.speed,
+    speedRange: rangeOf(SCHEMA.speed, 0.5),
     onIndex(index) {
       state = { ...state, event: index };
       ctx.setParams({ event: index });
@@ -233,10 +217,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
   });
   ctx.controls.append(root);
-  const presetSelect = addSelect(
+  const presetSelect = addChoice(
     ctx.controls,
     'Patch',
-    PATCH_PRESETS.map((name) => ({ value: name, text: PRESET_TITLES[name] })),
+    SCHEMA.preset,
+    (name) => PRESET_TITLES[name],
     state.preset,
     (value) => {
       state = { ...state, preset: value, points: PRESET_POINTS };
@@ -248,7 +233,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const toleranceRange = addRange(
     ctx.controls,
     'Tolerance',
-    { min: 0.005, max: 0.5, step: 0.005 },
+    rangeOf(SCHEMA.tolerance, 0.005),
     state.tolerance,
     (value) => {
       state = { ...state, tolerance: value };
@@ -459,7 +444,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       name: `${state.preset}-adaptive-${state.tolerance}`,
     }),
     update(params) {
-      const next = stateFrom(params);
+      const next = valuesOf(SCHEMA, params);
       const again =
         next.preset !== state.preset ||
         next.points.join() !== state.points.join() ||

@@ -3,7 +3,7 @@
  * Pure data like catalog.ts: no three.js, no DOM. Kept in its own file so the surface lessons add
  * figures without touching the shared list each time.
  */
-import type { FigureCatalogEntry, ParamSchema, ParamSpec } from '../params.ts';
+import type { FigureCatalogEntry, ParamSchema } from '../params.ts';
 
 /**
  * The single-patch presets of src/tess/models (PRESET_MODEL_NAMES), written out so the catalog
@@ -12,7 +12,7 @@ import type { FigureCatalogEntry, ParamSchema, ParamSpec } from '../params.ts';
 const PRESET_NAMES = ['saddle', 'wave', 'bump', 'flat', 'collapsed-edge', 'four-outcomes'] as const;
 
 /** Which single patch a figure shows: a preset, or 16 control points (48 numbers) from a link. */
-function patchParams(defaultPreset: (typeof PRESET_NAMES)[number]): Record<'preset' | 'points', ParamSpec> {
+function patchParams<P extends (typeof PRESET_NAMES)[number]>(defaultPreset: P) {
   return {
     preset: { type: 'enum', default: defaultPreset, values: PRESET_NAMES, label: 'Patch' },
     points: {
@@ -25,28 +25,29 @@ function patchParams(defaultPreset: (typeof PRESET_NAMES)[number]): Record<'pres
       max: 10,
       label: 'Control points x,y,z of P00, P10, …, P33 (all 48, or 0 for the preset’s)',
     },
-  };
+  } as const satisfies ParamSchema;
 }
 
 /** How the hull figure cuts the patch: not at all, at s = ½, at t = ½, or both (into four). */
 export const HULL_SPLITS = ['none', 's', 't', 'both'] as const;
 
-const selected: ParamSpec = {
+const selected = {
   type: 'int',
   default: 5,
   min: 0,
   max: 15,
   label: 'Selected control point (0–15, teaset order)',
-};
+} as const;
 
-export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
+// `as const` keeps each enum's names as literal types, so figures get typed values (ValuesOf).
+export const SURFACE_FIGURE_CATALOG = {
   'surface-control-mesh': {
     title: 'A Bézier patch and its 4 × 4 control mesh',
     params: {
       ...patchParams('bump'),
       surface: { type: 'bool', default: true, label: 'Show the surface' },
       selected,
-    } satisfies ParamSchema,
+    },
   },
   'surface-evaluation': {
     title: 'Evaluating a Bézier patch: four curves, then one',
@@ -56,7 +57,7 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       t: { type: 'number', default: 0.6, min: 0, max: 1, label: 't' },
       order: { type: 'enum', default: 's-first', values: ['s-first', 't-first', 'both'], label: 'Order' },
       frame: { type: 'int', default: 0, min: 0, max: 12, label: 'Construction step (0 = the mesh)' },
-    } satisfies ParamSchema,
+    },
   },
   'surface-normals': {
     title: 'Tangents and the normal of a Bézier patch, poles included',
@@ -66,7 +67,7 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       patch: { type: 'int', default: 20, min: 0, max: 31, label: 'Teapot patch (0–31)' },
       s: { type: 'number', default: 0.3, min: 0, max: 1, label: 's' },
       t: { type: 'number', default: 0.4, min: 0, max: 1, label: 't' },
-    } satisfies ParamSchema,
+    },
   },
   'surface-hull': {
     title: 'The convex hull of a patch’s control points',
@@ -75,7 +76,7 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       hull: { type: 'bool', default: true, label: 'Show the hull' },
       split: { type: 'enum', default: 'none', values: HULL_SPLITS, label: 'Split the patch' },
       selected,
-    } satisfies ParamSchema,
+    },
   },
   'surface-uniform': {
     title: 'Uniform tessellation of a patch, coloured by measured error',
@@ -84,7 +85,7 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       n: { type: 'int', default: 6, min: 1, max: 48, label: 'Grid n' },
       tolerance: { type: 'number', default: 0.02, min: 0.002, max: 0.2, label: 'Tolerance' },
       colour: { type: 'bool', default: true, label: 'Colour by error' },
-    } satisfies ParamSchema,
+    },
   },
   'surface-adaptive': {
     title: 'Adaptive tessellation of a patch, one test and one decision at a time',
@@ -94,7 +95,7 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       event: { type: 'int', default: 0, min: 0, max: 99999, label: 'Trace event (0 = first; past the end = last)' },
       speed: { type: 'number', default: 3, min: 0.5, max: 12, label: 'Events per second' },
       follow: { type: 'bool', default: true, label: 'Follow the current rectangle' },
-    } satisfies ParamSchema,
+    },
   },
   'surface-cracks': {
     title: 'Cracks between neighbours of different sizes, and stitching them closed',
@@ -103,7 +104,7 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
       tolerance: { type: 'number', default: 0.05, min: 0.01, max: 0.3, label: 'Tolerance' },
       stitch: { type: 'bool', default: false, label: 'Stitch T-junctions' },
       zoom: { type: 'int', default: 8, min: 2, max: 40, label: 'Magnification of the close-up view' },
-    } satisfies ParamSchema,
+    },
   },
   'surface-mixed': {
     title: 'Mixed tessellation: subpatches of a size on screen, each diced uniformly',
@@ -117,6 +118,6 @@ export const SURFACE_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>
         values: ['front', 'spout'],
         label: 'Camera: from the front, or close to the spout',
       },
-    } satisfies ParamSchema,
+    },
   },
-};
+} as const satisfies Readonly<Record<string, FigureCatalogEntry>>;

@@ -6,7 +6,8 @@
  * inner point: the claim of the lesson's "pull" and "corners" steps).
  */
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, valuesOf } from '../params.ts';
+import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
 import { evaluatePatch, sampledDistanceToPatch, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
@@ -16,8 +17,11 @@ import { addCheckbox, addStat } from '../shared/controls.ts';
 /** Fine enough that the surface looks smooth; this lesson is not about the triangles. */
 const DISPLAY_SEGMENTS = 32;
 
+const SCHEMA = SURFACE_FIGURE_CATALOG['surface-control-mesh'].params;
+
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let showSurface = Boolean(initial.surface);
+  const start = valuesOf(SCHEMA, initial);
+  let showSurface = start.surface;
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
   stage.scene.add(surface);
@@ -25,7 +29,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const { editor, resize, render, dispose, mainBounds } = createFullViewPatchEditor(
     ctx,
     stage,
-    initial,
+    start,
     (patch) => onPatch(patch),
     { labelPoints: true },
   );
@@ -62,10 +66,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   return {
     update(params) {
-      showSurface = Boolean(params.surface);
+      const next = valuesOf(SCHEMA, params);
+      showSurface = next.surface;
       surfaceBox.checked = showSurface;
       surface.visible = showSurface;
-      editor.update(String(params.preset), params.points as readonly number[], Number(params.selected));
+      editor.update(next.preset, next.points, next.selected);
     },
     resize,
     render,

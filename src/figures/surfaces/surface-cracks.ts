@@ -24,39 +24,26 @@ import {
   type Material,
 } from 'three';
 import type { ExportedMesh, FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts';
+import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
+import { addModelChoice } from './model-choice.ts';
 import { tessellateAdaptive } from '../../tess/surfaces/adaptive-tessellate.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
 import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import { findCracks, type EdgeUse } from '../../tess/patches/mesh-topology.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
-import { addCheckbox, addRange, addSelect, addStat } from '../shared/controls.ts';
+import { addCheckbox, addRange, addStat } from '../shared/controls.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs } from '../../view/mesh-geometry.ts';
 import { createLabel, setLabelText } from '../../view/labels.ts';
 import { renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 
-type ModelChoice = 'bump' | 'teapot';
+const SCHEMA = SURFACE_FIGURE_CATALOG['surface-cracks'].params;
+type CracksValues = ValuesOf<typeof SCHEMA>;
 const INSET_BACKDROP = 0x2b2b30;
 /** The magnified view's frame on the main view is at least this many pixels from centre to top. */
 const MIN_FRAME_PX = 10;
-
-interface State {
-  model: ModelChoice;
-  tolerance: number;
-  stitch: boolean;
-  zoom: number;
-}
-
-function stateFrom(params: ParamValues): State {
-  return {
-    model: params.model as ModelChoice,
-    tolerance: Number(params.tolerance),
-    stitch: Boolean(params.stitch),
-    zoom: Number(params.zoom),
-  };
-}
 
 /**
  * The widest T-junction gap: for each crack edge inside one patch, the vertices of other crack
@@ -151,7 +138,7 @@ function edgePairs(mesh: CoreMesh, edges: readonly EdgeUse[]): number[] {
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let state = stateFrom(initial);
+  let state = valuesOf(SCHEMA, initial);
 
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
@@ -185,22 +172,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const root = document.createElement('div');
   root.className = 'surface-cracks';
   ctx.controls.append(root);
-  const modelSelect = addSelect(
-    root,
-    'Model',
-    [
-      { value: 'bump', text: 'one patch (bump)' },
-      { value: 'teapot', text: 'the teapot (32 patches)' },
-    ],
-    state.model,
-    (value) => commit({ model: value as ModelChoice }, true),
-    ctx.signal,
-  );
+  const modelSelect = addModelChoice(root, SCHEMA.model, state.model, (model) => commit({ model }, true), ctx.signal);
   const stitchBox = addCheckbox(root, 'Stitch T-junctions', state.stitch, (on) => commit({ stitch: on }), ctx.signal);
   const toleranceRange = addRange(
     root,
     'Tolerance',
-    { min: 0.01, max: 0.3, step: 0.01 },
+    rangeOf(SCHEMA.tolerance, 0.01),
     state.tolerance,
     (value) => commit({ tolerance: value }, true),
     ctx.signal,
@@ -208,7 +185,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const zoomRange = addRange(
     root,
     'Magnify ×',
-    { min: 2, max: 40, step: 1 },
+    rangeOf(SCHEMA.zoom),
     state.zoom,
     (value) => commit({ zoom: value }),
     ctx.signal,
@@ -222,13 +199,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   legend.className = 'surface-caption';
   root.append(legend);
 
-  function commit(change: Partial<State>, refocus = false): void {
+  function commit(change: Partial<CracksValues>, refocus = false): void {
     state = { ...state, ...change };
     ctx.setParams({ ...change });
     rebuild(refocus);
   }
 
-  let framedModel: ModelChoice | null = null;
+  let framedModel: CracksValues['model'] | null = null;
   /** The mesh on screen, for Export mesh. */
   let shown: ExportedMesh | null = null;
   function rebuild(refocus: boolean): void {
@@ -340,7 +317,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   return {
     exportMesh: () => shown,
     update(params) {
-      const next = stateFrom(params);
+      const next = valuesOf(SCHEMA, params);
       const refocus = next.model !== state.model || next.tolerance !== state.tolerance;
       state = next;
       rebuild(refocus);

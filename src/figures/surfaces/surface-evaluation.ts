@@ -9,7 +9,8 @@
  * result (Q_j, R_i, x) comes from the core (evaluateCurve, evaluatePatch, evaluatePatchTThenS).
  */
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts';
+import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
 import { evaluatePatch, evaluatePatchTThenS, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { evaluateCurve, makeBezierCurve } from '../../tess/curves/bezier-curve.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
@@ -17,14 +18,20 @@ import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch
 import { createControlNet, patchFromParams } from './patch-editor.ts';
 import { createTracePlayer } from '../shared/trace-player.ts';
 import { createFrameGlide } from '../shared/glide.ts';
-import { addRange, addSelect, addStat } from '../shared/controls.ts';
+import { addChoice, addRange, addStat } from '../shared/controls.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { createDot } from '../../view/surface-markers.ts';
 import { createLabel, setLabelText } from '../../view/labels.ts';
 import { colourName, PALETTE, ROLE } from '../../view/palette.ts';
 import type { Object3D } from 'three';
 
-type Order = 's-first' | 't-first' | 'both';
+const SCHEMA = SURFACE_FIGURE_CATALOG['surface-evaluation'].params;
+type Order = ValuesOf<typeof SCHEMA>['order'];
+const ORDER_TEXT: Readonly<Record<Order, string>> = {
+  's-first': 'rows (s-curves) first',
+  't-first': 'columns (t-curves) first',
+  both: 'both, one after the other',
+};
 type Direction = 's' | 't';
 type Stage =
   | { kind: 'net' }
@@ -44,26 +51,6 @@ function stagesFor(order: Order): Stage[] {
   if (order === 's-first') return [{ kind: 'net' }, ...one('s')];
   if (order === 't-first') return [{ kind: 'net' }, ...one('t')];
   return [{ kind: 'net' }, ...one('s'), ...one('t')];
-}
-
-interface State {
-  preset: string;
-  points: readonly number[];
-  s: number;
-  t: number;
-  order: Order;
-  frame: number;
-}
-
-function stateFrom(params: ParamValues): State {
-  return {
-    preset: String(params.preset),
-    points: params.points as readonly number[],
-    s: Number(params.s),
-    t: Number(params.t),
-    order: params.order as Order,
-    frame: Number(params.frame),
-  };
 }
 
 /** The 4 control points of row j (an s-curve) or column i (a t-curve), flat x, y, z. */
@@ -92,7 +79,7 @@ function casteljauLevelPairs(points: readonly number[], u: number): number[] {
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let state = stateFrom(initial);
+  let state = valuesOf(SCHEMA, initial);
   let patch = patchFromParams(state.preset, state.points);
   let stages = stagesFor(state.order);
 
@@ -150,20 +137,17 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     onSpeed() {},
   });
-  const orderSelect = addSelect(
+  const orderSelect = addChoice(
     ctx.controls,
     'Order',
-    [
-      { value: 's-first', text: 'rows (s-curves) first' },
-      { value: 't-first', text: 'columns (t-curves) first' },
-      { value: 'both', text: 'both, one after the other' },
-    ],
+    SCHEMA.order,
+    (order) => ORDER_TEXT[order],
     state.order,
     (value) => {
-      state = { ...state, order: value as Order };
+      state = { ...state, order: value };
       stages = stagesFor(state.order);
       player.setCount(stages.length);
-      state.frame = Math.min(state.frame, stages.length - 1);
+      state = { ...state, frame: Math.min(state.frame, stages.length - 1) };
       ctx.setParams({ order: value });
       draw();
     },
@@ -172,7 +156,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const sRange = addRange(
     ctx.controls,
     's',
-    { min: 0, max: 1, step: 0.01 },
+    rangeOf(SCHEMA.s, 0.01),
     state.s,
     (value) => {
       state = { ...state, s: value };
@@ -184,7 +168,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const tRange = addRange(
     ctx.controls,
     't',
-    { min: 0, max: 1, step: 0.01 },
+    rangeOf(SCHEMA.t, 0.01),
     state.t,
     (value) => {
       state = { ...state, t: value };
@@ -329,7 +313,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   return {
     update(params) {
-      const next = stateFrom(params);
+      const next = valuesOf(SCHEMA, params);
       const newPatch = next.preset !== state.preset || next.points.join() !== state.points.join();
       // Same construction further along: play the steps in between (reduced motion: jump).
       const sameConstruction = !newPatch && next.order === state.order && next.s === state.s && next.t === state.t;

@@ -8,7 +8,7 @@
  */
 import { BufferAttribute, BufferGeometry, DoubleSide, Group, Mesh, MeshBasicMaterial } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, valuesOf } from '../params.ts';
 import {
   createPatch,
   evaluatePatch,
@@ -19,8 +19,8 @@ import { convexHull, hullVolume, isInsideHull, type ConvexHull } from '../../tes
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { createFullViewPatchEditor } from './patch-editor.ts';
-import { HULL_SPLITS } from './surface-catalog.ts';
-import { addCheckbox, addSelect, addStat } from '../shared/controls.ts';
+import { HULL_SPLITS, SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
+import { addCheckbox, addChoice, addStat } from '../shared/controls.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { PALETTE } from '../../view/palette.ts';
 
@@ -114,11 +114,18 @@ function createHullShape(color: number): {
 /** Whole hull purple; the pieces' hulls in colours that tell neighbours apart. */
 const PIECE_COLOURS = [PALETTE.orange, PALETTE.blue, PALETTE.green, PALETTE.vermillion] as const;
 
+const SCHEMA = SURFACE_FIGURE_CATALOG['surface-hull'].params;
+const SPLIT_TEXT: Readonly<Record<HullSplit, string>> = {
+  none: 'not split',
+  s: 'in two at s = ½',
+  t: 'in two at t = ½',
+  both: 'in four',
+};
+
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let showHull = Boolean(initial.hull);
-  let split = (HULL_SPLITS as readonly string[]).includes(String(initial.split))
-    ? (String(initial.split) as HullSplit)
-    : 'none';
+  const start = valuesOf(SCHEMA, initial);
+  let showHull = start.hull;
+  let split: HullSplit = start.split;
   let patch: BezierPatch | null = null;
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
@@ -131,7 +138,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   stage.scene.add(surface, hulls, cuts);
   // The editor reports its first patch while it is built, before the controls below exist.
   let ready = false;
-  const { editor, resize, render, dispose, mainBounds } = createFullViewPatchEditor(ctx, stage, initial, (p) => {
+  const { editor, resize, render, dispose, mainBounds } = createFullViewPatchEditor(ctx, stage, start, (p) => {
     if (ready) show(p);
   });
   const hullBox = addCheckbox(
@@ -146,18 +153,14 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     ctx.signal,
   );
-  const splitMenu = addSelect(
+  const splitMenu = addChoice(
     ctx.controls,
     'Split',
-    [
-      { value: 'none', text: 'not split' },
-      { value: 's', text: 'in two at s = ½' },
-      { value: 't', text: 'in two at t = ½' },
-      { value: 'both', text: 'in four' },
-    ],
+    SCHEMA.split,
+    (name) => SPLIT_TEXT[name],
     split,
     (value) => {
-      split = value as HullSplit;
+      split = value;
       ctx.setParams({ split });
       if (patch) show(patch);
     },
@@ -215,14 +218,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   return {
     update(params) {
-      showHull = Boolean(params.hull);
+      const next = valuesOf(SCHEMA, params);
+      showHull = next.hull;
       hullBox.checked = showHull;
-      split = (HULL_SPLITS as readonly string[]).includes(String(params.split))
-        ? (String(params.split) as HullSplit)
-        : 'none';
+      split = next.split;
       splitMenu.value = split;
       // Redraws through the editor's change callback (show).
-      editor.update(String(params.preset), params.points as readonly number[], Number(params.selected));
+      editor.update(next.preset, next.points, next.selected);
     },
     resize,
     render,

@@ -6,19 +6,25 @@
  * so near parts get more subpatches than far ones.
  */
 import type { ExportedMesh, FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts';
+import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
+import { addModelChoice } from './model-choice.ts';
 import { tessellateMixed } from '../../tess/surfaces/mixed-tessellate.ts';
 import { makeCamera } from '../../tess/core/camera.ts';
 import { evaluatePatch } from '../../tess/patches/bezier-patch.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
 import { createPatchStage, createSurfaceMesh, DEFAULT_VIEW_FROM, setSurfaceGeometry } from './patch-stage.ts';
-import { addRange, addSelect, addStat } from '../shared/controls.ts';
+import { addChoice, addRange, addStat } from '../shared/controls.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs } from '../../view/mesh-geometry.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 
-type ModelChoice = 'bump' | 'teapot';
-type ViewChoice = 'front' | 'spout';
+const SCHEMA = SURFACE_FIGURE_CATALOG['surface-mixed'].params;
+type MixedValues = ValuesOf<typeof SCHEMA>;
+const VIEW_TEXT: Readonly<Record<MixedValues['view'], string>> = {
+  front: 'from the front',
+  spout: 'close to the spout',
+};
 /** Close to the spout, looking past it at the body: the spout is near, the handle far. */
 const SPOUT_VIEW = { direction: [0.85, -1, 0.45] as const, target: [0.5, 0, 1.3] as const };
 /** Parts of the Newell teapot, by patch index: two parts of about the same size, far apart. */
@@ -31,24 +37,8 @@ const MAX_TRIANGLES = 120_000;
 /** Thin grid lines stop being readable (and cheap) beyond this many triangles. */
 const MAX_GRID_TRIANGLES = 40_000;
 
-interface State {
-  model: ModelChoice;
-  pixels: number;
-  dice: number;
-  view: ViewChoice;
-}
-
-function stateFrom(params: ParamValues): State {
-  return {
-    model: params.model as ModelChoice,
-    pixels: Number(params.pixels),
-    dice: Number(params.dice),
-    view: params.view as ViewChoice,
-  };
-}
-
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let state = stateFrom(initial);
+  let state = valuesOf(SCHEMA, initial);
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh({ color: 0xdfe8f1 });
   const grid = createThickSegments([], { color: ROLE.wire, width: 0.8, opacity: 0.6 });
@@ -58,21 +48,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const root = document.createElement('div');
   root.className = 'surface-cracks surface-mixed';
   ctx.controls.append(root);
-  const modelSelect = addSelect(
-    root,
-    'Model',
-    [
-      { value: 'bump', text: 'one patch (bump)' },
-      { value: 'teapot', text: 'the teapot (32 patches)' },
-    ],
-    state.model,
-    (value) => commit({ model: value as ModelChoice }, true),
-    ctx.signal,
-  );
+  const modelSelect = addModelChoice(root, SCHEMA.model, state.model, (model) => commit({ model }, true), ctx.signal);
   const pixelsRange = addRange(
     root,
     'Subpatch size (pixels)',
-    { min: 10, max: 200, step: 5 },
+    rangeOf(SCHEMA.pixels, 5),
     state.pixels,
     (value) => commit({ pixels: value }),
     ctx.signal,
@@ -80,20 +60,18 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const diceRange = addRange(
     root,
     'Dice rate K',
-    { min: 1, max: 16, step: 1 },
+    rangeOf(SCHEMA.dice),
     state.dice,
     (value) => commit({ dice: value }),
     ctx.signal,
   );
-  const viewSelect = addSelect(
+  const viewSelect = addChoice(
     root,
     'Camera',
-    [
-      { value: 'front', text: 'from the front' },
-      { value: 'spout', text: 'close to the spout' },
-    ],
+    SCHEMA.view,
+    (view) => VIEW_TEXT[view],
     state.view,
-    (value) => commit({ view: value as ViewChoice }, true),
+    (view) => commit({ view }, true),
     ctx.signal,
   );
   const setSubpatches = addStat(root, 'Subpatches', 'subpatches');
@@ -106,7 +84,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     'Thick lines: subpatch borders (colours only tell neighbours apart). Thin lines: the K × K dicing grid. Orbit or zoom, and the split follows the camera once it stops.';
   root.append(note);
 
-  function commit(change: Partial<State>, reframe = false): void {
+  function commit(change: Partial<MixedValues>, reframe = false): void {
     state = { ...state, ...change };
     ctx.setParams({ ...change });
     rebuild(reframe);
@@ -114,7 +92,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   const point = new Float64Array(3);
   let view = { x: 0, y: 0, width: 1, height: 1 };
-  let framed: ModelChoice | null = null;
+  let framed: MixedValues['model'] | null = null;
   /** The mesh on screen, for Export mesh. */
   let shown: ExportedMesh | null = null;
   function rebuild(reframe: boolean): void {
@@ -225,7 +203,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   return {
     exportMesh: () => shown,
     update(params) {
-      const next = stateFrom(params);
+      const next = valuesOf(SCHEMA, params);
       const reframe = next.model !== state.model || next.view !== state.view;
       state = next;
       rebuild(reframe);

@@ -6,7 +6,8 @@
  */
 import { Mesh, MeshLambertMaterial, DoubleSide, Raycaster, Vector2, Vector3 } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts';
+import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
 import {
   createPatchDerivatives,
   evaluatePatchDerivatives,
@@ -18,37 +19,22 @@ import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { patchFromParams } from './patch-editor.ts';
-import { addRange, addSelect, addStat } from '../shared/controls.ts';
+import { addChoice, addRange, addStat } from '../shared/controls.ts';
 import { createArrow, createDot } from '../../view/surface-markers.ts';
 import { createLabel } from '../../view/labels.ts';
 import { meshToGeometry } from '../../view/mesh-geometry.ts';
 import { colourName, PALETTE, ROLE } from '../../view/palette.ts';
 
-type ModelChoice = 'patch' | 'teapot';
+const SCHEMA = SURFACE_FIGURE_CATALOG['surface-normals'].params;
+type NormalsValues = ValuesOf<typeof SCHEMA>;
+const MODEL_TEXT: Readonly<Record<NormalsValues['model'], string>> = {
+  patch: 'a single patch',
+  teapot: 'one patch of the teapot',
+};
 const KEY_STEP = 0.02;
 
-interface State {
-  model: ModelChoice;
-  preset: string;
-  points: readonly number[];
-  patch: number;
-  s: number;
-  t: number;
-}
-
-function stateFrom(params: ParamValues): State {
-  return {
-    model: params.model as ModelChoice,
-    preset: String(params.preset),
-    points: params.points as readonly number[],
-    patch: Number(params.patch),
-    s: Number(params.s),
-    t: Number(params.t),
-  };
-}
-
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let state = stateFrom(initial);
+  let state = valuesOf(SCHEMA, initial);
   const teapot = getModel('teapot');
 
   const stage = createPatchStage(ctx);
@@ -71,21 +57,19 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   // ---- controls ---------------------------------------------------------------------------
-  const modelSelect = addSelect(
+  const modelSelect = addChoice(
     ctx.controls,
     'Surface',
-    [
-      { value: 'patch', text: 'a single patch' },
-      { value: 'teapot', text: 'one patch of the teapot' },
-    ],
+    SCHEMA.model,
+    (model) => MODEL_TEXT[model],
     state.model,
-    (value) => commit({ model: value as ModelChoice }, true),
+    (model) => commit({ model }, true),
     ctx.signal,
   );
   const patchRange = addRange(
     ctx.controls,
     'Teapot patch',
-    { min: 0, max: teapot.patches.length - 1, step: 1 },
+    rangeOf(SCHEMA.patch),
     state.patch,
     (value) => commit({ patch: value }, true),
     ctx.signal,
@@ -93,7 +77,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const sRange = addRange(
     ctx.controls,
     's',
-    { min: 0, max: 1, step: 0.01 },
+    rangeOf(SCHEMA.s, 0.01),
     state.s,
     (value) => commit({ s: value }),
     ctx.signal,
@@ -101,7 +85,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const tRange = addRange(
     ctx.controls,
     't',
-    { min: 0, max: 1, step: 0.01 },
+    rangeOf(SCHEMA.t, 0.01),
     state.t,
     (value) => commit({ t: value }),
     ctx.signal,
@@ -259,7 +243,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.requestRender();
   }
 
-  function commit(change: Partial<State>, rebuildNeeded = false): void {
+  function commit(change: Partial<NormalsValues>, rebuildNeeded = false): void {
     state = { ...state, ...change };
     ctx.setParams({ ...change });
     if (rebuildNeeded) rebuild();
@@ -278,7 +262,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   return {
     update(params) {
-      const next = stateFrom(params);
+      const next = valuesOf(SCHEMA, params);
       const again =
         next.model !== state.model ||
         next.patch !== state.patch ||

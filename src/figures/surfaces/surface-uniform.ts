@@ -18,14 +18,15 @@ import {
   Color,
 } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts';
+import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { measureSurfaceError } from '../../tess/surfaces/surface-error.ts';
 import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { createPatchStage } from './patch-stage.ts';
-import { patchFromParams, PATCH_PRESETS, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts';
-import { addCheckbox, addRange, addSelect, addStat } from '../shared/controls.ts';
+import { patchFromParams, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts';
+import { addCheckbox, addRange, addSelect, addStat, choiceOf } from '../shared/controls.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs } from '../../view/mesh-geometry.ts';
 import { createLabel, createLabelLayer } from '../../view/labels.ts';
@@ -46,23 +47,7 @@ const CUSTOM = 'custom';
 /** From the front left, so a patch that curls up along s = 1 shows its curl. */
 const VIEW_FROM = [-0.9, -1.6, 1.5] as const;
 
-interface State {
-  preset: string;
-  points: readonly number[];
-  n: number;
-  tolerance: number;
-  colour: boolean;
-}
-
-function stateFrom(params: ParamValues): State {
-  return {
-    preset: String(params.preset),
-    points: params.points as readonly number[],
-    n: Number(params.n),
-    tolerance: Number(params.tolerance),
-    colour: Boolean(params.colour),
-  };
-}
+const SCHEMA = SURFACE_FIGURE_CATALOG['surface-uniform'].params;
 
 function verdictOf(error: number, tolerance: number): Verdict {
   return error > tolerance ? 'coarse' : error <= tolerance / 4 ? 'wasted' : 'fine';
@@ -117,7 +102,7 @@ function triangleOutlines(mesh: CoreMesh, which: readonly number[], flat: boolea
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let state = stateFrom(initial);
+  let state = valuesOf(SCHEMA, initial);
 
   // ---- 3D view --------------------------------------------------------------------------------
   const stage = createPatchStage(ctx);
@@ -158,19 +143,19 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.controls,
     'Patch',
     [
-      ...PATCH_PRESETS.map((name) => ({ value: name, text: PRESET_TITLES[name] })),
+      ...SCHEMA.preset.values.map((name) => ({ value: name, text: PRESET_TITLES[name] })),
       { value: CUSTOM, text: 'the lesson’s own control points' },
     ],
     state.preset,
     (value) => {
-      if (value !== CUSTOM) commit({ preset: value, points: PRESET_POINTS }, true);
+      if (value !== CUSTOM) commit({ preset: choiceOf(SCHEMA.preset, value), points: PRESET_POINTS }, true);
     },
     ctx.signal,
   );
   const nRange = addRange(
     ctx.controls,
     'Grid n',
-    { min: 1, max: 48, step: 1 },
+    rangeOf(SCHEMA.n),
     state.n,
     (value) => commit({ n: value }),
     ctx.signal,
@@ -178,7 +163,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const toleranceRange = addRange(
     ctx.controls,
     'Tolerance',
-    { min: 0.002, max: 0.2, step: 0.002 },
+    rangeOf(SCHEMA.tolerance, 0.002),
     state.tolerance,
     (value) => commit({ tolerance: value }),
     ctx.signal,
@@ -198,7 +183,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   legend.className = 'surface-legend';
   ctx.controls.append(legend);
 
-  function commit(change: Partial<State>, reframe = false): void {
+  function commit(change: Partial<ValuesOf<typeof SCHEMA>>, reframe = false): void {
     state = { ...state, ...change };
     ctx.setParams({ ...change });
     rebuild(reframe);
@@ -276,7 +261,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     exportMesh: () =>
       shownMesh ? { mesh: shownMesh, patchCount: 1, name: `${state.preset}-uniform-${state.n}` } : null,
     update(params) {
-      const next = stateFrom(params);
+      const next = valuesOf(SCHEMA, params);
       const reframe = next.preset !== state.preset || next.points.join() !== state.points.join();
       state = next;
       rebuild(reframe);

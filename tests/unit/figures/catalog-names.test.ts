@@ -6,7 +6,7 @@
 import { describe, expect, it } from 'vitest';
 import { FIGURE_CATALOG } from '../../../src/figures/catalog.ts';
 import { SURFACE_FIGURE_CATALOG } from '../../../src/figures/surfaces/surface-catalog.ts';
-import type { ParamSpec } from '../../../src/figures/params.ts';
+import type { FigureCatalogEntry, ParamSpec } from '../../../src/figures/params.ts';
 import { MODEL_NAMES, PRESET_MODEL_NAMES } from '../../../src/tess/patches/models/index.ts';
 import { PROCEDURAL_HEIGHT_NAMES } from '../../../src/tess/displacement/procedural-maps.ts';
 import { DISPLACEMENT_RULES } from '../../../src/tess/displacement/displaced-tessellation.ts';
@@ -27,7 +27,8 @@ describe('catalog name lists match the core', () => {
     expect(sorted(enumValues('surface-workbench', 'model'))).toEqual(sorted(MODEL_NAMES));
   });
   it('single-patch presets are PRESET_MODEL_NAMES', () => {
-    const withPresets = Object.keys(SURFACE_FIGURE_CATALOG).filter((f) => SURFACE_FIGURE_CATALOG[f]?.params['preset']);
+    const surfaceCatalog: Readonly<Record<string, FigureCatalogEntry>> = SURFACE_FIGURE_CATALOG;
+    const withPresets = Object.keys(surfaceCatalog).filter((f) => surfaceCatalog[f]?.params['preset']);
     expect(withPresets.length).toBeGreaterThan(3);
     for (const figure of withPresets) expect(sorted(enumValues(figure, 'preset'))).toEqual(sorted(PRESET_MODEL_NAMES));
   });
