@@ -29,6 +29,7 @@ import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 import { addRange, addStat } from '../shared/controls.ts';
 import { glideToward } from '../shared/glide.ts';
+import { addCurveRow } from './curve-row.ts';
 import { NEAR_END_AT_NEAR_PLANE, PIXEL_CAMERA as CAMERA, pixelOutcome } from './pixel-curve.ts';
 
 /** The overhead view shows depths from just behind the camera to beyond the farthest distance. */
@@ -121,9 +122,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   ctx.overlay.append(divider);
 
   // ---- controls ------------------------------------------------------------------------------------
-  const settings = document.createElement('div');
-  settings.className = 'curve-stats';
-  ctx.controls.append(settings);
+  const settings = addCurveRow(ctx.controls);
   const distanceRange = addRange(
     settings,
     'Distance',
@@ -146,9 +145,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     ctx.signal,
   );
-  const stats = document.createElement('div');
-  stats.className = 'curve-stats';
-  ctx.controls.append(stats);
+  const stats = addCurveRow(ctx.controls);
   const setSegments = addStat(stats, 'Segments', 'segments');
   const setError = addStat(stats, 'Max error (measured)', 'pixel-error');
   const setHalves = addStat(stats, 'Near half / far half', 'halves');

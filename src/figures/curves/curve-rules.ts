@@ -24,6 +24,7 @@ import { PALETTE, ROLE } from '../../view/palette.ts';
 import { addCheckbox, addChoice, addRange, addStat } from '../shared/controls.ts';
 import { createCurveEditor } from './curve-editor.ts';
 import { glideToward } from '../shared/glide.ts';
+import { addCurveRow } from './curve-row.ts';
 import type { CSS2DObject } from 'three/addons/renderers/CSS2DRenderer.js';
 
 /** The letter each rule writes on the splits it caused. */
@@ -126,9 +127,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const labels = createLabelLayer(ctx.overlay);
 
   // ---- controls ------------------------------------------------------------------------------------
-  const settings = document.createElement('div');
-  settings.className = 'curve-stats';
-  ctx.controls.append(settings);
+  const settings = addCurveRow(ctx.controls);
   const presetSelect = addChoice(
     settings,
     'Curve',
@@ -186,9 +185,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     checkboxes.set(rule, box);
   }
 
-  const stats = document.createElement('div');
-  stats.className = 'curve-stats';
-  ctx.controls.append(stats);
+  const stats = addCurveRow(ctx.controls);
   const setSegments = addStat(stats, 'Segments', 'segments');
   const setSplits = addStat(stats, 'Splits', 'splits');
   const setError = addStat(stats, 'Max error (measured)', 'error');

@@ -30,6 +30,7 @@ import { renderView, type ViewRect } from '../../view/viewports.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 import { addCheckbox, addRange, addStat } from '../shared/controls.ts';
+import { addCurveRow } from './curve-row.ts';
 import { createCurveEditor, sampleCurve2D } from './curve-editor.ts';
 import { createTracePlayer } from '../shared/trace-player.ts';
 import { createRecursionTree, type TreeSpan } from './curve-recursion-tree.ts';
@@ -254,9 +255,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     ctx.signal,
   );
-  const stats = document.createElement('div');
-  stats.className = 'curve-stats';
-  ctx.controls.append(stats);
+  const stats = addCurveRow(ctx.controls);
   const setSegments = addStat(stats, 'Segments', 'segments');
   const setEvent = addStat(stats, 'Event', 'event');
   let pseudocode = start.pseudocode;
