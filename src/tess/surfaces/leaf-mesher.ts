@@ -25,7 +25,8 @@
  * Dicing (mixed mode): with dice = K > 1 every leaf is a K × K grid of cells. Only the leaf's
  * boundary points (K + 1 per edge) go on the lines; its inner grid vertices are private, and only
  * its boundary cells can receive a neighbour's vertices (a point strictly inside the leaf cannot
- * belong to another leaf). With K = 1 a leaf is one cell, the adaptive case.
+ * belong to another leaf). With K = 1 a leaf is one cell, the adaptive case. Mixed mode itself dices
+ * with the faster subpatch-dicer.ts; the tests hold its output to this general path's.
  */
 import { type BezierPatch, evaluatePatch, evaluatePatchPointAndNormal, patchExtent } from '../patches/bezier-patch.ts';
 import type { Mesh } from '../core/mesh.ts';
@@ -179,7 +180,7 @@ const cellParams = new Float64Array(2);
  * The boundary polygon of one stitched cell: vertex ids with their (s, t) scaled to the unit
  * cell (so a point on a side has exactly 0 or 1 there). Reused for every cell.
  */
-class CellRing {
+export class CellRing {
   ids = new Uint32Array(64);
   s = new Float64Array(64);
   t = new Float64Array(64);

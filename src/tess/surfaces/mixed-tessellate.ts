@@ -3,8 +3,9 @@
  *  1. split each patch adaptively until every subpatch's projected size is at most
  *     `subpatchPixels` (through the camera) or `subpatchSize` world units (without one);
  *  2. dice every subpatch uniformly into K × K cells;
- *  3. mesh the cells crack-free (leaf-mesher.ts): a subpatch next to smaller ones takes their
- *     vertices on the shared edge, inside a patch and across shared patch borders.
+ *  3. mesh the cells crack-free (subpatch-dicer.ts): each grid goes straight into the output, and a
+ *     subpatch next to smaller ones takes their vertices on the shared edge, inside a patch and
+ *     across shared patch borders.
  *
  * Size of a subpatch: the sub-patch's control net contains it (convex hull property), so the net's
  * extent along s (longest control-polygon run of its s-curves) and along t bound its size; in pixels
@@ -35,7 +36,8 @@ import {
   resolveSurfaceDisplacement,
 } from '../displacement/displaced-tessellation.ts';
 import { TessInputError, requireIntegerIn, requirePositive } from '../core/errors.ts';
-import { LeafList, diceParam, meshLeaves, snapParam } from './leaf-mesher.ts';
+import { LeafList, diceParam, snapParam } from './leaf-mesher.ts';
+import { diceSubpatches } from './subpatch-dicer.ts';
 import type { Mesh } from '../core/mesh.ts';
 
 export const DEFAULT_SUBPATCH_PIXELS = 10;
@@ -88,7 +90,6 @@ export interface MixedResult {
   report: MixedReport;
 }
 
-const net = new Float64Array(16 * 16 * 3);
 const cellNet = new Float64Array(16 * 16 * 3);
 
 /** Longest control-polygon run along s and along t of a net (degree m×n) into out[0], out[1]. */
@@ -101,7 +102,7 @@ function netExtents(q: Float64Array, m: number, n: number, out: Float64Array): v
     for (let i = 0; i < m; i++) {
       const a = (j * cs + i) * 3,
         b = a + 3;
-      run += Math.hypot(q[b]! - q[a]!, q[b + 1]! - q[a + 1]!, q[b + 2]! - q[a + 2]!);
+      run += Math.sqrt((q[b]! - q[a]!) ** 2 + (q[b + 1]! - q[a + 1]!) ** 2 + (q[b + 2]! - q[a + 2]!) ** 2);
     }
     alongS = Math.max(alongS, run);
   }
@@ -110,12 +111,119 @@ function netExtents(q: Float64Array, m: number, n: number, out: Float64Array): v
     for (let j = 0; j < n; j++) {
       const a = (j * cs + i) * 3,
         b = a + cs * 3;
-      run += Math.hypot(q[b]! - q[a]!, q[b + 1]! - q[a + 1]!, q[b + 2]! - q[a + 2]!);
+      run += Math.sqrt((q[b]! - q[a]!) ** 2 + (q[b + 1]! - q[a + 1]!) ** 2 + (q[b + 2]! - q[a + 2]!) ** 2);
     }
     alongT = Math.max(alongT, run);
   }
   out[0] = alongS;
   out[1] = alongT;
+}
+
+/** Queue entries of the split: (s0, s1, t0, t1), (patch, depthS, depthT) and a control net each. */
+class SplitQueue {
+  params = new Float64Array(0);
+  ints = new Int32Array(0);
+  nets = new Float64Array(0);
+  count = 0;
+  constructor(
+    private readonly stride: number,
+    capacity: number,
+  ) {
+    this.grow(capacity);
+  }
+
+  private grow(capacity: number): void {
+    const params = new Float64Array(capacity * 4),
+      ints = new Int32Array(capacity * 3),
+      nets = new Float64Array(capacity * this.stride);
+    params.set(this.params);
+    ints.set(this.ints);
+    nets.set(this.nets);
+    Object.assign(this, { params, ints, nets });
+  }
+
+  /** Appends an entry; returns its net to be filled. */
+  push(p: number, s0: number, s1: number, t0: number, t1: number, dS: number, dT: number): Float64Array {
+    if (this.count * 3 === this.ints.length) this.grow(this.count * 2);
+    const k = this.count++;
+    this.params[k * 4] = s0;
+    this.params[k * 4 + 1] = s1;
+    this.params[k * 4 + 2] = t0;
+    this.params[k * 4 + 3] = t1;
+    this.ints[k * 3] = p;
+    this.ints[k * 3 + 1] = dS;
+    this.ints[k * 3 + 2] = dT;
+    return this.netOf(k);
+  }
+
+  netOf(k: number): Float64Array {
+    return this.nets.subarray(k * this.stride, (k + 1) * this.stride);
+  }
+}
+
+/** The control nets of the accepted subpatches, `stride` numbers apart. */
+class NetStore {
+  data: Float64Array;
+  count = 0;
+  constructor(
+    private readonly stride: number,
+    capacity: number,
+  ) {
+    this.data = new Float64Array(Math.max(capacity, 16) * stride);
+  }
+  push(): Float64Array {
+    if ((this.count + 1) * this.stride > this.data.length) {
+      const grown = new Float64Array(this.data.length * 2);
+      grown.set(this.data);
+      this.data = grown;
+    }
+    const k = this.count++;
+    return this.data.subarray(k * this.stride, (k + 1) * this.stride);
+  }
+}
+
+const halfA = new Float64Array(16 * 16 * 3);
+const halfB = new Float64Array(16 * 16 * 3);
+const quarter = new Float64Array(16 * 16 * 3);
+const lowHigh = new Float64Array(16 * 16 * 3);
+const strip = new Float64Array(16 * 3);
+
+/**
+ * The two halves of a net (degree m × n) split at the middle of s (alongS) or of t, by de Casteljau
+ * at 1/2 on every s-curve (or t-curve), into low and high.
+ */
+function halveNet(q: Float64Array, m: number, n: number, alongS: boolean, low: Float64Array, high: Float64Array): void {
+  const cs = m + 1;
+  const d = alongS ? m : n;
+  const curves = alongS ? n + 1 : m + 1;
+  const step = alongS ? 3 : cs * 3;
+  for (let c = 0; c < curves; c++) {
+    const first = alongS ? c * cs * 3 : c * 3;
+    for (let k = 0; k <= d; k++) {
+      const o = first + k * step;
+      strip[k * 3] = q[o]!;
+      strip[k * 3 + 1] = q[o + 1]!;
+      strip[k * 3 + 2] = q[o + 2]!;
+    }
+    for (let x = 0; x < 3; x++) {
+      low[first + x] = strip[x]!;
+      high[first + d * step + x] = strip[d * 3 + x]!;
+    }
+    for (let r = 1; r <= d; r++) {
+      for (let k = 0; k <= d - r; k++) {
+        strip[k * 3] = (strip[k * 3]! + strip[k * 3 + 3]!) * 0.5;
+        strip[k * 3 + 1] = (strip[k * 3 + 1]! + strip[k * 3 + 4]!) * 0.5;
+        strip[k * 3 + 2] = (strip[k * 3 + 2]! + strip[k * 3 + 5]!) * 0.5;
+      }
+      const lo = first + r * step,
+        hi = first + (d - r) * step,
+        last = (d - r) * 3;
+      for (let x = 0; x < 3; x++) {
+        low[lo + x] = strip[x]!;
+        high[hi + x] = strip[last + x]!;
+      }
+    }
+  }
 }
 
 const extents = new Float64Array(2);
@@ -160,21 +268,25 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
 
   const report: MixedReport = { subpatches: 0, depthCapHits: 0, sizeCapHits: 0, deepest: 0 };
   const subpatches = new LeafList();
-  // Queue entries: patch, s0, s1, t0, t1, depthS, depthT (breadth first, as in adaptive).
-  const queue: number[] = [];
-  patches.forEach((_, p) => queue.push(p, 0, 1, 0, 1, 0, 0));
+  // Breadth first, as in adaptive. Each queue entry carries its control net, so a child's net is
+  // one halving of its parent's rather than a restriction of the whole patch.
+  const netStride = Math.max(...patches.map((patch) => (patch.degreeS + 1) * (patch.degreeT + 1) * 3));
+  const queue = new SplitQueue(netStride, patches.length * 4);
+  const accepted = new NetStore(netStride, patches.length);
+  patches.forEach((patch, p) => queue.push(p, 0, 1, 0, 1, 0, 0).set(patch.points));
 
-  for (let head = 0; head < queue.length; head += 7) {
-    const p = queue[head]!,
-      s0 = queue[head + 1]!,
-      s1 = queue[head + 2]!,
-      t0 = queue[head + 3]!,
-      t1 = queue[head + 4]!;
-    const dS = queue[head + 5]!,
-      dT = queue[head + 6]!;
+  for (let head = 0; head < queue.count; head++) {
+    const q = head * 4;
+    const p = queue.ints[head * 3]!,
+      dS = queue.ints[head * 3 + 1]!,
+      dT = queue.ints[head * 3 + 2]!;
+    const s0 = queue.params[q]!,
+      s1 = queue.params[q + 1]!,
+      t0 = queue.params[q + 2]!,
+      t1 = queue.params[q + 3]!;
     const patch = patches[p]!;
     const { degreeS: m, degreeT: n } = patch;
-    subPatchControlPoints(patch, s0, s1, t0, t1, net);
+    const net = queue.netOf(head);
     netExtents(net, m, n, extents);
     let scale = 1;
     if (camera) {
@@ -210,7 +322,7 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
     if (splitT && dT >= maxDepth) splitT = false;
     if (wanted && !splitS && !splitT) report.depthCapHits++;
     if (splitS || splitT) {
-      const pending = (queue.length - head) / 7 - 1;
+      const pending = queue.count - head - 1;
       const extra = splitS && splitT ? 3 : 1;
       if (report.subpatches + pending + 1 + extra > maxSubpatches) {
         splitS = splitT = false;
@@ -220,24 +332,37 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
     const depth = dS + dT;
     if (!splitS && !splitT) {
       subpatches.push(p, s0, s1, t0, t1);
+      accepted.push().set(net);
       report.subpatches++;
       report.deepest = Math.max(report.deepest, Math.max(dS, dT));
       options.onSubpatch?.({ patchIndex: p, s0, s1, t0, t1, depth, size: Math.max(sizeS, sizeT) });
       continue;
     }
-    const sm = snapParam((s0 + s1) / 2),
-      tm = snapParam((t0 + t1) / 2);
-    const ns = splitS ? [s0, sm, s1] : [s0, s1];
-    const nt = splitT ? [t0, tm, t1] : [t0, t1];
-    for (let b = 0; b + 1 < nt.length; b++) {
-      for (let a = 0; a + 1 < ns.length; a++)
-        queue.push(p, ns[a]!, ns[a + 1]!, nt[b]!, nt[b + 1]!, dS + (splitS ? 1 : 0), dT + (splitT ? 1 : 0));
+    const sm = splitS ? snapParam((s0 + s1) / 2) : s1,
+      tm = splitT ? snapParam((t0 + t1) / 2) : t1;
+    const cS = dS + (splitS ? 1 : 0),
+      cT = dT + (splitT ? 1 : 0);
+    // Children in the order (s low, t low), (s high, t low), (s low, t high), (s high, t high).
+    if (splitS && splitT) {
+      halveNet(net, m, n, true, halfA, halfB);
+      halveNet(halfA, m, n, false, queue.push(p, s0, sm, t0, tm, cS, cT), quarter);
+      lowHigh.set(quarter.subarray(0, netStride));
+      halveNet(halfB, m, n, false, queue.push(p, sm, s1, t0, tm, cS, cT), quarter);
+      queue.push(p, s0, sm, tm, t1, cS, cT).set(lowHigh.subarray(0, netStride));
+      queue.push(p, sm, s1, tm, t1, cS, cT).set(quarter.subarray(0, netStride));
+    } else if (splitS) {
+      halveNet(net, m, n, true, queue.push(p, s0, sm, t0, t1, cS, cT), halfB);
+      queue.push(p, sm, s1, t0, t1, cS, cT).set(halfB.subarray(0, netStride));
+    } else {
+      halveNet(net, m, n, false, queue.push(p, s0, s1, t0, tm, cS, cT), halfB);
+      queue.push(p, s0, s1, tm, t1, cS, cT).set(halfB.subarray(0, netStride));
     }
   }
 
-  // Dice: K × K cells per subpatch, meshed crack-free (boundary cells stitched to neighbours).
+  // Dice: K × K cells per subpatch, meshed crack-free (border cells stitched to finer neighbours).
   // A certified tolerance's proof covers a centre fan in stitched cells, not the clipped ears.
-  const base = meshLeaves(patches, subpatches, options.stitch ?? true, K, tolerance === null ? 'ears' : 'centre-fan');
+  const style = tolerance === null ? 'ears' : 'centre-fan';
+  const base = diceSubpatches(patches, subpatches, accepted.data, netStride, K, options.stitch ?? true, style);
   const mesh = disp ? displacedMeshOf(base, disp) : base;
   return { mesh, subpatches, report };
 }

@@ -126,11 +126,28 @@ function tessellateUniformBase(patches: readonly BezierPatch[], segmentsS: numbe
     const patch = patches[p]!;
     const base = p * perPatch;
     patchIds.fill(p, base, base + perPatch);
-    if (patch.degreeS === 3 && patch.degreeT === 3) writeBicubicGrid(patch, nS, nT, positions, normals, base);
-    else writePatchGrid(patch, nS, nT, positions, normals, base);
+    writeGridVertices(patch, nS, nT, positions, normals, base);
+    if (patch.degreeS === 3 && patch.degreeT === 3) writeBorders(patch, nS, nT, positions, base);
     writeGridIndices(nS, nT, indices, p * nS * nT * 6, base);
   }
   return { positions, normals, params, patchIds, indices };
+}
+
+/**
+ * Points and unit normals of an nS × nT grid over the whole of `patch`, from vertex `base` on, in the
+ * layout of the module comment. Border points of a bicubic patch are not yet canonical (writeBorders);
+ * mixed dicing calls this with a subpatch's own control net and fixes its patch borders itself.
+ */
+export function writeGridVertices(
+  patch: BezierPatch,
+  nS: number,
+  nT: number,
+  positions: Float32Array,
+  normals: Float32Array,
+  base: number,
+): void {
+  if (patch.degreeS === 3 && patch.degreeT === 3) writeBicubicGrid(patch, nS, nT, positions, normals, base);
+  else writePatchGrid(patch, nS, nT, positions, normals, base);
 }
 
 /** The triangles of one patch's grid, written in place from indices[o] on, vertex ids from `base` on. */
@@ -383,5 +400,4 @@ function writeBicubicGrid(
       writeGridNormal(normals, vo, sx, sy, sz, tx, ty, tz, tiny, patch, a, nS, b, nT, extent);
     }
   }
-  writeBorders(patch, nS, nT, positions, base);
 }

@@ -3,6 +3,8 @@ import { makeCamera } from '../../../../src/tess/core/camera.ts';
 import { TessInputError } from '../../../../src/tess/core/errors.ts';
 import { getModel } from '../../../../src/tess/patches/models/index.ts';
 import { tessellateMixed } from '../../../../src/tess/surfaces/mixed-tessellate.ts';
+import { meshLeaves } from '../../../../src/tess/surfaces/leaf-mesher.ts';
+import { edgeUses } from '../../../../src/tess/patches/mesh-topology.ts';
 import { measureSurfaceError } from '../../../../src/tess/surfaces/surface-error.ts';
 import { countCracks } from '../../support/crack-check.ts';
 import { curvedSheet } from '../../support/surface-fixtures.ts';
@@ -39,6 +41,31 @@ describe('tessellateMixed (REYES: split to a pixel size, then dice K×K)', () =>
       ).toBeGreaterThan(0);
       const sheet = curvedSheet();
       expect(countCracks(sheet, tessellateMixed(sheet, { subpatchSize: 0.3, dice }).mesh).cracks).toBe(0);
+    });
+  }
+
+  for (const [px, dice] of [
+    [40, 4],
+    [40, 5],
+    [60, 3],
+  ] as const) {
+    it(`dices its subpatches as the leaf mesher does (${px} px, dice ${dice}): same vertices shared, same triangles`, () => {
+      const r = tessellateMixed(teapot, { camera, subpatchPixels: px, dice });
+      const reference = meshLeaves(teapot, r.subpatches, true, dice, 'ears');
+      expect(r.mesh.positions.length).toBe(reference.positions.length);
+      expect(r.mesh.indices.length).toBe(reference.indices.length);
+      expect(edgeUses(r.mesh).reduce((most, e) => Math.max(most, e.uses), 0)).toBeLessThanOrEqual(2);
+      // Counter-clockwise in (s, t), like every plain cell.
+      const { params: uv, indices } = r.mesh;
+      let smallest = Infinity;
+      for (let k = 0; k < indices.length; k += 3) {
+        const a = indices[k]! * 2,
+          b = indices[k + 1]! * 2,
+          c = indices[k + 2]! * 2;
+        const area = (uv[b]! - uv[a]!) * (uv[c + 1]! - uv[a + 1]!) - (uv[b + 1]! - uv[a + 1]!) * (uv[c]! - uv[a]!);
+        smallest = Math.min(smallest, area);
+      }
+      expect(smallest).toBeGreaterThan(0);
     });
   }
 

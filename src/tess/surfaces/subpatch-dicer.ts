@@ -1,0 +1,656 @@
+/**
+ * Mixed-mode dicing (mixed-tessellate.ts): every subpatch becomes a K × K grid written straight into
+ * preallocated output, and only the border cells that meet finer neighbours are stitched.
+ *
+ * Why it stays crack-free: subpatches are cells of a k-d split at snapped midpoints, so along any
+ * subpatch edge the neighbours are either one subpatch whose edge contains it, or several whose edges
+ * partition it, each a dyadic sub-interval. A finer neighbour therefore always has a corner at the
+ * edge's midpoint; halving while the midpoint is a corner lists the neighbours' edges, and their
+ * dice points contain this edge's own (K equal steps of a dyadic interval refine those of every
+ * dyadic interval containing it; snapParam rounds both to the same float). Shared points get one
+ * vertex id, through two hash tables: subpatch corners by (patch, s, t), edge segments by
+ * (patch, line, from, to), each segment owning its K − 1 inner vertices. Across shared patch borders
+ * every corner is also entered in the neighbour patch (u → 1 − u where it runs the other way), so a
+ * coarse side finds the fine side's segments there too; its vertices there are its own, with
+ * positions from the canonical border curve (patch-borders.ts), bit-identical with the neighbour's.
+ *
+ * A stitched cell is triangulated as in leaf-mesher.ts (ears, or a centre fan under a certified
+ * bound). Grid positions come from each subpatch's own control net, with the uniform dicer's
+ * Bernstein tables (uniform-tessellate.ts). Triangles whose corners coincide (poles) are dropped.
+ */
+import { type BezierPatch, evaluatePatch, evaluatePatchPointAndNormal, patchExtent } from '../patches/bezier-patch.ts';
+import type { Mesh } from '../core/mesh.ts';
+import { type PatchBorder, borderPoint, canonicalBorders, findSharedBorders } from '../patches/patch-borders.ts';
+import { CellRing, LeafList, type StitchStyle, diceParam, snapParam } from './leaf-mesher.ts';
+import { MAX_SURFACE_DEPTH } from './adaptive-tessellate.ts';
+import { writeGridVertices } from './uniform-tessellate.ts';
+
+const SNAP = 2 ** 44;
+const TWO_32 = 2 ** 32;
+
+function mix(h: number, u: number): number {
+  const v = u * SNAP;
+  h = Math.imul(h ^ (v | 0), 0x85ebca6b);
+  h = Math.imul(h ^ ((v / TWO_32) | 0), 0xc2b2ae35);
+  return h ^ (h >>> 15);
+}
+
+/** Open-addressing hash table from (integer tag, three snapped parameters) to a vertex id. */
+class ParamTable {
+  private tags = new Int32Array(0);
+  private keys = new Float64Array(0);
+  private ids = new Int32Array(0);
+  private mask = 0;
+  private size = 0;
+
+  constructor(expected: number) {
+    let capacity = 64;
+    while (capacity < expected * 2) capacity *= 2;
+    this.allocate(capacity);
+  }
+
+  private allocate(capacity: number): void {
+    this.tags = new Int32Array(capacity).fill(-1);
+    this.keys = new Float64Array(capacity * 3);
+    this.ids = new Int32Array(capacity);
+    this.mask = capacity - 1;
+  }
+
+  /** The slot holding the key, or the empty slot where it would go. */
+  private slot(tag: number, x: number, y: number, z: number): number {
+    // Snapped parameters are integers times 2^-44: hash both 32-bit halves of each.
+    const h = mix(mix(mix(Math.imul(tag + 1, 0x9e3779b1), x), y), z);
+    const { tags, keys, mask } = this;
+    for (let i = h & mask; ; i = (i + 1) & mask) {
+      const tg = tags[i]!;
+      if (tg === -1) return i;
+      if (tg === tag && keys[i * 3] === x && keys[i * 3 + 1] === y && keys[i * 3 + 2] === z) return i;
+    }
+  }
+
+  /** The key's id, or −1. */
+  get(tag: number, x: number, y: number, z: number): number {
+    const i = this.slot(tag, x, y, z);
+    return this.tags[i] === -1 ? -1 : this.ids[i]!;
+  }
+
+  /** The key's id; when absent, stores `id` for it and returns that. */
+  addIfAbsent(tag: number, x: number, y: number, z: number, id: number): number {
+    const i = this.slot(tag, x, y, z);
+    if (this.tags[i] !== -1) return this.ids[i]!;
+    this.tags[i] = tag;
+    this.keys[i * 3] = x;
+    this.keys[i * 3 + 1] = y;
+    this.keys[i * 3 + 2] = z;
+    this.ids[i] = id;
+    if (++this.size * 2 > this.mask) this.rehash();
+    return id;
+  }
+
+  private rehash(): void {
+    const { tags, keys, ids } = this;
+    this.allocate(tags.length * 2);
+    this.size = 0;
+    for (let i = 0; i < tags.length; i++)
+      if (tags[i] !== -1) this.addIfAbsent(tags[i]!, keys[i * 3]!, keys[i * 3 + 1]!, keys[i * 3 + 2]!, ids[i]!);
+  }
+}
+
+/** A growable typed array (amortised doubling; the final size is copied out once, if at all). */
+class Growable<T extends Float64Array | Uint32Array> {
+  length = 0;
+  constructor(
+    public data: T,
+    private readonly make: (n: number) => T,
+  ) {}
+  reserve(extra: number): void {
+    if (this.length + extra <= this.data.length) return;
+    const grown = this.make(Math.max(this.data.length * 2, this.length + extra));
+    grown.set(this.data);
+    this.data = grown;
+  }
+}
+
+const growF64 = (n: number): Growable<Float64Array> => new Growable(new Float64Array(n), (m) => new Float64Array(m));
+const growU32 = (n: number): Growable<Uint32Array> => new Growable(new Uint32Array(n), (m) => new Uint32Array(m));
+
+// Subpatch edges in ring order: bottom (t = t0), right (s = s1), top (t = t1), left (s = s0).
+// Lines: 0 = an h-line (key t, runs along s), 1 = a v-line (key s, runs along t).
+const EDGE_LINE = [0, 1, 0, 1] as const;
+
+const point = new Float64Array(3);
+const normal = new Float64Array(3);
+const cellParams = new Float64Array(2);
+
+interface Partner {
+  patch: number;
+  border: PatchBorder;
+  opposite: boolean;
+}
+
+/**
+ * Dices every subpatch into K × K cells and stitches them crack-free (module comment). `nets` holds
+ * each subpatch's control net, `netStride` numbers apart, in the order of `subpatches`.
+ */
+export function diceSubpatches(
+  patches: readonly BezierPatch[],
+  subpatches: LeafList,
+  nets: Float64Array,
+  netStride: number,
+  K: number,
+  stitch: boolean,
+  stitchStyle: StitchStyle,
+): Mesh {
+  const dicer = new SubpatchDicer(patches, subpatches, K, stitch);
+  for (let k = 0; k < subpatches.count; k++) dicer.addCorners(k);
+  if (stitch) dicer.addPartnerCorners();
+  for (let k = 0; k < subpatches.count; k++) dicer.numberGrid(k);
+  dicer.allocate(stitchStyle);
+  for (let k = 0; k < subpatches.count; k++) dicer.evaluateGrid(k, nets, netStride);
+  dicer.evaluateTheRest();
+  for (let k = 0; k < subpatches.count; k++) dicer.triangulate(k, stitchStyle);
+  return dicer.mesh();
+}
+
+/**
+ * The passes of diceSubpatches, one subpatch per call (small methods, so that each is optimised on
+ * its own rather than one long function running in the interpreter).
+ */
+class SubpatchDicer {
+  private readonly S: number;
+  private readonly L: Float64Array;
+  private readonly G: number;
+  private readonly corners: ParamTable;
+  private readonly segments: ParamTable;
+  /** Where each vertex is (patch, s, t); read for the vertices no subpatch grid writes. */
+  private vs: Growable<Float64Array>;
+  private vt: Growable<Float64Array>;
+  private vp: Growable<Uint32Array>;
+  private vertexCount = 0;
+  private readonly gridIds: Uint32Array;
+  /** Per subpatch edge: [from, to) of its point list in resolvedU/resolvedId, or −1 if not stitched. */
+  private readonly stitched: Int32Array;
+  private readonly resolvedU = growF64(1024);
+  private readonly resolvedId = growU32(1024);
+  private readonly intervals = growF64(64);
+  private readonly sa: Float64Array;
+  private readonly tb: Float64Array;
+  private readonly edgeIds: Uint32Array;
+  private readonly ringCell: Uint8Array;
+  private ringCells = 0;
+  private extrasTotal = 0;
+  private readonly partners: Partner[][] = [];
+  private readonly extents: number[];
+  private readonly collapsed: Record<PatchBorder, boolean>[];
+  // Output, sized once the grid is numbered.
+  private capacity = 0;
+  private positions = new Float32Array(0);
+  private normals = new Float32Array(0);
+  private params = new Float32Array(0);
+  private patchIds = new Uint32Array(0);
+  private written = new Uint8Array(0);
+  private indices = new Uint32Array(0);
+  private triangleCount = 0;
+  private readonly gridPositions: Float32Array;
+  private readonly gridNormals: Float32Array;
+  private readonly ring = new CellRing();
+  private cellPatch: BezierPatch;
+  /** Per stitched edge of the current subpatch: where own dice point i sits in its point list. */
+  private readonly at: Int32Array;
+
+  constructor(
+    private readonly patches: readonly BezierPatch[],
+    subpatches: LeafList,
+    private readonly K: number,
+    private readonly stitch: boolean,
+  ) {
+    this.S = subpatches.count;
+    this.L = subpatches.data;
+    this.G = (K + 1) * (K + 1);
+    this.corners = new ParamTable(4 * this.S);
+    this.segments = new ParamTable(4 * this.S);
+    this.vs = growF64(this.G * this.S);
+    this.vt = growF64(this.G * this.S);
+    this.vp = growU32(this.G * this.S);
+    this.gridIds = new Uint32Array(this.G * this.S);
+    this.stitched = new Int32Array(this.S * 8).fill(-1);
+    this.sa = new Float64Array(K + 1);
+    this.tb = new Float64Array(K + 1);
+    this.edgeIds = new Uint32Array(K + 1);
+    this.ringCell = new Uint8Array(K * K);
+    this.extents = patches.map((patch) => patchExtent(patch));
+    this.collapsed = patches.map((patch) => canonicalBorders(patch).collapsed);
+    this.gridPositions = new Float32Array(this.G * 3);
+    this.gridNormals = new Float32Array(this.G * 3);
+    this.cellPatch = patches[0]!;
+    this.at = new Int32Array(4 * (K + 1));
+  }
+
+  private addVertex(p: number, s: number, t: number): number {
+    const { vs, vt, vp } = this;
+    vs.length = vt.length = vp.length = this.vertexCount;
+    vs.reserve(1);
+    vt.reserve(1);
+    vp.reserve(1);
+    vs.data[this.vertexCount] = s;
+    vt.data[this.vertexCount] = t;
+    vp.data[this.vertexCount] = p;
+    vs.length = vt.length = vp.length = this.vertexCount + 1;
+    return this.vertexCount++;
+  }
+
+  private corner(p: number, s: number, t: number): number {
+    const id = this.corners.addIfAbsent(p, s, t, 0, this.vertexCount);
+    if (id === this.vertexCount) this.addVertex(p, s, t);
+    return id;
+  }
+
+  private dice(k: number): void {
+    const o = k * 5;
+    for (let a = 0; a <= this.K; a++) {
+      this.sa[a] = diceParam(this.L[o + 1]!, this.L[o + 2]!, a, this.K);
+      this.tb[a] = diceParam(this.L[o + 3]!, this.L[o + 4]!, a, this.K);
+    }
+  }
+
+  /** 1. The subpatch's corners get their ids. */
+  addCorners(k: number): void {
+    const L = this.L,
+      o = k * 5;
+    const p = L[o]!,
+      s0 = L[o + 1]!,
+      s1 = L[o + 2]!,
+      t0 = L[o + 3]!,
+      t1 = L[o + 4]!;
+    this.corner(p, s0, t0);
+    this.corner(p, s1, t0);
+    this.corner(p, s1, t1);
+    this.corner(p, s0, t1);
+  }
+
+  /** 1b. Every corner on a shared patch border is also entered on the neighbour's border. */
+  addPartnerCorners(): void {
+    const slot = (b: PatchBorder): number => (b === 't0' ? 0 : b === 's1' ? 1 : b === 't1' ? 2 : 3);
+    const byPatch: (Partner & { own: PatchBorder })[][] = this.patches.map(() => []);
+    for (const sb of findSharedBorders(this.patches)) {
+      byPatch[sb.patchA]!.push({ patch: sb.patchB, border: sb.borderB, opposite: sb.opposite, own: sb.borderA });
+      byPatch[sb.patchB]!.push({ patch: sb.patchA, border: sb.borderA, opposite: sb.opposite, own: sb.borderB });
+    }
+    for (let p = 0; p < this.patches.length; p++)
+      for (let e = 0; e < 4; e++) this.partners.push(byPatch[p]!.filter((x) => slot(x.own) === e));
+    const mapInto = (x: Partner, u: number): void => {
+      const v = x.opposite ? 1 - u : u;
+      if (x.border === 't0' || x.border === 't1') this.corner(x.patch, v, x.border === 't0' ? 0 : 1);
+      else this.corner(x.patch, x.border === 's0' ? 0 : 1, v);
+    };
+    const L = this.L;
+    for (let k = 0; k < this.S; k++) {
+      const o = k * 5;
+      const p = L[o]!,
+        s0 = L[o + 1]!,
+        s1 = L[o + 2]!,
+        t0 = L[o + 3]!,
+        t1 = L[o + 4]!;
+      const onBorder = [t0 === 0, s1 === 1, t1 === 1, s0 === 0];
+      for (let e = 0; e < 4; e++) {
+        if (!onBorder[e]) continue;
+        for (const x of this.partners[p * 4 + e]!) {
+          mapInto(x, e === 0 || e === 2 ? s0 : t0);
+          mapInto(x, e === 0 || e === 2 ? s1 : t1);
+        }
+      }
+    }
+  }
+
+  /** Splits [lo, hi] on a line while its midpoint is a corner: the neighbours' edges along it. */
+  private halve(p: number, line: number, key: number, lo: number, hi: number, depth: number): void {
+    if (depth < MAX_SURFACE_DEPTH) {
+      const m = snapParam((lo + hi) / 2);
+      if ((line === 0 ? this.corners.get(p, m, key, 0) : this.corners.get(p, key, m, 0)) >= 0) {
+        this.halve(p, line, key, lo, m, depth + 1);
+        this.halve(p, line, key, m, hi, depth + 1);
+        return;
+      }
+    }
+    const iv = this.intervals;
+    iv.reserve(2);
+    iv.data[iv.length++] = lo;
+    iv.data[iv.length++] = hi;
+  }
+
+  private cornerId(p: number, line: number, key: number, u: number): number {
+    const id = line === 0 ? this.corners.get(p, u, key, 0) : this.corners.get(p, key, u, 0);
+    if (id < 0) throw new Error(`internal: no vertex at a segment end (patch ${p}, line ${key}, at ${u})`);
+    return id;
+  }
+
+  /** The first of the segment's K − 1 inner vertex ids (consecutive), made on first use. */
+  private segment(p: number, line: number, key: number, lo: number, hi: number): number {
+    const first = this.segments.addIfAbsent(p * 2 + line, key, lo, hi, this.vertexCount);
+    if (first === this.vertexCount)
+      for (let i = 1; i < this.K; i++) {
+        const u = diceParam(lo, hi, i, this.K);
+        if (line === 0) this.addVertex(p, u, key);
+        else this.addVertex(p, key, u);
+      }
+    return first;
+  }
+
+  /** 2. Vertex ids of the subpatch's grid; the full point lists of its stitched edges. */
+  numberGrid(k: number): void {
+    const { K, L, gridIds, intervals, edgeIds, ringCell, resolvedU, resolvedId } = this;
+    const o = k * 5;
+    const p = L[o]!,
+      s0 = L[o + 1]!,
+      s1 = L[o + 2]!,
+      t0 = L[o + 3]!,
+      t1 = L[o + 4]!;
+    this.dice(k);
+    const g = k * this.G;
+    let hasRing = false;
+    for (let e = 0; e < 4; e++) {
+      const line = EDGE_LINE[e]!;
+      const key = e === 0 ? t0 : e === 1 ? s1 : e === 2 ? t1 : s0;
+      const lo = line === 0 ? s0 : t0,
+        hi = line === 0 ? s1 : t1;
+      const own = line === 0 ? this.sa : this.tb;
+      intervals.length = 0;
+      if (this.stitch) this.halve(p, line, key, lo, hi, 0);
+      else {
+        intervals.data[0] = lo;
+        intervals.data[1] = hi;
+        intervals.length = 2;
+      }
+      if (intervals.length === 2) {
+        const first = this.segment(p, line, key, lo, hi);
+        edgeIds[0] = this.cornerId(p, line, key, lo);
+        for (let i = 1; i < K; i++) edgeIds[i] = first + i - 1;
+        edgeIds[K] = this.cornerId(p, line, key, hi);
+      } else {
+        // Finer neighbours: every point on the edge, in order; own dice points picked out of them.
+        const from = resolvedU.length;
+        for (let q = 0; q < intervals.length; q += 2) {
+          const a = intervals.data[q]!,
+            b = intervals.data[q + 1]!;
+          const first = this.segment(p, line, key, a, b);
+          resolvedU.reserve(K);
+          resolvedId.reserve(K);
+          resolvedU.data[resolvedU.length++] = a;
+          resolvedId.data[resolvedId.length++] = this.cornerId(p, line, key, a);
+          for (let i = 1; i < K; i++) {
+            resolvedU.data[resolvedU.length++] = diceParam(a, b, i, K);
+            resolvedId.data[resolvedId.length++] = first + i - 1;
+          }
+        }
+        resolvedU.reserve(1);
+        resolvedId.reserve(1);
+        resolvedU.data[resolvedU.length++] = hi;
+        resolvedId.data[resolvedId.length++] = this.cornerId(p, line, key, hi);
+        this.stitched[k * 8 + e * 2] = from;
+        this.stitched[k * 8 + e * 2 + 1] = resolvedU.length;
+        let c = from;
+        for (let a = 0; a <= K; a++) {
+          const previous = c;
+          while (c < resolvedU.length && resolvedU.data[c]! < own[a]!) c++;
+          if (resolvedU.data[c] !== own[a]) throw new Error('internal: a dice point is missing on a finer edge');
+          edgeIds[a] = resolvedId.data[c]!;
+          if (a > 0 && c - previous > 1) {
+            // Cell a − 1 along this edge has c − previous − 1 of the neighbours' points on it.
+            this.extrasTotal += c - previous - 1;
+            const cell = e === 0 ? a - 1 : e === 1 ? (a - 1) * K + K - 1 : e === 2 ? (K - 1) * K + a - 1 : (a - 1) * K;
+            if (!ringCell[cell]) {
+              ringCell[cell] = 1;
+              this.ringCells++;
+              hasRing = true;
+            }
+          }
+        }
+      }
+      // Into the grid: bottom row b = 0, right column a = K, top row b = K, left column a = 0.
+      for (let i = 0; i <= K; i++) {
+        const cell = e === 0 ? i : e === 1 ? i * (K + 1) + K : e === 2 ? K * (K + 1) + i : i * (K + 1);
+        gridIds[g + cell] = edgeIds[i]!;
+      }
+    }
+    if (hasRing) ringCell.fill(0);
+    // Inner grid vertices: private, consecutive, evaluated with the grid.
+    const inner = this.vertexCount;
+    this.vertexCount += (K - 1) * (K - 1);
+    for (let b = 1; b < K; b++)
+      for (let a = 1; a < K; a++) gridIds[g + b * (K + 1) + a] = inner + (b - 1) * (K - 1) + (a - 1);
+  }
+
+  /** Output arrays: exact for the vertices so far plus one centre per stitched cell for fans. */
+  allocate(stitchStyle: StitchStyle): void {
+    const fans = stitchStyle === 'centre-fan' ? this.ringCells : 0;
+    this.capacity = this.vertexCount + fans;
+    this.positions = new Float32Array(this.capacity * 3);
+    this.normals = new Float32Array(this.capacity * 3);
+    this.params = new Float32Array(this.capacity * 2);
+    this.patchIds = new Uint32Array(this.capacity);
+    this.written = new Uint8Array(this.vertexCount);
+    // A stitched cell with x extra points makes at most x + 4 triangles instead of 2.
+    this.indices = new Uint32Array(this.S * this.K * this.K * 6 + 3 * (this.extrasTotal + 2 * this.ringCells));
+  }
+
+  /** 3. Positions and normals of the subpatch's grid, from its own control net. */
+  evaluateGrid(k: number, nets: Float64Array, netStride: number): void {
+    const { K, L, gridIds, written, positions, normals, params, patchIds, gridPositions, gridNormals, sa, tb } = this;
+    const o = k * 5;
+    const p = L[o]!,
+      s0 = L[o + 1]!,
+      s1 = L[o + 2]!,
+      t0 = L[o + 3]!,
+      t1 = L[o + 4]!;
+    const patch = this.patches[p]!;
+    this.dice(k);
+    const net: BezierPatch = {
+      degreeS: patch.degreeS,
+      degreeT: patch.degreeT,
+      points: nets.subarray(k * netStride, k * netStride + (patch.degreeS + 1) * (patch.degreeT + 1) * 3),
+    };
+    writeGridVertices(net, K, K, gridPositions, gridNormals, 0);
+    const g = k * this.G;
+    const onPatchBorder = s0 === 0 || s1 === 1 || t0 === 0 || t1 === 1;
+    for (let b = 0; b <= K; b++) {
+      for (let a = 0; a <= K; a++) {
+        const id = gridIds[g + b * (K + 1) + a]!;
+        if (written[id]) continue;
+        written[id] = 1;
+        const go = (b * (K + 1) + a) * 3,
+          vo = id * 3;
+        positions[vo] = gridPositions[go]!;
+        positions[vo + 1] = gridPositions[go + 1]!;
+        positions[vo + 2] = gridPositions[go + 2]!;
+        normals[vo] = gridNormals[go]!;
+        normals[vo + 1] = gridNormals[go + 1]!;
+        normals[vo + 2] = gridNormals[go + 2]!;
+        if (onPatchBorder && (a === 0 || a === K || b === 0 || b === K))
+          writeBorderPosition(patch, sa[a]!, tb[b]!, positions, vo);
+        params[id * 2] = sa[a]!;
+        params[id * 2 + 1] = tb[b]!;
+        patchIds[id] = p;
+      }
+    }
+  }
+
+  /** 3b. The vertices no grid made (a neighbour patch's points on a shared border), one by one. */
+  evaluateTheRest(): void {
+    const { vs, vt, vp, written } = this;
+    for (let id = 0; id < vs.length; id++)
+      if (!written[id]) this.writeVertex(id, vp.data[id]!, vs.data[id]!, vt.data[id]!);
+  }
+
+  /** Position, normal, (s, t) and patch of vertex `id`, evaluated on its own (borders canonical). */
+  private writeVertex(id: number, p: number, s: number, t: number): void {
+    const patch = this.patches[p]!;
+    evaluatePatchPointAndNormal(patch, s, t, point, normal, this.extents[p]!);
+    const o = id * 3;
+    this.positions[o] = point[0]!;
+    this.positions[o + 1] = point[1]!;
+    this.positions[o + 2] = point[2]!;
+    this.normals[o] = normal[0]!;
+    this.normals[o + 1] = normal[1]!;
+    this.normals[o + 2] = normal[2]!;
+    writeBorderPosition(patch, s, t, this.positions, o);
+    this.params[id * 2] = s;
+    this.params[id * 2 + 1] = t;
+    this.patchIds[id] = p;
+  }
+
+  private samePosition(a: number, b: number): boolean {
+    const P = this.positions;
+    return P[a * 3] === P[b * 3] && P[a * 3 + 1] === P[b * 3 + 1] && P[a * 3 + 2] === P[b * 3 + 2];
+  }
+
+  /** A triangle, unless two of its corners coincide (at a pole). */
+  private readonly triangle = (a: number, b: number, c: number): void => {
+    if (this.samePosition(a, b) || this.samePosition(b, c) || this.samePosition(c, a)) return;
+    this.indices[this.triangleCount++] = a;
+    this.indices[this.triangleCount++] = b;
+    this.indices[this.triangleCount++] = c;
+  };
+
+  /** Ears are chosen by how far the surface lies from each candidate diagonal's midpoint. */
+  private readonly diagonalDeviation = (a: number, b: number): number => {
+    const ring = this.ring;
+    ring.paramsAt((ring.s[a]! + ring.s[b]!) / 2, (ring.t[a]! + ring.t[b]!) / 2, cellParams);
+    evaluatePatch(this.cellPatch, cellParams[0]!, cellParams[1]!, point);
+    const ia = ring.ids[a]! * 3,
+      ib = ring.ids[b]! * 3;
+    let d2 = 0;
+    for (let c = 0; c < 3; c++) d2 += (point[c]! - (this.positions[ia + c]! + this.positions[ib + c]!) / 2) ** 2;
+    return d2;
+  };
+
+  private addCentre(p: number, s: number, t: number): number {
+    if (this.vertexCount === this.capacity) {
+      // Only ears that found no clippable vertex get here: rare, so growth is rare.
+      this.capacity = Math.max(16, this.capacity * 2);
+      const grow = <T extends Float32Array | Uint32Array>(a: T, b: T): T => (b.set(a), b);
+      this.positions = grow(this.positions, new Float32Array(this.capacity * 3));
+      this.normals = grow(this.normals, new Float32Array(this.capacity * 3));
+      this.params = grow(this.params, new Float32Array(this.capacity * 2));
+      this.patchIds = grow(this.patchIds, new Uint32Array(this.capacity));
+    }
+    this.writeVertex(this.vertexCount, p, s, t);
+    return this.vertexCount++;
+  }
+
+  /** 4. The subpatch's triangles: two per plain cell, written in place; stitched cells by ring. */
+  triangulate(k: number, stitchStyle: StitchStyle): void {
+    const { K, L, gridIds, stitched, collapsed } = this;
+    const o = k * 5;
+    const p = L[o]!,
+      s0 = L[o + 1]!,
+      s1 = L[o + 2]!,
+      t0 = L[o + 3]!,
+      t1 = L[o + 4]!;
+    const g = k * this.G;
+    const c = collapsed[p]!;
+    const nearPole = (t0 === 0 && c.t0) || (t1 === 1 && c.t1) || (s0 === 0 && c.s0) || (s1 === 1 && c.s1);
+    const anyStitched =
+      stitched[k * 8]! >= 0 || stitched[k * 8 + 2]! >= 0 || stitched[k * 8 + 4]! >= 0 || stitched[k * 8 + 6]! >= 0;
+    if (!anyStitched && !nearPole) {
+      const indices = this.indices;
+      let n = this.triangleCount;
+      for (let b = 0; b < K; b++) {
+        let v00 = g + b * (K + 1);
+        for (let a = 0; a < K; a++, v00++) {
+          const i00 = gridIds[v00]!,
+            i10 = gridIds[v00 + 1]!,
+            i01 = gridIds[v00 + K + 1]!,
+            i11 = gridIds[v00 + K + 2]!;
+          indices[n++] = i00;
+          indices[n++] = i10;
+          indices[n++] = i11;
+          indices[n++] = i00;
+          indices[n++] = i11;
+          indices[n++] = i01;
+        }
+      }
+      this.triangleCount = n;
+      return;
+    }
+    this.triangulateStitched(k, p, stitchStyle);
+  }
+
+  private triangulateStitched(k: number, p: number, stitchStyle: StitchStyle): void {
+    const { K, gridIds, stitched, at, sa, tb, ring, triangle } = this;
+    const U = this.resolvedU.data,
+      ID = this.resolvedId.data;
+    const g = k * this.G;
+    this.dice(k);
+    for (let e = 0; e < 4; e++) {
+      const from = stitched[k * 8 + e * 2]!;
+      if (from < 0) continue;
+      const own = EDGE_LINE[e] === 0 ? sa : tb;
+      let c = from;
+      for (let i = 0; i <= K; i++) {
+        while (U[c]! < own[i]!) c++;
+        at[e * (K + 1) + i] = c;
+      }
+    }
+    /** How many of the neighbours' points lie on edge e inside the cell at position i along it. */
+    const extrasOn = (e: number, i: number): number =>
+      stitched[k * 8 + e * 2]! < 0 ? 0 : at[e * (K + 1) + i + 1]! - at[e * (K + 1) + i]! - 1;
+    for (let b = 0; b < K; b++) {
+      for (let a = 0; a < K; a++) {
+        const v00 = gridIds[g + b * (K + 1) + a]!,
+          v10 = gridIds[g + b * (K + 1) + a + 1]!;
+        const v01 = gridIds[g + (b + 1) * (K + 1) + a]!,
+          v11 = gridIds[g + (b + 1) * (K + 1) + a + 1]!;
+        const bottom = b === 0 ? extrasOn(0, a) : 0,
+          right = a === K - 1 ? extrasOn(1, b) : 0,
+          top = b === K - 1 ? extrasOn(2, a) : 0,
+          left = a === 0 ? extrasOn(3, b) : 0;
+        if (bottom + right + top + left === 0) {
+          triangle(v00, v10, v11);
+          triangle(v00, v11, v01);
+          continue;
+        }
+        const cs0 = sa[a]!,
+          cs1 = sa[a + 1]!,
+          ct0 = tb[b]!,
+          ct1 = tb[b + 1]!;
+        // Boundary polygon, counter-clockwise in (s, t): bottom →, right ↑, top ←, left ↓.
+        ring.start(cs0, cs1, ct0, ct1);
+        ring.add(v00, cs0, ct0);
+        for (let q = at[a]! + 1; q <= at[a]! + bottom; q++) ring.add(ID[q]!, U[q]!, ct0);
+        ring.add(v10, cs1, ct0);
+        for (let r = at[K + 1 + b]! + 1, q = r; q < r + right; q++) ring.add(ID[q]!, cs1, U[q]!);
+        ring.add(v11, cs1, ct1);
+        for (let r = at[2 * (K + 1) + a + 1]! - 1, q = r; q > r - top; q--) ring.add(ID[q]!, U[q]!, ct1);
+        ring.add(v01, cs0, ct1);
+        for (let r = at[3 * (K + 1) + b + 1]! - 1, q = r; q > r - left; q--) ring.add(ID[q]!, cs0, U[q]!);
+        if (stitchStyle === 'ears') {
+          this.cellPatch = this.patches[p]!;
+          ring.clipEars(triangle, this.diagonalDeviation);
+          if (ring.n === 0) continue;
+        }
+        const centre = this.addCentre(p, snapParam((cs0 + cs1) / 2), snapParam((ct0 + ct1) / 2));
+        const { ids, n: count } = ring;
+        for (let q = 0; q < count; q++) triangle(centre, ids[q]!, ids[(q + 1) % count]!);
+      }
+    }
+  }
+
+  mesh(): Mesh {
+    const exact = <T extends Float32Array | Uint32Array>(a: T, length: number): T =>
+      a.length === length ? a : (a.slice(0, length) as T);
+    const v = this.vertexCount;
+    return {
+      positions: exact(this.positions, v * 3),
+      normals: exact(this.normals, v * 3),
+      params: exact(this.params, v * 2),
+      patchIds: exact(this.patchIds, v),
+      indices: exact(this.indices, this.triangleCount),
+    };
+  }
+}
+
+/** On a patch border, the canonical border curve's point (patch-borders.ts) at offset o. */
+function writeBorderPosition(patch: BezierPatch, s: number, t: number, out: Float32Array, o: number): void {
+  if (s === 0 || s === 1) borderPoint(patch, s === 0 ? 's0' : 's1', t, 1 - t, out, o);
+  else if (t === 0 || t === 1) borderPoint(patch, t === 0 ? 't0' : 't1', s, 1 - s, out, o);
+}
