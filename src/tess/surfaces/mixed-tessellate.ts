@@ -139,7 +139,9 @@ class SplitQueue {
     params.set(this.params);
     ints.set(this.ints);
     nets.set(this.nets);
-    Object.assign(this, { params, ints, nets });
+    this.params = params;
+    this.ints = ints;
+    this.nets = nets;
   }
 
   /** Appends an entry; returns its net to be filled. */

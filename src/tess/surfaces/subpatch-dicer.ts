@@ -162,7 +162,7 @@ class SubpatchDicer {
   private readonly G: number;
   private readonly corners: ParamTable;
   private readonly segments: ParamTable;
-  /** Where each vertex is (patch, s, t); read for the vertices no subpatch grid writes. */
+  /** Corners and edge points as made: s, t, and (patch, id) pairs; read for those no grid writes. */
   private vs: Growable<Float64Array>;
   private vt: Growable<Float64Array>;
   private vp: Growable<Uint32Array>;
@@ -209,9 +209,11 @@ class SubpatchDicer {
     this.G = (K + 1) * (K + 1);
     this.corners = new ParamTable(4 * this.S);
     this.segments = new ParamTable(4 * this.S);
-    this.vs = growF64(this.G * this.S);
-    this.vt = growF64(this.G * this.S);
-    this.vp = growU32(this.G * this.S);
+    // Corners and edge points: about 2K + 2 per subpatch (each is shared by two or more).
+    const recorded = (2 * K + 2) * this.S + 64;
+    this.vs = growF64(recorded);
+    this.vt = growF64(recorded);
+    this.vp = growU32(2 * recorded);
     this.gridIds = new Uint32Array(this.G * this.S);
     this.stitched = new Int32Array(this.S * 8).fill(-1);
     this.sa = new Float64Array(K + 1);
@@ -226,16 +228,19 @@ class SubpatchDicer {
     this.at = new Int32Array(4 * (K + 1));
   }
 
+  /** A new vertex at (s, t) of patch p, recorded in case no subpatch grid writes it. */
   private addVertex(p: number, s: number, t: number): number {
     const { vs, vt, vp } = this;
-    vs.length = vt.length = vp.length = this.vertexCount;
     vs.reserve(1);
     vt.reserve(1);
-    vp.reserve(1);
-    vs.data[this.vertexCount] = s;
-    vt.data[this.vertexCount] = t;
-    vp.data[this.vertexCount] = p;
-    vs.length = vt.length = vp.length = this.vertexCount + 1;
+    vp.reserve(2);
+    const r = vs.length++;
+    vt.length++;
+    vp.length += 2;
+    vs.data[r] = s;
+    vt.data[r] = t;
+    vp.data[r * 2] = p;
+    vp.data[r * 2 + 1] = this.vertexCount;
     return this.vertexCount++;
   }
 
@@ -477,8 +482,10 @@ class SubpatchDicer {
   /** 3b. The vertices no grid made (a neighbour patch's points on a shared border), one by one. */
   evaluateTheRest(): void {
     const { vs, vt, vp, written } = this;
-    for (let id = 0; id < vs.length; id++)
-      if (!written[id]) this.writeVertex(id, vp.data[id]!, vs.data[id]!, vt.data[id]!);
+    for (let r = 0; r < vs.length; r++) {
+      const id = vp.data[r * 2 + 1]!;
+      if (!written[id]) this.writeVertex(id, vp.data[r * 2]!, vs.data[r]!, vt.data[r]!);
+    }
   }
 
   /** Position, normal, (s, t) and patch of vertex `id`, evaluated on its own (borders canonical). */
