@@ -416,6 +416,25 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await page.context().close();
   }, 240_000);
 
+  it('the patch figures export the grid they draw, named by its size', async () => {
+    for (const figure of ['surface-control-mesh', 'surface-evaluation', 'surface-normals', 'surface-hull']) {
+      const lesson = lessons.findIndex((l) => l.steps.some((s) => s.figure === figure));
+      const step = lessons[lesson]!.steps.findIndex((s) => s.figure === figure);
+      const { page, errors } = await openPage(`#/${lessons[lesson]!.slug}/${step + 1}`);
+      const file = await exported(page, 'Export mesh (OBJ)');
+      const n = Number(/-patch-(\d+)x\1\.obj$/.exec(file.name)?.[1]);
+      expect(n, `${figure}: ${file.name}`).toBeGreaterThan(2);
+      const lines = file.data.toString('utf8').split('\n');
+      expect(lines.filter((l) => l.startsWith('f ')).length, figure).toBe(2 * n * n);
+      expect(
+        lines.filter((l) => l.startsWith('v ')).every((l) => !/NaN|Infinity/.test(l)),
+        figure,
+      ).toBe(true);
+      expect(errors).toEqual([]);
+      await page.context().close();
+    }
+  }, 240_000);
+
   it('the handout has one section per step with its KaTeX text and a still of its figure', async () => {
     const lesson = lessons[surfaces]!;
     const { page, errors } = await openPage(`?view=handout#/${lesson.slug}/1`);

@@ -17,7 +17,7 @@ import {
 } from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { shareOrbit } from '../shared/orbit-share.ts';
-import type { FigureContext } from '../figure.ts';
+import type { ExportedMesh, FigureContext } from '../figure.ts';
 import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import { createLabelLayer, type LabelLayer } from '../../view/labels.ts';
 import { meshToGeometry } from '../../view/mesh-geometry.ts';
@@ -144,4 +144,9 @@ export function createSurfaceMesh(options: { color?: number; opacity?: number; v
 export function setSurfaceGeometry(target: Mesh, mesh: CoreMesh): void {
   target.geometry.dispose();
   target.geometry = meshToGeometry(mesh);
+}
+
+/** "Export mesh" for a figure that draws one patch as a uniform grid: that grid, as drawn. */
+export function exportedPatchGrid(mesh: CoreMesh | null, figure: string, segments: number): ExportedMesh | null {
+  return mesh ? { mesh, patchCount: 1, name: `${figure}-patch-${segments}x${segments}` } : null;
 }

@@ -5,12 +5,13 @@
  * follow, among them how far the held point is from the surface (0 for a corner, more for an
  * inner point: the claim of the lesson's "pull" and "corners" steps).
  */
+import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import { type ParamValues, valuesOf } from '../params.ts';
 import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
 import { evaluatePatch, sampledDistanceToPatch, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
-import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
+import { exportedPatchGrid, createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { controlPointName, createFullViewPatchEditor } from './patch-editor.ts';
 import { addCheckbox, addStat } from '../shared/controls.ts';
 
@@ -48,8 +49,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const setCentre = addStat(ctx.controls, 'Surface at (½, ½)', 'centre');
   const setGap = addStat(ctx.controls, 'Held point to the surface', 'point-gap');
   const centre = new Float64Array(3);
+  let shownGrid: CoreMesh | null = null;
   onPatch = (patch: BezierPatch): void => {
-    setSurfaceGeometry(surface, tessellateUniform([patch], DISPLAY_SEGMENTS));
+    shownGrid = tessellateUniform([patch], DISPLAY_SEGMENTS);
+    setSurfaceGeometry(surface, shownGrid);
     evaluatePatch(patch, 0.5, 0.5, centre);
     setCentre(`(${centre[0]!.toFixed(2)}, ${centre[1]!.toFixed(2)}, ${centre[2]!.toFixed(2)})`);
     const k = editor.selected;
@@ -65,6 +68,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   surface.visible = showSurface;
 
   return {
+    exportMesh: () => exportedPatchGrid(shownGrid, 'control-mesh', DISPLAY_SEGMENTS),
     update(params) {
       const next = valuesOf(SCHEMA, params);
       showSurface = next.surface;

@@ -8,13 +8,14 @@
  * The de Casteljau levels drawn are a picture of the construction; every point the figure calls a
  * result (Q_j, R_i, x) comes from the core (evaluateCurve, evaluatePatch, evaluatePatchTThenS).
  */
+import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts';
 import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
 import { evaluatePatch, evaluatePatchTThenS, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { evaluateCurve, makeBezierCurve } from '../../tess/curves/bezier-curve.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
-import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
+import { exportedPatchGrid, createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { createControlNet, patchFromParams } from './patch-editor.ts';
 import { createTracePlayer } from '../shared/trace-player.ts';
 import { createFrameGlide } from '../shared/glide.ts';
@@ -85,6 +86,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh({ opacity: 0.45 });
+  /** The grid drawn as the surface: what Export mesh saves. */
+  let shownGrid: CoreMesh | null = null;
   const net = createControlNet();
   const colour = { s: ROLE.isoS, t: ROLE.isoT } as const;
   // Per direction: the active strip's polygon, its curve, the de Casteljau levels, the gathered
@@ -191,7 +194,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   function rebuildSurface(): void {
-    setSurfaceGeometry(surface, tessellateUniform([patch], 32));
+    shownGrid = tessellateUniform([patch], 32);
+    setSurfaceGeometry(surface, shownGrid);
     net.update(patch, null);
     let size = 0;
     for (const v of patch.points) size = Math.max(size, Math.abs(v));
@@ -312,6 +316,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   draw();
 
   return {
+    exportMesh: () => exportedPatchGrid(shownGrid, 'evaluation', 32),
     update(params) {
       const next = valuesOf(SCHEMA, params);
       const newPatch = next.preset !== state.preset || next.points.join() !== state.points.join();

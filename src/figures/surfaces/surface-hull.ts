@@ -6,6 +6,7 @@
  * core's subPatchControlPoints) and its own hull: the figure draws those and compares the room
  * they enclose with the whole hull's.
  */
+import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import { BufferAttribute, BufferGeometry, DoubleSide, Group, Mesh, MeshBasicMaterial } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import { type ParamValues, valuesOf } from '../params.ts';
@@ -17,7 +18,7 @@ import {
 } from '../../tess/patches/bezier-patch.ts';
 import { convexHull, hullVolume, isInsideHull, type ConvexHull } from '../../tess/core/convex-hull.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
-import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
+import { exportedPatchGrid, createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { createFullViewPatchEditor } from './patch-editor.ts';
 import { HULL_SPLITS, SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
 import { addCheckbox, addChoice, addStat } from '../shared/controls.ts';
@@ -129,6 +130,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   let patch: BezierPatch | null = null;
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
+  /** The grid drawn as the surface: what Export mesh saves. */
+  let shownGrid: CoreMesh | null = null;
   const wholeHull = createHullShape(PALETTE.purple);
   const pieceHulls = PIECE_COLOURS.map((colour) => createHullShape(colour));
   const hulls = new Group();
@@ -173,6 +176,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function show(next: BezierPatch): void {
     patch = next;
     const mesh = tessellateUniform([next], CHECK_SEGMENTS);
+    shownGrid = mesh;
     setSurfaceGeometry(surface, mesh);
     const whole = splitHulls(next, 'none')[0]!;
     const pieces = split === 'none' ? [] : splitHulls(next, split);
@@ -217,6 +221,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   show(editor.patch);
 
   return {
+    exportMesh: () => exportedPatchGrid(shownGrid, 'hull', CHECK_SEGMENTS),
     update(params) {
       const next = valuesOf(SCHEMA, params);
       showHull = next.hull;

@@ -4,6 +4,7 @@
  * On the teapot's lid the patches have a collapsed edge (a pole): there one tangent vanishes, the
  * plain cross product is the zero vector, and the figure shows the fallback normal the core uses.
  */
+import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import { Mesh, MeshLambertMaterial, DoubleSide, Raycaster, Vector2, Vector3 } from 'three';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts';
@@ -17,7 +18,7 @@ import {
 } from '../../tess/patches/bezier-patch.ts';
 import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
-import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
+import { exportedPatchGrid, createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { patchFromParams } from './patch-editor.ts';
 import { addChoice, addRange, addStat } from '../shared/controls.ts';
 import { createArrow, createDot } from '../../view/surface-markers.ts';
@@ -39,6 +40,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
+  /** The grid drawn as the surface: what Export mesh saves. */
+  let shownGrid: CoreMesh | null = null;
   // The rest of the teapot, for context, when one of its patches is shown.
   const context = new Mesh(undefined, new MeshLambertMaterial({ color: PALETTE.lightGrey, side: DoubleSide }));
   const dot = createDot(PALETTE.black, 1);
@@ -167,7 +170,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function rebuild(): void {
     patch = currentPatch();
     extent = patchExtent(patch);
-    setSurfaceGeometry(surface, tessellateUniform([patch], 32));
+    shownGrid = tessellateUniform([patch], 32);
+    setSurfaceGeometry(surface, shownGrid);
     context.visible = state.model === 'teapot';
     if (context.visible) {
       // Every other patch of the teapot, so the chosen one is never hidden under its own copy.
@@ -261,6 +265,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   draw();
 
   return {
+    exportMesh: () => exportedPatchGrid(shownGrid, 'normals', 32),
     update(params) {
       const next = valuesOf(SCHEMA, params);
       const again =
