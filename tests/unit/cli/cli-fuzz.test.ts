@@ -174,6 +174,14 @@ const mostlyLegal = fc.oneof(
   { weight: 12, arbitrary: fc.double({ min: -4, max: 4, noNaN: true }).map((v) => String(Number(v.toPrecision(4)))) },
   { weight: 1, arbitrary: number },
 );
+/**
+ * Displacement sizes: legal ones must stay within the model's size (the CLI refuses a reach beyond
+ * it), and the small models here are about 1.4 to 2.8 across, so mostly within ±1, hostile one time in 13.
+ */
+const mostlyLegalReach = fc.oneof(
+  { weight: 12, arbitrary: fc.double({ min: -1, max: 1, noNaN: true }).map((v) => String(Number(v.toPrecision(4)))) },
+  { weight: 1, arbitrary: number },
+);
 /** Zero to two extra flags: Object member names, repeats of real flags, unknown ones. */
 const mutations = fc.oneof({ weight: 3, arbitrary: fc.constant([]) }, { weight: 1, arbitrary: flagArgs });
 /** A positive tolerance mostly (a tiny one is fine: the caps bound the work), hostile one time in four. */
@@ -318,9 +326,9 @@ describe('npm run tess with hostile input (fast-check, in-process)', () => {
             { weight: 1, arbitrary: fc.constantFrom('procedural:spike', 'procedural:waves') },
             { weight: 2, arbitrary: FLAG_VALUES.displace! },
           ),
-          mostlyLegal,
-          fc.option(mostlyLegal),
-          fc.option(fc.tuple(mostlyLegal, mostlyLegal)),
+          mostlyLegalReach,
+          fc.option(mostlyLegalReach),
+          fc.option(fc.tuple(mostlyLegalReach, mostlyLegalReach)),
         )
         .map(([source, amplitude, offset, tangents]) => [
           '--displace',
