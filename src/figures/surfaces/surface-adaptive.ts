@@ -189,7 +189,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const tableCaption = testTable.createCaption();
   tableCaption.textContent = 'Tests of the current rectangle';
   const head = testTable.createTHead().insertRow();
-  for (const text of ['Test point (midpoint)', 'Distance', '', 'Tolerance', 'Verdict']) {
+  // The tolerance is the same for all five rows, so the caption names it once: a narrower table leaves
+  // the source beside it room to read.
+  for (const text of ['Midpoint of', 'Distance', 'Verdict']) {
     const th = document.createElement('th');
     th.scope = 'col';
     th.textContent = text;
@@ -197,7 +199,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
   const tableBody = testTable.createTBody();
   const finishedLine = document.createElement('p');
-  finishedLine.className = 'surface-caption';
+  finishedLine.className = 'surface-caption surface-finished';
   finishedLine.dataset.stat = 'triangles';
   root.append(decisionLine, testTable, finishedLine);
 
@@ -216,7 +218,6 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       ctx.setParams({ speed });
     },
   });
-  ctx.controls.append(root);
   const presetSelect = addChoice(
     ctx.controls,
     'Patch',
@@ -255,7 +256,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     ctx.signal,
   );
-  const source = createSourceView(ctx.controls, SOURCE_PATH, adaptiveSource);
+  // The settings first, then the words and the source: on a wide figure the table and the source sit
+  // side by side (styles.css), so the highlighted line stays in view without scrolling the controls.
+  ctx.controls.append(root);
+  const source = createSourceView(root, SOURCE_PATH, adaptiveSource);
   /** The rectangle the camera was last framed on (follow mode re-frames once per rectangle). */
   let framedVisit = -1;
   /** What the camera follows (the current rectangle and its test points), for mainBounds. */
@@ -378,16 +382,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     for (const test of midpointTests) {
       const row = tableBody.insertRow();
       row.dataset.pass = String(test.pass);
-      const cells = [
-        TEST_WORDS[test.which],
-        test.distance.toFixed(4),
-        test.pass ? '≤' : '>',
-        test.tolerance.toFixed(3),
-        test.pass ? '○ pass' : '✗ fail',
-      ];
+      const cells = [TEST_WORDS[test.which], test.distance.toFixed(4), test.pass ? '○ pass' : '✗ fail'];
       for (const text of cells) row.insertCell().textContent = text;
     }
-    tableCaption.textContent = `Tests of rectangle ${c.id + 1}: s ${fmt(c.s0)}–${fmt(c.s1)}, t ${fmt(c.t0)}–${fmt(c.t1)}, depth ${c.depth}`;
+    tableCaption.textContent = `Tests of rectangle ${c.id + 1} (s ${fmt(c.s0)}–${fmt(c.s1)}, t ${fmt(c.t0)}–${fmt(c.t1)}, depth ${c.depth}) against the tolerance ${(midpointTests[0]?.tolerance ?? state.tolerance).toFixed(3)}`;
     decisionLine.textContent = describe(f, trace);
     source.highlight(sourceLinesOf(f.event), `emits the "${f.event.kind}" event`);
     player.setIndex(frame);

@@ -36,7 +36,7 @@ import { addCheckbox, addRange, addStat } from '../shared/controls.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs } from '../../view/mesh-geometry.ts';
 import { createLabel, setLabelText } from '../../view/labels.ts';
-import { renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
+import { renderView, splitSideBySide, viewsStack, type ViewRect } from '../../view/viewports.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 
 const SCHEMA = SURFACE_FIGURE_CATALOG['surface-cracks'].params;
@@ -235,9 +235,24 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setTriangles(String(mesh.indices.length / 3));
     setOpen(`${open.length} (${open.length - cracks.length} on the model's open border)`);
     setCracks(cracks.length === 0 ? '0: no gaps' : `${cracks.length}: gaps inside the surface`);
-    legend.textContent = state.stitch
-      ? 'Stitched: each big rectangle next to smaller ones is cut through their vertices, so every inner edge is shared by two triangles.'
-      : 'Not stitched: orange-red dashed edges belong to one triangle only, and the holes between them are filled orange-red so that even the thinnest shows. The black frame marks what the right view magnifies.';
+    if (state.stitch)
+      legend.textContent =
+        'Stitched: each big rectangle next to smaller ones is cut through their vertices, so every inner edge is shared by two triangles.';
+    else {
+      // "right" beside, "lower" when the views stack: the same pair of words the lesson text uses.
+      const wide = document.createElement('span');
+      wide.className = 'layout-wide';
+      wide.textContent = 'right';
+      const stacked = document.createElement('span');
+      stacked.className = 'layout-stacked';
+      stacked.textContent = 'lower';
+      legend.replaceChildren(
+        'Not stitched: orange-red dashed edges belong to one triangle only, and the holes between them are filled orange-red so that even the thinnest shows. The black frame marks what the ',
+        wide,
+        stacked,
+        ' view magnifies.',
+      );
+    }
 
     if (refocus || framedModel !== state.model) {
       if (framedModel !== state.model) stage.frame(mesh.positions, state.model === 'teapot' ? 0.8 : 1.0);
@@ -299,13 +314,16 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setThickSegments(insetFrame, [...a, ...b, ...b, ...c, ...c, ...d, ...d, ...a]);
     // Above the frame's top edge, short enough to stay inside the view near its right border.
     insetLabel.position.set((c[0]! + d[0]!) / 2, (c[1]! + d[1]!) / 2, (c[2]! + d[2]!) / 2);
-    setLabelText(insetLabel, `×${state.zoom} →`);
+    setLabelText(insetLabel, `×${state.zoom} ${stacked ? '↓' : '→'}`);
     insetFrame.visible = insetLabel.visible = gapWidth > 0;
   }
 
   let views: [ViewRect, ViewRect] = splitSideBySide(1, 1, 0.56, 8);
+  /** The magnified view is below the main one (a portrait figure), not to its right. */
+  let stacked = false;
   function resize(width: number, height: number): void {
     views = splitSideBySide(width, height, 0.56, 8);
+    stacked = viewsStack(width, height);
     stage.setAspect(views[0].width, views[0].height);
     inset.aspect = views[1].width / views[1].height;
     inset.updateProjectionMatrix();
