@@ -472,7 +472,7 @@ describe('16 Ray tracing curved surfaces', () => {
     },
   );
   it(
-    '16.6: against the direct hits a handful of pixels differ; raising the coarse mesh N shrinks its gap',
+    '16.6: against the direct hits no pixel differs at this width; raising the coarse mesh N shrinks its gap',
     { timeout: 120_000 },
     () => {
       const params = stepParams(16, 6);
@@ -495,8 +495,9 @@ describe('16 Ray tracing curved surfaces', () => {
         return messages.find((m): m is RowsResponse => m.kind === 'rows' && m.panel === 3)!.error!;
       };
       const shown = gapOf(Number(params.coarse));
-      expect(shown.preVsDirect).toBeLessThanOrEqual(10);
-      expect(shown.lazyVsDirect).toBeLessThanOrEqual(10);
+      expect(stepText(16, 6)).toMatch(/at this width none/);
+      expect(shown.preVsDirect).toBe(0);
+      expect(shown.lazyVsDirect).toBe(0);
       expect(gapOf(Number(params.coarse) * 3).maxGapPx).toBeLessThan(shown.maxGapPx);
     },
   );
