@@ -18,7 +18,7 @@ import { AmbientLight, DirectionalLight, Group, PerspectiveCamera, Scene, type V
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { shareOrbit } from '../shared/orbit-share.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, valuesOf } from '../params.ts';
 import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import type { CameraSpec } from '../../tess/core/camera.ts';
 import { triangleCount, type Mesh } from '../../tess/core/mesh.ts';
@@ -48,7 +48,7 @@ import {
   FILE_MODEL,
   meshDependsOnView as dependsOnView,
   settingsOf,
-  stateFrom,
+  WORKBENCH_SCHEMA as SCHEMA,
   type WorkbenchState,
 } from './workbench-state.ts';
 
@@ -79,7 +79,7 @@ interface ModelInfo {
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let state = stateFrom(initial);
+  let state: WorkbenchState = valuesOf(SCHEMA, initial);
   const drawLimit = drawLimitFor(ctx.renderer);
   let stepView = { azimuth: state.azimuth, elevation: state.elevation, zoom: state.zoom };
   let file: LoadedFile | null = null;
@@ -162,9 +162,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   function placeCamera(): void {
     const framed = placeCameraAt(camera, framePoints, state);
-    // The zoom parameter's range (0.25 to 4), so a link can say where the student scrolled to.
-    orbit.minDistance = framed / 4;
-    orbit.maxDistance = framed * 4;
+    // The zoom parameter's range, so a link can say where the student scrolled to.
+    orbit.minDistance = framed / SCHEMA.zoom.max;
+    orbit.maxDistance = framed / SCHEMA.zoom.min;
     orbit.target.set(0, 0, 0);
     orbit.update();
   }
@@ -512,7 +512,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   });
   orbit.addEventListener('end', () => {
     const view = viewAnglesOf(camera, orbit.target, framePoints);
-    Object.assign(state, view);
+    state = { ...state, ...view };
     ctx.setParams({ ...view });
   });
 
@@ -572,7 +572,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     update(params) {
       const previous = state;
-      state = stateFrom(params);
+      state = valuesOf(SCHEMA, params);
       stepView = { azimuth: state.azimuth, elevation: state.elevation, zoom: state.zoom };
       apply(previous);
     },

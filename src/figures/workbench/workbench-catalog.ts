@@ -1,7 +1,8 @@
 /** Catalog entry of the surface-workbench lesson's figure. Pure data. */
 import type { FigureCatalogEntry } from '../params.ts';
 
-export const WORKBENCH_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
+// `as const` keeps each enum's names as literal types, so the figure gets typed values (ValuesOf).
+export const WORKBENCH_FIGURE_CATALOG = {
   'surface-workbench': {
     title: 'Surface workbench: uniform, adaptive and mixed tessellation compared',
     params: {
@@ -43,7 +44,8 @@ export const WORKBENCH_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntr
       displaceRule: {
         type: 'enum',
         default: 'mipmap',
-        values: ['mipmap', 'midpoint', 'subpixel'],
+        // DISPLACEMENT_RULES' order, the menu's.
+        values: ['midpoint', 'mipmap', 'subpixel'],
         label: 'Displacement rule',
       },
       colour: { type: 'enum', default: 'patch', values: ['plain', 'patch', 'depth', 'error'], label: 'Colour' },
@@ -53,4 +55,4 @@ export const WORKBENCH_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntr
       zoom: { type: 'number', default: 1, min: 0.25, max: 4, label: 'View zoom' },
     },
   },
-};
+} as const satisfies Readonly<Record<string, FigureCatalogEntry>>;

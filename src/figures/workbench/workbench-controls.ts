@@ -3,28 +3,21 @@
  * the stats group with its status line; the colour legend's DOM. Every change goes out through
  * `commit`; `sync` mirrors a state back into the controls (a new step, a link, a view button).
  */
-import { DISPLACEMENT_RULES, type DisplacementRule } from '../../tess/displacement/displaced-tessellation.ts';
-import { PROCEDURAL_HEIGHT_DESCRIPTIONS, PROCEDURAL_HEIGHT_NAMES } from '../../tess/displacement/procedural-maps.ts';
-import { MODEL_NAMES, type UpAxis } from '../../tess/patches/models/index.ts';
-import { addCheckbox, addFieldset, addRange, addSelect, addStat } from '../shared/controls.ts';
-import type { Colouring, Legend } from './workbench-colouring.ts';
+import { PROCEDURAL_HEIGHT_DESCRIPTIONS } from '../../tess/displacement/procedural-maps.ts';
+import type { UpAxis } from '../../tess/patches/models/index.ts';
+import { type ParamSpec, rangeOf } from '../params.ts';
+import { addCheckbox, addChoice, addFieldset, addRange, addSelect, addStat, choiceOf } from '../shared/controls.ts';
+import type { Legend } from './workbench-colouring.ts';
 import type { ViewAngles } from './workbench-framing.ts';
-import type { WorkbenchMode } from './workbench-protocol.ts';
-import {
-  FILE_MODEL,
-  RULE_CHOICES,
-  type DisplaceChoice,
-  type RuleChoice,
-  type WorkbenchState,
-} from './workbench-state.ts';
+import { FILE_MODEL, RULE_CHOICES, WORKBENCH_SCHEMA as SCHEMA, type WorkbenchState } from './workbench-state.ts';
 
-const DISPLACE_RULE_TEXT: Readonly<Record<DisplacementRule, string>> = {
+const DISPLACE_RULE_TEXT: Readonly<Record<WorkbenchState['displaceRule'], string>> = {
   mipmap: 'min/max mipmap (certified)',
   midpoint: 'midpoint tests on the displaced surface',
   subpixel: 'split to one pixel (brute force)',
 };
 
-const MODEL_TEXT: Readonly<Record<string, string>> = {
+const MODEL_TEXT: Readonly<Record<(typeof SCHEMA.model.values)[number], string>> = {
   teapot: 'Utah teapot (32 patches)',
   teacup: 'teacup (26 patches)',
   teaspoon: 'teaspoon (16 patches)',
@@ -35,6 +28,27 @@ const MODEL_TEXT: Readonly<Record<string, string>> = {
   'collapsed-edge': 'collapsed edge, a pole (1 patch)',
   'four-outcomes': 'four outcomes (1 patch)',
 };
+
+const MODE_TEXT: Readonly<Record<WorkbenchState['mode'], string>> = {
+  uniform: 'Uniform: N × N per patch',
+  adaptive: 'Adaptive: split until flat',
+  mixed: 'Mixed: split to size, then dice',
+};
+
+const CENTRE_ONLY_TEXT: Readonly<Record<WorkbenchState['centreOnly'], string>> = {
+  both: 'split both ways (the lecture)',
+  'larger-edge': 'split once, across the larger edge deviation',
+};
+
+const COLOUR_TEXT: Readonly<Record<WorkbenchState['colour'], string>> = {
+  plain: 'plain',
+  patch: 'by patch',
+  depth: 'by subdivision depth',
+  error: 'by measured error',
+};
+
+const UP_AXES = { values: ['z', 'y'] } as const satisfies { values: readonly UpAxis[] };
+const UP_AXIS_TEXT: Readonly<Record<UpAxis, string>> = { z: 'z (like the teapot)', y: 'y (like the teacup)' };
 
 /** One press of a view button turns this far, or zooms by this factor. */
 const VIEW_TURN_DEG = 15;
@@ -90,12 +104,13 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
   const rowDisplace = row('Displacement');
   const rowDisplay = row('How to draw');
 
+  // Not addChoice: once a file is loaded the menu also offers it, under FILE_MODEL.
   const modelSelect = addSelect(
     rowModel,
     'Model',
-    MODEL_NAMES.map((name) => ({ value: name, text: MODEL_TEXT[name] ?? name })),
+    SCHEMA.model.values.map((name) => ({ value: name, text: MODEL_TEXT[name] })),
     initial.model,
-    (value) => commit({ model: value }),
+    (value) => commit({ model: value === FILE_MODEL ? FILE_MODEL : choiceOf(SCHEMA.model, value) }),
     signal,
   );
   const fileLabel = document.createElement('label');
@@ -108,37 +123,32 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
   rowModel.append(fileLabel);
   // A file does not say which way is up (the Newell teapot is z-up, its cup and spoon y-up).
   let upAxis: UpAxis = 'z';
-  const upSelect = addSelect(
+  const upSelect = addChoice(
     rowModel,
     'Your file’s up axis',
-    [
-      { value: 'z', text: 'z (like the teapot)' },
-      { value: 'y', text: 'y (like the teacup)' },
-    ],
+    UP_AXES,
+    (axis) => UP_AXIS_TEXT[axis],
     upAxis,
-    (value) => {
-      upAxis = value as UpAxis;
+    (axis) => {
+      upAxis = axis;
       hooks.onUpAxis(upAxis);
     },
     signal,
   );
 
-  const modeSelect = addSelect(
+  const modeSelect = addChoice(
     rowMode,
     'Mode',
-    [
-      { value: 'uniform', text: 'Uniform: N × N per patch' },
-      { value: 'adaptive', text: 'Adaptive: split until flat' },
-      { value: 'mixed', text: 'Mixed: split to size, then dice' },
-    ],
+    SCHEMA.mode,
+    (mode) => MODE_TEXT[mode],
     initial.mode,
-    (value) => commit({ mode: value as WorkbenchMode }),
+    (mode) => commit({ mode }),
     signal,
   );
   const segmentsRange = addRange(
     rowMode,
     'Segments N',
-    { min: 1, max: 64, step: 1 },
+    rangeOf(SCHEMA.segments),
     initial.segments,
     (value) => commit({ segments: value }),
     signal,
@@ -150,35 +160,38 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
     (checked) => commit({ pixels: checked }),
     signal,
   );
-  const toleranceRange = addLogRange(rowMode, 'Tolerance (world units)', -4, 0, initial.tolerance, (value) =>
+  const toleranceRange = addLogRange(rowMode, 'Tolerance (world units)', SCHEMA.tolerance, initial.tolerance, (value) =>
     commit({ tolerance: value }),
   );
-  const pixelRange = addLogRange(rowMode, 'Tolerance (pixels)', -1, Math.log10(20), initial.pixelTolerance, (value) =>
-    commit({ pixelTolerance: value }),
+  const pixelRange = addLogRange(
+    rowMode,
+    'Tolerance (pixels)',
+    SCHEMA.pixelTolerance,
+    initial.pixelTolerance,
+    (value) => commit({ pixelTolerance: value }),
   );
-  const rulesSelect = addSelect(
+  const rulesSelect = addChoice(
     rowMode,
     'Rules',
-    Object.entries(RULE_CHOICES).map(([value, c]) => ({ value, text: c.text })),
+    SCHEMA.rules,
+    (rules) => RULE_CHOICES[rules].text,
     initial.rules,
-    (value) => commit({ rules: value as RuleChoice }),
+    (rules) => commit({ rules }),
     signal,
   );
-  const centreSelect = addSelect(
+  const centreSelect = addChoice(
     rowMode,
     'Only the centre fails',
-    [
-      { value: 'both', text: 'split both ways (the lecture)' },
-      { value: 'larger-edge', text: 'split once, across the larger edge deviation' },
-    ],
+    SCHEMA.centreOnly,
+    (centreOnly) => CENTRE_ONLY_TEXT[centreOnly],
     initial.centreOnly,
-    (value) => commit({ centreOnly: value as WorkbenchState['centreOnly'] }),
+    (centreOnly) => commit({ centreOnly }),
     signal,
   );
   const subpatchRange = addRange(
     rowMode,
     'Sub-patch size (pixels)',
-    { min: 2, max: 64, step: 1 },
+    rangeOf(SCHEMA.subpatch, 1),
     initial.subpatch,
     (value) => commit({ subpatch: value }),
     signal,
@@ -186,7 +199,7 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
   const diceRange = addRange(
     rowMode,
     'Dice K',
-    { min: 1, max: 16, step: 1 },
+    rangeOf(SCHEMA.dice),
     initial.dice,
     (value) => commit({ dice: value }),
     signal,
@@ -199,48 +212,40 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
     signal,
   );
 
-  const displaceSelect = addSelect(
+  const displaceSelect = addChoice(
     rowDisplace,
     'Displacement map',
-    [
-      { value: 'none', text: 'none' },
-      ...PROCEDURAL_HEIGHT_NAMES.map((name) => ({
-        value: name,
-        text: `${name}: ${PROCEDURAL_HEIGHT_DESCRIPTIONS[name]}`,
-      })),
-    ],
+    SCHEMA.displace,
+    (name) => (name === 'none' ? 'none' : `${name}: ${PROCEDURAL_HEIGHT_DESCRIPTIONS[name]}`),
     initial.displace,
-    (value) => commit({ displace: value as DisplaceChoice }),
+    (displace) => commit({ displace }),
     signal,
   );
   const amplitudeRange = addRange(
     rowDisplace,
     'Displacement amplitude (world units)',
-    { min: 0, max: 1, step: 0.01 },
+    rangeOf(SCHEMA.amplitude, 0.01),
     initial.amplitude,
     (value) => commit({ amplitude: value }),
     signal,
   );
-  const displaceRuleSelect = addSelect(
+  const displaceRuleSelect = addChoice(
     rowDisplace,
     'Displacement rule',
-    DISPLACEMENT_RULES.map((rule) => ({ value: rule, text: DISPLACE_RULE_TEXT[rule] })),
+    SCHEMA.displaceRule,
+    (rule) => DISPLACE_RULE_TEXT[rule],
     initial.displaceRule,
-    (value) => commit({ displaceRule: value as DisplacementRule }),
+    (displaceRule) => commit({ displaceRule }),
     signal,
   );
 
-  const colourSelect = addSelect(
+  const colourSelect = addChoice(
     rowDisplay,
     'Colour',
-    [
-      { value: 'plain', text: 'plain' },
-      { value: 'patch', text: 'by patch' },
-      { value: 'depth', text: 'by subdivision depth' },
-      { value: 'error', text: 'by measured error' },
-    ],
+    SCHEMA.colour,
+    (colour) => COLOUR_TEXT[colour],
     initial.colour,
-    (value) => commit({ colour: value as Colouring }),
+    (colour) => commit({ colour }),
     signal,
   );
   const wireBox = addCheckbox(
@@ -253,13 +258,15 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
 
   // The view by buttons too (keyboard, presentation clicker); dragging and scrolling do the same.
   const rowView = row('View: drag the figure to turn it, scroll to zoom, or');
+  const elevationTo = (v: number): number => clampTo(v, SCHEMA.elevation.min, SCHEMA.elevation.max);
+  const zoomTo = (v: number): number => clampTo(Number(v.toFixed(3)), SCHEMA.zoom.min, SCHEMA.zoom.max);
   const viewButtons: [string, (s: WorkbenchState) => Partial<WorkbenchState>][] = [
     ['Turn left', (s) => ({ azimuth: wrapDegrees(s.azimuth - VIEW_TURN_DEG) })],
     ['Turn right', (s) => ({ azimuth: wrapDegrees(s.azimuth + VIEW_TURN_DEG) })],
-    ['Look from higher', (s) => ({ elevation: clampTo(s.elevation + VIEW_TURN_DEG, -85, 85) })],
-    ['Look from lower', (s) => ({ elevation: clampTo(s.elevation - VIEW_TURN_DEG, -85, 85) })],
-    ['Closer', (s) => ({ zoom: clampTo(Number((s.zoom * VIEW_ZOOM_STEP).toFixed(3)), 0.25, 4) })],
-    ['Farther', (s) => ({ zoom: clampTo(Number((s.zoom / VIEW_ZOOM_STEP).toFixed(3)), 0.25, 4) })],
+    ['Look from higher', (s) => ({ elevation: elevationTo(s.elevation + VIEW_TURN_DEG) })],
+    ['Look from lower', (s) => ({ elevation: elevationTo(s.elevation - VIEW_TURN_DEG) })],
+    ['Closer', (s) => ({ zoom: zoomTo(s.zoom * VIEW_ZOOM_STEP) })],
+    ['Farther', (s) => ({ zoom: zoomTo(s.zoom / VIEW_ZOOM_STEP) })],
     ['Reset view', () => ({ ...hooks.stepView() })],
   ];
   for (const [text, change] of viewButtons) {
@@ -304,15 +311,15 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
   function addLogRange(
     parent: HTMLElement,
     label: string,
-    minExp: number,
-    maxExp: number,
+    spec: ParamSpec,
     value: number,
     onInput: (value: number) => void,
   ) {
+    const { min, max } = rangeOf(spec);
     const range = addRange(
       parent,
       label,
-      { min: minExp, max: maxExp, step: 0.05 },
+      { min: Math.log10(min), max: Math.log10(max), step: 0.05 },
       Math.log10(value),
       (exponent) => {
         const v = roundTo2Significant(10 ** exponent);

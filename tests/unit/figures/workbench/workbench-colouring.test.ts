@@ -14,7 +14,8 @@ import {
   standUpright,
   viewAnglesOf,
 } from '../../../../src/figures/workbench/workbench-framing.ts';
-import { meshDependsOnView, settingsOf, stateFrom } from '../../../../src/figures/workbench/workbench-state.ts';
+import { meshDependsOnView, settingsOf, WORKBENCH_SCHEMA } from '../../../../src/figures/workbench/workbench-state.ts';
+import { valuesOf } from '../../../../src/figures/params.ts';
 import { WORKBENCH_FIGURE_CATALOG } from '../../../../src/figures/workbench/workbench-catalog.ts';
 import { getModel } from '../../../../src/tess/patches/models/index.ts';
 
@@ -84,7 +85,7 @@ describe('workbench state', () => {
     Object.entries(WORKBENCH_FIGURE_CATALOG['surface-workbench']!.params).map(([k, p]) => [k, p.default]),
   );
   it('turns the catalog defaults into worker settings', () => {
-    const state = stateFrom(defaults);
+    const state = valuesOf(WORKBENCH_SCHEMA, defaults);
     const settings = settingsOf(state);
     expect(settings.mode).toBe('adaptive');
     expect(settings.rules).toEqual(['midpoint']);
@@ -96,7 +97,7 @@ describe('workbench state', () => {
     });
   });
   it('knows when the mesh depends on the view', () => {
-    const state = stateFrom(defaults);
+    const state = valuesOf(WORKBENCH_SCHEMA, defaults);
     expect(meshDependsOnView(state)).toBe(false);
     expect(meshDependsOnView({ ...state, mode: 'mixed' })).toBe(true);
     expect(meshDependsOnView({ ...state, pixels: true })).toBe(true);
