@@ -2,9 +2,10 @@
  * Catalog entry of the displacement lesson's figure, spread into FIGURE_CATALOG.
  * Pure data like catalog.ts: no three.js, no DOM.
  */
-import type { FigureCatalogEntry, ParamSchema } from '../params.ts';
+import type { FigureCatalogEntry } from '../params.ts';
 
-export const DISPLACEMENT_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
+// `as const` keeps each enum's names as literal types, so the figure gets typed values (ValuesOf).
+export const DISPLACEMENT_FIGURE_CATALOG = {
   'displacement-mapping': {
     title: 'Displacement mapping: a height map on a patch, three ways to subdivide for it, and its normals',
     params: {
@@ -34,6 +35,6 @@ export const DISPLACEMENT_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogE
       view: { type: 'enum', default: 'mesh', values: ['mesh', 'trace', 'normals'], label: 'View' },
       event: { type: 'int', default: 0, min: 0, max: 99999, label: 'Trace frame (visited rectangle)' },
       speed: { type: 'number', default: 6, min: 0.5, max: 12, label: 'Rectangles per second' },
-    } satisfies ParamSchema,
+    },
   },
-};
+} as const satisfies Readonly<Record<string, FigureCatalogEntry>>;

@@ -26,7 +26,8 @@
  * displacement-panes.ts.
  */
 import type { FigureContext, FigureInstance } from '../figure.ts';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts';
+import { DISPLACEMENT_FIGURE_CATALOG } from './displacement-catalog.ts';
 import { type BezierPatch, evaluatePatch } from '../../tess/patches/bezier-patch.ts';
 import { displacedPatches } from '../../tess/displacement/displaced-patch.ts';
 import type { DisplacedSurface } from '../../tess/displacement/displaced-surface.ts';
@@ -35,14 +36,13 @@ import type { HeightMap } from '../../tess/displacement/height-map.ts';
 import { heightFieldFromMap } from '../../tess/displacement/minmax-mipmap.ts';
 import {
   PROCEDURAL_HEIGHT_DESCRIPTIONS,
-  type ProceduralHeightName,
   SPIKE_CENTER_S,
   SPIKE_CENTER_T,
 } from '../../tess/displacement/procedural-maps.ts';
 import { patchFromParams } from '../surfaces/patch-editor.ts';
 import { createTracePlayer } from '../shared/trace-player.ts';
-import { addCheckbox, addRange, addSelect, addStat } from '../shared/controls.ts';
-import { createDisplacementPanes, type DisplacementView } from './displacement-panes.ts';
+import { addCheckbox, addChoice, addRange, addSelect, addStat, choiceOf } from '../shared/controls.ts';
+import { createDisplacementPanes } from './displacement-panes.ts';
 import { HeightImageError, heightMapFromImageFile } from './displacement-image.ts';
 import {
   type DisplacementJobRequest,
@@ -59,16 +59,13 @@ import { LatestJobChannel } from '../shared/worker-channel.ts';
 
 /** The text map is looked at from the front, well above it, so the word reads. */
 const TEXT_VIEW_FROM = [0.15, -1, 1.6] as const;
-const MAP_NAMES = [
-  'spike',
-  'spikes',
-  'bumps',
-  'ridges',
-  'noise',
-  'text',
-  'waves',
-] as const satisfies readonly ProceduralHeightName[];
-const RULE_WORDS: Record<DisplacementRule, string> = {
+const SCHEMA = DISPLACEMENT_FIGURE_CATALOG['displacement-mapping'].params;
+/** The map a student's image goes by (it cannot travel in a link). */
+const CUSTOM_MAP = 'custom';
+type DisplacementValues = ValuesOf<typeof SCHEMA>;
+/** The link's values (valuesOf), except that the map may also be the student's image. */
+type State = Omit<DisplacementValues, 'map'> & { readonly map: DisplacementValues['map'] | typeof CUSTOM_MAP };
+const RULE_WORDS: Readonly<Record<DisplacementRule, string>> = {
   midpoint: 'midpoint rule on displaced points',
   subpixel: 'sub-pixel dicing (80-pixel camera)',
   mipmap: 'min/max mipmap bound',
@@ -78,32 +75,6 @@ const MAX_WIRED_TRIANGLES = 12_000;
 const MAX_OUTLINED_LEAVES = 2_500;
 /** Slider drags send one request when the thumb rests this long, not one per input event. */
 const SLIDER_SETTLE_MS = 120;
-
-interface State {
-  map: string;
-  patch: string;
-  amplitude: number;
-  displace: boolean;
-  rule: DisplacementRule;
-  tolerance: number;
-  view: DisplacementView;
-  event: number;
-  speed: number;
-}
-
-function stateFrom(params: ParamValues): State {
-  return {
-    map: String(params.map),
-    patch: String(params.patch),
-    amplitude: Number(params.amplitude),
-    displace: Boolean(params.displace),
-    rule: String(params.rule) as DisplacementRule,
-    tolerance: Number(params.tolerance),
-    view: String(params.view) as State['view'],
-    event: Number(params.event),
-    speed: Number(params.speed),
-  };
-}
 
 /** What a job depends on: two states with the same key give the same result. */
 interface JobState extends Pick<State, 'map' | 'patch' | 'amplitude' | 'displace' | 'rule' | 'tolerance'> {
@@ -123,7 +94,7 @@ function jobStateOf(state: State, image: number): JobState {
     rule,
     tolerance,
     trace: state.view === 'trace',
-    image: map === 'custom' ? image : 0,
+    image: map === CUSTOM_MAP ? image : 0,
   };
 }
 
@@ -150,12 +121,12 @@ interface MapEntry {
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let state = stateFrom(initial);
+  let state: State = valuesOf(SCHEMA, initial);
   /** The student's image, once loaded (the procedural maps are cached by procedural-fields.ts). */
   let custom: MapEntry | null = null;
-  function mapOf(name: string): MapEntry {
-    if (name === 'custom' && custom) return custom;
-    const key = ((MAP_NAMES as readonly string[]).includes(name) ? name : 'spike') as ProceduralHeightName;
+  function mapOf(name: State['map']): MapEntry {
+    if (name === CUSTOM_MAP && custom) return custom;
+    const key = name === CUSTOM_MAP ? 'spike' : name;
     return {
       field: proceduralHeightField(key),
       title: `${key}: ${PROCEDURAL_HEIGHT_DESCRIPTIONS[key]}`,
@@ -177,14 +148,16 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   ctx.controls.append(caption);
   const setTriangles = addStat(ctx.controls, 'Triangles', 'triangles');
   const setError = addStat(ctx.controls, 'Largest distance to the displaced surface', 'error');
+  // Not addChoice: once an image is loaded the menu also offers it, under CUSTOM_MAP.
   const mapSelect = addSelect(
     ctx.controls,
     'Height map',
-    MAP_NAMES.map((name) => ({ value: name, text: name })),
+    SCHEMA.map.values.map((name) => ({ value: name, text: name })),
     state.map,
     (value) => {
-      state = { ...state, map: value };
-      if (value !== 'custom') ctx.setParams({ map: value });
+      const map = value === CUSTOM_MAP ? CUSTOM_MAP : choiceOf(SCHEMA.map, value);
+      state = { ...state, map };
+      if (map !== CUSTOM_MAP) ctx.setParams({ map });
       requestRun(true);
     },
     ctx.signal,
@@ -200,14 +173,15 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     ctx.signal,
   );
-  const ruleSelect = addSelect(
+  const ruleSelect = addChoice(
     ctx.controls,
     'Rule',
-    (['midpoint', 'subpixel', 'mipmap'] as const).map((rule) => ({ value: rule, text: RULE_WORDS[rule] })),
+    SCHEMA.rule,
+    (rule) => RULE_WORDS[rule],
     state.rule,
-    (value) => {
-      state = { ...state, rule: value as DisplacementRule };
-      ctx.setParams({ rule: value });
+    (rule) => {
+      state = { ...state, rule };
+      ctx.setParams({ rule });
       requestRun(false);
     },
     ctx.signal,
@@ -215,7 +189,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const amplitudeRange = addRange(
     ctx.controls,
     'Amplitude',
-    { min: 0, max: 0.5, step: 0.01 },
+    rangeOf(SCHEMA.amplitude, 0.01),
     state.amplitude,
     (value) => {
       state = { ...state, amplitude: value };
@@ -266,6 +240,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     count: 1,
     index: state.event,
     speed: state.speed,
+    speedRange: rangeOf(SCHEMA.speed, 0.5),
     onIndex(index) {
       state = { ...state, event: index };
       ctx.setParams({ event: index });
@@ -308,21 +283,21 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     nameCustomOption(file.name);
     delete imageStatus.dataset.error;
     imageStatus.textContent = `Loaded ${file.name}: ${map.width} × ${map.height} pixels, brightness as height.`;
-    state = { ...state, map: 'custom' };
-    mapSelect.value = 'custom';
+    state = { ...state, map: CUSTOM_MAP };
+    mapSelect.value = CUSTOM_MAP;
     requestRun(true);
   }
 
   function nameCustomOption(fileName: string): void {
-    let option = [...mapSelect.options].find((o) => o.value === 'custom');
+    let option = [...mapSelect.options].find((o) => o.value === CUSTOM_MAP);
     if (!option) {
-      option = new Option('', 'custom');
+      option = new Option('', CUSTOM_MAP);
       mapSelect.add(option);
     }
     option.text = `your image: ${fileName}`;
   }
 
-  function patchOf(name: string): BezierPatch {
+  function patchOf(name: State['patch']): BezierPatch {
     return patchFromParams(name, [0]);
   }
 
@@ -440,7 +415,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     }
     const { map, patch, amplitude, displace, rule, tolerance } = run.job;
     state = { ...state, map, patch, amplitude, displace, rule, tolerance };
-    if (map === 'custom' && custom !== run.map) {
+    if (map === CUSTOM_MAP && custom !== run.map) {
       // A newer image was cancelled: the one on screen is the map again.
       custom = run.map;
       nameCustomOption(run.map.source.name);
@@ -448,7 +423,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     }
     pendingKey = jobKey(run.job);
     reframePending = false;
-    ctx.setParams({ ...(map === 'custom' ? {} : { map }), amplitude, displace, rule });
+    ctx.setParams({ ...(map === CUSTOM_MAP ? {} : { map }), amplitude, displace, rule });
     jobStatus.textContent = 'Cancelled: the figure and the controls show the last result.';
     syncControls();
     draw();
@@ -607,7 +582,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
           }
         : null,
     update(params) {
-      const next = stateFrom(params);
+      const next: State = valuesOf(SCHEMA, params);
       const reframe = next.patch !== state.patch || next.view !== state.view || next.map !== state.map;
       const viewChanged = next.view !== state.view;
       state = next;
