@@ -2,9 +2,10 @@
  * Catalog entry of the ray tracing lesson's figure, spread into FIGURE_CATALOG.
  * Pure data like catalog.ts: no three.js, no DOM.
  */
-import type { FigureCatalogEntry, ParamSchema } from '../params.ts';
+import type { FigureCatalogEntry } from '../params.ts';
 
-export const RAY_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = {
+// `as const` keeps each enum's names as literal types, so the figure gets typed values (ValuesOf).
+export const RAY_FIGURE_CATALOG = {
   'ray-tracing': {
     title: 'Ray tracing the teapot: pre-tessellation, lazy evaluation and direct intersection',
     params: {
@@ -29,6 +30,6 @@ export const RAY_FIGURE_CATALOG: Readonly<Record<string, FigureCatalogEntry>> = 
       },
       // MAX_RAY_WORKERS of ray-protocol.ts, written out to keep the catalog data-only.
       workers: { type: 'int', default: 0, min: 0, max: 4, label: 'Worker threads (0: one per core, up to 4)' },
-    } satisfies ParamSchema,
+    },
   },
-};
+} as const satisfies Readonly<Record<string, FigureCatalogEntry>>;

@@ -24,13 +24,14 @@ import {
   UnsignedByteType,
   Vector3,
 } from 'three';
-import type { ParamValues } from '../params.ts';
+import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts';
+import { RAY_FIGURE_CATALOG } from './ray-catalog.ts';
 import type { RayStrategy } from '../../tess/raytrace/ray.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import { renderView, type ViewRect } from '../../view/viewports.ts';
 import { pointBounds } from '../../view/framing.ts';
 import { RAY_CAMERA, TEAPOT_POINTS } from './ray-camera.ts';
-import { addFieldset, addRange, addSelect, addStat } from '../shared/controls.ts';
+import { addChoice, addFieldset, addRange, addStat } from '../shared/controls.ts';
 import type { FigureContext, FigureInstance } from '../figure.ts';
 import { createParameterAtlas } from './ray-atlas.ts';
 import {
@@ -47,42 +48,22 @@ import {
 } from './ray-protocol.ts';
 import { LatestJobChannel } from '../shared/worker-channel.ts';
 
-type View = 'image' | 'compare';
-
-interface State {
-  strategy: RayStrategy;
-  view: View;
-  width: number;
-  tolerance: number;
-  budget: number;
-  coarse: number;
-  /** Workers to split a render over; 0: one per core, up to MAX_RAY_WORKERS. */
-  workers: number;
-}
+const SCHEMA = RAY_FIGURE_CATALOG['ray-tracing'].params;
+/** `workers`: how many to split a render over; 0: one per core, up to MAX_RAY_WORKERS. */
+type State = ValuesOf<typeof SCHEMA>;
 
 const STRATEGY_NAMES: Readonly<Record<RayStrategy, string>> = {
   pretessellate: 'pre-tessellation',
   lazy: 'lazy evaluation',
   direct: 'direct intersection',
 };
-const TOLERANCE_RANGE = { min: 0.001, max: 0.5 };
-const BUDGET_MAX = 100_000;
+const VIEW_TEXT: Readonly<Record<State['view'], string>> = { image: 'one strategy', compare: 'all three compared' };
+const TOLERANCE_RANGE = SCHEMA.tolerance;
+const BUDGET_MAX = SCHEMA.budget.max;
 /** Not yet traced: a pale blue-grey, so a render in progress shows where the rows will go. */
 const PENDING_RGB = [0xe6, 0xeb, 0xf1] as const;
 const TITLE_HEIGHT = 30;
 const GAP = 16;
-
-function stateFrom(params: ParamValues): State {
-  return {
-    strategy: params.strategy as RayStrategy,
-    view: params.view as View,
-    width: Number(params.width),
-    tolerance: Number(params.tolerance),
-    budget: Number(params.budget),
-    coarse: Number(params.coarse),
-    workers: Number(params.workers),
-  };
-}
 
 const capitalised = (text: string): string => text.charAt(0).toUpperCase() + text.slice(1);
 const imageHeight = (width: number): number => Math.max(12, Math.round((width * 3) / 4));
@@ -162,7 +143,7 @@ function joinFrontiers(frontiers: readonly (Float32Array | null)[]): Float32Arra
 }
 
 export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance {
-  let state = stateFrom(initial);
+  let state = valuesOf(SCHEMA, initial);
   // A pool: a single strategy's rows are split over min(cores, MAX_RAY_WORKERS) workers, interleaved
   // (row k to worker k mod n), each with a latest-wins channel; the comparison runs on the first.
   const channels: LatestJobChannel<RayRequest, RayResponse>[] = [];
@@ -193,33 +174,28 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   const row = (title: string): HTMLElement => addFieldset(root, title, 'workbench-row');
   const settings = row('Settings');
-  const strategySelect = addSelect(
+  const strategySelect = addChoice(
     settings,
     'Strategy',
-    [
-      { value: 'pretessellate', text: 'pre-tessellation' },
-      { value: 'lazy', text: 'lazy evaluation' },
-      { value: 'direct', text: 'direct intersection' },
-    ],
+    SCHEMA.strategy,
+    (strategy) => STRATEGY_NAMES[strategy],
     state.strategy,
-    (value) => commit({ strategy: value as RayStrategy }),
+    (strategy) => commit({ strategy }),
     ctx.signal,
   );
-  const viewSelect = addSelect(
+  const viewSelect = addChoice(
     settings,
     'View',
-    [
-      { value: 'image', text: 'one strategy' },
-      { value: 'compare', text: 'all three compared' },
-    ],
+    SCHEMA.view,
+    (view) => VIEW_TEXT[view],
     state.view,
-    (value) => commit({ view: value as View }),
+    (view) => commit({ view }),
     ctx.signal,
   );
   const widthRange = addRange(
     settings,
     'Image width',
-    { min: 16, max: 192, step: 16 },
+    rangeOf(SCHEMA.width, 16),
     state.width,
     (value) => commit({ width: value }),
     ctx.signal,
@@ -252,7 +228,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const coarseRange = addRange(
     settings,
     'Coarse mesh N (comparison)',
-    { min: 1, max: 16, step: 1 },
+    rangeOf(SCHEMA.coarse),
     state.coarse,
     (value) => commit({ coarse: value }),
     ctx.signal,
@@ -729,7 +705,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   return {
     update(params) {
-      const next = stateFrom(params);
+      const next = valuesOf(SCHEMA, params);
       if (JSON.stringify(next) === JSON.stringify(state)) return;
       state = next;
       start();
