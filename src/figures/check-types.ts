@@ -7,7 +7,7 @@
  */
 import { uniformFloat64 } from 'pure-rand/distribution/uniformFloat64';
 import { mersenne } from 'pure-rand/generator/mersenne';
-import type { ParamValue, ParamValues } from './params.ts';
+import { type ParamSchema, type ParamValue, type ParamValues, valuesOf, type ValuesOf } from './params.ts';
 
 export type FigureParamChanges = Record<string, ParamValue>;
 
@@ -24,22 +24,27 @@ export interface CheckOutcome {
 /** Uniform in [0, 1): the only randomness a practice generator may use, so a seed fixes the draw. */
 export type Random = () => number;
 
+/**
+ * The computation types take the values they read as `V`: the raw ParamValues the app and the build
+ * pass, or, in a topic's check module, its figure's values typed from the catalog (figureChecks).
+ */
+
 /** "Try another": draws a new state and says whether its answer is clear-cut. */
-export interface PracticeGenerator {
+export interface PracticeGenerator<V = ParamValues> {
   /** Figure parameters for a new exercise. */
   draw(random: Random): FigureParamChanges;
   /**
    * The relative margin of the state's deciding comparison (|distance - tolerance| / tolerance);
    * draws under PRACTICE_MARGIN are thrown away as too close to call.
    */
-  margin(params: ParamValues): number;
+  margin(params: V): number;
 }
 
-interface ComputationBase {
+interface ComputationBase<V> {
   /** What it computes, in a few words (listed in build errors). */
   summary: string;
-  compute(params: ParamValues): CheckOutcome;
-  practice?: PracticeGenerator;
+  compute(params: V): CheckOutcome;
+  practice?: PracticeGenerator<V>;
 }
 
 export interface CheckOption {
@@ -47,12 +52,12 @@ export interface CheckOption {
   label: string;
 }
 
-export interface ChoiceComputation extends ComputationBase {
+export interface ChoiceComputation<V = ParamValues> extends ComputationBase<V> {
   kind: 'choice';
   options: readonly CheckOption[];
 }
 
-export interface NumberComputation extends ComputationBase {
+export interface NumberComputation<V = ParamValues> extends ComputationBase<V> {
   kind: 'number';
   /** Default allowed difference from the answer (a block may give its own `within=`). */
   within: number;
@@ -68,16 +73,43 @@ export interface ChallengeStatus {
 }
 
 /** An open task checked live on every change of the figure's state. */
-export interface ChallengeComputation {
+export interface ChallengeComputation<V = ParamValues> {
   kind: 'challenge';
   summary: string;
   /** null: nothing measured yet (a report-driven figure that has not reported). */
-  evaluate(params: ParamValues, report: FigureReport | null): ChallengeStatus | null;
+  evaluate(params: V, report: FigureReport | null): ChallengeStatus | null;
 }
 
-export type CheckComputation = ChoiceComputation | NumberComputation;
-export type FigureComputation = CheckComputation | ChallengeComputation;
-export type FigureComputations = Readonly<Record<string, FigureComputation>>;
+export type CheckComputation<V = ParamValues> = ChoiceComputation<V> | NumberComputation<V>;
+export type FigureComputation<V = ParamValues> = CheckComputation<V> | ChallengeComputation<V>;
+export type FigureComputations<V = ParamValues> = Readonly<Record<string, FigureComputation<V>>>;
+
+/** One computation over raw values, reading them typed (`read`) on every call. */
+function readingTyped<V>(computation: FigureComputation<V>, read: (params: ParamValues) => V): FigureComputation {
+  if (computation.kind === 'challenge')
+    return { ...computation, evaluate: (params, report) => computation.evaluate(read(params), report) };
+  const { practice, ...rest } = computation;
+  return {
+    ...rest,
+    compute: (params) => computation.compute(read(params)),
+    ...(practice && {
+      practice: { draw: (random) => practice.draw(random), margin: (params) => practice.margin(read(params)) },
+    }),
+  };
+}
+
+/**
+ * A figure's computations written against its values typed from the catalog schema, so no check
+ * casts a parameter: each call reads the raw values once with valuesOf, which throws on a value
+ * that does not fit (the app and the build pass a whole, parsed state; anything else is a bug).
+ */
+export function figureChecks<S extends ParamSchema>(
+  schema: S,
+  computations: FigureComputations<ValuesOf<S>>,
+): FigureComputations {
+  const read = (params: ParamValues): ValuesOf<S> => valuesOf(schema, params);
+  return Object.fromEntries(Object.entries(computations).map(([name, c]) => [name, readingTyped(c, read)]));
+}
 
 export const CHECK_KINDS = ['choice', 'number', 'challenge'] as const;
 export type CheckKind = (typeof CHECK_KINDS)[number];

@@ -8,7 +8,7 @@ import { measurePolylineError } from '../../tess/curves/curve-error.ts';
 import { LESSON_CUBICS } from '../../tess/curves/curve-presets.ts';
 import type { SubdivisionRule } from '../../tess/core/subdivision-rules.ts';
 import { PIXEL_CAMERA, pixelCurveAt } from './pixel-curve.ts';
-import type { ParamValues } from '../params.ts';
+import type { ValuesOf } from '../params.ts';
 import {
   formatMeasure as f,
   GROWTH_OPTIONS,
@@ -16,11 +16,14 @@ import {
   YES_NO,
   type FigureComputations,
   type Random,
+  figureChecks,
 } from '../check-types.ts';
+import { CURVE_FIGURE_CATALOG } from './curve-catalog.ts';
 
-function figureCurve(params: ParamValues): BezierCurve {
-  const preset = typeof params.preset === 'string' ? LESSON_CUBICS[params.preset] : undefined;
-  return preset ?? makeBezierCurve(2, params.points as readonly number[]);
+/** A curve figure's curve: its preset (curve-rules), else its control points. */
+function figureCurve(params: { readonly preset?: string; readonly points: readonly number[] }): BezierCurve {
+  const preset = params.preset === undefined ? undefined : LESSON_CUBICS[params.preset];
+  return preset ?? makeBezierCurve(2, params.points);
 }
 
 interface Traced {
@@ -59,8 +62,8 @@ function randomTolerance(random: Random): number {
 }
 
 const ENABLED_RULES: readonly SubdivisionRule[] = ['midpoint', 'quarter', 'angle', 'curvature', 'ratio', 'bound'];
-function enabledRules(params: ParamValues): SubdivisionRule[] {
-  return ENABLED_RULES.filter((rule) => params[rule] === true);
+function enabledRules(params: ValuesOf<(typeof CURVE_FIGURE_CATALOG)['curve-rules']['params']>): SubdivisionRule[] {
+  return ENABLED_RULES.filter((rule) => params[rule]);
 }
 
 function pixelSegments(distance: number, pixels: number): number {
@@ -69,13 +72,13 @@ function pixelSegments(distance: number, pixels: number): number {
 }
 
 export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
-  'curve-subdivision': {
+  'curve-subdivision': figureChecks(CURVE_FIGURE_CATALOG['curve-subdivision'].params, {
     'root-split': {
       kind: 'choice',
       summary: 'whether the first span, the whole curve, is split',
       options: YES_NO,
       compute(params) {
-        const tolerance = Number(params.tolerance);
+        const tolerance = params.tolerance;
         const { events } = traceCurve(figureCurve(params), tolerance, ['midpoint']);
         const test = rootTest(events, 'midpoint');
         const verdict = events.findIndex((e) => (e.kind === 'split' || e.kind === 'emit') && e.spanId === 0);
@@ -90,9 +93,7 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       practice: {
         draw: (random) => ({ points: randomCubic(random), tolerance: randomTolerance(random), event: 0 }),
         margin: (params) =>
-          testMargin(
-            rootTest(traceCurve(figureCurve(params), Number(params.tolerance), ['midpoint']).events, 'midpoint'),
-          ),
+          testMargin(rootTest(traceCurve(figureCurve(params), params.tolerance, ['midpoint']).events, 'midpoint')),
       },
     },
     'segment-count': {
@@ -100,7 +101,7 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       summary: 'how many segments tessellateCurve emits',
       within: 0,
       compute(params) {
-        const tolerance = Number(params.tolerance);
+        const tolerance = params.tolerance;
         const traced = traceCurve(figureCurve(params), tolerance, ['midpoint']);
         return {
           answer: traced.segments,
@@ -113,7 +114,7 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         // Every test of the trace must be clear-cut, not only the first: each one adds or saves segments.
         margin: (params) =>
           Math.min(
-            ...traceCurve(figureCurve(params), Number(params.tolerance), ['midpoint'])
+            ...traceCurve(figureCurve(params), params.tolerance, ['midpoint'])
               .events.filter((e): e is CurveTestEvent => e.kind === 'test')
               .map(testMargin),
           ),
@@ -123,15 +124,15 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       kind: 'challenge',
       summary: 'a curve cut into exactly three segments',
       evaluate(params) {
-        const traced = traceCurve(figureCurve(params), Number(params.tolerance), ['midpoint']);
+        const traced = traceCurve(figureCurve(params), params.tolerance, ['midpoint']);
         return {
           met: traced.segments === 3,
-          measured: `${traced.segments} segments at tolerance ${f(Number(params.tolerance))}`,
+          measured: `${traced.segments} segments at tolerance ${f(params.tolerance)}`,
         };
       },
     },
-  },
-  'curve-rules': {
+  }),
+  'curve-rules': figureChecks(CURVE_FIGURE_CATALOG['curve-rules'].params, {
     'which-rule': {
       kind: 'choice',
       summary: 'which of rules M and Q split the whole curve',
@@ -143,7 +144,7 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       ],
       compute(params) {
         const curve = figureCurve(params);
-        const tolerance = Number(params.tolerance);
+        const tolerance = params.tolerance;
         const m = rootTest(traceCurve(curve, tolerance, ['midpoint']).events, 'midpoint');
         const q = rootTest(traceCurve(curve, tolerance, ['quarter']).events, 'quarter');
         const answer = m.fired && q.fired ? 'both' : m.fired ? 'midpoint' : q.fired ? 'quarter' : 'neither';
@@ -159,7 +160,7 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       summary: 'the measured error of the midpoint rule alone, in tolerances',
       within: 0.5,
       compute(params) {
-        const tolerance = Number(params.tolerance);
+        const tolerance = params.tolerance;
         const traced = traceCurve(figureCurve(params), tolerance, ['midpoint']);
         const ratio = traced.maxError / tolerance;
         return {
@@ -173,7 +174,7 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       kind: 'challenge',
       summary: 'a curve of your own that the midpoint rule accepts with an error over 5 × the tolerance',
       evaluate(params) {
-        const tolerance = Number(params.tolerance);
+        const tolerance = params.tolerance;
         const traced = traceCurve(figureCurve(params), tolerance, ['midpoint']);
         const ratio = traced.maxError / tolerance;
         const own = params.preset === 'custom';
@@ -189,7 +190,7 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       within: 0,
       compute(params) {
         const rules = enabledRules(params);
-        const tolerance = Number(params.tolerance);
+        const tolerance = params.tolerance;
         const traced = rules.length === 0 ? null : traceCurve(figureCurve(params), tolerance, rules);
         const segments = traced?.segments ?? 1;
         return {
@@ -201,15 +202,15 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         };
       },
     },
-  },
-  'curve-pixels': {
+  }),
+  'curve-pixels': figureChecks(CURVE_FIGURE_CATALOG['curve-pixels'].params, {
     'segments-at': {
       kind: 'number',
       summary: 'how many segments the curve needs at this distance and pixel tolerance',
       within: 0,
       compute(params) {
-        const distance = Number(params.distance);
-        const pixels = Number(params.pixels);
+        const distance = params.distance;
+        const pixels = params.pixels;
         const segments = pixelSegments(distance, pixels);
         return {
           answer: segments,
@@ -223,8 +224,8 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       summary: 'how the segment count grows when the pixel tolerance is halved',
       options: GROWTH_OPTIONS,
       compute(params) {
-        const distance = Number(params.distance);
-        const pixels = Number(params.pixels);
+        const distance = params.distance;
+        const pixels = params.pixels;
         const before = pixelSegments(distance, pixels);
         const after = pixelSegments(distance, pixels / 2);
         const ratio = after / before;
@@ -239,8 +240,8 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       kind: 'challenge',
       summary: 'a pixel tolerance of 2 px or less with at most 5 segments',
       evaluate(params) {
-        const distance = Number(params.distance);
-        const pixels = Number(params.pixels);
+        const distance = params.distance;
+        const pixels = params.pixels;
         const segments = pixelSegments(distance, pixels);
         return {
           met: pixels <= 2 && segments <= 5,
@@ -248,5 +249,5 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         };
       },
     },
-  },
+  }),
 };

@@ -6,21 +6,21 @@ import { displacedPatches } from '../../tess/displacement/displaced-patch.ts';
 import { measureDisplacedError } from '../../tess/displacement/displaced-error.ts';
 import type { DisplacementRule } from '../../tess/displacement/displaced-tessellation.ts';
 import { proceduralHeightField } from '../../tess/displacement/procedural-fields.ts';
-import type { ProceduralHeightName } from '../../tess/displacement/procedural-maps.ts';
 import { makeCamera } from '../../tess/core/camera.ts';
-import type { ParamValues } from '../params.ts';
+import type { ValuesOf } from '../params.ts';
 import { DICE_CAMERA, ERROR_SPACING } from './displacement-jobs.ts';
-import { formatMeasure as f, YES_NO, type FigureComputations } from '../check-types.ts';
+import { formatMeasure as f, YES_NO, type FigureComputations, figureChecks } from '../check-types.ts';
+import { DISPLACEMENT_FIGURE_CATALOG } from './displacement-catalog.ts';
 
-type PatchName = 'flat' | 'bump' | 'wave' | 'saddle';
+const SCHEMA = DISPLACEMENT_FIGURE_CATALOG['displacement-mapping'].params;
 
 /** The figure's job (displacement-jobs.ts) for one rule: the same tessellation and the same error measurement. */
-function measureRule(params: ParamValues, rule: DisplacementRule): { triangles: number; error: number } {
-  const patch = getModel(String(params.patch) as PatchName).patches[0]!;
-  const field = proceduralHeightField(String(params.map) as ProceduralHeightName);
-  const amplitude = Number(params.amplitude);
+function measureRule(params: ValuesOf<typeof SCHEMA>, rule: DisplacementRule): { triangles: number; error: number } {
+  const patch = getModel(params.patch).patches[0]!;
+  const field = proceduralHeightField(params.map);
+  const amplitude = params.amplitude;
   const result = tessellateAdaptive([patch], {
-    tolerance: Number(params.tolerance),
+    tolerance: params.tolerance,
     displacement: { field, amplitude, rule, camera: makeCamera(DICE_CAMERA) },
   });
   const surfaces = displacedPatches([patch], field, { amplitude });
@@ -32,13 +32,13 @@ function measureRule(params: ParamValues, rule: DisplacementRule): { triangles: 
 }
 
 export const DISPLACEMENT_CHECKS: Readonly<Record<string, FigureComputations>> = {
-  'displacement-mapping': {
+  'displacement-mapping': figureChecks(SCHEMA, {
     'midpoint-catches': {
       kind: 'choice',
       summary: 'whether the midpoint rule meets the tolerance on the displaced surface',
       options: YES_NO,
       compute(params) {
-        const tolerance = Number(params.tolerance);
+        const tolerance = params.tolerance;
         const { triangles, error } = measureRule(params, 'midpoint');
         return {
           answer: error <= tolerance ? 'yes' : 'no',
@@ -65,5 +65,5 @@ export const DISPLACEMENT_CHECKS: Readonly<Record<string, FigureComputations>> =
         };
       },
     },
-  },
+  }),
 };

@@ -1,22 +1,23 @@
 /** Checks of the first two lessons: a tiling's measured coverage, and a parametric grid's triangles. */
-import { makeTiling, measureCoverage, type TilingKind } from '../../tess/core/plane-tilings.ts';
+import { makeTiling, measureCoverage } from '../../tess/core/plane-tilings.ts';
 import { PARAMETRIC_SURFACES, tessellateParametricGrid } from '../../tess/patches/parametric-surfaces.ts';
 import { triangleCount } from '../../tess/core/mesh.ts';
-import type { ParamValues } from '../params.ts';
-import { formatMeasure as f, type FigureComputations } from '../check-types.ts';
+import type { ValuesOf } from '../params.ts';
+import { formatMeasure as f, type FigureComputations, figureChecks } from '../check-types.ts';
+import { INTRO_FIGURE_CATALOG } from './intro-catalog.ts';
 
 function percent(fraction: number): string {
   return `${f(fraction * 100)} %`;
 }
 
-function gridTriangles(params: ParamValues): number {
-  const surface = PARAMETRIC_SURFACES[String(params.surface)] ?? PARAMETRIC_SURFACES.wave!;
-  const n = Number(params.resolution);
+function gridTriangles(params: ValuesOf<(typeof INTRO_FIGURE_CATALOG)['parametric-surface']['params']>): number {
+  const surface = PARAMETRIC_SURFACES[params.surface] ?? PARAMETRIC_SURFACES.wave!;
+  const n = params.resolution;
   return triangleCount(tessellateParametricGrid(surface.evaluate, n, n));
 }
 
 export const INTRO_CHECKS: Readonly<Record<string, FigureComputations>> = {
-  tiling: {
+  tiling: figureChecks(INTRO_FIGURE_CATALOG['tiling'].params, {
     coverage: {
       kind: 'choice',
       summary: 'whether the tiling leaves gaps, overlaps, both or neither (sampled)',
@@ -27,7 +28,7 @@ export const INTRO_CHECKS: Readonly<Record<string, FigureComputations>> = {
         { id: 'both', label: 'Both gaps and overlaps' },
       ],
       compute(params) {
-        const coverage = measureCoverage(makeTiling(String(params.pattern) as TilingKind));
+        const coverage = measureCoverage(makeTiling(params.pattern));
         const gaps = coverage.gapFraction > 0;
         const overlaps = coverage.overlapFraction > 0;
         return {
@@ -37,14 +38,14 @@ export const INTRO_CHECKS: Readonly<Record<string, FigureComputations>> = {
         };
       },
     },
-  },
-  'parametric-surface': {
+  }),
+  'parametric-surface': figureChecks(INTRO_FIGURE_CATALOG['parametric-surface'].params, {
     'grid-triangles': {
       kind: 'number',
       summary: 'how many triangles the n × n grid gives',
       within: 0,
       compute(params) {
-        const n = Number(params.resolution);
+        const n = params.resolution;
         const triangles = gridTriangles(params);
         return {
           answer: triangles,
@@ -69,10 +70,10 @@ export const INTRO_CHECKS: Readonly<Record<string, FigureComputations>> = {
             top = Math.max(top, y);
             bottom = Math.min(bottom, y);
           }
-        const y = height(Number(params.s), Number(params.t));
+        const y = height(params.s, params.t);
         return {
           met: top - y <= 0.01 * (top - bottom),
-          measured: `height ${f(y)} at (${f(Number(params.s))}, ${f(Number(params.t))}); the crest is ${f(top)}`,
+          measured: `height ${f(y)} at (${f(params.s)}, ${f(params.t)}); the crest is ${f(top)}`,
         };
       },
     },
@@ -80,7 +81,7 @@ export const INTRO_CHECKS: Readonly<Record<string, FigureComputations>> = {
       kind: 'challenge',
       summary: 'the smallest grid with at least 1,000 triangles',
       evaluate(params) {
-        const n = Number(params.resolution);
+        const n = params.resolution;
         const triangles = gridTriangles(params);
         const smaller = n > 1 ? gridTriangles({ ...params, resolution: n - 1 }) : 0;
         return {
@@ -89,5 +90,5 @@ export const INTRO_CHECKS: Readonly<Record<string, FigureComputations>> = {
         };
       },
     },
-  },
+  }),
 };

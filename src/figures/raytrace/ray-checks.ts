@@ -4,8 +4,11 @@ import { createPixelHits, RAY_STRATEGIES, traceImageRows, type RayStrategy } fro
 import { TEAPOT_RAY_VIEW } from './ray-protocol.ts';
 import { makeCamera, type Point3 } from '../../tess/core/camera.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
-import type { ParamValues } from '../params.ts';
-import { formatMeasure as f, type FigureComputations } from '../check-types.ts';
+import type { ValuesOf } from '../params.ts';
+import { formatMeasure as f, type FigureComputations, figureChecks } from '../check-types.ts';
+import { RAY_FIGURE_CATALOG } from './ray-catalog.ts';
+
+const SCHEMA = RAY_FIGURE_CATALOG['ray-tracing'].params;
 
 const STRATEGY_WORDS: Record<RayStrategy, string> = {
   pretessellate: 'pre-tessellation',
@@ -19,8 +22,8 @@ function imageHeight(width: number): number {
 }
 
 /** Box tests per ray of each strategy on the whole image the figure would trace. */
-function boxTestsPerRay(params: ParamValues): Record<RayStrategy, number> {
-  const width = Number(params.width),
+function boxTestsPerRay(params: ValuesOf<typeof SCHEMA>): Record<RayStrategy, number> {
+  const width = params.width,
     height = imageHeight(width);
   const camera = makeCamera({
     ...TEAPOT_RAY_VIEW,
@@ -32,7 +35,7 @@ function boxTestsPerRay(params: ParamValues): Record<RayStrategy, number> {
   const patches = getModel('teapot').patches;
   const out = {} as Record<RayStrategy, number>;
   for (const strategy of RAY_STRATEGIES) {
-    const tracer = createRayTracer(strategy, patches, { tolerance: Number(params.tolerance) });
+    const tracer = createRayTracer(strategy, patches, { tolerance: params.tolerance });
     traceImageRows(tracer, camera, createPixelHits(width, height), 0, height);
     out[strategy] = tracer.counters.boxTests / Math.max(1, tracer.counters.rays);
   }
@@ -40,7 +43,7 @@ function boxTestsPerRay(params: ParamValues): Record<RayStrategy, number> {
 }
 
 export const RAY_CHECKS: Readonly<Record<string, FigureComputations>> = {
-  'ray-tracing': {
+  'ray-tracing': figureChecks(SCHEMA, {
     'fewest-box-tests': {
       kind: 'choice',
       summary: 'which strategy makes the fewest box tests per ray over the whole image',
@@ -53,8 +56,8 @@ export const RAY_CHECKS: Readonly<Record<string, FigureComputations>> = {
         const best = RAY_STRATEGIES.reduce((a, b) => (perRay[b] < perRay[a] ? b : a));
         return {
           answer: best,
-          because: `Per ray over the ${Number(params.width)}-pixel-wide image: ${RAY_STRATEGIES.map((s) => `${STRATEGY_WORDS[s]} ${f(perRay[s])}`).join(', ')} box tests.`,
-          reveal: { view: 'compare', width: Number(params.width) },
+          because: `Per ray over the ${params.width}-pixel-wide image: ${RAY_STRATEGIES.map((s) => `${STRATEGY_WORDS[s]} ${f(perRay[s])}`).join(', ')} box tests.`,
+          reveal: { view: 'compare', width: params.width },
         };
       },
     },
@@ -66,9 +69,9 @@ export const RAY_CHECKS: Readonly<Record<string, FigureComputations>> = {
         return {
           met:
             params.strategy === 'lazy' && params.view === 'image' && report.complete === 1 && report.nodesBuilt < 1000,
-          measured: `${params.strategy}, ${Number(params.width)} px wide: ${report.nodesBuilt} nodes built${report.complete === 1 ? '' : ' (image not finished)'}`,
+          measured: `${params.strategy}, ${params.width} px wide: ${report.nodesBuilt} nodes built${report.complete === 1 ? '' : ' (image not finished)'}`,
         };
       },
     },
-  },
+  }),
 };

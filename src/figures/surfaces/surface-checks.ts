@@ -20,15 +20,21 @@ import { tessellateMixed } from '../../tess/surfaces/mixed-tessellate.ts';
 import type { AdaptiveEvent, DecisionEvent, TestEvent } from '../../tess/surfaces/adaptive-events.ts';
 import { findCracks } from '../../tess/patches/mesh-topology.ts';
 import { patchFromParams } from './patch-params.ts';
-import type { ParamValues } from '../params.ts';
-import { formatMeasure as f, YES_NO, type FigureComputations, type Random } from '../check-types.ts';
+import { formatMeasure as f, YES_NO, type FigureComputations, type Random, figureChecks } from '../check-types.ts';
+import { SURFACE_FIGURE_CATALOG } from './surface-catalog.ts';
 
-function figurePatch(params: ParamValues): BezierPatch {
-  return patchFromParams(String(params.preset), params.points as readonly number[]);
+/** The values of the figures that show one patch (surface-catalog.ts, patchParams). */
+interface PatchValues {
+  readonly preset: string;
+  readonly points: readonly number[];
 }
 
-function presetPatch(params: ParamValues): BezierPatch {
-  return patchFromParams(String(params.preset), [0]);
+function figurePatch(params: PatchValues): BezierPatch {
+  return patchFromParams(params.preset, params.points);
+}
+
+function presetPatch(params: PatchValues): BezierPatch {
+  return patchFromParams(params.preset, [0]);
 }
 
 function pointOf(patch: BezierPatch, k: number): [number, number, number] {
@@ -148,23 +154,26 @@ const TEST_WORDS: Record<string, string> = {
   whole: 'whole',
 };
 
-function crackCounts(params: ParamValues): { unstitched: number; stitched: number } {
+function crackCounts(params: { readonly model: string; readonly tolerance: number }): {
+  unstitched: number;
+  stitched: number;
+} {
   const patches = getModel(params.model === 'teapot' ? 'teapot' : 'bump').patches;
-  const tolerance = Number(params.tolerance);
+  const tolerance = params.tolerance;
   const count = (stitch: boolean): number =>
     findCracks(patches, tessellateAdaptive(patches, { tolerance, stitch }).mesh).cracks;
   return { unstitched: count(false), stitched: count(true) };
 }
 
 export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
-  'surface-control-mesh': {
+  'surface-control-mesh': figureChecks(SURFACE_FIGURE_CATALOG['surface-control-mesh'].params, {
     'touches-selected': {
       kind: 'choice',
       summary: 'whether the surface passes through the selected control point',
       options: YES_NO,
       compute(params) {
         const patch = figurePatch(params);
-        const k = Number(params.selected);
+        const k = params.selected;
         const d = distanceToSurface(patch, pointOf(patch, k));
         const touches = d <= 1e-4 * patchExtent(patch);
         return {
@@ -192,16 +201,16 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         };
       },
     },
-  },
-  'surface-evaluation': {
+  }),
+  'surface-evaluation': figureChecks(SURFACE_FIGURE_CATALOG['surface-evaluation'].params, {
     'orders-agree': {
       kind: 'number',
       summary: 'the distance between the points from evaluating s first and t first',
       within: 0.001,
       compute(params) {
         const patch = figurePatch(params);
-        const s = Number(params.s),
-          t = Number(params.t);
+        const s = params.s,
+          t = params.t;
         const a = evaluatePatch(patch, s, t, new Float64Array(3));
         const b = evaluatePatchTThenS(patch, s, t, new Float64Array(3));
         const d = distance3(a, b);
@@ -227,15 +236,15 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
             bottom = Math.min(bottom, z);
           }
         }
-        const z = evaluatePatch(patch, Number(params.s), Number(params.t), q)[2]!;
+        const z = evaluatePatch(patch, params.s, params.t, q)[2]!;
         return {
           met: top - z <= 0.01 * Math.max(1e-9, top - bottom),
-          measured: `height ${f(z)} at (${f(Number(params.s))}, ${f(Number(params.t))}); the top is ${f(top)}`,
+          measured: `height ${f(z)} at (${f(params.s)}, ${f(params.t)}); the top is ${f(top)}`,
         };
       },
     },
-  },
-  'surface-normals': {
+  }),
+  'surface-normals': figureChecks(SURFACE_FIGURE_CATALOG['surface-normals'].params, {
     'normal-method': {
       kind: 'choice',
       summary: 'how patchNormal finds the normal at (s, t)',
@@ -246,10 +255,9 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         { id: 'default', label: 'No normal can be found' },
       ],
       compute(params) {
-        const patch =
-          params.model === 'teapot' ? getModel('teapot').patches[Number(params.patch)]! : figurePatch(params);
-        const s = Number(params.s),
-          t = Number(params.t);
+        const patch = params.model === 'teapot' ? getModel('teapot').patches[params.patch]! : figurePatch(params);
+        const s = params.s,
+          t = params.t;
         const method = patchNormalMethod(patch, s, t, new Float64Array(3));
         const words = {
           cross: 'the plain cross product',
@@ -272,16 +280,16 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       summary: 'an (s, t) on a teapot patch other than the lesson’s patch 20 where the plain cross product fails',
       evaluate(params) {
         if (params.model !== 'teapot') return { met: false, measured: 'switch the surface to the teapot' };
-        const patch = getModel('teapot').patches[Number(params.patch)]!;
-        const method = patchNormalMethod(patch, Number(params.s), Number(params.t), new Float64Array(3));
+        const patch = getModel('teapot').patches[params.patch]!;
+        const method = patchNormalMethod(patch, params.s, params.t, new Float64Array(3));
         return {
-          met: method !== 'cross' && Number(params.patch) !== 20,
-          measured: `patch ${Number(params.patch)} at (${f(Number(params.s))}, ${f(Number(params.t))}): ${method}`,
+          met: method !== 'cross' && params.patch !== 20,
+          measured: `patch ${params.patch} at (${f(params.s)}, ${f(params.t)}): ${method}`,
         };
       },
     },
-  },
-  'surface-hull': {
+  }),
+  'surface-hull': figureChecks(SURFACE_FIGURE_CATALOG['surface-hull'].params, {
     'outside-count': {
       kind: 'number',
       summary: 'how many of 33 × 33 sampled surface points lie outside the control points’ hull',
@@ -309,14 +317,14 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         };
       },
     },
-  },
-  'surface-uniform': {
+  }),
+  'surface-uniform': figureChecks(SURFACE_FIGURE_CATALOG['surface-uniform'].params, {
     'grid-triangles': {
       kind: 'number',
       summary: 'how many triangles tessellateUniform makes for an n × n grid',
       within: 0,
       compute(params) {
-        const n = Number(params.n);
+        const n = params.n;
         const triangles = triangleCount(tessellateUniform([figurePatch(params)], n));
         return {
           answer: triangles,
@@ -330,8 +338,8 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       summary: 'whether the n × n grid’s measured error is within the tolerance',
       options: YES_NO,
       compute(params) {
-        const n = Number(params.n);
-        const tolerance = Number(params.tolerance);
+        const n = params.n;
+        const tolerance = params.tolerance;
         const { maxError } = uniformError(figurePatch(params), n);
         return {
           answer: maxError <= tolerance ? 'yes' : 'no',
@@ -345,8 +353,8 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       summary: 'the smallest n whose measured error is within the tolerance',
       evaluate(params) {
         const patch = figurePatch(params);
-        const n = Number(params.n);
-        const tolerance = Number(params.tolerance);
+        const n = params.n;
+        const tolerance = params.tolerance;
         const here = uniformError(patch, n).maxError;
         const below = n > 1 ? uniformError(patch, n - 1).maxError : Infinity;
         return {
@@ -355,8 +363,8 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         };
       },
     },
-  },
-  'surface-adaptive': {
+  }),
+  'surface-adaptive': figureChecks(SURFACE_FIGURE_CATALOG['surface-adaptive'].params, {
     'first-decision': {
       kind: 'choice',
       summary: 'how tessellateAdaptive decides on the whole patch',
@@ -367,7 +375,7 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         { id: 'accept', label: 'Accept: two triangles' },
       ],
       compute(params) {
-        const tolerance = Number(params.tolerance);
+        const tolerance = params.tolerance;
         const { events } = adaptiveTrace(figurePatch(params), tolerance);
         const index = events.findIndex((e) => e.kind === 'decision' && e.id === 0);
         const decision = events[index] as DecisionEvent;
@@ -386,7 +394,7 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         }),
         margin: (params) =>
           Math.min(
-            ...rootTests(adaptiveTrace(figurePatch(params), Number(params.tolerance)).events).map(
+            ...rootTests(adaptiveTrace(figurePatch(params), params.tolerance).events).map(
               (e) => Math.abs(e.distance - e.tolerance) / e.tolerance,
             ),
           ),
@@ -397,7 +405,7 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       summary: 'how many rectangles tessellateAdaptive accepts',
       within: 0,
       compute(params) {
-        const tolerance = Number(params.tolerance);
+        const tolerance = params.tolerance;
         const trace = adaptiveTrace(figurePatch(params), tolerance);
         return {
           answer: trace.leaves,
@@ -412,7 +420,7 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         'adaptive within the tolerance (measured) with under half the triangles of the smallest uniform grid that meets it',
       evaluate(params) {
         const patch = figurePatch(params);
-        const tolerance = Number(params.tolerance);
+        const tolerance = params.tolerance;
         const mesh = tessellateAdaptive([patch], { tolerance }).mesh;
         const adaptive = triangleCount(mesh);
         const error = measureSurfaceError([patch], mesh, { samplesPerEdge: 8 }).maxError;
@@ -430,14 +438,14 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         };
       },
     },
-  },
-  'surface-mixed': {
+  }),
+  'surface-mixed': figureChecks(SURFACE_FIGURE_CATALOG['surface-mixed'].params, {
     'subpatch-triangles': {
       kind: 'number',
       summary: 'how many triangles one subpatch diced K × K gives',
       within: 0,
       compute(params) {
-        const dice = Number(params.dice);
+        const dice = params.dice;
         // One subpatch: a target size larger than the whole bump patch, so it is never split.
         const triangles = triangleCount(tessellateMixed(getModel('bump').patches, { subpatchSize: 100, dice }).mesh);
         return {
@@ -452,15 +460,15 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       summary: 'teapot triangles at most 5 px across with fewer than 20,000 triangles',
       evaluate(params, report) {
         if (!report || report.triangles === undefined) return null;
-        const size = Number(params.pixels) / Number(params.dice);
+        const size = params.pixels / params.dice;
         return {
           met: params.model === 'teapot' && size <= 5 && report.triangles < 20000,
           measured: `${params.model}: ${report.triangles} triangles of about ${f(size)} px`,
         };
       },
     },
-  },
-  'surface-cracks': {
+  }),
+  'surface-cracks': figureChecks(SURFACE_FIGURE_CATALOG['surface-cracks'].params, {
     'crack-count': {
       kind: 'number',
       summary: 'how many crack edges the unstitched mesh has',
@@ -469,7 +477,7 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         const counts = crackCounts(params);
         return {
           answer: counts.unstitched,
-          because: `Unstitched, tessellateAdaptive's mesh at tolerance ${f(Number(params.tolerance))} has ${counts.unstitched} edges used by one triangle inside the surface; stitched, ${counts.stitched}.`,
+          because: `Unstitched, tessellateAdaptive's mesh at tolerance ${f(params.tolerance)} has ${counts.unstitched} edges used by one triangle inside the surface; stitched, ${counts.stitched}.`,
           reveal: { stitch: false },
         };
       },
@@ -494,14 +502,10 @@ export const SURFACE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         if (params.model !== 'teapot') return { met: false, measured: 'switch the model to the teapot' };
         const counts = crackCounts(params);
         return {
-          met:
-            Number(params.tolerance) >= 0.2 &&
-            counts.unstitched > 100 &&
-            params.stitch === true &&
-            counts.stitched === 0,
-          measured: `tolerance ${f(Number(params.tolerance))}: ${counts.unstitched} crack edges unstitched, ${counts.stitched} stitched; stitching is ${params.stitch ? 'on' : 'off'}`,
+          met: params.tolerance >= 0.2 && counts.unstitched > 100 && params.stitch === true && counts.stitched === 0,
+          measured: `tolerance ${f(params.tolerance)}: ${counts.unstitched} crack edges unstitched, ${counts.stitched} stitched; stitching is ${params.stitch ? 'on' : 'off'}`,
         };
       },
     },
-  },
+  }),
 };

@@ -1,27 +1,34 @@
 /** Checks and the challenge of the workbench lesson: the model's adaptive triangle counts, and live measurements. */
-import { getModel, isModelName } from '../../tess/patches/models/index.ts';
+import { getModel } from '../../tess/patches/models/index.ts';
 import { tessellateAdaptive } from '../../tess/surfaces/adaptive-tessellate.ts';
 import { triangleCount } from '../../tess/core/mesh.ts';
-import type { SurfaceRule } from '../../tess/surfaces/adaptive-events.ts';
-import type { ParamValues } from '../params.ts';
-import { formatMeasure as f, GROWTH_OPTIONS, growthAnswer, type FigureComputations } from '../check-types.ts';
+import type { ValuesOf } from '../params.ts';
+import {
+  formatMeasure as f,
+  GROWTH_OPTIONS,
+  growthAnswer,
+  type FigureComputations,
+  figureChecks,
+} from '../check-types.ts';
+import { WORKBENCH_FIGURE_CATALOG } from './workbench-catalog.ts';
 
-function adaptiveTriangles(params: ParamValues, tolerance: number): number {
-  const model = getModel(isModelName(String(params.model)) ? (String(params.model) as never) : 'teapot');
-  const centreOnly = params.centreOnly === 'larger-edge' ? 'larger-edge' : 'both';
+const SCHEMA = WORKBENCH_FIGURE_CATALOG['surface-workbench'].params;
+
+function adaptiveTriangles(params: ValuesOf<typeof SCHEMA>, tolerance: number): number {
+  const { rules, centreOnly } = params;
   return triangleCount(
-    tessellateAdaptive(model.patches, { tolerance, rules: [String(params.rules) as SurfaceRule], centreOnly }).mesh,
+    tessellateAdaptive(getModel(params.model).patches, { tolerance, rules: [rules], centreOnly }).mesh,
   );
 }
 
 export const WORKBENCH_CHECKS: Readonly<Record<string, FigureComputations>> = {
-  'surface-workbench': {
+  'surface-workbench': figureChecks(SCHEMA, {
     'halve-tolerance': {
       kind: 'choice',
       summary: 'how the adaptive triangle count grows when the world tolerance is halved',
       options: GROWTH_OPTIONS,
       compute(params) {
-        const tolerance = Number(params.tolerance);
+        const tolerance = params.tolerance;
         const before = adaptiveTriangles(params, tolerance);
         const after = adaptiveTriangles(params, tolerance / 2);
         const ratio = after / before;
@@ -49,5 +56,5 @@ export const WORKBENCH_CHECKS: Readonly<Record<string, FigureComputations>> = {
         };
       },
     },
-  },
+  }),
 };
