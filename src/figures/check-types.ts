@@ -153,8 +153,19 @@ export const GROWTH_OPTIONS: readonly CheckOption[] = [
 ];
 
 /** The GROWTH_OPTIONS answer nearest (on a log scale) to a measured ratio of counts. */
-export function growthAnswer(ratio: number): string {
+function growthAnswer(ratio: number): string {
   return ratio < 1.7 ? 'x1.4' : ratio < 2.8 ? 'x2' : 'x4';
+}
+
+/** A count at a tolerance and at half of it, their ratio, and the GROWTH_OPTIONS answer it gives. */
+export function halvingGrowth(
+  count: (tolerance: number) => number,
+  tolerance: number,
+): { before: number; after: number; ratio: number; answer: string } {
+  const before = count(tolerance);
+  const after = count(tolerance / 2);
+  const ratio = after / before;
+  return { before, after, ratio, answer: growthAnswer(ratio) };
 }
 
 export const YES_NO: readonly CheckOption[] = [

@@ -12,7 +12,7 @@ import type { ValuesOf } from '../params.ts';
 import {
   formatMeasure as f,
   GROWTH_OPTIONS,
-  growthAnswer,
+  halvingGrowth,
   YES_NO,
   type FigureComputations,
   type Random,
@@ -224,13 +224,10 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
       summary: 'how the segment count grows when the pixel tolerance is halved',
       options: GROWTH_OPTIONS,
       compute(params) {
-        const distance = params.distance;
         const pixels = params.pixels;
-        const before = pixelSegments(distance, pixels);
-        const after = pixelSegments(distance, pixels / 2);
-        const ratio = after / before;
+        const { before, after, ratio, answer } = halvingGrowth((px) => pixelSegments(params.distance, px), pixels);
         return {
-          answer: growthAnswer(ratio),
+          answer,
           because: `At ${f(pixels)} px the curve takes ${before} segments and at ${f(pixels / 2)} px ${after}, × ${f(ratio)}: a chord's error shrinks with the square of its length, so half the error takes about √2 times the segments (the recursion rounds that to whole halvings).`,
           reveal: { pixels: pixels / 2 },
         };

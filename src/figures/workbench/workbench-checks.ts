@@ -6,7 +6,7 @@ import type { ValuesOf } from '../params.ts';
 import {
   formatMeasure as f,
   GROWTH_OPTIONS,
-  growthAnswer,
+  halvingGrowth,
   type FigureComputations,
   figureChecks,
 } from '../check-types.ts';
@@ -29,11 +29,9 @@ export const WORKBENCH_CHECKS: Readonly<Record<string, FigureComputations>> = {
       options: GROWTH_OPTIONS,
       compute(params) {
         const tolerance = params.tolerance;
-        const before = adaptiveTriangles(params, tolerance);
-        const after = adaptiveTriangles(params, tolerance / 2);
-        const ratio = after / before;
+        const { before, after, ratio, answer } = halvingGrowth((t) => adaptiveTriangles(params, t), tolerance);
         return {
-          answer: growthAnswer(ratio),
+          answer,
           because: `At tolerance ${f(tolerance)} adaptive makes ${before} triangles and at ${f(tolerance / 2)} ${after}, × ${f(ratio)}: a triangle's error shrinks with the square of its size, in two directions at once.`,
           reveal: { mode: 'adaptive', pixels: false, tolerance: tolerance / 2, colour: 'error' },
         };
