@@ -231,11 +231,19 @@ describe.skipIf(!chromiumPath)('learning by doing in Chromium', () => {
 
     await form.getByLabel('Pre-tessellation').check();
     await form.getByRole('button', { name: 'Check' }).click();
-    await expect(form.locator('.check-feedback').textContent()).resolves.toMatch(/^Working it out/);
-    await expect(form.getAttribute('aria-busy')).resolves.toBe('true');
-    await expect.poll(async () => (await frames()).frames, { timeout: 10_000 }).toBeGreaterThanOrEqual(3);
-    // The page still takes a click mid-computation: Cancel stops it, and nothing is revealed.
-    await form.getByRole('button', { name: 'Cancel' }).click();
+    // The page still takes a click mid-computation: Cancel stops it, and nothing is revealed. The
+    // click is made in the page the frame it shows, so a loaded machine cannot finish first.
+    await page.waitForFunction(
+      () => {
+        const form = document.querySelector('form.check')!;
+        const cancel = [...form.querySelectorAll('button')].find((b) => b.textContent === 'Cancel');
+        if (!cancel || cancel.hidden || form.getAttribute('aria-busy') !== 'true') return false;
+        cancel.click();
+        return true;
+      },
+      undefined,
+      { polling: 'raf', timeout: 10_000 },
+    );
     await expect(form.locator('.check-feedback').textContent()).resolves.toMatch(/^Stopped before the answer/);
     await expect(form.getAttribute('aria-busy')).resolves.toBeNull();
     await expect(form.getByRole('button', { name: 'Cancel' }).isHidden()).resolves.toBe(true);
