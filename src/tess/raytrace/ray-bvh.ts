@@ -6,11 +6,16 @@
  * into SAH_BINS slabs across the widest axis of its box, and a sweep prices each plane between
  * slabs by the surface area heuristic: left area × left count + right area × right count, the
  * expected work of a ray that enters the node. Only about SAH_SAMPLES evenly spaced triangles of a
- * large node are binned: the plane's price needs no more, and binning was most of the build. A
- * smaller node is cut at the middle of its box, where binning would cost more than a better plane
- * saves. One in-place partition splits the node, and one pass gives each child its box. The node's
- * box, not its centres' box, spans the bins: half the comparisons per triangle, for slightly wider
- * bins. Down to BVH_LEAF_TRIANGLES per leaf, or MAX_BVH_DEPTH levels (a depth cap, reported).
+ * large node are binned: the plane's price needs no more. A smaller node is cut at the middle of
+ * its box: on the teapot, pricing planes below SAH_MIN_TRIANGLES saved under 1 % of the traced
+ * boxes and triangles, and binning had become a quarter of the build. The node's box, not its
+ * centres' box, spans the bins: half the comparisons per triangle, for slightly wider bins. One
+ * in-place partition splits the node and gives each child its box in the same pass, reading each
+ * triangle once, when it takes its side (the partition was half the build, the box pass the other).
+ * A plane compares centres against a threshold: a centre on the wrong side of a bin edge by a
+ * rounding makes a slightly different tree, never a wrong one, since boxes are taken from what
+ * lands on each side.
+ * Down to BVH_LEAF_TRIANGLES per leaf, or MAX_BVH_DEPTH levels (a depth cap, reported).
  * Flattened depth first: an inner node's first child is the next node, the second is stored.
  *
  * The hot loops are small functions of their own so that V8 optimises each once, with stable type
@@ -23,9 +28,9 @@ export const MAX_BVH_DEPTH = 48;
 /** Planes tried per node: bins across the widest axis of the node's box. */
 export const SAH_BINS = 16;
 /** Nodes with fewer triangles are cut at the middle of their box instead. */
-export const SAH_MIN_TRIANGLES = 128;
+export const SAH_MIN_TRIANGLES = 1024;
 /** A large node bins every k-th of its triangles, k = ⌊count / SAH_SAMPLES⌋, to price its planes. */
-export const SAH_SAMPLES = 256;
+export const SAH_SAMPLES = 64;
 
 export interface Bvh {
   /** 6 numbers per node: x0 y0 z0 x1 y1 z1. */
@@ -176,8 +181,9 @@ function cheapestPlane(
 }
 
 /**
- * Partitions slots [first, end) in place, bins below `plane` first, moving `order` with them
- * (Hoare's scheme: each side is scanned on the split axis alone, and only misplaced pairs swap).
+ * Partitions slots [first, end) in place, centres below `threshold` first, moving `order` with
+ * them (Hoare's scheme: only misplaced pairs swap), and writes each side's box, (min, −max), into
+ * out[leftAt..] and out[rightAt..]: every slot is read once, when it takes its final side.
  * Returns the first slot of the right side.
  */
 function partitionSlots(
@@ -186,30 +192,117 @@ function partitionSlots(
   first: number,
   end: number,
   axis: number,
-  lo: number,
-  scale: number,
-  lastBin: number,
-  plane: number,
+  threshold: number,
+  out: Float64Array,
+  leftAt: number,
+  rightAt: number,
 ): number {
+  let lx0 = Infinity,
+    ly0 = Infinity,
+    lz0 = Infinity,
+    lx1 = Infinity,
+    ly1 = Infinity,
+    lz1 = Infinity;
+  let rx0 = Infinity,
+    ry0 = Infinity,
+    rz0 = Infinity,
+    rx1 = Infinity,
+    ry1 = Infinity,
+    rz1 = Infinity;
   let i = first,
     j = end - 1;
   for (;;) {
-    while (i <= j && binOf(data[i * SLOT + axis]! - data[i * SLOT + 3 + axis]!, lo, scale, lastBin) < plane) i++;
-    while (i <= j && binOf(data[j * SLOT + axis]! - data[j * SLOT + 3 + axis]!, lo, scale, lastBin) >= plane) j--;
-    if (i >= j) return i;
+    for (; i <= j; i++) {
+      const d = i * SLOT;
+      if (data[d + axis]! - data[d + 3 + axis]! >= threshold) break;
+      const ax = data[d]!,
+        ay = data[d + 1]!,
+        az = data[d + 2]!,
+        bx = data[d + 3]!,
+        by = data[d + 4]!,
+        bz = data[d + 5]!;
+      if (ax < lx0) lx0 = ax;
+      if (ay < ly0) ly0 = ay;
+      if (az < lz0) lz0 = az;
+      if (bx < lx1) lx1 = bx;
+      if (by < ly1) ly1 = by;
+      if (bz < lz1) lz1 = bz;
+    }
+    for (; i <= j; j--) {
+      const d = j * SLOT;
+      if (data[d + axis]! - data[d + 3 + axis]! < threshold) break;
+      const ax = data[d]!,
+        ay = data[d + 1]!,
+        az = data[d + 2]!,
+        bx = data[d + 3]!,
+        by = data[d + 4]!,
+        bz = data[d + 5]!;
+      if (ax < rx0) rx0 = ax;
+      if (ay < ry0) ry0 = ay;
+      if (az < rz0) rz0 = az;
+      if (bx < rx1) rx1 = bx;
+      if (by < ry1) ry1 = by;
+      if (bz < rz1) rz1 = bz;
+    }
+    // Either every slot has its side (i = j + 1), or slot i belongs right and slot j left: swap them.
+    if (i > j) break;
     const f = order[i]!;
     order[i] = order[j]!;
     order[j] = f;
     const d = i * SLOT,
       e = j * SLOT;
-    for (let c = 0; c < SLOT; c++) {
-      const swap = data[d + c]!;
-      data[d + c] = data[e + c]!;
-      data[e + c] = swap;
-    }
+    const ax = data[e]!,
+      ay = data[e + 1]!,
+      az = data[e + 2]!,
+      bx = data[e + 3]!,
+      by = data[e + 4]!,
+      bz = data[e + 5]!;
+    const cx = data[d]!,
+      cy = data[d + 1]!,
+      cz = data[d + 2]!,
+      ex = data[d + 3]!,
+      ey = data[d + 4]!,
+      ez = data[d + 5]!;
+    data[d] = ax;
+    data[d + 1] = ay;
+    data[d + 2] = az;
+    data[d + 3] = bx;
+    data[d + 4] = by;
+    data[d + 5] = bz;
+    data[e] = cx;
+    data[e + 1] = cy;
+    data[e + 2] = cz;
+    data[e + 3] = ex;
+    data[e + 4] = ey;
+    data[e + 5] = ez;
+    if (ax < lx0) lx0 = ax;
+    if (ay < ly0) ly0 = ay;
+    if (az < lz0) lz0 = az;
+    if (bx < lx1) lx1 = bx;
+    if (by < ly1) ly1 = by;
+    if (bz < lz1) lz1 = bz;
+    if (cx < rx0) rx0 = cx;
+    if (cy < ry0) ry0 = cy;
+    if (cz < rz0) rz0 = cz;
+    if (ex < rx1) rx1 = ex;
+    if (ey < ry1) ry1 = ey;
+    if (ez < rz1) rz1 = ez;
     i++;
     j--;
   }
+  out[leftAt] = lx0;
+  out[leftAt + 1] = ly0;
+  out[leftAt + 2] = lz0;
+  out[leftAt + 3] = lx1;
+  out[leftAt + 4] = ly1;
+  out[leftAt + 5] = lz1;
+  out[rightAt] = rx0;
+  out[rightAt + 1] = ry0;
+  out[rightAt + 2] = rz0;
+  out[rightAt + 3] = rx1;
+  out[rightAt + 4] = ry1;
+  out[rightAt + 5] = rz1;
+  return i;
 }
 
 /** The box of slots [first, end) into out[o..o+5], (min, −max). */
@@ -348,7 +441,20 @@ export function buildBvh(mesh: Mesh): Bvh {
       );
       plane = cheapestPlane(binCount, binCounts, bins, leftBoxes, rightBoxes);
     }
-    let split = partitionSlots(data, order, first, end, axis, lo, binCount / extent, binCount - 1, plane);
+    // The right child's box goes below the left's on the stack, so the left is built next (node + 1).
+    const leftAt = (top + 1) * 6,
+      rightAt = top * 6;
+    let split = partitionSlots(
+      data,
+      order,
+      first,
+      end,
+      axis,
+      lo + (plane * extent) / binCount,
+      pendingBoxes,
+      leftAt,
+      rightAt,
+    );
     if (split === first || split === end) {
       // Every centre on one side of the box's middle (a long triangle widens the box): cut at the
       // middle of the centres instead; centres that cannot be told apart make one leaf.
@@ -358,16 +464,17 @@ export function buildBvh(mesh: Mesh): Bvh {
         cz = -centres[5]! - centres[2]!;
       const centreAxis = cx >= cy && cx >= cz ? 0 : cy >= cz ? 1 : 2;
       const centreExtent = centreAxis === 0 ? cx : centreAxis === 1 ? cy : cz;
-      if (!(centreExtent > 0)) {
+      const middle = centres[centreAxis]! + centreExtent / 2;
+      split =
+        centreExtent > 0
+          ? partitionSlots(data, order, first, end, centreAxis, middle, pendingBoxes, leftAt, rightAt)
+          : first;
+      if (split === first || split === end) {
         firstOrSecond[node] = first;
         counts[node] = count;
         continue;
       }
-      split = partitionSlots(data, order, first, end, centreAxis, centres[centreAxis]!, 2 / centreExtent, 1, 1);
     }
-    // The right child goes below the left on the stack, so the left is built next (node + 1).
-    slotsBox(data, first, split, pendingBoxes, (top + 1) * 6);
-    slotsBox(data, split, end, pendingBoxes, top * 6);
     pending[top * 4] = split;
     pending[top * 4 + 1] = end;
     pending[top * 4 + 2] = depth + 1;
