@@ -56,22 +56,56 @@ export interface Bvh {
  */
 const SLOT = 6;
 
-function triangleSlots(mesh: Mesh): Float32Array {
+/** The slots of every triangle, in id order; their box, (min, −max), goes into box[0..5]. */
+function triangleSlots(mesh: Mesh, box: Float64Array): Float32Array {
   const { positions, indices } = mesh;
   const triangles = indices.length / 3;
   const data = new Float32Array(triangles * SLOT);
+  let x0 = Infinity,
+    y0 = Infinity,
+    z0 = Infinity,
+    x1 = Infinity,
+    y1 = Infinity,
+    z1 = Infinity;
   for (let f = 0; f < triangles; f++) {
     const a = indices[f * 3]! * 3,
       b = indices[f * 3 + 1]! * 3,
       c = indices[f * 3 + 2]! * 3;
-    for (let axis = 0; axis < 3; axis++) {
-      const pa = positions[a + axis]!,
-        pb = positions[b + axis]!,
-        pc = positions[c + axis]!;
-      data[f * SLOT + axis] = pa < pb ? (pa < pc ? pa : pc) : pb < pc ? pb : pc;
-      data[f * SLOT + 3 + axis] = -(pa > pb ? (pa > pc ? pa : pc) : pb > pc ? pb : pc);
-    }
+    const ax = positions[a]!,
+      ay = positions[a + 1]!,
+      az = positions[a + 2]!,
+      bx = positions[b]!,
+      by = positions[b + 1]!,
+      bz = positions[b + 2]!,
+      cx = positions[c]!,
+      cy = positions[c + 1]!,
+      cz = positions[c + 2]!;
+    const minX = ax < bx ? (ax < cx ? ax : cx) : bx < cx ? bx : cx,
+      minY = ay < by ? (ay < cy ? ay : cy) : by < cy ? by : cy,
+      minZ = az < bz ? (az < cz ? az : cz) : bz < cz ? bz : cz,
+      maxX = -(ax > bx ? (ax > cx ? ax : cx) : bx > cx ? bx : cx),
+      maxY = -(ay > by ? (ay > cy ? ay : cy) : by > cy ? by : cy),
+      maxZ = -(az > bz ? (az > cz ? az : cz) : bz > cz ? bz : cz);
+    const d = f * SLOT;
+    data[d] = minX;
+    data[d + 1] = minY;
+    data[d + 2] = minZ;
+    data[d + 3] = maxX;
+    data[d + 4] = maxY;
+    data[d + 5] = maxZ;
+    if (minX < x0) x0 = minX;
+    if (minY < y0) y0 = minY;
+    if (minZ < z0) z0 = minZ;
+    if (maxX < x1) x1 = maxX;
+    if (maxY < y1) y1 = maxY;
+    if (maxZ < z1) z1 = maxZ;
   }
+  box[0] = x0;
+  box[1] = y0;
+  box[2] = z0;
+  box[3] = x1;
+  box[4] = y1;
+  box[5] = z1;
   return data;
 }
 
@@ -305,36 +339,6 @@ function partitionSlots(
   return i;
 }
 
-/** The box of slots [first, end) into out[o..o+5], (min, −max). */
-function slotsBox(data: Float32Array, first: number, end: number, out: Float64Array, o: number): void {
-  let x0 = Infinity,
-    y0 = Infinity,
-    z0 = Infinity,
-    x1 = Infinity,
-    y1 = Infinity,
-    z1 = Infinity;
-  for (let d = first * SLOT; d < end * SLOT; d += SLOT) {
-    const ax = data[d]!,
-      ay = data[d + 1]!,
-      az = data[d + 2]!,
-      bx = data[d + 3]!,
-      by = data[d + 4]!,
-      bz = data[d + 5]!;
-    if (ax < x0) x0 = ax;
-    if (ay < y0) y0 = ay;
-    if (az < z0) z0 = az;
-    if (bx < x1) x1 = bx;
-    if (by < y1) y1 = by;
-    if (bz < z1) z1 = bz;
-  }
-  out[o] = x0;
-  out[o + 1] = y0;
-  out[o + 2] = z0;
-  out[o + 3] = x1;
-  out[o + 4] = y1;
-  out[o + 5] = z1;
-}
-
 /** The box of the centres of slots [first, end) into out[0..5], (min, −max). */
 function centresBox(data: Float32Array, first: number, end: number, out: Float64Array): void {
   for (let e = 0; e < 6; e++) out[e] = Infinity;
@@ -355,8 +359,7 @@ export function buildBvh(mesh: Mesh): Bvh {
   const stackSize = MAX_BVH_DEPTH + 2;
   const pending = new Int32Array(stackSize * 4);
   const pendingBoxes = new Float64Array(stackSize * 6);
-  const data = triangleSlots(mesh);
-  slotsBox(data, 0, triangles, pendingBoxes, 0);
+  const data = triangleSlots(mesh, pendingBoxes);
   // Nodes: at most 2 · triangles − 1, usually near 2 · triangles / (leaf size); grown on demand.
   let capacity = Math.max(16, Math.ceil(triangles / 2));
   let boxes = new Float64Array(capacity * 6);
