@@ -39,6 +39,8 @@ export default async function benchBvh(): Promise<void> {
   const build = timePair(
     () => buildBvh(mesh),
     () => new MeshBVH(geometryWithFreshIndex()),
+    // A build takes a few ms: longer samples and more rounds, or the neighbours' load decides the median.
+    { rounds: 15, minSampleMs: 100 },
   );
   console.log(
     `  build: ours ${build.subjectMs.toFixed(2)} ms, MeshBVH ${build.referenceMs.toFixed(2)} ms: ${formatRatio(build)}  (target ≥ 1)`,

@@ -1,9 +1,9 @@
 /**
  * Side-by-side timing of two functions that do the same job (printed, never asserted).
  *
- * Each round times both, in alternating order, each sample preceded by one untimed call of the
- * same function, so that neither one's garbage collection or cache misses are billed to the other;
- * the round's ratio is reference time / subject time (above 1: the subject is faster). Reported:
+ * Both functions are first called WARM_UP_CALLS times untimed. Each round then times both, in
+ * alternating order, each sample preceded by one untimed call of the same function, so that
+ * neither one's garbage collection or cache misses are billed to the other; the round's ratio is reference time / subject time (above 1: the subject is faster). Reported:
  * the median of the per-round ratios and their spread (interquartile range, and min–max), plus
  * the median times. A sample repeats its function until it takes at least `minSampleMs`, so a
  * short call is not drowned by the clock. Time is the process's CPU time (user + system): the
@@ -51,9 +51,14 @@ function sample(fn: () => unknown, calls: number, wall: boolean): number {
   return (clockMs(wall) - start) / calls;
 }
 
-/** How many calls make a sample of at least minSampleMs (from a few wall-clock trial calls). */
+/** Untimed calls before any sample, so that the JIT has settled (fewer if they take over WARM_UP_MS). */
+const WARM_UP_CALLS = 10;
+const WARM_UP_MS = 2000;
+
+/** Warms fn up, then counts how many calls make a sample of at least minSampleMs (from wall-clock trial calls). */
 function callsPerSample(fn: () => unknown, minSampleMs: number): number {
-  fn();
+  const warmStart = performance.now();
+  for (let k = 0; k < WARM_UP_CALLS && performance.now() - warmStart < WARM_UP_MS; k++) fn();
   const start = performance.now();
   let calls = 0;
   while (calls < 1 || (performance.now() - start < minSampleMs && calls < 10_000)) {

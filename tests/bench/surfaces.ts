@@ -108,7 +108,8 @@ function mixedVersusUniform(teapot: readonly BezierPatch[]): void {
   const mixedTriangles = triangles(mixed());
   const n = Math.max(1, Math.round(Math.sqrt(mixedTriangles / (2 * teapot.length))));
   const uniformTriangles = triangles(tessellateUniform(teapot, n));
-  const pair = timePair(mixed, () => tessellateUniform(teapot, n), { rounds: 5 });
+  // A call takes tens of ms: samples of several calls, and enough rounds for a spread.
+  const pair = timePair(mixed, () => tessellateUniform(teapot, n), { rounds: 11, minSampleMs: 150 });
   const rate = (tris: number, ms: number): string => `${(tris / ms / 1000).toFixed(1)} M tri/s`;
   console.log(
     `\nMixed (20 px subpatches, dice ${DEFAULT_DICE}, 1280×720) vs uniform ${n}×${n}: ${mixedTriangles} vs ${uniformTriangles} triangles`,
