@@ -456,9 +456,29 @@ class SubpatchDicer {
     };
     writeGridVertices(net, K, K, gridPositions, gridNormals, 0);
     const g = k * this.G;
+    // Inner vertices are this subpatch's own, numbered row by row (numberGrid): copied without checks.
+    let id = gridIds[g + K + 2]!;
+    for (let b = 1; b < K; b++) {
+      const t = tb[b]!;
+      for (let a = 1; a < K; a++, id++) {
+        const go = (b * (K + 1) + a) * 3,
+          vo = id * 3;
+        positions[vo] = gridPositions[go]!;
+        positions[vo + 1] = gridPositions[go + 1]!;
+        positions[vo + 2] = gridPositions[go + 2]!;
+        normals[vo] = gridNormals[go]!;
+        normals[vo + 1] = gridNormals[go + 1]!;
+        normals[vo + 2] = gridNormals[go + 2]!;
+        params[id * 2] = sa[a]!;
+        params[id * 2 + 1] = t;
+        patchIds[id] = p;
+      }
+    }
+    // The border: shared with neighbours, so written by whichever grid comes first.
     const onPatchBorder = s0 === 0 || s1 === 1 || t0 === 0 || t1 === 1;
     for (let b = 0; b <= K; b++) {
-      for (let a = 0; a <= K; a++) {
+      const step = b === 0 || b === K ? 1 : K;
+      for (let a = 0; a <= K; a += step) {
         const id = gridIds[g + b * (K + 1) + a]!;
         if (written[id]) continue;
         written[id] = 1;
@@ -470,8 +490,7 @@ class SubpatchDicer {
         normals[vo] = gridNormals[go]!;
         normals[vo + 1] = gridNormals[go + 1]!;
         normals[vo + 2] = gridNormals[go + 2]!;
-        if (onPatchBorder && (a === 0 || a === K || b === 0 || b === K))
-          writeBorderPosition(patch, sa[a]!, tb[b]!, positions, vo);
+        if (onPatchBorder) writeBorderPosition(patch, sa[a]!, tb[b]!, positions, vo);
         params[id * 2] = sa[a]!;
         params[id * 2 + 1] = tb[b]!;
         patchIds[id] = p;

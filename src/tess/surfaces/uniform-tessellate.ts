@@ -39,7 +39,8 @@ interface BasisTable {
   derivatives: Float64Array;
 }
 
-const basisCache = new Map<string, BasisTable>();
+/** Keyed by degree · (MAX_UNIFORM_SEGMENTS + 1) + segments: mixed dicing looks one up per subpatch. */
+const basisCache = new Map<number, BasisTable>();
 
 function binomial(n: number, k: number): number {
   let r = 1;
@@ -49,7 +50,7 @@ function binomial(n: number, k: number): number {
 
 /** Weights for one degree and resolution, cached (a few distinct pairs per session). */
 function basisTable(degree: number, segments: number): BasisTable {
-  const key = `${degree}:${segments}`;
+  const key = degree * (MAX_UNIFORM_SEGMENTS + 1) + segments;
   const hit = basisCache.get(key);
   if (hit) return hit;
   const count = degree + 1;
