@@ -598,10 +598,11 @@ class SubpatchDicer {
       this.triangleCount = n;
       return;
     }
-    this.triangulateStitched(k, p, stitchStyle);
+    this.triangulateStitched(k, p, stitchStyle, nearPole);
   }
 
-  private triangulateStitched(k: number, p: number, stitchStyle: StitchStyle): void {
+  /** Cells with the neighbours' points on their edges go by ring; away from a pole, plain cells are written in place. */
+  private triangulateStitched(k: number, p: number, stitchStyle: StitchStyle, nearPole: boolean): void {
     const { K, gridIds, stitched, at, sa, tb, ring, triangle } = this;
     const U = this.resolvedU.data,
       ID = this.resolvedId.data;
@@ -630,6 +631,18 @@ class SubpatchDicer {
           right = a === K - 1 ? extrasOn(1, b) : 0,
           top = b === K - 1 ? extrasOn(2, a) : 0,
           left = a === 0 ? extrasOn(3, b) : 0;
+        if (bottom + right + top + left === 0 && !nearPole) {
+          const n = this.triangleCount;
+          const indices = this.indices;
+          indices[n] = v00;
+          indices[n + 1] = v10;
+          indices[n + 2] = v11;
+          indices[n + 3] = v00;
+          indices[n + 4] = v11;
+          indices[n + 5] = v01;
+          this.triangleCount = n + 6;
+          continue;
+        }
         if (bottom + right + top + left === 0) {
           triangle(v00, v10, v11);
           triangle(v00, v11, v01);
