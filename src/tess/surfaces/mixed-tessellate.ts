@@ -144,8 +144,8 @@ class SplitQueue {
     this.nets = nets;
   }
 
-  /** Appends an entry; returns its net to be filled. */
-  push(p: number, s0: number, s1: number, t0: number, t1: number, dS: number, dT: number): Float64Array {
+  /** Appends an entry with a copy of `net` (a loop: a subarray per entry cost more than the copy). */
+  push(p: number, s0: number, s1: number, t0: number, t1: number, dS: number, dT: number, net: Float64Array): void {
     if (this.count * 3 === this.ints.length) this.grow(this.count * 2);
     const k = this.count++;
     this.params[k * 4] = s0;
@@ -155,11 +155,17 @@ class SplitQueue {
     this.ints[k * 3] = p;
     this.ints[k * 3 + 1] = dS;
     this.ints[k * 3 + 2] = dT;
-    return this.netOf(k);
+    const nets = this.nets,
+      o = k * this.stride,
+      length = Math.min(this.stride, net.length);
+    for (let q = 0; q < length; q++) nets[o + q] = net[q]!;
   }
 
-  netOf(k: number): Float64Array {
-    return this.nets.subarray(k * this.stride, (k + 1) * this.stride);
+  /** Copies entry k's net into out. */
+  netInto(k: number, out: Float64Array): void {
+    const nets = this.nets,
+      o = k * this.stride;
+    for (let q = 0; q < this.stride; q++) out[q] = nets[o + q]!;
   }
 }
 
@@ -173,17 +179,19 @@ class NetStore {
   ) {
     this.data = new Float64Array(Math.max(capacity, 16) * stride);
   }
-  push(): Float64Array {
+  push(net: Float64Array): void {
     if ((this.count + 1) * this.stride > this.data.length) {
       const grown = new Float64Array(this.data.length * 2);
       grown.set(this.data);
       this.data = grown;
     }
-    const k = this.count++;
-    return this.data.subarray(k * this.stride, (k + 1) * this.stride);
+    const data = this.data,
+      o = this.count++ * this.stride;
+    for (let q = 0; q < this.stride; q++) data[o + q] = net[q]!;
   }
 }
 
+const current = new Float64Array(16 * 16 * 3);
 const halfA = new Float64Array(16 * 16 * 3);
 const halfB = new Float64Array(16 * 16 * 3);
 const quarter = new Float64Array(16 * 16 * 3);
@@ -275,7 +283,7 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
   const netStride = Math.max(...patches.map((patch) => (patch.degreeS + 1) * (patch.degreeT + 1) * 3));
   const queue = new SplitQueue(netStride, patches.length * 4);
   const accepted = new NetStore(netStride, patches.length);
-  patches.forEach((patch, p) => queue.push(p, 0, 1, 0, 1, 0, 0).set(patch.points));
+  patches.forEach((patch, p) => queue.push(p, 0, 1, 0, 1, 0, 0, patch.points));
 
   for (let head = 0; head < queue.count; head++) {
     const q = head * 4;
@@ -288,7 +296,8 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
       t1 = queue.params[q + 3]!;
     const patch = patches[p]!;
     const { degreeS: m, degreeT: n } = patch;
-    const net = queue.netOf(head);
+    const net = current;
+    queue.netInto(head, net);
     netExtents(net, m, n, extents);
     let scale = 1;
     if (camera) {
@@ -334,7 +343,7 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
     const depth = dS + dT;
     if (!splitS && !splitT) {
       subpatches.push(p, s0, s1, t0, t1);
-      accepted.push().set(net);
+      accepted.push(net);
       report.subpatches++;
       report.deepest = Math.max(report.deepest, Math.max(dS, dT));
       options.onSubpatch?.({ patchIndex: p, s0, s1, t0, t1, depth, size: Math.max(sizeS, sizeT) });
@@ -347,17 +356,16 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
     // Children in the order (s low, t low), (s high, t low), (s low, t high), (s high, t high).
     if (splitS && splitT) {
       halveNet(net, m, n, true, halfA, halfB);
-      halveNet(halfA, m, n, false, queue.push(p, s0, sm, t0, tm, cS, cT), quarter);
-      lowHigh.set(quarter.subarray(0, netStride));
-      halveNet(halfB, m, n, false, queue.push(p, sm, s1, t0, tm, cS, cT), quarter);
-      queue.push(p, s0, sm, tm, t1, cS, cT).set(lowHigh.subarray(0, netStride));
-      queue.push(p, sm, s1, tm, t1, cS, cT).set(quarter.subarray(0, netStride));
-    } else if (splitS) {
-      halveNet(net, m, n, true, queue.push(p, s0, sm, t0, t1, cS, cT), halfB);
-      queue.push(p, sm, s1, t0, t1, cS, cT).set(halfB.subarray(0, netStride));
+      halveNet(halfA, m, n, false, quarter, lowHigh);
+      queue.push(p, s0, sm, t0, tm, cS, cT, quarter);
+      halveNet(halfB, m, n, false, halfA, quarter);
+      queue.push(p, sm, s1, t0, tm, cS, cT, halfA);
+      queue.push(p, s0, sm, tm, t1, cS, cT, lowHigh);
+      queue.push(p, sm, s1, tm, t1, cS, cT, quarter);
     } else {
-      halveNet(net, m, n, false, queue.push(p, s0, s1, t0, tm, cS, cT), halfB);
-      queue.push(p, s0, s1, tm, t1, cS, cT).set(halfB.subarray(0, netStride));
+      halveNet(net, m, n, splitS, halfA, halfB);
+      queue.push(p, s0, splitS ? sm : s1, t0, splitS ? t1 : tm, cS, cT, halfA);
+      queue.push(p, splitS ? sm : s0, s1, splitS ? t0 : tm, t1, cS, cT, halfB);
     }
   }
 
