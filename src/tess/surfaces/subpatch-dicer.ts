@@ -117,6 +117,9 @@ const growU32 = (n: number): Growable<Uint32Array> => new Growable(new Uint32Arr
 // Subpatch edges in ring order: bottom (t = t0), right (s = s1), top (t = t1), left (s = s0).
 // Lines: 0 = an h-line (key t, runs along s), 1 = a v-line (key s, runs along t).
 const EDGE_LINE = [0, 1, 0, 1] as const;
+// The corners (s0, t0), (s1, t0), (s1, t1), (s0, t1) that each edge runs from and to, along s or t.
+const EDGE_FROM = [0, 1, 3, 0] as const;
+const EDGE_TO = [1, 2, 2, 3] as const;
 
 const point = new Float64Array(3);
 const normal = new Float64Array(3);
@@ -168,6 +171,8 @@ class SubpatchDicer {
   private vp: Growable<Uint32Array>;
   private vertexCount = 0;
   private readonly gridIds: Uint32Array;
+  /** Each subpatch's four corner ids, (s0, t0), (s1, t0), (s1, t1), (s0, t1): no hash look-up twice. */
+  private readonly cornerIds: Uint32Array;
   /** Per subpatch edge: [from, to) of its point list in resolvedU/resolvedId, or −1 if not stitched. */
   private readonly stitched: Int32Array;
   private readonly resolvedU = growF64(1024);
@@ -215,6 +220,7 @@ class SubpatchDicer {
     this.vt = growF64(recorded);
     this.vp = growU32(2 * recorded);
     this.gridIds = new Uint32Array(this.G * this.S);
+    this.cornerIds = new Uint32Array(4 * this.S);
     this.stitched = new Int32Array(this.S * 8).fill(-1);
     this.sa = new Float64Array(K + 1);
     this.tb = new Float64Array(K + 1);
@@ -267,10 +273,11 @@ class SubpatchDicer {
       s1 = L[o + 2]!,
       t0 = L[o + 3]!,
       t1 = L[o + 4]!;
-    this.corner(p, s0, t0);
-    this.corner(p, s1, t0);
-    this.corner(p, s1, t1);
-    this.corner(p, s0, t1);
+    const ids = this.cornerIds;
+    ids[k * 4] = this.corner(p, s0, t0);
+    ids[k * 4 + 1] = this.corner(p, s1, t0);
+    ids[k * 4 + 2] = this.corner(p, s1, t1);
+    ids[k * 4 + 3] = this.corner(p, s0, t1);
   }
 
   /** 1b. Every corner on a shared patch border is also entered on the neighbour's border. */
@@ -368,9 +375,9 @@ class SubpatchDicer {
       }
       if (intervals.length === 2) {
         const first = this.segment(p, line, key, lo, hi);
-        edgeIds[0] = this.cornerId(p, line, key, lo);
+        edgeIds[0] = this.cornerIds[k * 4 + EDGE_FROM[e]!]!;
         for (let i = 1; i < K; i++) edgeIds[i] = first + i - 1;
-        edgeIds[K] = this.cornerId(p, line, key, hi);
+        edgeIds[K] = this.cornerIds[k * 4 + EDGE_TO[e]!]!;
       } else {
         // Finer neighbours: every point on the edge, in order; own dice points picked out of them.
         const from = resolvedU.length;
@@ -381,7 +388,8 @@ class SubpatchDicer {
           resolvedU.reserve(K);
           resolvedId.reserve(K);
           resolvedU.data[resolvedU.length++] = a;
-          resolvedId.data[resolvedId.length++] = this.cornerId(p, line, key, a);
+          resolvedId.data[resolvedId.length++] =
+            q === 0 ? this.cornerIds[k * 4 + EDGE_FROM[e]!]! : this.cornerId(p, line, key, a);
           for (let i = 1; i < K; i++) {
             resolvedU.data[resolvedU.length++] = diceParam(a, b, i, K);
             resolvedId.data[resolvedId.length++] = first + i - 1;
@@ -390,7 +398,7 @@ class SubpatchDicer {
         resolvedU.reserve(1);
         resolvedId.reserve(1);
         resolvedU.data[resolvedU.length++] = hi;
-        resolvedId.data[resolvedId.length++] = this.cornerId(p, line, key, hi);
+        resolvedId.data[resolvedId.length++] = this.cornerIds[k * 4 + EDGE_TO[e]!]!;
         this.stitched[k * 8 + e * 2] = from;
         this.stitched[k * 8 + e * 2 + 1] = resolvedU.length;
         let c = from;
