@@ -117,6 +117,9 @@ const growU32 = (n: number): Growable<Uint32Array> => new Growable(new Uint32Arr
 // Subpatch edges in ring order: bottom (t = t0), right (s = s1), top (t = t1), left (s = s0).
 // Lines: 0 = an h-line (key t, runs along s), 1 = a v-line (key s, runs along t).
 const EDGE_LINE = [0, 1, 0, 1] as const;
+// The corners (s0, t0), (s1, t0), (s1, t1), (s0, t1) that each edge runs from and to, along s or t.
+const EDGE_FROM = [0, 1, 3, 0] as const;
+const EDGE_TO = [1, 2, 2, 3] as const;
 
 const point = new Float64Array(3);
 const normal = new Float64Array(3);
@@ -168,6 +171,8 @@ class SubpatchDicer {
   private vp: Growable<Uint32Array>;
   private vertexCount = 0;
   private readonly gridIds: Uint32Array;
+  /** Each subpatch's four corner ids, (s0, t0), (s1, t0), (s1, t1), (s0, t1): no hash look-up twice. */
+  private readonly cornerIds: Uint32Array;
   /** Per subpatch edge: [from, to) of its point list in resolvedU/resolvedId, or −1 if not stitched. */
   private readonly stitched: Int32Array;
   private readonly resolvedU = growF64(1024);
@@ -215,6 +220,7 @@ class SubpatchDicer {
     this.vt = growF64(recorded);
     this.vp = growU32(2 * recorded);
     this.gridIds = new Uint32Array(this.G * this.S);
+    this.cornerIds = new Uint32Array(4 * this.S);
     this.stitched = new Int32Array(this.S * 8).fill(-1);
     this.sa = new Float64Array(K + 1);
     this.tb = new Float64Array(K + 1);
@@ -267,10 +273,11 @@ class SubpatchDicer {
       s1 = L[o + 2]!,
       t0 = L[o + 3]!,
       t1 = L[o + 4]!;
-    this.corner(p, s0, t0);
-    this.corner(p, s1, t0);
-    this.corner(p, s1, t1);
-    this.corner(p, s0, t1);
+    const ids = this.cornerIds;
+    ids[k * 4] = this.corner(p, s0, t0);
+    ids[k * 4 + 1] = this.corner(p, s1, t0);
+    ids[k * 4 + 2] = this.corner(p, s1, t1);
+    ids[k * 4 + 3] = this.corner(p, s0, t1);
   }
 
   /** 1b. Every corner on a shared patch border is also entered on the neighbour's border. */
@@ -368,9 +375,9 @@ class SubpatchDicer {
       }
       if (intervals.length === 2) {
         const first = this.segment(p, line, key, lo, hi);
-        edgeIds[0] = this.cornerId(p, line, key, lo);
+        edgeIds[0] = this.cornerIds[k * 4 + EDGE_FROM[e]!]!;
         for (let i = 1; i < K; i++) edgeIds[i] = first + i - 1;
-        edgeIds[K] = this.cornerId(p, line, key, hi);
+        edgeIds[K] = this.cornerIds[k * 4 + EDGE_TO[e]!]!;
       } else {
         // Finer neighbours: every point on the edge, in order; own dice points picked out of them.
         const from = resolvedU.length;
@@ -381,7 +388,8 @@ class SubpatchDicer {
           resolvedU.reserve(K);
           resolvedId.reserve(K);
           resolvedU.data[resolvedU.length++] = a;
-          resolvedId.data[resolvedId.length++] = this.cornerId(p, line, key, a);
+          resolvedId.data[resolvedId.length++] =
+            q === 0 ? this.cornerIds[k * 4 + EDGE_FROM[e]!]! : this.cornerId(p, line, key, a);
           for (let i = 1; i < K; i++) {
             resolvedU.data[resolvedU.length++] = diceParam(a, b, i, K);
             resolvedId.data[resolvedId.length++] = first + i - 1;
@@ -390,7 +398,7 @@ class SubpatchDicer {
         resolvedU.reserve(1);
         resolvedId.reserve(1);
         resolvedU.data[resolvedU.length++] = hi;
-        resolvedId.data[resolvedId.length++] = this.cornerId(p, line, key, hi);
+        resolvedId.data[resolvedId.length++] = this.cornerIds[k * 4 + EDGE_TO[e]!]!;
         this.stitched[k * 8 + e * 2] = from;
         this.stitched[k * 8 + e * 2 + 1] = resolvedU.length;
         let c = from;
@@ -456,9 +464,29 @@ class SubpatchDicer {
     };
     writeGridVertices(net, K, K, gridPositions, gridNormals, 0);
     const g = k * this.G;
+    // Inner vertices are this subpatch's own, numbered row by row (numberGrid): copied without checks.
+    let id = gridIds[g + K + 2]!;
+    for (let b = 1; b < K; b++) {
+      const t = tb[b]!;
+      for (let a = 1; a < K; a++, id++) {
+        const go = (b * (K + 1) + a) * 3,
+          vo = id * 3;
+        positions[vo] = gridPositions[go]!;
+        positions[vo + 1] = gridPositions[go + 1]!;
+        positions[vo + 2] = gridPositions[go + 2]!;
+        normals[vo] = gridNormals[go]!;
+        normals[vo + 1] = gridNormals[go + 1]!;
+        normals[vo + 2] = gridNormals[go + 2]!;
+        params[id * 2] = sa[a]!;
+        params[id * 2 + 1] = t;
+        patchIds[id] = p;
+      }
+    }
+    // The border: shared with neighbours, so written by whichever grid comes first.
     const onPatchBorder = s0 === 0 || s1 === 1 || t0 === 0 || t1 === 1;
     for (let b = 0; b <= K; b++) {
-      for (let a = 0; a <= K; a++) {
+      const step = b === 0 || b === K ? 1 : K;
+      for (let a = 0; a <= K; a += step) {
         const id = gridIds[g + b * (K + 1) + a]!;
         if (written[id]) continue;
         written[id] = 1;
@@ -470,8 +498,7 @@ class SubpatchDicer {
         normals[vo] = gridNormals[go]!;
         normals[vo + 1] = gridNormals[go + 1]!;
         normals[vo + 2] = gridNormals[go + 2]!;
-        if (onPatchBorder && (a === 0 || a === K || b === 0 || b === K))
-          writeBorderPosition(patch, sa[a]!, tb[b]!, positions, vo);
+        if (onPatchBorder) writeBorderPosition(patch, sa[a]!, tb[b]!, positions, vo);
         params[id * 2] = sa[a]!;
         params[id * 2 + 1] = tb[b]!;
         patchIds[id] = p;
@@ -579,10 +606,11 @@ class SubpatchDicer {
       this.triangleCount = n;
       return;
     }
-    this.triangulateStitched(k, p, stitchStyle);
+    this.triangulateStitched(k, p, stitchStyle, nearPole);
   }
 
-  private triangulateStitched(k: number, p: number, stitchStyle: StitchStyle): void {
+  /** Cells with the neighbours' points on their edges go by ring; away from a pole, plain cells are written in place. */
+  private triangulateStitched(k: number, p: number, stitchStyle: StitchStyle, nearPole: boolean): void {
     const { K, gridIds, stitched, at, sa, tb, ring, triangle } = this;
     const U = this.resolvedU.data,
       ID = this.resolvedId.data;
@@ -611,6 +639,18 @@ class SubpatchDicer {
           right = a === K - 1 ? extrasOn(1, b) : 0,
           top = b === K - 1 ? extrasOn(2, a) : 0,
           left = a === 0 ? extrasOn(3, b) : 0;
+        if (bottom + right + top + left === 0 && !nearPole) {
+          const n = this.triangleCount;
+          const indices = this.indices;
+          indices[n] = v00;
+          indices[n + 1] = v10;
+          indices[n + 2] = v11;
+          indices[n + 3] = v00;
+          indices[n + 4] = v11;
+          indices[n + 5] = v01;
+          this.triangleCount = n + 6;
+          continue;
+        }
         if (bottom + right + top + left === 0) {
           triangle(v00, v10, v11);
           triangle(v00, v11, v01);
