@@ -6,7 +6,9 @@
  * After three.js places the labels, a layout pass keeps them apart: each label, most important
  * first, takes the first spot near its anchor that is inside the view and clear of the labels
  * already placed and of the figure's other overlay text (captions, legends, verdicts). A label
- * moved off its anchor gets a thin leader line back to it; one with no free spot is dropped.
+ * moved far off its anchor gets a thin leader line back to it (one moved to a neighbouring spot
+ * still reads as its anchor's, and a stub of a line only adds clutter); one with no free spot is
+ * dropped.
  */
 import { CSS2DObject, CSS2DRenderer } from 'three/addons/renderers/CSS2DRenderer.js';
 import type { Camera, Object3D, Scene } from 'three';
@@ -37,6 +39,23 @@ export interface LabelPlacement {
 }
 
 const GAP = 2;
+
+/**
+ * The leader for a label moved by `offset` from `box`: from the anchor (the box's centre, where
+ * three.js put the label) to the nearest point of the moved box. Null when that gap is no more
+ * than one label height: the label then still sits beside its anchor and needs no line.
+ */
+export function leaderFor(
+  box: LabelBox,
+  offset: { dx: number; dy: number },
+): { fromX: number; fromY: number; toX: number; toY: number; length: number } | null {
+  const fromX = box.x + box.width / 2;
+  const fromY = box.y + box.height / 2;
+  const toX = Math.min(Math.max(fromX, box.x + offset.dx), box.x + offset.dx + box.width);
+  const toY = Math.min(Math.max(fromY, box.y + offset.dy), box.y + offset.dy + box.height);
+  const length = Math.hypot(toX - fromX, toY - fromY);
+  return length > box.height ? { fromX, fromY, toX, toY, length } : null;
+}
 
 function overlaps(a: LabelBox, b: LabelBox): boolean {
   return (
@@ -172,25 +191,20 @@ export function createLabelLayer(overlay: HTMLElement): LabelLayer {
       }
       if (offset.dx === 0 && offset.dy === 0) return;
       label.style.transform += ` translate(${offset.dx}px, ${offset.dy}px)`;
-      // A leader from where the label was (its anchor side) to where it is now.
-      const box = requests[i]!.box;
-      if (Math.hypot(offset.dx, offset.dy) < box.height * 0.9) return;
+      const line = leaderFor(requests[i]!.box, offset);
+      if (!line) return;
       const leader =
         leaders[leaderCount] ??
         element.appendChild(Object.assign(document.createElement('div'), { className: 'label-leader' }));
       leaders[leaderCount++] = leader;
-      const fromX = box.x + box.width / 2;
-      const fromY = box.y + box.height / 2;
-      const toX = Math.min(Math.max(fromX, box.x + offset.dx), box.x + offset.dx + box.width);
-      const toY = Math.min(Math.max(fromY, box.y + offset.dy), box.y + offset.dy + box.height);
-      const length = Math.hypot(toX - fromX, toY - fromY);
+      const { fromX, fromY, toX, toY, length } = line;
       Object.assign(leader.style, {
         left: `${fromX}px`,
         top: `${fromY}px`,
         width: `${length}px`,
         transform: `rotate(${Math.atan2(toY - fromY, toX - fromX)}rad)`,
       });
-      leader.hidden = length < 2;
+      leader.hidden = false;
     });
     for (let i = leaderCount; i < leaders.length; i++) leaders[i]!.hidden = true;
   }

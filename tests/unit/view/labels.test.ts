@@ -1,6 +1,6 @@
 import { describe, expect, it } from 'vitest';
 import fc from 'fast-check';
-import { placeLabels, type LabelBox, type LabelRequest } from '../../../src/view/labels.ts';
+import { leaderFor, placeLabels, type LabelBox, type LabelRequest } from '../../../src/view/labels.ts';
 
 const view: LabelBox = { x: 0, y: 0, width: 400, height: 300 };
 
@@ -75,5 +75,42 @@ describe('label layout pass', () => {
       ),
       { seed: 11, numRuns: 200 },
     );
+  });
+});
+
+describe('leader lines', () => {
+  const box: LabelBox = { x: 100, y: 100, width: 60, height: 18 };
+
+  it('draws none for a label moved to a neighbouring spot (a gap of at most one label height)', () => {
+    // One spot up or down (height + 2 px): the anchor is half a height plus 2 px from the label.
+    expect(leaderFor(box, { dx: 0, dy: -20 })).toBeNull();
+    expect(leaderFor(box, { dx: 0, dy: 20 })).toBeNull();
+    // Half a width sideways puts the anchor inside the moved box: no gap at all.
+    expect(leaderFor(box, { dx: 32, dy: 0 })).toBeNull();
+    // Exactly one label height of gap is still "beside".
+    expect(leaderFor(box, { dx: 0, dy: -27 })).toBeNull();
+  });
+
+  it('draws one from the anchor to the nearest point of a label moved farther than one label height', () => {
+    const line = leaderFor(box, { dx: 0, dy: -40 })!;
+    expect(line).not.toBeNull();
+    expect([line.fromX, line.fromY]).toEqual([130, 109]);
+    // The moved box spans y 60..78, so its nearest point to the anchor is (130, 78).
+    expect([line.toX, line.toY]).toEqual([130, 78]);
+    expect(line.length).toBeCloseTo(31);
+    const sideways = leaderFor(box, { dx: 130, dy: 0 })!;
+    expect(sideways.toX).toBe(230);
+    expect(sideways.length).toBeCloseTo(100);
+  });
+
+  it('never draws one for a label the layout pass left in place or moved one step', () => {
+    const requests = [
+      { box, priority: 1 },
+      { box, priority: 0 },
+    ];
+    const [kept, moved] = placeLabels(requests, view);
+    expect(kept!.offset).toEqual({ dx: 0, dy: 0 });
+    expect(leaderFor(box, kept!.offset!)).toBeNull();
+    expect(leaderFor(box, moved!.offset!)).toBeNull();
   });
 });
