@@ -108,15 +108,18 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     squareDot,
     ...squareBorders,
   );
+  // Anchored on the square's edge or corner and pushed off it by the label's own size (center),
+  // so at any scale, a phone's small square included, no label lies on an edge of the square.
   const axisLabels = [
-    ['s →', 0.5, -0.08],
-    ['t ↑', -0.09, 0.5],
-    ['(0, 0)', -0.04, -0.06],
-    ['(1, 1)', 0.94, 1.07],
+    ['s →', 0.5, 0, 0.5, -0.15],
+    ['t ↑', 0, 0.5, 1.2, 0.5],
+    ['(0, 0)', 0, 0, 0.9, -0.15],
+    ['(1, 1)', 1, 1, 0.6, 1.15],
   ] as const;
-  for (const [text, x, y] of axisLabels) {
+  for (const [text, x, y, centerX, centerY] of axisLabels) {
     const label = createLabel(text);
     label.position.set(x, y, 0);
+    label.center.set(centerX, centerY);
     squareScene.add(label);
   }
 
@@ -417,7 +420,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   function fitCameras(width: number, height: number): void {
     views = splitSideBySide(width, height, 0.42, 8);
     const [square, surface] = views;
-    frameSquare(squareCamera, square, 0.47, 0.5, 1.3);
+    frameSquare(squareCamera, square, 0.47, 0.5, 1.36);
     surfaceCamera.aspect = surface.width / surface.height;
     surfaceCamera.updateProjectionMatrix();
     fitSurfaceCamera();
