@@ -20,6 +20,9 @@ import {
 } from '../check-types.ts';
 import { CURVE_FIGURE_CATALOG } from './curve-catalog.ts';
 
+/** The distance lesson 5's first step shows (curve-pixels distance=14): the question's reference. */
+const FIRST_STEP_DISTANCE = 14;
+
 /** A curve figure's curve: its preset (curve-rules), else its control points. */
 function figureCurve(params: { readonly preset?: string; readonly points: readonly number[] }): BezierCurve {
   const preset = params.preset === undefined ? undefined : LESSON_CUBICS[params.preset];
@@ -214,7 +217,7 @@ export const CURVE_CHECKS: Readonly<Record<string, FigureComputations>> = {
         const segments = pixelSegments(distance, pixels);
         return {
           answer: segments,
-          because: `At distance ${f(distance)} with a tolerance of ${f(pixels)} px the curve needs ${segments} segments; at distance 12 it needs ${pixelSegments(12, pixels)}.`,
+          because: `At distance ${f(distance)} with a tolerance of ${f(pixels)} px the curve needs ${segments} segments; at distance ${FIRST_STEP_DISTANCE}, as the lesson opens, it needs ${pixelSegments(FIRST_STEP_DISTANCE, pixels)}.`,
           reveal: { distance },
         };
       },
