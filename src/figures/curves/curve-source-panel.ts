@@ -35,7 +35,6 @@ export const PSEUDOCODE: readonly { text: string; kinds: readonly EventKind[] }[
   { text: '    tessellate(tm, t1, c, p1)', kinds: ['split'] },
   { text: '  else:', kinds: [] },
   { text: '    draw the segment p0 → p1', kinds: ['emit'] },
-  { text: '', kinds: [] },
   { text: 'tessellate(0, 1, C(0), C(1))', kinds: [] },
 ];
 
