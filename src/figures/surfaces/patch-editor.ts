@@ -88,6 +88,14 @@ export function createControlNet(options: { labels?: boolean } = {}): ControlNet
   const names = options.labels
     ? dots.map((_, k) => {
         const label = createLabel(controlPointName(k), 'label control-point-label');
+        // Unicode subscript digits are drawn at about half the letter's size, too small from the
+        // back of a room: the indices get their own, larger span (the text stays "p₁₁").
+        const name = controlPointName(k);
+        const indices = Object.assign(document.createElement('span'), {
+          className: 'control-point-indices',
+          textContent: name.slice(1),
+        });
+        label.element.replaceChildren(name[0]!, indices);
         label.center.set(-0.15, 1.15); // above and right of the dot, off the net's lines at the dot
         group.add(label);
         return label;
