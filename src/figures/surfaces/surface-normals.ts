@@ -52,6 +52,18 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const labelT = createLabel('∂x/∂t');
   const labelN = createLabel('n');
   stage.scene.add(surface, context, dot, arrowS.group, arrowT.group, arrowN.group, labelS, labelT, labelN);
+  // Each label sits at its arrow's tip and is pushed past it along the arrow as seen on screen,
+  // so a short arrow (a tangent shrinking towards the pole) is never hidden under its own label.
+  const tipOnScreen = new Vector3();
+  function besideTip(label: typeof labelS, base: Vector3): void {
+    tipOnScreen.copy(label.position).project(stage.camera);
+    // In pixels (normalised device units differ across and up by the view's aspect); y runs down.
+    const dx = (tipOnScreen.x - base.x) * view.width;
+    const dy = (base.y - tipOnScreen.y) * view.height;
+    const length = Math.hypot(dx, dy);
+    const [ux, uy] = length > 1e-9 ? [dx / length, dy / length] : [0, -1];
+    label.center.set(0.5 - 0.62 * ux, 0.5 - 0.62 * uy);
+  }
 
   let patch: BezierPatch = currentPatch();
   function currentPatch(): BezierPatch {
@@ -213,7 +225,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     dot.scale.setScalar(0.025 * extent);
     const at = (label: typeof labelS, v: ArrayLike<number>, k: number): void => {
       label.visible = Math.hypot(v[0]!, v[1]!, v[2]!) * k > 1e-9;
-      label.position.set(p[0]! + v[0]! * k * 1.15, p[1]! + v[1]! * k * 1.15, p[2]! + v[2]! * k * 1.15);
+      label.position.set(p[0]! + v[0]! * k, p[1]! + v[1]! * k, p[2]! + v[2]! * k);
     };
     at(labelS, ds, scale);
     at(labelT, dt, scale);
@@ -279,8 +291,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
     resize,
     render() {
-      stage.render(view, ctx.size().height);
       scratch.copy(dot.position).project(stage.camera);
+      for (const label of [labelS, labelT, labelN]) besideTip(label, scratch);
+      stage.render(view, ctx.size().height);
       handle.style.left = `${((scratch.x + 1) / 2) * view.width}px`;
       handle.style.top = `${((1 - scratch.y) / 2) * view.height}px`;
     },
