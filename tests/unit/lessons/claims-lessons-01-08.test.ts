@@ -398,6 +398,9 @@ describe('lesson 8, normals', () => {
     const pole = at('How the pole is handled');
     expect(near.lenS).toBeGreaterThan(0);
     expect(near.lenS).toBeLessThan(near.lenT);
+    // "about 0.17 for ∂x/∂s against about 1.95 for ∂x/∂t"
+    expect(near.lenS).toBeCloseTo(0.17, 2);
+    expect(near.lenT).toBeCloseTo(1.95, 2);
     expect(pole.lenS).toBeLessThan(1e-9);
     expect(Math.hypot(...pole.normal)).toBeCloseTo(1, 12);
     expect(pole.normal[2]).toBeCloseTo(1, 6);
