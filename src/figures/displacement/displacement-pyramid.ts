@@ -199,15 +199,25 @@ export function createPyramidView(renderer: WebGLRenderer, overlay: HTMLElement)
       setThickSegments(texels, pairs);
     },
     resize(rect) {
-      // Fit [−0.05, 1.05] × [bottom of the tiles, 1.12] into the view, keeping squares square.
+      // Fit [−0.05, 1.05] × [the key under the tiles, 1.12] into the view, keeping squares square.
+      // The tile numbers and the key are text of a fixed size in pixels: their room below the tiles
+      // is reserved in pixels too, or in a short view the key lands on the numbers and the tiles.
       const [, bottom] = tileOf(TILE_LEVELS);
+      const textPx = Math.max(14, key.element.getBoundingClientRect().height || 20);
       const x0 = -0.05,
         x1 = 1.05,
-        y0 = bottom - 0.16,
         y1 = 1.12;
       const aspect = rect.width / Math.max(1, rect.height);
-      const w = Math.max(x1 - x0, (y1 - y0) * aspect);
+      const height = Math.max(1, rect.height);
+      // Below the tiles: their numbers (about 0.045 + one line), then the key, then half a line.
+      const textBelow = (3 * textPx) / height; // as a fraction of the view's height
+      const fixedBelow = 0.03;
+      const tall = (y1 - bottom + fixedBelow) / Math.max(0.2, 1 - textBelow);
+      const w = Math.max(x1 - x0, tall * aspect);
       const h = w / aspect;
+      const worldPerPx = h / height;
+      const y0 = bottom - fixedBelow - 3 * textPx * worldPerPx;
+      key.position.y = bottom - 0.045 - 1.9 * textPx * worldPerPx;
       camera.left = (x0 + x1) / 2 - w / 2;
       camera.right = (x0 + x1) / 2 + w / 2;
       camera.top = (y0 + y1) / 2 + h / 2;
