@@ -355,7 +355,7 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
 
     // A figure without a mesh (the tilings) does not offer one.
     await page.goto(`${baseUrl}#/${lessons[0]!.slug}/1`);
-    await waitForFigure(page);
+    await untilStep(page, 0, 0); // the tiling figure mounted, not the surface one still settled
     await page.locator('.export-menu summary').click();
     await expect(page.getByRole('button', { name: 'Export mesh (OBJ)' }).isVisible()).resolves.toBe(false);
     expect(errors).toEqual([]);
