@@ -149,7 +149,8 @@ export interface ExportSource {
 export function installExportMenu(toolbar: HTMLElement, source: ExportSource, printHandout: () => void): void {
   const menu = element('details', 'export-menu');
   const items = element('div', 'export-items');
-  menu.append(element('summary', '', 'Export'), items);
+  const summary = element('summary', '', 'Export');
+  menu.append(summary, items);
   toolbar.append(menu);
 
   function item(label: string, run: () => Promise<void> | void): HTMLButtonElement {
@@ -190,11 +191,16 @@ export function installExportMenu(toolbar: HTMLElement, source: ExportSource, pr
   });
   item('Print handout', printHandout);
 
-  menu.addEventListener('toggle', () => {
-    if (!menu.open) return;
-    // Only figures that show a mesh offer it; checked on opening because a worker may just have delivered one.
+  // Only figures that show a mesh offer it; checked on opening because a worker may just have
+  // delivered one. The click comes before the menu opens ('toggle' fires a task later, after the
+  // first paint of the open menu, which would show the last step's items for a moment).
+  const offerMeshIfShown = (): void => {
     const hasMesh = source.mesh() !== null;
     obj.hidden = !hasMesh;
     gltf.hidden = !hasMesh;
+  };
+  summary.addEventListener('click', offerMeshIfShown);
+  menu.addEventListener('toggle', () => {
+    if (menu.open) offerMeshIfShown();
   });
 }

@@ -357,6 +357,7 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await page.goto(`${baseUrl}#/${lessons[0]!.slug}/1`);
     await untilStep(page, 0, 0); // the tiling figure mounted, not the surface one still settled
     await page.locator('.export-menu summary').click();
+    await expect(page.getByRole('button', { name: 'Print handout' }).isVisible()).resolves.toBe(true);
     await expect(page.getByRole('button', { name: 'Export mesh (OBJ)' }).isVisible()).resolves.toBe(false);
     expect(errors).toEqual([]);
     await page.context().close();
