@@ -358,7 +358,9 @@ describe.skipIf(!chromiumPath)('classroom mode in Chromium', () => {
     await untilStep(page, 0, 0); // the tiling figure mounted, not the surface one still settled
     await page.locator('.export-menu summary').click();
     await expect(page.getByRole('button', { name: 'Print handout' }).isVisible()).resolves.toBe(true);
-    await expect(page.getByRole('button', { name: 'Export mesh (OBJ)' }).isVisible()).resolves.toBe(false);
+    await expect
+      .poll(() => page.getByRole('button', { name: 'Export mesh (OBJ)' }).isVisible(), { timeout: 5000 })
+      .toBe(false);
     expect(errors).toEqual([]);
     await page.context().close();
   }, 180_000);
