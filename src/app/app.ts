@@ -282,6 +282,15 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     return formatRoute(lessons[current.lessonIndex]!.slug, current.stepIndex, query);
   }
 
+  /** The link's figure parameters: all but the practice seed and the camera, which the shell reads itself. */
+  function figureQueryOf(route: Route): [string, string][] {
+    return route.query.filter(([key]) => key !== 'seed' && key !== 'cam');
+  }
+  function cameraOfRoute(route: Route): ReturnType<typeof parseCamera> | null {
+    const text = route.query.find(([key]) => key === 'cam')?.[1];
+    return text === undefined ? null : parseCamera(text);
+  }
+
   /** Set while the other window's parameters are applied, so the figure's own echo is not sent back. */
   let applyingRemoteParams = false;
   function applyLink(link: string): void {
@@ -298,13 +307,12 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
       location.hash = link;
       return;
     }
-    const figureQuery = route.query.filter(([key]) => key !== 'seed' && key !== 'cam');
+    const figureQuery = figureQueryOf(route);
     const parsed = parseParams(FIGURE_CATALOG[step.figure]?.params ?? {}, figureQuery, step.params);
     if (parsed.problems.length > 0 || link === currentLink()) return;
     currentParams = parsed.values;
     reportIsStale();
-    const camText = route.query.find(([key]) => key === 'cam')?.[1];
-    const camera = camText === undefined ? null : parseCamera(camText);
+    const camera = cameraOfRoute(route);
     if (camera && 'values' in camera) cameraInLink = camera.values;
     if (mounted) {
       applyingRemoteParams = true;
@@ -480,10 +488,9 @@ export function startApp(lessons: readonly LessonSummary[], loaders: LessonLoade
     const seedText = route.query.find(([key]) => key === 'seed')?.[1];
     const seed = seedText !== undefined && /^\d{1,9}$/.test(seedText) ? Number(seedText) : null;
     practiceSeed = null;
-    const camText = route.query.find(([key]) => key === 'cam')?.[1];
-    const camera = camText === undefined ? null : parseCamera(camText);
+    const camera = cameraOfRoute(route);
     cameraInLink = camera && 'values' in camera ? camera.values : null;
-    const figureQuery = route.query.filter(([key]) => key !== 'seed' && key !== 'cam');
+    const figureQuery = figureQueryOf(route);
     const parsed = parseParams(schema, figureQuery, step.params);
     currentParams = parsed.values;
     reportIsStale();
