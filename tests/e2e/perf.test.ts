@@ -157,14 +157,22 @@ describe.skipIf(!chromiumPath)('time to a first answer (software renderer)', { t
     const page = await newPage();
     const scripts = new Map<string, number>();
     const order: string[] = [];
-    page.on('response', async (response) => {
+    const bodies: Promise<void>[] = [];
+    page.on('response', (response) => {
       const url = response.url();
       if (!url.endsWith('.js')) return;
       order.push(url);
-      scripts.set(url, gzipSync(await response.body()).length);
+      // A chunk still loading when the page closes has no body to read; it is past the first figure anyway.
+      bodies.push(
+        response.body().then(
+          (body) => void scripts.set(url, gzipSync(body).length),
+          () => undefined,
+        ),
+      );
     });
     await page.goto(`${baseUrl}#/surface-workbench/1`);
     await waitForFigure(page);
+    await Promise.all(bodies);
     const name = (url: string): string => url.split('/').pop()!;
     // The shell: the entry chunk and what it imports statically, before the stage and figure chunks.
     const shell = order.filter((url) => /\/index-[^/]+\.js$/.test(url) || /\/lesson-\d+-[^/]+\.js$/.test(url));
