@@ -3,6 +3,7 @@
  * invisible on a projector; LineSegments2 draws each segment as a screen-space quad instead.
  * LineSegments2 reads the viewport each frame, so widths stay right in split views.
  */
+import { BufferAttribute, BufferGeometry, Group, LineBasicMaterial, LineSegments } from 'three';
 import { LineSegments2 } from 'three/addons/lines/LineSegments2.js';
 import { LineSegmentsGeometry } from 'three/addons/lines/LineSegmentsGeometry.js';
 import { LineMaterial } from 'three/addons/lines/LineMaterial.js';
@@ -62,4 +63,43 @@ export function polylineToPairs(points: ArrayLike<number>, dimension: 2 | 3 = 3)
     }
   }
   return pairs;
+}
+
+/**
+ * Beyond this many segments a mesh's wireframe is drawn as 1 px GL lines. Thousands of thick
+ * quads cost the software renderer (a lab PC without a GPU driver, the browser tests) seconds
+ * a frame, and that dense a wire reads as a texture at any width.
+ */
+export const THICK_WIRE_MAX_SEGMENTS = 3000;
+
+/** A mesh's wireframe: thick while it is sparse enough to read, plain GL lines once it is dense. */
+export class MeshWire extends Group {
+  readonly thick: LineSegments2;
+  readonly thin: LineSegments<BufferGeometry, LineBasicMaterial>;
+
+  constructor(style: LineStyle) {
+    super();
+    this.thick = createThickSegments([], style);
+    const opacity = style.opacity ?? 1;
+    this.thin = new LineSegments(
+      new BufferGeometry(),
+      new LineBasicMaterial({ color: style.color, transparent: opacity < 1, opacity }),
+    );
+    this.thin.visible = false;
+    this.add(this.thick, this.thin);
+  }
+
+  /** Segment pairs (x0,y0,z0, x1,y1,z1, ...); the old buffers are disposed. */
+  setSegments(pairs: ArrayLike<number>): void {
+    const dense = pairs.length / 6 > THICK_WIRE_MAX_SEGMENTS;
+    setThickSegments(this.thick, dense ? [] : pairs);
+    this.thin.geometry.dispose();
+    this.thin.geometry = new BufferGeometry();
+    if (dense)
+      this.thin.geometry.setAttribute(
+        'position',
+        new BufferAttribute(pairs instanceof Float32Array ? pairs : Float32Array.from(pairs), 3),
+      );
+    this.thin.visible = dense;
+  }
 }

@@ -30,7 +30,7 @@ import {
   type SurfaceFunction,
 } from '../../tess/patches/parametric-surfaces.ts';
 import { triangleCount, type Mesh as CoreMesh } from '../../tess/core/mesh.ts';
-import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
+import { createThickSegments, MeshWire, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs, meshToGeometry } from '../../view/mesh-geometry.ts';
 import { containsPoint, frameSquare, renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
 import { fitCameraToBox, objectBounds } from '../../view/framing.ts';
@@ -142,7 +142,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const surfaceMesh = new Mesh(undefined, surfaceMaterial);
   const surfaceIsoS = createThickSegments([], { color: ROLE.isoS, width: 2 });
   const surfaceIsoT = createThickSegments([], { color: ROLE.isoT, width: 2, dashed: true });
-  const surfaceWire = createThickSegments([], { color: ROLE.wire, width: 1.2 });
+  const surfaceWire = new MeshWire({ color: ROLE.wire, width: 1.2 });
   const surfacePointS = createThickSegments([], { color: ROLE.isoS, width: 4 });
   const surfacePointT = createThickSegments([], { color: ROLE.isoT, width: 4, dashed: true });
   const surfaceBorders = BORDERS.map(({ colour }) => createThickSegments([], { color: colour, width: 6 }));
@@ -330,7 +330,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setThickSegments(squareIsoT, showLines ? isoPairs(null, 't', grid) : []);
     setThickSegments(surfaceIsoS, showLines ? isoPairs(fn, 's', grid) : []);
     setThickSegments(surfaceIsoT, showLines ? isoPairs(fn, 't', grid) : []);
-    setThickSegments(surfaceWire, showTriangles ? meshEdgePairs(mesh) : []);
+    surfaceWire.setSegments(showTriangles ? meshEdgePairs(mesh) : []);
     const diagonals: number[] = [];
     if (showTriangles) {
       // Each cell is cut along the same diagonal the mesh uses (v00 -> v11).

@@ -33,7 +33,7 @@ import type { Mesh as CoreMesh } from '../../tess/core/mesh.ts';
 import { findCracks, type EdgeUse } from '../../tess/patches/mesh-topology.ts';
 import { createPatchStage, createSurfaceMesh, setSurfaceGeometry } from './patch-stage.ts';
 import { addCheckbox, addRange, addStat } from '../shared/controls.ts';
-import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
+import { createThickSegments, MeshWire, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs } from '../../view/mesh-geometry.ts';
 import { createLabel, setLabelText } from '../../view/labels.ts';
 import { renderView, splitSideBySide, viewsStack, type ViewRect } from '../../view/viewports.ts';
@@ -142,7 +142,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh();
-  const wire = createThickSegments([], { color: ROLE.wire, width: 1 });
+  const wire = new MeshWire({ color: ROLE.wire, width: 1 });
   const crackLines = createThickSegments([], { color: PALETTE.vermillion, width: 3, dashed: true });
   // The holes themselves, filled, so that a gap thinner than a pixel still shows.
   const holes = new Mesh(new BufferGeometry(), new MeshBasicMaterial({ color: PALETTE.vermillion, side: DoubleSide }));
@@ -219,7 +219,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       patchCount: model.patches.length,
       name: `${state.model}-adaptive-${state.stitch ? 'stitched' : 'unstitched'}`,
     };
-    setThickSegments(wire, meshEdgePairs(mesh));
+    wire.setSegments(meshEdgePairs(mesh));
     setThickSegments(crackLines, edgePairs(mesh, cracks));
     const holeGaps = gapsOf(mesh, cracks);
     holes.geometry.dispose();

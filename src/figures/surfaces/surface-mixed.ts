@@ -15,7 +15,7 @@ import { evaluatePatch } from '../../tess/patches/bezier-patch.ts';
 import { getModel } from '../../tess/patches/models/index.ts';
 import { createPatchStage, createSurfaceMesh, DEFAULT_VIEW_FROM, setSurfaceGeometry } from './patch-stage.ts';
 import { addChoice, addRange, addStat } from '../shared/controls.ts';
-import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
+import { createThickSegments, MeshWire, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs } from '../../view/mesh-geometry.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 
@@ -41,7 +41,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   let state = valuesOf(SCHEMA, initial);
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh({ color: 0xdfe8f1 });
-  const grid = createThickSegments([], { color: ROLE.wire, width: 0.8, opacity: 0.6 });
+  const grid = new MeshWire({ color: ROLE.wire, width: 0.8, opacity: 0.6 });
   const borders = BORDER_COLOURS.map((color) => createThickSegments([], { color, width: 2.5 }));
   stage.scene.add(surface, grid, ...borders);
 
@@ -153,7 +153,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       patchCount: model.patches.length,
       name: `${state.model}-mixed-${state.pixels}px-k${state.dice}`,
     };
-    setThickSegments(grid, result.mesh.indices.length / 3 <= MAX_GRID_TRIANGLES ? meshEdgePairs(result.mesh) : []);
+    grid.setSegments(result.mesh.indices.length / 3 <= MAX_GRID_TRIANGLES ? meshEdgePairs(result.mesh) : []);
     borders.forEach((line, k) => setThickSegments(line, bordersBySlot[k]!));
     const triangles = result.mesh.indices.length / 3;
     root.dataset.subpatches = String(result.report.subpatches);

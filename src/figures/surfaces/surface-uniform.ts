@@ -27,7 +27,7 @@ import type { BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { createPatchStage } from './patch-stage.ts';
 import { patchFromParams, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts';
 import { addCheckbox, addRange, addSelect, addStat, choiceOf } from '../shared/controls.ts';
-import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
+import { createThickSegments, MeshWire, setThickSegments } from '../../view/thick-lines.ts';
 import { meshEdgePairs } from '../../view/mesh-geometry.ts';
 import { createLabel, createLabelLayer } from '../../view/labels.ts';
 import { frameSquare, renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
@@ -116,7 +116,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       polygonOffsetUnits: 1,
     }),
   );
-  const wire = createThickSegments([], { color: ROLE.wire, width: 1.2 });
+  const wire = new MeshWire({ color: ROLE.wire, width: 1.2 });
   const coarseOutline = createThickSegments([], { color: PALETTE.black, width: 3.5 });
   stage.scene.add(surface, wire, coarseOutline);
 
@@ -201,7 +201,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     surface.geometry = colouredTriangles(mesh, colours, false);
     squareCells.geometry.dispose();
     squareCells.geometry = colouredTriangles(mesh, colours, true);
-    setThickSegments(wire, meshEdgePairs(mesh));
+    wire.setSegments(meshEdgePairs(mesh));
     setThickSegments(coarseOutline, state.colour ? triangleOutlines(mesh, coarse, false) : []);
     setThickSegments(
       squareWire,
