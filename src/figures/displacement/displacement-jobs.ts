@@ -15,6 +15,7 @@ import { TessInputError } from '../../tess/core/errors.ts';
 import type { HeightField } from '../../tess/displacement/height-map.ts';
 import { heightFieldFromMap } from '../../tess/displacement/minmax-mipmap.ts';
 import { type Mesh, meshTransferables } from '../../tess/core/mesh.ts';
+import { decimate } from '../../view/display-decimation.ts';
 import type { LeafList } from '../../tess/surfaces/leaf-mesher.ts';
 import { PROCEDURAL_MAP_SIZE, proceduralHeightField } from '../../tess/displacement/procedural-fields.ts';
 import {
@@ -99,6 +100,7 @@ export function runDisplacementJob(request: DisplacementJobRequest, post: PostDi
     const carried = carriedOverNormals(mesh, patch);
     const leafRects = leafRectsOf(result.leaves);
     const trace = packTrace(events);
+    const drawnCorners = decimate(mesh, request.drawLimit)?.corners ?? null;
     post(
       {
         kind: 'result',
@@ -106,6 +108,7 @@ export function runDisplacementJob(request: DisplacementJobRequest, post: PostDi
         final: true,
         mesh,
         carriedOverNormals: carried,
+        drawnCorners,
         error: measured.maxError,
         worstS: measured.worstS,
         worstT: measured.worstT,
@@ -115,7 +118,13 @@ export function runDisplacementJob(request: DisplacementJobRequest, post: PostDi
         tessellateMs,
         measureMs,
       },
-      [...meshTransferables(mesh), carried.buffer, leafRects.buffer, trace.buffer],
+      [
+        ...meshTransferables(mesh),
+        carried.buffer,
+        leafRects.buffer,
+        trace.buffer,
+        ...(drawnCorners ? [drawnCorners.buffer as ArrayBuffer] : []),
+      ],
     );
   } catch (error) {
     post({ kind: 'failed', id, final: true, message: messageOf(error) });

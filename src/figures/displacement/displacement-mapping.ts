@@ -41,6 +41,8 @@ import {
 } from '../../tess/displacement/procedural-maps.ts';
 import { patchFromParams } from '../surfaces/patch-editor.ts';
 import { createTracePlayer } from '../shared/trace-player.ts';
+import { drawLimitFor } from '../../view/draw-limit.ts';
+import { previewNote } from '../../view/display-decimation.ts';
 import { addCheckbox, addChoice, addRange, addSelect, addStat, choiceOf } from '../shared/controls.ts';
 import { createDisplacementPanes } from './displacement-panes.ts';
 import { HeightImageError, heightMapFromImageFile } from './displacement-image.ts';
@@ -148,6 +150,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   ctx.controls.append(caption);
   const setTriangles = addStat(ctx.controls, 'Triangles', 'triangles');
   const setError = addStat(ctx.controls, 'Largest distance to the displaced surface', 'error');
+  const preview = document.createElement('p');
+  preview.className = 'surface-caption';
+  preview.dataset.stat = 'decimation';
+  preview.hidden = true;
+  ctx.controls.append(preview);
+  const drawLimit = drawLimitFor(ctx.renderer);
   // Not addChoice: once an image is loaded the menu also offers it, under CUSTOM_MAP.
   const mapSelect = addSelect(
     ctx.controls,
@@ -362,6 +370,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         rule: job.rule,
         tolerance: job.tolerance,
         trace: job.trace,
+        drawLimit,
       },
       (response) => onResponse(response, job, map),
     );
@@ -431,7 +440,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   function show(next: Run): void {
     run = next;
-    panes.setMesh(next.result.mesh, next.result.carriedOverNormals);
+    panes.setMesh(next.result.mesh, next.result.carriedOverNormals, next.result.drawnCorners);
     pyramid.setMipmap(next.map.field.mipmap);
     if (reframePending) frameView(next.job);
     reframePending = false;
@@ -497,6 +506,9 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const job = r.job;
     const { error } = r.result;
     setTriangles(r.triangles.toLocaleString('en'));
+    const drawnCorners = r.result.drawnCorners;
+    preview.hidden = !drawnCorners;
+    preview.textContent = drawnCorners ? previewNote(drawnCorners.length / 3, r.triangles) : '';
     setError(`${error.toFixed(4)} (tolerance ${job.tolerance})`);
     ctx.report?.({ triangles: r.triangles, error, tolerance: job.tolerance });
     ctx.controls.dataset.triangles = String(r.triangles);

@@ -31,8 +31,11 @@ export interface DisplacementPanes {
   readonly stage: PatchStage;
   /** The displaced mesh in the 3D view (what that view frames). */
   readonly surface: Mesh;
-  /** A new result: the displaced mesh on the right, the same positions with the carried-over normals on the left. */
-  setMesh(mesh: CoreMesh, carriedOverNormals: Float32Array): void;
+  /**
+   * A new result: the displaced mesh on the right, the same positions with the carried-over normals
+   * on the left; only the stand-in's triangles when `drawnCorners` is given.
+   */
+  setMesh(mesh: CoreMesh, carriedOverNormals: Float32Array, drawnCorners: Uint32Array | null): void;
   setWireVisible(visible: boolean): void;
   /** The largest miss: a bar from the mesh up to the surface at (s, t), or none (null). */
   setMiss(miss: { surface: DisplacedSurface; s: number; t: number; error: number } | null): void;
@@ -116,12 +119,13 @@ export function createDisplacementPanes(ctx: FigureContext, onCancel: () => void
     pyramid,
     stage,
     surface,
-    setMesh(mesh, carriedOverNormals) {
+    setMesh(mesh, carriedOverNormals, drawnCorners) {
+      const drawn = drawnCorners ? { ...mesh, indices: drawnCorners } : mesh;
       wire.geometry.dispose();
-      setSurfaceGeometry(surface, mesh); // disposes the old geometry
+      setSurfaceGeometry(surface, drawn); // disposes the old geometry
       wire.geometry = wireframeGeometryOf(surface.geometry);
       oldSurface.geometry.dispose();
-      oldSurface.geometry = meshToGeometry({ ...mesh, normals: carriedOverNormals });
+      oldSurface.geometry = meshToGeometry({ ...drawn, normals: carriedOverNormals });
     },
     setWireVisible(visible) {
       wire.visible = visible;

@@ -30,6 +30,8 @@ export interface DisplacementJobRequest {
   tolerance: number;
   /** Record the splitter's trace (the trace view replays it). */
   trace: boolean;
+  /** Triangles the page's renderer may draw (view/draw-limit.ts); a bigger mesh gets a stand-in to draw. */
+  drawLimit: number;
 }
 
 export type DisplacementJobStage = 'tessellating' | 'measuring';
@@ -51,6 +53,8 @@ export interface DisplacementJobResult {
   mesh: Mesh;
   /** Per vertex, the base patch's normal at its (s, t): what lighting has without recomputing. */
   carriedOverNormals: Float32Array;
+  /** When the mesh has more triangles than drawLimit: the corners of the stand-in to draw (display-decimation.ts). */
+  drawnCorners: Uint32Array | null;
   /** Largest measured distance from the mesh to the displaced surface, and where (s, t, patch). */
   error: number;
   worstS: number;

@@ -32,7 +32,8 @@ import { createErrorChart, formatError, type CurrentPoint } from './error-chart.
 import { WorkbenchChannel } from './workbench-client.ts';
 import { displayArrays, type DisplayArrays } from './workbench-display.ts';
 import { createWorkbenchControls } from './workbench-controls.ts';
-import { createMeshView, drawLimitFor, type Look, type ShownMesh } from './workbench-view.ts';
+import { createMeshView, type Look, type ShownMesh } from './workbench-view.ts';
+import { drawLimitFor } from '../../view/draw-limit.ts';
 import { cameraSpecOf, placeCamera as placeCameraAt, standUpright, viewAnglesOf } from './workbench-framing.ts';
 import type {
   ErrorUnit,

@@ -3,6 +3,7 @@
  * depth, by measured error) written into a per-corner color array, and the legend that names
  * them. Pure typed-array code and plain data, no DOM, so the unit tests check it in Node.
  */
+import { previewNote } from '../../view/display-decimation.ts';
 import type { Mesh } from '../../tess/core/mesh.ts';
 import { CATEGORY_HEX, categoryColour, levelAmount, sequentialColour, sequentialCss } from '../../view/colour-ramps.ts';
 import { cssColor } from '../../view/palette.ts';
@@ -100,9 +101,7 @@ export interface Legend {
 /** What the figure says when it draws a coarser stand-in for a big mesh (workbench-display.ts). */
 export function decimationNote(shown: ColouredMesh): string | null {
   if (!shown.drawn) return null;
-  const total = shown.mesh.indices.length / 3;
-  const count = (n: number): string => n.toLocaleString('en-US');
-  return `Preview: ${count(shown.drawn.length)} of ${count(total)} triangles drawn; the numbers are of all of them.`;
+  return previewNote(shown.drawn.length, shown.mesh.indices.length / 3);
 }
 
 /** How many patch colours the legend shows before "…". */

@@ -14,7 +14,6 @@ import {
   Mesh as ThreeMesh,
   MeshLambertMaterial,
   type Object3D,
-  type WebGLRenderer,
 } from 'three';
 import { LineSegments2 } from 'three/addons/lines/LineSegments2.js';
 import { LineSegmentsGeometry } from 'three/addons/lines/LineSegmentsGeometry.js';
@@ -35,21 +34,6 @@ import type { WorkbenchMode } from './workbench-protocol.ts';
 /** Up to this many triangles the wireframe is drawn at full strength, beyond it fainter. */
 const WIRE_FULL_TRIANGLES = 3000;
 const WIRE_OPACITY = 0.55;
-
-/**
- * Triangles drawn at most. The software renderer (no GPU, as in the browser tests) blocks the page
- * for seconds uploading and drawing more; a GPU draws every mesh the worker makes (its caps are
- * 2^19 triangles for mixed, about 2^22 for uniform).
- */
-const SOFTWARE_DRAW_LIMIT = 12_000;
-const GPU_DRAW_LIMIT = 1 << 23;
-
-export function drawLimitFor(renderer: WebGLRenderer): number {
-  const gl = renderer.getContext();
-  const info = gl.getExtension('WEBGL_debug_renderer_info');
-  const name = String(info ? gl.getParameter(info.UNMASKED_RENDERER_WEBGL) : gl.getParameter(gl.RENDERER));
-  return /swiftshader|llvmpipe|softpipe|software/i.test(name) ? SOFTWARE_DRAW_LIMIT : GPU_DRAW_LIMIT;
-}
 
 /** A mesh as the 3D view draws it. */
 export interface ShownMesh extends ColouredMesh {

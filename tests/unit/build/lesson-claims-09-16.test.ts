@@ -517,6 +517,7 @@ function displacementStep(params: ParamValues, change: Partial<DisplacementJobRe
       rule: params.rule as DisplacementJobRequest['rule'],
       tolerance: Number(params.tolerance),
       trace: false,
+      drawLimit: Infinity,
       ...change,
     },
     (m) => responses.push(m),

@@ -33,6 +33,7 @@ const SPIKE_STEP: Omit<DisplacementJobRequest, 'id' | 'rule'> = {
   amplitude: 0.2,
   tolerance: 0.01,
   trace: false,
+  drawLimit: Infinity,
 };
 
 function run(request: DisplacementJobRequest): { responses: DisplacementJobResponse[]; transfers: Transferable[][] } {
@@ -81,6 +82,20 @@ describe("the displacement job on the lesson's spike", () => {
 });
 
 describe("the job's answers", () => {
+  it('a mesh over the draw limit comes with a stand-in to draw, of its own vertices; the numbers stay whole', () => {
+    const whole = resultOf(run({ ...SPIKE_STEP, id: 30, rule: 'mipmap' }).responses);
+    expect(whole.drawnCorners).toBeNull();
+    const limit = Math.floor(triangles(whole) / 3);
+    const limited = resultOf(run({ ...SPIKE_STEP, id: 31, rule: 'mipmap', drawLimit: limit }).responses);
+    const corners = limited.drawnCorners!;
+    expect(corners.length / 3).toBeGreaterThan(0);
+    expect(corners.length / 3).toBeLessThanOrEqual(limit);
+    const vertices = limited.mesh.positions.length / 3;
+    expect(corners.every((v) => v < vertices)).toBe(true);
+    expect(triangles(limited)).toBe(triangles(whole));
+    expect(limited.error).toBe(whole.error);
+  });
+
   it('progress first (tessellating, then measuring with a rising fraction), then one final result for the same id', () => {
     const { responses } = run({ ...SPIKE_STEP, id: 7, rule: 'mipmap' });
     expect(responses.every((r) => r.id === 7)).toBe(true);

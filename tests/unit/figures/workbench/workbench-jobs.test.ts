@@ -7,7 +7,8 @@ import { describe, expect, it } from 'vitest';
 import { DEPTH_NOT_FOUND, runWorkbenchJob } from '../../../../src/figures/workbench/workbench-jobs.ts';
 import { finiteMaximum } from '../../../../src/figures/workbench/workbench-finite.ts';
 import { triangleRanges } from '../../../../src/figures/workbench/workbench-measure-pool.ts';
-import { decimate, displayArrays } from '../../../../src/figures/workbench/workbench-display.ts';
+import { displayArrays } from '../../../../src/figures/workbench/workbench-display.ts';
+import { decimate } from '../../../../src/view/display-decimation.ts';
 import type { CameraSpec } from '../../../../src/tess/core/camera.ts';
 import type {
   ChartResponse,
