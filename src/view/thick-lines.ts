@@ -49,6 +49,35 @@ export function setThickSegments(line: LineSegments2, pairs: ArrayLike<number>):
   if ((line.material as LineMaterial).dashed) line.computeLineDistances();
 }
 
+/**
+ * A 3D polyline with at most about `maxSegments` segments, for drawing thick: a vertex is kept once
+ * it lies a (total length / maxSegments) step past the last kept one, and the ends always. Past the
+ * recursion's depth cap a curve can have 25,000 segments, most far below a pixel, and as many thick
+ * quads cost the software renderer seconds a frame. The original is returned when already short.
+ */
+export function polylineForDrawing(
+  points: ArrayLike<number>,
+  maxSegments = THICK_WIRE_MAX_SEGMENTS,
+): ArrayLike<number> {
+  const count = Math.floor(points.length / 3);
+  if (count - 1 <= maxSegments) return points;
+  const at = (i: number, c: number): number => points[i * 3 + c]!;
+  let length = 0;
+  for (let i = 1; i < count; i++)
+    length += Math.hypot(at(i, 0) - at(i - 1, 0), at(i, 1) - at(i - 1, 1), at(i, 2) - at(i - 1, 2));
+  const step = length / maxSegments;
+  const kept: number[] = [at(0, 0), at(0, 1), at(0, 2)];
+  let last = 0;
+  for (let i = 1; i < count - 1; i++) {
+    const far = Math.hypot(at(i, 0) - at(last, 0), at(i, 1) - at(last, 1), at(i, 2) - at(last, 2)) >= step;
+    if (!far) continue;
+    kept.push(at(i, 0), at(i, 1), at(i, 2));
+    last = i;
+  }
+  kept.push(at(count - 1, 0), at(count - 1, 1), at(count - 1, 2));
+  return kept;
+}
+
 /** A polyline (x0,y0,z0, x1,y1,z1, ...) as segment pairs. */
 export function polylineToPairs(points: ArrayLike<number>, dimension: 2 | 3 = 3): Float32Array {
   const count = Math.floor(points.length / dimension);

@@ -21,7 +21,7 @@ import { CURVE_FIGURE_CATALOG } from './curve-catalog.ts';
 import { evaluateCurve, type BezierCurve } from '../../tess/curves/bezier-curve.ts';
 import { frustumCorners } from '../../tess/core/camera.ts';
 import { measurePolylineError } from '../../tess/curves/curve-error.ts';
-import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
+import { createThickSegments, polylineForDrawing, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { createLabel, createLabelLayer } from '../../view/labels.ts';
 import { containsPoint, renderView, type ViewRect } from '../../view/viewports.ts';
 import { objectBounds } from '../../view/framing.ts';
@@ -200,7 +200,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     const { curve, result, near, far } = outcome;
     const samples = sampleCurve3D(curve);
     setThickSegments(curveLine, polylineToPairs(samples));
-    setThickSegments(polyline, polylineToPairs(result.points));
+    setThickSegments(polyline, polylineToPairs(polylineForDrawing(result.points)));
     vertices.geometry.dispose();
     vertices.geometry = pointsGeometry(result.points);
     // Above the ground plane y = 0 the overhead view sees everything projected, so draw it at y = 1.
@@ -210,7 +210,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       return out;
     };
     setThickSegments(overheadCurve, polylineToPairs(flat(samples)));
-    setThickSegments(overheadPolyline, polylineToPairs(flat(result.points)));
+    setThickSegments(overheadPolyline, polylineToPairs(polylineForDrawing(flat(result.points))));
     overheadVertices.geometry.dispose();
     overheadVertices.geometry = pointsGeometry(flat(result.points));
     setThickSegments(distanceLine, [0, 0, 0, 0, 0, -distance]);
