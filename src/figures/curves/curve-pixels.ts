@@ -305,7 +305,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     tick(dt) {
       // A new step moved the curve: slide it there, re-tessellating on the way.
       const shown = [distance];
-      const moving = glideToward(shown, target, dt, 110, 0.02);
+      const moving = glideToward(shown, target, dt, 80, 0.02);
       distance = shown[0]!;
       redraw();
       return moving;

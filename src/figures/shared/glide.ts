@@ -55,7 +55,8 @@ export function glideToward(
   current: number[],
   target: readonly number[],
   dtMs: number,
-  timeConstantMs = 110,
+  // 80 ms: a unit move arrives (within 1e-3) in about 0.55 s, so a step settles within a second.
+  timeConstantMs = 80,
   epsilon = 1e-3,
 ): boolean {
   const k = 1 - Math.exp(-dtMs / timeConstantMs);

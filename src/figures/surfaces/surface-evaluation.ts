@@ -127,7 +127,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   caption.dataset.stat = 'stage';
   caption.setAttribute('aria-live', 'polite');
   ctx.controls.append(caption);
-  const glide = createFrameGlide(2500, 3);
+  // Each construction frame shows for a moment, and a step still settles within a second of arriving.
+  const glide = createFrameGlide(900, 4);
   const player = createTracePlayer(ctx, {
     count: stages.length,
     index: state.frame,
