@@ -232,6 +232,21 @@ export function createLabel(text: string, className = 'label', priority = 0): CS
   return new CSS2DObject(div);
 }
 
+/**
+ * A label for an indexed name such as "p₁₁" or "Q₂": Unicode subscript digits are drawn at about
+ * half the letter's size, too small from the back of a room, so the indices get their own larger
+ * span (the text stays "p₁₁").
+ */
+export function createIndexedLabel(name: string, className = 'label'): CSS2DObject {
+  const label = createLabel(name, className);
+  const indices = Object.assign(document.createElement('span'), {
+    className: 'label-indices',
+    textContent: name.slice(1),
+  });
+  label.element.replaceChildren(name[0]!, indices);
+  return label;
+}
+
 export function setLabelText(label: Object3D, text: string): void {
   const element = (label as CSS2DObject).element;
   if (element.textContent !== text) element.textContent = text;

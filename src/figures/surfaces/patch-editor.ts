@@ -11,7 +11,7 @@ import type { PatchStage } from './patch-stage.ts';
 import { bicubicPatch, type BezierPatch } from '../../tess/patches/bezier-patch.ts';
 import { PRESET_MODEL_NAMES } from '../../tess/patches/models/index.ts';
 import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
-import { createLabel } from '../../view/labels.ts';
+import { createIndexedLabel } from '../../view/labels.ts';
 import { PALETTE, ROLE } from '../../view/palette.ts';
 import type { ViewRect } from '../../view/viewports.ts';
 
@@ -79,23 +79,25 @@ export function createControlNet(options: { labels?: boolean } = {}): ControlNet
   const dotGeometry = new SphereGeometry(1, 16, 10);
   const dotMaterial = new MeshBasicMaterial({ color: PALETTE.black });
   const selectedMaterial = new MeshBasicMaterial({ color: ROLE.highlight });
+  // A faint twin of each dot drawn through the surface: a point behind the patch still shows where
+  // it is (and its label has a dot), while a point in front looks the same as without it.
+  const ghostOf = (color: number): MeshBasicMaterial =>
+    new MeshBasicMaterial({ color, transparent: true, opacity: 0.35, depthTest: false, depthWrite: false });
+  const ghostMaterial = ghostOf(PALETTE.black);
+  const selectedGhostMaterial = ghostOf(ROLE.highlight);
   const dots: Mesh[] = [];
+  const ghosts: Mesh[] = [];
   for (let k = 0; k < 16; k++) {
     const dot = new Mesh(dotGeometry, dotMaterial);
+    const ghost = new Mesh(dotGeometry, ghostMaterial);
+    ghost.renderOrder = 2;
     dots.push(dot);
-    group.add(dot);
+    ghosts.push(ghost);
+    group.add(dot, ghost);
   }
   const names = options.labels
     ? dots.map((_, k) => {
-        const label = createLabel(controlPointName(k), 'label control-point-label');
-        // Unicode subscript digits are drawn at about half the letter's size, too small from the
-        // back of a room: the indices get their own, larger span (the text stays "p₁₁").
-        const name = controlPointName(k);
-        const indices = Object.assign(document.createElement('span'), {
-          className: 'control-point-indices',
-          textContent: name.slice(1),
-        });
-        label.element.replaceChildren(name[0]!, indices);
+        const label = createIndexedLabel(controlPointName(k), 'label control-point-label');
         label.center.set(-0.15, 1.15); // above and right of the dot, off the net's lines at the dot
         group.add(label);
         return label;
@@ -103,8 +105,9 @@ export function createControlNet(options: { labels?: boolean } = {}): ControlNet
     : [];
   // The selected dot's material is only sometimes in the scene: keep it reachable for dispose.
   const selectedHolder = new Mesh(dotGeometry, selectedMaterial);
-  selectedHolder.visible = false;
-  group.add(rows, columns, selectedHolder);
+  const selectedGhostHolder = new Mesh(dotGeometry, selectedGhostMaterial);
+  selectedHolder.visible = selectedGhostHolder.visible = false;
+  group.add(rows, columns, selectedHolder, selectedGhostHolder);
   return {
     group,
     update(patch, selected) {
@@ -127,6 +130,9 @@ export function createControlNet(options: { labels?: boolean } = {}): ControlNet
         dot.position.set(p[k * 3]!, p[k * 3 + 1]!, p[k * 3 + 2]!);
         dot.material = k === selected ? selectedMaterial : dotMaterial;
         dot.scale.setScalar(k === selected ? radius * 1.5 : radius);
+        ghosts[k]!.position.copy(dot.position);
+        ghosts[k]!.scale.copy(dot.scale);
+        ghosts[k]!.material = k === selected ? selectedGhostMaterial : ghostMaterial;
         names[k]?.position.copy(dot.position);
       });
     },

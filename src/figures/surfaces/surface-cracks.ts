@@ -42,8 +42,11 @@ import { PALETTE, ROLE } from '../../view/palette.ts';
 const SCHEMA = SURFACE_FIGURE_CATALOG['surface-cracks'].params;
 type CracksValues = ValuesOf<typeof SCHEMA>;
 const INSET_BACKDROP = 0x2b2b30;
-/** The magnified view's frame on the main view is at least this many pixels from centre to top. */
-const MIN_FRAME_PX = 10;
+/**
+ * The magnified view's frame on the main view is at least this many pixels from centre to top: big
+ * enough to find from the back of a room.
+ */
+const MIN_FRAME_PX = 20;
 
 /**
  * The widest T-junction gap: for each crack edge inside one patch, the vertices of other crack

@@ -22,7 +22,7 @@ import { createFrameGlide } from '../shared/glide.ts';
 import { addChoice, addRange, addStat } from '../shared/controls.ts';
 import { createThickSegments, polylineToPairs, setThickSegments } from '../../view/thick-lines.ts';
 import { createDot } from '../../view/surface-markers.ts';
-import { createLabel, setLabelText } from '../../view/labels.ts';
+import { createIndexedLabel, createLabel, setLabelText } from '../../view/labels.ts';
 import { colourName, PALETTE, ROLE } from '../../view/palette.ts';
 import type { Object3D } from 'three';
 
@@ -102,7 +102,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       gathered: createThickSegments([], { color: PALETTE.purple, width: 3, dashed: true }),
       onSurface: createThickSegments([], { color: PALETTE.purple, width: 4.5 }),
       dots: [0, 1, 2, 3].map(() => createDot(colour[dir], 1)),
-      dotLabels: [0, 1, 2, 3].map((k) => createLabel(`${dir === 's' ? 'Q' : 'R'}${SUBSCRIPTS[k]}`, 'label')),
+      dotLabels: [0, 1, 2, 3].map((k) => createIndexedLabel(`${dir === 's' ? 'Q' : 'R'}${SUBSCRIPTS[k]}`)),
       result: createDot(dir === 's' ? PALETTE.vermillion : PALETTE.green, 1),
       resultLabel: createLabel(dir === 's' ? 'x (rows first)' : 'x (columns first)'),
     };
