@@ -44,10 +44,9 @@ async function waitForResult(page: Page): Promise<void> {
   );
 }
 
-/** The 3D view alone (the top of the stage; the numbers and the chart are below it). */
+/** The 3D view alone: the stage (the numbers and the chart are beside the settings, outside it). */
 async function viewShot(page: Page): Promise<Buffer> {
-  const box = (await page.locator('#figure-stage').boundingBox())!;
-  return page.screenshot({ clip: { x: box.x, y: box.y, width: box.width, height: box.height * 0.55 } });
+  return stageShot(page);
 }
 
 async function trianglesShown(page: Page): Promise<number> {
@@ -92,6 +91,38 @@ describe.skipIf(!chromiumPath || !workbenchSlug)('surface workbench in Chromium'
       expect(bad.map((v) => `step ${step + 1}: ${v.id}: ${v.help}`)).toEqual([]);
       if (step < lesson.steps.length - 1) await page.keyboard.press('PageDown');
     }
+    expect(errors).toEqual([]);
+    await context.close();
+  });
+
+  it('gives the 3D view at least half the figure at 1280 × 800, the chart and the settings beside it', async () => {
+    const { page, errors } = await openWorkbench();
+    const layout = await page.evaluate(() => {
+      const area = (r: { width: number; height: number }): number => r.width * r.height;
+      const [model] = window.__tessLab!.mainBounds()!;
+      const canvas = document.getElementById('figure-canvas')!.getBoundingClientRect();
+      const inStage = (selector: string): boolean =>
+        document.querySelector(selector)!.closest('#figure-stage') !== null;
+      return {
+        viewShare: area(model!.view) / area(document.querySelector('section.figure')!.getBoundingClientRect()),
+        // The legend is a strip above the view, never over the model.
+        modelTop: canvas.top + model!.bounds.y,
+        legendBottom: document.querySelector('.workbench-legend')!.getBoundingClientRect().bottom,
+        chartInStage: inStage('.error-chart'),
+        statsInStage: inStage('.workbench-stats'),
+        chartShown: document.querySelector('.error-chart-plot')!.getBoundingClientRect().height,
+      };
+    });
+    expect(layout.viewShare).toBeGreaterThanOrEqual(0.5);
+    expect(layout.modelTop).toBeGreaterThan(layout.legendBottom);
+    expect(layout).toMatchObject({ chartInStage: false, statsInStage: false });
+    expect(layout.chartShown).toBeGreaterThan(80);
+    // The settings fold: a closed group hides its controls, a press on its name opens it again.
+    const viewGroup = page.locator('details.workbench-group', { hasText: 'View buttons' });
+    expect(await page.getByRole('button', { name: 'Turn left' }).isVisible()).toBe(false);
+    await viewGroup.locator('summary').click();
+    await page.getByRole('button', { name: 'Turn left' }).click();
+    await expect.poll(() => page.url()).toContain('azimuth=');
     expect(errors).toEqual([]);
     await context.close();
   });

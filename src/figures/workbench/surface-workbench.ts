@@ -60,11 +60,13 @@ const CHART_DELAY_MS = 450;
 /** The instant preview (drawn while the worker starts) is a coarse uniform grid, if small enough. */
 const PREVIEW_SEGMENTS = 4;
 const PREVIEW_MAX_PATCHES = 4000;
-/** The 3D view takes the top of the stage; the numbers and the chart the rest. */
-const VIEW_FRACTION = 0.6;
-
-function viewRect(width: number, height: number): ViewRect {
-  return { x: 0, y: 0, width, height: Math.round(height * VIEW_FRACTION) };
+/**
+ * The 3D view is the stage under the colour legend's strip, so the legend never covers the model;
+ * the numbers and the chart are beside the settings, out of the stage.
+ */
+function viewRect(width: number, height: number, legendHeight: number): ViewRect {
+  const top = Math.min(Math.round(legendHeight), Math.round(height / 2));
+  return { x: 0, y: top, width, height: Math.max(1, height - top) };
 }
 
 /** What a user's file became: its patches, shown under the name "file". */
@@ -104,16 +106,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   orbit.minPolarAngle = (5 * Math.PI) / 180;
   orbit.maxPolarAngle = (175 * Math.PI) / 180;
 
-  // ---- overlay: busy badge and colour legend; below the view the numbers and the chart ------
+  // ---- overlay: busy badge and the colour legend's strip over the view ----------------------
   const badge = document.createElement('p');
   badge.className = 'workbench-badge';
   badge.setAttribute('aria-hidden', 'true');
   const legend = document.createElement('div');
   legend.className = 'workbench-legend';
-  // Below the 3D view, inside the figure (so it stays in sight): live numbers and the chart.
-  const panel = document.createElement('div');
-  panel.className = 'workbench-panel';
-  ctx.overlay.append(badge, legend, panel);
+  ctx.overlay.append(badge, legend);
 
   const root = document.createElement('div');
   root.className = 'workbench';
@@ -133,8 +132,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     },
   });
   const { set, fileInput } = controls;
-  const chart = createErrorChart(panel);
-  panel.append(controls.stats);
+  // The chart under the live numbers, beside the settings (under them on a phone).
+  const chart = createErrorChart(controls.result);
 
   function syncControls(): void {
     controls.sync(state, file ? { name: file.name, patchCount: file.patches.length } : null);
@@ -172,7 +171,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   function cameraSpec(): CameraSpec {
     const size = ctx.size();
-    return cameraSpecOf(camera, orbit.target, modelGroup, viewRect(size.width, size.height).height);
+    return cameraSpecOf(camera, orbit.target, modelGroup, currentView(size.width, size.height).height);
   }
 
   const settings = () => settingsOf(state);
@@ -546,16 +545,34 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     ctx.setParams(changedModel === FILE_MODEL ? rest : change);
   }
 
+  /** The legend's height as last laid out: the view starts under it. */
+  let legendHeight = 0;
+  const currentView = (width: number, height: number): ViewRect => viewRect(width, height, legendHeight);
+
   function fitCamera(width: number, height: number): void {
-    // The whole canvas is drawn, but the projection is that of the top rectangle alone (the rest
-    // lies under the panel), so the model centres in what the student sees.
-    const view = viewRect(width, height);
-    camera.aspect = view.width / Math.max(1, view.height);
-    camera.setViewOffset(view.width, view.height, 0, 0, width, Math.max(1, height));
-    panel.style.height = `${height - view.height}px`;
+    // The whole canvas is drawn, but the projection is that of the rectangle under the legend
+    // alone, so the model centres in what the student sees.
+    const view = currentView(width, height);
+    camera.aspect = view.width / view.height;
+    camera.setViewOffset(view.width, view.height, 0, -view.y, width, Math.max(1, height));
   }
 
+  // The legend's lines change with the colouring (and wrap on a phone): the view follows its height.
+  const legendResizer = new ResizeObserver(() => {
+    const height = legend.offsetHeight;
+    if (Math.abs(height - legendHeight) < 1) return;
+    legendHeight = height;
+    const { width: w, height: h } = ctx.size();
+    fitCamera(w, h);
+    placeCamera();
+    if (meshDependsOnView()) scheduleMesh(RETESSELLATE_DELAY_MS);
+    scheduleChart(CHART_DELAY_MS);
+    ctx.requestRender();
+  });
+  legendResizer.observe(legend);
+
   loadModel();
+  legendHeight = legend.offsetHeight;
   const size = ctx.size();
   fitCamera(size.width, size.height);
   placeCamera();
@@ -586,10 +603,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       if (meshDependsOnView()) scheduleMesh(RETESSELLATE_DELAY_MS);
     },
     mainBounds() {
-      // Projected over the whole canvas (the camera's view offset), checked against the part above the panel.
+      // Projected over the whole canvas (the camera's view offset), checked against the part under the legend.
       const { width, height } = ctx.size();
       return [
-        { ...objectBounds('model', modelGroup, camera, { x: 0, y: 0, width, height }), view: viewRect(width, height) },
+        {
+          ...objectBounds('model', modelGroup, camera, { x: 0, y: 0, width, height }),
+          view: currentView(width, height),
+        },
       ];
     },
     dispose() {
@@ -600,11 +620,11 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       parseChannel.stop();
       pool.stop();
       orbit.dispose();
+      legendResizer.disconnect();
       chart.dispose();
       disposeObject(scene);
       badge.remove();
       legend.remove();
-      panel.remove();
     },
   };
 }

@@ -6,7 +6,7 @@
 import { PROCEDURAL_HEIGHT_DESCRIPTIONS } from '../../tess/displacement/procedural-maps.ts';
 import type { UpAxis } from '../../tess/patches/models/index.ts';
 import { type ParamSpec, rangeOf } from '../params.ts';
-import { addCheckbox, addChoice, addFieldset, addRange, addSelect, addStat, choiceOf } from '../shared/controls.ts';
+import { addCheckbox, addChoice, addRange, addSelect, addStat, choiceOf } from '../shared/controls.ts';
 import type { Legend } from './workbench-colouring.ts';
 import type { ViewAngles } from './workbench-framing.ts';
 import { FILE_MODEL, RULE_CHOICES, WORKBENCH_SCHEMA as SCHEMA, type WorkbenchState } from './workbench-state.ts';
@@ -75,7 +75,8 @@ export interface StatSetters {
 
 export interface WorkbenchControls {
   readonly fileInput: HTMLInputElement;
-  /** The live numbers, to append under the chart. */
+  /** The result beside the settings: the live numbers, with room under them for the chart. */
+  readonly result: HTMLElement;
   readonly stats: HTMLElement;
   readonly set: StatSetters;
   /** Which way is up in the user's file. */
@@ -98,7 +99,28 @@ export interface ControlHooks {
 export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks): WorkbenchControls {
   const { signal, commit } = hooks;
   const initial = hooks.state();
-  const row = (title: string): HTMLElement => addFieldset(root, title, 'workbench-row');
+  const result = document.createElement('div');
+  result.className = 'workbench-panel';
+  const groups = document.createElement('div');
+  groups.className = 'workbench-groups';
+  root.append(result, groups);
+  /**
+   * A group of settings that folds away, so the open ones fit beside the result without the
+   * controls running on below the screen; a fieldset inside keeps the group's name for screen readers.
+   */
+  const row = (title: string, open = true): HTMLElement => {
+    const details = document.createElement('details');
+    details.className = 'workbench-group';
+    details.open = open;
+    const summary = document.createElement('summary');
+    summary.textContent = title;
+    const fieldset = document.createElement('fieldset');
+    fieldset.className = 'workbench-row';
+    fieldset.setAttribute('aria-label', title);
+    details.append(summary, fieldset);
+    groups.append(details);
+    return fieldset;
+  };
   const rowModel = row('Which surface');
   const rowMode = row('How to tessellate');
   const rowDisplace = row('Displacement');
@@ -257,7 +279,8 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
   );
 
   // The view by buttons too (keyboard, presentation clicker); dragging and scrolling do the same.
-  const rowView = row('View: drag the figure to turn it, scroll to zoom, or');
+  // Folded at first: dragging and scrolling do the same, and the buttons take several lines.
+  const rowView = row('View buttons (or drag to turn, scroll to zoom)', false);
   const elevationTo = (v: number): number => clampTo(v, SCHEMA.elevation.min, SCHEMA.elevation.max);
   const zoomTo = (v: number): number => clampTo(Number(v.toFixed(3)), SCHEMA.zoom.min, SCHEMA.zoom.max);
   const viewButtons: [string, (s: WorkbenchState) => Partial<WorkbenchState>][] = [
@@ -305,6 +328,7 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
   chartNote.dataset.stat = 'chart-note';
   chartNote.hidden = true;
   stats.append(chartNote);
+  result.append(stats);
   root.prepend(message); // right under the figure, where the student looks
 
   /** A slider over log10 of the value (tolerances span decades); shows and announces the value. */
@@ -349,6 +373,7 @@ export function createWorkbenchControls(root: HTMLElement, hooks: ControlHooks):
 
   return {
     fileInput,
+    result,
     stats,
     set: {
       triangles,
