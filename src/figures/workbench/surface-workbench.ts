@@ -115,7 +115,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   ctx.overlay.append(badge, legend);
 
   const root = document.createElement('div');
-  root.className = 'workbench';
+  root.className = 'workbench workbench-surface';
   root.dataset.workbenchState = 'busy';
   ctx.controls.append(root);
   const controls = createWorkbenchControls(root, {
