@@ -28,7 +28,7 @@ import { type ParamValues, rangeOf, valuesOf, type ValuesOf } from '../params.ts
 import { RAY_FIGURE_CATALOG } from './ray-catalog.ts';
 import type { RayStrategy } from '../../tess/raytrace/ray.ts';
 import { disposeObject } from '../../view/dispose.ts';
-import { renderView, type ViewRect } from '../../view/viewports.ts';
+import { renderView, viewsStack, type ViewRect } from '../../view/viewports.ts';
 import { pointBounds } from '../../view/framing.ts';
 import { RAY_CAMERA, TEAPOT_POINTS } from './ray-camera.ts';
 import { addChoice, addFieldset, addRange, addStat } from '../shared/controls.ts';
@@ -423,8 +423,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   let canvasSize = ctx.size();
   function layout(): void {
     const { width: W, height: H } = canvasSize;
-    const columns = 2,
-      rows = panels.length > 2 ? 2 : 1;
+    // A picture and its counts side by side, or on a portrait stage (a phone) one above the other,
+    // as the lesson's [[left|top]] words say; the four compared pictures in two rows of two.
+    const columns = panels.length <= 2 && viewsStack(W, H) ? 1 : 2,
+      rows = Math.ceil(panels.length / columns);
     const cellW = (W - GAP * (columns + 1)) / columns;
     const cellH = (H - GAP * (rows - 1) - rows * TITLE_HEIGHT - 8) / rows;
     const w = Math.max(40, Math.min(cellW, (cellH * 4) / 3));
@@ -476,6 +478,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     // style, not the hidden attribute: the workbench classes set display themselves.
     tableBox.style.display = state.view === 'compare' ? '' : 'none';
     single.style.display = state.view === 'compare' ? 'none' : '';
+    // The four compared pictures share the stage: the stylesheet gives it more of the figure.
+    root.dataset.view = state.view;
     note.textContent = legendText();
     setBusy(true);
     status.textContent = 'Tracing…';
