@@ -65,8 +65,12 @@ const PREVIEW_MAX_PATCHES = 4000;
  * the numbers and the chart are beside the settings, out of the stage.
  */
 function viewRect(width: number, height: number, legendHeight: number): ViewRect {
-  const top = Math.min(Math.round(legendHeight), Math.round(height / 2));
+  const top = legendTop(height, legendHeight);
   return { x: 0, y: top, width, height: Math.max(1, height - top) };
+}
+
+function legendTop(height: number, legendHeight: number): number {
+  return Math.min(Math.round(legendHeight), Math.round(height / 2));
 }
 
 /** What a user's file became: its patches, shown under the name "file". */
@@ -171,7 +175,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   function cameraSpec(): CameraSpec {
     const size = ctx.size();
-    return cameraSpecOf(camera, orbit.target, modelGroup, currentView(size.width, size.height).height);
+    // The projection is the whole canvas's (the legend only shifts the picture): its pixels.
+    return cameraSpecOf(camera, orbit.target, modelGroup, size.height);
   }
 
   const settings = () => settingsOf(state);
@@ -550,23 +555,27 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const currentView = (width: number, height: number): ViewRect => viewRect(width, height, legendHeight);
 
   function fitCamera(width: number, height: number): void {
-    // The whole canvas is drawn, but the projection is that of the rectangle under the legend
-    // alone, so the model centres in what the student sees.
-    const view = currentView(width, height);
-    camera.aspect = view.width / view.height;
-    camera.setViewOffset(view.width, view.height, 0, -view.y, width, Math.max(1, height));
+    // The model is framed in the whole canvas and the picture moved down by half the legend, so it
+    // centres in the part under the legend. Only a shift: the camera and its pixels stay the same
+    // whatever the legend says, so a new legend line never re-tessellates or redraws the chart.
+    camera.aspect = width / Math.max(1, height);
+    camera.setViewOffset(
+      width,
+      height,
+      0,
+      -Math.round(legendTop(height, legendHeight) / 2),
+      width,
+      Math.max(1, height),
+    );
   }
 
-  // The legend's lines change with the colouring (and wrap on a phone): the view follows its height.
+  // The legend's lines change with the colouring (and wrap on a phone): the picture follows its height.
   const legendResizer = new ResizeObserver(() => {
     const height = legend.offsetHeight;
     if (Math.abs(height - legendHeight) < 1) return;
     legendHeight = height;
     const { width: w, height: h } = ctx.size();
     fitCamera(w, h);
-    placeCamera();
-    if (meshDependsOnView()) scheduleMesh(RETESSELLATE_DELAY_MS);
-    scheduleChart(CHART_DELAY_MS);
     ctx.requestRender();
   });
   legendResizer.observe(legend);

@@ -114,7 +114,9 @@ export function createMeshView(group: Object3D, legendBox: HTMLElement): MeshVie
       WIRE_OPACITY,
       Math.max(0.12, WIRE_OPACITY * Math.sqrt(WIRE_FULL_TRIANGLES / Math.max(1, triangles))),
     );
-    drawLegend(legendBox, legendOf(look.colour, shown, look.patchCount), cracks);
+    // The key goes with the settings, not with the count: the legend keeps its height when the
+    // open edges arrive, so the view under it does not move (and, in pixels, re-tessellate).
+    drawLegend(legendBox, legendOf(look.colour, shown, look.patchCount), look.cracksPossible);
   }
 
   return {
