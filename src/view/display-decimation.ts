@@ -16,9 +16,11 @@ export interface Decimation {
 /**
  * Vertex clustering in each patch's (s, t) square: a G × G grid of cells per patch, every vertex
  * moved to its cell's first vertex, and a triangle kept when its corners fall in three different
- * cells (once per triple of cells). What remains is a coarse mesh made of the mesh's own
- * triangles and vertices that still covers the surface, with G chosen so it has at most about
- * `limit` triangles. Null when the mesh is within the limit already.
+ * cells (once per triple of cells). Vertices on a patch's border keep their place (each is its own
+ * cell): a neighbouring patch clusters its side of the border differently, and moving them would
+ * open gaps along every seam. What remains is a coarse mesh made of the mesh's own triangles and
+ * vertices that still covers the surface, with G chosen so it has at most about `limit` triangles
+ * (more when the borders alone need more). Null when the mesh is within the limit already.
  */
 export function decimate(mesh: Mesh, limit: number): Decimation | null {
   const triangles = triangleCount(mesh);
@@ -38,13 +40,27 @@ export function decimate(mesh: Mesh, limit: number): Decimation | null {
   return clusterAt(1, params, patchIds, indices);
 }
 
+/** A vertex this close to s or t = 0 or 1 lies on its patch's border. */
+const BORDER_EPSILON = 1e-6;
+
 function clusterAt(grid: number, params: Float32Array, patchIds: Uint32Array, indices: Uint32Array): Decimation {
-  const cellOf = new Float64Array(patchIds.length);
+  const vertices = patchIds.length;
+  let patches = 0;
+  for (let v = 0; v < vertices; v++) patches = Math.max(patches, patchIds[v]! + 1);
+  const firstBorderCell = patches * grid * grid;
+  const cellOf = new Float64Array(vertices);
   const representative = new Map<number, number>();
-  const rep = new Uint32Array(patchIds.length);
-  for (let v = 0; v < patchIds.length; v++) {
-    const i = Math.min(grid - 1, Math.floor(params[v * 2]! * grid));
-    const j = Math.min(grid - 1, Math.floor(params[v * 2 + 1]! * grid));
+  const rep = new Uint32Array(vertices);
+  for (let v = 0; v < vertices; v++) {
+    const s = params[v * 2]!,
+      t = params[v * 2 + 1]!;
+    if (s <= BORDER_EPSILON || s >= 1 - BORDER_EPSILON || t <= BORDER_EPSILON || t >= 1 - BORDER_EPSILON) {
+      cellOf[v] = firstBorderCell + v;
+      rep[v] = v;
+      continue;
+    }
+    const i = Math.min(grid - 1, Math.floor(s * grid));
+    const j = Math.min(grid - 1, Math.floor(t * grid));
     const cell = (patchIds[v]! * grid + i) * grid + j;
     cellOf[v] = cell;
     let r = representative.get(cell);
@@ -62,7 +78,9 @@ function clusterAt(grid: number, params: Float32Array, patchIds: Uint32Array, in
       cb = cellOf[b]!,
       cc = cellOf[c]!;
     if (ca === cb || cb === cc || ca === cc) continue;
-    const key = [ca, cb, cc].toSorted((x, y) => x - y).join(',');
+    const low = Math.min(ca, cb, cc),
+      high = Math.max(ca, cb, cc);
+    const key = `${low},${ca + cb + cc - low - high},${high}`;
     if (seen.has(key)) continue;
     seen.add(key);
     kept.push(tri);
