@@ -105,12 +105,12 @@ function maxSecondDifference(
   return Math.sqrt(worst);
 }
 
-/** Smallest view depth (camera.ts viewDepth) of the first `count` points of a net. */
-export function minNetDepth(camera: Camera, net: Float64Array, count: number): number {
+/** Smallest view depth (camera.ts viewDepth) of the first `count` points of a net (from net[offset]). */
+export function minNetDepth(camera: Camera, net: Float64Array, count: number, offset = 0): number {
   const [ex, ey, ez] = camera.eye;
   const [fx, fy, fz] = camera.forward;
   let min = Infinity;
-  for (let k = 0; k < count * 3; k += 3)
+  for (let k = offset; k < offset + count * 3; k += 3)
     min = Math.min(min, (net[k]! - ex) * fx + (net[k + 1]! - ey) * fy + (net[k + 2]! - ez) * fz);
   return min;
 }

@@ -92,15 +92,15 @@ export interface MixedResult {
 
 const cellNet = new Float64Array(16 * 16 * 3);
 
-/** Longest control-polygon run along s and along t of a net (degree m×n) into out[0], out[1]. */
-function netExtents(q: Float64Array, m: number, n: number, out: Float64Array): void {
+/** Longest control-polygon run along s and along t of a net (degree m×n, at q[o]) into out[0], out[1]. */
+function netExtents(q: Float64Array, o: number, m: number, n: number, out: Float64Array): void {
   const cs = m + 1;
   let alongS = 0,
     alongT = 0;
   for (let j = 0; j <= n; j++) {
     let run = 0;
     for (let i = 0; i < m; i++) {
-      const a = (j * cs + i) * 3,
+      const a = o + (j * cs + i) * 3,
         b = a + 3;
       run += Math.sqrt((q[b]! - q[a]!) ** 2 + (q[b + 1]! - q[a + 1]!) ** 2 + (q[b + 2]! - q[a + 2]!) ** 2);
     }
@@ -109,7 +109,7 @@ function netExtents(q: Float64Array, m: number, n: number, out: Float64Array): v
   for (let i = 0; i <= m; i++) {
     let run = 0;
     for (let j = 0; j < n; j++) {
-      const a = (j * cs + i) * 3,
+      const a = o + (j * cs + i) * 3,
         b = a + cs * 3;
       run += Math.sqrt((q[b]! - q[a]!) ** 2 + (q[b + 1]! - q[a + 1]!) ** 2 + (q[b + 2]! - q[a + 2]!) ** 2);
     }
@@ -119,34 +119,61 @@ function netExtents(q: Float64Array, m: number, n: number, out: Float64Array): v
   out[1] = alongT;
 }
 
-/** Queue entries of the split: (s0, s1, t0, t1), (patch, depthS, depthT) and a control net each. */
+/**
+ * Queue entries of the split: (s0, s1, t0, t1), (patch, depthS, depthT) and a control net each, at
+ * entry · stride in `nets`. Children are halved straight into their slots, and accepted subpatches
+ * are diced from theirs, so no net is copied.
+ */
 class SplitQueue {
   params = new Float64Array(0);
   ints = new Int32Array(0);
   nets = new Float64Array(0);
   count = 0;
-  constructor(
-    private readonly stride: number,
-    capacity: number,
-  ) {
-    this.grow(capacity);
+  stride = 0;
+  /** Net offsets of the accepted entries, in order. */
+  accepted = new Int32Array(0);
+  acceptedCount = 0;
+
+  /** Empties the queue for nets of `stride` numbers, keeping its memory. */
+  reset(stride: number, capacity: number): void {
+    this.count = 0;
+    this.acceptedCount = 0;
+    this.stride = stride;
+    if (this.ints.length < capacity * 3 || this.nets.length < capacity * stride) this.grow(capacity, false);
   }
 
-  private grow(capacity: number): void {
+  private grow(capacity: number, keep: boolean): void {
     const params = new Float64Array(capacity * 4),
       ints = new Int32Array(capacity * 3),
       nets = new Float64Array(capacity * this.stride);
-    params.set(this.params);
-    ints.set(this.ints);
-    nets.set(this.nets);
+    if (keep) {
+      params.set(this.params.subarray(0, this.count * 4));
+      ints.set(this.ints.subarray(0, this.count * 3));
+      nets.set(this.nets.subarray(0, this.count * this.stride));
+    }
     this.params = params;
     this.ints = ints;
     this.nets = nets;
   }
 
-  /** Appends an entry with a copy of `net` (a loop: a subarray per entry cost more than the copy). */
-  push(p: number, s0: number, s1: number, t0: number, t1: number, dS: number, dT: number, net: Float64Array): void {
-    if (this.count * 3 === this.ints.length) this.grow(this.count * 2);
+  /** Makes room for `extra` more entries (so offsets into nets stay valid while they are written). */
+  reserve(extra: number): void {
+    const needed = this.count + extra;
+    if (needed * 3 > this.ints.length || needed * this.stride > this.nets.length)
+      this.grow(Math.max(needed, this.count * 2), true);
+  }
+
+  accept(netOffset: number): void {
+    if (this.acceptedCount === this.accepted.length) {
+      const grown = new Int32Array(Math.max(256, this.acceptedCount * 2));
+      grown.set(this.accepted);
+      this.accepted = grown;
+    }
+    this.accepted[this.acceptedCount++] = netOffset;
+  }
+
+  /** Appends an entry (room reserved) and returns the offset of its net, which the caller fills. */
+  push(p: number, s0: number, s1: number, t0: number, t1: number, dS: number, dT: number): number {
     const k = this.count++;
     this.params[k * 4] = s0;
     this.params[k * 4 + 1] = s1;
@@ -155,54 +182,33 @@ class SplitQueue {
     this.ints[k * 3] = p;
     this.ints[k * 3 + 1] = dS;
     this.ints[k * 3 + 2] = dT;
-    const nets = this.nets,
-      o = k * this.stride,
-      length = Math.min(this.stride, net.length);
-    for (let q = 0; q < length; q++) nets[o + q] = net[q]!;
-  }
-
-  /** Copies entry k's net into out. */
-  netInto(k: number, out: Float64Array): void {
-    const nets = this.nets,
-      o = k * this.stride;
-    for (let q = 0; q < this.stride; q++) out[q] = nets[o + q]!;
+    return k * this.stride;
   }
 }
 
-/** The control nets of the accepted subpatches, `stride` numbers apart. */
-class NetStore {
-  data: Float64Array;
-  count = 0;
-  constructor(
-    private readonly stride: number,
-    capacity: number,
-  ) {
-    this.data = new Float64Array(Math.max(capacity, 16) * stride);
-  }
-  push(net: Float64Array): void {
-    if ((this.count + 1) * this.stride > this.data.length) {
-      const grown = new Float64Array(this.data.length * 2);
-      grown.set(this.data);
-      this.data = grown;
-    }
-    const data = this.data,
-      o = this.count++ * this.stride;
-    for (let q = 0; q < this.stride; q++) data[o + q] = net[q]!;
-  }
-}
+/** Reused across calls unless huge (while one is taken it is null, so a nested call makes its own). */
+let spareQueue: SplitQueue | null = null;
+const MAX_SPARE_NETS = 1 << 20;
 
-const current = new Float64Array(16 * 16 * 3);
 const halfA = new Float64Array(16 * 16 * 3);
 const halfB = new Float64Array(16 * 16 * 3);
-const quarter = new Float64Array(16 * 16 * 3);
-const lowHigh = new Float64Array(16 * 16 * 3);
 const strip = new Float64Array(16 * 3);
 
 /**
- * The two halves of a net (degree m × n) split at the middle of s (alongS) or of t, by de Casteljau
- * at 1/2 on every s-curve (or t-curve), into low and high.
+ * The two halves of a net (degree m × n, at q[qo]) split at the middle of s (alongS) or of t, by de
+ * Casteljau at 1/2 on every s-curve (or t-curve), into low[lo] and high[ho] on.
  */
-function halveNet(q: Float64Array, m: number, n: number, alongS: boolean, low: Float64Array, high: Float64Array): void {
+function halveNet(
+  q: Float64Array,
+  qo: number,
+  m: number,
+  n: number,
+  alongS: boolean,
+  low: Float64Array,
+  lo: number,
+  high: Float64Array,
+  ho: number,
+): void {
   const cs = m + 1;
   const d = alongS ? m : n;
   const curves = alongS ? n + 1 : m + 1;
@@ -210,14 +216,14 @@ function halveNet(q: Float64Array, m: number, n: number, alongS: boolean, low: F
   for (let c = 0; c < curves; c++) {
     const first = alongS ? c * cs * 3 : c * 3;
     for (let k = 0; k <= d; k++) {
-      const o = first + k * step;
+      const o = qo + first + k * step;
       strip[k * 3] = q[o]!;
       strip[k * 3 + 1] = q[o + 1]!;
       strip[k * 3 + 2] = q[o + 2]!;
     }
     for (let x = 0; x < 3; x++) {
-      low[first + x] = strip[x]!;
-      high[first + d * step + x] = strip[d * 3 + x]!;
+      low[lo + first + x] = strip[x]!;
+      high[ho + first + d * step + x] = strip[d * 3 + x]!;
     }
     for (let r = 1; r <= d; r++) {
       for (let k = 0; k <= d - r; k++) {
@@ -225,12 +231,12 @@ function halveNet(q: Float64Array, m: number, n: number, alongS: boolean, low: F
         strip[k * 3 + 1] = (strip[k * 3 + 1]! + strip[k * 3 + 4]!) * 0.5;
         strip[k * 3 + 2] = (strip[k * 3 + 2]! + strip[k * 3 + 5]!) * 0.5;
       }
-      const lo = first + r * step,
-        hi = first + (d - r) * step,
+      const l = lo + first + r * step,
+        h = ho + first + (d - r) * step,
         last = (d - r) * 3;
       for (let x = 0; x < 3; x++) {
-        low[lo + x] = strip[x]!;
-        high[hi + x] = strip[last + x]!;
+        low[l + x] = strip[x]!;
+        high[h + x] = strip[last + x]!;
       }
     }
   }
@@ -281,9 +287,13 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
   // Breadth first, as in adaptive. Each queue entry carries its control net, so a child's net is
   // one halving of its parent's rather than a restriction of the whole patch.
   const netStride = Math.max(...patches.map((patch) => (patch.degreeS + 1) * (patch.degreeT + 1) * 3));
-  const queue = new SplitQueue(netStride, patches.length * 4);
-  const accepted = new NetStore(netStride, patches.length);
-  patches.forEach((patch, p) => queue.push(p, 0, 1, 0, 1, 0, 0, patch.points));
+  const queue = spareQueue ?? new SplitQueue();
+  spareQueue = null;
+  queue.reset(netStride, patches.length * 64);
+  patches.forEach((patch, p) => {
+    queue.reserve(1);
+    queue.nets.set(patch.points, queue.push(p, 0, 1, 0, 1, 0, 0));
+  });
 
   for (let head = 0; head < queue.count; head++) {
     const q = head * 4;
@@ -296,12 +306,13 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
       t1 = queue.params[q + 3]!;
     const patch = patches[p]!;
     const { degreeS: m, degreeT: n } = patch;
-    const net = current;
-    queue.netInto(head, net);
-    netExtents(net, m, n, extents);
+    queue.reserve(4);
+    const net = queue.nets,
+      at = head * netStride;
+    netExtents(net, at, m, n, extents);
     let scale = 1;
     if (camera) {
-      const minDepth = minNetDepth(camera, net, (m + 1) * (n + 1));
+      const minDepth = minNetDepth(camera, net, (m + 1) * (n + 1), at);
       scale = minDepth > camera.near ? camera.focalPx / minDepth : Infinity;
     }
     const sizeS = extents[0]! * scale,
@@ -343,7 +354,7 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
     const depth = dS + dT;
     if (!splitS && !splitT) {
       subpatches.push(p, s0, s1, t0, t1);
-      accepted.push(net);
+      queue.accept(at);
       report.subpatches++;
       report.deepest = Math.max(report.deepest, Math.max(dS, dT));
       options.onSubpatch?.({ patchIndex: p, s0, s1, t0, t1, depth, size: Math.max(sizeS, sizeT) });
@@ -355,24 +366,25 @@ export function tessellateMixed(patches: readonly BezierPatch[], options: MixedS
       cT = dT + (splitT ? 1 : 0);
     // Children in the order (s low, t low), (s high, t low), (s low, t high), (s high, t high).
     if (splitS && splitT) {
-      halveNet(net, m, n, true, halfA, halfB);
-      halveNet(halfA, m, n, false, quarter, lowHigh);
-      queue.push(p, s0, sm, t0, tm, cS, cT, quarter);
-      halveNet(halfB, m, n, false, halfA, quarter);
-      queue.push(p, sm, s1, t0, tm, cS, cT, halfA);
-      queue.push(p, s0, sm, tm, t1, cS, cT, lowHigh);
-      queue.push(p, sm, s1, tm, t1, cS, cT, quarter);
+      halveNet(net, at, m, n, true, halfA, 0, halfB, 0);
+      const c0 = queue.push(p, s0, sm, t0, tm, cS, cT),
+        c1 = queue.push(p, sm, s1, t0, tm, cS, cT),
+        c2 = queue.push(p, s0, sm, tm, t1, cS, cT),
+        c3 = queue.push(p, sm, s1, tm, t1, cS, cT);
+      halveNet(halfA, 0, m, n, false, net, c0, net, c2);
+      halveNet(halfB, 0, m, n, false, net, c1, net, c3);
     } else {
-      halveNet(net, m, n, splitS, halfA, halfB);
-      queue.push(p, s0, splitS ? sm : s1, t0, splitS ? t1 : tm, cS, cT, halfA);
-      queue.push(p, splitS ? sm : s0, s1, splitS ? t0 : tm, t1, cS, cT, halfB);
+      const c0 = queue.push(p, s0, splitS ? sm : s1, t0, splitS ? t1 : tm, cS, cT),
+        c1 = queue.push(p, splitS ? sm : s0, s1, splitS ? t0 : tm, t1, cS, cT);
+      halveNet(net, at, m, n, splitS, net, c0, net, c1);
     }
   }
 
   // Dice: K × K cells per subpatch, meshed crack-free (border cells stitched to finer neighbours).
   // A certified tolerance's proof covers a centre fan in stitched cells, not the clipped ears.
   const style = tolerance === null ? 'ears' : 'centre-fan';
-  const base = diceSubpatches(patches, subpatches, accepted.data, netStride, K, options.stitch ?? true, style);
+  const base = diceSubpatches(patches, subpatches, queue.nets, queue.accepted, K, options.stitch ?? true, style);
+  if (queue.nets.length <= MAX_SPARE_NETS) spareQueue = queue;
   const mesh = disp ? displacedMeshOf(base, disp) : base;
   return { mesh, subpatches, report };
 }

@@ -18,7 +18,13 @@
  * bound). Grid positions come from each subpatch's own control net, with the uniform dicer's
  * Bernstein tables (uniform-tessellate.ts). Triangles whose corners coincide (poles) are dropped.
  */
-import { type BezierPatch, evaluatePatch, evaluatePatchPointAndNormal, patchExtent } from '../patches/bezier-patch.ts';
+import {
+  type BezierPatch,
+  MAX_PATCH_DEGREE,
+  evaluatePatch,
+  evaluatePatchPointAndNormal,
+  patchExtent,
+} from '../patches/bezier-patch.ts';
 import type { Mesh } from '../core/mesh.ts';
 import { type PatchBorder, borderPoint, canonicalBorders, findSharedBorders } from '../patches/patch-borders.ts';
 import { CellRing, LeafList, type StitchStyle, diceParam, snapParam } from './leaf-mesher.ts';
@@ -132,14 +138,14 @@ interface Partner {
 }
 
 /**
- * Dices every subpatch into K × K cells and stitches them crack-free (module comment). `nets` holds
- * each subpatch's control net, `netStride` numbers apart, in the order of `subpatches`.
+ * Dices every subpatch into K × K cells and stitches them crack-free (module comment). Subpatch k's
+ * control net is in `nets` from netOffsets[k] on.
  */
 export function diceSubpatches(
   patches: readonly BezierPatch[],
   subpatches: LeafList,
   nets: Float64Array,
-  netStride: number,
+  netOffsets: Int32Array,
   K: number,
   stitch: boolean,
   stitchStyle: StitchStyle,
@@ -149,7 +155,7 @@ export function diceSubpatches(
   if (stitch) dicer.addPartnerCorners();
   for (let k = 0; k < subpatches.count; k++) dicer.numberGrid(k);
   dicer.allocate(stitchStyle);
-  for (let k = 0; k < subpatches.count; k++) dicer.evaluateGrid(k, nets, netStride);
+  for (let k = 0; k < subpatches.count; k++) dicer.evaluateGrid(k, nets, netOffsets[k]!);
   dicer.evaluateTheRest();
   for (let k = 0; k < subpatches.count; k++) dicer.triangulate(k, stitchStyle);
   return dicer.mesh();
@@ -187,6 +193,8 @@ class SubpatchDicer {
   private readonly partners: Partner[][] = [];
   private readonly extents: number[];
   private readonly collapsed: Record<PatchBorder, boolean>[];
+  /** Per patch, a scratch net of its degree that each of its subpatches' nets is copied into. */
+  private readonly netOfDegree: BezierPatch[];
   // Output, sized once the grid is numbered.
   private capacity = 0;
   private positions = new Float32Array(0);
@@ -231,6 +239,14 @@ class SubpatchDicer {
     this.gridPositions = new Float32Array(this.G * 3);
     this.gridNormals = new Float32Array(this.G * 3);
     this.cellPatch = patches[0]!;
+    const byDegree = new Map<number, BezierPatch>();
+    this.netOfDegree = patches.map(({ degreeS, degreeT }) => {
+      const key = degreeS * (MAX_PATCH_DEGREE + 1) + degreeT;
+      let net = byDegree.get(key);
+      if (!net)
+        byDegree.set(key, (net = { degreeS, degreeT, points: new Float64Array((degreeS + 1) * (degreeT + 1) * 3) }));
+      return net;
+    });
     this.at = new Int32Array(4 * (K + 1));
   }
 
@@ -447,7 +463,7 @@ class SubpatchDicer {
   }
 
   /** 3. Positions and normals of the subpatch's grid, from its own control net. */
-  evaluateGrid(k: number, nets: Float64Array, netStride: number): void {
+  evaluateGrid(k: number, nets: Float64Array, netOffset: number): void {
     const { K, L, gridIds, written, positions, normals, params, patchIds, gridPositions, gridNormals, sa, tb } = this;
     const o = k * 5;
     const p = L[o]!,
@@ -457,11 +473,10 @@ class SubpatchDicer {
       t1 = L[o + 4]!;
     const patch = this.patches[p]!;
     this.dice(k);
-    const net: BezierPatch = {
-      degreeS: patch.degreeS,
-      degreeT: patch.degreeT,
-      points: nets.subarray(k * netStride, k * netStride + (patch.degreeS + 1) * (patch.degreeT + 1) * 3),
-    };
+    // A copy into a reused net of the patch's degree: cheaper than a view per subpatch.
+    const net = this.netOfDegree[p]!;
+    const points = net.points;
+    for (let q = 0; q < points.length; q++) points[q] = nets[netOffset + q]!;
     writeGridVertices(net, K, K, gridPositions, gridNormals, 0);
     const g = k * this.G;
     // Inner vertices are this subpatch's own, numbered row by row (numberGrid): copied without checks.
