@@ -26,7 +26,13 @@ import {
   patchExtent,
 } from '../patches/bezier-patch.ts';
 import type { Mesh } from '../core/mesh.ts';
-import { type PatchBorder, borderPoint, canonicalBorders, findSharedBorders } from '../patches/patch-borders.ts';
+import {
+  type CanonicalBorders,
+  type PatchBorder,
+  canonicalBorders,
+  canonicalCurvePoint,
+  findSharedBorders,
+} from '../patches/patch-borders.ts';
 import { CellRing, LeafList, type StitchStyle, diceParam, snapParam } from './leaf-mesher.ts';
 import { MAX_SURFACE_DEPTH } from './adaptive-tessellate.ts';
 import { writeGridVertices } from './uniform-tessellate.ts';
@@ -192,6 +198,7 @@ class SubpatchDicer {
   private extrasTotal = 0;
   private readonly partners: Partner[][] = [];
   private readonly extents: number[];
+  private readonly borders: CanonicalBorders[];
   private readonly collapsed: Record<PatchBorder, boolean>[];
   /** Per patch, a scratch net of its degree that each of its subpatches' nets is copied into. */
   private readonly netOfDegree: BezierPatch[];
@@ -235,7 +242,8 @@ class SubpatchDicer {
     this.edgeIds = new Uint32Array(K + 1);
     this.ringCell = new Uint8Array(K * K);
     this.extents = patches.map((patch) => patchExtent(patch));
-    this.collapsed = patches.map((patch) => canonicalBorders(patch).collapsed);
+    this.borders = patches.map((patch) => canonicalBorders(patch));
+    this.collapsed = this.borders.map((b) => b.collapsed);
     this.gridPositions = new Float32Array(this.G * 3);
     this.gridNormals = new Float32Array(this.G * 3);
     this.cellPatch = patches[0]!;
@@ -471,14 +479,22 @@ class SubpatchDicer {
       s1 = L[o + 2]!,
       t0 = L[o + 3]!,
       t1 = L[o + 4]!;
-    const patch = this.patches[p]!;
     this.dice(k);
+    const g = k * this.G;
+    // A border row every point of which a neighbour's grid already wrote is not evaluated.
+    let bottomDone = true,
+      topDone = true;
+    for (let a = 0; a <= K; a++) {
+      bottomDone &&= written[gridIds[g + a]!] === 1;
+      topDone &&= written[gridIds[g + K * (K + 1) + a]!] === 1;
+    }
+    const rowFrom = bottomDone ? 1 : 0,
+      rowTo = topDone ? K - 1 : K;
     // A copy into a reused net of the patch's degree: cheaper than a view per subpatch.
     const net = this.netOfDegree[p]!;
     const points = net.points;
     for (let q = 0; q < points.length; q++) points[q] = nets[netOffset + q]!;
-    writeGridVertices(net, K, K, gridPositions, gridNormals, 0);
-    const g = k * this.G;
+    writeGridVertices(net, K, K, gridPositions, gridNormals, 0, rowFrom, rowTo);
     // Inner vertices are this subpatch's own, numbered row by row (numberGrid): copied without checks.
     let id = gridIds[g + K + 2]!;
     for (let b = 1; b < K; b++) {
@@ -499,7 +515,8 @@ class SubpatchDicer {
     }
     // The border: shared with neighbours, so written by whichever grid comes first.
     const onPatchBorder = s0 === 0 || s1 === 1 || t0 === 0 || t1 === 1;
-    for (let b = 0; b <= K; b++) {
+    const borders = this.borders[p]!;
+    for (let b = rowFrom; b <= rowTo; b++) {
       const step = b === 0 || b === K ? 1 : K;
       for (let a = 0; a <= K; a += step) {
         const id = gridIds[g + b * (K + 1) + a]!;
@@ -513,7 +530,7 @@ class SubpatchDicer {
         normals[vo] = gridNormals[go]!;
         normals[vo + 1] = gridNormals[go + 1]!;
         normals[vo + 2] = gridNormals[go + 2]!;
-        if (onPatchBorder) writeBorderPosition(patch, sa[a]!, tb[b]!, positions, vo);
+        if (onPatchBorder) writeBorderPosition(borders, sa[a]!, tb[b]!, positions, vo);
         params[id * 2] = sa[a]!;
         params[id * 2 + 1] = tb[b]!;
         patchIds[id] = p;
@@ -541,7 +558,7 @@ class SubpatchDicer {
     this.normals[o] = normal[0]!;
     this.normals[o + 1] = normal[1]!;
     this.normals[o + 2] = normal[2]!;
-    writeBorderPosition(patch, s, t, this.positions, o);
+    writeBorderPosition(this.borders[p]!, s, t, this.positions, o);
     this.params[id * 2] = s;
     this.params[id * 2 + 1] = t;
     this.patchIds[id] = p;
@@ -698,8 +715,13 @@ class SubpatchDicer {
   }
 
   mesh(): Mesh {
+    // The arrays are sized from counts, so little is unused: a view unless over an eighth is, not a copy.
     const exact = <T extends Float32Array | Uint32Array>(a: T, length: number): T =>
-      a.length === length ? a : (a.slice(0, length) as T);
+      a.length === length
+        ? a
+        : a.length - length <= length / 8
+          ? (a.subarray(0, length) as T)
+          : (a.slice(0, length) as T);
     const v = this.vertexCount;
     return {
       positions: exact(this.positions, v * 3),
@@ -711,8 +733,10 @@ class SubpatchDicer {
   }
 }
 
-/** On a patch border, the canonical border curve's point (patch-borders.ts) at offset o. */
-function writeBorderPosition(patch: BezierPatch, s: number, t: number, out: Float32Array, o: number): void {
-  if (s === 0 || s === 1) borderPoint(patch, s === 0 ? 's0' : 's1', t, 1 - t, out, o);
-  else if (t === 0 || t === 1) borderPoint(patch, t === 0 ? 't0' : 't1', s, 1 - s, out, o);
+/** On a patch border, the canonical border curve's point (as borderPoint in patch-borders.ts) at offset o. */
+function writeBorderPosition(cb: CanonicalBorders, s: number, t: number, out: Float32Array, o: number): void {
+  const border: PatchBorder | null = s === 0 ? 's0' : s === 1 ? 's1' : t === 0 ? 't0' : t === 1 ? 't1' : null;
+  if (border === null) return;
+  const u = border === 's0' || border === 's1' ? t : s;
+  canonicalCurvePoint(cb.points[border], cb.reversed[border] ? 1 - u : u, out, o);
 }

@@ -136,8 +136,9 @@ function tessellateUniformBase(patches: readonly BezierPatch[], segmentsS: numbe
 
 /**
  * Points and unit normals of an nS × nT grid over the whole of `patch`, from vertex `base` on, in the
- * layout of the module comment. Border points of a bicubic patch are not yet canonical (writeBorders);
- * mixed dicing calls this with a subpatch's own control net and fixes its patch borders itself.
+ * layout of the module comment; only rows rowFrom..rowTo. Border points of a bicubic patch are not yet
+ * canonical (writeBorders); mixed dicing calls this with a subpatch's own control net, skipping
+ * border rows its neighbours wrote, and fixes its patch borders itself.
  */
 export function writeGridVertices(
   patch: BezierPatch,
@@ -146,9 +147,12 @@ export function writeGridVertices(
   positions: Float32Array,
   normals: Float32Array,
   base: number,
+  rowFrom = 0,
+  rowTo = nT,
 ): void {
-  if (patch.degreeS === 3 && patch.degreeT === 3) writeBicubicGrid(patch, nS, nT, positions, normals, base);
-  else writePatchGrid(patch, nS, nT, positions, normals, base);
+  if (patch.degreeS === 3 && patch.degreeT === 3)
+    writeBicubicGrid(patch, nS, nT, positions, normals, base, rowFrom, rowTo);
+  else writePatchGrid(patch, nS, nT, positions, normals, base, rowFrom, rowTo);
 }
 
 /** The triangles of one patch's grid, written in place from indices[o] on, vertex ids from `base` on. */
@@ -167,7 +171,7 @@ function writeGridIndices(nS: number, nT: number, indices: Uint32Array, o: numbe
   }
 }
 
-/** Points and normals of one patch's grid into positions/normals from vertex `base` on. */
+/** Points and normals of rows rowFrom..rowTo of one patch's grid into positions/normals from vertex `base` on. */
 function writePatchGrid(
   patch: BezierPatch,
   nS: number,
@@ -175,6 +179,8 @@ function writePatchGrid(
   positions: Float32Array,
   normals: Float32Array,
   base: number,
+  rowFrom: number,
+  rowTo: number,
 ): void {
   const { degreeS: m, degreeT: n, points: P } = patch;
   const bs = basisTable(m, nS);
@@ -183,7 +189,7 @@ function writePatchGrid(
   const ct = n + 1;
   const extent = patchExtent(patch);
   const tiny = 1e-20 * extent * extent * extent * extent; // |ds × dt|² below this: a pole, use the fallback
-  for (let b = 0; b <= nT; b++) {
+  for (let b = rowFrom; b <= rowTo; b++) {
     // Contract the t-curves at t_b: R_i = Σ_j B_j(t) P_ij and dR_i = Σ_j B'_j(t) P_ij.
     for (let i = 0; i < cs; i++) {
       let x = 0,
@@ -325,6 +331,8 @@ function writeBicubicGrid(
   positions: Float32Array,
   normals: Float32Array,
   base: number,
+  rowFrom: number,
+  rowTo: number,
 ): void {
   const P = patch.points;
   const bs = basisTable(3, nS);
@@ -335,7 +343,7 @@ function writeBicubicGrid(
     td = bt.derivatives;
   const extent = patchExtent(patch);
   const tiny = 1e-20 * extent * extent * extent * extent;
-  for (let b = 0; b <= nT; b++) {
+  for (let b = rowFrom; b <= rowTo; b++) {
     const w0 = tv[b * 4]!,
       w1 = tv[b * 4 + 1]!,
       w2 = tv[b * 4 + 2]!,
