@@ -481,12 +481,16 @@ class SubpatchDicer {
       t1 = L[o + 4]!;
     this.dice(k);
     const g = k * this.G;
-    // A border row every point of which a neighbour's grid already wrote is not evaluated.
+    // A border row or column every point of which a neighbour's grid already wrote is not evaluated.
     let bottomDone = true,
-      topDone = true;
-    for (let a = 0; a <= K; a++) {
-      bottomDone &&= written[gridIds[g + a]!] === 1;
-      topDone &&= written[gridIds[g + K * (K + 1) + a]!] === 1;
+      topDone = true,
+      leftDone = true,
+      rightDone = true;
+    for (let i = 0; i <= K; i++) {
+      bottomDone &&= written[gridIds[g + i]!] === 1;
+      topDone &&= written[gridIds[g + K * (K + 1) + i]!] === 1;
+      leftDone &&= written[gridIds[g + i * (K + 1)]!] === 1;
+      rightDone &&= written[gridIds[g + i * (K + 1) + K]!] === 1;
     }
     const rowFrom = bottomDone ? 1 : 0,
       rowTo = topDone ? K - 1 : K;
@@ -494,7 +498,18 @@ class SubpatchDicer {
     const net = this.netOfDegree[p]!;
     const points = net.points;
     for (let q = 0; q < points.length; q++) points[q] = nets[netOffset + q]!;
-    writeGridVertices(net, K, K, gridPositions, gridNormals, 0, rowFrom, rowTo);
+    writeGridVertices(
+      net,
+      K,
+      K,
+      gridPositions,
+      gridNormals,
+      0,
+      rowFrom,
+      rowTo,
+      leftDone ? 1 : 0,
+      rightDone ? K - 1 : K,
+    );
     // Inner vertices are this subpatch's own, numbered row by row (numberGrid): copied without checks.
     let id = gridIds[g + K + 2]!;
     for (let b = 1; b < K; b++) {

@@ -136,9 +136,9 @@ function tessellateUniformBase(patches: readonly BezierPatch[], segmentsS: numbe
 
 /**
  * Points and unit normals of an nS × nT grid over the whole of `patch`, from vertex `base` on, in the
- * layout of the module comment; only rows rowFrom..rowTo. Border points of a bicubic patch are not yet
+ * layout of the module comment; only rows rowFrom..rowTo and columns colFrom..colTo. Border points of a bicubic patch are not yet
  * canonical (writeBorders); mixed dicing calls this with a subpatch's own control net, skipping
- * border rows its neighbours wrote, and fixes its patch borders itself.
+ * border rows and columns its neighbours wrote, and fixes its patch borders itself.
  */
 export function writeGridVertices(
   patch: BezierPatch,
@@ -149,10 +149,12 @@ export function writeGridVertices(
   base: number,
   rowFrom = 0,
   rowTo = nT,
+  colFrom = 0,
+  colTo = nS,
 ): void {
   if (patch.degreeS === 3 && patch.degreeT === 3)
-    writeBicubicGrid(patch, nS, nT, positions, normals, base, rowFrom, rowTo);
-  else writePatchGrid(patch, nS, nT, positions, normals, base, rowFrom, rowTo);
+    writeBicubicGrid(patch, nS, nT, positions, normals, base, rowFrom, rowTo, colFrom, colTo);
+  else writePatchGrid(patch, nS, nT, positions, normals, base, rowFrom, rowTo, colFrom, colTo);
 }
 
 /** The triangles of one patch's grid, written in place from indices[o] on, vertex ids from `base` on. */
@@ -171,7 +173,7 @@ function writeGridIndices(nS: number, nT: number, indices: Uint32Array, o: numbe
   }
 }
 
-/** Points and normals of rows rowFrom..rowTo of one patch's grid into positions/normals from vertex `base` on. */
+/** Points and normals of rows rowFrom..rowTo, columns colFrom..colTo of one patch's grid into positions/normals from vertex `base` on. */
 function writePatchGrid(
   patch: BezierPatch,
   nS: number,
@@ -181,6 +183,8 @@ function writePatchGrid(
   base: number,
   rowFrom: number,
   rowTo: number,
+  colFrom: number,
+  colTo: number,
 ): void {
   const { degreeS: m, degreeT: n, points: P } = patch;
   const bs = basisTable(m, nS);
@@ -220,7 +224,7 @@ function writePatchGrid(
       dR[i * 3 + 2] = dz;
     }
     const rowBase = base + b * (nS + 1);
-    for (let a = 0; a <= nS; a++) {
+    for (let a = colFrom; a <= colTo; a++) {
       let x = 0,
         y = 0,
         z = 0,
@@ -333,6 +337,8 @@ function writeBicubicGrid(
   base: number,
   rowFrom: number,
   rowTo: number,
+  colFrom: number,
+  colTo: number,
 ): void {
   const P = patch.points;
   const bs = basisTable(3, nS);
@@ -387,8 +393,8 @@ function writeBicubicGrid(
       q3x = dR[9]!,
       q3y = dR[10]!,
       q3z = dR[11]!;
-    let vo = (base + b * (nS + 1)) * 3;
-    for (let a = 0; a <= nS; a++, vo += 3) {
+    let vo = (base + b * (nS + 1) + colFrom) * 3;
+    for (let a = colFrom; a <= colTo; a++, vo += 3) {
       const u0 = sv[a * 4]!,
         u1 = sv[a * 4 + 1]!,
         u2 = sv[a * 4 + 2]!,
