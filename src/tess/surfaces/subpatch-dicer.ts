@@ -55,10 +55,13 @@ class ParamTable {
   private mask = 0;
   private size = 0;
 
-  constructor(expected: number) {
+  /** Empties the table for about `expected` keys, keeping its memory when that is enough. */
+  reset(expected: number): void {
     let capacity = 64;
     while (capacity < expected * 2) capacity *= 2;
-    this.allocate(capacity);
+    this.size = 0;
+    if (this.tags.length >= capacity) this.tags.fill(-1);
+    else this.allocate(capacity);
   }
 
   private allocate(capacity: number): void {
@@ -126,6 +129,46 @@ class Growable<T extends Float64Array | Uint32Array> {
 const growF64 = (n: number): Growable<Float64Array> => new Growable(new Float64Array(n), (m) => new Float64Array(m));
 const growU32 = (n: number): Growable<Uint32Array> => new Growable(new Uint32Array(n), (m) => new Uint32Array(m));
 
+/** The dicer's work arrays, kept between calls: a call's own allocations are its output. */
+class DicerWork {
+  readonly corners = new ParamTable();
+  readonly segments = new ParamTable();
+  readonly vs = growF64(64);
+  readonly vt = growF64(64);
+  readonly vp = growU32(128);
+  readonly resolvedU = growF64(1024);
+  readonly resolvedId = growU32(1024);
+  gridIds = new Uint32Array(0);
+  cornerIds = new Uint32Array(0);
+  stitched = new Int32Array(0);
+  written = new Uint8Array(0);
+
+  /** Empties it for S subpatches of G grid points. */
+  reset(S: number, G: number, recorded: number): void {
+    this.corners.reset(4 * S);
+    this.segments.reset(4 * S);
+    for (const list of [this.vs, this.vt, this.vp, this.resolvedU, this.resolvedId]) list.length = 0;
+    this.vs.reserve(recorded);
+    this.vt.reserve(recorded);
+    this.vp.reserve(2 * recorded);
+    if (this.gridIds.length < G * S) this.gridIds = new Uint32Array(G * S);
+    if (this.cornerIds.length < 4 * S) this.cornerIds = new Uint32Array(4 * S);
+    if (this.stitched.length < 8 * S) this.stitched = new Int32Array(8 * S);
+    this.stitched.fill(-1, 0, 8 * S);
+  }
+
+  /** A cleared mask of n vertices. */
+  writtenMask(n: number): Uint8Array {
+    if (this.written.length < n) this.written = new Uint8Array(n);
+    else this.written.fill(0, 0, n);
+    return this.written;
+  }
+}
+
+/** Taken while a call dices (null then, so a nested call makes its own); dropped when huge. */
+let spareWork: DicerWork | null = null;
+const MAX_SPARE_GRID = 1 << 21;
+
 // Subpatch edges in ring order: bottom (t = t0), right (s = s1), top (t = t1), left (s = s0).
 // Lines: 0 = an h-line (key t, runs along s), 1 = a v-line (key s, runs along t).
 const EDGE_LINE = [0, 1, 0, 1] as const;
@@ -156,7 +199,9 @@ export function diceSubpatches(
   stitch: boolean,
   stitchStyle: StitchStyle,
 ): Mesh {
-  const dicer = new SubpatchDicer(patches, subpatches, K, stitch);
+  const work = spareWork ?? new DicerWork();
+  spareWork = null;
+  const dicer = new SubpatchDicer(patches, subpatches, K, stitch, work);
   for (let k = 0; k < subpatches.count; k++) dicer.addCorners(k);
   if (stitch) dicer.addPartnerCorners();
   for (let k = 0; k < subpatches.count; k++) dicer.numberGrid(k);
@@ -164,6 +209,7 @@ export function diceSubpatches(
   for (let k = 0; k < subpatches.count; k++) dicer.evaluateGrid(k, nets, netOffsets[k]!);
   dicer.evaluateTheRest();
   for (let k = 0; k < subpatches.count; k++) dicer.triangulate(k, stitchStyle);
+  if (work.gridIds.length <= MAX_SPARE_GRID) spareWork = work;
   return dicer.mesh();
 }
 
@@ -178,17 +224,17 @@ class SubpatchDicer {
   private readonly corners: ParamTable;
   private readonly segments: ParamTable;
   /** Corners and edge points as made: s, t, and (patch, id) pairs; read for those no grid writes. */
-  private vs: Growable<Float64Array>;
-  private vt: Growable<Float64Array>;
-  private vp: Growable<Uint32Array>;
+  private readonly vs: Growable<Float64Array>;
+  private readonly vt: Growable<Float64Array>;
+  private readonly vp: Growable<Uint32Array>;
   private vertexCount = 0;
   private readonly gridIds: Uint32Array;
   /** Each subpatch's four corner ids, (s0, t0), (s1, t0), (s1, t1), (s0, t1): no hash look-up twice. */
   private readonly cornerIds: Uint32Array;
   /** Per subpatch edge: [from, to) of its point list in resolvedU/resolvedId, or −1 if not stitched. */
   private readonly stitched: Int32Array;
-  private readonly resolvedU = growF64(1024);
-  private readonly resolvedId = growU32(1024);
+  private readonly resolvedU: Growable<Float64Array>;
+  private readonly resolvedId: Growable<Uint32Array>;
   private readonly intervals = growF64(64);
   private readonly sa: Float64Array;
   private readonly tb: Float64Array;
@@ -208,7 +254,7 @@ class SubpatchDicer {
   private normals = new Float32Array(0);
   private params = new Float32Array(0);
   private patchIds = new Uint32Array(0);
-  private written = new Uint8Array(0);
+  private written: Uint8Array = new Uint8Array(0);
   private indices = new Uint32Array(0);
   private triangleCount = 0;
   private readonly gridPositions: Float32Array;
@@ -223,20 +269,16 @@ class SubpatchDicer {
     subpatches: LeafList,
     private readonly K: number,
     private readonly stitch: boolean,
+    private readonly work: DicerWork,
   ) {
     this.S = subpatches.count;
     this.L = subpatches.data;
     this.G = (K + 1) * (K + 1);
-    this.corners = new ParamTable(4 * this.S);
-    this.segments = new ParamTable(4 * this.S);
     // Corners and edge points: about 2K + 2 per subpatch (each is shared by two or more).
-    const recorded = (2 * K + 2) * this.S + 64;
-    this.vs = growF64(recorded);
-    this.vt = growF64(recorded);
-    this.vp = growU32(2 * recorded);
-    this.gridIds = new Uint32Array(this.G * this.S);
-    this.cornerIds = new Uint32Array(4 * this.S);
-    this.stitched = new Int32Array(this.S * 8).fill(-1);
+    work.reset(this.S, this.G, (2 * K + 2) * this.S + 64);
+    ({ corners: this.corners, segments: this.segments, vs: this.vs, vt: this.vt, vp: this.vp } = work);
+    ({ resolvedU: this.resolvedU, resolvedId: this.resolvedId } = work);
+    ({ gridIds: this.gridIds, cornerIds: this.cornerIds, stitched: this.stitched } = work);
     this.sa = new Float64Array(K + 1);
     this.tb = new Float64Array(K + 1);
     this.edgeIds = new Uint32Array(K + 1);
@@ -465,7 +507,7 @@ class SubpatchDicer {
     this.normals = new Float32Array(this.capacity * 3);
     this.params = new Float32Array(this.capacity * 2);
     this.patchIds = new Uint32Array(this.capacity);
-    this.written = new Uint8Array(this.vertexCount);
+    this.written = this.work.writtenMask(this.vertexCount);
     // A stitched cell with x extra points makes at most x + 4 triangles instead of 2.
     this.indices = new Uint32Array(this.S * this.K * this.K * 6 + 3 * (this.extrasTotal + 2 * this.ringCells));
   }
