@@ -129,6 +129,30 @@ class Growable<T extends Float64Array | Uint32Array> {
 const growF64 = (n: number): Growable<Float64Array> => new Growable(new Float64Array(n), (m) => new Float64Array(m));
 const growU32 = (n: number): Growable<Uint32Array> => new Growable(new Uint32Array(n), (m) => new Uint32Array(m));
 
+let partnersFor: readonly BezierPatch[] = [];
+let partnersCache: Partner[][] = [];
+
+/**
+ * Per patch and edge (ring order), the neighbours' borders it is shared with; kept for the last
+ * model (patches are immutable: canonicalBorders caches on them too), which is re-diced often.
+ */
+function partnersOf(patches: readonly BezierPatch[]): Partner[][] {
+  if (patches.length === partnersFor.length && patches.every((patch, p) => patch === partnersFor[p]))
+    return partnersCache;
+  const slot = (b: PatchBorder): number => (b === 't0' ? 0 : b === 's1' ? 1 : b === 't1' ? 2 : 3);
+  const byPatch: (Partner & { own: PatchBorder })[][] = patches.map(() => []);
+  for (const sb of findSharedBorders(patches)) {
+    byPatch[sb.patchA]!.push({ patch: sb.patchB, border: sb.borderB, opposite: sb.opposite, own: sb.borderA });
+    byPatch[sb.patchB]!.push({ patch: sb.patchA, border: sb.borderA, opposite: sb.opposite, own: sb.borderB });
+  }
+  const partners: Partner[][] = [];
+  for (let p = 0; p < patches.length; p++)
+    for (let e = 0; e < 4; e++) partners.push(byPatch[p]!.filter((x) => slot(x.own) === e));
+  partnersFor = patches.slice();
+  partnersCache = partners;
+  return partners;
+}
+
 /** The dicer's work arrays, kept between calls: a call's own allocations are its output. */
 class DicerWork {
   readonly corners = new ParamTable();
@@ -242,7 +266,6 @@ class SubpatchDicer {
   private readonly ringCell: Uint8Array;
   private ringCells = 0;
   private extrasTotal = 0;
-  private readonly partners: Partner[][] = [];
   private readonly extents: number[];
   private readonly borders: CanonicalBorders[];
   private readonly collapsed: Record<PatchBorder, boolean>[];
@@ -348,14 +371,7 @@ class SubpatchDicer {
 
   /** 1b. Every corner on a shared patch border is also entered on the neighbour's border. */
   addPartnerCorners(): void {
-    const slot = (b: PatchBorder): number => (b === 't0' ? 0 : b === 's1' ? 1 : b === 't1' ? 2 : 3);
-    const byPatch: (Partner & { own: PatchBorder })[][] = this.patches.map(() => []);
-    for (const sb of findSharedBorders(this.patches)) {
-      byPatch[sb.patchA]!.push({ patch: sb.patchB, border: sb.borderB, opposite: sb.opposite, own: sb.borderA });
-      byPatch[sb.patchB]!.push({ patch: sb.patchA, border: sb.borderA, opposite: sb.opposite, own: sb.borderB });
-    }
-    for (let p = 0; p < this.patches.length; p++)
-      for (let e = 0; e < 4; e++) this.partners.push(byPatch[p]!.filter((x) => slot(x.own) === e));
+    const partners = partnersOf(this.patches);
     const mapInto = (x: Partner, u: number): void => {
       const v = x.opposite ? 1 - u : u;
       if (x.border === 't0' || x.border === 't1') this.corner(x.patch, v, x.border === 't0' ? 0 : 1);
@@ -369,10 +385,9 @@ class SubpatchDicer {
         s1 = L[o + 2]!,
         t0 = L[o + 3]!,
         t1 = L[o + 4]!;
-      const onBorder = [t0 === 0, s1 === 1, t1 === 1, s0 === 0];
       for (let e = 0; e < 4; e++) {
-        if (!onBorder[e]) continue;
-        for (const x of this.partners[p * 4 + e]!) {
+        if (!(e === 0 ? t0 === 0 : e === 1 ? s1 === 1 : e === 2 ? t1 === 1 : s0 === 0)) continue;
+        for (const x of partners[p * 4 + e]!) {
           mapInto(x, e === 0 || e === 2 ? s0 : t0);
           mapInto(x, e === 0 || e === 2 ? s1 : t1);
         }
