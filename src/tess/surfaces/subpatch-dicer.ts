@@ -47,11 +47,12 @@ function mix(h: number, u: number): number {
   return h ^ (h >>> 15);
 }
 
-/** Open-addressing hash table from (integer tag, three snapped parameters) to a vertex id. */
+/**
+ * Open-addressing hash table from (integer tag, three snapped parameters) to a vertex id. A slot is
+ * five numbers side by side (tag, x, y, z, id), so a probe touches one or two cache lines.
+ */
 class ParamTable {
-  private tags = new Int32Array(0);
-  private keys = new Float64Array(0);
-  private ids = new Int32Array(0);
+  private slots = new Float64Array(0);
   private mask = 0;
   private size = 0;
 
@@ -60,54 +61,54 @@ class ParamTable {
     let capacity = 64;
     while (capacity < expected * 2) capacity *= 2;
     this.size = 0;
-    if (this.tags.length >= capacity) this.tags.fill(-1);
+    if (this.slots.length >= capacity * 5) this.slots.fill(-1);
     else this.allocate(capacity);
   }
 
   private allocate(capacity: number): void {
-    this.tags = new Int32Array(capacity).fill(-1);
-    this.keys = new Float64Array(capacity * 3);
-    this.ids = new Int32Array(capacity);
+    this.slots = new Float64Array(capacity * 5).fill(-1);
     this.mask = capacity - 1;
   }
 
-  /** The slot holding the key, or the empty slot where it would go. */
+  /** The offset of the slot holding the key, or of the empty slot where it would go. */
   private slot(tag: number, x: number, y: number, z: number): number {
     // Snapped parameters are integers times 2^-44: hash both 32-bit halves of each.
     const h = mix(mix(mix(Math.imul(tag + 1, 0x9e3779b1), x), y), z);
-    const { tags, keys, mask } = this;
+    const { slots, mask } = this;
     for (let i = h & mask; ; i = (i + 1) & mask) {
-      const tg = tags[i]!;
-      if (tg === -1) return i;
-      if (tg === tag && keys[i * 3] === x && keys[i * 3 + 1] === y && keys[i * 3 + 2] === z) return i;
+      const o = i * 5,
+        tg = slots[o]!;
+      if (tg === -1) return o;
+      if (tg === tag && slots[o + 1] === x && slots[o + 2] === y && slots[o + 3] === z) return o;
     }
   }
 
   /** The key's id, or −1. */
   get(tag: number, x: number, y: number, z: number): number {
-    const i = this.slot(tag, x, y, z);
-    return this.tags[i] === -1 ? -1 : this.ids[i]!;
+    const o = this.slot(tag, x, y, z);
+    return this.slots[o] === -1 ? -1 : this.slots[o + 4]!;
   }
 
   /** The key's id; when absent, stores `id` for it and returns that. */
   addIfAbsent(tag: number, x: number, y: number, z: number, id: number): number {
-    const i = this.slot(tag, x, y, z);
-    if (this.tags[i] !== -1) return this.ids[i]!;
-    this.tags[i] = tag;
-    this.keys[i * 3] = x;
-    this.keys[i * 3 + 1] = y;
-    this.keys[i * 3 + 2] = z;
-    this.ids[i] = id;
+    const o = this.slot(tag, x, y, z);
+    const slots = this.slots;
+    if (slots[o] !== -1) return slots[o + 4]!;
+    slots[o] = tag;
+    slots[o + 1] = x;
+    slots[o + 2] = y;
+    slots[o + 3] = z;
+    slots[o + 4] = id;
     if (++this.size * 2 > this.mask) this.rehash();
     return id;
   }
 
   private rehash(): void {
-    const { tags, keys, ids } = this;
-    this.allocate(tags.length * 2);
+    const old = this.slots;
+    this.allocate((this.mask + 1) * 2);
     this.size = 0;
-    for (let i = 0; i < tags.length; i++)
-      if (tags[i] !== -1) this.addIfAbsent(tags[i]!, keys[i * 3]!, keys[i * 3 + 1]!, keys[i * 3 + 2]!, ids[i]!);
+    for (let o = 0; o < old.length; o += 5)
+      if (old[o] !== -1) this.addIfAbsent(old[o]!, old[o + 1]!, old[o + 2]!, old[o + 3]!, old[o + 4]!);
   }
 }
 
