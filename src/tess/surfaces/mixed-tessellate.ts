@@ -188,7 +188,7 @@ class SplitQueue {
 
 /** Reused across calls unless huge (while one is taken it is null, so a nested call makes its own). */
 let spareQueue: SplitQueue | null = null;
-const MAX_SPARE_NETS = 1 << 20;
+const MAX_SPARE_NETS = 1 << 19;
 
 const halfA = new Float64Array(16 * 16 * 3);
 const halfB = new Float64Array(16 * 16 * 3);

@@ -65,6 +65,10 @@ class ParamTable {
     else this.allocate(capacity);
   }
 
+  bytes(): number {
+    return this.slots.byteLength;
+  }
+
   private allocate(capacity: number): void {
     this.slots = new Float64Array(capacity * 5).fill(-1);
     this.mask = capacity - 1;
@@ -182,6 +186,14 @@ class DicerWork {
     this.stitched.fill(-1, 0, 8 * S);
   }
 
+  /** Bytes held, to drop a work set too large to keep. */
+  bytes(): number {
+    const lists = [this.vs, this.vt, this.vp, this.resolvedU, this.resolvedId];
+    let total = this.corners.bytes() + this.segments.bytes() + this.written.byteLength;
+    for (const list of lists) total += list.data.byteLength;
+    return total + this.gridIds.byteLength + this.cornerIds.byteLength + this.stitched.byteLength;
+  }
+
   /** A cleared mask of n vertices. */
   writtenMask(n: number): Uint8Array {
     if (this.written.length < n) this.written = new Uint8Array(n);
@@ -192,7 +204,7 @@ class DicerWork {
 
 /** Taken while a call dices (null then, so a nested call makes its own); dropped when huge. */
 let spareWork: DicerWork | null = null;
-const MAX_SPARE_GRID = 1 << 21;
+const MAX_SPARE_BYTES = 16 << 20;
 
 // Subpatch edges in ring order: bottom (t = t0), right (s = s1), top (t = t1), left (s = s0).
 // Lines: 0 = an h-line (key t, runs along s), 1 = a v-line (key s, runs along t).
@@ -234,7 +246,7 @@ export function diceSubpatches(
   for (let k = 0; k < subpatches.count; k++) dicer.evaluateGrid(k, nets, netOffsets[k]!);
   dicer.evaluateTheRest();
   for (let k = 0; k < subpatches.count; k++) dicer.triangulate(k, stitchStyle);
-  if (work.gridIds.length <= MAX_SPARE_GRID) spareWork = work;
+  if (work.bytes() <= MAX_SPARE_BYTES) spareWork = work;
   return dicer.mesh();
 }
 
