@@ -163,6 +163,7 @@ class SplitQueue {
       this.grow(Math.max(needed, this.count * 2), true);
   }
 
+  /** Records an accepted subpatch by its net's offset (the dicer reads the net there). */
   accept(netOffset: number): void {
     if (this.acceptedCount === this.accepted.length) {
       const grown = new Int32Array(Math.max(256, this.acceptedCount * 2));

@@ -136,9 +136,9 @@ function tessellateUniformBase(patches: readonly BezierPatch[], segmentsS: numbe
 
 /**
  * Points and unit normals of an nS × nT grid over the whole of `patch`, from vertex `base` on, in the
- * layout of the module comment; only rows rowFrom..rowTo and columns colFrom..colTo. Border points of a bicubic patch are not yet
- * canonical (writeBorders); mixed dicing calls this with a subpatch's own control net, skipping
- * border rows and columns its neighbours wrote, and fixes its patch borders itself.
+ * layout of the module comment (only rows rowFrom..rowTo, columns colFrom..colTo). Border points of a
+ * bicubic patch are not yet canonical (writeBorders); mixed dicing calls this with a subpatch's own
+ * control net, skipping border rows and columns its neighbours wrote, and fixes its patch borders.
  */
 export function writeGridVertices(
   patch: BezierPatch,
@@ -173,7 +173,7 @@ function writeGridIndices(nS: number, nT: number, indices: Uint32Array, o: numbe
   }
 }
 
-/** Points and normals of rows rowFrom..rowTo, columns colFrom..colTo of one patch's grid into positions/normals from vertex `base` on. */
+/** Points and normals of one patch's grid (rows rowFrom..rowTo, columns colFrom..colTo) from vertex `base` on. */
 function writePatchGrid(
   patch: BezierPatch,
   nS: number,
