@@ -85,6 +85,16 @@ describe('tessellateMixed (REYES: split to a pixel size, then dice K×K)', () =>
     expect(capped.report.subpatches * 32).toBeLessThanOrEqual(20_000);
   });
 
+  it('repeats itself exactly when the memory it keeps between calls was used by another model and dice rate', () => {
+    const first = tessellateMixed(teapot, { camera, subpatchPixels: 40, dice: 4 }).mesh;
+    const sheet = curvedSheet();
+    tessellateMixed(sheet, { subpatchSize: 0.1, dice: 7 });
+    tessellateMixed(teapot, { camera, subpatchPixels: 15, dice: 2 });
+    const again = tessellateMixed(teapot, { camera, subpatchPixels: 40, dice: 4 }).mesh;
+    for (const key of ['positions', 'normals', 'params', 'patchIds', 'indices'] as const)
+      expect(Array.from(again[key])).toEqual(Array.from(first[key]));
+  });
+
   it('rejects inconsistent options', () => {
     expect(() => tessellateMixed(teapot, { subpatchPixels: 10 })).toThrow(/needs a camera/);
     expect(() => tessellateMixed(teapot, {})).toThrow(TessInputError);
