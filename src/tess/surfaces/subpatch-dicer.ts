@@ -582,6 +582,7 @@ class SubpatchDicer {
     );
     // Inner vertices are this subpatch's own, numbered row by row (numberGrid): copied without checks.
     let id = gridIds[g + K + 2]!;
+    patchIds.fill(p, id, id + (K - 1) * (K - 1));
     for (let b = 1; b < K; b++) {
       const t = tb[b]!;
       for (let a = 1; a < K; a++, id++) {
@@ -595,7 +596,6 @@ class SubpatchDicer {
         normals[vo + 2] = gridNormals[go + 2]!;
         params[id * 2] = sa[a]!;
         params[id * 2 + 1] = t;
-        patchIds[id] = p;
       }
     }
     // The border: shared with neighbours, so written by whichever grid comes first.

@@ -48,11 +48,17 @@ function binomial(n: number, k: number): number {
   return r;
 }
 
+let lastKey = -1;
+let lastTable: BasisTable | null = null;
+
 /** Weights for one degree and resolution, cached (a few distinct pairs per session). */
 function basisTable(degree: number, segments: number): BasisTable {
   const key = degree * (MAX_UNIFORM_SEGMENTS + 1) + segments;
+  // Mixed dicing asks for the same table twice per subpatch, thousands of times: skip the map then.
+  if (key === lastKey) return lastTable!;
   const hit = basisCache.get(key);
-  if (hit) return hit;
+  lastKey = key;
+  if (hit) return (lastTable = hit);
   const count = degree + 1;
   const values = new Float64Array((segments + 1) * count);
   const derivatives = new Float64Array((segments + 1) * count);
@@ -70,7 +76,7 @@ function basisTable(degree: number, segments: number): BasisTable {
   const table = { values, derivatives };
   if (basisCache.size > 64) basisCache.clear();
   basisCache.set(key, table);
-  return table;
+  return (lastTable = table);
 }
 
 const R = new Float64Array((MAX_PATCH_DEGREE + 1) * 3);
