@@ -18,9 +18,21 @@
  * bound). Grid positions come from each subpatch's own control net, with the uniform dicer's
  * Bernstein tables (uniform-tessellate.ts). Triangles whose corners coincide (poles) are dropped.
  */
-import { type BezierPatch, evaluatePatch, evaluatePatchPointAndNormal, patchExtent } from '../patches/bezier-patch.ts';
+import {
+  type BezierPatch,
+  MAX_PATCH_DEGREE,
+  evaluatePatch,
+  evaluatePatchPointAndNormal,
+  patchExtent,
+} from '../patches/bezier-patch.ts';
 import type { Mesh } from '../core/mesh.ts';
-import { type PatchBorder, borderPoint, canonicalBorders, findSharedBorders } from '../patches/patch-borders.ts';
+import {
+  type CanonicalBorders,
+  type PatchBorder,
+  canonicalBorders,
+  canonicalCurvePoint,
+  findSharedBorders,
+} from '../patches/patch-borders.ts';
 import { CellRing, LeafList, type StitchStyle, diceParam, snapParam } from './leaf-mesher.ts';
 import { MAX_SURFACE_DEPTH } from './adaptive-tessellate.ts';
 import { writeGridVertices } from './uniform-tessellate.ts';
@@ -35,64 +47,72 @@ function mix(h: number, u: number): number {
   return h ^ (h >>> 15);
 }
 
-/** Open-addressing hash table from (integer tag, three snapped parameters) to a vertex id. */
+/**
+ * Open-addressing hash table from (integer tag, three snapped parameters) to a vertex id. A slot is
+ * five numbers side by side (tag, x, y, z, id), so a probe touches one or two cache lines.
+ */
 class ParamTable {
-  private tags = new Int32Array(0);
-  private keys = new Float64Array(0);
-  private ids = new Int32Array(0);
+  private slots = new Float64Array(0);
   private mask = 0;
   private size = 0;
 
-  constructor(expected: number) {
+  /** Empties the table for about `expected` keys, keeping its memory when that is enough. */
+  reset(expected: number): void {
     let capacity = 64;
     while (capacity < expected * 2) capacity *= 2;
-    this.allocate(capacity);
+    this.size = 0;
+    if (this.slots.length >= capacity * 5) this.slots.fill(-1);
+    else this.allocate(capacity);
+  }
+
+  bytes(): number {
+    return this.slots.byteLength;
   }
 
   private allocate(capacity: number): void {
-    this.tags = new Int32Array(capacity).fill(-1);
-    this.keys = new Float64Array(capacity * 3);
-    this.ids = new Int32Array(capacity);
+    this.slots = new Float64Array(capacity * 5).fill(-1);
     this.mask = capacity - 1;
   }
 
-  /** The slot holding the key, or the empty slot where it would go. */
+  /** The offset of the slot holding the key, or of the empty slot where it would go. */
   private slot(tag: number, x: number, y: number, z: number): number {
     // Snapped parameters are integers times 2^-44: hash both 32-bit halves of each.
     const h = mix(mix(mix(Math.imul(tag + 1, 0x9e3779b1), x), y), z);
-    const { tags, keys, mask } = this;
+    const { slots, mask } = this;
     for (let i = h & mask; ; i = (i + 1) & mask) {
-      const tg = tags[i]!;
-      if (tg === -1) return i;
-      if (tg === tag && keys[i * 3] === x && keys[i * 3 + 1] === y && keys[i * 3 + 2] === z) return i;
+      const o = i * 5,
+        tg = slots[o]!;
+      if (tg === -1) return o;
+      if (tg === tag && slots[o + 1] === x && slots[o + 2] === y && slots[o + 3] === z) return o;
     }
   }
 
   /** The key's id, or −1. */
   get(tag: number, x: number, y: number, z: number): number {
-    const i = this.slot(tag, x, y, z);
-    return this.tags[i] === -1 ? -1 : this.ids[i]!;
+    const o = this.slot(tag, x, y, z);
+    return this.slots[o] === -1 ? -1 : this.slots[o + 4]!;
   }
 
   /** The key's id; when absent, stores `id` for it and returns that. */
   addIfAbsent(tag: number, x: number, y: number, z: number, id: number): number {
-    const i = this.slot(tag, x, y, z);
-    if (this.tags[i] !== -1) return this.ids[i]!;
-    this.tags[i] = tag;
-    this.keys[i * 3] = x;
-    this.keys[i * 3 + 1] = y;
-    this.keys[i * 3 + 2] = z;
-    this.ids[i] = id;
+    const o = this.slot(tag, x, y, z);
+    const slots = this.slots;
+    if (slots[o] !== -1) return slots[o + 4]!;
+    slots[o] = tag;
+    slots[o + 1] = x;
+    slots[o + 2] = y;
+    slots[o + 3] = z;
+    slots[o + 4] = id;
     if (++this.size * 2 > this.mask) this.rehash();
     return id;
   }
 
   private rehash(): void {
-    const { tags, keys, ids } = this;
-    this.allocate(tags.length * 2);
+    const old = this.slots;
+    this.allocate((this.mask + 1) * 2);
     this.size = 0;
-    for (let i = 0; i < tags.length; i++)
-      if (tags[i] !== -1) this.addIfAbsent(tags[i]!, keys[i * 3]!, keys[i * 3 + 1]!, keys[i * 3 + 2]!, ids[i]!);
+    for (let o = 0; o < old.length; o += 5)
+      if (old[o] !== -1) this.addIfAbsent(old[o]!, old[o + 1]!, old[o + 2]!, old[o + 3]!, old[o + 4]!);
   }
 }
 
@@ -114,6 +134,78 @@ class Growable<T extends Float64Array | Uint32Array> {
 const growF64 = (n: number): Growable<Float64Array> => new Growable(new Float64Array(n), (m) => new Float64Array(m));
 const growU32 = (n: number): Growable<Uint32Array> => new Growable(new Uint32Array(n), (m) => new Uint32Array(m));
 
+let partnersFor: readonly BezierPatch[] = [];
+let partnersCache: Partner[][] = [];
+
+/**
+ * Per patch and edge (ring order), the neighbours' borders it is shared with; kept for the last
+ * model (patches are immutable: canonicalBorders caches on them too), which is re-diced often.
+ */
+function partnersOf(patches: readonly BezierPatch[]): Partner[][] {
+  if (patches.length === partnersFor.length && patches.every((patch, p) => patch === partnersFor[p]))
+    return partnersCache;
+  const slot = (b: PatchBorder): number => (b === 't0' ? 0 : b === 's1' ? 1 : b === 't1' ? 2 : 3);
+  const byPatch: (Partner & { own: PatchBorder })[][] = patches.map(() => []);
+  for (const sb of findSharedBorders(patches)) {
+    byPatch[sb.patchA]!.push({ patch: sb.patchB, border: sb.borderB, opposite: sb.opposite, own: sb.borderA });
+    byPatch[sb.patchB]!.push({ patch: sb.patchA, border: sb.borderA, opposite: sb.opposite, own: sb.borderB });
+  }
+  const partners: Partner[][] = [];
+  for (let p = 0; p < patches.length; p++)
+    for (let e = 0; e < 4; e++) partners.push(byPatch[p]!.filter((x) => slot(x.own) === e));
+  partnersFor = patches.slice();
+  partnersCache = partners;
+  return partners;
+}
+
+/** The dicer's work arrays, kept between calls: a call's own allocations are its output. */
+class DicerWork {
+  readonly corners = new ParamTable();
+  readonly segments = new ParamTable();
+  readonly vs = growF64(64);
+  readonly vt = growF64(64);
+  readonly vp = growU32(128);
+  readonly resolvedU = growF64(1024);
+  readonly resolvedId = growU32(1024);
+  gridIds = new Uint32Array(0);
+  cornerIds = new Uint32Array(0);
+  stitched = new Int32Array(0);
+  written = new Uint8Array(0);
+
+  /** Empties it for S subpatches of G grid points. */
+  reset(S: number, G: number, recorded: number): void {
+    this.corners.reset(4 * S);
+    this.segments.reset(4 * S);
+    for (const list of [this.vs, this.vt, this.vp, this.resolvedU, this.resolvedId]) list.length = 0;
+    this.vs.reserve(recorded);
+    this.vt.reserve(recorded);
+    this.vp.reserve(2 * recorded);
+    if (this.gridIds.length < G * S) this.gridIds = new Uint32Array(G * S);
+    if (this.cornerIds.length < 4 * S) this.cornerIds = new Uint32Array(4 * S);
+    if (this.stitched.length < 8 * S) this.stitched = new Int32Array(8 * S);
+    this.stitched.fill(-1, 0, 8 * S);
+  }
+
+  /** Bytes held, to drop a work set too large to keep. */
+  bytes(): number {
+    const lists = [this.vs, this.vt, this.vp, this.resolvedU, this.resolvedId];
+    let total = this.corners.bytes() + this.segments.bytes() + this.written.byteLength;
+    for (const list of lists) total += list.data.byteLength;
+    return total + this.gridIds.byteLength + this.cornerIds.byteLength + this.stitched.byteLength;
+  }
+
+  /** A cleared mask of n vertices. */
+  writtenMask(n: number): Uint8Array {
+    if (this.written.length < n) this.written = new Uint8Array(n);
+    else this.written.fill(0, 0, n);
+    return this.written;
+  }
+}
+
+/** Taken while a call dices (null then, so a nested call makes its own); dropped when huge. */
+let spareWork: DicerWork | null = null;
+const MAX_SPARE_BYTES = 16 << 20;
+
 // Subpatch edges in ring order: bottom (t = t0), right (s = s1), top (t = t1), left (s = s0).
 // Lines: 0 = an h-line (key t, runs along s), 1 = a v-line (key s, runs along t).
 const EDGE_LINE = [0, 1, 0, 1] as const;
@@ -132,26 +224,29 @@ interface Partner {
 }
 
 /**
- * Dices every subpatch into K × K cells and stitches them crack-free (module comment). `nets` holds
- * each subpatch's control net, `netStride` numbers apart, in the order of `subpatches`.
+ * Dices every subpatch into K × K cells and stitches them crack-free (module comment). Subpatch k's
+ * control net is in `nets` from netOffsets[k] on.
  */
 export function diceSubpatches(
   patches: readonly BezierPatch[],
   subpatches: LeafList,
   nets: Float64Array,
-  netStride: number,
+  netOffsets: Int32Array,
   K: number,
   stitch: boolean,
   stitchStyle: StitchStyle,
 ): Mesh {
-  const dicer = new SubpatchDicer(patches, subpatches, K, stitch);
+  const work = spareWork ?? new DicerWork();
+  spareWork = null;
+  const dicer = new SubpatchDicer(patches, subpatches, K, stitch, work);
   for (let k = 0; k < subpatches.count; k++) dicer.addCorners(k);
   if (stitch) dicer.addPartnerCorners();
   for (let k = 0; k < subpatches.count; k++) dicer.numberGrid(k);
   dicer.allocate(stitchStyle);
-  for (let k = 0; k < subpatches.count; k++) dicer.evaluateGrid(k, nets, netStride);
+  for (let k = 0; k < subpatches.count; k++) dicer.evaluateGrid(k, nets, netOffsets[k]!);
   dicer.evaluateTheRest();
   for (let k = 0; k < subpatches.count; k++) dicer.triangulate(k, stitchStyle);
+  if (work.bytes() <= MAX_SPARE_BYTES) spareWork = work;
   return dicer.mesh();
 }
 
@@ -166,17 +261,17 @@ class SubpatchDicer {
   private readonly corners: ParamTable;
   private readonly segments: ParamTable;
   /** Corners and edge points as made: s, t, and (patch, id) pairs; read for those no grid writes. */
-  private vs: Growable<Float64Array>;
-  private vt: Growable<Float64Array>;
-  private vp: Growable<Uint32Array>;
+  private readonly vs: Growable<Float64Array>;
+  private readonly vt: Growable<Float64Array>;
+  private readonly vp: Growable<Uint32Array>;
   private vertexCount = 0;
   private readonly gridIds: Uint32Array;
   /** Each subpatch's four corner ids, (s0, t0), (s1, t0), (s1, t1), (s0, t1): no hash look-up twice. */
   private readonly cornerIds: Uint32Array;
   /** Per subpatch edge: [from, to) of its point list in resolvedU/resolvedId, or −1 if not stitched. */
   private readonly stitched: Int32Array;
-  private readonly resolvedU = growF64(1024);
-  private readonly resolvedId = growU32(1024);
+  private readonly resolvedU: Growable<Float64Array>;
+  private readonly resolvedId: Growable<Uint32Array>;
   private readonly intervals = growF64(64);
   private readonly sa: Float64Array;
   private readonly tb: Float64Array;
@@ -184,16 +279,18 @@ class SubpatchDicer {
   private readonly ringCell: Uint8Array;
   private ringCells = 0;
   private extrasTotal = 0;
-  private readonly partners: Partner[][] = [];
   private readonly extents: number[];
+  private readonly borders: CanonicalBorders[];
   private readonly collapsed: Record<PatchBorder, boolean>[];
+  /** Per patch, a scratch net of its degree that each of its subpatches' nets is copied into. */
+  private readonly netOfDegree: BezierPatch[];
   // Output, sized once the grid is numbered.
   private capacity = 0;
   private positions = new Float32Array(0);
   private normals = new Float32Array(0);
   private params = new Float32Array(0);
   private patchIds = new Uint32Array(0);
-  private written = new Uint8Array(0);
+  private written: Uint8Array = new Uint8Array(0);
   private indices = new Uint32Array(0);
   private triangleCount = 0;
   private readonly gridPositions: Float32Array;
@@ -208,29 +305,34 @@ class SubpatchDicer {
     subpatches: LeafList,
     private readonly K: number,
     private readonly stitch: boolean,
+    private readonly work: DicerWork,
   ) {
     this.S = subpatches.count;
     this.L = subpatches.data;
     this.G = (K + 1) * (K + 1);
-    this.corners = new ParamTable(4 * this.S);
-    this.segments = new ParamTable(4 * this.S);
     // Corners and edge points: about 2K + 2 per subpatch (each is shared by two or more).
-    const recorded = (2 * K + 2) * this.S + 64;
-    this.vs = growF64(recorded);
-    this.vt = growF64(recorded);
-    this.vp = growU32(2 * recorded);
-    this.gridIds = new Uint32Array(this.G * this.S);
-    this.cornerIds = new Uint32Array(4 * this.S);
-    this.stitched = new Int32Array(this.S * 8).fill(-1);
+    work.reset(this.S, this.G, (2 * K + 2) * this.S + 64);
+    ({ corners: this.corners, segments: this.segments, vs: this.vs, vt: this.vt, vp: this.vp } = work);
+    ({ resolvedU: this.resolvedU, resolvedId: this.resolvedId } = work);
+    ({ gridIds: this.gridIds, cornerIds: this.cornerIds, stitched: this.stitched } = work);
     this.sa = new Float64Array(K + 1);
     this.tb = new Float64Array(K + 1);
     this.edgeIds = new Uint32Array(K + 1);
     this.ringCell = new Uint8Array(K * K);
     this.extents = patches.map((patch) => patchExtent(patch));
-    this.collapsed = patches.map((patch) => canonicalBorders(patch).collapsed);
+    this.borders = patches.map((patch) => canonicalBorders(patch));
+    this.collapsed = this.borders.map((b) => b.collapsed);
     this.gridPositions = new Float32Array(this.G * 3);
     this.gridNormals = new Float32Array(this.G * 3);
     this.cellPatch = patches[0]!;
+    const byDegree = new Map<number, BezierPatch>();
+    this.netOfDegree = patches.map(({ degreeS, degreeT }) => {
+      const key = degreeS * (MAX_PATCH_DEGREE + 1) + degreeT;
+      let net = byDegree.get(key);
+      if (!net)
+        byDegree.set(key, (net = { degreeS, degreeT, points: new Float64Array((degreeS + 1) * (degreeT + 1) * 3) }));
+      return net;
+    });
     this.at = new Int32Array(4 * (K + 1));
   }
 
@@ -282,14 +384,7 @@ class SubpatchDicer {
 
   /** 1b. Every corner on a shared patch border is also entered on the neighbour's border. */
   addPartnerCorners(): void {
-    const slot = (b: PatchBorder): number => (b === 't0' ? 0 : b === 's1' ? 1 : b === 't1' ? 2 : 3);
-    const byPatch: (Partner & { own: PatchBorder })[][] = this.patches.map(() => []);
-    for (const sb of findSharedBorders(this.patches)) {
-      byPatch[sb.patchA]!.push({ patch: sb.patchB, border: sb.borderB, opposite: sb.opposite, own: sb.borderA });
-      byPatch[sb.patchB]!.push({ patch: sb.patchA, border: sb.borderA, opposite: sb.opposite, own: sb.borderB });
-    }
-    for (let p = 0; p < this.patches.length; p++)
-      for (let e = 0; e < 4; e++) this.partners.push(byPatch[p]!.filter((x) => slot(x.own) === e));
+    const partners = partnersOf(this.patches);
     const mapInto = (x: Partner, u: number): void => {
       const v = x.opposite ? 1 - u : u;
       if (x.border === 't0' || x.border === 't1') this.corner(x.patch, v, x.border === 't0' ? 0 : 1);
@@ -303,10 +398,9 @@ class SubpatchDicer {
         s1 = L[o + 2]!,
         t0 = L[o + 3]!,
         t1 = L[o + 4]!;
-      const onBorder = [t0 === 0, s1 === 1, t1 === 1, s0 === 0];
       for (let e = 0; e < 4; e++) {
-        if (!onBorder[e]) continue;
-        for (const x of this.partners[p * 4 + e]!) {
+        if (!(e === 0 ? t0 === 0 : e === 1 ? s1 === 1 : e === 2 ? t1 === 1 : s0 === 0)) continue;
+        for (const x of partners[p * 4 + e]!) {
           mapInto(x, e === 0 || e === 2 ? s0 : t0);
           mapInto(x, e === 0 || e === 2 ? s1 : t1);
         }
@@ -441,13 +535,13 @@ class SubpatchDicer {
     this.normals = new Float32Array(this.capacity * 3);
     this.params = new Float32Array(this.capacity * 2);
     this.patchIds = new Uint32Array(this.capacity);
-    this.written = new Uint8Array(this.vertexCount);
+    this.written = this.work.writtenMask(this.vertexCount);
     // A stitched cell with x extra points makes at most x + 4 triangles instead of 2.
     this.indices = new Uint32Array(this.S * this.K * this.K * 6 + 3 * (this.extrasTotal + 2 * this.ringCells));
   }
 
   /** 3. Positions and normals of the subpatch's grid, from its own control net. */
-  evaluateGrid(k: number, nets: Float64Array, netStride: number): void {
+  evaluateGrid(k: number, nets: Float64Array, netOffset: number): void {
     const { K, L, gridIds, written, positions, normals, params, patchIds, gridPositions, gridNormals, sa, tb } = this;
     const o = k * 5;
     const p = L[o]!,
@@ -455,17 +549,40 @@ class SubpatchDicer {
       s1 = L[o + 2]!,
       t0 = L[o + 3]!,
       t1 = L[o + 4]!;
-    const patch = this.patches[p]!;
     this.dice(k);
-    const net: BezierPatch = {
-      degreeS: patch.degreeS,
-      degreeT: patch.degreeT,
-      points: nets.subarray(k * netStride, k * netStride + (patch.degreeS + 1) * (patch.degreeT + 1) * 3),
-    };
-    writeGridVertices(net, K, K, gridPositions, gridNormals, 0);
     const g = k * this.G;
+    // A border row or column every point of which a neighbour's grid already wrote is not evaluated.
+    let bottomDone = true,
+      topDone = true,
+      leftDone = true,
+      rightDone = true;
+    for (let i = 0; i <= K; i++) {
+      bottomDone &&= written[gridIds[g + i]!] === 1;
+      topDone &&= written[gridIds[g + K * (K + 1) + i]!] === 1;
+      leftDone &&= written[gridIds[g + i * (K + 1)]!] === 1;
+      rightDone &&= written[gridIds[g + i * (K + 1) + K]!] === 1;
+    }
+    const rowFrom = bottomDone ? 1 : 0,
+      rowTo = topDone ? K - 1 : K;
+    // A copy into a reused net of the patch's degree: cheaper than a view per subpatch.
+    const net = this.netOfDegree[p]!;
+    const points = net.points;
+    for (let q = 0; q < points.length; q++) points[q] = nets[netOffset + q]!;
+    writeGridVertices(
+      net,
+      K,
+      K,
+      gridPositions,
+      gridNormals,
+      0,
+      rowFrom,
+      rowTo,
+      leftDone ? 1 : 0,
+      rightDone ? K - 1 : K,
+    );
     // Inner vertices are this subpatch's own, numbered row by row (numberGrid): copied without checks.
     let id = gridIds[g + K + 2]!;
+    patchIds.fill(p, id, id + (K - 1) * (K - 1));
     for (let b = 1; b < K; b++) {
       const t = tb[b]!;
       for (let a = 1; a < K; a++, id++) {
@@ -479,12 +596,12 @@ class SubpatchDicer {
         normals[vo + 2] = gridNormals[go + 2]!;
         params[id * 2] = sa[a]!;
         params[id * 2 + 1] = t;
-        patchIds[id] = p;
       }
     }
     // The border: shared with neighbours, so written by whichever grid comes first.
     const onPatchBorder = s0 === 0 || s1 === 1 || t0 === 0 || t1 === 1;
-    for (let b = 0; b <= K; b++) {
+    const borders = this.borders[p]!;
+    for (let b = rowFrom; b <= rowTo; b++) {
       const step = b === 0 || b === K ? 1 : K;
       for (let a = 0; a <= K; a += step) {
         const id = gridIds[g + b * (K + 1) + a]!;
@@ -498,7 +615,7 @@ class SubpatchDicer {
         normals[vo] = gridNormals[go]!;
         normals[vo + 1] = gridNormals[go + 1]!;
         normals[vo + 2] = gridNormals[go + 2]!;
-        if (onPatchBorder) writeBorderPosition(patch, sa[a]!, tb[b]!, positions, vo);
+        if (onPatchBorder) writeBorderPosition(borders, sa[a]!, tb[b]!, positions, vo);
         params[id * 2] = sa[a]!;
         params[id * 2 + 1] = tb[b]!;
         patchIds[id] = p;
@@ -526,7 +643,7 @@ class SubpatchDicer {
     this.normals[o] = normal[0]!;
     this.normals[o + 1] = normal[1]!;
     this.normals[o + 2] = normal[2]!;
-    writeBorderPosition(patch, s, t, this.positions, o);
+    writeBorderPosition(this.borders[p]!, s, t, this.positions, o);
     this.params[id * 2] = s;
     this.params[id * 2 + 1] = t;
     this.patchIds[id] = p;
@@ -683,8 +800,13 @@ class SubpatchDicer {
   }
 
   mesh(): Mesh {
+    // The arrays are sized from counts, so little is unused: a view unless over an eighth is, not a copy.
     const exact = <T extends Float32Array | Uint32Array>(a: T, length: number): T =>
-      a.length === length ? a : (a.slice(0, length) as T);
+      a.length === length
+        ? a
+        : a.length - length <= length / 8
+          ? (a.subarray(0, length) as T)
+          : (a.slice(0, length) as T);
     const v = this.vertexCount;
     return {
       positions: exact(this.positions, v * 3),
@@ -696,8 +818,10 @@ class SubpatchDicer {
   }
 }
 
-/** On a patch border, the canonical border curve's point (patch-borders.ts) at offset o. */
-function writeBorderPosition(patch: BezierPatch, s: number, t: number, out: Float32Array, o: number): void {
-  if (s === 0 || s === 1) borderPoint(patch, s === 0 ? 's0' : 's1', t, 1 - t, out, o);
-  else if (t === 0 || t === 1) borderPoint(patch, t === 0 ? 't0' : 't1', s, 1 - s, out, o);
+/** On a patch border, the canonical border curve's point (as borderPoint in patch-borders.ts) at offset o. */
+function writeBorderPosition(cb: CanonicalBorders, s: number, t: number, out: Float32Array, o: number): void {
+  const border: PatchBorder | null = s === 0 ? 's0' : s === 1 ? 's1' : t === 0 ? 't0' : t === 1 ? 't1' : null;
+  if (border === null) return;
+  const u = border === 's0' || border === 's1' ? t : s;
+  canonicalCurvePoint(cb.points[border], cb.reversed[border] ? 1 - u : u, out, o);
 }

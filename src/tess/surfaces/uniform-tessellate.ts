@@ -48,11 +48,17 @@ function binomial(n: number, k: number): number {
   return r;
 }
 
+let lastKey = -1;
+let lastTable: BasisTable | null = null;
+
 /** Weights for one degree and resolution, cached (a few distinct pairs per session). */
 function basisTable(degree: number, segments: number): BasisTable {
   const key = degree * (MAX_UNIFORM_SEGMENTS + 1) + segments;
+  // Mixed dicing asks for the same table twice per subpatch, thousands of times: skip the map then.
+  if (key === lastKey) return lastTable!;
   const hit = basisCache.get(key);
-  if (hit) return hit;
+  lastKey = key;
+  if (hit) return (lastTable = hit);
   const count = degree + 1;
   const values = new Float64Array((segments + 1) * count);
   const derivatives = new Float64Array((segments + 1) * count);
@@ -70,7 +76,7 @@ function basisTable(degree: number, segments: number): BasisTable {
   const table = { values, derivatives };
   if (basisCache.size > 64) basisCache.clear();
   basisCache.set(key, table);
-  return table;
+  return (lastTable = table);
 }
 
 const R = new Float64Array((MAX_PATCH_DEGREE + 1) * 3);
@@ -136,8 +142,9 @@ function tessellateUniformBase(patches: readonly BezierPatch[], segmentsS: numbe
 
 /**
  * Points and unit normals of an nS × nT grid over the whole of `patch`, from vertex `base` on, in the
- * layout of the module comment. Border points of a bicubic patch are not yet canonical (writeBorders);
- * mixed dicing calls this with a subpatch's own control net and fixes its patch borders itself.
+ * layout of the module comment (only rows rowFrom..rowTo, columns colFrom..colTo). Border points of a
+ * bicubic patch are not yet canonical (writeBorders); mixed dicing calls this with a subpatch's own
+ * control net, skipping border rows and columns its neighbours wrote, and fixes its patch borders.
  */
 export function writeGridVertices(
   patch: BezierPatch,
@@ -146,9 +153,14 @@ export function writeGridVertices(
   positions: Float32Array,
   normals: Float32Array,
   base: number,
+  rowFrom = 0,
+  rowTo = nT,
+  colFrom = 0,
+  colTo = nS,
 ): void {
-  if (patch.degreeS === 3 && patch.degreeT === 3) writeBicubicGrid(patch, nS, nT, positions, normals, base);
-  else writePatchGrid(patch, nS, nT, positions, normals, base);
+  if (patch.degreeS === 3 && patch.degreeT === 3)
+    writeBicubicGrid(patch, nS, nT, positions, normals, base, rowFrom, rowTo, colFrom, colTo);
+  else writePatchGrid(patch, nS, nT, positions, normals, base, rowFrom, rowTo, colFrom, colTo);
 }
 
 /** The triangles of one patch's grid, written in place from indices[o] on, vertex ids from `base` on. */
@@ -167,7 +179,7 @@ function writeGridIndices(nS: number, nT: number, indices: Uint32Array, o: numbe
   }
 }
 
-/** Points and normals of one patch's grid into positions/normals from vertex `base` on. */
+/** Points and normals of one patch's grid (rows rowFrom..rowTo, columns colFrom..colTo) from vertex `base` on. */
 function writePatchGrid(
   patch: BezierPatch,
   nS: number,
@@ -175,6 +187,10 @@ function writePatchGrid(
   positions: Float32Array,
   normals: Float32Array,
   base: number,
+  rowFrom: number,
+  rowTo: number,
+  colFrom: number,
+  colTo: number,
 ): void {
   const { degreeS: m, degreeT: n, points: P } = patch;
   const bs = basisTable(m, nS);
@@ -183,7 +199,7 @@ function writePatchGrid(
   const ct = n + 1;
   const extent = patchExtent(patch);
   const tiny = 1e-20 * extent * extent * extent * extent; // |ds × dt|² below this: a pole, use the fallback
-  for (let b = 0; b <= nT; b++) {
+  for (let b = rowFrom; b <= rowTo; b++) {
     // Contract the t-curves at t_b: R_i = Σ_j B_j(t) P_ij and dR_i = Σ_j B'_j(t) P_ij.
     for (let i = 0; i < cs; i++) {
       let x = 0,
@@ -214,7 +230,7 @@ function writePatchGrid(
       dR[i * 3 + 2] = dz;
     }
     const rowBase = base + b * (nS + 1);
-    for (let a = 0; a <= nS; a++) {
+    for (let a = colFrom; a <= colTo; a++) {
       let x = 0,
         y = 0,
         z = 0,
@@ -325,6 +341,10 @@ function writeBicubicGrid(
   positions: Float32Array,
   normals: Float32Array,
   base: number,
+  rowFrom: number,
+  rowTo: number,
+  colFrom: number,
+  colTo: number,
 ): void {
   const P = patch.points;
   const bs = basisTable(3, nS);
@@ -335,7 +355,7 @@ function writeBicubicGrid(
     td = bt.derivatives;
   const extent = patchExtent(patch);
   const tiny = 1e-20 * extent * extent * extent * extent;
-  for (let b = 0; b <= nT; b++) {
+  for (let b = rowFrom; b <= rowTo; b++) {
     const w0 = tv[b * 4]!,
       w1 = tv[b * 4 + 1]!,
       w2 = tv[b * 4 + 2]!,
@@ -379,8 +399,8 @@ function writeBicubicGrid(
       q3x = dR[9]!,
       q3y = dR[10]!,
       q3z = dR[11]!;
-    let vo = (base + b * (nS + 1)) * 3;
-    for (let a = 0; a <= nS; a++, vo += 3) {
+    let vo = (base + b * (nS + 1) + colFrom) * 3;
+    for (let a = colFrom; a <= colTo; a++, vo += 3) {
       const u0 = sv[a * 4]!,
         u1 = sv[a * 4 + 1]!,
         u2 = sv[a * 4 + 2]!,
