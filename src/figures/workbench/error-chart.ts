@@ -87,6 +87,17 @@ export function formatError(value: number): string {
   return value >= 0.01 && value < 1000 ? value.toPrecision(3) : value.toExponential(2);
 }
 
+/**
+ * The max error as the stats show it: under displacement the largest sampled error and the
+ * certified bound on the error anywhere, "0.00781 ≤ 0.0121 (certified)"; otherwise the number alone.
+ */
+export function maxErrorText(maxError: number, bound: number): string {
+  if (Number.isNaN(bound)) return formatError(maxError);
+  return Number.isFinite(bound)
+    ? `${formatError(maxError)} ≤ ${formatError(bound)} (certified)`
+    : `${formatError(maxError)} (no finite bound this near the camera)`;
+}
+
 /** Tick labels at powers of ten: counts as 1, 10, 100, 1k … 1M; errors as 0.01 … 100 or 1e-5. */
 function countLabel(exponent: number): string {
   return ['1', '10', '100', '1k', '10k', '100k', '1M', '10M'][exponent] ?? `1e${exponent}`;

@@ -28,7 +28,7 @@ import { tessellateUniform } from '../../tess/surfaces/uniform-tessellate.ts';
 import { disposeObject } from '../../view/dispose.ts';
 import type { ViewRect } from '../../view/viewports.ts';
 import { objectBounds } from '../../view/framing.ts';
-import { createErrorChart, formatError, type CurrentPoint } from './error-chart.ts';
+import { createErrorChart, formatError, maxErrorText, type CurrentPoint } from './error-chart.ts';
 import { WorkbenchChannel } from './workbench-client.ts';
 import { displayArrays, type DisplayArrays } from './workbench-display.ts';
 import { createWorkbenchControls } from './workbench-controls.ts';
@@ -278,6 +278,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       behindNearPlane: number;
       unit: ErrorUnit;
       triangleError: Float32Array;
+      maxErrorBound: number;
     },
     mode: WorkbenchMode,
   ): void {
@@ -288,7 +289,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       shown.unit = error.unit;
       paint();
     }
-    set.maxError(formatError(error.maxError));
+    set.maxError(maxErrorText(error.maxError, error.maxErrorBound));
     // Not measured under displacement (NaN): a dash, not "NaN".
     set.meanError(Number.isNaN(error.meanError) ? '—' : formatError(error.meanError));
     if (error.behindNearPlane > 0) {
@@ -321,9 +322,12 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     pool.measure(
       { ...request, mesh },
       (fraction) => showMeasureProgress(fraction, pool.workers),
-      (triangleError) => {
+      (triangleError, maxErrorBound) => {
         const { maxError, nonFinite } = finiteMaximum(triangleError);
-        showMeasured({ maxError, meanError: NaN, behindNearPlane: nonFinite, unit, triangleError }, mode);
+        showMeasured(
+          { maxError, meanError: NaN, behindNearPlane: nonFinite, unit, triangleError, maxErrorBound },
+          mode,
+        );
       },
       (message) => {
         showError(`Could not measure: ${message}`);

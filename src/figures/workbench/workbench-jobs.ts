@@ -142,6 +142,16 @@ function tessellate(patches: readonly BezierPatch[], settings: TessellationSetti
   }
 }
 
+/**
+ * The displaced measurement samples every DISPLACED_SPACING_TEXELS texels (at least the corners),
+ * and tightens its certified bound (displaced-error.ts) where it stands above DISPLACED_BOUND_RATIO ×
+ * the sampled max: on the teapot with the spike about 12× fewer samples than every half texel,
+ * with a bound about 1.5× the sampled max. The dense measurement is not offered here any more:
+ * sampled max and bound bracket what it would find.
+ */
+const DISPLACED_SPACING_TEXELS = 3;
+const DISPLACED_BOUND_RATIO = 1.5;
+
 /** Dense sampling costs (k+1)(k+2)/2 surface points per triangle: fewer samples for big meshes. */
 function samplesPerEdgeFor(triangles: number): number {
   return triangles <= 20_000 ? 4 : triangles <= 100_000 ? 3 : 2;
@@ -152,6 +162,8 @@ interface ErrorMeasure {
   /** NaN when not measured (under displacement). */
   meanError: number;
   triangleMax: Float32Array;
+  /** Under displacement the certified bound over the triangles with a finite error; else NaN. */
+  maxErrorBound: number;
 }
 
 function measure(
@@ -163,22 +175,26 @@ function measure(
 ): ErrorMeasure {
   const d = settings.displacement;
   if (d) {
-    // Against the displaced surface, sampled at least every half texel so a one-texel spike is seen.
+    // Against the displaced surface: sampled, with a bound that covers what lies between the samples.
     const field = heightFieldOf(d.source);
     const triangleMax = new Float32Array(triangleCount(mesh));
     const report = measureDisplacedError(displacedPatches(patches, field, { amplitude: d.amplitude }), mesh, {
-      maxParamSpacing: 0.5 / PROCEDURAL_MAP_SIZE,
-      samplesPerEdge: samplesPerEdgeFor(triangleCount(mesh)),
+      maxParamSpacing: DISPLACED_SPACING_TEXELS / PROCEDURAL_MAP_SIZE,
+      samplesPerEdge: 1,
+      boundRatio: DISPLACED_BOUND_RATIO,
       ...(settings.pixels ? { camera } : {}),
       triangleMax,
       ...(onProgress ? { onProgress } : {}),
     });
-    return { maxError: report.maxError, meanError: NaN, triangleMax };
+    return { maxError: report.maxError, meanError: NaN, triangleMax, maxErrorBound: report.maxErrorBound };
   }
-  return measureSurfaceError(patches, mesh, {
-    samplesPerEdge: samplesPerEdgeFor(triangleCount(mesh)),
-    ...(settings.pixels ? { camera } : {}),
-  });
+  return {
+    ...measureSurfaceError(patches, mesh, {
+      samplesPerEdge: samplesPerEdgeFor(triangleCount(mesh)),
+      ...(settings.pixels ? { camera } : {}),
+    }),
+    maxErrorBound: NaN,
+  };
 }
 
 /** Marks a triangle whose rectangle was not found (a bug: every triangle lies in one leaf). */
@@ -395,7 +411,7 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
         // to the page's pool of workers.
         const pooled = request.poolMeasure && request.settings.displacement !== null;
         const error: ErrorMeasure = pooled
-          ? { maxError: 0, meanError: NaN, triangleMax: new Float32Array(0) }
+          ? { maxError: 0, meanError: NaN, triangleMax: new Float32Array(0), maxErrorBound: NaN }
           : measure(patches, kept, request.settings, camera, (fraction) =>
               post({ kind: 'measure-progress', id, final: false, fraction }),
             );
@@ -414,6 +430,7 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
             behindNearPlane: nonFinite,
             unit,
             triangleError: error.triangleMax,
+            maxErrorBound: error.maxErrorBound,
             errorPending: pooled,
             openEdgeCount: open ? open.length / 6 : null,
             openEdgePairs: openEdgePairsArray,
@@ -427,9 +444,16 @@ export function runWorkbenchJob(request: WorkbenchRequest, post: PostResponse): 
         const error = measure(patches, request.mesh, request.settings, makeCamera(request.camera), (fraction) =>
           post({ kind: 'measure-progress', id, final: false, fraction }),
         );
-        post({ kind: 'measure-part', id, final: true, triangleError: error.triangleMax }, [
-          error.triangleMax.buffer as ArrayBuffer,
-        ]);
+        post(
+          {
+            kind: 'measure-part',
+            id,
+            final: true,
+            triangleError: error.triangleMax,
+            maxErrorBound: error.maxErrorBound,
+          },
+          [error.triangleMax.buffer as ArrayBuffer],
+        );
         return;
       }
       case 'chart': {

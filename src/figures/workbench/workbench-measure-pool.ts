@@ -2,8 +2,9 @@
  * The displaced measurement across a pool of workers: the mesh's triangles are split into one
  * contiguous range per worker (navigator.hardwareConcurrency of them, at most MAX_POOL), each
  * worker samples its range exactly as one worker would (workbench-jobs.ts, measure-part), and
- * the per-triangle errors are joined in order. The result is the same as a single worker's; it
- * arrives about as many times sooner as there are free cores.
+ * the per-triangle errors are joined in order, the certified bound is the largest part's. The
+ * sampled errors are a single worker's; the bound may be tighter (each part tightens against its own
+ * sampled max). It arrives about as many times sooner as there are free cores.
  */
 import { triangleCount, type Mesh } from '../../tess/core/mesh.ts';
 import { WorkbenchChannel } from './workbench-client.ts';
@@ -43,7 +44,7 @@ export class MeasurePool {
   measure(
     job: MeasureJob,
     onProgress: (fraction: number) => void,
-    onDone: (triangleError: Float32Array) => void,
+    onDone: (triangleError: Float32Array, maxErrorBound: number) => void,
     onFailed: (message: string) => void,
   ): void {
     this.stop();
@@ -53,6 +54,7 @@ export class MeasurePool {
     const errors = new Float32Array(triangles);
     const fractions = ranges.map(() => 0);
     let remaining = ranges.length;
+    let bound = 0;
     ranges.forEach(([first, end], k) => {
       const channel = (this.channels[k] ??= new WorkbenchChannel());
       const { positions, params, patchIds, indices } = job.mesh;
@@ -74,7 +76,8 @@ export class MeasurePool {
             );
           } else if (response.kind === 'measure-part') {
             errors.set(response.triangleError, first);
-            if (--remaining === 0) onDone(errors);
+            bound = Math.max(bound, response.maxErrorBound);
+            if (--remaining === 0) onDone(errors, bound);
           } else if (response.kind === 'failed') {
             this.stop();
             onFailed(response.message);

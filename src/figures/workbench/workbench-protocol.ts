@@ -87,6 +87,8 @@ export interface MeasurePartResponse {
   final: true;
   /** Per triangle of the range: its largest sampled deviation. */
   triangleError: Float32Array;
+  /** The range's certified bound (see MeasureResponse.maxErrorBound). */
+  maxErrorBound: number;
 }
 
 export interface ChartRequest {
@@ -151,6 +153,11 @@ export interface MeasureResponse {
   behindNearPlane: number;
   /** Per triangle: its largest sampled deviation. */
   triangleError: Float32Array;
+  /**
+   * Under displacement, a certified upper bound on the error anywhere on the triangles measured
+   * (maxError is the largest sampled one, so the truth lies between them); NaN without displacement.
+   */
+  maxErrorBound: number;
   /** The displaced error is being measured by the page's pool (the error fields are empty until it is done). */
   errorPending: boolean;
   /**

@@ -9,8 +9,15 @@
  * Also the certified base terms of the mipmap rule on a curved patch (baseSpreadOfSubPatch): how
  * much the normal and the tangents can vary over a sub-rectangle, from its control points.
  */
-import { type BezierPatch, MAX_PATCH_DEGREE, patchExtent, patchNormal } from '../patches/bezier-patch.ts';
 import {
+  type BezierPatch,
+  MAX_PATCH_DEGREE,
+  patchExtent,
+  patchNormal,
+  subPatchControlPoints,
+} from '../patches/bezier-patch.ts';
+import {
+  type BaseBoundsOverRect,
   type BaseSpreadOverRect,
   type BaseSurface,
   type DisplacedSurface,
@@ -80,6 +87,7 @@ export function baseSurfaceFromPatch(patch: BezierPatch): BaseSurface {
     dt1 = new Float64Array(n + 1),
     dt2 = new Float64Array(n + 1);
   return {
+    boundsOver: patchBoundsOver(patch, tiny),
     frameAt(s, t, out) {
       bernsteinWithDerivatives(m, s, bs, ds1, ds2);
       bernsteinWithDerivatives(n, t, bt, dt1, dt2);
@@ -190,6 +198,8 @@ const MAX_HODOGRAPH = MAX_PATCH_DEGREE * (MAX_PATCH_DEGREE + 1) * 3;
 const hodoS = new Float64Array(MAX_HODOGRAPH);
 const hodoT = new Float64Array(MAX_HODOGRAPH);
 const crossNet = new Float64Array(4 * MAX_PATCH_DEGREE * MAX_PATCH_DEGREE * 3);
+/** The unit axis of the last crossNet (zero when it had no non-zero vector). */
+const crossAxis = new Float64Array(3);
 const binomialRows: Float64Array[] = [];
 for (let k = 0; k <= 2 * MAX_PATCH_DEGREE; k++) {
   const row = new Float64Array(k + 1);
@@ -309,6 +319,9 @@ export function baseSpreadOfSubPatch(
     }
   }
   const axisLen = Math.hypot(ax, ay, az);
+  crossAxis[0] = axisLen > 0 ? ax / axisLen : 0;
+  crossAxis[1] = axisLen > 0 ? ay / axisLen : 0;
+  crossAxis[2] = axisLen > 0 ? az / axisLen : 0;
   let cosMin = axisLen > 0 ? 1 : -1;
   for (let k = 0; k < count && cosMin > 0; k++) {
     const x = crossNet[k * 3]!,
@@ -324,4 +337,152 @@ export function baseSpreadOfSubPatch(
 
 export function createBaseSpread(): BaseSpreadOverRect {
   return { normalSpread: 0, maxTangentS: 0, maxTangentT: 0, tangentSSpread: 0, tangentTSpread: 0 };
+}
+
+export function createBaseBounds(): BaseBoundsOverRect {
+  return { ...createBaseSpread(), normalLipschitz: 0, tangentOffset: 0 };
+}
+
+/**
+ * A Lipschitz constant in (s, t) of the unit normal over the sub-patch whose crossNet
+ * baseSpreadOfSubPatch has just built (Infinity where none can be certified: a pole, or a normal
+ * that turns too far). N = n/|n| with n = ∂P/∂s × ∂P/∂t, so ∂N/∂s = (I − N Nᵀ)·∂n/∂s / |n| and
+ * |∂N/∂s| ≤ |∂n/∂s| / |n|. n is the Bezier patch of the crossNet (degree da × db on the unit square
+ * of the sub-patch), so |∂n/∂s| ≤ da · max |c_{a+1,b} − c_{a,b}| / spanS (its hodograph's hull;
+ * likewise t), and, being a convex combination of the c_k, n · â ≥ min_k c_k · â =: ν for the unit
+ * axis â: |n| ≥ ν. If ν > tiny (the threshold below which the patch's normal switches to its pole
+ * fallback) N is n/|n| on the whole sub-patch and |N(p) − N(q)| ≤ √(N_s² + N_t²)·|p − q|.
+ */
+function normalLipschitzOfCrossNet(m: number, n: number, spanS: number, spanT: number, tiny: number): number {
+  const da = 2 * m - 1,
+    db = 2 * n - 1;
+  const cs = da + 1;
+  let nu = Infinity,
+    stepS = 0,
+    stepT = 0;
+  for (let b = 0; b <= db; b++) {
+    for (let a = 0; a <= da; a++) {
+      const o = (b * cs + a) * 3;
+      nu = Math.min(
+        nu,
+        crossNet[o]! * crossAxis[0]! + crossNet[o + 1]! * crossAxis[1]! + crossNet[o + 2]! * crossAxis[2]!,
+      );
+      if (a < da) {
+        const o1 = o + 3;
+        stepS = Math.max(
+          stepS,
+          Math.hypot(
+            crossNet[o1]! - crossNet[o]!,
+            crossNet[o1 + 1]! - crossNet[o + 1]!,
+            crossNet[o1 + 2]! - crossNet[o + 2]!,
+          ),
+        );
+      }
+      if (b < db) {
+        const o1 = o + cs * 3;
+        stepT = Math.max(
+          stepT,
+          Math.hypot(
+            crossNet[o1]! - crossNet[o]!,
+            crossNet[o1 + 1]! - crossNet[o + 1]!,
+            crossNet[o1 + 2]! - crossNet[o + 2]!,
+          ),
+        );
+      }
+    }
+  }
+  if (!(nu > tiny)) return Infinity;
+  // A little slack for the rounding of the net's sums (relative 1e-12 ≫ their ε·terms).
+  return (Math.hypot((da * stepS) / spanS, (db * stepT) / spanT) / nu) * (1 + 1e-9);
+}
+
+/** Cells per side of the grid whose bounds a patch keeps for boundsOver. */
+const BOUNDS_GRID = 16;
+
+/**
+ * max ‖∇P − J‖ over a sub-patch (control points q, degree m × n, spans in the patch's (s, t)):
+ * ∂P/∂s lies in the hull of its hodograph net S_k = m·Δ_s q / spanS, so |∂P/∂s − J_s| ≤ max_k |S_k − J_s|
+ * (likewise t), and the spectral norm of [a, b] is at most √(|a|² + |b|²).
+ */
+function tangentOffsetOfSubPatch(
+  q: Float64Array,
+  m: number,
+  n: number,
+  spanS: number,
+  spanT: number,
+  jacobian: Float64Array,
+): number {
+  const cs = m + 1;
+  let ds2 = 0,
+    dt2 = 0;
+  for (let j = 0; j <= n; j++) {
+    for (let i = 0; i <= m; i++) {
+      const o = (j * cs + i) * 3;
+      let a = 0,
+        b = 0;
+      for (let c = 0; c < 3; c++) {
+        if (i < m) a += ((m * (q[o + 3 + c]! - q[o + c]!)) / spanS - jacobian[c]!) ** 2;
+        if (j < n) b += ((n * (q[o + cs * 3 + c]! - q[o + c]!)) / spanT - jacobian[3 + c]!) ** 2;
+      }
+      ds2 = Math.max(ds2, a);
+      dt2 = Math.max(dt2, b);
+    }
+  }
+  return Math.sqrt(ds2 + dt2) * (1 + 1e-9);
+}
+
+/**
+ * boundsOver for a patch (BaseSurface.boundsOver): the tangent maxima and the normal's Lipschitz
+ * constant are maxima over the cells of a BOUNDS_GRID² grid that the rectangle touches (each cell's
+ * from its sub-patch, computed once when first touched; a maximum over cells bounds the derivative
+ * along any segment through them). ‖∇P − J‖ and the spreads, which do not add up over cells that
+ * way, come from the rectangle's own sub-patch; the spreads only when asked for (else the trivial
+ * 2 and 2·max|∂P|).
+ */
+function patchBoundsOver(patch: BezierPatch, tiny: number): NonNullable<BaseSurface['boundsOver']> {
+  const { degreeS: m, degreeT: n } = patch;
+  const g = BOUNDS_GRID;
+  const cells = new Float64Array(g * g * 3).fill(NaN);
+  const net = new Float64Array((m + 1) * (n + 1) * 3);
+  const spread = createBaseSpread();
+  const cellIndex = (u: number): number => Math.min(g - 1, Math.max(0, Math.floor(u * g)));
+  return (s0, s1, t0, t1, withSpreads, jacobian, out) => {
+    let ts = 0,
+      tt = 0,
+      lip = 0;
+    for (let j = cellIndex(t0); j <= cellIndex(t1); j++) {
+      for (let i = cellIndex(s0); i <= cellIndex(s1); i++) {
+        const o = (j * g + i) * 3;
+        if (Number.isNaN(cells[o])) {
+          subPatchControlPoints(patch, i / g, (i + 1) / g, j / g, (j + 1) / g, net);
+          baseSpreadOfSubPatch(net, m, n, 1 / g, 1 / g, spread);
+          cells[o] = spread.maxTangentS;
+          cells[o + 1] = spread.maxTangentT;
+          cells[o + 2] = normalLipschitzOfCrossNet(m, n, 1 / g, 1 / g, tiny);
+        }
+        ts = Math.max(ts, cells[o]!);
+        tt = Math.max(tt, cells[o + 1]!);
+        lip = Math.max(lip, cells[o + 2]!);
+      }
+    }
+    out.maxTangentS = ts;
+    out.maxTangentT = tt;
+    out.normalLipschitz = lip;
+    // Without the rectangle's own net: ‖∇P − J‖ ≤ ‖∇P‖ + ‖J‖ (Frobenius, ≥ spectral).
+    out.tangentOffset = Math.hypot(ts, tt) + (jacobian ? Math.hypot(...jacobian) : 0);
+    out.normalSpread = 2;
+    out.tangentSSpread = 2 * ts;
+    out.tangentTSpread = 2 * tt;
+    if (s1 > s0 && t1 > t0 && (withSpreads || jacobian)) {
+      subPatchControlPoints(patch, s0, s1, t0, t1, net);
+      if (jacobian) out.tangentOffset = tangentOffsetOfSubPatch(net, m, n, s1 - s0, t1 - t0, jacobian);
+      if (withSpreads) {
+        baseSpreadOfSubPatch(net, m, n, s1 - s0, t1 - t0, spread);
+        out.normalSpread = spread.normalSpread;
+        out.tangentSSpread = Math.min(spread.tangentSSpread, 2 * ts);
+        out.tangentTSpread = Math.min(spread.tangentTSpread, 2 * tt);
+      }
+    }
+    return out;
+  };
 }

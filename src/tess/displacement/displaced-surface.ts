@@ -82,6 +82,19 @@ export interface BaseSurface {
    * displaced point needs). Without it pointAt uses frameAt.
    */
   pointFrameAt?(s: number, t: number, out: SurfaceFrame): SurfaceFrame;
+  /**
+   * Optional: certified bounds over [s0, s1] × [t0, t1] (BaseBoundsOverRect), for the sampled error
+   * estimate. Spreads are exact-rectangle bounds only when `withSpreads` (else trivial ones).
+   */
+  boundsOver?(
+    s0: number,
+    s1: number,
+    t0: number,
+    t1: number,
+    withSpreads: boolean,
+    jacobian: Float64Array | null,
+    out: BaseBoundsOverRect,
+  ): BaseBoundsOverRect;
 }
 
 export interface DisplacementOptions {
@@ -282,6 +295,19 @@ export interface DisplacedSurface {
    * (see displacementBoundOver).
    */
   displacementBoundOver(s0: number, s1: number, t0: number, t1: number, base?: BaseSpreadOverRect): number;
+  /**
+   * An upper bound on |D(p) − D(q) − J(p − q)| for any p, q in [s0, s1] × [t0, t1] at most
+   * `distance` apart in (s, t), J the `jacobian` (columns J_s, J_t; none: 0) (see variationBound);
+   * Infinity when the base surface cannot bound itself (no boundsOver).
+   */
+  variationBoundOver(
+    s0: number,
+    s1: number,
+    t0: number,
+    t1: number,
+    distance: number,
+    jacobian?: Float64Array | null,
+  ): number;
 }
 
 /**
@@ -298,6 +324,17 @@ export interface BaseSpreadOverRect {
   /** max |∂P/∂s(p) − ∂P/∂s(q)|, same for t */
   tangentSSpread: number;
   tangentTSpread: number;
+}
+
+/** A BaseSpreadOverRect plus Lipschitz constants in (s, t) for the sampled error estimate. */
+export interface BaseBoundsOverRect extends BaseSpreadOverRect {
+  /** Of the unit normal (Infinity: none known). */
+  normalLipschitz: number;
+  /**
+   * max ‖∇P − J‖ over the rectangle (spectral norm, ∇P = [∂P/∂s, ∂P/∂t]), J the jacobian passed to
+   * boundsOver (its two columns [J_s, J_t] as 6 numbers), or max ‖∇P‖ without one.
+   */
+  tangentOffset: number;
 }
 
 export const FLAT_BASE_SPREAD: Readonly<BaseSpreadOverRect> = {
@@ -332,6 +369,43 @@ export function displacementBound(
   return (maxHeight - minHeight) * wMax + far * wSpread;
 }
 
+/**
+ * How far D − J·(s, t) can move between two points p, q of a rectangle R at most ρ apart in (s, t),
+ * for a fixed 3×2 matrix J (the derivative of a triangle's linear interpolant; 0 for D alone), from
+ * bounds over R. With k = h − c, D = P + k·W:
+ *     D(p) − D(q) − J(p − q) = [P(p) − P(q) − J(p − q)] + [k(p) − k(q)]·W(p) + k(q)·[W(p) − W(q)]
+ *     |P(p) − P(q) − J(p − q)| ≤ max‖∇P − J‖·ρ                   (mean value along the segment pq ⊂ R)
+ *     |k(p) − k(q)| ≤ min(max|∇h|·ρ, h_max − h_min)              (slope, or the height range)
+ *     |W(p)| ≤ |A| + |a_s|·max|P_s| + |a_t|·max|P_t|,   |k(q)| ≤ max|h − c|
+ *     |W(p) − W(q)| ≤ |A|·min(Lip(N)·ρ, normalSpread) + |a_s|·tangentSSpread + |a_t|·tangentTSpread.
+ * Every term but the spreads shrinks with ρ; the spreads only enter where a Lipschitz constant is
+ * missing (a pole's normal, or tangent shifts), and shrink with R instead. `slope` is Infinity when
+ * the field has no slopeOver.
+ */
+export function variationBound(
+  distance: number,
+  minHeight: number,
+  maxHeight: number,
+  slope: number,
+  d: ResolvedDisplacement,
+  base: Readonly<BaseBoundsOverRect>,
+): number {
+  const A = Math.abs(d.amplitude),
+    as = Math.abs(d.tangentS),
+    at = Math.abs(d.tangentT);
+  const wMax = A + as * base.maxTangentS + at * base.maxTangentT;
+  const far = Math.max(Math.abs(minHeight - d.offset), Math.abs(maxHeight - d.offset));
+  const heightStep = stepWithin(slope, distance, maxHeight - minHeight);
+  const normalStep = A === 0 ? 0 : stepWithin(base.normalLipschitz, distance, base.normalSpread);
+  const wStep = A * normalStep + as * base.tangentSSpread + at * base.tangentTSpread;
+  return base.tangentOffset * distance + heightStep * wMax + far * wStep;
+}
+
+/** min(lipschitz·distance, cap), and the cap alone where no Lipschitz constant is known. */
+function stepWithin(lipschitz: number, distance: number, cap: number): number {
+  return lipschitz < Infinity ? Math.min(lipschitz * distance, cap) : cap;
+}
+
 /** Base frames and scratch owned by one DisplacedSurface (so two surfaces never share scratch). */
 interface Scratch {
   f: SurfaceFrame;
@@ -340,6 +414,7 @@ interface Scratch {
   hg: Float64Array;
   st: Float64Array;
   range: Float64Array;
+  bounds: BaseBoundsOverRect;
 }
 
 /**
@@ -396,6 +471,7 @@ export function createDisplacedSurface(
     hg: new Float64Array(3),
     st: new Float64Array(5),
     range: new Float64Array(2),
+    bounds: { ...FLAT_BASE_SPREAD, normalLipschitz: 0, tangentOffset: 0 },
   };
   const usesTangents = d.tangentS !== 0 || d.tangentT !== 0;
   return {
@@ -425,6 +501,17 @@ export function createDisplacedSurface(
     displacementBoundOver(s0, s1, t0, t1, spread = FLAT_BASE_SPREAD) {
       field.heightRangeOver(s0, s1, t0, t1, sc.range);
       return displacementBound(sc.range[0]!, sc.range[1]!, d, spread);
+    },
+    variationBoundOver(s0, s1, t0, t1, distance, jacobian = null) {
+      if (!base.boundsOver) return Infinity;
+      field.heightRangeOver(s0, s1, t0, t1, sc.range);
+      const slope = field.slopeOver ? field.slopeOver(s0, s1, t0, t1) : Infinity;
+      const k = Math.max(Math.abs(sc.range[0]! - d.offset), Math.abs(sc.range[1]! - d.offset));
+      let b = base.boundsOver(s0, s1, t0, t1, false, jacobian, sc.bounds);
+      // The rectangle's own spreads cost a cross-product net: only where they enter (see variationBound).
+      if (k > 0 && (usesTangents || (d.amplitude !== 0 && !(b.normalLipschitz < Infinity))))
+        b = base.boundsOver(s0, s1, t0, t1, true, jacobian, sc.bounds);
+      return variationBound(distance, sc.range[0]!, sc.range[1]!, slope, d, b);
     },
   };
 }

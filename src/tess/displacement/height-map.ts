@@ -49,6 +49,12 @@ export interface HeightField {
    * out[0..1]: every h(s, t) in the rectangle lies inside it. Returns out.
    */
   heightRangeOver(s0: number, s1: number, t0: number, t1: number, out: Float64Array): Float64Array;
+  /**
+   * Optional: an upper bound on |∇h| over the closed rectangle (a Lipschitz constant of h there, in
+   * (s, t)). A sampled map has one (minmax-mipmap.ts); without it the error estimate falls back on
+   * the height range.
+   */
+  slopeOver?(s0: number, s1: number, t0: number, t1: number): number;
 }
 
 /** Throws unless width and height are valid map sizes; returns the texel count. */

@@ -240,17 +240,104 @@ export function level0TexelsOf(
   };
 }
 
+// ---------------------------------------------------------------------------------------------
+// Slopes.
+
+/**
+ * A certified bound on the steepness of a bilinearly sampled height map over a rectangle: the
+ * Lipschitz constant in (s, t) that the sampled error estimate (displaced-error.ts) needs.
+ *
+ * Between four neighbouring texel centres (a cell, texel-centre coordinates u ∈ [i, i+1],
+ * v ∈ [j, j+1]) the interpolant is bilinear, and its gradient (height-map.ts) is
+ *     ∂h/∂s = width · [(1−fv)·Δs(i, j) + fv·Δs(i, j+1)],   Δs(i, j) = h(i+1, j) − h(i, j),
+ * a convex combination of the cell's two s-differences (likewise t), so on the cell
+ *     |∇h| ≤ √((width·max|Δs|)² + (height·max|Δt|)²) =: slope(i, j).
+ * The map is continuous (and constant across the clamped border band, whose t-derivative is the
+ * border cell's), so along any segment inside a rectangle, |h(p) − h(q)| ≤ max slope · |p − q|
+ * over the cells the rectangle touches. Those cells' maximum comes from a max pyramid over the
+ * slopes (the min/max mipmap's construction, its max half), read on the finest level that covers
+ * the rectangle with at most MAX_QUERY_TEXELS cells.
+ */
+
+export interface SlopePyramid {
+  /** Level 0 holds slope(i, j) of every cell (max(1, w − 1) × max(1, h − 1) of them). */
+  readonly pyramid: MinMaxMipmap;
+  readonly width: number;
+  readonly height: number;
+}
+
+/** Rounds a slope up past float32 storage (so the stored value never undercuts the exact one). */
+function storedUp(x: number): number {
+  const f = Math.fround(x);
+  return f >= x ? f : Math.fround(x * (1 + 2 ** -22));
+}
+
+/** O(texels) time and about 4/3 · 2 floats per texel. */
+export function buildSlopePyramid(map: HeightMap): SlopePyramid {
+  const { width: w, height: h, data } = map;
+  const cw = Math.max(1, w - 1),
+    ch = Math.max(1, h - 1);
+  const slopes = new Float32Array(cw * ch);
+  const at = (i: number, j: number): number => data[Math.min(j, h - 1) * w + Math.min(i, w - 1)]!;
+  for (let j = 0; j < ch; j++) {
+    for (let i = 0; i < cw; i++) {
+      const ds = w > 1 ? w * Math.max(Math.abs(at(i + 1, j) - at(i, j)), Math.abs(at(i + 1, j + 1) - at(i, j + 1))) : 0;
+      const dt = h > 1 ? h * Math.max(Math.abs(at(i, j + 1) - at(i, j)), Math.abs(at(i + 1, j + 1) - at(i + 1, j))) : 0;
+      slopes[j * cw + i] = storedUp(Math.hypot(ds, dt));
+    }
+  }
+  return { pyramid: buildMinMaxMipmap({ width: cw, height: ch, data: slopes }), width: w, height: h };
+}
+
+/** Index of the cell holding texel-centre coordinate u (clamped to the cells there are). */
+function cellIndex(u: number, cells: number): number {
+  const i = Math.floor(u);
+  return i < 0 ? 0 : i >= cells ? cells - 1 : i;
+}
+
+/** An upper bound on |∇h| over [s0, s1] × [t0, t1] (see the header); no allocation. */
+export function slopeOver(slopes: SlopePyramid, s0: number, s1: number, t0: number, t1: number): number {
+  const { pyramid, width: w, height: h } = slopes;
+  const cw = pyramid.map.width,
+    ch = pyramid.map.height;
+  let i0 = cellIndex(s0 * w - 0.5, cw),
+    i1 = cellIndex(s1 * w - 0.5, cw),
+    j0 = cellIndex(t0 * h - 0.5, ch),
+    j1 = cellIndex(t1 * h - 0.5, ch);
+  const levels = pyramid.levels;
+  let level = 0;
+  while (level < levels.length - 1 && (i1 - i0 + 1) * (j1 - j0 + 1) > MAX_QUERY_TEXELS) {
+    level++;
+    i0 >>= 1;
+    i1 >>= 1;
+    j0 >>= 1;
+    j1 >>= 1;
+  }
+  const lv = levels[level]!;
+  let hi = 0;
+  for (let j = j0; j <= j1; j++) {
+    for (let i = i0; i <= i1; i++) {
+      const v = lv.max[j * lv.width + i]!;
+      if (v > hi) hi = v;
+    }
+  }
+  return hi;
+}
+
 /**
  * A height map as a HeightField: bilinear heights and gradients, ranges from its min/max mipmap
  * (built once here).
  */
 export function heightFieldFromMap(map: HeightMap, name = 'map'): HeightField & { readonly mipmap: MinMaxMipmap } {
   const mipmap = buildMinMaxMipmap(map);
+  // Built on first use: only the error estimate asks for slopes.
+  let slopes: SlopePyramid | null = null;
   return {
     name,
     mipmap,
     heightAt: (s, t) => sampleHeight(map, s, t),
     heightAndGradientAt: (s, t, out) => sampleHeightAndGradient(map, s, t, out),
     heightRangeOver: (s0, s1, t0, t1, out) => heightRangeOver(mipmap, s0, s1, t0, t1, out),
+    slopeOver: (s0, s1, t0, t1) => slopeOver((slopes ??= buildSlopePyramid(map)), s0, s1, t0, t1),
   };
 }

@@ -6,6 +6,7 @@
 import { describe, expect, it } from 'vitest';
 import { DEPTH_NOT_FOUND, runWorkbenchJob } from '../../../../src/figures/workbench/workbench-jobs.ts';
 import { finiteMaximum } from '../../../../src/figures/workbench/workbench-finite.ts';
+import { maxErrorText } from '../../../../src/figures/workbench/error-chart.ts';
 import { triangleRanges } from '../../../../src/figures/workbench/workbench-measure-pool.ts';
 import { displayArrays } from '../../../../src/figures/workbench/workbench-display.ts';
 import { decimate } from '../../../../src/view/display-decimation.ts';
@@ -230,7 +231,7 @@ describe('workbench jobs with displacement', () => {
   });
 
   it(
-    "measured in parts (the page's pool), joined in order, gives the single worker's errors",
+    "measured in parts (the page's pool), joined in order: each side's sampled max within the other's certified bound",
     { tags: ['slow'] },
     () => {
       const settings = { ...SETTINGS, mode: 'adaptive' as const, displacement: displaced('spike') };
@@ -240,6 +241,7 @@ describe('workbench jobs with displacement', () => {
       expect(ranges[0]![0]).toBe(0);
       expect(ranges.at(-1)![1]).toBe(mesh.stats.triangles);
       const joined = new Float32Array(mesh.stats.triangles);
+      let partBound = 0;
       for (const [first, end] of ranges) {
         const part = { ...mesh.mesh, indices: mesh.mesh.indices.slice(first * 3, end * 3) };
         const answer = run({
@@ -251,9 +253,17 @@ describe('workbench jobs with displacement', () => {
           mesh: part,
         }).responses.at(-1)!;
         expect(answer.kind).toBe('measure-part');
-        if (answer.kind === 'measure-part') joined.set(answer.triangleError, first);
+        if (answer.kind === 'measure-part') {
+          joined.set(answer.triangleError, first);
+          partBound = Math.max(partBound, answer.maxErrorBound);
+        }
       }
-      expect(joined).toEqual(measure.triangleError);
+      // Each part tightens its bound against its own sampled max, so the samples may differ from a
+      // single worker's; the truth lies within both brackets.
+      expect(joined.every((e) => e > 0)).toBe(true);
+      expect(finiteMaximum(joined).maxError).toBeLessThanOrEqual(measure.maxErrorBound);
+      expect(measure.maxError).toBeLessThanOrEqual(partBound);
+      expect(Number.isFinite(partBound)).toBe(true);
       // With the pool, the mesh worker leaves the error to it and says so.
       const pooled = run({
         kind: 'mesh',
@@ -293,6 +303,9 @@ describe('workbench jobs with displacement', () => {
         expect(measure.maxError, name).toBeGreaterThan(0);
         expect(measure.maxError, name).toBeLessThanOrEqual(SETTINGS.tolerance * 1.01);
         expect(Number.isNaN(measure.meanError), name).toBe(true);
+        // The sampled max and the certified bound on the error between the samples.
+        expect(measure.maxErrorBound, name).toBeGreaterThanOrEqual(measure.maxError);
+        expect(measure.maxErrorBound, name).toBeLessThan(2 * measure.maxError);
         expect(measure.triangleError.length, name).toBe(mesh.stats.triangles);
       }
     },
@@ -336,5 +349,13 @@ describe('workbench jobs with displacement', () => {
       camera: CAMERA,
     }).responses.at(-1) as ChartResponse;
     expect(chart.series).toEqual(bare.series);
+  });
+});
+
+describe('the max error as the stats show it', () => {
+  it('shows the sampled max and its certified bound under displacement, the number alone otherwise', () => {
+    expect(maxErrorText(0.00781, 0.0121)).toBe('7.81e-3 ≤ 0.0121 (certified)');
+    expect(maxErrorText(0.5, NaN)).toBe('0.500');
+    expect(maxErrorText(2, Infinity)).toBe('2.00 (no finite bound this near the camera)');
   });
 });
