@@ -20,7 +20,9 @@
  * times --amplitude, in every mode, with normals recomputed. --displace-rule (adaptive and mixed;
  * default mipmap) says how splitting sees it; subpixel needs --camera (triangles under one pixel).
  * maxError is then measured against the displaced surface, with samples at most half a texel apart
- * (meanError is null: the displaced measure has none), and the stats add a "displacement" entry.
+ * (meanError is null: the displaced measure has none), and the stats add a "displacement" entry
+ * and "maxErrorBound": a certified upper bound on the error anywhere on the mesh, between the
+ * samples too (displaced-error.ts), so the true maximum lies in [maxError, maxErrorBound].
  */
 import { readFileSync, statSync } from 'node:fs';
 import {
@@ -179,6 +181,7 @@ function measureDisplaced(
   onProgress: (fraction: number) => void,
 ): {
   maxError: number;
+  maxErrorBound: number;
   meanError: number;
   triangles: number;
   vertices: number;
@@ -197,6 +200,7 @@ function measureDisplaced(
   });
   return {
     maxError: report.maxError,
+    maxErrorBound: report.maxErrorBound,
     meanError: NaN,
     triangles: mesh.indices.length / 3,
     vertices: mesh.positions.length / 3,
@@ -361,6 +365,8 @@ export const surfaceCommand: CliCommand = {
       );
       details.errorSamples = report.errorSamples;
       details.errorSpacing = report.errorSpacing;
+      // Certified: the error anywhere on the mesh, between the samples too (null like maxError when not finite).
+      details.maxErrorBound = Number.isFinite(report.maxErrorBound) ? report.maxErrorBound : null;
       measured = report;
     } else {
       const samplesPerEdge = plainErrorSamples(triangleCount, errorSamples);

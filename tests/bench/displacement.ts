@@ -16,6 +16,8 @@ import type { Mesh } from '../../src/tess/core/mesh.ts';
 import { heightFieldFromMap } from '../../src/tess/displacement/minmax-mipmap.ts';
 import { flatPatch } from '../../src/tess/patches/models/index.ts';
 import { proceduralHeightMap } from '../../src/tess/displacement/procedural-maps.ts';
+import { proceduralHeightField } from '../../src/tess/displacement/procedural-fields.ts';
+import { getModel } from '../../src/tess/patches/models/index.ts';
 import { timeMedian } from './surfaces.ts';
 
 const AMPLITUDE = 0.2;
@@ -30,7 +32,55 @@ interface Outcome {
   met: boolean;
 }
 
+/**
+ * The workbench's default displaced state (teapot, spike, amplitude 0.1, adaptive, tolerance 0.01,
+ * mipmap rule): the dense measurement it used to make (every half texel, 3 samples per edge at
+ * least) against the estimate it makes now (every 3 texels, the corners at least, bound tightened
+ * to 1.5 × the sampled max). Interleaved runs, CPU time, median and range.
+ */
+function benchDisplacedEstimate(runs = 3): void {
+  const teapot = getModel('teapot').patches;
+  const field = proceduralHeightField('spike');
+  const { mesh } = tessellateAdaptive(teapot, {
+    tolerance: 0.01,
+    displacement: { field, amplitude: 0.1, rule: 'mipmap' },
+  });
+  const surfaces = displacedPatches(teapot, field, { amplitude: 0.1 });
+  const kinds = {
+    dense: { maxParamSpacing: 0.5 / 256, samplesPerEdge: 3 },
+    estimate: { maxParamSpacing: 3 / 256, samplesPerEdge: 1, boundRatio: 1.5 },
+  } as const;
+  const times: Record<keyof typeof kinds, number[]> = { dense: [], estimate: [] };
+  const reports = {} as Record<keyof typeof kinds, ReturnType<typeof measureDisplacedError>>;
+  for (let k = 0; k < runs; k++) {
+    for (const kind of ['dense', 'estimate'] as const) {
+      const c = process.cpuUsage();
+      reports[kind] = measureDisplacedError(surfaces, mesh, kinds[kind]);
+      const d = process.cpuUsage(c);
+      times[kind].push((d.user + d.system) / 1000);
+    }
+  }
+  const median = (v: number[]): number => v.toSorted((a, b) => a - b)[v.length >> 1]!;
+  console.log(
+    `\nDisplaced error on the workbench's default spike state (teapot, ${mesh.indices.length / 3} triangles), ${runs} interleaved runs, CPU ms`,
+  );
+  console.log(
+    `${'measure'.padStart(9)} ${'median ms'.padStart(10)} ${'range'.padStart(17)} ${'samples'.padStart(10)} ${'max'.padStart(9)} ${'bound'.padStart(9)}  ×dense ms`,
+  );
+  for (const kind of ['dense', 'estimate'] as const) {
+    const t = times[kind];
+    const r = reports[kind];
+    console.log(
+      `${kind.padStart(9)} ${median(t).toFixed(0).padStart(10)} ${`${Math.min(...t).toFixed(0)}–${Math.max(...t).toFixed(0)}`.padStart(17)} ${String(r.samples).padStart(10)} ${r.maxError.toFixed(5).padStart(9)} ${r.maxErrorBound.toFixed(5).padStart(9)}  ${(median(t) / median(times.dense)).toFixed(3).padStart(9)}`,
+    );
+  }
+  console.log(
+    `bound of the estimate / dense max: ${(reports.estimate.maxErrorBound / reports.dense.maxError).toFixed(2)}`,
+  );
+}
+
 export default async function benchDisplacement(): Promise<void> {
+  benchDisplacedEstimate();
   const patches = [flatPatch()];
   const field = heightFieldFromMap(proceduralHeightMap('spikes', 256), 'spikes');
   const surfaces = displacedPatches(patches, field, { amplitude: AMPLITUDE });

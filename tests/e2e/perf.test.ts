@@ -231,10 +231,12 @@ describe.skipIf(!chromiumPath)('time to a first answer (software renderer)', { t
     const displaced = await newPage();
     await displaced.goto(`${baseUrl}#/surface-workbench/1?displace=spike`);
     const meshMs = await timeTo(displaced, '[data-stat="max-error"]', /measuring/);
-    const measuredMs = await timeTo(displaced, '[data-stat="max-error"]', /^[\d.e+-]+$/);
+    // The sampled max and its certified bound: "7.81e-3 ≤ 0.0121 (certified)".
+    const measuredMs = await timeTo(displaced, '[data-stat="max-error"]', /^[\d.e+-]+ ≤ [\d.e+-]+ \(certified\)$/);
+    const shown = await displaced.locator('[data-stat="max-error"]').textContent();
     console.log(
       `workbench (ms from opening the page): figure mounted ${figureMs}, counts ${countsMs} (${countsMs - figureMs} after mounting), ` +
-        `chart ${chartMs} (${chartMs - figureMs} after mounting); displaced (spike) measurement ${measuredMs - meshMs} after its mesh`,
+        `chart ${chartMs} (${chartMs - figureMs} after mounting); displaced (spike) measurement ${measuredMs - meshMs} after its mesh (${shown})`,
     );
     expect(countsMs).toBeGreaterThan(0);
     await displaced.context().close();

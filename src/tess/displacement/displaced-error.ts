@@ -28,8 +28,8 @@ export interface DisplacedErrorOptions {
   triangleBound?: Float32Array;
   /**
    * When given (≥ 1): triangles whose bound exceeds boundRatio × the sampled max are sampled again
-   * with twice the steps, highest bound first, within BOUND_SAMPLE_BUDGET × the first pass's
-   * samples, so the bound ends within that ratio of the sampled max unless the budget runs out. Coarse samples then cost little where the map is calm.
+   * with twice the steps, highest bound first, within a budget of extra samples (BOUND_SAMPLE_BUDGET,
+   * BOUND_SAMPLE_FLOOR), so the bound ends within that ratio of the sampled max unless the budget runs out. Coarse samples then cost little where the map is calm.
    */
   boundRatio?: number;
   /** Called with the fraction of triangles done, MEASURE_PROGRESS_STEPS times (a long measurement can show it). */
@@ -40,8 +40,9 @@ export const MEASURE_PROGRESS_STEPS = 20;
 
 export const MAX_SAMPLES_PER_EDGE = 1024;
 
-/** The tightening's extra samples at most, as a multiple of the first pass's. */
+/** The tightening's extra samples at most: this many times the first pass's, or BOUND_SAMPLE_FLOOR if more. */
 export const BOUND_SAMPLE_BUDGET = 1;
+export const BOUND_SAMPLE_FLOOR = 1 << 20;
 
 export interface DisplacedErrorReport {
   maxError: number;
@@ -246,12 +247,12 @@ export function measureDisplacedError(
   }
   // Tightening: the triangle with the highest bound is sampled again with twice the steps (the old
   // samples among the new), and again, while that bound stands above ratio × the sampled max and
-  // the extra samples stay within BOUND_SAMPLE_BUDGET × the first pass's. The report's bound is the
+  // the extra samples stay within the budget. The report's bound is the
   // highest triangle's, so refining any other would not lower it.
   const ratio = options.boundRatio;
   if (ratio !== undefined) {
     if (!(ratio >= 1)) throw new TessInputError(`boundRatio must be ≥ 1, got ${String(ratio)}`);
-    const budget = report.samples * (1 + BOUND_SAMPLE_BUDGET);
+    const budget = report.samples + Math.max(report.samples * BOUND_SAMPLE_BUDGET, BOUND_SAMPLE_FLOOR);
     const heap = new BoundHeap(triBoundOf);
     for (let tri = 0; tri < triangles; tri++) if (Number.isFinite(triMaxOf[tri]!)) heap.push(tri);
     while (heap.size > 0 && report.samples < budget) {
