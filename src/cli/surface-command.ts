@@ -129,6 +129,8 @@ export const SURFACE_LIMITS = {
   maxErrorSamples: 1 << 25,
   /** A displaced sample evaluates the patch, its frame and the map: a quarter of the samples. */
   maxDisplacedErrorSamples: 1 << 23,
+  /** Extra samples where the displaced error's certified bound stands above 1.5 × the sampled max. */
+  maxDisplacedBoundSamples: 1 << 21,
   repeatBudgetMs: 20_000,
 } as const;
 
@@ -195,6 +197,8 @@ function measureDisplaced(
   const report = measureDisplacedError(surfaces, mesh, {
     maxParamSpacing: spacing,
     samplesPerEdge: kMin,
+    boundRatio: 1.5,
+    boundSampleBudget: SURFACE_LIMITS.maxDisplacedBoundSamples,
     onProgress,
     ...(camera ? { camera } : {}),
   });

@@ -35,8 +35,8 @@ interface Outcome {
 /**
  * The workbench's default displaced state (teapot, spike, amplitude 0.1, adaptive, tolerance 0.01,
  * mipmap rule): the dense measurement it used to make (every half texel, 3 samples per edge at
- * least) against the estimate it makes now (every 3 texels, the corners at least, bound tightened
- * to 1.5 × the sampled max). Interleaved runs, CPU time, median and range.
+ * least) against the estimate it makes now (every 4 texels, the corners at least, bound tightened
+ * to 1.75 × the sampled max). Interleaved runs, CPU time, median and range.
  */
 function benchDisplacedEstimate(runs = 3): void {
   const teapot = getModel('teapot').patches;
@@ -48,7 +48,7 @@ function benchDisplacedEstimate(runs = 3): void {
   const surfaces = displacedPatches(teapot, field, { amplitude: 0.1 });
   const kinds = {
     dense: { maxParamSpacing: 0.5 / 256, samplesPerEdge: 3 },
-    estimate: { maxParamSpacing: 3 / 256, samplesPerEdge: 1, boundRatio: 1.5 },
+    estimate: { maxParamSpacing: 4 / 256, samplesPerEdge: 1, boundRatio: 1.75 },
   } as const;
   const times: Record<keyof typeof kinds, number[]> = { dense: [], estimate: [] };
   const reports = {} as Record<keyof typeof kinds, ReturnType<typeof measureDisplacedError>>;

@@ -89,7 +89,7 @@ export function formatError(value: number): string {
 
 /**
  * The max error as the stats show it: under displacement the largest sampled error and the
- * certified bound on the error anywhere, "0.00781 ≤ 0.0121 (certified)"; otherwise the number alone.
+ * certified bound on the error anywhere, "7.81e-3 ≤ 0.0137 (certified)"; otherwise the number alone.
  */
 export function maxErrorText(maxError: number, bound: number): string {
   if (Number.isNaN(bound)) return formatError(maxError);

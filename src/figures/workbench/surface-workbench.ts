@@ -249,6 +249,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setBusy(true);
     const requestedMode = state.mode;
     pool.stop();
+    poolMeasuring = false;
     const request = { model: model.source, settings: settings(), camera: cameraSpec() };
     awaiting.edges = true;
     awaiting.error = true;
@@ -261,6 +262,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
 
   // ---- the measured error: from the mesh worker, or under displacement from the pool ----------
   const pool = new MeasurePool();
+  /** Whether the pool is measuring the shown mesh (the chart waits for it). */
+  let poolMeasuring = false;
   /** What the shown mesh still waits for: its open edges (mesh worker) and its error (worker or pool). */
   const awaiting = { edges: false, error: false };
 
@@ -319,10 +322,13 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     mode: WorkbenchMode,
   ): void {
     const unit: ErrorUnit = request.settings.pixels ? 'pixels' : 'world units';
+    poolMeasuring = true;
     pool.measure(
       { ...request, mesh },
       (fraction) => showMeasureProgress(fraction, pool.workers),
       (triangleError, maxErrorBound) => {
+        poolMeasuring = false;
+        startWaitingChart();
         const { maxError, nonFinite } = finiteMaximum(triangleError);
         showMeasured(
           { maxError, meanError: NaN, behindNearPlane: nonFinite, unit, triangleError, maxErrorBound },
@@ -330,6 +336,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
         );
       },
       (message) => {
+        poolMeasuring = false;
+        startWaitingChart();
         showError(`Could not measure: ${message}`);
         set.maxError('—');
         awaiting.error = false;
@@ -406,7 +414,10 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     }
   }
 
-  /** The chart waits while the mesh is tessellated, so the two jobs do not share the cores then. */
+  /**
+   * The chart waits while the mesh is tessellated, and while the pool measures a displaced mesh
+   * (it has every core then), so the jobs do not share the cores.
+   */
   let chartWaiting = false;
   function startWaitingChart(): void {
     if (!chartWaiting) return;
@@ -415,7 +426,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   }
 
   function requestChart(): void {
-    if (meshChannel.isBusy && !meshArrived) {
+    if ((meshChannel.isBusy && !meshArrived) || poolMeasuring) {
       chartWaiting = true;
       return;
     }

@@ -145,12 +145,12 @@ function tessellate(patches: readonly BezierPatch[], settings: TessellationSetti
 /**
  * The displaced measurement samples every DISPLACED_SPACING_TEXELS texels (at least the corners),
  * and tightens its certified bound (displaced-error.ts) where it stands above DISPLACED_BOUND_RATIO ×
- * the sampled max: on the teapot with the spike about 12× fewer samples than every half texel,
- * with a bound about 1.5× the sampled max. The dense measurement is not offered here any more:
+ * the sampled max: on the teapot with the spike about 20× fewer samples than every half texel,
+ * with a bound about 1.75× the sampled max. The dense measurement is not offered here any more:
  * sampled max and bound bracket what it would find.
  */
-const DISPLACED_SPACING_TEXELS = 3;
-const DISPLACED_BOUND_RATIO = 1.5;
+const DISPLACED_SPACING_TEXELS = 4;
+const DISPLACED_BOUND_RATIO = 1.75;
 
 /** Dense sampling costs (k+1)(k+2)/2 surface points per triangle: fewer samples for big meshes. */
 function samplesPerEdgeFor(triangles: number): number {

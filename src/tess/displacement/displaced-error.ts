@@ -32,6 +32,8 @@ export interface DisplacedErrorOptions {
    * BOUND_SAMPLE_FLOOR), so the bound ends within that ratio of the sampled max unless the budget runs out. Coarse samples then cost little where the map is calm.
    */
   boundRatio?: number;
+  /** The tightening's extra samples at most (default: the first pass's, or BOUND_SAMPLE_FLOOR if more). */
+  boundSampleBudget?: number;
   /** Called with the fraction of triangles done, MEASURE_PROGRESS_STEPS times (a long measurement can show it). */
   onProgress?: (fraction: number) => void;
 }
@@ -252,7 +254,9 @@ export function measureDisplacedError(
   const ratio = options.boundRatio;
   if (ratio !== undefined) {
     if (!(ratio >= 1)) throw new TessInputError(`boundRatio must be ≥ 1, got ${String(ratio)}`);
-    const budget = report.samples + Math.max(report.samples * BOUND_SAMPLE_BUDGET, BOUND_SAMPLE_FLOOR);
+    const extra = options.boundSampleBudget ?? Math.max(report.samples * BOUND_SAMPLE_BUDGET, BOUND_SAMPLE_FLOOR);
+    if (!(extra >= 0)) throw new TessInputError(`boundSampleBudget must be ≥ 0, got ${String(extra)}`);
+    const budget = report.samples + extra;
     const heap = new BoundHeap(triBoundOf);
     for (let tri = 0; tri < triangles; tri++) if (Number.isFinite(triMaxOf[tri]!)) heap.push(tri);
     while (heap.size > 0 && report.samples < budget) {

@@ -14,6 +14,7 @@ const CAMERA = 'eye=0,0,4 target=0,0,0 fov=30 height=80';
 interface Stats {
   triangles: number;
   maxError: number;
+  maxErrorBound?: number;
   errorUnit: string;
   displacement?: { source: string; amplitude: number; rule: string };
 }
@@ -46,6 +47,11 @@ describe('tess surface --displace', () => {
     expect(midpoint.stats!.triangles).toBe(2);
     expect(midpoint.stats!.maxError).toBeGreaterThan(0.1);
     expect(mipmap.stats!.maxError).toBeLessThanOrEqual(0.01);
+    // The certified bound on the error anywhere: at least the sampled max, and close to it on a PNG map.
+    for (const { stats } of [midpoint, mipmap, subpixel]) {
+      expect(stats!.maxErrorBound).toBeGreaterThanOrEqual(stats!.maxError);
+      expect(stats!.maxErrorBound).toBeLessThan(3 * stats!.maxError);
+    }
     expect(mipmap.stats!.displacement).toEqual({
       source: 'public/heightmaps/spike.png',
       amplitude: 0.2,

@@ -241,8 +241,10 @@ async function check(argv: string[]): Promise<void> {
     const found = { numbers: [] as number[], nulls: [] as string[] };
     numbersIn(JSON.parse(stdout), found);
     expect(found.numbers.every(Number.isFinite), context).toBe(true);
-    // null is documented for a curve partly behind the camera's near plane and for the displaced meanError.
-    for (const key of found.nulls) expect(['maxError', 'meanError'], `${context}\nnull ${key}`).toContain(key);
+    // null is documented for a curve partly behind the camera's near plane, for the displaced
+    // meanError, and for the displaced maxErrorBound in pixels when the mesh nears the near plane.
+    for (const key of found.nulls)
+      expect(['maxError', 'meanError', 'maxErrorBound'], `${context}\nnull ${key}`).toContain(key);
     for (const name of left) {
       expect(name.endsWith('.tmp'), context).toBe(false);
       for (const line of readFileSync(join(dir, name), 'utf8').split('\n')) {

@@ -200,29 +200,39 @@ describe('a denser measurement lands between the sampled max and the bound', () 
 });
 
 describe('tightening (boundRatio)', () => {
-  it('on the workbench’s default displaced state (teapot, spike, amplitude 0.1, mipmap rule) the bound ends within 2× the sampled max, and a half-texel measurement lies below it, within 2.5×', () => {
+  /** The workbench's default displaced state: teapot, spike, amplitude 0.1, adaptive, tolerance 0.01, mipmap rule. */
+  function defaultState(): { mesh: Mesh; surfaces: ReturnType<typeof displacedPatches> } {
     const teapot = getModel('teapot').patches;
     const field = proceduralHeightField('spike');
     const { mesh } = tessellateAdaptive(teapot, {
       tolerance: 0.01,
       displacement: { field, amplitude: 0.1, rule: 'mipmap' },
     });
-    const surfaces = displacedPatches(teapot, field, { amplitude: 0.1 });
-    const report = measureDisplacedError(surfaces, mesh, {
-      maxParamSpacing: 3 / 256,
-      samplesPerEdge: 1,
-      boundRatio: 1.5,
-    });
-    // The truth is at least the sampled max, so the bound is within 2× of the truth.
-    expect(report.maxErrorBound).toBeLessThanOrEqual(2 * report.maxError);
+    return { mesh, surfaces: displacedPatches(teapot, field, { amplitude: 0.1 }) };
+  }
+  /** The workbench's estimate (workbench-jobs.ts): every 4 texels, tightened to 1.75 × the sampled max. */
+  const estimate = { maxParamSpacing: 4 / 256, samplesPerEdge: 1, boundRatio: 1.75 };
+
+  it('on the workbench’s default displaced state the bound ends within 2× the sampled max, so within 2× the truth', () => {
+    const { mesh, surfaces } = defaultState();
+    const report = measureDisplacedError(surfaces, mesh, estimate);
     expect(report.maxErrorBound).toBeGreaterThanOrEqual(report.maxError);
-    // The dense measurement the workbench used to make, on the triangles near the spike (the rest is
-    // far below): every half texel.
-    const near = nearSpike(mesh, 0.05);
-    const dense = measureDisplacedError(surfaces, near, { maxParamSpacing: 0.5 / 256, samplesPerEdge: 3 });
-    expect(dense.maxError).toBeGreaterThan(report.maxErrorBound / 2.5);
-    expect(dense.maxError).toBeLessThanOrEqual(report.maxErrorBound);
+    expect(report.maxErrorBound).toBeLessThanOrEqual(2 * report.maxError);
+    // The spike's slivers hold the largest error: a real one, not the flat mesh's rounding.
+    expect(report.maxError).toBeGreaterThan(0.005);
   });
+
+  it(
+    'and the dense measurement the workbench used to make (every half texel) lies below the bound, within 2.5× of it',
+    { tags: ['slow'] },
+    () => {
+      const { mesh, surfaces } = defaultState();
+      const report = measureDisplacedError(surfaces, mesh, estimate);
+      const dense = measureDisplacedError(surfaces, mesh, { maxParamSpacing: 0.5 / 256, samplesPerEdge: 3 });
+      expect(dense.maxError).toBeLessThanOrEqual(report.maxErrorBound);
+      expect(report.maxErrorBound).toBeLessThanOrEqual(2.5 * dense.maxError);
+    },
+  );
 
   it('rejects a ratio below 1 with a message', () => {
     const patches = getModel('flat').patches;
@@ -231,19 +241,3 @@ describe('tightening (boundRatio)', () => {
     expect(() => measureDisplacedError(surfaces, mesh, { boundRatio: 0.5 })).toThrow(/boundRatio must be ≥ 1, got 0.5/);
   });
 });
-
-/** The triangles of `mesh` whose (s, t) centroid is within `radius` of the spike (on any patch). */
-function nearSpike(mesh: Mesh, radius: number): Mesh {
-  const kept: number[] = [];
-  const { params: ST, indices: I } = mesh;
-  for (let tri = 0; tri < I.length / 3; tri++) {
-    let s = 0,
-      t = 0;
-    for (let c = 0; c < 3; c++) {
-      s += ST[I[tri * 3 + c]! * 2]! / 3;
-      t += ST[I[tri * 3 + c]! * 2 + 1]! / 3;
-    }
-    if (Math.hypot(s - 150.5 / 256, t - 95.5 / 256) < radius) kept.push(I[tri * 3]!, I[tri * 3 + 1]!, I[tri * 3 + 2]!);
-  }
-  return { ...mesh, indices: Uint32Array.from(kept) };
-}
