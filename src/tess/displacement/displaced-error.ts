@@ -28,8 +28,9 @@ export interface DisplacedErrorOptions {
   triangleBound?: Float32Array;
   /**
    * When given (≥ 1): triangles whose bound exceeds boundRatio × the sampled max are sampled again
-   * with twice the steps, highest bound first, within a budget of extra samples (BOUND_SAMPLE_BUDGET,
-   * BOUND_SAMPLE_FLOOR), so the bound ends within that ratio of the sampled max unless the budget runs out. Coarse samples then cost little where the map is calm.
+   * with twice the steps, highest bound first, within a budget of extra samples (boundSampleBudget),
+   * so the bound ends within that ratio of the sampled max unless the budget runs out. Coarse
+   * samples then cost little where the map is calm, and more only where the bound needs them.
    */
   boundRatio?: number;
   /** The tightening's extra samples at most (default: the first pass's, or BOUND_SAMPLE_FLOOR if more). */
@@ -134,6 +135,10 @@ export function measureDisplacedError(
   const kMin = requireIntegerIn('samplesPerEdge', options.samplesPerEdge ?? 6, 1, MAX_SAMPLES_PER_EDGE);
   const spacing = options.maxParamSpacing ?? Infinity;
   if (!(spacing > 0)) throw new TessInputError(`maxParamSpacing must be > 0, got ${String(spacing)}`);
+  const ratio = options.boundRatio;
+  if (ratio !== undefined && !(ratio >= 1)) throw new TessInputError(`boundRatio must be ≥ 1, got ${String(ratio)}`);
+  if (options.boundSampleBudget !== undefined && !(options.boundSampleBudget >= 0))
+    throw new TessInputError(`boundSampleBudget must be ≥ 0, got ${String(options.boundSampleBudget)}`);
   const { positions: P, params: ST, patchIds, indices } = mesh;
   const q = new Float64Array(3);
   const jacobian = new Float64Array(6);
@@ -249,19 +254,18 @@ export function measureDisplacedError(
   }
   // Tightening: the triangle with the highest bound is sampled again with twice the steps (the old
   // samples among the new), and again, while that bound stands above ratio × the sampled max and
-  // the extra samples stay within the budget. The report's bound is the
-  // highest triangle's, so refining any other would not lower it.
-  const ratio = options.boundRatio;
+  // the extra samples stay within the budget. The report's bound is the highest triangle's, so
+  // refining any other would not lower it.
   if (ratio !== undefined) {
-    if (!(ratio >= 1)) throw new TessInputError(`boundRatio must be ≥ 1, got ${String(ratio)}`);
     const extra = options.boundSampleBudget ?? Math.max(report.samples * BOUND_SAMPLE_BUDGET, BOUND_SAMPLE_FLOOR);
-    if (!(extra >= 0)) throw new TessInputError(`boundSampleBudget must be ≥ 0, got ${String(extra)}`);
     const budget = report.samples + extra;
     const heap = new BoundHeap(triBoundOf);
     for (let tri = 0; tri < triangles; tri++) if (Number.isFinite(triMaxOf[tri]!)) heap.push(tri);
     while (heap.size > 0 && report.samples < budget) {
       const tri = heap.top();
-      if (!(triBoundOf[tri]! > ratio * report.maxError) || steps[tri]! * 2 > MAX_SAMPLES_PER_EDGE) break;
+      const top = triBoundOf[tri]!;
+      // An infinite bound (in pixels, at the near plane) does not shrink by sampling.
+      if (!(top > ratio * report.maxError && top < Infinity) || steps[tri]! * 2 > MAX_SAMPLES_PER_EDGE) break;
       heap.pop();
       keep(tri, steps[tri]! * 2);
       heap.push(tri);

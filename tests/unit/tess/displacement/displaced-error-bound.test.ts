@@ -239,5 +239,8 @@ describe('tightening (boundRatio)', () => {
     const mesh = tessellateUniform(patches, 2, 2);
     const surfaces = displacedPatches(patches, proceduralHeightField('spike'), { amplitude: 0.1 });
     expect(() => measureDisplacedError(surfaces, mesh, { boundRatio: 0.5 })).toThrow(/boundRatio must be ≥ 1, got 0.5/);
+    expect(() => measureDisplacedError(surfaces, mesh, { boundRatio: 2, boundSampleBudget: -1 })).toThrow(
+      /boundSampleBudget must be ≥ 0, got -1/,
+    );
   });
 });
