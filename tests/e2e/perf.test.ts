@@ -236,7 +236,7 @@ describe.skipIf(!chromiumPath)('time to a first answer (software renderer)', { t
     const shown = await displaced.locator('[data-stat="max-error"]').textContent();
     console.log(
       `workbench (ms from opening the page): figure mounted ${figureMs}, counts ${countsMs} (${countsMs - figureMs} after mounting), ` +
-        `chart ${chartMs} (${chartMs - figureMs} after mounting); displaced (spike) measurement ${measuredMs - meshMs} after its mesh (${shown})`,
+        `chart ${chartMs} (${chartMs - figureMs} after mounting); displaced (spike) measurement ${measuredMs - meshMs} after its mesh (${shown}; mesh shown ${meshMs}, measured ${measuredMs} from opening)`,
     );
     expect(countsMs).toBeGreaterThan(0);
     await displaced.context().close();

@@ -43,6 +43,11 @@ export class LatestJobChannel<Request extends { id: number }, Response extends J
     worker.postMessage({ ...body, id: this.currentId }, transfer);
   }
 
+  /** Starts the worker now if there is none, so a request sent later does not wait for it to load. */
+  warm(): void {
+    if (!this.worker) this.spawn();
+  }
+
   get isBusy(): boolean {
     return this.busy;
   }

@@ -251,6 +251,8 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     pool.stop();
     poolMeasuring = false;
     const request = { model: model.source, settings: settings(), camera: cameraSpec() };
+    // The pool's workers load while the mesh is tessellated, so measuring starts at once.
+    if (request.settings.displacement) pool.warm();
     awaiting.edges = true;
     awaiting.error = true;
     meshChannel.send({ kind: 'mesh', ...request, drawLimit, poolMeasure: true }, (response) => {
@@ -642,7 +644,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
       meshChannel.stop();
       chartChannel.stop();
       parseChannel.stop();
-      pool.stop();
+      pool.dispose();
       orbit.dispose();
       legendResizer.disconnect();
       chart.dispose();

@@ -87,7 +87,19 @@ export class MeasurePool {
     });
   }
 
+  /** Starts every worker of the pool (they load while the mesh is tessellated). */
+  warm(): void {
+    for (let k = 0; k < this.size; k++) (this.channels[k] ??= new WorkbenchChannel()).warm();
+  }
+
+  /** Cancels the measurement: busy workers are terminated, idle ones kept for the next. */
   stop(): void {
+    this.generation++;
+    for (const channel of this.channels) if (channel.isBusy) channel.stop();
+  }
+
+  /** Ends every worker (the figure is going). */
+  dispose(): void {
     this.generation++;
     for (const channel of this.channels) channel.stop();
   }
