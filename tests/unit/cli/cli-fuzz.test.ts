@@ -190,13 +190,17 @@ const tolerance = fc.oneof(
   { weight: 1, arbitrary: number },
 );
 
-/** Runs a property and checks that a fair share of its runs were accepted (not all refused at a first bad flag). */
+/**
+ * Runs a property and checks that a fair share of its runs were accepted (not all refused at a first
+ * bad flag). About a fifth are accepted; the runs are random, so the floor sits well below that (at
+ * 100 runs, 5 or fewer accepted happens about once in a thousand when the rate is 15 %).
+ */
 async function expectSomeAccepted(property: () => Promise<void>): Promise<void> {
   const before = { ...statuses };
   await property();
   const ok = statuses.ok - before.ok,
     refused = statuses.refused - before.refused;
-  expect(ok / (ok + refused), `${ok} accepted, ${refused} refused`).toBeGreaterThan(0.15);
+  expect(ok / (ok + refused), `${ok} accepted, ${refused} refused`).toBeGreaterThan(0.05);
 }
 
 const argvOf = (command: fc.Arbitrary<string>, maxFlags: number): fc.Arbitrary<string[]> =>
