@@ -97,6 +97,30 @@ function clampIndex(k: number, size: number): number {
   return k < 0 ? 0 : k >= size ? size - 1 : k;
 }
 
+/** A texel rectangle [i0, i1] × [j0, j1] on a pyramid level. */
+interface TexelRange {
+  level: number;
+  i0: number;
+  i1: number;
+  j0: number;
+  j1: number;
+}
+
+/**
+ * Coarsens a level-0 texel range until a few texels per axis cover it; a parent covers all of its
+ * children, so the range on level k is [i0 >> k, i1 >> k].
+ */
+function coarsenRange(range: TexelRange, levelCount: number): void {
+  range.level = 0;
+  while (range.level < levelCount - 1 && (range.i1 - range.i0 + 1) * (range.j1 - range.j0 + 1) > MAX_QUERY_TEXELS) {
+    range.level++;
+    range.i0 >>= 1;
+    range.i1 >>= 1;
+    range.j0 >>= 1;
+    range.j1 >>= 1;
+  }
+}
+
 /**
  * The height range of the bilinearly sampled map over [s0, s1] × [t0, t1], with the level and
  * texels it read (see HeightRangeQuery). Conservative: every sampleHeight(map, s, t) with (s, t) in
@@ -122,26 +146,13 @@ export function queryHeightRange(
   }
   const { width: w, height: h } = mipmap.map;
   // Level-0 texels the bilinear filter reaches from the rectangle (header): [⌊u0⌋, ⌊u1⌋ + 1].
-  let i0 = clampIndex(Math.floor(s0 * w - 0.5), w);
-  let i1 = clampIndex(Math.floor(s1 * w - 0.5) + 1, w);
-  let j0 = clampIndex(Math.floor(t0 * h - 0.5), h);
-  let j1 = clampIndex(Math.floor(t1 * h - 0.5) + 1, h);
-  // Coarsen until a few texels per axis cover the range; a parent covers all of its children, so
-  // the texel ranges on level k are [i0 >> k, i1 >> k].
+  out.i0 = clampIndex(Math.floor(s0 * w - 0.5), w);
+  out.i1 = clampIndex(Math.floor(s1 * w - 0.5) + 1, w);
+  out.j0 = clampIndex(Math.floor(t0 * h - 0.5), h);
+  out.j1 = clampIndex(Math.floor(t1 * h - 0.5) + 1, h);
   const levels = mipmap.levels;
-  let level = 0;
-  while (level < levels.length - 1 && (i1 - i0 + 1) * (j1 - j0 + 1) > MAX_QUERY_TEXELS) {
-    level++;
-    i0 >>= 1;
-    i1 >>= 1;
-    j0 >>= 1;
-    j1 >>= 1;
-  }
-  out.level = level;
-  out.i0 = i0;
-  out.i1 = i1;
-  out.j0 = j0;
-  out.j1 = j1;
+  coarsenRange(out, levels.length);
+  const { level, i0, i1, j0, j1 } = out;
   if (level === 0) {
     exactBilinearRange(mipmap.map, s0, s1, t0, t1, i0, i1, j0, j1, out);
     return out;
@@ -295,24 +306,21 @@ function cellIndex(u: number, cells: number): number {
   return i < 0 ? 0 : i >= cells ? cells - 1 : i;
 }
 
+const slopeRange: TexelRange = { level: 0, i0: 0, i1: 0, j0: 0, j1: 0 };
+
 /** An upper bound on |∇h| over [s0, s1] × [t0, t1] (see the header); no allocation. */
 export function slopeOver(slopes: SlopePyramid, s0: number, s1: number, t0: number, t1: number): number {
   const { pyramid, width: w, height: h } = slopes;
   const cw = pyramid.map.width,
     ch = pyramid.map.height;
-  let i0 = cellIndex(s0 * w - 0.5, cw),
-    i1 = cellIndex(s1 * w - 0.5, cw),
-    j0 = cellIndex(t0 * h - 0.5, ch),
-    j1 = cellIndex(t1 * h - 0.5, ch);
+  const range = slopeRange;
+  range.i0 = cellIndex(s0 * w - 0.5, cw);
+  range.i1 = cellIndex(s1 * w - 0.5, cw);
+  range.j0 = cellIndex(t0 * h - 0.5, ch);
+  range.j1 = cellIndex(t1 * h - 0.5, ch);
   const levels = pyramid.levels;
-  let level = 0;
-  while (level < levels.length - 1 && (i1 - i0 + 1) * (j1 - j0 + 1) > MAX_QUERY_TEXELS) {
-    level++;
-    i0 >>= 1;
-    i1 >>= 1;
-    j0 >>= 1;
-    j1 >>= 1;
-  }
+  coarsenRange(range, levels.length);
+  const { level, i0, i1, j0, j1 } = range;
   const lv = levels[level]!;
   let hi = 0;
   for (let j = j0; j <= j1; j++) {
