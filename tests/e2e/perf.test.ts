@@ -248,14 +248,18 @@ describe.skipIf(!chromiumPath)('time to a first answer (software renderer)', { t
     await settled(page);
     const times: string[] = [];
     const total = lessons.reduce((n, l) => n + l.steps.length, 0);
+    const stepNow = (): string => `${window.__tessLab!.lessonIndex + 1}.${window.__tessLab!.stepIndex + 1}`;
     for (let k = 1; k < total; k++) {
+      const before = await page.evaluate(stepNow);
       const start = Date.now();
       await page.keyboard.press('PageDown');
-      await settled(page);
-      const where = await page.evaluate(
-        () => `${window.__tessLab!.lessonIndex + 1}.${window.__tessLab!.stepIndex + 1}`,
+      // The hash changes at once but the shell hears it a task later: until then the old step reads as settled.
+      await page.waitForFunction(
+        (old) => `${window.__tessLab!.lessonIndex + 1}.${window.__tessLab!.stepIndex + 1}` !== old,
+        before,
       );
-      times.push(`${where} ${Date.now() - start} ms`);
+      await settled(page);
+      times.push(`${await page.evaluate(stepNow)} ${Date.now() - start} ms`);
     }
     console.log(`time to settled per step: ${times.join(', ')}`);
     expect(times).toHaveLength(total - 1);
