@@ -33,7 +33,7 @@ import { patchFromParams, PRESET_POINTS, PRESET_TITLES } from './patch-editor.ts
 import { createTracePlayer } from '../shared/trace-player.ts';
 import { createSourceView, lineContaining } from '../shared/source-view.ts';
 import { addCheckbox, addChoice, addRange } from '../shared/controls.ts';
-import { createThickSegments, setThickSegments } from '../../view/thick-lines.ts';
+import { createThickSegments, MeshWire, setThickSegments } from '../../view/thick-lines.ts';
 import { createCrossMarker, createRingMarker, faceCamera } from '../../view/surface-markers.ts';
 import { createLabel, createLabelLayer, setLabelText } from '../../view/labels.ts';
 import { frameSquare, renderView, splitSideBySide, type ViewRect } from '../../view/viewports.ts';
@@ -145,7 +145,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   squareCamera.position.z = 5;
   const acceptedFill = new Mesh(new BufferGeometry(), new MeshBasicMaterial({ color: 0xcfe9dc, side: DoubleSide }));
   const squareOutline = createThickSegments(rectPairs(0, 1, 0, 1, 0.01), { color: PALETTE.black, width: 2 });
-  const squareCuts = createThickSegments([], { color: ROLE.wire, width: 2 });
+  const squareCuts = new MeshWire({ color: ROLE.wire, width: 2 });
   const squareCurrent = createThickSegments([], { color: ROLE.highlight, width: 5 });
   const squareCut = createThickSegments([], { color: PALETTE.vermillion, width: 3.5, dashed: true });
   squareScene.add(acceptedFill, squareOutline, squareCuts, squareCut, squareCurrent);
@@ -162,7 +162,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   // ---- the surface ---------------------------------------------------------------------------
   const stage = createPatchStage(ctx);
   const surface = createSurfaceMesh({ opacity: 0.55 });
-  const acceptedWire = createThickSegments([], { color: ROLE.wire, width: 1.5 });
+  const acceptedWire = new MeshWire({ color: ROLE.wire, width: 1.5 });
   const currentWire = createThickSegments([], { color: ROLE.highlight, width: 4 });
   const gaps = createThickSegments([], { color: PALETTE.black, width: 2.5 });
   stage.scene.add(surface, acceptedWire, currentWire, gaps);
@@ -327,7 +327,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     acceptedFill.geometry.dispose();
     acceptedFill.geometry = new BufferGeometry();
     acceptedFill.geometry.setAttribute('position', new BufferAttribute(new Float32Array(fill), 3));
-    setThickSegments(squareCuts, cuts);
+    squareCuts.setSegments(cuts);
     const c = f.current;
     // The current rectangle and the diagonal its two triangles share (the centre test's chord).
     setThickSegments(squareCurrent, [...rectPairs(c.s0, c.s1, c.t0, c.t1, 0.02), c.s0, c.t0, 0.02, c.s1, c.t1, 0.02]);
@@ -341,7 +341,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     setThickSegments(squareCut, cutNow);
 
     // Surface: accepted triangles, the current rectangle's two triangles, the test points.
-    setThickSegments(acceptedWire, leafWire);
+    acceptedWire.setSegments(leafWire);
     const current: number[] = [];
     twoTriangles(c, current);
     setThickSegments(currentWire, current);

@@ -125,7 +125,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
   const squareCamera = new OrthographicCamera(-0.2, 1.1, 1.15, -0.15, -10, 10);
   squareCamera.position.z = 5;
   const squareCells = new Mesh(new BufferGeometry(), new MeshBasicMaterial({ vertexColors: true }));
-  const squareWire = createThickSegments([], { color: ROLE.wire, width: 1 });
+  const squareWire = new MeshWire({ color: ROLE.wire, width: 1 });
   const squareCoarse = createThickSegments([], { color: PALETTE.black, width: 3 });
   squareScene.add(squareCells, squareWire, squareCoarse);
   for (const [text, x, y] of [
@@ -203,8 +203,7 @@ export function mount(ctx: FigureContext, initial: ParamValues): FigureInstance 
     squareCells.geometry = colouredTriangles(mesh, colours, true);
     wire.setSegments(meshEdgePairs(mesh));
     setThickSegments(coarseOutline, state.colour ? triangleOutlines(mesh, coarse, false) : []);
-    setThickSegments(
-      squareWire,
+    squareWire.setSegments(
       triangleOutlines(
         mesh,
         verdicts.map((_, k) => k),
