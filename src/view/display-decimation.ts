@@ -34,19 +34,23 @@ export function decimate(mesh: Mesh, limit: number): Decimation | null {
     grid >= 1;
     grid = Math.floor(grid * 0.8)
   ) {
-    const result = clusterAt(grid, params, patchIds, indices);
+    const result = clusterAt(grid, patches, params, patchIds, indices);
     if (result.triangles.length <= limit || grid === 1) return result;
   }
-  return clusterAt(1, params, patchIds, indices);
+  return clusterAt(1, patches, params, patchIds, indices);
 }
 
 /** A vertex this close to s or t = 0 or 1 lies on its patch's border. */
 const BORDER_EPSILON = 1e-6;
 
-function clusterAt(grid: number, params: Float32Array, patchIds: Uint32Array, indices: Uint32Array): Decimation {
+function clusterAt(
+  grid: number,
+  patches: number,
+  params: Float32Array,
+  patchIds: Uint32Array,
+  indices: Uint32Array,
+): Decimation {
   const vertices = patchIds.length;
-  let patches = 0;
-  for (let v = 0; v < vertices; v++) patches = Math.max(patches, patchIds[v]! + 1);
   const firstBorderCell = patches * grid * grid;
   const cellOf = new Float64Array(vertices);
   const representative = new Map<number, number>();
